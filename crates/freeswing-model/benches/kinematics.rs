@@ -1,0 +1,66 @@
+//! Forward kinematics plus Jacobian of a 7-joint chain (issue target: under 200 ns).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use freeswing_model::{Chain, DhConvention, DhLink, DhParams, JacobianRows, Kinematics, Vec3};
+use nalgebra::DMatrix;
+use std::hint::black_box;
+
+fn seven_joint() -> Chain {
+    // A Panda-like modified D-H table.
+    let table = [
+        (0.0, 0.0, 0.333),
+        (0.0, -std::f64::consts::FRAC_PI_2, 0.0),
+        (0.0, std::f64::consts::FRAC_PI_2, 0.316),
+        (0.0825, std::f64::consts::FRAC_PI_2, 0.0),
+        (-0.0825, -std::f64::consts::FRAC_PI_2, 0.384),
+        (0.0, std::f64::consts::FRAC_PI_2, 0.0),
+        (0.088, std::f64::consts::FRAC_PI_2, 0.0),
+    ];
+    let rows = table
+        .iter()
+        .map(|&(a, alpha, d)| {
+            DhLink::revolute(
+                DhParams { a, alpha, d, theta: 0.0 },
+                1.5,
+                Vec3::new(0.01, -0.02, 0.05),
+            )
+        })
+        .collect();
+    Chain::from_dh("bench7", DhConvention::Modified, rows, Vec3::new(0.0, 0.0, -9.81), Vec3::new(0.0, 0.0, 0.107)).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let arm = seven_joint();
+    let mut kin = Kinematics::new(&arm);
+    let mut jac = DMatrix::zeros(6, 7);
+    let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.6];
+    c.bench_function("fk_jacobian_7dof_full", |b| {
+        b.iter(|| {
+            kin.update(&arm, black_box(&q)).unwrap();
+            kin.jacobian_into(JacobianRows::Full, &mut jac);
+            black_box(jac[(0, 0)])
+        })
+    });
+    c.bench_function("fk_jacobian_7dof_position", |b| {
+        let mut jac3 = DMatrix::zeros(3, 7);
+        b.iter(|| {
+            kin.update(&arm, black_box(&q)).unwrap();
+            kin.jacobian_into(JacobianRows::Position, &mut jac3);
+            black_box(jac3[(0, 0)])
+        })
+    });
+    c.bench_function("jacobian_derivatives_7dof_all_k", |b| {
+        kin.update(&arm, &q).unwrap();
+        let mut d = DMatrix::zeros(6, 7);
+        b.iter(|| {
+            for k in arm.joint_indices() {
+                kin.jacobian_derivative_into(k, JacobianRows::Full, &mut d).unwrap();
+                black_box(d[(0, 0)]);
+            }
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

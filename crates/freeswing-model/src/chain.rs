@@ -1,0 +1,331 @@
+//! The serial chain: validated joints and links, gravity, tip, and the canonical form used by the
+//! kinematics.
+
+use crate::error::{Field, ModelError};
+use crate::joint::{Joint, JointKind, JointSpec, LinkInertia};
+use crate::spatial::{Pose, Vec3, rotation_z_to};
+use crate::{JointIndex, MAX_JOINTS};
+use nalgebra::{Isometry, Matrix3, Unit};
+
+/// Everything needed to build a [`Chain`]; [`Chain::new`] validates it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainSpec {
+    /// A name for messages and output.
+    pub name: String,
+    /// Joints from the base outwards.
+    pub joints: Vec<JointSpec>,
+    /// Physical gravitational acceleration in the base frame, pointing down (m/s^2), e.g.
+    /// `[0, 0, -9.81]`. The paper's `g` is its negative.
+    pub gravity: Vec3,
+    /// The tip (tool point) in the last link frame.
+    pub tip: Vec3,
+}
+
+/// A validated serial chain of revolute and prismatic joints with link masses, springs, limits,
+/// gravity and a tip point.
+///
+/// Internally every joint is brought into a canonical form, "fixed transform, then a rotation
+/// about or translation along the local z axis", so that the kinematics needs one composition and
+/// one cheap z-motion per joint whatever convention the chain came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    name: String,
+    joints: Vec<Joint>,
+    gravity: Vec3,
+    tip: Vec3,
+    canonical: Canonical,
+}
+
+/// The canonical form: motion frame `B_i = B_{i-1} * fixed_i * Z(q_i)`, `B_0 = I`, where `Z` is a
+/// rotation about or translation along z. Link data are re-expressed in the motion frames.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Canonical {
+    pub(crate) kinds: Vec<JointKind>,
+    pub(crate) fixed: Vec<Pose>,
+    /// Transform from motion frame i to link frame i.
+    pub(crate) motion_to_link: Vec<Pose>,
+    /// Centre of mass of link i in motion frame i.
+    pub(crate) com: Vec<Vec3>,
+    pub(crate) mass: Vec<f64>,
+    /// The tip in the last motion frame.
+    pub(crate) tip: Vec3,
+}
+
+fn check_vec(field: Field, v: &Vec3) -> Result<(), ModelError> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(ModelError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+fn check_scalar(field: Field, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::NonFinite { field, value })
+    }
+}
+
+fn check_pose(field: Field, p: &Pose) -> Result<(), ModelError> {
+    check_vec(field, &p.translation.vector)?;
+    match p.rotation.matrix().iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(ModelError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+fn check_inertia(joint: JointIndex, m: &Matrix3<f64>) -> Result<(), ModelError> {
+    if let Some(&value) = m.iter().find(|x| !x.is_finite()) {
+        return Err(ModelError::NonFinite {
+            field: Field::Inertia(joint),
+            value,
+        });
+    }
+    let scale = m.abs().max().max(f64::MIN_POSITIVE);
+    if (m - m.transpose()).abs().max() > 1e-9 * scale {
+        return Err(ModelError::InvalidInertia {
+            joint,
+            reason: "the inertia tensor is not symmetric".into(),
+        });
+    }
+    let eig = m.symmetric_eigenvalues();
+    let min = eig.min();
+    if min < -1e-9 * scale {
+        return Err(ModelError::InvalidInertia {
+            joint,
+            reason: format!(
+                "the inertia tensor is not positive semi-definite (smallest eigenvalue {min:e})"
+            ),
+        });
+    }
+    // Principal moments of a real body obey the triangle inequality.
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    let tol = 1e-9 * scale;
+    if a > b + c + tol || b > a + c + tol || c > a + b + tol {
+        return Err(ModelError::InvalidInertia {
+            joint,
+            reason: format!(
+                "the principal moments ({a:e}, {b:e}, {c:e}) break the triangle inequality"
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn validate_joint(j: JointIndex, spec: JointSpec) -> Result<Joint, ModelError> {
+    check_pose(Field::Origin(j), &spec.origin)?;
+    check_vec(Field::Axis(j), &spec.axis)?;
+    check_pose(Field::LinkOffset(j), &spec.link_offset)?;
+    check_scalar(Field::Mass(j), spec.link.mass)?;
+    check_vec(Field::CentreOfMass(j), &spec.link.com)?;
+    if spec.link.mass < 0.0 {
+        return Err(ModelError::NegativeMass {
+            joint: j,
+            mass: spec.link.mass,
+        });
+    }
+    if let Some(inertia) = &spec.link.inertia {
+        check_inertia(j, inertia)?;
+    }
+    let norm = spec.axis.norm();
+    if norm <= 1e-12 {
+        return Err(ModelError::ZeroAxis { joint: j });
+    }
+    let axis = Unit::new_unchecked(spec.axis / norm);
+    if let Some(s) = &spec.spring {
+        check_scalar(Field::Spring(j), s.stiffness)?;
+        check_scalar(Field::Spring(j), s.rest)?;
+        if s.stiffness < 0.0 {
+            return Err(ModelError::NegativeStiffness {
+                joint: j,
+                stiffness: s.stiffness,
+            });
+        }
+    }
+    if let Some(l) = &spec.limits {
+        check_scalar(Field::Limits(j), l.lower)?;
+        check_scalar(Field::Limits(j), l.upper)?;
+        if l.lower > l.upper {
+            return Err(ModelError::LimitsReversed {
+                joint: j,
+                lower: l.lower,
+                upper: l.upper,
+            });
+        }
+    }
+    Ok(Joint {
+        name: spec.name,
+        kind: spec.kind,
+        origin: spec.origin,
+        axis,
+        link_offset: spec.link_offset,
+        link: spec.link,
+        spring: spec.spring,
+        limits: spec.limits,
+    })
+}
+
+impl Chain {
+    /// Validates `spec` and builds the chain.
+    ///
+    /// Refused, with the field named: no joints, more than [`MAX_JOINTS`] joints, any non-finite
+    /// number, a negative mass, a zero total mass, a zero-length axis, a negative spring stiffness,
+    /// a lower limit above the upper one, an inertia tensor that is not symmetric positive
+    /// semi-definite with principal moments obeying the triangle inequality.
+    pub fn new(spec: ChainSpec) -> Result<Self, ModelError> {
+        let ChainSpec {
+            name,
+            joints,
+            gravity,
+            tip,
+        } = spec;
+        if joints.is_empty() {
+            return Err(ModelError::NoJoints);
+        }
+        if joints.len() > MAX_JOINTS {
+            return Err(ModelError::TooManyJoints {
+                count: joints.len(),
+            });
+        }
+        check_vec(Field::Gravity, &gravity)?;
+        check_vec(Field::Tip, &tip)?;
+        let joints = joints
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| validate_joint(JointIndex::new(i), s))
+            .collect::<Result<Vec<_>, _>>()?;
+        let total: f64 = joints.iter().map(|j| j.link.mass).sum();
+        if total <= 0.0 {
+            return Err(ModelError::ZeroTotalMass);
+        }
+        let canonical = Canonical::build(&joints, &tip);
+        Ok(Self {
+            name,
+            joints,
+            gravity,
+            tip,
+            canonical,
+        })
+    }
+
+    /// The chain's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Number of joints (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+    /// All joints, base first.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// One joint.
+    pub fn joint(&self, j: JointIndex) -> Option<&Joint> {
+        self.joints.get(j.get())
+    }
+    /// Indices of all joints, base first.
+    pub fn joint_indices(&self) -> impl DoubleEndedIterator<Item = JointIndex> + ExactSizeIterator {
+        JointIndex::all(self.dof())
+    }
+    /// The joint with one-based number `number`, or [`ModelError::JointOutOfRange`].
+    pub fn joint_number(&self, number: usize) -> Result<JointIndex, ModelError> {
+        JointIndex::from_number(number, self.dof()).ok_or(ModelError::JointOutOfRange {
+            number,
+            dof: self.dof(),
+        })
+    }
+    /// Physical gravitational acceleration in the base frame (points down).
+    pub fn gravity(&self) -> &Vec3 {
+        &self.gravity
+    }
+    /// The tip point in the last link frame.
+    pub fn tip(&self) -> &Vec3 {
+        &self.tip
+    }
+    /// Sum of all link masses.
+    pub fn total_mass(&self) -> f64 {
+        self.joints.iter().map(|j| j.link.mass).sum()
+    }
+    /// The same chain under another gravity vector (it must be finite).
+    pub fn with_gravity(mut self, gravity: Vec3) -> Result<Self, ModelError> {
+        check_vec(Field::Gravity, &gravity)?;
+        self.gravity = gravity;
+        Ok(self)
+    }
+
+    /// An upper bound on the distance from the base origin to the tip over all configurations:
+    /// the sum of the fixed distances between consecutive joint origins and from the last joint
+    /// to the tip, plus the largest travel of each prismatic joint. `None` when a prismatic joint
+    /// has no limits. For planar revolute chains without limits (the paper's arms) the bound is
+    /// reached with the arm stretched out.
+    pub fn reach(&self) -> Option<f64> {
+        let c = &self.canonical;
+        let mut sum: f64 = c.fixed.iter().map(|f| f.translation.vector.norm()).sum();
+        sum += c.tip.norm();
+        for j in &self.joints {
+            if j.kind == JointKind::Prismatic {
+                let l = j.limits?;
+                sum += l.lower.abs().max(l.upper.abs());
+            }
+        }
+        Some(sum)
+    }
+
+    /// Checks a configuration: the right length and every value finite.
+    pub fn check_configuration(&self, q: &[f64]) -> Result<(), ModelError> {
+        if q.len() != self.dof() {
+            return Err(ModelError::JointCount {
+                expected: self.dof(),
+                got: q.len(),
+            });
+        }
+        match q.iter().position(|x| !x.is_finite()) {
+            Some(i) => Err(ModelError::NonFiniteJointValue {
+                joint: JointIndex::new(i),
+                value: q[i],
+            }),
+            None => Ok(()),
+        }
+    }
+
+    pub(crate) fn canonical(&self) -> &Canonical {
+        &self.canonical
+    }
+}
+
+impl Canonical {
+    fn build(joints: &[Joint], tip: &Vec3) -> Self {
+        let n = joints.len();
+        let mut fixed = Vec::with_capacity(n);
+        let mut motion_to_link = Vec::with_capacity(n);
+        let mut com = Vec::with_capacity(n);
+        // Transform from the previous motion frame to the previous link frame.
+        let mut prev_to_link = Pose::identity();
+        for j in joints {
+            let q = rotation_z_to(&j.axis);
+            let q_pose: Pose = Isometry::from_parts(nalgebra::Translation3::identity(), q);
+            fixed.push(prev_to_link * j.origin * q_pose);
+            let m2l = q_pose.inverse() * j.link_offset;
+            com.push((m2l * nalgebra::Point3::from(j.link.com)).coords);
+            motion_to_link.push(m2l);
+            prev_to_link = m2l;
+        }
+        let tip = (prev_to_link * nalgebra::Point3::from(*tip)).coords;
+        Canonical {
+            kinds: joints.iter().map(|j| j.kind).collect(),
+            fixed,
+            motion_to_link,
+            com,
+            mass: joints.iter().map(|j| j.link.mass).collect(),
+            tip,
+        }
+    }
+}
+
+impl LinkInertia {
+    /// Whether the link has no mass.
+    pub fn is_massless(&self) -> bool {
+        self.mass == 0.0
+    }
+}

@@ -1,0 +1,159 @@
+//! Joints and links: what one step of a serial chain is made of.
+
+use crate::spatial::{Pose, Vec3};
+use nalgebra::{Matrix3, Unit};
+
+/// How a joint moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation about the joint axis; the joint value is an angle in radians.
+    Revolute,
+    /// Translation along the joint axis; the joint value is a distance in metres.
+    Prismatic,
+}
+
+impl JointKind {
+    /// `"revolute"` or `"prismatic"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+}
+
+/// A linear joint spring: it adds `stiffness * (q - rest)` to the torque the actuator must supply
+/// (design.md; the paper's eq. 47 uses `stiffness = |gravity|`, `rest = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spring {
+    /// Stiffness in N m/rad (revolute) or N/m (prismatic), non-negative.
+    pub stiffness: f64,
+    /// The joint value at which the spring exerts no torque.
+    pub rest: f64,
+}
+
+impl Spring {
+    /// The spring's contribution to the holding torque at joint value `q`.
+    pub fn torque(&self, q: f64) -> f64 {
+        self.stiffness * (q - self.rest)
+    }
+}
+
+/// Joint travel limits, `lower <= q <= upper`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// Lowest joint value.
+    pub lower: f64,
+    /// Highest joint value.
+    pub upper: f64,
+}
+
+impl Limits {
+    /// Whether `q` lies within the limits (bounds included).
+    pub fn contains(&self, q: f64) -> bool {
+        self.lower <= q && q <= self.upper
+    }
+
+    /// `q` moved into the limits.
+    pub fn clamp(&self, q: f64) -> f64 {
+        q.clamp(self.lower, self.upper)
+    }
+}
+
+/// Mass properties of one link, in the link's own frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkInertia {
+    /// Mass in kg, non-negative.
+    pub mass: f64,
+    /// Centre of mass in the link frame, metres.
+    pub com: Vec3,
+    /// Rotational inertia about the centre of mass, in the link frame's axes (kg m^2). Gravity
+    /// torques do not need it; it is carried for later dynamic analyses.
+    pub inertia: Option<Matrix3<f64>>,
+}
+
+impl LinkInertia {
+    /// A point mass at `com`.
+    pub fn point(mass: f64, com: Vec3) -> Self {
+        Self {
+            mass,
+            com,
+            inertia: None,
+        }
+    }
+}
+
+/// One joint with the link it moves, as given by a constructor, before validation.
+///
+/// The pose of link frame `i` is
+/// `L_i = L_{i-1} * origin_i * Motion(axis_i, q_i) * link_offset_i`, with `L_0` the base frame and
+/// `Motion` a rotation about (revolute) or a translation along (prismatic) the axis through the
+/// joint frame's origin. Standard D-H rows have `origin = I`, `axis = z` and
+/// `link_offset = Rz(theta) Tz(d) Tx(a) Rx(alpha)`; URDF joints have `link_offset = I`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpec {
+    /// An optional name (URDF joint name, or the arm file's `name` of the link).
+    pub name: Option<String>,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Fixed transform from the previous link frame to the joint frame.
+    pub origin: Pose,
+    /// The joint axis in the joint frame; any non-zero length (it is normalised).
+    pub axis: Vec3,
+    /// Fixed transform from the moved joint frame to this link's frame.
+    pub link_offset: Pose,
+    /// The link's mass properties in its own frame.
+    pub link: LinkInertia,
+    /// An optional joint spring.
+    pub spring: Option<Spring>,
+    /// Optional joint limits.
+    pub limits: Option<Limits>,
+}
+
+/// A validated joint of a [`crate::Chain`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub(crate) name: Option<String>,
+    pub(crate) kind: JointKind,
+    pub(crate) origin: Pose,
+    pub(crate) axis: Unit<Vec3>,
+    pub(crate) link_offset: Pose,
+    pub(crate) link: LinkInertia,
+    pub(crate) spring: Option<Spring>,
+    pub(crate) limits: Option<Limits>,
+}
+
+impl Joint {
+    /// The joint's name, if it has one.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+    /// Revolute or prismatic.
+    pub fn kind(&self) -> JointKind {
+        self.kind
+    }
+    /// Fixed transform from the previous link frame to the joint frame.
+    pub fn origin(&self) -> &Pose {
+        &self.origin
+    }
+    /// The unit joint axis in the joint frame.
+    pub fn axis(&self) -> &Unit<Vec3> {
+        &self.axis
+    }
+    /// Fixed transform from the moved joint frame to the link frame.
+    pub fn link_offset(&self) -> &Pose {
+        &self.link_offset
+    }
+    /// The mass properties of the link this joint moves.
+    pub fn link(&self) -> &LinkInertia {
+        &self.link
+    }
+    /// The joint spring, if any.
+    pub fn spring(&self) -> Option<&Spring> {
+        self.spring.as_ref()
+    }
+    /// The joint limits, if any.
+    pub fn limits(&self) -> Option<&Limits> {
+        self.limits.as_ref()
+    }
+}

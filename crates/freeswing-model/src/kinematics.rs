@@ -1,0 +1,272 @@
+//! Forward kinematics, the geometric Jacobian and its partial derivatives.
+//!
+//! [`Kinematics`] is the reusable per-configuration workspace (like Pinocchio's `Data`): build it
+//! once for a chain, then [`Kinematics::update`] it for each configuration without allocating.
+
+use crate::chain::Chain;
+use crate::error::ModelError;
+use crate::joint::JointKind;
+use crate::spatial::{Pose, Vec3, post_rot_z, post_trans_z};
+use crate::JointIndex;
+use nalgebra::{DMatrix, Point3};
+
+/// Which rows of the Jacobian to produce.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JacobianRows {
+    /// The tip's base-frame x and y velocity (2 rows): the task space of planar arms.
+    PlanarXY,
+    /// The tip's linear velocity (3 rows).
+    Position,
+    /// Linear velocity then angular velocity of the last frame (6 rows).
+    Full,
+}
+
+impl JacobianRows {
+    /// The number of rows.
+    pub fn count(self) -> usize {
+        match self {
+            JacobianRows::PlanarXY => 2,
+            JacobianRows::Position => 3,
+            JacobianRows::Full => 6,
+        }
+    }
+}
+
+/// Kinematic quantities of one configuration of one chain, all in the base frame.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    kinds: Vec<JointKind>,
+    q: Vec<f64>,
+    /// Motion frames `B_i` (canonical form).
+    motion: Vec<Pose>,
+    /// Unit joint axes `z_{i-1}` in the paper's notation.
+    axis: Vec<Vec3>,
+    /// Points on the joint axes (joint frame origins before the joint's own motion).
+    origin: Vec<Vec3>,
+    /// Link centres of mass.
+    com: Vec<Vec3>,
+    tip: Vec3,
+}
+
+impl Kinematics {
+    /// A workspace for `chain`, set to the zero configuration.
+    pub fn new(chain: &Chain) -> Self {
+        let n = chain.dof();
+        let mut k = Self {
+            kinds: chain.canonical().kinds.clone(),
+            q: vec![0.0; n],
+            motion: vec![Pose::identity(); n],
+            axis: vec![Vec3::z(); n],
+            origin: vec![Vec3::zeros(); n],
+            com: vec![Vec3::zeros(); n],
+            tip: Vec3::zeros(),
+        };
+        k.compute(chain);
+        k
+    }
+
+    /// Recomputes every frame for configuration `q` (joint values, base first). Refuses a `q` of
+    /// the wrong length or with a non-finite value, or a chain with another number of joints than
+    /// this workspace was built for.
+    pub fn update(&mut self, chain: &Chain, q: &[f64]) -> Result<(), ModelError> {
+        chain.check_configuration(q)?;
+        if chain.dof() != self.q.len() {
+            return Err(ModelError::JointCount {
+                expected: self.q.len(),
+                got: chain.dof(),
+            });
+        }
+        self.q.copy_from_slice(q);
+        self.compute(chain);
+        Ok(())
+    }
+
+    fn compute(&mut self, chain: &Chain) {
+        let c = chain.canonical();
+        let mut prev = Pose::identity();
+        for i in 0..self.q.len() {
+            let a = prev * c.fixed[i];
+            self.origin[i] = a.translation.vector;
+            self.axis[i] = a.rotation.matrix().column(2).into_owned();
+            let b = match c.kinds[i] {
+                JointKind::Revolute => {
+                    let (s, co) = self.q[i].sin_cos();
+                    post_rot_z(&a, co, s)
+                }
+                JointKind::Prismatic => post_trans_z(&a, self.q[i]),
+            };
+            self.com[i] = (b * Point3::from(c.com[i])).coords;
+            self.motion[i] = b;
+            prev = b;
+        }
+        self.tip = (prev * Point3::from(c.tip)).coords;
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.q.len()
+    }
+    /// The configuration last computed.
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+    /// The tip position.
+    pub fn tip(&self) -> &Vec3 {
+        &self.tip
+    }
+    /// The unit axis of joint `j` (the paper's `z_{j-1}`).
+    ///
+    /// The accessors taking a [`JointIndex`] panic, like slice indexing, when `j` is not a joint
+    /// of this chain; indices from [`Chain::joint_number`] always are.
+    pub fn axis(&self, j: JointIndex) -> &Vec3 {
+        &self.axis[j.get()]
+    }
+    /// All joint axes, base first.
+    pub fn axes(&self) -> &[Vec3] {
+        &self.axis
+    }
+    /// A point on the axis of joint `j`: the origin of its frame.
+    pub fn joint_origin(&self, j: JointIndex) -> &Vec3 {
+        &self.origin[j.get()]
+    }
+    /// All joint origins, base first.
+    pub fn joint_origins(&self) -> &[Vec3] {
+        &self.origin
+    }
+    /// The centre of mass of link `j`.
+    pub fn com(&self, j: JointIndex) -> &Vec3 {
+        &self.com[j.get()]
+    }
+    /// All link centres of mass, base first.
+    pub fn coms(&self) -> &[Vec3] {
+        &self.com
+    }
+    /// The joint kinds, base first.
+    pub fn kinds(&self) -> &[JointKind] {
+        &self.kinds
+    }
+    /// The pose of link frame `j` (the frame its centre of mass is given in; D-H frame `j`).
+    pub fn link_pose(&self, chain: &Chain, j: JointIndex) -> Pose {
+        self.motion[j.get()] * chain.canonical().motion_to_link[j.get()]
+    }
+    /// The poses of all link frames, base first.
+    pub fn link_poses(&self, chain: &Chain) -> Vec<Pose> {
+        chain.joint_indices().map(|j| self.link_pose(chain, j)).collect()
+    }
+
+    /// Column `i` of the Jacobian: (linear part, angular part).
+    fn column(&self, i: usize) -> (Vec3, Vec3) {
+        let w = self.axis[i];
+        match self.kinds[i] {
+            JointKind::Revolute => (w.cross(&(self.tip - self.origin[i])), w),
+            JointKind::Prismatic => (w, Vec3::zeros()),
+        }
+    }
+
+    fn shape(rows: JacobianRows, out: &mut DMatrix<f64>, n: usize) {
+        if out.nrows() != rows.count() || out.ncols() != n {
+            *out = DMatrix::zeros(rows.count(), n);
+        }
+    }
+
+    fn write_column(rows: JacobianRows, out: &mut DMatrix<f64>, i: usize, lin: &Vec3, ang: &Vec3) {
+        let r = rows.count().min(3);
+        for k in 0..r {
+            out[(k, i)] = lin[k];
+        }
+        if rows == JacobianRows::Full {
+            for k in 0..3 {
+                out[(3 + k, i)] = ang[k];
+            }
+        }
+    }
+
+    /// The geometric Jacobian of the tip into `out` (resized if it has the wrong shape; no
+    /// allocation otherwise). Column `i` is `[z_i x (p - o_i); z_i]` for a revolute joint and
+    /// `[z_i; 0]` for a prismatic one.
+    pub fn jacobian_into(&self, rows: JacobianRows, out: &mut DMatrix<f64>) {
+        let n = self.dof();
+        Self::shape(rows, out, n);
+        for i in 0..n {
+            let (lin, ang) = self.column(i);
+            Self::write_column(rows, out, i, &lin, &ang);
+        }
+    }
+
+    /// The geometric Jacobian of the tip (allocating).
+    pub fn jacobian(&self, rows: JacobianRows) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(rows.count(), self.dof());
+        self.jacobian_into(rows, &mut m);
+        m
+    }
+
+    /// The partial derivative of the Jacobian with respect to joint value `q_k`, into `out`.
+    ///
+    /// With `w` the axes and `J_i` the columns: for `k < i` and joint `k` revolute,
+    /// `dJ_i/dq_k = w_k x J_i` (both parts); for `k >= i`, the linear part is `w_i x J_k^lin` when
+    /// joint `i` is revolute; every other entry is zero.
+    ///
+    /// Refuses a `k` that is not a joint of this chain.
+    pub fn jacobian_derivative_into(
+        &self,
+        k: JointIndex,
+        rows: JacobianRows,
+        out: &mut DMatrix<f64>,
+    ) -> Result<(), ModelError> {
+        let n = self.dof();
+        if k.get() >= n {
+            return Err(ModelError::JointOutOfRange {
+                number: k.number(),
+                dof: n,
+            });
+        }
+        Self::shape(rows, out, n);
+        let k = k.get();
+        let (lin_k, _) = self.column(k);
+        let wk = self.axis[k];
+        for i in 0..n {
+            let (lin, ang) = if k < i {
+                match self.kinds[k] {
+                    JointKind::Revolute => {
+                        let (li, ai) = self.column(i);
+                        (wk.cross(&li), wk.cross(&ai))
+                    }
+                    JointKind::Prismatic => (Vec3::zeros(), Vec3::zeros()),
+                }
+            } else {
+                match self.kinds[i] {
+                    JointKind::Revolute => (self.axis[i].cross(&lin_k), Vec3::zeros()),
+                    JointKind::Prismatic => (Vec3::zeros(), Vec3::zeros()),
+                }
+            };
+            Self::write_column(rows, out, i, &lin, &ang);
+        }
+        Ok(())
+    }
+
+    /// The partial derivative of the Jacobian with respect to `q_k` (allocating).
+    pub fn jacobian_derivative(
+        &self,
+        k: JointIndex,
+        rows: JacobianRows,
+    ) -> Result<DMatrix<f64>, ModelError> {
+        let mut m = DMatrix::zeros(rows.count(), self.dof());
+        self.jacobian_derivative_into(k, rows, &mut m)?;
+        Ok(m)
+    }
+}
+
+impl Chain {
+    /// The tip position at configuration `q` (convenience; allocates a [`Kinematics`]).
+    ///
+    /// ```
+    /// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
+    /// let tip = arm.tip_position(&[std::f64::consts::FRAC_PI_2, 0.0, 0.0]).unwrap();
+    /// assert!((tip - freeswing_model::Vec3::new(0.0, 3.0, 0.0)).norm() < 1e-12);
+    /// ```
+    pub fn tip_position(&self, q: &[f64]) -> Result<Vec3, ModelError> {
+        let mut k = Kinematics::new(self);
+        k.update(self, q)?;
+        Ok(k.tip)
+    }
+}
