@@ -35,6 +35,8 @@ mod index;
 mod joint;
 mod kinematics;
 pub mod spatial;
+#[cfg(feature = "proptest")]
+pub mod testing;
 
 pub use arm_file::{ArmFile, ArmFileError, MAX_ARM_FILE_BYTES, load_arm_file, parse_angle, parse_arm};
 pub use chain::{Chain, ChainSpec};
