@@ -21,13 +21,25 @@ fn seven_joint() -> Chain {
         .iter()
         .map(|&(a, alpha, d)| {
             DhLink::revolute(
-                DhParams { a, alpha, d, theta: 0.0 },
+                DhParams {
+                    a,
+                    alpha,
+                    d,
+                    theta: 0.0,
+                },
                 1.5,
                 Vec3::new(0.01, -0.02, 0.05),
             )
         })
         .collect();
-    Chain::from_dh("bench7", DhConvention::Modified, rows, Vec3::new(0.0, 0.0, -9.81), Vec3::new(0.0, 0.0, 0.107)).unwrap()
+    Chain::from_dh(
+        "bench7",
+        DhConvention::Modified,
+        rows,
+        Vec3::new(0.0, 0.0, -9.81),
+        Vec3::new(0.0, 0.0, 0.107),
+    )
+    .unwrap()
 }
 
 fn bench(c: &mut Criterion) {
@@ -40,6 +52,22 @@ fn bench(c: &mut Criterion) {
             kin.update(&arm, black_box(&q)).unwrap();
             kin.jacobian_into(JacobianRows::Full, &mut jac);
             black_box(jac[(0, 0)])
+        })
+    });
+    c.bench_function("fk_only_7dof", |b| {
+        b.iter(|| {
+            kin.update(&arm, black_box(&q)).unwrap();
+            black_box(kin.tip().x)
+        })
+    });
+    c.bench_function("sin_cos_7", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for x in black_box(&q) {
+                let (s, c) = x.sin_cos();
+                acc += s * c;
+            }
+            black_box(acc)
         })
     });
     c.bench_function("fk_jacobian_7dof_position", |b| {
@@ -55,7 +83,8 @@ fn bench(c: &mut Criterion) {
         let mut d = DMatrix::zeros(6, 7);
         b.iter(|| {
             for k in arm.joint_indices() {
-                kin.jacobian_derivative_into(k, JacobianRows::Full, &mut d).unwrap();
+                kin.jacobian_derivative_into(k, JacobianRows::Full, &mut d)
+                    .unwrap();
                 black_box(d[(0, 0)]);
             }
         })

@@ -6,7 +6,7 @@
 use crate::chain::{Chain, ChainSpec};
 use crate::dh::{DhConvention, DhParams};
 use crate::error::{Field, ModelError};
-use crate::joint::{JointKind, JointSpec, LinkInertia, Limits, Spring};
+use crate::joint::{JointKind, JointSpec, Limits, LinkInertia, Spring};
 use crate::spatial::{Vec3, from_xyz_rpy};
 use nalgebra::Matrix3;
 use serde::Deserialize;
@@ -350,10 +350,7 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
         });
     }
     let raw: RawArm = toml::from_str(text).map_err(|e| {
-        let (line, column) = e
-            .span()
-            .map(|s| line_col(text, s.start))
-            .unwrap_or((1, 1));
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
         ArmFileError::Syntax {
             origin: origin.into(),
             line,
@@ -411,7 +408,11 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
             (None, Some(o)) => {
                 let r = o.get_ref();
                 let rpy = Vec3::new(r.rpy[0].0, r.rpy[1].0, r.rpy[2].0);
-                let axis = l.axis.as_ref().map(|a| vec3(a.get_ref())).unwrap_or(Vec3::z());
+                let axis = l
+                    .axis
+                    .as_ref()
+                    .map(|a| vec3(a.get_ref()))
+                    .unwrap_or(Vec3::z());
                 (
                     from_xyz_rpy(vec3(&r.xyz), rpy),
                     axis,
@@ -474,7 +475,11 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
         name,
         joints,
         gravity: vec3(raw.gravity.get_ref()),
-        tip: raw.tip.as_ref().map(|t| vec3(t.get_ref())).unwrap_or_default(),
+        tip: raw
+            .tip
+            .as_ref()
+            .map(|t| vec3(t.get_ref()))
+            .unwrap_or_default(),
     };
     let chain = Chain::new(spec).map_err(|e| ArmFileError::Invalid {
         origin: origin.into(),
@@ -531,7 +536,9 @@ mod tests {
             let got = parse_angle(t).unwrap_or(f64::NAN);
             assert!((got - v).abs() < 1e-15, "{t}: {got} != {v}");
         }
-        for bad in ["", "p", "pi/0", "pi/", "2**pi", "xpi", "pi*2", "nan deg", "inf deg", "1e400deg"] {
+        for bad in [
+            "", "p", "pi/0", "pi/", "2**pi", "xpi", "pi*2", "nan deg", "inf deg", "1e400deg",
+        ] {
             assert!(parse_angle(bad).is_none(), "{bad} accepted");
         }
     }

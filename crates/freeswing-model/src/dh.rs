@@ -2,7 +2,7 @@
 
 use crate::chain::{Chain, ChainSpec};
 use crate::error::ModelError;
-use crate::joint::{JointKind, JointSpec, LinkInertia, Limits, Spring};
+use crate::joint::{JointKind, JointSpec, Limits, LinkInertia, Spring};
 use crate::spatial::{Pose, Vec3, rot_x, rot_z, translation};
 
 /// Which Denavit-Hartenberg convention a table follows.

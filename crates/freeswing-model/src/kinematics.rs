@@ -3,11 +3,11 @@
 //! [`Kinematics`] is the reusable per-configuration workspace (like Pinocchio's `Data`): build it
 //! once for a chain, then [`Kinematics::update`] it for each configuration without allocating.
 
+use crate::JointIndex;
 use crate::chain::Chain;
 use crate::error::ModelError;
 use crate::joint::JointKind;
-use crate::spatial::{Pose, Vec3, post_rot_z, post_trans_z};
-use crate::JointIndex;
+use crate::spatial::{Pose, Vec3, compose, post_rot_z, post_trans_z};
 use nalgebra::{DMatrix, Point3};
 
 /// Which rows of the Jacobian to produce.
@@ -84,19 +84,31 @@ impl Kinematics {
     fn compute(&mut self, chain: &Chain) {
         let c = chain.canonical();
         let mut prev = Pose::identity();
-        for i in 0..self.q.len() {
-            let a = prev * c.fixed[i];
-            self.origin[i] = a.translation.vector;
-            self.axis[i] = a.rotation.matrix().column(2).into_owned();
-            let b = match c.kinds[i] {
+        let frames = self
+            .motion
+            .iter_mut()
+            .zip(self.axis.iter_mut())
+            .zip(self.origin.iter_mut())
+            .zip(self.com.iter_mut());
+        let data = c.fixed.iter().zip(&c.kinds).zip(&c.com).zip(&self.q);
+        for ((((motion, axis), origin), com), (((fixed, kind), local_com), &q)) in frames.zip(data)
+        {
+            // B_i = B_{i-1} * (F_i * Z(q_i)): the z-motion is applied to the fixed transform
+            // first, which is cheaper than composing full poses twice.
+            let b = match kind {
                 JointKind::Revolute => {
-                    let (s, co) = self.q[i].sin_cos();
-                    post_rot_z(&a, co, s)
+                    let (s, co) = q.sin_cos();
+                    compose(&prev, &post_rot_z(fixed, co, s))
                 }
-                JointKind::Prismatic => post_trans_z(&a, self.q[i]),
+                JointKind::Prismatic => compose(&prev, &post_trans_z(fixed, q)),
             };
-            self.com[i] = (b * Point3::from(c.com[i])).coords;
-            self.motion[i] = b;
+            *axis = b.rotation.matrix().column(2).into_owned();
+            *origin = match kind {
+                JointKind::Revolute => b.translation.vector,
+                JointKind::Prismatic => b.translation.vector - *axis * q,
+            };
+            *com = (b * Point3::from(*local_com)).coords;
+            *motion = b;
             prev = b;
         }
         self.tip = (prev * Point3::from(c.tip)).coords;
@@ -151,7 +163,10 @@ impl Kinematics {
     }
     /// The poses of all link frames, base first.
     pub fn link_poses(&self, chain: &Chain) -> Vec<Pose> {
-        chain.joint_indices().map(|j| self.link_pose(chain, j)).collect()
+        chain
+            .joint_indices()
+            .map(|j| self.link_pose(chain, j))
+            .collect()
     }
 
     /// Column `i` of the Jacobian: (linear part, angular part).

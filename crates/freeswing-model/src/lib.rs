@@ -38,7 +38,9 @@ pub mod spatial;
 #[cfg(feature = "proptest")]
 pub mod testing;
 
-pub use arm_file::{ArmFile, ArmFileError, MAX_ARM_FILE_BYTES, load_arm_file, parse_angle, parse_arm};
+pub use arm_file::{
+    ArmFile, ArmFileError, MAX_ARM_FILE_BYTES, load_arm_file, parse_angle, parse_arm,
+};
 pub use chain::{Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};

@@ -84,6 +84,22 @@ pub(crate) fn post_trans_z(a: &Pose, dist: f64) -> Pose {
     )
 }
 
+/// `a * b`, written as column combinations (the compiler vectorises this better than the
+/// generic matrix product).
+#[inline]
+pub(crate) fn compose(a: &Pose, b: &Pose) -> Pose {
+    let ar = a.rotation.matrix();
+    let (a0, a1, a2) = (ar.column(0), ar.column(1), ar.column(2));
+    let br = b.rotation.matrix();
+    let col = |j: usize| a0 * br[(0, j)] + a1 * br[(1, j)] + a2 * br[(2, j)];
+    let bt = &b.translation.vector;
+    let t = a0 * bt.x + a1 * bt.y + a2 * bt.z + a.translation.vector;
+    Pose::from_parts(
+        Translation3::from(t),
+        Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[col(0), col(1), col(2)])),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,6 +129,8 @@ mod tests {
         let full = a * rot_z(q);
         let fast = post_rot_z(&a, q.cos(), q.sin());
         assert!((full.to_homogeneous() - fast.to_homogeneous()).norm() < 1e-15);
+        let b = from_xyz_rpy(Vec3::new(-0.7, 0.2, 0.9), Vec3::new(-1.4, 0.5, 2.6));
+        assert!(((a * b).to_homogeneous() - compose(&a, &b).to_homogeneous()).norm() < 1e-15);
         let full = a * translation(Vec3::new(0.0, 0.0, q));
         let fast = post_trans_z(&a, q);
         assert!((full.to_homogeneous() - fast.to_homogeneous()).norm() < 1e-15);

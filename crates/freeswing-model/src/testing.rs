@@ -48,8 +48,11 @@ pub fn arb_joint(kind: impl Strategy<Value = JointKind>) -> impl Strategy<Value 
             let (o, l) = p.transforms(DhConvention::Modified);
             (o, Vec3::z(), l)
         }),
-        (arb_vec3(1.0), arb_vec3(PI), arb_axis())
-            .prop_map(|(xyz, rpy, axis)| (from_xyz_rpy(xyz, rpy), axis, identity())),
+        (arb_vec3(1.0), arb_vec3(PI), arb_axis()).prop_map(|(xyz, rpy, axis)| (
+            from_xyz_rpy(xyz, rpy),
+            axis,
+            identity()
+        )),
     ];
     let spring = proptest::option::weighted(0.3, (0.0..20.0, -1.0..1.0));
     (kind, geometry, 0.0..3.0, arb_vec3(1.0), spring).prop_map(

@@ -1,4 +1,5 @@
 //! Arm files: the paper's arms load, and every kind of bad file gives its own clear error.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_model::{ArmFileError, JointIndex, ModelError, embedded, load_arm_file};
 use std::path::PathBuf;
@@ -125,13 +126,19 @@ fn negative_mass() {
         "{msg}"
     );
     assert_eq!(e.line(), Some(14), "{msg}");
-    assert!(msg.contains("negative-mass.toml:14: joint 2, `mass`"), "{msg}");
+    assert!(
+        msg.contains("negative-mass.toml:14: joint 2, `mass`"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn zero_total_mass() {
     let (e, msg) = bad("zero-total-mass");
-    assert!(matches!(e.model_error(), Some(ModelError::ZeroTotalMass)), "{msg}");
+    assert!(
+        matches!(e.model_error(), Some(ModelError::ZeroTotalMass)),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -176,14 +183,20 @@ fn bad_inertia() {
 #[test]
 fn no_joints() {
     let (e, msg) = bad("no-joints");
-    assert!(matches!(e.model_error(), Some(ModelError::NoJoints)), "{msg}");
+    assert!(
+        matches!(e.model_error(), Some(ModelError::NoJoints)),
+        "{msg}"
+    );
 }
 
 #[test]
 fn too_many_joints() {
     let (e, msg) = bad("too-many-joints");
     assert!(
-        matches!(e.model_error(), Some(ModelError::TooManyJoints { count: 65 })),
+        matches!(
+            e.model_error(),
+            Some(ModelError::TooManyJoints { count: 65 })
+        ),
         "{msg}"
     );
 }
@@ -249,6 +262,9 @@ spring = { stiffness = 3.0, rest = 0.25 }
     assert!((c.total_mass() - 3.5).abs() < 1e-15);
     // reach: |a| of joint 1 is the distance to joint 2's origin (0.1 further), tip 0.1, travel 0.5
     let reach = c.reach().unwrap();
-    assert!((reach - (1.0f64.hypot(0.1) + 0.1 + 0.5)).abs() < 1e-12, "{reach}");
+    assert!(
+        (reach - (1.0f64.hypot(0.1) + 0.1 + 0.5)).abs() < 1e-12,
+        "{reach}"
+    );
     assert!(arm.dh[0].is_some() && arm.dh[1].is_none());
 }

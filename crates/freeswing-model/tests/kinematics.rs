@@ -1,6 +1,7 @@
 //! Kinematics on random chains: the Jacobian against differences of forward kinematics, its
 //! derivatives against differences of the Jacobian, standard and modified D-H tables of the same
 //! arm, and the paper's arms at hand-computed configurations.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_model::testing::{arb_chain_and_configuration, arb_dh, arb_kind, arb_vec3};
 use freeswing_model::{
@@ -29,7 +30,10 @@ fn shifted(q: &[f64], i: usize, h: f64) -> Vec<f64> {
 fn close(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<(), TestCaseError> {
     let scale = 1.0 + a.abs().max().max(b.abs().max());
     let err = (a - b).abs().max();
-    prop_assert!(err <= tol * scale, "difference {err:e} (scale {scale})\n{a}\n{b}");
+    prop_assert!(
+        err <= tol * scale,
+        "difference {err:e} (scale {scale})\n{a}\n{b}"
+    );
     Ok(())
 }
 
@@ -160,7 +164,10 @@ fn paper_planar_arm_tips() {
     ];
     for (q, expected) in cases {
         let p = arm.tip_position(&q).unwrap();
-        assert!((p - Vec3::new(expected[0], expected[1], 0.0)).norm() < 1e-12, "{q:?}: {p}");
+        assert!(
+            (p - Vec3::new(expected[0], expected[1], 0.0)).norm() < 1e-12,
+            "{q:?}: {p}"
+        );
     }
     // Centres of mass at the link middles.
     let mut k = Kinematics::new(&arm);
@@ -204,7 +211,10 @@ fn paper_spatial_arm_tips() {
     ];
     for (q, e) in cases {
         let p = arm.tip_position(&q).unwrap();
-        assert!((p - Vec3::new(e[0], e[1], e[2])).norm() < 1e-12, "{q:?}: {p}");
+        assert!(
+            (p - Vec3::new(e[0], e[1], e[2])).norm() < 1e-12,
+            "{q:?}: {p}"
+        );
     }
     assert_eq!(arm.reach(), Some(4.0));
     assert_eq!(*arm.gravity(), Vec3::new(0.0, -9.81, 0.0));
@@ -216,7 +226,10 @@ fn bad_configurations_are_refused() {
     let mut k = Kinematics::new(&arm);
     assert_eq!(
         k.update(&arm, &[0.0, 0.0]),
-        Err(ModelError::JointCount { expected: 3, got: 2 })
+        Err(ModelError::JointCount {
+            expected: 3,
+            got: 2
+        })
     );
     assert!(matches!(
         k.update(&arm, &[0.0, f64::NAN, 0.0]),

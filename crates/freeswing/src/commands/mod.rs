@@ -1,0 +1,12 @@
+//! One module per subcommand.
+
+mod info;
+
+use crate::cli::{Cli, Command};
+use crate::error::CliError;
+
+pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Info(a) => info::run(&a),
+    }
+}

@@ -1,0 +1,37 @@
+//! Errors of the command-line tool and their exit codes.
+
+use freeswing_model::{ArmFileError, ModelError};
+
+/// Exit code for bad input: a bad arm file, a bad argument value.
+pub(crate) const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code for a failure that is not the input's fault (writing output).
+pub(crate) const EXIT_FAILURE: u8 = 1;
+
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum CliError {
+    #[error(transparent)]
+    ArmFile(#[from] ArmFileError),
+    #[error("{0}")]
+    Model(#[from] ModelError),
+    #[error("no arm file or embedded arm called {name:?}; the embedded arms are {known}")]
+    UnknownArm { name: String, known: String },
+    #[error("cannot write output: {0}")]
+    Output(#[from] std::io::Error),
+}
+
+impl CliError {
+    /// Whether the error is only that the reader of stdout went away (`freeswing ... | head`):
+    /// then the tool stops quietly.
+    pub(crate) fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Output(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+
+    pub(crate) fn exit_code(&self) -> u8 {
+        match self {
+            CliError::ArmFile(_) | CliError::Model(_) | CliError::UnknownArm { .. } => {
+                EXIT_BAD_INPUT
+            }
+            CliError::Output(_) => EXIT_FAILURE,
+        }
+    }
+}

@@ -1,0 +1,12 @@
+//! # freeswing
+//!
+//! Workspaces of robot arms after a free-swinging joint failure (English & Maciejewski). This
+//! facade crate re-exports the layers so that one dependency gives the whole toolkit; the
+//! `freeswing` binary is the command-line tool built on it.
+//!
+//! ```
+//! let arm = freeswing::model::embedded::load("paper-planar").unwrap();
+//! assert_eq!(arm.dof(), 3);
+//! ```
+
+pub use freeswing_model as model;

@@ -1,0 +1,27 @@
+//! Writing results to stdout: JSON or text, with write errors reported instead of panicking.
+
+use crate::error::CliError;
+use serde::Serialize;
+use std::io::Write;
+
+/// Writes `value` as pretty JSON and a newline to stdout.
+pub(crate) fn print_json<T: Serialize>(value: &T) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut out, value).map_err(std::io::Error::from)?;
+    writeln!(out)?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Writes `text` to stdout.
+pub(crate) fn print_text(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// A 3-vector as an array.
+pub(crate) fn arr3(v: &freeswing_model::Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
