@@ -1,0 +1,103 @@
+//! Gravity torques and derivatives on a 7-joint arm, and the boundary specifier on the paper's
+//! 4-joint spatial arm (targets in docs/performance.md).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use freeswing_gravity::{BoundaryWorkspace, GravityWorkspace};
+use freeswing_model::{
+    Chain, DhConvention, DhLink, DhParams, JacobianRows, JointIndex, Vec3, embedded,
+};
+use nalgebra::DMatrix;
+use std::f64::consts::FRAC_PI_2;
+use std::hint::black_box;
+
+fn seven_joint() -> Chain {
+    let table = [
+        (0.0, 0.0, 0.333),
+        (0.0, -FRAC_PI_2, 0.0),
+        (0.0, FRAC_PI_2, 0.316),
+        (0.0825, FRAC_PI_2, 0.0),
+        (-0.0825, -FRAC_PI_2, 0.384),
+        (0.0, FRAC_PI_2, 0.0),
+        (0.088, FRAC_PI_2, 0.0),
+    ];
+    let rows = table
+        .iter()
+        .map(|&(a, alpha, d)| {
+            DhLink::revolute(
+                DhParams {
+                    a,
+                    alpha,
+                    d,
+                    theta: 0.0,
+                },
+                1.5,
+                Vec3::new(0.01, -0.02, 0.05),
+            )
+        })
+        .collect();
+    Chain::from_dh(
+        "bench7",
+        DhConvention::Modified,
+        rows,
+        Vec3::new(0.0, 0.0, -9.81),
+        Vec3::zeros(),
+    )
+    .unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let arm = seven_joint();
+    let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.6];
+    let mut ws = GravityWorkspace::new(&arm);
+    ws.update(&arm, &q).unwrap();
+    c.bench_function("g_all_7dof_with_fk", |b| {
+        b.iter(|| {
+            ws.update(&arm, black_box(&q)).unwrap();
+            black_box(ws.g()[3])
+        })
+    });
+    let mut grad = DMatrix::zeros(7, 7);
+    c.bench_function("g_gradient_7dof_given_update", |b| {
+        b.iter(|| {
+            ws.g_gradient_into(&mut grad);
+            black_box(grad[(2, 3)])
+        })
+    });
+    c.bench_function("g_and_gradient_7dof_with_fk", |b| {
+        b.iter(|| {
+            ws.update(&arm, black_box(&q)).unwrap();
+            ws.g_gradient_into(&mut grad);
+            black_box(grad[(2, 3)])
+        })
+    });
+    let mut hess = DMatrix::zeros(7, 7);
+    c.bench_function("g_hessian_one_k_7dof_given_update", |b| {
+        b.iter(|| {
+            ws.g_hessian_into(JointIndex::new(black_box(2)), &mut hess)
+                .unwrap();
+            black_box(hess[(2, 3)])
+        })
+    });
+
+    let spatial = embedded::load("paper-spatial").unwrap();
+    let qs = [0.3, -0.7, 1.1, 0.4];
+    let mut ws4 = GravityWorkspace::new(&spatial);
+    let mut bw = BoundaryWorkspace::new(4, JacobianRows::Position);
+    c.bench_function("aleph_and_gradient_spatial4_with_fk", |b| {
+        b.iter(|| {
+            ws4.update(&spatial, black_box(&qs)).unwrap();
+            black_box(bw.evaluate(&ws4, JointIndex::new(0)).unwrap())
+        })
+    });
+    let mut bw7 = BoundaryWorkspace::new(7, JacobianRows::Position);
+    c.bench_function("aleph_sigma_min_and_gradient_7dof_with_fk", |b| {
+        b.iter(|| {
+            ws.update(&arm, black_box(&q)).unwrap();
+            black_box(bw7.evaluate(&ws, JointIndex::new(1)).unwrap())
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,161 @@
+//! The smallest singular value of a small wide matrix with its singular vectors, by one-sided
+//! Jacobi rotations (Hestenes). Jacobi is accurate to high relative precision even for the small
+//! singular values that matter here (the boundary is where the smallest one vanishes), needs no
+//! allocation beyond reusable scratch, and its work is bounded by a sweep limit.
+
+use nalgebra::DMatrix;
+
+/// Most sweeps before giving up (convergence is quadratic; a handful suffice in practice).
+const MAX_SWEEPS: usize = 60;
+
+/// Scratch for [`smallest_singular_triplet`].
+#[derive(Clone, Debug, Default)]
+pub(crate) struct JacobiScratch {
+    /// Columns of `A^T` being orthogonalised (n x p, column-major).
+    w: Vec<f64>,
+    /// Accumulated rotations (p x p, column-major).
+    v: Vec<f64>,
+}
+
+/// The smallest singular value `sigma` of the `p x n` matrix `a` (`p <= n`), with a left singular
+/// vector `u` (length p) and right singular vector `v` (length n) such that `u^T a v = sigma`.
+/// Returns `None` if the sweeps do not converge.
+pub(crate) fn smallest_singular_triplet(
+    a: &DMatrix<f64>,
+    scratch: &mut JacobiScratch,
+    u_out: &mut Vec<f64>,
+    v_out: &mut Vec<f64>,
+) -> Option<f64> {
+    let (p, n) = a.shape();
+    debug_assert!(p <= n);
+    scratch.w.clear();
+    // Column i of W is row i of A.
+    for i in 0..p {
+        scratch.w.extend((0..n).map(|c| a[(i, c)]));
+    }
+    scratch.v.clear();
+    scratch.v.resize(p * p, 0.0);
+    for i in 0..p {
+        scratch.v[i * p + i] = 1.0;
+    }
+    let w = &mut scratch.w;
+    let v = &mut scratch.v;
+    let mut converged = false;
+    for _ in 0..MAX_SWEEPS {
+        let mut rotated = false;
+        for i in 0..p {
+            for j in i + 1..p {
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for r in 0..n {
+                    let (x, y) = (w[i * n + r], w[j * n + r]);
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let t = if zeta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for r in 0..n {
+                    let (x, y) = (w[i * n + r], w[j * n + r]);
+                    w[i * n + r] = c * x - s * y;
+                    w[j * n + r] = s * x + c * y;
+                }
+                for r in 0..p {
+                    let (x, y) = (v[i * p + r], v[j * p + r]);
+                    v[i * p + r] = c * x - s * y;
+                    v[j * p + r] = s * x + c * y;
+                }
+            }
+        }
+        if !rotated {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    let norm = |i: usize| {
+        (0..n)
+            .map(|r| w[i * n + r] * w[i * n + r])
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (idx, sigma) = (0..p)
+        .map(|i| (i, norm(i)))
+        .fold((0, f64::INFINITY), |b, x| if x.1 < b.1 { x } else { b });
+    u_out.clear();
+    u_out.extend((0..p).map(|r| v[idx * p + r]));
+    v_out.clear();
+    if sigma > 0.0 {
+        v_out.extend((0..n).map(|r| w[idx * n + r] / sigma));
+    } else {
+        // Exactly rank deficient: any unit vector orthogonal to the other columns' span serves;
+        // the gradient formula is one-sided there anyway. Use the null direction of A, found as a
+        // unit vector orthogonal to all non-zero columns of W (Gram-Schmidt on the basis vectors).
+        let mut best = vec![0.0; n];
+        for e in 0..n {
+            let mut x = vec![0.0; n];
+            x[e] = 1.0;
+            for i in (0..p).filter(|&i| i != idx) {
+                let ni = norm(i);
+                if ni > 0.0 {
+                    let d: f64 = (0..n).map(|r| x[r] * w[i * n + r]).sum::<f64>() / (ni * ni);
+                    for r in 0..n {
+                        x[r] -= d * w[i * n + r];
+                    }
+                }
+            }
+            let nx = x.iter().map(|y| y * y).sum::<f64>().sqrt();
+            if nx > 0.5 {
+                best = x.iter().map(|y| y / nx).collect();
+                break;
+            }
+        }
+        v_out.extend(best);
+    }
+    Some(sigma)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_the_smallest_singular_value_and_pairs_the_vectors() {
+        for (p, n) in [(1, 3), (2, 2), (3, 5), (4, 7), (4, 4)] {
+            let a = DMatrix::from_fn(p, n, |r, c| {
+                ((r * 7 + c * 3 + 1) as f64).sin() * if r == p - 1 { 40.0 } else { 1.0 }
+            });
+            let mut s = JacobiScratch::default();
+            let (mut u, mut v) = (Vec::new(), Vec::new());
+            let sigma = smallest_singular_triplet(&a, &mut s, &mut u, &mut v).unwrap();
+            let reference = a.clone().singular_values().min();
+            assert!(
+                (sigma - reference).abs() <= 1e-12 * a.norm(),
+                "{p}x{n}: {sigma} {reference}"
+            );
+            let u = nalgebra::DVector::from_vec(u);
+            let v = nalgebra::DVector::from_vec(v);
+            assert!(((u.transpose() * &a * &v)[(0, 0)] - sigma).abs() < 1e-12 * a.norm());
+            assert!((u.norm() - 1.0).abs() < 1e-12 && (v.norm() - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rank_deficient_matrix_has_zero_smallest_value() {
+        let a = DMatrix::from_row_slice(2, 3, &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0]);
+        let mut s = JacobiScratch::default();
+        let (mut u, mut v) = (Vec::new(), Vec::new());
+        let sigma = smallest_singular_triplet(&a, &mut s, &mut u, &mut v).unwrap();
+        assert!(sigma < 1e-14);
+        assert_eq!(v.len(), 3);
+        assert!(u.iter().chain(&v).all(|x| x.is_finite()));
+    }
+}
