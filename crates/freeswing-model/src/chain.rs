@@ -272,6 +272,41 @@ impl Chain {
         Some(sum)
     }
 
+    /// Whether the chain is a planar arm in the base x-y plane (design.md): every revolute axis
+    /// along +-z, every prismatic axis in the plane, every joint origin, centre of mass and the tip
+    /// in `z = 0`, and gravity in the plane (tolerance `1e-12` relative to the reach). Checked at
+    /// the zero configuration, which suffices: rotations about z and translations in the plane
+    /// keep all of these in the plane.
+    pub fn is_planar(&self) -> bool {
+        let k = crate::Kinematics::new(self);
+        let len = self.reach().unwrap_or(1.0).max(1e-300);
+        let tol = 1e-12;
+        let axes_ok = k
+            .axes()
+            .iter()
+            .zip(self.joints())
+            .all(|(w, j)| match j.kind {
+                JointKind::Revolute => w.x.abs() <= tol && w.y.abs() <= tol,
+                JointKind::Prismatic => w.z.abs() <= tol,
+            });
+        let in_plane = |v: &Vec3| v.z.abs() <= tol * len;
+        axes_ok
+            && k.joint_origins().iter().all(in_plane)
+            && k.coms().iter().all(in_plane)
+            && in_plane(k.tip())
+            && self.gravity.z.abs() <= tol * self.gravity.norm()
+    }
+
+    /// The task-space rows of this chain's Jacobian: the base x-y plane for planar arms, the tip
+    /// position otherwise.
+    pub fn task_rows(&self) -> crate::JacobianRows {
+        if self.is_planar() {
+            crate::JacobianRows::PlanarXY
+        } else {
+            crate::JacobianRows::Position
+        }
+    }
+
     /// Checks a configuration: the right length and every value finite.
     pub fn check_configuration(&self, q: &[f64]) -> Result<(), ModelError> {
         if q.len() != self.dof() {

@@ -249,3 +249,28 @@ fn bad_configurations_are_refused() {
     let spatial = embedded::load("paper-spatial").unwrap();
     assert!(k.update(&spatial, &[0.0; 4]).is_err());
 }
+
+#[test]
+fn planarity_of_the_paper_arms() {
+    for (name, planar) in [
+        ("paper-planar", true),
+        ("paper-planar-offset", true),
+        ("paper-planar-spring", true),
+        ("paper-spatial", false),
+    ] {
+        let arm = embedded::load(name).unwrap();
+        assert_eq!(arm.is_planar(), planar, "{name}");
+        let rows = if planar {
+            JacobianRows::PlanarXY
+        } else {
+            JacobianRows::Position
+        };
+        assert_eq!(arm.task_rows(), rows);
+    }
+    // Gravity out of the plane makes a planar chain non-planar as a problem.
+    let tilted = embedded::load("paper-planar")
+        .unwrap()
+        .with_gravity(Vec3::new(0.0, -9.0, -1.0))
+        .unwrap();
+    assert!(!tilted.is_planar());
+}

@@ -19,6 +19,9 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Show an arm: its joint table, masses, total mass, reach and gravity.
     Info(InfoArgs),
+    /// Gravity torques at a configuration, their gradient, and for a failed joint the Hessian of
+    /// its torque, the stability, and the boundary specifier with its gradient.
+    Torque(TorqueArgs),
 }
 
 /// The arm to work on.
@@ -36,4 +39,38 @@ pub(crate) struct InfoArgs {
     /// Print machine-readable JSON on stdout instead of the table.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct TorqueArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// Joint values, base first, comma-separated: radians (or "pi/2", "90deg") for revolute
+    /// joints, metres for prismatic ones.
+    #[arg(long = "q", value_name = "V1,V2,...", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) q: Values,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: Option<usize>,
+    /// Print machine-readable JSON on stdout.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// A comma-separated list of numbers.
+#[derive(Debug, Clone)]
+pub(crate) struct Values(pub(crate) Vec<f64>);
+
+fn parse_values(s: &str) -> Result<Values, String> {
+    s.split(',')
+        .map(|t| {
+            let t = t.trim();
+            t.parse::<f64>()
+                .ok()
+                .or_else(|| freeswing_model::parse_angle(t))
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{t:?} is not a finite number or angle (like 0.5, -1e-3, \"pi/2\", \"90deg\")"))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Values)
 }

@@ -1,5 +1,6 @@
 //! Errors of the command-line tool and their exit codes.
 
+use freeswing_gravity::BoundaryError;
 use freeswing_model::{ArmFileError, ModelError};
 
 /// Exit code for bad input: a bad arm file, a bad argument value.
@@ -15,6 +16,8 @@ pub(crate) enum CliError {
     Model(#[from] ModelError),
     #[error("no arm file or embedded arm called {name:?}; the embedded arms are {known}")]
     UnknownArm { name: String, known: String },
+    #[error("{0}")]
+    Boundary(#[from] BoundaryError),
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),
 }
@@ -28,9 +31,10 @@ impl CliError {
 
     pub(crate) fn exit_code(&self) -> u8 {
         match self {
-            CliError::ArmFile(_) | CliError::Model(_) | CliError::UnknownArm { .. } => {
-                EXIT_BAD_INPUT
-            }
+            CliError::ArmFile(_)
+            | CliError::Model(_)
+            | CliError::Boundary(_)
+            | CliError::UnknownArm { .. } => EXIT_BAD_INPUT,
             CliError::Output(_) => EXIT_FAILURE,
         }
     }

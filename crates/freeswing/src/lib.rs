@@ -9,4 +9,5 @@
 //! assert_eq!(arm.dof(), 3);
 //! ```
 
+pub use freeswing_gravity as gravity;
 pub use freeswing_model as model;

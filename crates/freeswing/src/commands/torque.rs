@@ -1,0 +1,170 @@
+//! `freeswing torque ARM --q ... [--failed-joint K]`: gravity torques and their derivatives.
+
+use crate::arm;
+use crate::cli::TorqueArgs;
+use crate::error::CliError;
+use crate::output::{arr3, print_json, print_text};
+use freeswing_gravity::{BoundaryError, BoundaryWorkspace, GravityWorkspace};
+use nalgebra::DMatrix;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+#[derive(Serialize)]
+struct Torque {
+    arm: String,
+    q: Vec<f64>,
+    tip: [f64; 3],
+    /// Gravity torques (N m or N), the holding torques `dU/dq`.
+    g: Vec<f64>,
+    /// `dg_dq[i][j] = d g_i / d q_j`.
+    dg_dq: Vec<Vec<f64>>,
+    #[serde(flatten)]
+    failed: Option<Failed>,
+}
+
+#[derive(Serialize)]
+struct Failed {
+    failed_joint: usize,
+    /// `tau_K = g_K + spring`.
+    tau: f64,
+    tau_gradient: Vec<f64>,
+    /// Hessian of `tau_K`.
+    hessian: Vec<Vec<f64>>,
+    stability: &'static str,
+    margin: f64,
+    neutral_reason: Option<String>,
+    task: &'static str,
+    specifier: Option<&'static str>,
+    aleph: Option<f64>,
+    aleph_gradient: Option<Vec<f64>>,
+    aleph_note: Option<String>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
+}
+
+fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
+    let file = arm::load(&args.arm.arm)?;
+    let chain = &file.chain;
+    let q = &args.q.0;
+    // Validate the joint number before the (cheap) computation so that both errors are reported
+    // the same way.
+    let k = args
+        .failed_joint
+        .map(|n| chain.joint_number(n))
+        .transpose()?;
+    let mut ws = GravityWorkspace::new(chain);
+    ws.update(chain, q)?;
+    let failed = match k {
+        None => None,
+        Some(k) => {
+            let report = ws.stability(k)?;
+            let task = chain.task_rows();
+            let mut b = BoundaryWorkspace::new(chain.dof(), task);
+            let (specifier, aleph, aleph_gradient, aleph_note) = match b.evaluate(&ws, k) {
+                Ok(v) => (
+                    Some(b.kind().as_str()),
+                    Some(v),
+                    Some(b.gradient().iter().copied().collect()),
+                    None,
+                ),
+                Err(e @ BoundaryError::TooFewJoints { .. }) => {
+                    (None, None, None, Some(e.to_string()))
+                }
+                Err(e) => return Err(e.into()),
+            };
+            Some(Failed {
+                failed_joint: k.number(),
+                tau: ws.tau(k)?,
+                tau_gradient: ws.tau_gradient(k)?.iter().copied().collect(),
+                hessian: rows(&ws.g_hessian(k)?),
+                stability: report.stability.as_str(),
+                margin: report.margin,
+                neutral_reason: report.neutral_reason.map(|r| format!("{r:?}")),
+                task: match task {
+                    freeswing_model::JacobianRows::PlanarXY => "planar-xy",
+                    freeswing_model::JacobianRows::Position => "position",
+                    freeswing_model::JacobianRows::Full => "full",
+                },
+                specifier,
+                aleph,
+                aleph_gradient,
+                aleph_note,
+            })
+        }
+    };
+    Ok(Torque {
+        arm: chain.name().into(),
+        q: q.clone(),
+        tip: arr3(ws.kinematics().tip()),
+        g: ws.g().to_vec(),
+        dg_dq: rows(&ws.g_gradient()),
+        failed,
+    })
+}
+
+fn vector(v: &[f64]) -> String {
+    // Print values that round to zero as 0, not -0.
+    let parts: Vec<String> = v
+        .iter()
+        .map(|&x| format!("{:>12.6}", if x.abs() < 5e-7 { 0.0 } else { x }))
+        .collect();
+    format!("[{}]", parts.join(" "))
+}
+
+fn text(t: &Torque) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "arm    {}", t.arm);
+    let _ = writeln!(s, "q      {}", vector(&t.q));
+    let _ = writeln!(s, "tip    {}", vector(&t.tip));
+    let _ = writeln!(s, "g      {}", vector(&t.g));
+    let _ = writeln!(s, "dg/dq");
+    for r in &t.dg_dq {
+        let _ = writeln!(s, "       {}", vector(r));
+    }
+    if let Some(f) = &t.failed {
+        let _ = writeln!(s, "failed joint {}", f.failed_joint);
+        let _ = writeln!(s, "tau    {:.6}", f.tau);
+        let _ = writeln!(s, "grad tau {}", vector(&f.tau_gradient));
+        let _ = writeln!(s, "hessian of tau");
+        for r in &f.hessian {
+            let _ = writeln!(s, "       {}", vector(r));
+        }
+        let reason = f
+            .neutral_reason
+            .as_ref()
+            .map(|r| format!(" ({r})"))
+            .unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "stability {}{reason}, margin {:.6}",
+            f.stability, f.margin
+        );
+        match (&f.aleph, &f.aleph_gradient, f.specifier) {
+            (Some(a), Some(g), Some(kind)) => {
+                let _ = writeln!(s, "aleph  {a:.6} ({kind}, task {})", f.task);
+                let _ = writeln!(s, "grad aleph {}", vector(g));
+            }
+            _ => {
+                let _ = writeln!(
+                    s,
+                    "aleph  undefined: {}",
+                    f.aleph_note.as_deref().unwrap_or("")
+                );
+            }
+        }
+    }
+    s
+}
+
+pub(crate) fn run(args: &TorqueArgs) -> Result<(), CliError> {
+    let t = compute(args)?;
+    if args.json {
+        print_json(&t)
+    } else {
+        print_text(&text(&t))
+    }
+}
