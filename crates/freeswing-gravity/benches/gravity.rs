@@ -57,6 +57,10 @@ fn bench(c: &mut Criterion) {
             black_box(ws.g()[3])
         })
     });
+    let mut eval = freeswing_gravity::GravityTorques::new(&arm);
+    c.bench_function("g_all_7dof_recursion", |b| {
+        b.iter(|| black_box(eval.torques(&arm, black_box(&q)).unwrap()[3]))
+    });
     let mut grad = DMatrix::zeros(7, 7);
     c.bench_function("g_gradient_7dof_given_update", |b| {
         b.iter(|| {

@@ -31,9 +31,11 @@
 mod adjugate;
 mod boundary;
 mod jacobi_svd;
+mod recursion;
 mod stability;
 mod torques;
 
 pub use boundary::{BoundaryError, BoundaryWorkspace, SpecifierKind};
+pub use recursion::GravityTorques;
 pub use stability::{NEUTRAL_TOLERANCE, NeutralReason, Stability, StabilityReport};
 pub use torques::GravityWorkspace;

@@ -80,6 +80,17 @@ proptest! {
     }
 
     #[test]
+    fn local_frame_recursion_matches_the_base_frame_torques((chain, q) in arb_chain_and_configuration()) {
+        let ws = at(&chain, &q);
+        let mut eval = freeswing_gravity::GravityTorques::new(&chain);
+        let g = eval.torques(&chain, &q).unwrap();
+        let scale = ws.g().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        for (a, b) in g.iter().zip(ws.g()) {
+            prop_assert!((a - b).abs() <= 1e-12 * (1.0 + scale), "{a} vs {b}");
+        }
+    }
+
+    #[test]
     fn gradient_is_symmetric_matches_the_paper_and_differences((chain, q) in arb_chain_and_configuration()) {
         let ws = at(&chain, &q);
         let grad = ws.g_gradient();

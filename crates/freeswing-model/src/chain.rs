@@ -209,22 +209,27 @@ impl Chain {
     }
 
     /// The chain's name.
+    #[inline]
     pub fn name(&self) -> &str {
         &self.name
     }
     /// Number of joints (degrees of freedom).
+    #[inline]
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
     /// All joints, base first.
+    #[inline]
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
     /// One joint.
+    #[inline]
     pub fn joint(&self, j: JointIndex) -> Option<&Joint> {
         self.joints.get(j.get())
     }
     /// Indices of all joints, base first.
+    #[inline]
     pub fn joint_indices(&self) -> impl DoubleEndedIterator<Item = JointIndex> + ExactSizeIterator {
         JointIndex::all(self.dof())
     }
@@ -236,14 +241,17 @@ impl Chain {
         })
     }
     /// Physical gravitational acceleration in the base frame (points down).
+    #[inline]
     pub fn gravity(&self) -> &Vec3 {
         &self.gravity
     }
     /// The tip point in the last link frame.
+    #[inline]
     pub fn tip(&self) -> &Vec3 {
         &self.tip
     }
     /// Sum of all link masses.
+    #[inline]
     pub fn total_mass(&self) -> f64 {
         self.joints.iter().map(|j| j.link.mass).sum()
     }
@@ -308,6 +316,7 @@ impl Chain {
     }
 
     /// Checks a configuration: the right length and every value finite.
+    #[inline]
     pub fn check_configuration(&self, q: &[f64]) -> Result<(), ModelError> {
         if q.len() != self.dof() {
             return Err(ModelError::JointCount {
@@ -322,6 +331,20 @@ impl Chain {
             }),
             None => Ok(()),
         }
+    }
+
+    /// The canonical form's fixed transforms: motion frame `B_i = B_{i-1} F_i Z(q_i)` with `Z` a
+    /// rotation about or translation along local z and `B_0` the base frame. Joint `i`'s axis is
+    /// the z axis of `B_{i-1} F_i` through its origin.
+    #[inline]
+    pub fn canonical_fixed(&self) -> &[Pose] {
+        &self.canonical.fixed
+    }
+
+    /// Link centres of mass in the canonical motion frames `B_i`.
+    #[inline]
+    pub fn canonical_coms(&self) -> &[Vec3] {
+        &self.canonical.com
     }
 
     pub(crate) fn canonical(&self) -> &Canonical {
@@ -360,6 +383,7 @@ impl Canonical {
 
 impl LinkInertia {
     /// Whether the link has no mass.
+    #[inline]
     pub fn is_massless(&self) -> bool {
         self.mass == 0.0
     }

@@ -34,6 +34,7 @@ pub struct Spring {
 
 impl Spring {
     /// The spring's contribution to the holding torque at joint value `q`.
+    #[inline]
     pub fn torque(&self, q: f64) -> f64 {
         self.stiffness * (q - self.rest)
     }
@@ -50,11 +51,13 @@ pub struct Limits {
 
 impl Limits {
     /// Whether `q` lies within the limits (bounds included).
+    #[inline]
     pub fn contains(&self, q: f64) -> bool {
         self.lower <= q && q <= self.upper
     }
 
     /// `q` moved into the limits.
+    #[inline]
     pub fn clamp(&self, q: f64) -> f64 {
         q.clamp(self.lower, self.upper)
     }
@@ -125,34 +128,42 @@ pub struct Joint {
 
 impl Joint {
     /// The joint's name, if it has one.
+    #[inline]
     pub fn name(&self) -> Option<&str> {
         self.name.as_deref()
     }
     /// Revolute or prismatic.
+    #[inline]
     pub fn kind(&self) -> JointKind {
         self.kind
     }
     /// Fixed transform from the previous link frame to the joint frame.
+    #[inline]
     pub fn origin(&self) -> &Pose {
         &self.origin
     }
     /// The unit joint axis in the joint frame.
+    #[inline]
     pub fn axis(&self) -> &Unit<Vec3> {
         &self.axis
     }
     /// Fixed transform from the moved joint frame to the link frame.
+    #[inline]
     pub fn link_offset(&self) -> &Pose {
         &self.link_offset
     }
     /// The mass properties of the link this joint moves.
+    #[inline]
     pub fn link(&self) -> &LinkInertia {
         &self.link
     }
     /// The joint spring, if any.
+    #[inline]
     pub fn spring(&self) -> Option<&Spring> {
         self.spring.as_ref()
     }
     /// The joint limits, if any.
+    #[inline]
     pub fn limits(&self) -> Option<&Limits> {
         self.limits.as_ref()
     }

@@ -115,14 +115,17 @@ impl Kinematics {
     }
 
     /// The number of joints.
+    #[inline]
     pub fn dof(&self) -> usize {
         self.q.len()
     }
     /// The configuration last computed.
+    #[inline]
     pub fn q(&self) -> &[f64] {
         &self.q
     }
     /// The tip position.
+    #[inline]
     pub fn tip(&self) -> &Vec3 {
         &self.tip
     }
@@ -130,34 +133,42 @@ impl Kinematics {
     ///
     /// The accessors taking a [`JointIndex`] panic, like slice indexing, when `j` is not a joint
     /// of this chain; indices from [`Chain::joint_number`] always are.
+    #[inline]
     pub fn axis(&self, j: JointIndex) -> &Vec3 {
         &self.axis[j.get()]
     }
     /// All joint axes, base first.
+    #[inline]
     pub fn axes(&self) -> &[Vec3] {
         &self.axis
     }
     /// A point on the axis of joint `j`: the origin of its frame.
+    #[inline]
     pub fn joint_origin(&self, j: JointIndex) -> &Vec3 {
         &self.origin[j.get()]
     }
     /// All joint origins, base first.
+    #[inline]
     pub fn joint_origins(&self) -> &[Vec3] {
         &self.origin
     }
     /// The centre of mass of link `j`.
+    #[inline]
     pub fn com(&self, j: JointIndex) -> &Vec3 {
         &self.com[j.get()]
     }
     /// All link centres of mass, base first.
+    #[inline]
     pub fn coms(&self) -> &[Vec3] {
         &self.com
     }
     /// The joint kinds, base first.
+    #[inline]
     pub fn kinds(&self) -> &[JointKind] {
         &self.kinds
     }
     /// The pose of link frame `j` (the frame its centre of mass is given in; D-H frame `j`).
+    #[inline]
     pub fn link_pose(&self, chain: &Chain, j: JointIndex) -> Pose {
         self.motion[j.get()] * chain.canonical().motion_to_link[j.get()]
     }

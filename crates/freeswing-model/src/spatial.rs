@@ -64,7 +64,7 @@ pub fn rotation_z_to(axis: &Unit<Vec3>) -> Rotation3<f64> {
 /// The pose `a` followed by a rotation of `angle` about its own z axis, written out so that the hot
 /// path does not build a full rotation matrix (`a * Rz(angle)` with `angle`'s cosine and sine).
 #[inline]
-pub(crate) fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
+pub fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
     let m = a.rotation.matrix();
     let x = m.column(0);
     let y = m.column(1);
@@ -76,7 +76,7 @@ pub(crate) fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
 
 /// The pose `a` followed by a translation of `dist` along its own z axis.
 #[inline]
-pub(crate) fn post_trans_z(a: &Pose, dist: f64) -> Pose {
+pub fn post_trans_z(a: &Pose, dist: f64) -> Pose {
     let z = a.rotation.matrix().column(2).into_owned();
     Pose::from_parts(
         Translation3::from(a.translation.vector + z * dist),
@@ -87,7 +87,7 @@ pub(crate) fn post_trans_z(a: &Pose, dist: f64) -> Pose {
 /// `a * b`, written as column combinations (the compiler vectorises this better than the
 /// generic matrix product).
 #[inline]
-pub(crate) fn compose(a: &Pose, b: &Pose) -> Pose {
+pub fn compose(a: &Pose, b: &Pose) -> Pose {
     let ar = a.rotation.matrix();
     let (a0, a1, a2) = (ar.column(0), ar.column(1), ar.column(2));
     let br = b.rotation.matrix();
