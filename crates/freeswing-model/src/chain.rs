@@ -74,6 +74,30 @@ fn check_pose(field: Field, p: &Pose) -> Result<(), ModelError> {
     }
 }
 
+/// Why an inertia tensor is not a physical one (not symmetric, not positive semi-definite, or its
+/// principal moments break the triangle inequality), or `None` when it is.
+pub(crate) fn inertia_problem(m: &Matrix3<f64>) -> Option<String> {
+    let scale = m.abs().max().max(f64::MIN_POSITIVE);
+    if (m - m.transpose()).abs().max() > 1e-9 * scale {
+        return Some("the inertia tensor is not symmetric".into());
+    }
+    let eig = m.symmetric_eigenvalues();
+    let min = eig.min();
+    if min < -1e-9 * scale {
+        return Some(format!(
+            "the inertia tensor is not positive semi-definite (smallest eigenvalue {min:e})"
+        ));
+    }
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    let tol = 1e-9 * scale;
+    if a > b + c + tol || b > a + c + tol || c > a + b + tol {
+        return Some(format!(
+            "the principal moments ({a:e}, {b:e}, {c:e}) break the triangle inequality"
+        ));
+    }
+    None
+}
+
 fn check_inertia(joint: JointIndex, m: &Matrix3<f64>) -> Result<(), ModelError> {
     if let Some(&value) = m.iter().find(|x| !x.is_finite()) {
         return Err(ModelError::NonFinite {
@@ -81,35 +105,10 @@ fn check_inertia(joint: JointIndex, m: &Matrix3<f64>) -> Result<(), ModelError> 
             value,
         });
     }
-    let scale = m.abs().max().max(f64::MIN_POSITIVE);
-    if (m - m.transpose()).abs().max() > 1e-9 * scale {
-        return Err(ModelError::InvalidInertia {
-            joint,
-            reason: "the inertia tensor is not symmetric".into(),
-        });
+    match inertia_problem(m) {
+        Some(reason) => Err(ModelError::InvalidInertia { joint, reason }),
+        None => Ok(()),
     }
-    let eig = m.symmetric_eigenvalues();
-    let min = eig.min();
-    if min < -1e-9 * scale {
-        return Err(ModelError::InvalidInertia {
-            joint,
-            reason: format!(
-                "the inertia tensor is not positive semi-definite (smallest eigenvalue {min:e})"
-            ),
-        });
-    }
-    // Principal moments of a real body obey the triangle inequality.
-    let (a, b, c) = (eig[0], eig[1], eig[2]);
-    let tol = 1e-9 * scale;
-    if a > b + c + tol || b > a + c + tol || c > a + b + tol {
-        return Err(ModelError::InvalidInertia {
-            joint,
-            reason: format!(
-                "the principal moments ({a:e}, {b:e}, {c:e}) break the triangle inequality"
-            ),
-        });
-    }
-    Ok(())
 }
 
 fn validate_joint(j: JointIndex, spec: JointSpec) -> Result<Joint, ModelError> {

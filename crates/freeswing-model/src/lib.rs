@@ -37,6 +37,7 @@ mod kinematics;
 pub mod spatial;
 #[cfg(feature = "proptest")]
 pub mod testing;
+mod urdf;
 
 pub use arm_file::{
     ArmFile, ArmFileError, MAX_ARM_FILE_BYTES, load_arm_file, parse_angle, parse_arm,
@@ -48,6 +49,10 @@ pub use index::JointIndex;
 pub use joint::{Joint, JointKind, JointSpec, Limits, LinkInertia, Spring};
 pub use kinematics::{JacobianRows, Kinematics};
 pub use spatial::{Pose, Vec3};
+pub use urdf::{
+    MAX_URDF_BYTES, MAX_URDF_DEPTH, UrdfArm, UrdfError, UrdfOptions, UrdfProblem, load_urdf_file,
+    parse_urdf,
+};
 
 /// The largest number of joints a chain may have.
 pub const MAX_JOINTS: usize = 64;

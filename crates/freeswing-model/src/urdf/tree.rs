@@ -1,0 +1,515 @@
+//! From the checked outline and urdf-rs's values to a serial chain: topology checks, the tip,
+//! fixed joints merged, branches lumped rigidly at their joint values.
+
+use super::error::{UrdfError, UrdfProblem};
+use super::prepass::{Outline, UrdfJointType};
+use super::{UrdfArm, UrdfOptions};
+use crate::chain::{Chain, ChainSpec, inertia_problem};
+use crate::joint::{JointKind, JointSpec, Limits, LinkInertia};
+use crate::spatial::{Pose, Vec3, from_xyz_rpy, translation};
+use nalgebra::{Matrix3, Point3, Rotation3, Translation3, Unit};
+use std::collections::{HashMap, VecDeque};
+
+fn v3(v: &urdf_rs::Vec3) -> Vec3 {
+    Vec3::new(v.0[0], v.0[1], v.0[2])
+}
+
+fn pose(p: &urdf_rs::Pose) -> Pose {
+    from_xyz_rpy(v3(&p.xyz), v3(&p.rpy))
+}
+
+/// Topology: unique names, existing links, one parent per link, one root, no cycle. Returns the
+/// root link's index and, per link, the index of the joint whose child it is.
+fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), UrdfError> {
+    if o.links.is_empty() {
+        return Err(UrdfError::new(origin, UrdfProblem::NoLinks));
+    }
+    let mut by_name = HashMap::new();
+    for (i, l) in o.links.iter().enumerate() {
+        if by_name.insert(l.name.as_str(), i).is_some() {
+            return Err(UrdfError::at(
+                origin,
+                Some(l.pos),
+                UrdfProblem::DuplicateName {
+                    what: "link",
+                    name: l.name.clone(),
+                },
+            ));
+        }
+    }
+    let mut joint_names = HashMap::new();
+    for j in &o.joints {
+        if joint_names.insert(j.name.as_str(), ()).is_some() {
+            return Err(UrdfError::at(
+                origin,
+                Some(j.pos),
+                UrdfProblem::DuplicateName {
+                    what: "joint",
+                    name: j.name.clone(),
+                },
+            ));
+        }
+    }
+    let mut parent_joint: Vec<Option<usize>> = vec![None; o.links.len()];
+    for (ji, j) in o.joints.iter().enumerate() {
+        for (role, link) in [("parent", &j.parent), ("child", &j.child)] {
+            if !by_name.contains_key(link.as_str()) {
+                return Err(UrdfError::at(
+                    origin,
+                    Some(j.pos),
+                    UrdfProblem::MissingLink {
+                        joint: j.name.clone(),
+                        role,
+                        link: link.clone(),
+                    },
+                ));
+            }
+        }
+        let c = by_name[j.child.as_str()];
+        if let Some(first) = parent_joint[c] {
+            return Err(UrdfError::at(
+                origin,
+                Some(j.pos),
+                UrdfProblem::TwoParents {
+                    link: j.child.clone(),
+                    first: o.joints[first].name.clone(),
+                    second: j.name.clone(),
+                },
+            ));
+        }
+        parent_joint[c] = Some(ji);
+    }
+    let roots: Vec<usize> = (0..o.links.len())
+        .filter(|&i| parent_joint[i].is_none())
+        .collect();
+    let list = |ids: &[usize]| {
+        ids.iter()
+            .map(|&i| format!("`{}`", o.links[i].name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // Each link has at most one parent, so a component without a root is a cycle.
+    let root = match roots.as_slice() {
+        [r] => *r,
+        [] => {
+            let all: Vec<usize> = (0..o.links.len()).collect();
+            return Err(UrdfError::new(origin, UrdfProblem::Cycle(list(&all))));
+        }
+        many => {
+            return Err(UrdfError::new(
+                origin,
+                UrdfProblem::SeveralRoots(many.len(), list(many)),
+            ));
+        }
+    };
+    let mut seen = vec![false; o.links.len()];
+    seen[root] = true;
+    let mut queue = VecDeque::from([root]);
+    while let Some(l) = queue.pop_front() {
+        for j in o.joints.iter().filter(|j| j.parent == o.links[l].name) {
+            let c = by_name[j.child.as_str()];
+            if !seen[c] {
+                seen[c] = true;
+                queue.push_back(c);
+            }
+        }
+    }
+    let unreached: Vec<usize> = (0..o.links.len()).filter(|&i| !seen[i]).collect();
+    if !unreached.is_empty() {
+        return Err(UrdfError::new(origin, UrdfProblem::Cycle(list(&unreached))));
+    }
+    Ok((root, parent_joint))
+}
+
+/// Accumulates link masses of one rigid body in the body's frame.
+#[derive(Default)]
+struct Lump {
+    mass: f64,
+    moment: Vec3,
+    /// (mass, centre of mass, rotated inertia) of each part, for the parallel-axis sum.
+    parts: Vec<(f64, Vec3, Matrix3<f64>)>,
+    any: bool,
+}
+
+impl Lump {
+    fn add(&mut self, mass: f64, com: Vec3, inertia: Matrix3<f64>) {
+        self.mass += mass;
+        self.moment += com * mass;
+        self.parts.push((mass, com, inertia));
+        self.any = true;
+    }
+
+    fn finish(&self) -> (LinkInertia, Option<String>) {
+        let com = if self.mass > 0.0 {
+            self.moment / self.mass
+        } else {
+            Vec3::zeros()
+        };
+        let mut inertia = Matrix3::zeros();
+        for (m, c, i) in &self.parts {
+            let d = c - com;
+            inertia += i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m;
+        }
+        let problem = if self.any {
+            inertia_problem(&inertia)
+        } else {
+            None
+        };
+        let inertia = (self.any && problem.is_none()).then_some(inertia);
+        (
+            LinkInertia {
+                mass: self.mass,
+                com,
+                inertia,
+            },
+            problem,
+        )
+    }
+}
+
+fn motion(kind: UrdfJointType, axis: &Unit<Vec3>, q: f64) -> Pose {
+    match kind {
+        UrdfJointType::Revolute | UrdfJointType::Continuous => Pose::from_parts(
+            Translation3::identity(),
+            Rotation3::from_axis_angle(axis, q),
+        ),
+        UrdfJointType::Prismatic => translation(axis.into_inner() * q),
+        _ => Pose::identity(),
+    }
+}
+
+fn unit_axis(j: &urdf_rs::Joint) -> Unit<Vec3> {
+    let a = v3(&j.axis.xyz);
+    Unit::try_new(a, 1e-12).unwrap_or(Vec3::x_axis())
+}
+
+pub(crate) fn build(
+    origin: &str,
+    outline: &Outline,
+    robot: &urdf_rs::Robot,
+    opts: &UrdfOptions,
+) -> Result<UrdfArm, UrdfError> {
+    let (root, parent_joint) = topology(origin, outline)?;
+    let link_index: HashMap<&str, usize> = outline
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
+    let mut warnings = Vec::new();
+
+    // The tip: given, or the single leaf.
+    let has_child: Vec<bool> = outline
+        .links
+        .iter()
+        .map(|l| outline.joints.iter().any(|j| j.parent == l.name))
+        .collect();
+    let tip = match &opts.tip {
+        Some(t) => *link_index.get(t.as_str()).ok_or_else(|| {
+            UrdfError::new(
+                origin,
+                UrdfProblem::Tip(format!(
+                    "the tip link `{t}` does not exist; links: {}",
+                    outline
+                        .links
+                        .iter()
+                        .map(|l| format!("`{}`", l.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
+            )
+        })?,
+        None => {
+            let leaves: Vec<usize> = (0..outline.links.len())
+                .filter(|&i| !has_child[i])
+                .collect();
+            match leaves.as_slice() {
+                [l] => *l,
+                many => {
+                    return Err(UrdfError::new(
+                        origin,
+                        UrdfProblem::Tip(format!(
+                            "the robot has {} leaf links ({}): choose the chain's tip with --tip LINK",
+                            many.len(),
+                            many.iter()
+                                .map(|&i| format!("`{}`", outline.links[i].name))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )),
+                    ));
+                }
+            }
+        }
+    };
+
+    // The path of joints from the root to the tip.
+    let mut path = Vec::new();
+    let mut at = tip;
+    while let Some(j) = parent_joint[at] {
+        path.push(j);
+        at = link_index[outline.joints[j].parent.as_str()];
+    }
+    path.reverse();
+    let on_path: Vec<bool> = (0..outline.joints.len())
+        .map(|j| path.contains(&j))
+        .collect();
+    for &j in &path {
+        let info = &outline.joints[j];
+        let what = match info.kind {
+            UrdfJointType::Floating => Some("a floating joint"),
+            UrdfJointType::Planar => Some("a planar joint"),
+            UrdfJointType::Spherical => Some("a spherical joint"),
+            _ if info.mimic.is_some() && info.kind.is_movable_1dof() => Some("a mimic joint"),
+            _ => None,
+        };
+        if let Some(what) = what {
+            return Err(UrdfError::at(
+                origin,
+                Some(info.pos),
+                UrdfProblem::UnsupportedOnChain {
+                    joint: info.name.clone(),
+                    what: what.into(),
+                },
+            ));
+        }
+    }
+    let chain_joints: Vec<usize> = path
+        .iter()
+        .copied()
+        .filter(|&j| outline.joints[j].kind.is_movable_1dof())
+        .collect();
+    if chain_joints.is_empty() {
+        return Err(UrdfError::new(
+            origin,
+            UrdfProblem::Tip(format!(
+                "no revolute, continuous or prismatic joint lies between the root `{}` and the tip `{}`",
+                outline.links[root].name, outline.links[tip].name
+            )),
+        ));
+    }
+
+    // urdf-rs's joints and links by name (the pre-pass guarantees they match the outline).
+    let rjoint: HashMap<&str, &urdf_rs::Joint> =
+        robot.joints.iter().map(|j| (j.name.as_str(), j)).collect();
+    let rlink: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let joint_of = |i: usize| -> Result<&urdf_rs::Joint, UrdfError> {
+        rjoint
+            .get(outline.joints[i].name.as_str())
+            .copied()
+            .ok_or_else(|| {
+                UrdfError::new(
+                    origin,
+                    UrdfProblem::Parser(format!("joint `{}` is missing", outline.joints[i].name)),
+                )
+            })
+    };
+
+    // Branch joint values: given, mimicked, or 0; clamped into limits.
+    let name_to_joint: HashMap<&str, usize> = outline
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.as_str(), i))
+        .collect();
+    let mut given: HashMap<&str, f64> = HashMap::new();
+    for (name, value) in &opts.branch_q {
+        let Some(&ji) = name_to_joint.get(name.as_str()) else {
+            return Err(UrdfError::new(
+                origin,
+                UrdfProblem::BranchValue(format!(
+                    "--branch-q names `{name}`, which is no joint of this robot"
+                )),
+            ));
+        };
+        let info = &outline.joints[ji];
+        if on_path[ji] || !info.kind.is_movable_1dof() {
+            return Err(UrdfError::new(
+                origin,
+                UrdfProblem::BranchValue(format!(
+                    "--branch-q names `{name}`, which is {}: only movable joints off the analysed chain take branch values",
+                    if on_path[ji] {
+                        "on the analysed chain"
+                    } else {
+                        "not a revolute, continuous or prismatic joint"
+                    }
+                )),
+            ));
+        }
+        if !value.is_finite() {
+            return Err(UrdfError::new(
+                origin,
+                UrdfProblem::BranchValue(format!(
+                    "--branch-q {name}={value}: the value must be finite"
+                )),
+            ));
+        }
+        given.insert(name.as_str(), *value);
+    }
+    let mut branch_values = Vec::new();
+    let mut branch_value = |ji: usize, warnings: &mut Vec<String>| -> f64 {
+        let info = &outline.joints[ji];
+        let mut v = match (given.get(info.name.as_str()), &info.mimic) {
+            (Some(v), _) => *v,
+            (None, Some(m)) => {
+                let master = given.get(m.joint.as_str()).copied().unwrap_or(0.0);
+                if name_to_joint
+                    .get(m.joint.as_str())
+                    .is_some_and(|&mj| on_path[mj])
+                {
+                    warnings.push(format!(
+                        "mimic joint `{}` follows `{}` on the chain; lumped with `{}` at 0",
+                        info.name, m.joint, m.joint
+                    ));
+                }
+                m.multiplier * master + m.offset
+            }
+            (None, None) => 0.0,
+        };
+        if let (Some((lo, hi)), false) = (info.limits, info.kind == UrdfJointType::Continuous) {
+            let c = v.clamp(lo, hi);
+            if c != v {
+                warnings.push(format!(
+                    "branch joint `{}`: value {v} clamped into its limits [{lo}, {hi}] to {c}",
+                    info.name
+                ));
+                v = c;
+            }
+        }
+        branch_values.push((info.name.clone(), v));
+        v
+    };
+
+    // Walk the tree from the root: each link gets a body (0 = base, b = child of chain joint b)
+    // and its pose in that body's frame.
+    let n = chain_joints.len();
+    let mut body_of = vec![0usize; outline.links.len()];
+    let mut pose_in_body = vec![Pose::identity(); outline.links.len()];
+    let mut joint_origin_in_body = vec![Pose::identity(); n];
+    let mut queue = VecDeque::from([root]);
+    while let Some(l) = queue.pop_front() {
+        for (ji, info) in outline.joints.iter().enumerate() {
+            if info.parent != outline.links[l].name {
+                continue;
+            }
+            let c = link_index[info.child.as_str()];
+            let rj = joint_of(ji)?;
+            let to_joint = pose_in_body[l] * pose(&rj.origin);
+            if let Some(b) = chain_joints.iter().position(|&x| x == ji) {
+                joint_origin_in_body[b] = to_joint;
+                body_of[c] = b + 1;
+                pose_in_body[c] = Pose::identity();
+            } else {
+                let q = if on_path[ji] || !info.kind.is_movable_1dof() {
+                    if !on_path[ji] && !matches!(info.kind, UrdfJointType::Fixed) {
+                        warnings.push(format!(
+                            "branch joint `{}` ({:?}) lumped at its zero pose",
+                            info.name, info.kind
+                        ));
+                    }
+                    0.0
+                } else {
+                    branch_value(ji, &mut warnings)
+                };
+                body_of[c] = body_of[l];
+                pose_in_body[c] = to_joint * motion(info.kind, &unit_axis(rj), q);
+            }
+            queue.push_back(c);
+        }
+    }
+
+    // Lump masses per body.
+    let mut lumps: Vec<Lump> = (0..=n).map(|_| Lump::default()).collect();
+    for (li, info) in outline.links.iter().enumerate() {
+        if !info.has_inertial {
+            warnings.push(format!("link `{}` has no <inertial>: massless", info.name));
+            continue;
+        }
+        let Some(rl) = rlink.get(info.name.as_str()) else {
+            continue;
+        };
+        let inertial = &rl.inertial;
+        let frame = pose_in_body[li] * pose(&inertial.origin);
+        let i = &inertial.inertia;
+        let local = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
+        if let Some(p) = inertia_problem(&local) {
+            warnings.push(format!("link `{}`: {p}", info.name));
+        }
+        let r = frame.rotation.matrix();
+        let com = (frame * Point3::origin()).coords;
+        lumps[body_of[li]].add(inertial.mass.value, com, r * local * r.transpose());
+    }
+
+    let mut joints = Vec::with_capacity(n);
+    let mut names = Vec::with_capacity(n);
+    for (b, &ji) in chain_joints.iter().enumerate() {
+        let info = &outline.joints[ji];
+        let rj = joint_of(ji)?;
+        let (link, problem) = lumps[b + 1].finish();
+        if let Some(p) = problem {
+            warnings.push(format!(
+                "lumped inertia of the body moved by `{}` dropped: {p}",
+                info.name
+            ));
+        }
+        let limits = match (info.kind, info.limits) {
+            (UrdfJointType::Continuous, _) => None,
+            (_, Some((lower, upper))) => Some(Limits { lower, upper }),
+            (_, None) => {
+                warnings.push(format!(
+                    "joint `{}` has no <limit>: treated as unlimited",
+                    info.name
+                ));
+                None
+            }
+        };
+        joints.push(JointSpec {
+            name: Some(info.name.clone()),
+            kind: if info.kind == UrdfJointType::Prismatic {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            },
+            origin: joint_origin_in_body[b],
+            axis: v3(&rj.axis.xyz),
+            link_offset: Pose::identity(),
+            link,
+            spring: None,
+            limits,
+        });
+        names.push(info.name.clone());
+    }
+    let tip_point = pose_in_body[tip].translation.vector;
+    let gravity = opts.gravity.unwrap_or(Vec3::new(0.0, 0.0, -9.81));
+    let name = if robot.name.is_empty() {
+        "urdf".to_string()
+    } else {
+        robot.name.clone()
+    };
+    let chain = Chain::new(ChainSpec {
+        name,
+        joints,
+        gravity,
+        tip: tip_point,
+    })
+    .map_err(|e| {
+        let context = e
+            .field()
+            .and_then(|f| f.joint())
+            .and_then(|j| names.get(j.get()))
+            .map(|n| format!("URDF joint `{n}`: "))
+            .unwrap_or_default();
+        UrdfError::new(origin, UrdfProblem::Chain { context, source: e })
+    })?;
+    Ok(UrdfArm {
+        chain,
+        origin: origin.into(),
+        joint_names: names,
+        root_link: outline.links[root].name.clone(),
+        tip_link: outline.links[tip].name.clone(),
+        branch_values,
+        warnings,
+    })
+}
