@@ -27,9 +27,35 @@ pub(crate) enum Command {
 /// The arm to work on.
 #[derive(Debug, Args)]
 pub(crate) struct ArmArg {
-    /// Arm file (TOML) or embedded arm name.
+    /// Arm file (TOML or URDF) or embedded arm name.
     #[arg(value_name = "ARM")]
     pub(crate) arm: String,
+    /// URDF arms: the link at the chain's tip (default: the single leaf link).
+    #[arg(long, value_name = "LINK")]
+    pub(crate) tip: Option<String>,
+    /// URDF arms: the value of a movable joint off the chain (a finger, a gripper), lumped rigidly
+    /// at that value; repeatable. Default 0, clamped into the joint's limits.
+    #[arg(long = "branch-q", value_name = "NAME=VALUE", value_parser = parse_branch)]
+    pub(crate) branch_q: Vec<Branch>,
+    /// Physical gravity in the base frame, x,y,z in m/s^2 (default: the arm file's; [0,0,-9.81]
+    /// for URDF arms).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) gravity: Option<Values>,
+}
+
+/// A `NAME=VALUE` pair.
+#[derive(Debug, Clone)]
+pub(crate) struct Branch(pub(crate) String, pub(crate) f64);
+
+fn parse_branch(s: &str) -> Result<Branch, String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s:?} is not NAME=VALUE"))?;
+    let v = parse_values(value)?;
+    match v.0.as_slice() {
+        [x] => Ok(Branch(name.trim().to_string(), *x)),
+        _ => Err(format!("{s:?}: give one value")),
+    }
 }
 
 #[derive(Debug, Args)]

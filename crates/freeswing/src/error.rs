@@ -1,7 +1,7 @@
 //! Errors of the command-line tool and their exit codes.
 
 use freeswing_gravity::BoundaryError;
-use freeswing_model::{ArmFileError, ModelError};
+use freeswing_model::{ArmFileError, ModelError, UrdfError};
 
 /// Exit code for bad input: a bad arm file, a bad argument value.
 pub(crate) const EXIT_BAD_INPUT: u8 = 2;
@@ -14,6 +14,10 @@ pub(crate) enum CliError {
     ArmFile(#[from] ArmFileError),
     #[error("{0}")]
     Model(#[from] ModelError),
+    #[error(transparent)]
+    Urdf(#[from] UrdfError),
+    #[error("{0}")]
+    Usage(String),
     #[error("no arm file or embedded arm called {name:?}; the embedded arms are {known}")]
     UnknownArm { name: String, known: String },
     #[error("{0}")]
@@ -34,6 +38,8 @@ impl CliError {
             CliError::ArmFile(_)
             | CliError::Model(_)
             | CliError::Boundary(_)
+            | CliError::Urdf(_)
+            | CliError::Usage(_)
             | CliError::UnknownArm { .. } => EXIT_BAD_INPUT,
             CliError::Output(_) => EXIT_FAILURE,
         }

@@ -73,7 +73,7 @@ pub enum UrdfProblem {
     },
     /// An unknown joint type.
     #[error(
-        "joint `{joint}`: unknown type {kind:?} (revolute, continuous, prismatic, fixed, floating, planar)"
+        "joint `{joint}`: unknown type {kind:?} (revolute, continuous, prismatic, fixed, floating, planar, spherical)"
     )]
     UnknownJointType {
         /// The joint.
@@ -159,8 +159,8 @@ pub struct UrdfError {
     pub line: Option<usize>,
     /// One-based column, where known.
     pub column: Option<usize>,
-    /// What is wrong.
-    pub problem: UrdfProblem,
+    /// What is wrong (boxed to keep `Result`s small).
+    pub problem: Box<UrdfProblem>,
 }
 
 impl UrdfError {
@@ -169,7 +169,7 @@ impl UrdfError {
             origin: origin.into(),
             line: None,
             column: None,
-            problem,
+            problem: Box::new(problem),
         }
     }
 
@@ -178,7 +178,7 @@ impl UrdfError {
             origin: origin.into(),
             line: pos.map(|p| p.0),
             column: pos.map(|p| p.1),
-            problem,
+            problem: Box::new(problem),
         }
     }
 }
@@ -198,6 +198,6 @@ impl fmt::Display for UrdfError {
 
 impl std::error::Error for UrdfError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&self.problem)
+        Some(&*self.problem)
     }
 }

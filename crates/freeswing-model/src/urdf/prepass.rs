@@ -349,7 +349,15 @@ pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
         ..ParsingOptions::default()
     };
     let doc = Document::parse_with_options(text, opts).map_err(|e| {
-        let p = e.pos();
+        let p = match e {
+            // roxmltree reports the start; the problem is where the text stops.
+            roxmltree::Error::UnexpectedEndOfStream => {
+                let line = text.lines().count().max(1);
+                let col = text.lines().last().map_or(0, |l| l.chars().count()) + 1;
+                roxmltree::TextPos::new(line as u32, col as u32)
+            }
+            _ => e.pos(),
+        };
         UrdfError::at(
             origin,
             Some((p.row as usize, p.col as usize)),

@@ -1,10 +1,10 @@
 //! `freeswing info ARM`: the joint table, masses, total mass, reach and gravity.
 
 use crate::arm;
+use crate::arm::LoadedArm;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
 use crate::output::{arr3, print_json, print_text};
-use freeswing_model::ArmFile;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -12,7 +12,11 @@ use std::fmt::Write as _;
 struct Info {
     name: String,
     origin: String,
-    convention: &'static str,
+    format: &'static str,
+    convention: Option<&'static str>,
+    root_link: Option<String>,
+    tip_link: Option<String>,
+    branch_values: Vec<(String, f64)>,
     dof: usize,
     gravity: [f64; 3],
     tip: [f64; 3],
@@ -57,15 +61,15 @@ struct JointInfo {
     limits: Option<[f64; 2]>,
 }
 
-fn collect(file: &ArmFile) -> Info {
+fn collect(file: &LoadedArm) -> Info {
     let chain = &file.chain;
-    let mut warnings = Vec::new();
+    let mut warnings = file.warnings.clone();
     let joints = chain
         .joint_indices()
         .zip(chain.joints())
         .map(|(j, joint)| {
             if joint.link().is_massless() {
-                warnings.push(format!("link of {j} has no mass"));
+                warnings.push(format!("the body moved by {j} has no mass"));
             }
             let (r, p, y) = joint.origin().rotation.euler_angles();
             JointInfo {
@@ -99,7 +103,11 @@ fn collect(file: &ArmFile) -> Info {
     Info {
         name: chain.name().into(),
         origin: file.origin.clone(),
-        convention: file.convention.as_str(),
+        format: file.format,
+        convention: file.convention.map(|c| c.as_str()),
+        root_link: file.root_link.clone(),
+        tip_link: file.tip_link.clone(),
+        branch_values: file.branch_values.clone(),
         dof: chain.dof(),
         gravity: arr3(chain.gravity()),
         tip: arr3(chain.tip()),
@@ -124,7 +132,7 @@ fn v3(v: &[f64; 3]) -> String {
 fn row(s: &mut String, c: [&str; 8]) {
     let _ = writeln!(
         s,
-        "{:>3}  {:<12} {:<9}  {:<34}  {:>7}  {:<24}  {:<16}  {}",
+        "{:>3}  {:<20} {:<9}  {:<34}  {:>7}  {:<24}  {:<16}  {}",
         c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]
     );
 }
@@ -148,9 +156,14 @@ fn table(info: &Info) -> String {
             let _ = writeln!(s, "reach      unbounded (a prismatic joint has no limits)");
         }
     }
-    let any_dh = info.joints.iter().any(|j| j.dh.is_some());
-    if any_dh {
-        let _ = writeln!(s, "D-H        {} convention", info.convention);
+    if let (Some(c), true) = (info.convention, info.joints.iter().any(|j| j.dh.is_some())) {
+        let _ = writeln!(s, "D-H        {c} convention");
+    }
+    if let (Some(root), Some(tip)) = (&info.root_link, &info.tip_link) {
+        let _ = writeln!(s, "chain      {root} -> {tip}");
+    }
+    for (name, v) in &info.branch_values {
+        let _ = writeln!(s, "branch     {name} = {}", num(*v));
     }
     let _ = writeln!(s);
     row(
@@ -207,7 +220,7 @@ fn table(info: &Info) -> String {
 }
 
 pub(crate) fn run(args: &InfoArgs) -> Result<(), CliError> {
-    let file = arm::load(&args.arm.arm)?;
+    let file = arm::load(&args.arm)?;
     let info = collect(&file);
     if args.json {
         print_json(&info)

@@ -47,7 +47,7 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
-    let file = arm::load(&args.arm.arm)?;
+    let file = arm::load(&args.arm)?;
     let chain = &file.chain;
     let q = &args.q.0;
     // Validate the joint number before the (cheap) computation so that both errors are reported

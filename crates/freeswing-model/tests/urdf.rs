@@ -1,0 +1,361 @@
+//! URDF loading: the real arms load, every malformed file gives its own clear error, and no
+//! input of any kind makes the loader panic.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use freeswing_model::{
+    JointKind, Kinematics, UrdfError, UrdfOptions, UrdfProblem, Vec3, load_urdf_file, parse_urdf,
+};
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+fn tip(t: &str) -> UrdfOptions {
+    UrdfOptions {
+        tip: Some(t.into()),
+        ..Default::default()
+    }
+}
+
+fn bad(name: &str) -> UrdfError {
+    let path = fixtures().join("bad/urdf").join(format!("{name}.urdf"));
+    let e = load_urdf_file(&path, &UrdfOptions::default()).expect_err(name);
+    let msg = e.to_string();
+    assert!(msg.contains(&format!("{name}.urdf")), "{msg}");
+    assert!(!msg.contains('\n'), "{msg}");
+    e
+}
+
+#[test]
+fn the_real_arms_load() {
+    let cases = [
+        ("franka_panda/panda.urdf", Some("panda_hand_tcp"), 7),
+        ("kuka_iiwa/model.urdf", None, 7),
+        ("ur5/ur5_robot.urdf", Some("tool0"), 6),
+        ("kinova/kinova.urdf", Some("j2s6s200_end_effector"), 6),
+    ];
+    for (file, tip_link, dof) in cases {
+        let opts = UrdfOptions {
+            tip: tip_link.map(String::from),
+            ..Default::default()
+        };
+        let arm = load_urdf_file(&fixtures().join("urdf").join(file), &opts).unwrap();
+        assert_eq!(arm.chain.dof(), dof, "{file}");
+        assert_eq!(arm.joint_names.len(), dof);
+        assert!(arm.chain.total_mass() > 1.0);
+        assert_eq!(*arm.chain.gravity(), Vec3::new(0.0, 0.0, -9.81));
+        for (j, name) in arm.chain.joints().iter().zip(&arm.joint_names) {
+            assert_eq!(j.name(), Some(name.as_str()));
+        }
+    }
+}
+
+#[test]
+fn panda_chain_details() {
+    let arm = load_urdf_file(
+        &fixtures().join("urdf/franka_panda/panda.urdf"),
+        &tip("panda_hand_tcp"),
+    )
+    .unwrap();
+    assert_eq!(arm.root_link, "panda_link0");
+    assert_eq!(arm.tip_link, "panda_hand_tcp");
+    let names: Vec<&str> = arm.joint_names.iter().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "panda_joint1",
+            "panda_joint2",
+            "panda_joint3",
+            "panda_joint4",
+            "panda_joint5",
+            "panda_joint6",
+            "panda_joint7"
+        ]
+    );
+    // The fingers are lumped at 0; the mimic finger follows finger 1.
+    assert_eq!(
+        arm.branch_values,
+        [
+            ("panda_finger_joint1".to_string(), 0.0),
+            ("panda_finger_joint2".to_string(), 0.0)
+        ]
+    );
+    // Limits come from <limit>.
+    let l = arm.chain.joints()[3].limits().unwrap();
+    assert_eq!((l.lower, l.upper), (-3.0718, -0.0698));
+    // At zero the Panda stands with the flange at x = 0.088, the TCP 0.107 + 0.1034 below it.
+    let p = arm.chain.tip_position(&[0.0; 7]).unwrap();
+    assert!(
+        (p - Vec3::new(0.088, 0.0, 0.333 + 0.316 + 0.384 - 0.107 - 0.1034)).norm() < 1e-9,
+        "{p}"
+    );
+}
+
+#[test]
+fn branch_values_move_the_lumped_mass() {
+    let path = fixtures().join("urdf/franka_panda/panda.urdf");
+    let closed = load_urdf_file(&path, &tip("panda_hand")).unwrap();
+    let open = load_urdf_file(
+        &path,
+        &UrdfOptions {
+            tip: Some("panda_hand".into()),
+            branch_q: vec![("panda_finger_joint1".into(), 0.04)],
+            gravity: None,
+        },
+    )
+    .unwrap();
+    // Same mass, centre of mass of the last body unchanged by symmetric fingers, but the lumped
+    // inertia differs (the fingers moved apart).
+    let (a, b) = (
+        closed.chain.joints()[6].link(),
+        open.chain.joints()[6].link(),
+    );
+    assert_eq!(a.mass, b.mass);
+    assert!((a.com - b.com).norm() < 1e-12);
+    assert!((a.inertia.unwrap() - b.inertia.unwrap()).norm() > 1e-6);
+    // Clamped into the limits, and said so.
+    let clamped = load_urdf_file(
+        &path,
+        &UrdfOptions {
+            tip: Some("panda_hand".into()),
+            branch_q: vec![("panda_finger_joint1".into(), 1.0)],
+            gravity: None,
+        },
+    )
+    .unwrap();
+    assert!(clamped.warnings.iter().any(|w| w.contains("clamped")));
+    assert_eq!(clamped.branch_values[0].1, 0.04);
+}
+
+#[test]
+fn fixed_joints_merge_like_a_single_joint() {
+    // A link welded in the middle of a chain, carrying mass, is the same as its mass folded into
+    // the previous link.
+    let welded = r#"<robot name="w">
+      <link name="base"/>
+      <link name="a"><inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+      <link name="w"><inertial><origin xyz="0 0.2 0"/><mass value="2"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+      <link name="b"><inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+      <joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+      <joint name="weld" type="fixed"><parent link="a"/><child link="w"/><origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/></joint>
+      <joint name="j2" type="continuous"><parent link="w"/><child link="b"/><axis xyz="0 0 1"/></joint>
+    </robot>"#;
+    let arm = parse_urdf(welded, "welded", &UrdfOptions::default()).unwrap();
+    assert_eq!(arm.chain.dof(), 2);
+    assert_eq!(arm.joint_names, ["j1", "j2"]);
+    let l1 = arm.chain.joints()[0].link();
+    assert_eq!(l1.mass, 3.0);
+    // (1*(0.5,0) + 2*((1,0) + Rz(90)(0,0.2)))/3 = (0.5 + 2*(1 - 0.2), 0)/3
+    assert!(
+        (l1.com - Vec3::new((0.5 + 2.0 * 0.8) / 3.0, 0.0, 0.0)).norm() < 1e-12,
+        "{}",
+        l1.com
+    );
+    assert!(
+        arm.chain
+            .joints()
+            .iter()
+            .all(|j| j.kind() == JointKind::Revolute && j.limits().is_none())
+    );
+    let mut k = Kinematics::new(&arm.chain);
+    k.update(&arm.chain, &[0.0, 0.0]).unwrap();
+    // Link b starts at (1, 0) and points along +y after the weld's 90 degree turn.
+    assert!(
+        (k.coms()[1] - Vec3::new(1.0, 0.5, 0.0)).norm() < 1e-12,
+        "{}",
+        k.coms()[1]
+    );
+}
+
+#[test]
+fn tip_choice_errors() {
+    let path = fixtures().join("urdf/franka_panda/panda.urdf");
+    let e = load_urdf_file(&path, &UrdfOptions::default()).unwrap_err();
+    assert!(
+        matches!(&*e.problem, UrdfProblem::Tip(m) if m.contains("panda_leftfinger") && m.contains("--tip")),
+        "{e}"
+    );
+    let e = load_urdf_file(&path, &tip("no_such_link")).unwrap_err();
+    assert!(
+        matches!(&*e.problem, UrdfProblem::Tip(m) if m.contains("no_such_link")),
+        "{e}"
+    );
+    let e = load_urdf_file(&path, &tip("panda_link0")).unwrap_err();
+    assert!(matches!(*e.problem, UrdfProblem::Tip(_)), "{e}");
+    let e = load_urdf_file(
+        &path,
+        &UrdfOptions {
+            tip: Some("panda_hand".into()),
+            branch_q: vec![("panda_joint3".into(), 0.1)],
+            gravity: None,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&*e.problem, UrdfProblem::BranchValue(m) if m.contains("on the analysed chain")),
+        "{e}"
+    );
+    let e = load_urdf_file(
+        &path,
+        &UrdfOptions {
+            tip: Some("panda_hand".into()),
+            branch_q: vec![("nope".into(), 0.1)],
+            gravity: None,
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(&*e.problem, UrdfProblem::BranchValue(_)), "{e}");
+}
+
+#[test]
+fn malformed_corpus() {
+    assert!(matches!(*bad("truncated").problem, UrdfProblem::Xml(_)));
+    assert!(bad("truncated").line.is_some());
+    assert!(
+        matches!(*bad("missing-attribute").problem, UrdfProblem::MissingAttribute { ref attribute, .. } if attribute == "type")
+    );
+    assert!(
+        matches!(*bad("missing-inertia").problem, UrdfProblem::MissingElement { ref child, .. } if child == "inertia")
+    );
+    assert!(
+        matches!(*bad("nan-mass").problem, UrdfProblem::BadNumber { ref value, .. } if value == "nan")
+    );
+    assert!(
+        matches!(*bad("infinite-origin").problem, UrdfProblem::BadNumber { ref value, .. } if value == "1 inf 0")
+    );
+    assert!(
+        matches!(*bad("bad-number").problem, UrdfProblem::BadNumber { ref value, ref problem, .. } if value == "1 abc 2" && problem.contains("abc"))
+    );
+    assert!(
+        matches!(*bad("wrong-count").problem, UrdfProblem::BadNumber { ref problem, .. } if problem.contains("expected 3"))
+    );
+    assert!(
+        matches!(*bad("negative-mass").problem, UrdfProblem::NegativeMass { mass, .. } if mass == -2.0)
+    );
+    assert_eq!(bad("negative-mass").line, Some(15));
+    assert!(
+        matches!(*bad("cycle").problem, UrdfProblem::Cycle(ref l) if l.contains("`a`") && l.contains("`b`"))
+    );
+    assert!(
+        matches!(*bad("two-roots").problem, UrdfProblem::SeveralRoots(2, ref l) if l.contains("stray"))
+    );
+    assert!(
+        matches!(*bad("two-parents").problem, UrdfProblem::TwoParents { ref link, .. } if link == "lower")
+    );
+    assert!(
+        matches!(*bad("missing-link").problem, UrdfProblem::MissingLink { ref link, .. } if link == "forearm")
+    );
+    assert!(
+        matches!(*bad("mimic-on-chain").problem, UrdfProblem::UnsupportedOnChain { ref what, .. } if what.contains("mimic"))
+    );
+    assert!(
+        matches!(*bad("floating-on-chain").problem, UrdfProblem::UnsupportedOnChain { ref what, .. } if what.contains("floating"))
+    );
+    assert!(
+        matches!(*bad("planar-on-chain").problem, UrdfProblem::UnsupportedOnChain { ref what, .. } if what.contains("planar"))
+    );
+    assert!(matches!(*bad("not-robot").problem, UrdfProblem::NotRobot(ref t) if t == "model"));
+    assert!(matches!(*bad("zero-axis").problem, UrdfProblem::ZeroAxis(ref j) if j == "elbow"));
+    assert!(matches!(
+        *bad("duplicate-link").problem,
+        UrdfProblem::DuplicateName { what: "link", .. }
+    ));
+    assert!(matches!(
+        *bad("limits-reversed").problem,
+        UrdfProblem::LimitsReversed { .. }
+    ));
+    assert!(
+        matches!(*bad("unknown-joint-type").problem, UrdfProblem::UnknownJointType { ref kind, .. } if kind == "ball")
+    );
+    assert!(matches!(*bad("no-links").problem, UrdfProblem::NoLinks));
+    assert!(matches!(
+        *bad("deep-nesting").problem,
+        UrdfProblem::TooDeep(_)
+    ));
+    assert!(matches!(*bad("only-fixed").problem, UrdfProblem::Tip(_)));
+}
+
+#[test]
+fn every_bad_urdf_is_refused() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(fixtures().join("bad/urdf")).unwrap() {
+        let path = entry.unwrap().path();
+        assert!(
+            load_urdf_file(&path, &UrdfOptions::default()).is_err(),
+            "{} loaded",
+            path.display()
+        );
+        n += 1;
+    }
+    assert!(n >= 20);
+}
+
+#[test]
+fn massive_nesting_does_not_overflow_the_stack() {
+    // About 10,000 nested elements overflow urdf-rs's recursive parser; ours refuses them first.
+    for depth in [10_000usize, 200_000] {
+        let text = format!(
+            "<robot name=\"deep\"><link name=\"x\">{}{}</link></robot>",
+            "<a>".repeat(depth),
+            "</a>".repeat(depth)
+        );
+        let e = parse_urdf(&text, "deep", &UrdfOptions::default()).unwrap_err();
+        assert!(matches!(*e.problem, UrdfProblem::TooDeep(_)), "{e}");
+    }
+}
+
+#[test]
+fn a_link_without_inertial_is_massless_with_a_warning() {
+    let text = r#"<robot name="r"><link name="base"/><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+      <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="prismatic"><parent link="a"/><child link="b"/><origin xyz="1 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint></robot>"#;
+    let arm = parse_urdf(text, "r", &UrdfOptions::default()).unwrap();
+    assert_eq!(arm.chain.joints()[0].link().mass, 0.0);
+    assert_eq!(arm.chain.joints()[1].kind(), JointKind::Prismatic);
+    assert!(
+        arm.warnings
+            .iter()
+            .any(|w| w.contains("`a`") && w.contains("no <inertial>"))
+    );
+}
+
+fn panda_text() -> String {
+    std::fs::read_to_string(fixtures().join("urdf/franka_panda/panda.urdf")).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..2000)) {
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = parse_urdf(&text, "random", &UrdfOptions::default());
+        let _ = parse_urdf(&format!("<robot name=\"r\">{text}</robot>"), "random", &UrdfOptions::default());
+    }
+
+    #[test]
+    fn mutations_of_a_valid_urdf_never_panic(
+        edits in proptest::collection::vec((any::<proptest::sample::Index>(), 0u8..4, proptest::sample::select(vec!["<", ">", "/", "\"", "=", " ", "0", "-1", "nan", "1e309", "abc", "<a>", "</link>", "joint", "link", ""])), 1..6),
+        cut in proptest::option::of(any::<proptest::sample::Index>()),
+    ) {
+        let mut text = panda_text();
+        for (at, op, s) in edits {
+            let mut i = at.index(text.len().max(1));
+            while !text.is_char_boundary(i) { i -= 1; }
+            match op {
+                0 => text.insert_str(i, s),
+                1 => { let mut j = (i + s.len().max(1)).min(text.len()); while !text.is_char_boundary(j) { j += 1; } text.replace_range(i..j, s); }
+                2 => { let mut j = (i + 7).min(text.len()); while !text.is_char_boundary(j) { j += 1; } text.replace_range(i..j, ""); }
+                _ => text.insert_str(i, "<x>"),
+            }
+        }
+        if let Some(c) = cut {
+            let mut i = c.index(text.len().max(1));
+            while !text.is_char_boundary(i) { i -= 1; }
+            text.truncate(i);
+        }
+        let _ = parse_urdf(&text, "mutated", &tip("panda_hand_tcp"));
+    }
+}
