@@ -5,26 +5,41 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn freeswing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_freeswing")).args(args).output().expect("run freeswing")
+    Command::new(env!("CARGO_BIN_EXE_freeswing"))
+        .args(args)
+        .output()
+        .expect("run freeswing")
 }
 
 fn fixture(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(rel).display().to_string()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+        .display()
+        .to_string()
 }
 
 #[test]
 fn info_on_a_urdf_arm_shows_joint_names() {
     let panda = fixture("urdf/franka_panda/panda.urdf");
     let out = freeswing(&["info", &panda, "--tip", "panda_hand_tcp", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["format"], "urdf");
     assert_eq!(v["dof"], 7);
     assert_eq!(v["tip_link"], "panda_hand_tcp");
     assert_eq!(v["joints"][0]["name"], "panda_joint1");
     assert_eq!(v["joints"][6]["name"], "panda_joint7");
-    let text = String::from_utf8(freeswing(&["info", &panda, "--tip", "panda_hand_tcp"]).stdout).unwrap();
-    assert!(text.contains("panda_joint4") && text.contains("panda_link0 -> panda_hand_tcp"), "{text}");
+    let text =
+        String::from_utf8(freeswing(&["info", &panda, "--tip", "panda_hand_tcp"]).stdout).unwrap();
+    assert!(
+        text.contains("panda_joint4") && text.contains("panda_link0 -> panda_hand_tcp"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -38,20 +53,46 @@ fn several_leaves_need_a_tip() {
 #[test]
 fn torque_on_a_urdf_arm_and_gravity_override() {
     let iiwa = fixture("urdf/kuka_iiwa/model.urdf");
-    let out = freeswing(&["torque", &iiwa, "--q", "0,0.5,0,-1,0,0.5,0", "--failed-joint", "2", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = freeswing(&[
+        "torque",
+        &iiwa,
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--failed-joint",
+        "2",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["g"].as_array().unwrap().len(), 7);
     assert_eq!(v["specifier"], "smallest_singular_value");
     let g2 = v["g"][1].as_f64().unwrap();
-    let out = freeswing(&["torque", &iiwa, "--q", "0,0.5,0,-1,0,0.5,0", "--gravity", "0,0,-19.62", "--json"]);
+    let out = freeswing(&[
+        "torque",
+        &iiwa,
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--gravity",
+        "0,0,-19.62",
+        "--json",
+    ]);
     let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((w["g"][1].as_f64().unwrap() - 2.0 * g2).abs() < 1e-9);
 }
 
 #[test]
 fn bad_urdf_files_exit_with_code_2() {
-    for name in ["truncated", "negative-mass", "cycle", "mimic-on-chain", "deep-nesting"] {
+    for name in [
+        "truncated",
+        "negative-mass",
+        "cycle",
+        "mimic-on-chain",
+        "deep-nesting",
+    ] {
         let out = freeswing(&["info", &fixture(&format!("bad/urdf/{name}.urdf"))]);
         assert_eq!(out.status.code(), Some(2), "{name}");
         let err = String::from_utf8(out.stderr).unwrap();
