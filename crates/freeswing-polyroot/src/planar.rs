@@ -1,0 +1,627 @@
+//! Every zero-torque inverse-kinematic solution of a planar three-link arm (paper Section 2).
+//!
+//! For a tip point `p` and a failed joint `k`, the paper maps the arm onto the "specific case" of
+//! point pseudomasses at the joints (eqs. 16-19), eliminates `c3` and `c2` (eqs. 6-7) and squares
+//! away the sines (eqs. 8-14) to get a degree-6 polynomial in `c1 = cos(psi_1)` (eq. 15). Every
+//! real root in `[-1, 1]` gives cosines for all three absolute angles; all sign choices of the sines
+//! are tried, kept when they satisfy every row of eq. 4, polished by Newton steps on eq. 4, and
+//! deduplicated; stability is eq. 5. The special cases have paths of their own:
+//!
+//! * `m^_2 = 0`: eq. 4 gives `c1 = -m^_3 p_x / (l1 m^_1)` directly; links 2-3 then solve a two-link
+//!   problem (both elbows);
+//! * `m^_3 = 0`: `c2` is proportional to `c1`, and the circle condition on link 3 squares out to a
+//!   polynomial of degree 8 in `c1`;
+//! * `p_y = 0`: `D = 0` makes eq. 15 `F^2 = 0`, every root double: the roots of `F` are solved;
+//! * a polynomial that vanishes identically (or zero gravity): infinitely many solutions, reported
+//!   as such.
+//!
+//! Gravity may point anywhere in the plane: the problem is solved in a frame rotated so that
+//! gravity is along `-y`, and angles are mapped back. Joint angle offsets, axis signs and a base
+//! away from the origin are read from the general chain.
+
+use crate::poly::Poly;
+use crate::roots::{DEFAULT_TOLERANCE, real_roots_with_tolerance};
+use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Limits};
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// Why an arm cannot be solved by the polynomial method.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanarError {
+    /// Not three joints.
+    #[error("the polynomial method takes three-joint arms; this one has {0} joints")]
+    NotThreeJoints(usize),
+    /// A prismatic joint.
+    #[error("joint {0} is prismatic; the polynomial method takes three revolute joints")]
+    Prismatic(usize),
+    /// Not planar.
+    #[error(
+        "the arm is not planar in the base x-y plane with gravity in that plane (all axes along z, everything in z = 0)"
+    )]
+    NotPlanar,
+    /// A link of zero length.
+    #[error("link {0} has zero length; the polynomial method needs non-zero link lengths")]
+    ZeroLength(usize),
+    /// A centre of mass off its link line.
+    #[error(
+        "the centre of mass of link {joint} is {offset:e} m off the line of the link; the polynomial method needs centres of mass on the link lines (use the numeric solver)"
+    )]
+    ComOffLine {
+        /// One-based link number.
+        joint: usize,
+        /// Distance from the line.
+        offset: f64,
+    },
+    /// A spring on the failed joint.
+    #[error(
+        "joint {0} has a spring; the polynomial method covers gravity torque only (use the numeric solver)"
+    )]
+    Spring(usize),
+    /// The failed joint is not one of the three.
+    #[error("failed joint {0} is not one of joints 1 to 3")]
+    FailedJoint(usize),
+    /// The point is not finite.
+    #[error("the point ({0}, {1}) is not finite")]
+    NonFinitePoint(f64, f64),
+}
+
+/// A planar three-link arm in the paper's terms, with what is needed to map back to the chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarArm {
+    /// Link lengths `l_i` (joint to joint, the last to the tip).
+    pub l: [f64; 3],
+    /// Link masses `m_i`.
+    pub m: [f64; 3],
+    /// Centre-of-mass distances `d_i` from joint `i` along link `i`.
+    pub d: [f64; 3],
+    /// Joint 1's position in the base frame.
+    pub base: [f64; 2],
+    /// Rotation taking the base frame to the gravity-aligned frame (gravity along -y).
+    beta: f64,
+    /// Absolute link angles at `q = 0` in the gravity-aligned frame.
+    phi: [f64; 3],
+    /// `+1` for axes along `+z`, `-1` along `-z`.
+    axis_sign: [f64; 3],
+    gravity: f64,
+    springs: [bool; 3],
+    limits: [Option<Limits>; 3],
+}
+
+/// One zero-torque configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarSolution {
+    /// Relative joint values of the chain, wrapped to `[-pi, pi)`.
+    pub q: [f64; 3],
+    /// Absolute link angles `psi` in the gravity-aligned frame (the paper's, eq. 2).
+    pub psi: [f64; 3],
+    /// Eq. 5: the outboard centre of mass strictly below the failed joint.
+    pub stable: bool,
+    /// `d tau_k / d q_k` (positive when stable), as the general model's margin.
+    pub margin: f64,
+    /// The largest residual of eq. 4 after polishing, in metres (first moments scaled by mass).
+    pub residual: f64,
+    /// Whether all three joint values lie within the chain's limits (true without limits).
+    pub within_limits: bool,
+    /// 1, or 2 when the configuration sits on a multiplicity boundary (a fold, where two
+    /// solutions meet): it then counts twice, so counts stay even across the fold.
+    pub multiplicity: usize,
+}
+
+/// All zero-torque configurations reaching a point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolutionSet {
+    /// Finitely many.
+    Finite(Vec<PlanarSolution>),
+    /// Infinitely many (the polynomial vanishes identically, or gravity is zero).
+    Infinite,
+}
+
+/// Solution counts at a point (with multiplicity).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Counts {
+    /// Stable solutions.
+    pub stable: usize,
+    /// All solutions.
+    pub all: usize,
+    /// Infinitely many solutions.
+    pub infinite: bool,
+}
+
+const MAX_SOLUTIONS: usize = 32;
+
+fn wrap(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w >= PI { w - 2.0 * PI } else { w }
+}
+
+fn angle_close(a: f64, b: f64, tol: f64) -> bool {
+    wrap(a - b).abs() <= tol
+}
+
+/// Inline storage for candidate solutions of one point.
+struct Found {
+    s: [PlanarSolution; MAX_SOLUTIONS],
+    len: usize,
+}
+
+impl Found {
+    fn new() -> Self {
+        Self {
+            s: [PlanarSolution {
+                q: [0.0; 3],
+                psi: [0.0; 3],
+                stable: false,
+                margin: 0.0,
+                residual: 0.0,
+                within_limits: true,
+                multiplicity: 1,
+            }; MAX_SOLUTIONS],
+            len: 0,
+        }
+    }
+    fn as_slice(&self) -> &[PlanarSolution] {
+        &self.s[..self.len]
+    }
+}
+
+/// The problem at one point in the gravity-aligned frame.
+struct Problem {
+    l: [f64; 3],
+    mh: [f64; 3],
+    big_m: [f64; 3],
+    px: f64,
+    py: f64,
+    k: usize,
+}
+
+impl Problem {
+    fn residual(&self, psi: &[f64; 3]) -> Vector3<f64> {
+        let (s, c): (Vec3a, Vec3a) = sc(psi);
+        let l = &self.l;
+        Vector3::new(
+            l[0] * c[0] + l[1] * c[1] + l[2] * c[2] - self.px,
+            l[0] * s[0] + l[1] * s[1] + l[2] * s[2] - self.py,
+            self.big_m[0] * l[0] * c[0] + self.big_m[1] * l[1] * c[1] + self.big_m[2] * l[2] * c[2],
+        )
+    }
+
+    fn mass_scale(&self) -> f64 {
+        self.big_m
+            .iter()
+            .chain(&self.mh)
+            .fold(0.0f64, |a, m| a.max(m.abs()))
+            .max(f64::MIN_POSITIVE)
+    }
+
+    /// Scaled residual: position rows in metres, the moment row divided by the mass scale.
+    fn scaled_residual(&self, psi: &[f64; 3]) -> f64 {
+        let r = self.residual(psi);
+        r.x.abs().max(r.y.abs()).max(r.z.abs() / self.mass_scale())
+    }
+
+    /// Newton steps on eq. 4 from `psi`; the polished angles and their scaled residual.
+    fn polish(&self, mut psi: [f64; 3]) -> ([f64; 3], f64) {
+        let l = &self.l;
+        let mut best = (psi, self.scaled_residual(&psi));
+        for _ in 0..30 {
+            let (s, c) = sc(&psi);
+            let j = Matrix3::new(
+                -l[0] * s[0],
+                -l[1] * s[1],
+                -l[2] * s[2],
+                l[0] * c[0],
+                l[1] * c[1],
+                l[2] * c[2],
+                -self.big_m[0] * l[0] * s[0],
+                -self.big_m[1] * l[1] * s[1],
+                -self.big_m[2] * l[2] * s[2],
+            );
+            let r = self.residual(&psi);
+            let Some(step) = j.lu().solve(&(-r)) else {
+                break;
+            };
+            if !step.iter().all(|x| x.is_finite()) {
+                break;
+            }
+            for i in 0..3 {
+                psi[i] += step[i];
+            }
+            let res = self.scaled_residual(&psi);
+            if res < best.1 {
+                best = (psi, res);
+            }
+            if step.amax() < 1e-15 || res < 1e-15 * self.l.iter().sum::<f64>() {
+                break;
+            }
+        }
+        best
+    }
+
+    /// Eq. 5's left side (negative when stable).
+    fn y_moment(&self, psi: &[f64; 3]) -> f64 {
+        let (s, _) = sc(psi);
+        (0..3).map(|i| self.big_m[i] * self.l[i] * s[i]).sum()
+    }
+}
+
+type Vec3a = [f64; 3];
+
+fn sc(psi: &[f64; 3]) -> (Vec3a, Vec3a) {
+    let (s0, c0) = psi[0].sin_cos();
+    let (s1, c1) = psi[1].sin_cos();
+    let (s2, c2) = psi[2].sin_cos();
+    ([s0, s1, s2], [c0, c1, c2])
+}
+
+/// The square root of `1 - c^2`, for a cosine that may stray slightly outside `[-1, 1]`.
+fn sine_of(c: f64) -> f64 {
+    (1.0 - c * c).max(0.0).sqrt()
+}
+
+impl PlanarArm {
+    /// Reads the paper's parameters from a general chain, or says why it is not eligible: three
+    /// revolute joints, planar in the base x-y plane with gravity in the plane, non-zero link
+    /// lengths, centres of mass on the link lines (relative tolerance `1e-9`).
+    pub fn from_chain(chain: &Chain) -> Result<PlanarArm, PlanarError> {
+        if chain.dof() != 3 {
+            return Err(PlanarError::NotThreeJoints(chain.dof()));
+        }
+        for (i, j) in chain.joints().iter().enumerate() {
+            if j.kind() == JointKind::Prismatic {
+                return Err(PlanarError::Prismatic(i + 1));
+            }
+        }
+        if !chain.is_planar() {
+            return Err(PlanarError::NotPlanar);
+        }
+        let kin = Kinematics::new(chain);
+        let o = kin.joint_origins();
+        let ends = [o[1], o[2], *kin.tip()];
+        let reach = chain.reach().unwrap_or(1.0).max(f64::MIN_POSITIVE);
+        let g = chain.gravity();
+        let gravity = g.norm();
+        let beta = if gravity > 0.0 {
+            -PI / 2.0 - g.y.atan2(g.x)
+        } else {
+            0.0
+        };
+        let (sb, cb) = beta.sin_cos();
+        let mut l = [0.0; 3];
+        let mut d = [0.0; 3];
+        let mut m = [0.0; 3];
+        let mut phi = [0.0; 3];
+        let mut axis_sign = [1.0; 3];
+        for i in 0..3 {
+            let v = ends[i] - o[i];
+            l[i] = v.norm();
+            if l[i] <= 1e-12 * reach {
+                return Err(PlanarError::ZeroLength(i + 1));
+            }
+            let u = v / l[i];
+            let rel = kin.coms()[i] - o[i];
+            d[i] = rel.dot(&u);
+            let off = (rel - u * d[i]).norm();
+            m[i] = chain.joints()[i].link().mass;
+            if off > 1e-9 * reach && m[i] > 0.0 {
+                return Err(PlanarError::ComOffLine {
+                    joint: i + 1,
+                    offset: off,
+                });
+            }
+            // Angle of the link in the gravity-aligned frame at q = 0.
+            phi[i] = (sb * u.x + cb * u.y).atan2(cb * u.x - sb * u.y);
+            axis_sign[i] = kin.axes()[i].z.signum();
+        }
+        let joints = chain.joints();
+        Ok(PlanarArm {
+            l,
+            m,
+            d,
+            base: [o[0].x, o[0].y],
+            beta,
+            phi,
+            axis_sign,
+            gravity,
+            springs: [0, 1, 2].map(|i| joints[i].spring().is_some_and(|s| s.stiffness != 0.0)),
+            limits: [0, 1, 2].map(|i| joints[i].limits().copied()),
+        })
+    }
+
+    /// The pseudomasses `m^_i` for a failure of joint `k` (eqs. 16-19).
+    pub fn pseudomasses(&self, k: JointIndex) -> Result<[f64; 3], PlanarError> {
+        let (l, m, d) = (&self.l, &self.m, &self.d);
+        // eq. 16, with m_4 = 0
+        let eq16 = |i: usize| {
+            let next = if i + 1 < 3 {
+                (l[i + 1] - d[i + 1]) / l[i + 1] * m[i + 1]
+            } else {
+                0.0
+            };
+            d[i] * m[i] / l[i] + next
+        };
+        match k.get() {
+            0 => Ok([eq16(0), eq16(1), eq16(2)]),
+            1 => {
+                let (m2, m3) = (eq16(1), eq16(2));
+                Ok([-m2 - m3, m2, m3]) // eq. 17
+            }
+            2 => {
+                let m3 = eq16(2);
+                Ok([0.0, -m3, m3]) // eqs. 18-19
+            }
+            _ => Err(PlanarError::FailedJoint(k.number())),
+        }
+    }
+
+    fn problem(&self, k: JointIndex, p: [f64; 2]) -> Result<Problem, PlanarError> {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(PlanarError::NonFinitePoint(p[0], p[1]));
+        }
+        if k.get() < 3 && self.springs[k.get()] {
+            return Err(PlanarError::Spring(k.number()));
+        }
+        let mh = self.pseudomasses(k)?;
+        let big_m = [mh[0] + mh[1] + mh[2], mh[1] + mh[2], mh[2]]; // eq. 3
+        let (x, y) = (p[0] - self.base[0], p[1] - self.base[1]);
+        let (sb, cb) = self.beta.sin_cos();
+        Ok(Problem {
+            l: self.l,
+            mh,
+            big_m,
+            px: cb * x - sb * y,
+            py: sb * x + cb * y,
+            k: k.get(),
+        })
+    }
+
+    /// The coefficients of eq. 15 at tip point `p` (base frame) for failed joint `k`, lowest
+    /// degree first: the degree-6 polynomial in `c1` (its degree-7 and -8 terms cancel exactly and
+    /// are not formed).
+    pub fn polynomial(&self, k: JointIndex, p: [f64; 2]) -> Result<Poly, PlanarError> {
+        let pr = self.problem(k, p)?;
+        Ok(eq15(&pr).0)
+    }
+
+    /// Every zero-torque configuration reaching `p` (base frame) with joint `k` failed.
+    ///
+    /// ```
+    /// use freeswing_polyroot::{PlanarArm, SolutionSet};
+    /// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
+    /// let planar = PlanarArm::from_chain(&arm)?;
+    /// let k = arm.joint_number(2).unwrap();
+    /// let SolutionSet::Finite(sols) = planar.solve(k, [0.41, -1.01])? else { unreachable!() };
+    /// // design.md: two stable configurations at (0.41, -1.01) for the arm as stated.
+    /// assert_eq!(sols.iter().filter(|s| s.stable).count(), 2);
+    /// # Ok::<(), freeswing_polyroot::PlanarError>(())
+    /// ```
+    pub fn solve(&self, k: JointIndex, p: [f64; 2]) -> Result<SolutionSet, PlanarError> {
+        let pr = self.problem(k, p)?;
+        let mut found = Found::new();
+        if !self.solve_into(&pr, &mut found) {
+            return Ok(SolutionSet::Infinite);
+        }
+        let mut sols: Vec<PlanarSolution> = found.as_slice().to_vec();
+        sols.sort_by(|a, b| a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal));
+        Ok(SolutionSet::Finite(sols))
+    }
+
+    /// The numbers of stable and of all solutions at `p`, without allocating.
+    pub fn count(&self, k: JointIndex, p: [f64; 2]) -> Result<Counts, PlanarError> {
+        let pr = self.problem(k, p)?;
+        let mut found = Found::new();
+        if !self.solve_into(&pr, &mut found) {
+            return Ok(Counts {
+                stable: 0,
+                all: 0,
+                infinite: true,
+            });
+        }
+        let mut c = Counts::default();
+        for s in found.as_slice() {
+            c.all += s.multiplicity;
+            if s.stable {
+                c.stable += s.multiplicity;
+            }
+        }
+        Ok(c)
+    }
+
+    /// Solves; `false` for infinitely many solutions.
+    fn solve_into(&self, pr: &Problem, found: &mut Found) -> bool {
+        if self.gravity == 0.0 {
+            return false;
+        }
+        let scale_m = pr.mass_scale();
+        let tiny = 1e-12 * scale_m;
+        let (m1, m2, m3) = (pr.mh[0], pr.mh[1], pr.mh[2]);
+        let l = pr.l;
+        if m2.abs() <= tiny {
+            // m^_2 = 0: eq. 4 gives c1 directly (the first and third rows combined).
+            if m1.abs() <= tiny {
+                if (m3 * pr.px).abs() <= tiny * l.iter().sum::<f64>() {
+                    return false;
+                }
+                return true;
+            }
+            let c1 = -m3 * pr.px / (l[0] * m1);
+            if c1.abs() <= 1.0 + 1e-12 {
+                let c1 = c1.clamp(-1.0, 1.0);
+                for s1 in [sine_of(c1), -sine_of(c1)] {
+                    let psi1 = s1.atan2(c1);
+                    self.two_link_candidates(pr, psi1, found, 1);
+                }
+            }
+            return true;
+        }
+        let (poly, component_scale, factor) = if m3.abs() <= tiny {
+            circle_polynomial(pr)
+        } else {
+            eq15(pr)
+        };
+        let poly_scale = poly.max_abs_coefficient();
+        if poly_scale <= 1e-11 * component_scale {
+            return false;
+        }
+        let tol = (DEFAULT_TOLERANCE * component_scale / poly_scale).min(1e-6);
+        let Ok(roots) = real_roots_with_tolerance(&poly, -1.0, 1.0, tol) else {
+            return false;
+        };
+        for root in roots.as_slice() {
+            let before = found.len;
+            let c1 = root.x.clamp(-1.0, 1.0);
+            let mult = root.multiplicity.max(if factor { 2 } else { 1 });
+            let c2 = if m3.abs() <= tiny {
+                -pr.big_m[0] * l[0] * c1 / (m2 * l[1])
+            } else {
+                // eq. 7
+                (c1 * (m3 * l[0] - pr.big_m[0] * l[0]) - m3 * pr.px) / (m2 * l[1])
+            };
+            if c2.abs() > 1.0 + 1e-6 {
+                continue;
+            }
+            let c2 = c2.clamp(-1.0, 1.0);
+            for s1 in [sine_of(c1), -sine_of(c1)] {
+                for s2 in [sine_of(c2), -sine_of(c2)] {
+                    let psi = [s1.atan2(c1), s2.atan2(c2), 0.0];
+                    // Link 3 closes the position (eq. 4, rows 1-2).
+                    let cx = (pr.px - l[0] * c1 - l[1] * c2) / l[2];
+                    let sy = (pr.py - l[0] * s1 - l[1] * s2) / l[2];
+                    if (cx * cx + sy * sy - 1.0).abs() > 1e-4 {
+                        continue;
+                    }
+                    self.accept(pr, [psi[0], psi[1], sy.atan2(cx)], found);
+                }
+            }
+            // A multiple root that gave a single configuration is a fold: count it twice.
+            if mult >= 2 && found.len == before + 1 {
+                found.s[before].multiplicity = 2;
+            }
+        }
+        true
+    }
+
+    /// Links 2-3 reaching `p - l1 e1` in closed form (both elbows), for a fixed `psi1`.
+    fn two_link_candidates(&self, pr: &Problem, psi1: f64, found: &mut Found, _mult: usize) {
+        let l = pr.l;
+        let (rx, ry) = (pr.px - l[0] * psi1.cos(), pr.py - l[0] * psi1.sin());
+        let rho2 = rx * rx + ry * ry;
+        let c = (rho2 - l[1] * l[1] - l[2] * l[2]) / (2.0 * l[1] * l[2]);
+        if c.abs() > 1.0 + 1e-9 {
+            return;
+        }
+        let c = c.clamp(-1.0, 1.0);
+        for s in [sine_of(c), -sine_of(c)] {
+            let rel = s.atan2(c);
+            let psi2 = ry.atan2(rx) - (l[2] * s).atan2(l[1] + l[2] * c);
+            self.accept(pr, [psi1, psi2, psi2 + rel], found);
+        }
+    }
+
+    /// Polishes a candidate, and keeps it if it solves eq. 4 and is new.
+    fn accept(&self, pr: &Problem, psi: [f64; 3], found: &mut Found) {
+        let (psi, res) = pr.polish(psi);
+        let scale = pr.l.iter().sum::<f64>();
+        if res > 1e-9 * scale {
+            return;
+        }
+        let psi = psi.map(wrap);
+        if found
+            .as_slice()
+            .iter()
+            .any(|s| (0..3).all(|i| angle_close(s.psi[i], psi[i], 1e-7)))
+        {
+            return;
+        }
+        if found.len >= MAX_SOLUTIONS {
+            return;
+        }
+        let y = pr.y_moment(&psi);
+        let margin = -self.gravity * y;
+        let stable = y < -1e-12 * pr.mass_scale() * scale;
+        let q = self.joint_values(&psi);
+        let within_limits = (0..3).all(|i| self.limits[i].is_none_or(|lim| lim.contains(q[i])));
+        found.s[found.len] = PlanarSolution {
+            q,
+            psi,
+            stable,
+            margin,
+            residual: res,
+            within_limits,
+            multiplicity: 1,
+        };
+        found.len += 1;
+        let _ = pr.k;
+    }
+
+    /// Chain joint values from absolute angles in the gravity-aligned frame.
+    pub fn joint_values(&self, psi: &[f64; 3]) -> [f64; 3] {
+        let mut q = [0.0; 3];
+        let mut prev = 0.0;
+        for i in 0..3 {
+            let abs = psi[i] - self.phi[i];
+            q[i] = wrap(self.axis_sign[i] * (abs - prev));
+            prev = abs;
+        }
+        q
+    }
+}
+
+/// Eq. 15 as a polynomial in `c1`, the magnitude of the terms it is the difference of, and whether
+/// it is the factor `F` of the `p_y = 0` case (each root standing for a double root).
+fn eq15(pr: &Problem) -> (Poly, f64, bool) {
+    let [l1, l2, l3] = pr.l;
+    let [m1, m2, m3] = pr.mh;
+    let (px, py) = (pr.px, pr.py);
+    let sq = |p: Poly| p * p;
+    let a = Poly::constant(m2 * m2 * l3 * l3) - sq(Poly::linear(px * (m2 + m3), l1 * m1)); // eq. 9
+    let b = Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1); // eq. 10
+    let c = Poly::constant(m2 * m2 * l2 * l2) - sq(Poly::linear(px * m3, l1 * (m1 + m2))); // eq. 11
+    let d = m2 * py; // eq. 12
+    let d2 = d * d;
+    let e = (a - b - c - Poly::constant(d2)) * 0.5; // eq. 13
+    let mut f = e * e + c * d2 - b * c - b * d2; // eq. 14
+    // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic.
+    f.set_coefficient(4, 0.0);
+    if py == 0.0 {
+        let scale = (e * e)
+            .max_abs_coefficient()
+            .max((b * c).max_abs_coefficient());
+        return (f, scale.max(f64::MIN_POSITIVE), true);
+    }
+    let f2 = f * f;
+    let t = sq(b + e) * c * (4.0 * d2);
+    let scale = f2.max_abs_coefficient().max(t.max_abs_coefficient());
+    (f2 - t, scale.max(f64::MIN_POSITIVE), false) // eq. 15
+}
+
+/// The `m^_3 = 0` case: `c2 = alpha c1` from eq. 4 and the circle condition on link 3, squared
+/// out to a polynomial of degree 8 in `c1`.
+fn circle_polynomial(pr: &Problem) -> (Poly, f64, bool) {
+    let [l1, l2, l3] = pr.l;
+    let (px, py) = (pr.px, pr.py);
+    let alpha = -pr.big_m[0] * l1 / (pr.mh[1] * l2);
+    // K = |p|^2 + l1^2 + l2^2 - l3^2 - 2 l1 px c1 - 2 l2 px c2 + 2 l1 l2 c1 c2
+    let k = Poly::quadratic(
+        px * px + py * py + l1 * l1 + l2 * l2 - l3 * l3,
+        -2.0 * l1 * px - 2.0 * l2 * px * alpha,
+        2.0 * l1 * l2 * alpha,
+    );
+    let s1sq = Poly::quadratic(1.0, 0.0, -1.0);
+    let s2sq = Poly::quadratic(1.0, 0.0, -alpha * alpha);
+    // K - 2 l1 py S1 = S2 (2 l2 py - 2 l1 l2 S1), squared and split by powers of S1.
+    let p0 = k * k + s1sq * (4.0 * l1 * l1 * py * py)
+        - s2sq * (Poly::constant(4.0 * l2 * l2 * py * py) + s1sq * (4.0 * l1 * l1 * l2 * l2));
+    let p1 = k * (4.0 * l1 * py) - s2sq * (8.0 * l1 * l2 * l2 * py);
+    if py == 0.0 {
+        return (
+            p0,
+            (k * k).max_abs_coefficient().max(f64::MIN_POSITIVE),
+            true,
+        );
+    }
+    let a = p0 * p0;
+    let b = s1sq * p1 * p1;
+    let scale = a.max_abs_coefficient().max(b.max_abs_coefficient());
+    (a - b, scale.max(f64::MIN_POSITIVE), false)
+}

@@ -1,0 +1,244 @@
+//! Dense real polynomials of degree at most [`MAX_DEGREE`], stored inline (no allocation).
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// The largest degree a [`Poly`] can hold.
+pub const MAX_DEGREE: usize = 16;
+
+/// A real polynomial `c[0] + c[1] x + ... + c[deg] x^deg`, stored inline.
+///
+/// Arithmetic that would exceed [`MAX_DEGREE`] saturates at the top coefficient: callers in this
+/// crate never build such products (the planar polynomial has degree 8 before cancellation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Poly {
+    c: [f64; MAX_DEGREE + 1],
+    len: usize,
+}
+
+impl Poly {
+    /// The zero polynomial.
+    pub const ZERO: Poly = Poly {
+        c: [0.0; MAX_DEGREE + 1],
+        len: 0,
+    };
+
+    /// From coefficients, lowest degree first. Returns `None` for more than `MAX_DEGREE + 1`.
+    pub fn new(coefficients: &[f64]) -> Option<Poly> {
+        if coefficients.len() > MAX_DEGREE + 1 {
+            return None;
+        }
+        let mut p = Poly::ZERO;
+        p.c[..coefficients.len()].copy_from_slice(coefficients);
+        p.len = coefficients.len();
+        Some(p.trimmed())
+    }
+
+    /// A constant.
+    pub fn constant(a: f64) -> Poly {
+        let mut p = Poly::ZERO;
+        p.c[0] = a;
+        p.len = 1;
+        p.trimmed()
+    }
+
+    /// `a + b x`.
+    pub fn linear(a: f64, b: f64) -> Poly {
+        let mut p = Poly::ZERO;
+        p.c[0] = a;
+        p.c[1] = b;
+        p.len = 2;
+        p.trimmed()
+    }
+
+    /// `a + b x + c x^2`.
+    pub fn quadratic(a: f64, b: f64, c: f64) -> Poly {
+        let mut p = Poly::ZERO;
+        p.c[..3].copy_from_slice(&[a, b, c]);
+        p.len = 3;
+        p.trimmed()
+    }
+
+    /// The monic polynomial with the given roots, `prod (x - r)`.
+    pub fn from_roots(roots: &[f64]) -> Option<Poly> {
+        if roots.len() > MAX_DEGREE {
+            return None;
+        }
+        let mut p = Poly::constant(1.0);
+        for &r in roots {
+            p = p * Poly::linear(-r, 1.0);
+        }
+        Some(p)
+    }
+
+    fn trimmed(mut self) -> Poly {
+        while self.len > 0 && self.c[self.len - 1] == 0.0 {
+            self.len -= 1;
+        }
+        self
+    }
+
+    /// The coefficients, lowest degree first (empty for the zero polynomial).
+    pub fn coefficients(&self) -> &[f64] {
+        &self.c[..self.len]
+    }
+
+    /// The degree, or `None` for the zero polynomial.
+    pub fn degree(&self) -> Option<usize> {
+        self.len.checked_sub(1)
+    }
+
+    /// Whether every coefficient is zero.
+    pub fn is_zero(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Coefficient `i` (zero beyond the degree).
+    pub fn coefficient(&self, i: usize) -> f64 {
+        if i < self.len { self.c[i] } else { 0.0 }
+    }
+
+    /// Sets coefficient `i` (`i <= MAX_DEGREE`; larger `i` is ignored).
+    pub fn set_coefficient(&mut self, i: usize, v: f64) {
+        if i > MAX_DEGREE {
+            return;
+        }
+        self.c[i] = v;
+        if i >= self.len {
+            self.len = i + 1;
+        }
+        *self = self.trimmed();
+    }
+
+    /// The value at `x` (Horner).
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        let mut y = 0.0;
+        for &a in self.c[..self.len].iter().rev() {
+            y = y * x + a;
+        }
+        y
+    }
+
+    /// The value at `x` and `sum |c_i| |x|^i`, the magnitude that bounds the rounding error of
+    /// the evaluation (and of coefficients computed with relative rounding errors).
+    #[inline]
+    pub fn eval_with_magnitude(&self, x: f64) -> (f64, f64) {
+        let ax = x.abs();
+        let (mut y, mut m) = (0.0, 0.0);
+        for &a in self.c[..self.len].iter().rev() {
+            y = y * x + a;
+            m = m * ax + a.abs();
+        }
+        (y, m)
+    }
+
+    /// The value and the derivative at `x`.
+    #[inline]
+    pub fn eval_with_derivative(&self, x: f64) -> (f64, f64) {
+        let (mut y, mut d) = (0.0, 0.0);
+        for &a in self.c[..self.len].iter().rev() {
+            d = d * x + y;
+            y = y * x + a;
+        }
+        (y, d)
+    }
+
+    /// The derivative.
+    pub fn derivative(&self) -> Poly {
+        let mut p = Poly::ZERO;
+        for i in 1..self.len {
+            p.c[i - 1] = self.c[i] * i as f64;
+        }
+        p.len = self.len.saturating_sub(1);
+        p.trimmed()
+    }
+
+    /// Multiplies every coefficient by `s`.
+    pub fn scale(&self, s: f64) -> Poly {
+        let mut p = *self;
+        for a in &mut p.c[..p.len] {
+            *a *= s;
+        }
+        p.trimmed()
+    }
+
+    /// The largest coefficient magnitude.
+    pub fn max_abs_coefficient(&self) -> f64 {
+        self.c[..self.len].iter().fold(0.0, |m, a| m.max(a.abs()))
+    }
+}
+
+impl Add for Poly {
+    type Output = Poly;
+    fn add(self, o: Poly) -> Poly {
+        let mut p = Poly::ZERO;
+        p.len = self.len.max(o.len);
+        for i in 0..p.len {
+            p.c[i] = self.c[i] + o.c[i];
+        }
+        p.trimmed()
+    }
+}
+
+impl Sub for Poly {
+    type Output = Poly;
+    fn sub(self, o: Poly) -> Poly {
+        self + (-o)
+    }
+}
+
+impl Neg for Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        self.scale(-1.0)
+    }
+}
+
+impl Mul for Poly {
+    type Output = Poly;
+    fn mul(self, o: Poly) -> Poly {
+        if self.len == 0 || o.len == 0 {
+            return Poly::ZERO;
+        }
+        let mut p = Poly::ZERO;
+        p.len = (self.len + o.len - 1).min(MAX_DEGREE + 1);
+        for i in 0..self.len {
+            for j in 0..o.len {
+                let k = (i + j).min(MAX_DEGREE);
+                p.c[k] += self.c[i] * o.c[j];
+            }
+        }
+        p.trimmed()
+    }
+}
+
+impl Mul<f64> for Poly {
+    type Output = Poly;
+    fn mul(self, s: f64) -> Poly {
+        self.scale(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arithmetic() {
+        let a = Poly::quadratic(1.0, 2.0, 3.0);
+        let b = Poly::linear(-1.0, 1.0);
+        let p = a * b;
+        assert_eq!(p.coefficients(), &[-1.0, -1.0, -1.0, 3.0]);
+        assert_eq!((p - p).degree(), None);
+        assert_eq!(p.derivative().coefficients(), &[-1.0, -2.0, 9.0]);
+        let (y, d) = p.eval_with_derivative(2.0);
+        assert_eq!(y, p.eval(2.0));
+        assert_eq!(d, p.derivative().eval(2.0));
+        let r = Poly::from_roots(&[1.0, -2.0, 0.5]).unwrap();
+        for x in [1.0, -2.0, 0.5] {
+            assert!(r.eval(x).abs() < 1e-15);
+        }
+        assert!(Poly::new(&[0.0; 18]).is_none());
+        assert!(Poly::new(&[1.0, 0.0, 0.0]).unwrap().degree() == Some(0));
+    }
+}

@@ -1,0 +1,267 @@
+//! Every real root of a polynomial in an interval, with a certified count.
+//!
+//! Isolation by the derivative recursion: the real roots of `p'` (found the same way, down to
+//! degree 1) cut the interval into pieces on which `p` is monotonic, so each piece holds at most
+//! one root, and holds exactly one when `p` has strictly opposite signs at its ends. Signs are
+//! taken as certain only when `|p(x)|` exceeds a rounding bound, `tolerance * sum |c_i| |x|^i`;
+//! a critical point where `|p|` is within the bound is a multiple root, or a pair (or triple) of
+//! roots too close to separate in floating point: it is reported once, with its multiplicity (2 when
+//! `p` keeps its sign on both sides, 3 when it crosses), never as one root and never as a spurious
+//! extra. Each simple root is polished by safeguarded Newton steps inside its bracket. The work is
+//! bounded: at most `degree` levels, 100 steps per root.
+
+use crate::poly::{MAX_DEGREE, Poly};
+
+/// Relative size of evaluation error below which a polynomial's sign counts as unknown: a few
+/// hundred units in the last place of `sum |c_i| |x|^i`.
+pub const DEFAULT_TOLERANCE: f64 = 256.0 * f64::EPSILON;
+
+/// One real root.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Root {
+    /// Where.
+    pub x: f64,
+    /// 1 for a simple root (certified by a sign change); 2 or 3 for a multiple root or a cluster
+    /// closer than floating point can separate.
+    pub multiplicity: usize,
+}
+
+impl Root {
+    /// Whether the root is simple and certified by a strict sign change.
+    pub fn is_simple(&self) -> bool {
+        self.multiplicity == 1
+    }
+}
+
+/// Why roots could not be found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RootError {
+    /// The polynomial is identically zero: every point is a root.
+    #[error("the polynomial is identically zero")]
+    ZeroPolynomial,
+    /// The interval is empty or not finite.
+    #[error("the interval [{lo}, {hi}] is empty or not finite")]
+    BadInterval {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// A coefficient is NaN or infinite.
+    #[error("a coefficient is not finite")]
+    NonFinite,
+}
+
+/// Up to [`MAX_DEGREE`] roots, stored inline, in increasing order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Roots {
+    r: [Root; MAX_DEGREE],
+    len: usize,
+}
+
+impl Roots {
+    const EMPTY: Roots = Roots {
+        r: [Root {
+            x: 0.0,
+            multiplicity: 0,
+        }; MAX_DEGREE],
+        len: 0,
+    };
+
+    fn push(&mut self, root: Root) {
+        if self.len < MAX_DEGREE {
+            self.r[self.len] = root;
+            self.len += 1;
+        }
+    }
+
+    /// The roots, increasing.
+    pub fn as_slice(&self) -> &[Root] {
+        &self.r[..self.len]
+    }
+
+    /// Number of distinct roots found.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Number of roots counted with multiplicity.
+    pub fn count_with_multiplicity(&self) -> usize {
+        self.as_slice().iter().map(|r| r.multiplicity).sum()
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Sign {
+    Neg,
+    Zero,
+    Pos,
+}
+
+fn sign(p: &Poly, x: f64, tol: f64) -> Sign {
+    let (y, m) = p.eval_with_magnitude(x);
+    if y.abs() <= tol * m {
+        Sign::Zero
+    } else if y > 0.0 {
+        Sign::Pos
+    } else {
+        Sign::Neg
+    }
+}
+
+/// The root of `p` in `(a, b)` where `p(a)` and `p(b)` have strictly opposite signs and `p` is
+/// monotonic: safeguarded Newton, falling back to bisection.
+fn refine(p: &Poly, mut a: f64, mut b: f64, tol: f64) -> f64 {
+    let fa_pos = p.eval(a) > 0.0;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..100 {
+        let (y, d) = p.eval_with_derivative(x);
+        let (_, m) = p.eval_with_magnitude(x);
+        if y.abs() <= tol * m * 0.25
+            || b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
+        {
+            return x;
+        }
+        if (y > 0.0) == fa_pos {
+            a = x;
+        } else {
+            b = x;
+        }
+        let newton = x - y / d;
+        x = if d != 0.0 && newton > a && newton < b {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+    }
+    x
+}
+
+fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
+    let mut out = Roots::EMPTY;
+    match p.degree() {
+        None | Some(0) => return out,
+        Some(1) => {
+            let x = -p.coefficient(0) / p.coefficient(1);
+            if x >= lo && x <= hi {
+                out.push(Root { x, multiplicity: 1 });
+            } else {
+                // A root just outside the interval within rounding counts at the end.
+                for end in [lo, hi] {
+                    if sign(p, end, tol) == Sign::Zero {
+                        out.push(Root {
+                            x: end,
+                            multiplicity: 1,
+                        });
+                        break;
+                    }
+                }
+            }
+            return out;
+        }
+        Some(_) => {}
+    }
+    let crit = isolate(&p.derivative(), lo, hi, tol);
+    // Points: lo, the critical points strictly inside, hi.
+    let mut pts = [0.0; MAX_DEGREE + 2];
+    let mut n = 0;
+    pts[n] = lo;
+    n += 1;
+    for r in crit.as_slice() {
+        if r.x > lo && r.x < hi && r.x > pts[n - 1] {
+            pts[n] = r.x;
+            n += 1;
+        }
+    }
+    pts[n] = hi;
+    n += 1;
+    let mut signs = [Sign::Zero; MAX_DEGREE + 2];
+    for i in 0..n {
+        signs[i] = sign(p, pts[i], tol);
+    }
+    for i in 0..n {
+        if signs[i] == Sign::Zero {
+            let interior = i > 0 && i + 1 < n;
+            let multiplicity = if interior {
+                // Look past neighbouring points that are themselves (near) zero.
+                let left = (0..i).rev().map(|j| signs[j]).find(|s| *s != Sign::Zero);
+                let right = (i + 1..n).map(|j| signs[j]).find(|s| *s != Sign::Zero);
+                match (left, right) {
+                    (Some(l), Some(r)) if l != r => 3,
+                    _ => 2,
+                }
+            } else {
+                1
+            };
+            // Merge with a previous zero at (nearly) the same place.
+            let close = out.len > 0 && {
+                let last = out.r[out.len - 1];
+                (pts[i] - last.x).abs() <= 1e-12 * (1.0 + pts[i].abs())
+            };
+            if close {
+                let last = &mut out.r[out.len - 1];
+                last.multiplicity = last.multiplicity.max(multiplicity);
+            } else {
+                out.push(Root {
+                    x: pts[i],
+                    multiplicity,
+                });
+            }
+        }
+        if i + 1 < n {
+            let (a, b) = (signs[i], signs[i + 1]);
+            if (a == Sign::Neg && b == Sign::Pos) || (a == Sign::Pos && b == Sign::Neg) {
+                out.push(Root {
+                    x: refine(p, pts[i], pts[i + 1], tol),
+                    multiplicity: 1,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Every real root of `p` in `[lo, hi]`, increasing, with multiplicities (see the module docs),
+/// using [`DEFAULT_TOLERANCE`].
+///
+/// ```
+/// use freeswing_polyroot::{Poly, real_roots};
+/// // (x - 0.5)^2 (x + 0.25): a double root and a simple one.
+/// let p = Poly::from_roots(&[0.5, 0.5, -0.25]).unwrap();
+/// let roots = real_roots(&p, -1.0, 1.0).unwrap();
+/// assert_eq!(roots.len(), 2);
+/// assert_eq!(roots.count_with_multiplicity(), 3);
+/// assert!((roots.as_slice()[0].x + 0.25).abs() < 1e-15);
+/// assert_eq!(roots.as_slice()[1].multiplicity, 2);
+/// ```
+pub fn real_roots(p: &Poly, lo: f64, hi: f64) -> Result<Roots, RootError> {
+    real_roots_with_tolerance(p, lo, hi, DEFAULT_TOLERANCE)
+}
+
+/// [`real_roots`] with a chosen relative sign tolerance (use a larger one when the coefficients
+/// carry more than rounding error).
+pub fn real_roots_with_tolerance(
+    p: &Poly,
+    lo: f64,
+    hi: f64,
+    tolerance: f64,
+) -> Result<Roots, RootError> {
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        return Err(RootError::BadInterval { lo, hi });
+    }
+    if p.coefficients().iter().any(|c| !c.is_finite()) {
+        return Err(RootError::NonFinite);
+    }
+    if p.is_zero() {
+        return Err(RootError::ZeroPolynomial);
+    }
+    // Normalise to unit leading magnitude so that tolerances and steps are scale-free.
+    let q = p.scale(1.0 / p.max_abs_coefficient());
+    Ok(isolate(&q, lo, hi, tolerance))
+}
