@@ -101,48 +101,97 @@ pub fn sweep(
     };
     let mut out: Vec<SweepSolution> = Vec::new();
     let n = samples.max(16);
-    for elbow in [1.0, -1.0] {
-        let q1_at = |i: usize| -PI + 2.0 * PI * i as f64 / n as f64;
-        let mut prev: Option<(f64, f64)> = None;
-        for i in 0..=n {
-            let q1 = q1_at(i);
-            let cur = ik(&mut kin, chain, &geo, q1, p, elbow)
-                .and_then(|q| tau(&mut ws, &q))
-                .map(|t| (q1, t));
-            if let (Some((a, ta)), Some((b, tb))) = (prev, cur) {
-                if (ta < 0.0) != (tb < 0.0) || tb == 0.0 {
-                    // Bisect on q1 along this elbow branch.
-                    let (mut lo, mut hi, mut tlo) = (a, b, ta);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        let Some(tm) =
-                            ik(&mut kin, chain, &geo, mid, p, elbow).and_then(|q| tau(&mut ws, &q))
-                        else {
-                            break;
-                        };
-                        if (tm < 0.0) == (tlo < 0.0) && tm != 0.0 {
-                            lo = mid;
-                            tlo = tm;
-                        } else {
-                            hi = mid;
+    let q1_at = |i: usize| -PI + 2.0 * PI * i as f64 / n as f64;
+    // Torque along one elbow branch at q1, where the point is reachable.
+    let value = |kin: &mut Kinematics, ws: &mut GravityWorkspace, q1: f64, elbow: f64| {
+        ik(kin, chain, &geo, q1, p, elbow).and_then(|q| tau(ws, &q))
+    };
+    let reachable = |kin: &mut Kinematics, q1: f64| ik(kin, chain, &geo, q1, p, 1.0).is_some();
+    let push = |kin: &mut Kinematics,
+                ws: &mut GravityWorkspace,
+                q1: f64,
+                elbow: f64,
+                out: &mut Vec<SweepSolution>|
+     -> Result<(), ModelError> {
+        if let Some(q) = ik(kin, chain, &geo, q1, p, elbow) {
+            let dup = out.iter().any(|s| {
+                (0..3).all(|j| ((s.q[j] - q[j] + PI).rem_euclid(2.0 * PI) - PI).abs() < 1e-6)
+            });
+            if !dup {
+                ws.update(chain, &q)?;
+                let stability = ws.stability(k)?.stability;
+                out.push(SweepSolution { q, stability });
+            }
+        }
+        Ok(())
+    };
+    // Bisection for a sign change of the branch `elbow` between q1 = a and q1 = b.
+    let bisect = |kin: &mut Kinematics,
+                  ws: &mut GravityWorkspace,
+                  mut a: f64,
+                  mut b: f64,
+                  ta: f64,
+                  elbow: f64|
+     -> f64 {
+        for _ in 0..60 {
+            let mid = 0.5 * (a + b);
+            let Some(tm) = value(kin, ws, mid, elbow) else {
+                break;
+            };
+            if (tm < 0.0) == (ta < 0.0) && tm != 0.0 {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        0.5 * (a + b)
+    };
+    let mut prev: Option<(f64, [Option<f64>; 2])> = None;
+    for i in 0..=n {
+        let q1 = q1_at(i);
+        let cur = [
+            value(&mut kin, &mut ws, q1, 1.0),
+            value(&mut kin, &mut ws, q1, -1.0),
+        ];
+        if let Some((a, pv)) = prev {
+            let (da, db) = (pv[0].is_some(), cur[0].is_some());
+            if da && db {
+                for (bi, elbow) in [1.0, -1.0].into_iter().enumerate() {
+                    if let (Some(ta), Some(tb)) = (pv[bi], cur[bi]) {
+                        if (ta < 0.0) != (tb < 0.0) || tb == 0.0 {
+                            let x = bisect(&mut kin, &mut ws, a, q1, ta, elbow);
+                            push(&mut kin, &mut ws, x, elbow, &mut out)?;
                         }
                     }
-                    if let Some(q) = ik(&mut kin, chain, &geo, 0.5 * (lo + hi), p, elbow) {
-                        let dup = out.iter().any(|s| {
-                            (0..3).all(|j| {
-                                ((s.q[j] - q[j] + PI).rem_euclid(2.0 * PI) - PI).abs() < 1e-6
-                            })
-                        });
-                        if !dup {
-                            ws.update(chain, &q)?;
-                            let stability = ws.stability(k)?.stability;
-                            out.push(SweepSolution { q, stability });
+                }
+            } else if da != db {
+                // The branches meet at the end of a reachable interval: find it, and look for a
+                // zero between the last sample and the junction on either branch.
+                let (mut inside, mut outside) = if da { (a, q1) } else { (q1, a) };
+                for _ in 0..60 {
+                    let mid = 0.5 * (inside + outside);
+                    if reachable(&mut kin, mid) {
+                        inside = mid;
+                    } else {
+                        outside = mid;
+                    }
+                }
+                let junction = inside;
+                let sample = if da { a } else { q1 };
+                let sample_vals = if da { pv } else { cur };
+                if let Some(tj) = value(&mut kin, &mut ws, junction, 1.0) {
+                    for (bi, elbow) in [1.0, -1.0].into_iter().enumerate() {
+                        if let Some(ts) = sample_vals[bi] {
+                            if (ts < 0.0) != (tj < 0.0) || tj == 0.0 {
+                                let x = bisect(&mut kin, &mut ws, sample, junction, ts, elbow);
+                                push(&mut kin, &mut ws, x, elbow, &mut out)?;
+                            }
                         }
                     }
                 }
             }
-            prev = cur;
         }
+        prev = Some((q1, cur));
     }
     Ok(out)
 }

@@ -1,0 +1,305 @@
+//! The polynomial method against the brute-force sweep on random arms and points, its special
+//! cases, and the paper's Figure 4 point.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use freeswing_gravity::{GravityWorkspace, Stability};
+use freeswing_model::{Chain, DhConvention, DhLink, DhParams, JointIndex, Vec3, embedded};
+use freeswing_polyroot::sweep::sweep;
+use freeswing_polyroot::{PlanarArm, PlanarError, SolutionSet};
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) -> Chain {
+    let rows = (0..3)
+        .map(|i| {
+            DhLink::revolute(
+                DhParams {
+                    a: l[i],
+                    theta: theta[i],
+                    ..Default::default()
+                },
+                m[i],
+                Vec3::new(d[i] - l[i], 0.0, 0.0),
+            )
+        })
+        .collect();
+    Chain::from_dh(
+        "random",
+        DhConvention::Standard,
+        rows,
+        gravity,
+        Vec3::zeros(),
+    )
+    .unwrap()
+}
+
+fn counts(planar: &PlanarArm, k: JointIndex, p: [f64; 2]) -> Option<(usize, usize)> {
+    let c = planar.count(k, p).unwrap();
+    (!c.infinite).then_some((c.stable, c.all))
+}
+
+/// Every solution reported satisfies the general model: the tip at p, zero torque on k, and the
+/// general model's stability.
+fn check_against_general_model(chain: &Chain, planar: &PlanarArm, k: JointIndex, p: [f64; 2]) {
+    let SolutionSet::Finite(sols) = planar.solve(k, p).unwrap() else {
+        return;
+    };
+    let mut ws = GravityWorkspace::new(chain);
+    for s in &sols {
+        ws.update(chain, &s.q).unwrap();
+        let tip = ws.kinematics().tip();
+        assert!(
+            (tip.x - p[0]).abs() < 1e-9 && (tip.y - p[1]).abs() < 1e-9,
+            "{tip} vs {p:?}"
+        );
+        let scale = chain.total_mass() * chain.gravity().norm() * chain.reach().unwrap();
+        assert!(
+            ws.tau(k).unwrap().abs() < 1e-9 * scale,
+            "tau = {}",
+            ws.tau(k).unwrap()
+        );
+        let st = ws.stability(k).unwrap();
+        assert_eq!(
+            s.stable,
+            st.stability == Stability::Stable,
+            "{s:?} vs {st:?}"
+        );
+        assert!(
+            (s.margin - st.margin).abs() < 1e-8 * scale,
+            "{} vs {}",
+            s.margin,
+            st.margin
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(120))]
+
+    #[test]
+    fn polynomial_and_sweep_agree_on_random_arms(
+        l in proptest::array::uniform3(0.3f64..2.0),
+        m in proptest::array::uniform3(0.1f64..3.0),
+        frac in proptest::array::uniform3(0.0f64..1.0),
+        theta in proptest::array::uniform3(-PI..PI),
+        gravity_angle in prop_oneof![Just(-PI / 2.0), -PI..PI],
+        k in 1usize..=3,
+        radius in 0.0f64..1.0,
+        angle in -PI..PI,
+    ) {
+        let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
+        let g = Vec3::new(gravity_angle.cos(), gravity_angle.sin(), 0.0) * 9.81;
+        let c = chain(l, m, d, theta, g);
+        let planar = PlanarArm::from_chain(&c).unwrap();
+        let k = c.joint_number(k).unwrap();
+        let reach = l.iter().sum::<f64>();
+        let p = [radius * reach * angle.cos(), radius * reach * angle.sin()];
+        let here = counts(&planar, k, p);
+        prop_assume!(here.is_some());
+        // Skip points within 1e-5 of a multiplicity boundary (the counts nearby differ).
+        let h = 1e-5;
+        for (dx, dy) in [(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)] {
+            prop_assume!(counts(&planar, k, [p[0] + dx, p[1] + dy]) == here);
+        }
+        let (stable, all) = here.unwrap();
+        let brute = sweep(&c, k, p, 20_000).unwrap();
+        let brute_stable = brute.iter().filter(|s| s.stability == Stability::Stable).count();
+        prop_assert_eq!(all, brute.len(), "all: polynomial {} vs sweep {:?}", all, brute);
+        prop_assert_eq!(stable, brute_stable, "stable");
+        check_against_general_model(&c, &planar, k, p);
+    }
+}
+
+#[test]
+fn paper_arm_general_model_agreement_on_a_grid() {
+    let arm = embedded::load("paper-planar").unwrap();
+    let planar = PlanarArm::from_chain(&arm).unwrap();
+    for k in 1..=3 {
+        let k = arm.joint_number(k).unwrap();
+        for i in 0..15 {
+            for j in 0..15 {
+                let p = [-3.0 + 0.4 * i as f64 + 0.013, -3.0 + 0.4 * j as f64 + 0.007];
+                check_against_general_model(&arm, &planar, k, p);
+            }
+        }
+    }
+}
+
+#[test]
+fn figure_4_point_for_both_readings() {
+    // design.md: at (0.41, -1.01) the stated arm (d = 1/2) has two stable configurations with
+    // joint 2 failed; with the masses at the link ends (d = 1) it has four.
+    let k = JointIndex::new(1);
+    let stated = PlanarArm::from_chain(&embedded::load("paper-planar").unwrap()).unwrap();
+    let c = stated.count(k, [0.41, -1.01]).unwrap();
+    assert_eq!(c.stable, 2, "{c:?}");
+    let ends = chain(
+        [1.0; 3],
+        [1.0; 3],
+        [1.0; 3],
+        [0.0; 3],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let c = PlanarArm::from_chain(&ends)
+        .unwrap()
+        .count(k, [0.41, -1.01])
+        .unwrap();
+    assert_eq!(c.stable, 4, "{c:?}");
+    // Along y = -1.01 the four-solution band of the stated arm spans roughly x = 0.11..0.34.
+    let four: Vec<f64> = (0..200)
+        .map(|i| i as f64 * 0.005)
+        .filter(|&x| stated.count(k, [x, -1.01]).unwrap().stable == 4)
+        .collect();
+    assert!(!four.is_empty());
+    let (lo, hi) = (four[0], four[four.len() - 1]);
+    assert!(
+        (lo - 0.11).abs() < 0.02 && (hi - 0.34).abs() < 0.02,
+        "{lo}..{hi}"
+    );
+}
+
+#[test]
+fn py_zero_solves_the_factor_and_finds_mirror_pairs() {
+    let arm = embedded::load("paper-planar").unwrap();
+    let planar = PlanarArm::from_chain(&arm).unwrap();
+    for k in 1..=3 {
+        let k = arm.joint_number(k).unwrap();
+        for x in [0.3, 1.1, 1.7, 2.5, -0.8, -2.2] {
+            let SolutionSet::Finite(sols) = planar.solve(k, [x, 0.0]).unwrap() else {
+                panic!()
+            };
+            // Mirror symmetry about the x axis: (psi) -> (-psi).
+            for s in &sols {
+                let mirrored = sols.iter().any(|t| {
+                    (0..3).all(|i| {
+                        ((t.psi[i] + s.psi[i] + PI).rem_euclid(2.0 * PI) - PI).abs() < 1e-7
+                    })
+                });
+                assert!(mirrored, "k={k} x={x}: {s:?} has no mirror in {sols:?}");
+            }
+            // And the counts agree with nearby points off the axis (no fold at y = 0 here).
+            let c0 = planar.count(k, [x, 0.0]).unwrap();
+            let c1 = planar.count(k, [x, 1e-7]).unwrap();
+            assert_eq!(c0.all, c1.all, "k={k} x={x}");
+        }
+    }
+}
+
+#[test]
+fn zero_pseudomass_cases_have_their_own_path() {
+    // m^_3 = 0 for a joint-1 failure: link 3 massless and link 2's mass at joint 2 (d2 = 0 gives
+    // no share to joint 3).
+    let c = chain(
+        [1.0, 0.8, 0.6],
+        [1.0, 1.0, 0.0],
+        [0.5, 0.0, 0.3],
+        [0.0; 3],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let planar = PlanarArm::from_chain(&c).unwrap();
+    let k = JointIndex::new(0);
+    assert_eq!(planar.pseudomasses(k).unwrap()[2], 0.0);
+    let mut any = 0;
+    for (x, y) in [
+        (0.4, -0.9),
+        (0.9, 0.7),
+        (-0.5, -1.3),
+        (1.5, -0.2),
+        (0.1, 1.6),
+    ] {
+        let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
+            panic!()
+        };
+        any += sols.len();
+        check_against_general_model(&c, &planar, k, [x, y]);
+        let brute = sweep(&c, k, [x, y], 20_000).unwrap();
+        assert_eq!(sols.len(), brute.len(), "({x}, {y}): {sols:?} vs {brute:?}");
+    }
+    assert!(any > 0);
+    // m^_2 = 0 for a joint-1 failure: d2 m2 / l2 + (l3 - d3)/l3 m3 = 0 with d2 = 0 and d3 = l3.
+    let c = chain(
+        [1.0, 0.8, 0.6],
+        [1.0, 1.0, 1.0],
+        [0.5, 0.0, 0.6],
+        [0.0; 3],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let planar = PlanarArm::from_chain(&c).unwrap();
+    assert_eq!(planar.pseudomasses(k).unwrap()[1], 0.0);
+    let mut any = 0;
+    for (x, y) in [(0.4, -0.9), (0.9, 0.7), (-0.5, -1.3), (1.5, -0.2)] {
+        let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
+            panic!()
+        };
+        any += sols.len();
+        check_against_general_model(&c, &planar, k, [x, y]);
+        let brute = sweep(&c, k, [x, y], 20_000).unwrap();
+        assert_eq!(sols.len(), brute.len(), "({x}, {y}): {sols:?} vs {brute:?}");
+    }
+    assert!(any > 0);
+}
+
+#[test]
+fn infinitely_many_solutions_are_reported_as_such() {
+    // Zero gravity: every configuration is torque-free.
+    let zero_g = embedded::load("paper-planar")
+        .unwrap()
+        .with_gravity(Vec3::zeros())
+        .unwrap();
+    let planar = PlanarArm::from_chain(&zero_g).unwrap();
+    assert_eq!(
+        planar.solve(JointIndex::new(1), [1.0, 0.5]).unwrap(),
+        SolutionSet::Infinite
+    );
+    // Joint 3 failed with a massless link 3: its torque vanishes in every configuration.
+    let c = chain(
+        [1.0; 3],
+        [1.0, 1.0, 0.0],
+        [0.5; 3],
+        [0.0; 3],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let planar = PlanarArm::from_chain(&c).unwrap();
+    assert!(
+        planar
+            .count(JointIndex::new(2), [1.0, 0.5])
+            .unwrap()
+            .infinite
+    );
+}
+
+#[test]
+fn ineligible_arms_are_refused_with_a_reason() {
+    let spatial = embedded::load("paper-spatial").unwrap();
+    assert_eq!(
+        PlanarArm::from_chain(&spatial),
+        Err(PlanarError::NotThreeJoints(4))
+    );
+    let offset = embedded::load("paper-planar-offset").unwrap();
+    assert!(matches!(
+        PlanarArm::from_chain(&offset),
+        Err(PlanarError::ComOffLine { joint: 1, .. })
+    ));
+    let spring = embedded::load("paper-planar-spring").unwrap();
+    let planar = PlanarArm::from_chain(&spring).unwrap();
+    assert_eq!(
+        planar.solve(JointIndex::new(1), [1.0, 0.0]),
+        Err(PlanarError::Spring(2))
+    );
+    // The spring on joint 2 does not matter when joint 1 fails.
+    assert!(planar.solve(JointIndex::new(0), [1.0, 0.0]).is_ok());
+    let arm = PlanarArm::from_chain(&embedded::load("paper-planar").unwrap()).unwrap();
+    assert_eq!(
+        arm.solve(JointIndex::new(3), [1.0, 0.0]),
+        Err(PlanarError::FailedJoint(4))
+    );
+    assert!(matches!(
+        arm.solve(JointIndex::new(0), [f64::NAN, 0.0]),
+        Err(PlanarError::NonFinitePoint(..))
+    ));
+    let tilted = embedded::load("paper-planar")
+        .unwrap()
+        .with_gravity(Vec3::new(0.0, -9.0, -1.0))
+        .unwrap();
+    assert_eq!(PlanarArm::from_chain(&tilted), Err(PlanarError::NotPlanar));
+}
