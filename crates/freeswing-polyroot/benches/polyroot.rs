@@ -1,1 +1,32 @@
-fn main() {}
+//! One point of the planar zero-torque inverse kinematics (issue target: under 2 us).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use freeswing_model::{JointIndex, embedded};
+use freeswing_polyroot::{PlanarArm, Poly, real_roots};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let arm = embedded::load("paper-planar").unwrap();
+    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let k = JointIndex::new(1);
+    c.bench_function("planar_count_one_point_joint2", |b| {
+        b.iter(|| black_box(planar.count(k, black_box([0.41, -1.01])).unwrap()))
+    });
+    c.bench_function("planar_count_one_point_joint1", |b| {
+        b.iter(|| black_box(planar.count(JointIndex::new(0), black_box([0.8, -1.3])).unwrap()))
+    });
+    c.bench_function("planar_count_unreachable_point", |b| {
+        b.iter(|| black_box(planar.count(k, black_box([2.9, 1.5])).unwrap()))
+    });
+    c.bench_function("planar_solve_one_point_joint2", |b| {
+        b.iter(|| black_box(planar.solve(k, black_box([0.41, -1.01])).unwrap()))
+    });
+    let p = Poly::from_roots(&[-0.9, -0.3, 0.1, 0.5, 0.8, 1.7]).unwrap();
+    c.bench_function("real_roots_degree6", |b| {
+        b.iter(|| black_box(real_roots(black_box(&p), -1.0, 1.0).unwrap().len()))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -429,13 +429,20 @@ impl PlanarArm {
 
     /// Solves; `false` for infinitely many solutions.
     fn solve_into(&self, pr: &Problem, found: &mut Found) -> bool {
+        // Out of reach: no configuration at all (the annulus of the three links).
+        let l = pr.l;
+        let r = pr.px.hypot(pr.py);
+        let max_reach = l[0] + l[1] + l[2];
+        let min_reach = (l[0] - l[1] - l[2]).max(l[1] - l[0] - l[2]).max(l[2] - l[0] - l[1]).max(0.0);
+        if r > max_reach * (1.0 + 1e-12) || r < min_reach * (1.0 - 1e-12) {
+            return true;
+        }
         if self.gravity == 0.0 {
             return false;
         }
         let scale_m = pr.mass_scale();
         let tiny = 1e-12 * scale_m;
         let (m1, m2, m3) = (pr.mh[0], pr.mh[1], pr.mh[2]);
-        let l = pr.l;
         if m2.abs() <= tiny {
             // m^_2 = 0: eq. 4 gives c1 directly (the first and third rows combined).
             if m1.abs() <= tiny {

@@ -143,6 +143,19 @@ impl Poly {
         (y, d)
     }
 
+    /// The value, the derivative and `sum |c_i| |x|^i` at `x`, in one pass.
+    #[inline]
+    pub fn eval_all(&self, x: f64) -> (f64, f64, f64) {
+        let ax = x.abs();
+        let (mut y, mut d, mut m) = (0.0, 0.0, 0.0);
+        for &a in self.c[..self.len].iter().rev() {
+            d = d * x + y;
+            y = y * x + a;
+            m = m * ax + a.abs();
+        }
+        (y, d, m)
+    }
+
     /// The derivative.
     pub fn derivative(&self) -> Poly {
         let mut p = Poly::ZERO;

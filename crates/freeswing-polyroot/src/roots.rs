@@ -104,28 +104,30 @@ enum Sign {
     Pos,
 }
 
-fn sign(p: &Poly, x: f64, tol: f64) -> Sign {
+fn sign(p: &Poly, x: f64, tol: f64) -> (Sign, f64) {
     let (y, m) = p.eval_with_magnitude(x);
-    if y.abs() <= tol * m {
+    let s = if y.abs() <= tol * m {
         Sign::Zero
     } else if y > 0.0 {
         Sign::Pos
     } else {
         Sign::Neg
-    }
+    };
+    (s, y)
 }
 
-/// The root of `p` in `(a, b)` where `p(a)` and `p(b)` have strictly opposite signs and `p` is
-/// monotonic: safeguarded Newton, falling back to bisection.
-fn refine(p: &Poly, mut a: f64, mut b: f64, tol: f64) -> f64 {
-    let fa_pos = p.eval(a) > 0.0;
-    let mut x = 0.5 * (a + b);
+/// The root of `p` in `(a, b)` where `p(a) = fa` and `p(b) = fb` have strictly opposite signs and
+/// `p` is monotonic: Newton steps from the secant point, kept inside the shrinking bracket, falling
+/// back to bisection.
+fn refine(p: &Poly, mut a: f64, mut b: f64, fa: f64, fb: f64, tol: f64, rel_step: f64) -> f64 {
+    let fa_pos = fa > 0.0;
+    let mut x = a - fa * (b - a) / (fb - fa);
+    if !(x > a && x < b) {
+        x = 0.5 * (a + b);
+    }
     for _ in 0..100 {
-        let (y, d) = p.eval_with_derivative(x);
-        let (_, m) = p.eval_with_magnitude(x);
-        if y.abs() <= tol * m * 0.25
-            || b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
-        {
+        let (y, d, m) = p.eval_all(x);
+        if y.abs() <= tol * m * 0.25 {
             return x;
         }
         if (y > 0.0) == fa_pos {
@@ -133,17 +135,26 @@ fn refine(p: &Poly, mut a: f64, mut b: f64, tol: f64) -> f64 {
         } else {
             b = x;
         }
-        let newton = x - y / d;
-        x = if d != 0.0 && newton > a && newton < b {
-            newton
+        let step = y / d;
+        let newton = x - step;
+        if d != 0.0 && newton > a && newton < b {
+            if step.abs() <= rel_step * x.abs().max(1e-3) {
+                return newton;
+            }
+            x = newton;
         } else {
-            0.5 * (a + b)
-        };
+            x = 0.5 * (a + b);
+        }
+        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE) {
+            return x;
+        }
     }
     x
 }
 
-fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
+/// `rel_step`: the relative Newton step at which a root counts as converged. Critical points (the
+/// roots of derivatives) need less: an error `e` in one changes `p` there only by `O(e^2)`.
+fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
     let mut out = Roots::EMPTY;
     match p.degree() {
         None | Some(0) => return out,
@@ -154,7 +165,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
             } else {
                 // A root just outside the interval within rounding counts at the end.
                 for end in [lo, hi] {
-                    if sign(p, end, tol) == Sign::Zero {
+                    if sign(p, end, tol).0 == Sign::Zero {
                         out.push(Root {
                             x: end,
                             multiplicity: 1,
@@ -167,7 +178,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
         }
         Some(_) => {}
     }
-    let crit = isolate(&p.derivative(), lo, hi, tol);
+    let crit = isolate(&p.derivative(), lo, hi, tol, 1e-9);
     // Points: lo, the critical points strictly inside, hi.
     let mut pts = [0.0; MAX_DEGREE + 2];
     let mut n = 0;
@@ -182,8 +193,9 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
     pts[n] = hi;
     n += 1;
     let mut signs = [Sign::Zero; MAX_DEGREE + 2];
+    let mut vals = [0.0; MAX_DEGREE + 2];
     for i in 0..n {
-        signs[i] = sign(p, pts[i], tol);
+        (signs[i], vals[i]) = sign(p, pts[i], tol);
     }
     for i in 0..n {
         if signs[i] == Sign::Zero {
@@ -218,7 +230,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64) -> Roots {
             let (a, b) = (signs[i], signs[i + 1]);
             if (a == Sign::Neg && b == Sign::Pos) || (a == Sign::Pos && b == Sign::Neg) {
                 out.push(Root {
-                    x: refine(p, pts[i], pts[i + 1], tol),
+                    x: refine(p, pts[i], pts[i + 1], vals[i], vals[i + 1], tol, rel_step),
                     multiplicity: 1,
                 });
             }
@@ -263,5 +275,5 @@ pub fn real_roots_with_tolerance(
     }
     // Normalise to unit leading magnitude so that tolerances and steps are scale-free.
     let q = p.scale(1.0 / p.max_abs_coefficient());
-    Ok(isolate(&q, lo, hi, tolerance))
+    Ok(isolate(&q, lo, hi, tolerance, 2.0 * f64::EPSILON))
 }
