@@ -14,7 +14,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(planar.count(k, black_box([0.41, -1.01])).unwrap()))
     });
     c.bench_function("planar_count_one_point_joint1", |b| {
-        b.iter(|| black_box(planar.count(JointIndex::new(0), black_box([0.8, -1.3])).unwrap()))
+        b.iter(|| {
+            black_box(
+                planar
+                    .count(JointIndex::new(0), black_box([0.8, -1.3]))
+                    .unwrap(),
+            )
+        })
     });
     c.bench_function("planar_count_unreachable_point", |b| {
         b.iter(|| black_box(planar.count(k, black_box([2.9, 1.5])).unwrap()))

@@ -433,7 +433,10 @@ impl PlanarArm {
         let l = pr.l;
         let r = pr.px.hypot(pr.py);
         let max_reach = l[0] + l[1] + l[2];
-        let min_reach = (l[0] - l[1] - l[2]).max(l[1] - l[0] - l[2]).max(l[2] - l[0] - l[1]).max(0.0);
+        let min_reach = (l[0] - l[1] - l[2])
+            .max(l[1] - l[0] - l[2])
+            .max(l[2] - l[0] - l[1])
+            .max(0.0);
         if r > max_reach * (1.0 + 1e-12) || r < min_reach * (1.0 - 1e-12) {
             return true;
         }

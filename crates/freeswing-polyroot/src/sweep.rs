@@ -157,11 +157,11 @@ pub fn sweep(
             let (da, db) = (pv[0].is_some(), cur[0].is_some());
             if da && db {
                 for (bi, elbow) in [1.0, -1.0].into_iter().enumerate() {
-                    if let (Some(ta), Some(tb)) = (pv[bi], cur[bi]) {
-                        if (ta < 0.0) != (tb < 0.0) || tb == 0.0 {
-                            let x = bisect(&mut kin, &mut ws, a, q1, ta, elbow);
-                            push(&mut kin, &mut ws, x, elbow, &mut out)?;
-                        }
+                    if let (Some(ta), Some(tb)) = (pv[bi], cur[bi])
+                        && ((ta < 0.0) != (tb < 0.0) || tb == 0.0)
+                    {
+                        let x = bisect(&mut kin, &mut ws, a, q1, ta, elbow);
+                        push(&mut kin, &mut ws, x, elbow, &mut out)?;
                     }
                 }
             } else if da != db {
@@ -181,11 +181,11 @@ pub fn sweep(
                 let sample_vals = if da { pv } else { cur };
                 if let Some(tj) = value(&mut kin, &mut ws, junction, 1.0) {
                     for (bi, elbow) in [1.0, -1.0].into_iter().enumerate() {
-                        if let Some(ts) = sample_vals[bi] {
-                            if (ts < 0.0) != (tj < 0.0) || tj == 0.0 {
-                                let x = bisect(&mut kin, &mut ws, sample, junction, ts, elbow);
-                                push(&mut kin, &mut ws, x, elbow, &mut out)?;
-                            }
+                        if let Some(ts) = sample_vals[bi]
+                            && ((ts < 0.0) != (tj < 0.0) || tj == 0.0)
+                        {
+                            let x = bisect(&mut kin, &mut ws, sample, junction, ts, elbow);
+                            push(&mut kin, &mut ws, x, elbow, &mut out)?;
                         }
                     }
                 }

@@ -22,6 +22,12 @@ pub(crate) enum Command {
     /// Gravity torques at a configuration, their gradient, and for a failed joint the Hessian of
     /// its torque, the stability, and the boundary specifier with its gradient.
     Torque(TorqueArgs),
+    /// Every zero-torque configuration reaching a point, with its stability.
+    Solve(SolveArgs),
+    /// The map of solution counts over a grid (the paper's Figures 2 and 3).
+    Map(MapArgs),
+    /// Draw arm poses (the paper's Figure 4).
+    Draw(DrawArgs),
 }
 
 /// The arm to work on.
@@ -99,4 +105,73 @@ fn parse_values(s: &str) -> Result<Values, String> {
         })
         .collect::<Result<Vec<_>, _>>()
         .map(Values)
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SolveArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: usize,
+    /// The tip point, x,y (planar arms) in metres.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) at: Values,
+    /// Print machine-readable JSON on stdout.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// Which counts a map picture shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum CountKind {
+    /// Stable solutions (the post-failure workspace, as in the paper's figures).
+    Stable,
+    /// All zero-torque solutions, stable or not.
+    All,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct MapArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: usize,
+    /// Cells per side.
+    #[arg(long, value_name = "N", default_value_t = 160)]
+    pub(crate) grid: usize,
+    /// The mapped rectangle, xmin,xmax,ymin,ymax in metres (default: the square holding the reach).
+    #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) extent: Option<Values>,
+    /// Write the map as a picture (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<std::path::PathBuf>,
+    /// Which counts the picture shows.
+    #[arg(long, value_enum, default_value_t = CountKind::Stable)]
+    pub(crate) counts: CountKind,
+    /// Write the counts as JSON to FILE ("-" for stdout).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<std::path::PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct DrawArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// A pose to draw, joint values comma-separated; repeat for several poses.
+    #[arg(long = "q", value_name = "V1,V2,...", allow_hyphen_values = true, value_parser = parse_values, required = true)]
+    pub(crate) q: Vec<Values>,
+    /// Mark this joint as the failed one.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: Option<usize>,
+    /// Mark a target point x,y.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) at: Option<Values>,
+    /// The picture to write (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: std::path::PathBuf,
 }

@@ -18,6 +18,15 @@ pub(crate) enum CliError {
     Urdf(#[from] UrdfError),
     #[error("{0}")]
     Usage(String),
+    #[error("{0}")]
+    Planar(#[from] freeswing_polyroot::PlanarError),
+    #[error("{0}")]
+    Grid(#[from] freeswing_regions::GridError),
+    #[error("cannot write {path}: {source}")]
+    WriteFile {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("no arm file or embedded arm called {name:?}; the embedded arms are {known}")]
     UnknownArm { name: String, known: String },
     #[error("{0}")]
@@ -40,8 +49,10 @@ impl CliError {
             | CliError::Boundary(_)
             | CliError::Urdf(_)
             | CliError::Usage(_)
+            | CliError::Planar(_)
+            | CliError::Grid(_)
             | CliError::UnknownArm { .. } => EXIT_BAD_INPUT,
-            CliError::Output(_) => EXIT_FAILURE,
+            CliError::Output(_) | CliError::WriteFile { .. } => EXIT_FAILURE,
         }
     }
 }

@@ -9,5 +9,9 @@
 //! assert_eq!(arm.dof(), 3);
 //! ```
 
+pub mod picture;
+
 pub use freeswing_gravity as gravity;
 pub use freeswing_model as model;
+pub use freeswing_polyroot as polyroot;
+pub use freeswing_regions as regions;

@@ -1,6 +1,9 @@
 //! One module per subcommand.
 
+mod draw;
 mod info;
+mod map;
+mod solve;
 mod torque;
 
 use crate::cli::{Cli, Command};
@@ -10,5 +13,8 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Torque(a) => torque::run(&a),
+        Command::Solve(a) => solve::run(&a),
+        Command::Map(a) => map::run(&a),
+        Command::Draw(a) => draw::run(&a),
     }
 }

@@ -1,0 +1,42 @@
+//! Solution-count maps of the paper's arm (targets: 160 x 160 under 30 ms, 1000 x 1000 under 2 s).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use freeswing_model::embedded;
+use freeswing_polyroot::PlanarArm;
+use freeswing_regions::{Grid, solution_map};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let arm = embedded::load("paper-planar").unwrap();
+    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let k = arm.joint_number(2).unwrap();
+    let g160 = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
+    c.bench_function("map_160_joint2", |b| {
+        b.iter(|| {
+            black_box(
+                solution_map(&planar, k, g160, &|_| {})
+                    .unwrap()
+                    .stable
+                    .len(),
+            )
+        })
+    });
+    let mut group = c.benchmark_group("large");
+    group.sample_size(10);
+    let g1000 = Grid::around_reach(1000, arm.reach().unwrap()).unwrap();
+    group.bench_function("map_1000_joint2", |b| {
+        b.iter(|| {
+            black_box(
+                solution_map(&planar, k, g1000, &|_| {})
+                    .unwrap()
+                    .stable
+                    .len(),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

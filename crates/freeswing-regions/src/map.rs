@@ -1,0 +1,96 @@
+//! Solution-count maps: the numbers of stable and of all zero-torque configurations at every cell
+//! centre of a grid, by the polynomial method (the paper's Figures 2 and 3).
+
+use crate::grid::Grid;
+use freeswing_model::JointIndex;
+use freeswing_polyroot::{PlanarArm, PlanarError};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Counts at every cell of a grid, rows bottom to top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolutionMap {
+    /// The grid.
+    pub grid: Grid,
+    /// The failed joint.
+    pub failed_joint: JointIndex,
+    /// Stable solutions per cell, `stable[row][column]`.
+    pub stable: Vec<Vec<u8>>,
+    /// All solutions per cell.
+    pub all: Vec<Vec<u8>>,
+    /// Cells with infinitely many solutions.
+    pub infinite: Vec<(usize, usize)>,
+}
+
+impl SolutionMap {
+    /// How many cells hold each stable count: `histogram[c]` cells have `c` stable solutions.
+    pub fn stable_histogram(&self) -> Vec<usize> {
+        histogram(&self.stable)
+    }
+    /// How many cells hold each count of all solutions.
+    pub fn all_histogram(&self) -> Vec<usize> {
+        histogram(&self.all)
+    }
+}
+
+fn histogram(rows: &[Vec<u8>]) -> Vec<usize> {
+    let mut h = Vec::new();
+    for &c in rows.iter().flatten() {
+        let c = c as usize;
+        if h.len() <= c {
+            h.resize(c + 1, 0);
+        }
+        h[c] += 1;
+    }
+    h
+}
+
+/// One row of a map: stable counts, all counts, columns with infinitely many solutions.
+type Row = (Vec<u8>, Vec<u8>, Vec<usize>);
+
+/// The solution-count map of `arm` with joint `k` failed over `grid`, rows in parallel (rayon).
+/// Deterministic: each cell is computed on its own. `progress` is called with the number of rows
+/// done so far, from the worker threads.
+pub fn solution_map(
+    arm: &PlanarArm,
+    k: JointIndex,
+    grid: Grid,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SolutionMap, PlanarError> {
+    // Validate the joint and the arm once (spring on the failed joint, joint number).
+    arm.count(k, [grid.x(0), grid.y(0)])?;
+    let done = AtomicUsize::new(0);
+    let rows: Vec<Result<Row, PlanarError>> = (0..grid.n())
+        .into_par_iter()
+        .map(|j| {
+            let y = grid.y(j);
+            let mut stable = Vec::with_capacity(grid.n());
+            let mut all = Vec::with_capacity(grid.n());
+            let mut inf = Vec::new();
+            for i in 0..grid.n() {
+                let c = arm.count(k, [grid.x(i), y])?;
+                if c.infinite {
+                    inf.push(i);
+                }
+                stable.push(u8::try_from(c.stable).unwrap_or(u8::MAX));
+                all.push(u8::try_from(c.all).unwrap_or(u8::MAX));
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            Ok((stable, all, inf))
+        })
+        .collect();
+    let mut map = SolutionMap {
+        grid,
+        failed_joint: k,
+        stable: Vec::with_capacity(grid.n()),
+        all: Vec::with_capacity(grid.n()),
+        infinite: Vec::new(),
+    };
+    for (j, r) in rows.into_iter().enumerate() {
+        let (s, a, inf) = r?;
+        map.stable.push(s);
+        map.all.push(a);
+        map.infinite.extend(inf.into_iter().map(|i| (i, j)));
+    }
+    Ok(map)
+}

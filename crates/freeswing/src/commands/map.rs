@@ -1,0 +1,155 @@
+//! `freeswing map ARM --failed-joint K`: solution counts over a grid, as a picture and JSON.
+
+use crate::arm;
+use crate::cli::{CountKind, MapArgs};
+use crate::error::CliError;
+use crate::output::{print_json, print_text};
+use crate::progress::Progress;
+use freeswing::picture::plots::map_scene;
+use freeswing_polyroot::PlanarArm;
+use freeswing_regions::{Grid, SolutionMap, solution_map};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct GridOut {
+    n: usize,
+    extent: [f64; 4],
+    cells: &'static str,
+}
+
+#[derive(Serialize)]
+struct MapOut<'a> {
+    arm: &'a str,
+    failed_joint: usize,
+    method: &'static str,
+    grid: GridOut,
+    /// Rows bottom first.
+    stable_counts: &'a [Vec<u8>],
+    all_counts: &'a [Vec<u8>],
+    infinite_cells: &'a [(usize, usize)],
+    stable_histogram: Vec<usize>,
+    all_histogram: Vec<usize>,
+    seconds: f64,
+}
+
+fn summary(map: &SolutionMap, name: &str, seconds: f64) -> String {
+    let mut s = String::new();
+    let g = map.grid;
+    let e = g.extent();
+    let _ = writeln!(
+        s,
+        "{name}: joint {} failed, {} x {} cells over [{}, {}] x [{}, {}] m, {:.3} s",
+        map.failed_joint.number(),
+        g.n(),
+        g.n(),
+        e[0],
+        e[1],
+        e[2],
+        e[3],
+        seconds
+    );
+    let cells = (g.n() * g.n()) as f64;
+    for (label, h) in [
+        ("stable", map.stable_histogram()),
+        ("all", map.all_histogram()),
+    ] {
+        let parts: Vec<String> = h
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| **n > 0)
+            .map(|(c, n)| format!("{c}: {n} ({:.1}%)", 100.0 * *n as f64 / cells))
+            .collect();
+        let _ = writeln!(s, "  {label:>6} counts  {}", parts.join(", "));
+    }
+    if !map.infinite.is_empty() {
+        let _ = writeln!(
+            s,
+            "  {} cells with infinitely many solutions",
+            map.infinite.len()
+        );
+    }
+    s
+}
+
+pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
+    let arm = arm::load(&args.arm)?;
+    let chain = &arm.chain;
+    let k = chain.joint_number(args.failed_joint)?;
+    let planar = PlanarArm::from_chain(chain).map_err(|e| {
+        CliError::Usage(format!(
+            "{e}. Maps use the polynomial method, which takes planar three-link arms"
+        ))
+    })?;
+    let grid = match &args.extent {
+        Some(v) => match v.0.as_slice() {
+            [a, b, c, d] => Grid::new(args.grid, [*a, *b, *c, *d])?,
+            other => {
+                return Err(CliError::Usage(format!(
+                    "--extent takes xmin,xmax,ymin,ymax; got {} numbers",
+                    other.len()
+                )));
+            }
+        },
+        None => {
+            let base = planar.base;
+            let r = chain.reach().unwrap_or(1.0) * 1.02;
+            Grid::new(
+                args.grid,
+                [base[0] - r, base[0] + r, base[1] - r, base[1] + r],
+            )?
+        }
+    };
+    let progress = Progress::new("map", grid.n(), args.quiet || grid.n() < 300);
+    let start = Instant::now();
+    let map = solution_map(&planar, k, grid, &|done| progress.set(done))?;
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.out {
+        let title = format!(
+            "{}: {} solutions, joint {} failed",
+            chain.name(),
+            if args.counts == CountKind::Stable {
+                "stable"
+            } else {
+                "all"
+            },
+            k.number()
+        );
+        map_scene(&map, args.counts == CountKind::Stable, &title)
+            .write(path)
+            .map_err(|source| CliError::WriteFile {
+                path: path.display().to_string(),
+                source,
+            })?;
+    }
+    let json = MapOut {
+        arm: chain.name(),
+        failed_joint: k.number(),
+        method: "polyroot",
+        grid: GridOut {
+            n: grid.n(),
+            extent: grid.extent(),
+            cells: "centers",
+        },
+        stable_counts: &map.stable,
+        all_counts: &map.all,
+        infinite_cells: &map.infinite,
+        stable_histogram: map.stable_histogram(),
+        all_histogram: map.all_histogram(),
+        seconds,
+    };
+    match &args.json {
+        Some(p) if p.as_os_str() == "-" => return print_json(&json),
+        Some(p) => {
+            let text = serde_json::to_string(&json).map_err(std::io::Error::from)?;
+            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
+                path: p.display().to_string(),
+                source,
+            })?;
+        }
+        None => {}
+    }
+    print_text(&summary(&map, chain.name(), seconds))
+}

@@ -1,0 +1,253 @@
+//! Pictures: one scene description drawn as SVG (vector) or PNG (raster, with a built-in pixel
+//! font), so every figure exists in both forms from the same drawing code.
+
+mod font;
+pub mod plots;
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+/// An RGB colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+impl Rgb {
+    /// White.
+    pub const WHITE: Rgb = Rgb(255, 255, 255);
+    /// Black.
+    pub const BLACK: Rgb = Rgb(0, 0, 0);
+    fn hex(self) -> String {
+        format!("#{:02x}{:02x}{:02x}", self.0, self.1, self.2)
+    }
+}
+
+/// Where a text sits relative to its point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Anchor {
+    /// Left edge at the point.
+    Start,
+    /// Centred on the point.
+    Middle,
+    /// Right edge at the point.
+    End,
+}
+
+/// One thing drawn, in pixel coordinates (y down).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    /// A filled rectangle `x, y, width, height`.
+    Rect(f64, f64, f64, f64, Rgb),
+    /// A polyline with a stroke width.
+    Line(Vec<(f64, f64)>, Rgb, f64),
+    /// A disk: centre, radius, fill, optional outline.
+    Disk((f64, f64), f64, Rgb, Option<Rgb>),
+    /// A text: position (baseline-centre vertically), size in pixels, colour, anchor.
+    Text((f64, f64), String, f64, Rgb, Anchor),
+}
+
+/// A picture: a size and what is drawn, back to front.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scene {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Items, drawn in order.
+    pub items: Vec<Item>,
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+impl Scene {
+    /// An empty white scene.
+    pub fn new(width: u32, height: u32) -> Scene {
+        Scene {
+            width,
+            height,
+            items: vec![Item::Rect(
+                0.0,
+                0.0,
+                width as f64,
+                height as f64,
+                Rgb::WHITE,
+            )],
+        }
+    }
+
+    /// The scene as an SVG document.
+    pub fn to_svg(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif">"#,
+            w = self.width,
+            h = self.height
+        );
+        for item in &self.items {
+            let _ = match item {
+                Item::Rect(x, y, w, h, c) => writeln!(
+                    s,
+                    r#"<rect x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" fill="{}" shape-rendering="crispEdges"/>"#,
+                    c.hex()
+                ),
+                Item::Line(pts, c, w) => {
+                    let p: Vec<String> =
+                        pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
+                    writeln!(
+                        s,
+                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{w:.2}" stroke-linejoin="round" stroke-linecap="round"/>"#,
+                        p.join(" "),
+                        c.hex()
+                    )
+                }
+                Item::Disk((x, y), r, f, o) => writeln!(
+                    s,
+                    r#"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="{}"{}/>"#,
+                    f.hex(),
+                    o.map(|o| format!(r#" stroke="{}" stroke-width="1.5""#, o.hex()))
+                        .unwrap_or_default()
+                ),
+                Item::Text((x, y), t, size, c, a) => writeln!(
+                    s,
+                    r#"<text x="{x:.2}" y="{:.2}" font-size="{size:.1}" fill="{}" text-anchor="{}">{}</text>"#,
+                    y + size * 0.35,
+                    c.hex(),
+                    match a {
+                        Anchor::Start => "start",
+                        Anchor::Middle => "middle",
+                        Anchor::End => "end",
+                    },
+                    esc(t)
+                ),
+            };
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The scene rasterised as RGB pixels, row-major, top row first.
+    pub fn to_rgb(&self) -> Vec<u8> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut px = vec![255u8; w * h * 3];
+        let mut put = |x: i64, y: i64, c: Rgb| {
+            if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
+                let i = (y as usize * w + x as usize) * 3;
+                px[i..i + 3].copy_from_slice(&[c.0, c.1, c.2]);
+            }
+        };
+        let disk = |put: &mut dyn FnMut(i64, i64, Rgb), cx: f64, cy: f64, r: f64, c: Rgb| {
+            let r = r.max(0.5);
+            for y in (cy - r).floor() as i64..=(cy + r).ceil() as i64 {
+                for x in (cx - r).floor() as i64..=(cx + r).ceil() as i64 {
+                    let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
+                    if dx * dx + dy * dy <= r * r {
+                        put(x, y, c);
+                    }
+                }
+            }
+        };
+        for item in &self.items {
+            match item {
+                Item::Rect(x, y, rw, rh, c) => {
+                    for yy in y.round() as i64..(y + rh).round() as i64 {
+                        for xx in x.round() as i64..(x + rw).round() as i64 {
+                            put(xx, yy, *c);
+                        }
+                    }
+                }
+                Item::Line(pts, c, width) => {
+                    for seg in pts.windows(2) {
+                        let ((x0, y0), (x1, y1)) = (seg[0], seg[1]);
+                        let len = (x1 - x0).hypot(y1 - y0);
+                        let steps = (len * 2.0).ceil().max(1.0) as usize;
+                        for s in 0..=steps {
+                            let t = s as f64 / steps as f64;
+                            disk(
+                                &mut put,
+                                x0 + t * (x1 - x0),
+                                y0 + t * (y1 - y0),
+                                width / 2.0,
+                                *c,
+                            );
+                        }
+                    }
+                }
+                Item::Disk((x, y), r, f, o) => {
+                    if let Some(o) = o {
+                        disk(&mut put, *x, *y, r + 1.0, *o);
+                    }
+                    disk(&mut put, *x, *y, *r, *f);
+                }
+                Item::Text((x, y), t, size, c, a) => {
+                    let scale = (size / 8.0).round().max(1.0) as i64;
+                    let advance = 6 * scale;
+                    let total = advance * t.chars().count() as i64;
+                    let x0 = match a {
+                        Anchor::Start => x.round() as i64,
+                        Anchor::Middle => x.round() as i64 - total / 2,
+                        Anchor::End => x.round() as i64 - total,
+                    };
+                    let y0 = y.round() as i64 - (7 * scale) / 2;
+                    for (n, ch) in t.chars().enumerate() {
+                        let g = font::glyph(ch);
+                        for (row, bits) in g.iter().enumerate() {
+                            for col in 0..5 {
+                                if bits & (1 << (4 - col)) != 0 {
+                                    for sy in 0..scale {
+                                        for sx in 0..scale {
+                                            put(
+                                                x0 + n as i64 * advance + col * scale + sx,
+                                                y0 + row as i64 * scale + sy,
+                                                *c,
+                                            );
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        px
+    }
+
+    /// The scene as PNG bytes.
+    pub fn to_png(&self) -> Result<Vec<u8>, std::io::Error> {
+        let mut out = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut out, self.width, self.height);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut w = enc.write_header().map_err(std::io::Error::other)?;
+            w.write_image_data(&self.to_rgb())
+                .map_err(std::io::Error::other)?;
+        }
+        Ok(out)
+    }
+
+    /// Writes the scene to `path`: SVG for `.svg`, PNG for `.png`; any other ending is refused.
+    pub fn write(&self, path: &Path) -> Result<(), std::io::Error> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let bytes = match ext.as_deref() {
+            Some("svg") => self.to_svg().into_bytes(),
+            Some("png") => self.to_png()?,
+            _ => {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!("{}: pictures are written as .svg or .png", path.display()),
+                ));
+            }
+        };
+        let mut f = std::fs::File::create(path)?;
+        f.write_all(&bytes)?;
+        Ok(())
+    }
+}
