@@ -6,6 +6,12 @@ use crate::error::CliError;
 use freeswing::picture::plots::arms_scene;
 
 pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
+    if !freeswing::picture::Scene::supported(&args.out) {
+        return Err(CliError::Usage(format!(
+            "{}: pictures are written as .svg or .png",
+            args.out.display()
+        )));
+    }
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failed = args

@@ -101,6 +101,14 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             )?
         }
     };
+    if let Some(path) = &args.out
+        && !freeswing::picture::Scene::supported(path)
+    {
+        return Err(CliError::Usage(format!(
+            "{}: pictures are written as .svg or .png",
+            path.display()
+        )));
+    }
     let progress = Progress::new("map", grid.n(), args.quiet || grid.n() < 300);
     let start = Instant::now();
     let map = solution_map(&planar, k, grid, &|done| progress.set(done))?;

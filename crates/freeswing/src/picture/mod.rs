@@ -231,6 +231,14 @@ impl Scene {
         Ok(out)
     }
 
+    /// Whether `path` ends in a picture format the scenes are written as (`.svg`, `.png`).
+    pub fn supported(path: &Path) -> bool {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        matches!(ext.as_deref(), Some("svg" | "png"))
+    }
+
     /// Writes the scene to `path`: SVG for `.svg`, PNG for `.png`; any other ending is refused.
     pub fn write(&self, path: &Path) -> Result<(), std::io::Error> {
         let ext = path
