@@ -20,4 +20,7 @@ pub mod sweep;
 
 pub use planar::{Counts, PlanarArm, PlanarError, PlanarSolution, SolutionSet};
 pub use poly::{MAX_DEGREE, Poly};
-pub use roots::{DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_tolerance};
+pub use roots::{
+    DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
+    real_roots_with_tolerance,
+};

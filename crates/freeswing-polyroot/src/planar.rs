@@ -20,7 +20,7 @@
 //! away from the origin are read from the general chain.
 
 use crate::poly::Poly;
-use crate::roots::{DEFAULT_TOLERANCE, real_roots_with_tolerance};
+use crate::roots::real_roots_with_bound;
 use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Limits};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -238,6 +238,30 @@ impl Problem {
         best
     }
 
+    /// `|det J| / (|J_1| |J_2| |J_3|)` for the Jacobian of eq. 4 in the absolute angles (rows
+    /// normalised): zero exactly at a fold of the zero-torque set.
+    fn singularity(&self, psi: &[f64; 3]) -> f64 {
+        let l = &self.l;
+        let (s, c) = sc(psi);
+        let j = Matrix3::new(
+            -l[0] * s[0],
+            -l[1] * s[1],
+            -l[2] * s[2],
+            l[0] * c[0],
+            l[1] * c[1],
+            l[2] * c[2],
+            -self.big_m[0] * l[0] * s[0],
+            -self.big_m[1] * l[1] * s[1],
+            -self.big_m[2] * l[2] * s[2],
+        );
+        let norms: f64 = (0..3).map(|r| j.row(r).norm()).product();
+        if norms == 0.0 {
+            0.0
+        } else {
+            (j.determinant() / norms).abs()
+        }
+    }
+
     /// Eq. 5's left side (negative when stable).
     fn y_moment(&self, psi: &[f64; 3]) -> f64 {
         let (s, _) = sc(psi);
@@ -380,7 +404,7 @@ impl PlanarArm {
     /// are not formed).
     pub fn polynomial(&self, k: JointIndex, p: [f64; 2]) -> Result<Poly, PlanarError> {
         let pr = self.problem(k, p)?;
-        Ok(eq15(&pr).0)
+        Ok(eq15(&pr).0.p)
     }
 
     /// Every zero-torque configuration reaching `p` (base frame) with joint `k` failed.
@@ -464,17 +488,20 @@ impl PlanarArm {
             }
             return true;
         }
-        let (poly, component_scale, factor) = if m3.abs() <= tiny {
+        let (tracked, factor) = if m3.abs() <= tiny {
             circle_polynomial(pr)
         } else {
             eq15(pr)
         };
-        let poly_scale = poly.max_abs_coefficient();
-        if poly_scale <= 1e-11 * component_scale {
+        // Identically zero (to within its construction's rounding): infinitely many solutions.
+        if tracked.p.max_abs_coefficient()
+            <= 1e3 * CONSTRUCTION_TOLERANCE * tracked.m.max_abs_coefficient()
+        {
             return false;
         }
-        let tol = (DEFAULT_TOLERANCE * component_scale / poly_scale).min(1e-6);
-        let Ok(roots) = real_roots_with_tolerance(&poly, -1.0, 1.0, tol) else {
+        let Ok(roots) =
+            real_roots_with_bound(&tracked.p, &tracked.m, -1.0, 1.0, CONSTRUCTION_TOLERANCE)
+        else {
             return false;
         };
         for root in roots.as_slice() {
@@ -491,20 +518,29 @@ impl PlanarArm {
                 continue;
             }
             let c2 = c2.clamp(-1.0, 1.0);
+            // Near c = +-1 a sine is very sensitive to its cosine (a root at 1 - 2e-9 read as 1
+            // moves the sine by 6e-5), so the pre-filter is looser there and Newton decides.
+            // The same holds at a cluster (two roots closer than the construction's rounding lets
+            // the root finder separate): candidates from its middle are off by half the gap.
+            let near_end = 1.0 - c1.abs() < 1e-4 || 1.0 - c2.abs() < 1e-4;
+            let filter = if near_end || mult >= 2 { 5e-2 } else { 1e-4 };
             for s1 in [sine_of(c1), -sine_of(c1)] {
                 for s2 in [sine_of(c2), -sine_of(c2)] {
                     let psi = [s1.atan2(c1), s2.atan2(c2), 0.0];
                     // Link 3 closes the position (eq. 4, rows 1-2).
                     let cx = (pr.px - l[0] * c1 - l[1] * c2) / l[2];
                     let sy = (pr.py - l[0] * s1 - l[1] * s2) / l[2];
-                    if (cx * cx + sy * sy - 1.0).abs() > 1e-4 {
+                    if (cx * cx + sy * sy - 1.0).abs() > filter {
                         continue;
                     }
                     self.accept(pr, [psi[0], psi[1], sy.atan2(cx)], found);
                 }
             }
-            // A multiple root that gave a single configuration is a fold: count it twice.
-            if mult >= 2 && found.len == before + 1 {
+            // A multiple root that gave a single configuration where eq. 4's Jacobian is singular is
+            // a fold (two solutions meeting): count it twice. A cluster can also be two distinct
+            // configurations sharing `c1`, or a genuine root beside a spurious one: those are not
+            // singular there and count once.
+            if mult >= 2 && found.len == before + 1 && pr.singularity(&found.s[before].psi) < 1e-5 {
                 found.s[before].multiplicity = 2;
             }
         }
@@ -577,61 +613,108 @@ impl PlanarArm {
     }
 }
 
-/// Eq. 15 as a polynomial in `c1`, the magnitude of the terms it is the difference of, and whether
-/// it is the factor `F` of the `p_y = 0` case (each root standing for a double root).
-fn eq15(pr: &Problem) -> (Poly, f64, bool) {
+/// A polynomial with a bound on its coefficients' rounding errors: `m` (non-negative) bounds, up
+/// to a few units in the last place, what each coefficient of `p` may be off by, propagated
+/// through the construction (`m(a +- b) = m(a) + m(b)`, `m(ab) = m(a) m(b)`).
+#[derive(Clone, Copy)]
+struct Tracked {
+    p: Poly,
+    m: Poly,
+}
+
+impl Tracked {
+    fn of(p: Poly) -> Tracked {
+        Tracked {
+            p,
+            m: p.abs_coefficients(),
+        }
+    }
+    fn constant(a: f64) -> Tracked {
+        Tracked::of(Poly::constant(a))
+    }
+    fn add(self, o: Tracked) -> Tracked {
+        Tracked {
+            p: self.p + o.p,
+            m: self.m + o.m,
+        }
+    }
+    fn sub(self, o: Tracked) -> Tracked {
+        Tracked {
+            p: self.p - o.p,
+            m: self.m + o.m,
+        }
+    }
+    fn mul(self, o: Tracked) -> Tracked {
+        Tracked {
+            p: self.p * o.p,
+            m: self.m * o.m,
+        }
+    }
+    fn scale(self, s: f64) -> Tracked {
+        Tracked {
+            p: self.p * s,
+            m: self.m * s.abs(),
+        }
+    }
+    fn sq(self) -> Tracked {
+        self.mul(self)
+    }
+}
+
+/// Relative rounding per unit of the tracked magnitude: the constructions below take a few dozen
+/// operations.
+pub(crate) const CONSTRUCTION_TOLERANCE: f64 = 64.0 * f64::EPSILON;
+
+/// Eq. 15 as a polynomial in `c1` with its error bound, and whether it is the factor `F` of the
+/// `p_y = 0` case (each root standing for a double root).
+fn eq15(pr: &Problem) -> (Tracked, bool) {
     let [l1, l2, l3] = pr.l;
     let [m1, m2, m3] = pr.mh;
     let (px, py) = (pr.px, pr.py);
-    let sq = |p: Poly| p * p;
-    let a = Poly::constant(m2 * m2 * l3 * l3) - sq(Poly::linear(px * (m2 + m3), l1 * m1)); // eq. 9
-    let b = Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1); // eq. 10
-    let c = Poly::constant(m2 * m2 * l2 * l2) - sq(Poly::linear(px * m3, l1 * (m1 + m2))); // eq. 11
+    let c = Tracked::constant;
+    let lin = |a: f64, b: f64| Tracked::of(Poly::linear(a, b));
+    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()); // eq. 9
+    let b = Tracked::of(Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1)); // eq. 10
+    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()); // eq. 11
     let d = m2 * py; // eq. 12
     let d2 = d * d;
-    let e = (a - b - c - Poly::constant(d2)) * 0.5; // eq. 13
-    let mut f = e * e + c * d2 - b * c - b * d2; // eq. 14
-    // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic.
-    f.set_coefficient(4, 0.0);
+    let e = a.sub(b).sub(cc).sub(c(d2)).scale(0.5); // eq. 13
+    let mut f = e.sq().add(cc.scale(d2)).sub(b.mul(cc)).sub(b.scale(d2)); // eq. 14
+    // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic, exactly.
+    f.p.set_coefficient(4, 0.0);
+    f.m.set_coefficient(4, 0.0);
     if py == 0.0 {
-        let scale = (e * e)
-            .max_abs_coefficient()
-            .max((b * c).max_abs_coefficient());
-        return (f, scale.max(f64::MIN_POSITIVE), true);
+        return (f, true);
     }
-    let f2 = f * f;
-    let t = sq(b + e) * c * (4.0 * d2);
-    let scale = f2.max_abs_coefficient().max(t.max_abs_coefficient());
-    (f2 - t, scale.max(f64::MIN_POSITIVE), false) // eq. 15
+    let t = b.add(e).sq().mul(cc).scale(4.0 * d2);
+    (f.sq().sub(t), false) // eq. 15
 }
 
 /// The `m^_3 = 0` case: `c2 = alpha c1` from eq. 4 and the circle condition on link 3, squared
 /// out to a polynomial of degree 8 in `c1`.
-fn circle_polynomial(pr: &Problem) -> (Poly, f64, bool) {
+fn circle_polynomial(pr: &Problem) -> (Tracked, bool) {
     let [l1, l2, l3] = pr.l;
     let (px, py) = (pr.px, pr.py);
     let alpha = -pr.big_m[0] * l1 / (pr.mh[1] * l2);
+    let c = Tracked::constant;
     // K = |p|^2 + l1^2 + l2^2 - l3^2 - 2 l1 px c1 - 2 l2 px c2 + 2 l1 l2 c1 c2
-    let k = Poly::quadratic(
+    let k = Tracked::of(Poly::quadratic(
         px * px + py * py + l1 * l1 + l2 * l2 - l3 * l3,
         -2.0 * l1 * px - 2.0 * l2 * px * alpha,
         2.0 * l1 * l2 * alpha,
-    );
-    let s1sq = Poly::quadratic(1.0, 0.0, -1.0);
-    let s2sq = Poly::quadratic(1.0, 0.0, -alpha * alpha);
+    ));
+    let s1sq = Tracked::of(Poly::quadratic(1.0, 0.0, -1.0));
+    let s2sq = Tracked::of(Poly::quadratic(1.0, 0.0, -alpha * alpha));
     // K - 2 l1 py S1 = S2 (2 l2 py - 2 l1 l2 S1), squared and split by powers of S1.
-    let p0 = k * k + s1sq * (4.0 * l1 * l1 * py * py)
-        - s2sq * (Poly::constant(4.0 * l2 * l2 * py * py) + s1sq * (4.0 * l1 * l1 * l2 * l2));
-    let p1 = k * (4.0 * l1 * py) - s2sq * (8.0 * l1 * l2 * l2 * py);
+    let p0 = k
+        .sq()
+        .add(s1sq.scale(4.0 * l1 * l1 * py * py))
+        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2))));
     if py == 0.0 {
-        return (
-            p0,
-            (k * k).max_abs_coefficient().max(f64::MIN_POSITIVE),
-            true,
-        );
+        return (p0, true);
     }
-    let a = p0 * p0;
-    let b = s1sq * p1 * p1;
-    let scale = a.max_abs_coefficient().max(b.max_abs_coefficient());
-    (a - b, scale.max(f64::MIN_POSITIVE), false)
+    let p1 = k
+        .scale(4.0 * l1 * py)
+        .sub(s2sq.scale(8.0 * l1 * l2 * l2 * py));
+    (p0.sq().sub(s1sq.mul(p1.sq())), false)
 }

@@ -175,6 +175,15 @@ impl Poly {
         p.trimmed()
     }
 
+    /// The polynomial of the coefficients' absolute values.
+    pub fn abs_coefficients(&self) -> Poly {
+        let mut p = *self;
+        for a in &mut p.c[..p.len] {
+            *a = a.abs();
+        }
+        p
+    }
+
     /// The largest coefficient magnitude.
     pub fn max_abs_coefficient(&self) -> f64 {
         self.c[..self.len].iter().fold(0.0, |m, a| m.max(a.abs()))

@@ -104,8 +104,11 @@ enum Sign {
     Pos,
 }
 
-fn sign(p: &Poly, x: f64, tol: f64) -> (Sign, f64) {
-    let (y, m) = p.eval_with_magnitude(x);
+/// The sign of `p(x)`, `Zero` when `|p(x)| <= tol * bound(|x|)`; `bound` has non-negative
+/// coefficients bounding the absolute error of each coefficient of `p` (relative to `tol`).
+fn sign(p: &Poly, bound: &Poly, x: f64, tol: f64) -> (Sign, f64) {
+    let y = p.eval(x);
+    let m = bound.eval(x.abs());
     let s = if y.abs() <= tol * m {
         Sign::Zero
     } else if y > 0.0 {
@@ -154,7 +157,7 @@ fn refine(p: &Poly, mut a: f64, mut b: f64, fa: f64, fb: f64, tol: f64, rel_step
 
 /// `rel_step`: the relative Newton step at which a root counts as converged. Critical points (the
 /// roots of derivatives) need less: an error `e` in one changes `p` there only by `O(e^2)`.
-fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
+fn isolate(p: &Poly, bound: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
     let mut out = Roots::EMPTY;
     match p.degree() {
         None | Some(0) => return out,
@@ -165,7 +168,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
             } else {
                 // A root just outside the interval within rounding counts at the end.
                 for end in [lo, hi] {
-                    if sign(p, end, tol).0 == Sign::Zero {
+                    if sign(p, bound, end, tol).0 == Sign::Zero {
                         out.push(Root {
                             x: end,
                             multiplicity: 1,
@@ -178,7 +181,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
         }
         Some(_) => {}
     }
-    let crit = isolate(&p.derivative(), lo, hi, tol, 1e-9);
+    let crit = isolate(&p.derivative(), &bound.derivative(), lo, hi, tol, 1e-9);
     // Points: lo, the critical points strictly inside, hi.
     let mut pts = [0.0; MAX_DEGREE + 2];
     let mut n = 0;
@@ -195,7 +198,7 @@ fn isolate(p: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
     let mut signs = [Sign::Zero; MAX_DEGREE + 2];
     let mut vals = [0.0; MAX_DEGREE + 2];
     for i in 0..n {
-        (signs[i], vals[i]) = sign(p, pts[i], tol);
+        (signs[i], vals[i]) = sign(p, bound, pts[i], tol);
     }
     for i in 0..n {
         if signs[i] == Sign::Zero {
@@ -264,16 +267,39 @@ pub fn real_roots_with_tolerance(
     hi: f64,
     tolerance: f64,
 ) -> Result<Roots, RootError> {
+    let bound = p.abs_coefficients();
+    real_roots_with_bound(p, &bound, lo, hi, tolerance)
+}
+
+/// [`real_roots`] where the coefficients of `p` carry absolute errors up to `tolerance` times the
+/// coefficients of `bound` (non-negative): a polynomial computed as a difference of larger terms
+/// passes the magnitudes of those terms, so that signs are trusted only beyond what its
+/// construction could have rounded away.
+pub fn real_roots_with_bound(
+    p: &Poly,
+    bound: &Poly,
+    lo: f64,
+    hi: f64,
+    tolerance: f64,
+) -> Result<Roots, RootError> {
     if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
         return Err(RootError::BadInterval { lo, hi });
     }
-    if p.coefficients().iter().any(|c| !c.is_finite()) {
+    if p.coefficients()
+        .iter()
+        .chain(bound.coefficients())
+        .any(|c| !c.is_finite())
+    {
         return Err(RootError::NonFinite);
     }
     if p.is_zero() {
         return Err(RootError::ZeroPolynomial);
     }
-    // Normalise to unit leading magnitude so that tolerances and steps are scale-free.
-    let q = p.scale(1.0 / p.max_abs_coefficient());
-    Ok(isolate(&q, lo, hi, tolerance, 2.0 * f64::EPSILON))
+    // Normalise so that tolerances and steps are scale-free.
+    let s = 1.0 / p.max_abs_coefficient();
+    let q = p.scale(s);
+    let b = bound.abs_coefficients().scale(s);
+    // Horner's own rounding on top of the coefficient errors.
+    let b = b + q.abs_coefficients();
+    Ok(isolate(&q, &b, lo, hi, tolerance, 2.0 * f64::EPSILON))
 }

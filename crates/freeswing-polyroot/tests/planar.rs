@@ -303,3 +303,62 @@ fn ineligible_arms_are_refused_with_a_reason() {
         .unwrap();
     assert_eq!(PlanarArm::from_chain(&tilted), Err(PlanarError::NotPlanar));
 }
+
+#[test]
+fn counts_are_even_everywhere_on_a_fine_grid_of_the_paper_arm() {
+    // Points that once gave odd counts (roots next to c1 = 1, clusters of two configurations
+    // sharing c1, a genuine root beside a spurious one), then a whole fine grid.
+    let arm = embedded::load("paper-planar").unwrap();
+    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let cases = [
+        (2, [0.9455399999999998, 0.0030600000000000627], 4, 2),
+        (3, [-0.21726, -0.97614], 4, 2),
+        (3, [0.9883799999999998, -0.021419999999999995], 4, 2),
+        (3, [0.10709999999999997, -0.9944999999999999], 4, 2),
+    ];
+    for (k, p, all, stable) in cases {
+        let c = planar.count(arm.joint_number(k).unwrap(), p).unwrap();
+        assert_eq!((c.all, c.stable), (all, stable), "k={k} p={p:?}");
+    }
+    let n = 500;
+    for k in 1..=3 {
+        let k = arm.joint_number(k).unwrap();
+        for j in 0..n {
+            for i in 0..n {
+                let p = [
+                    -3.06 + (i as f64 + 0.5) * 6.12 / n as f64,
+                    -3.06 + (j as f64 + 0.5) * 6.12 / n as f64,
+                ];
+                let c = planar.count(k, p).unwrap();
+                assert!(c.all % 2 == 0 && c.stable % 2 == 0, "k={k} p={p:?}: {c:?}");
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// Zero-torque configurations appear and vanish in pairs at folds, where one counts twice: the
+    /// number of all solutions is even everywhere, boundaries included. (Stable counts can change
+    /// by one where the outboard centre of mass passes through the failed joint, so only the
+    /// count of all solutions is asserted.)
+    #[test]
+    fn counts_are_even_on_random_arms_anywhere(
+        l in proptest::array::uniform3(0.3f64..2.0),
+        m in proptest::array::uniform3(0.1f64..3.0),
+        frac in proptest::array::uniform3(0.05f64..0.95),
+        k in 1usize..=3,
+        radius in 0.0f64..1.0,
+        angle in -PI..PI,
+    ) {
+        let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
+        let c = chain(l, m, d, [0.0; 3], Vec3::new(0.0, -9.81, 0.0));
+        let planar = PlanarArm::from_chain(&c).unwrap();
+        let k = c.joint_number(k).unwrap();
+        let reach = l.iter().sum::<f64>();
+        let p = [radius * reach * angle.cos(), radius * reach * angle.sin()];
+        let counts = planar.count(k, p).unwrap();
+        prop_assert!(counts.all % 2 == 0, "{:?}", counts);
+    }
+}
