@@ -243,7 +243,7 @@ fn draw_writes_pictures() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert_eq!(text.matches("<polyline").count() >= 2, true);
+    assert!(text.matches("<polyline").count() >= 2);
     let out = freeswing(&[
         "draw",
         "paper-planar",
