@@ -4,7 +4,7 @@ use crate::arm_file::{ArmFile, ArmFileError, parse_arm};
 use crate::chain::Chain;
 
 /// Names and texts of the embedded arm files (the same files as `fixtures/arms/`).
-pub const ARMS: [(&str, &str); 4] = [
+pub const ARMS: [(&str, &str); 5] = [
     (
         "paper-planar",
         include_str!("../../../fixtures/arms/paper-planar.toml"),
@@ -16,6 +16,10 @@ pub const ARMS: [(&str, &str); 4] = [
     (
         "paper-planar-spring",
         include_str!("../../../fixtures/arms/paper-planar-spring.toml"),
+    ),
+    (
+        "paper-planar-ends",
+        include_str!("../../../fixtures/arms/paper-planar-ends.toml"),
     ),
     (
         "paper-spatial",

@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 /// Failure").
 ///
 /// ARM is a path to an arm file (TOML, docs/arm-format.md) or the name of an embedded arm:
-/// paper-planar, paper-planar-offset, paper-planar-spring, paper-spatial.
+/// paper-planar, paper-planar-offset, paper-planar-spring, paper-planar-ends, paper-spatial.
 #[derive(Debug, Parser)]
 #[command(name = "freeswing", version, about, long_about)]
 pub(crate) struct Cli {
