@@ -330,7 +330,10 @@ fn counts_are_even_everywhere_on_a_fine_grid_of_the_paper_arm() {
                     -3.06 + (j as f64 + 0.5) * 6.12 / n as f64,
                 ];
                 let c = planar.count(k, p).unwrap();
-                assert!(c.all.is_multiple_of(2) && c.stable.is_multiple_of(2), "k={k} p={p:?}: {c:?}");
+                assert!(
+                    c.all.is_multiple_of(2) && c.stable.is_multiple_of(2),
+                    "k={k} p={p:?}: {c:?}"
+                );
             }
         }
     }
