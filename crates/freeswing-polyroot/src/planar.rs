@@ -523,7 +523,12 @@ impl PlanarArm {
             // The same holds at a cluster (two roots closer than the construction's rounding lets
             // the root finder separate): candidates from its middle are off by half the gap.
             let near_end = 1.0 - c1.abs() < 1e-4 || 1.0 - c2.abs() < 1e-4;
-            let filter = if near_end || mult >= 2 { 5e-2 } else { 1e-4 };
+            // There every sign pattern goes to Newton, which keeps only true solutions.
+            let filter = if near_end || mult >= 2 {
+                f64::INFINITY
+            } else {
+                1e-4
+            };
             for s1 in [sine_of(c1), -sine_of(c1)] {
                 for s2 in [sine_of(c2), -sine_of(c2)] {
                     let psi = [s1.atan2(c1), s2.atan2(c2), 0.0];

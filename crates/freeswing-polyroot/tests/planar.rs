@@ -365,3 +365,28 @@ proptest! {
         prop_assert!(counts.all.is_multiple_of(2), "{:?}", counts);
     }
 }
+
+#[test]
+fn shared_c1_pair_inside_a_wide_cluster() {
+    // A light arm with a heavy last link: two configurations with nearly the same c1 that the
+    // root finder cannot separate; both must be found (once a stray count of 1).
+    let l = [1.9079810271216462, 0.3, 0.6590688377849034];
+    let m = [0.1, 0.1, 2.816188705633291];
+    let f = [0.05, 0.05, 0.8555277329973636];
+    let c = chain(
+        l,
+        m,
+        [l[0] * f[0], l[1] * f[1], l[2] * f[2]],
+        [0.0; 3],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let planar = PlanarArm::from_chain(&c).unwrap();
+    let k = c.joint_number(2).unwrap();
+    for y in [0.01951703368030422, 0.03] {
+        let p = [-1.7819655644023478, y];
+        let counts = planar.count(k, p).unwrap();
+        assert_eq!((counts.all, counts.stable), (4, 2), "y = {y}");
+        check_against_general_model(&c, &planar, k, p);
+        assert_eq!(sweep(&c, k, p, 20_000).unwrap().len(), 4);
+    }
+}
