@@ -128,7 +128,8 @@ pub struct Counts {
     pub infinite: bool,
 }
 
-const MAX_SOLUTIONS: usize = 32;
+/// Distinct configurations at one point: at most two per root of a degree-8 polynomial.
+const MAX_SOLUTIONS: usize = 16;
 
 fn wrap(a: f64) -> f64 {
     let w = (a + PI).rem_euclid(2.0 * PI) - PI;
@@ -139,28 +140,29 @@ fn angle_close(a: f64, b: f64, tol: f64) -> bool {
     wrap(a - b).abs() <= tol
 }
 
-/// Inline storage for candidate solutions of one point.
+/// A solution as the solver keeps it (compact, so that the per-point buffer stays small).
+#[derive(Clone, Copy, Debug, Default)]
+struct Kept {
+    psi: [f64; 3],
+    residual: f64,
+    y_moment: f64,
+    multiplicity: u8,
+}
+
+/// Inline storage for the solutions of one point.
 struct Found {
-    s: [PlanarSolution; MAX_SOLUTIONS],
+    s: [Kept; MAX_SOLUTIONS],
     len: usize,
 }
 
 impl Found {
     fn new() -> Self {
         Self {
-            s: [PlanarSolution {
-                q: [0.0; 3],
-                psi: [0.0; 3],
-                stable: false,
-                margin: 0.0,
-                residual: 0.0,
-                within_limits: true,
-                multiplicity: 1,
-            }; MAX_SOLUTIONS],
+            s: [Kept::default(); MAX_SOLUTIONS],
             len: 0,
         }
     }
-    fn as_slice(&self) -> &[PlanarSolution] {
+    fn as_slice(&self) -> &[Kept] {
         &self.s[..self.len]
     }
 }
@@ -172,7 +174,6 @@ struct Problem {
     big_m: [f64; 3],
     px: f64,
     py: f64,
-    k: usize,
 }
 
 impl Problem {
@@ -395,7 +396,6 @@ impl PlanarArm {
             big_m,
             px: cb * x - sb * y,
             py: sb * x + cb * y,
-            k: k.get(),
         })
     }
 
@@ -425,7 +425,24 @@ impl PlanarArm {
         if !self.solve_into(&pr, &mut found) {
             return Ok(SolutionSet::Infinite);
         }
-        let mut sols: Vec<PlanarSolution> = found.as_slice().to_vec();
+        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
+        let mut sols: Vec<PlanarSolution> = found
+            .as_slice()
+            .iter()
+            .map(|k| {
+                let q = self.joint_values(&k.psi);
+                PlanarSolution {
+                    q,
+                    psi: k.psi,
+                    stable: k.y_moment < -1e-12 * scale,
+                    margin: -self.gravity * k.y_moment,
+                    residual: k.residual,
+                    within_limits: (0..3)
+                        .all(|i| self.limits[i].is_none_or(|lim| lim.contains(q[i]))),
+                    multiplicity: k.multiplicity as usize,
+                }
+            })
+            .collect();
         sols.sort_by(|a, b| a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal));
         Ok(SolutionSet::Finite(sols))
     }
@@ -441,11 +458,12 @@ impl PlanarArm {
                 infinite: true,
             });
         }
+        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
         let mut c = Counts::default();
         for s in found.as_slice() {
-            c.all += s.multiplicity;
-            if s.stable {
-                c.stable += s.multiplicity;
+            c.all += s.multiplicity as usize;
+            if s.y_moment < -1e-12 * scale {
+                c.stable += s.multiplicity as usize;
             }
         }
         Ok(c)
@@ -587,22 +605,13 @@ impl PlanarArm {
         if found.len >= MAX_SOLUTIONS {
             return;
         }
-        let y = pr.y_moment(&psi);
-        let margin = -self.gravity * y;
-        let stable = y < -1e-12 * pr.mass_scale() * scale;
-        let q = self.joint_values(&psi);
-        let within_limits = (0..3).all(|i| self.limits[i].is_none_or(|lim| lim.contains(q[i])));
-        found.s[found.len] = PlanarSolution {
-            q,
+        found.s[found.len] = Kept {
             psi,
-            stable,
-            margin,
             residual: res,
-            within_limits,
+            y_moment: pr.y_moment(&psi),
             multiplicity: 1,
         };
         found.len += 1;
-        let _ = pr.k;
     }
 
     /// Chain joint values from absolute angles in the gravity-aligned frame.
