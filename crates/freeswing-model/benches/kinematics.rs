@@ -2,44 +2,12 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use freeswing_model::{Chain, DhConvention, DhLink, DhParams, JacobianRows, Kinematics, Vec3};
+use freeswing_model::{Chain, JacobianRows, Kinematics};
 use nalgebra::DMatrix;
 use std::hint::black_box;
 
 fn seven_joint() -> Chain {
-    // A Panda-like modified D-H table.
-    let table = [
-        (0.0, 0.0, 0.333),
-        (0.0, -std::f64::consts::FRAC_PI_2, 0.0),
-        (0.0, std::f64::consts::FRAC_PI_2, 0.316),
-        (0.0825, std::f64::consts::FRAC_PI_2, 0.0),
-        (-0.0825, -std::f64::consts::FRAC_PI_2, 0.384),
-        (0.0, std::f64::consts::FRAC_PI_2, 0.0),
-        (0.088, std::f64::consts::FRAC_PI_2, 0.0),
-    ];
-    let rows = table
-        .iter()
-        .map(|&(a, alpha, d)| {
-            DhLink::revolute(
-                DhParams {
-                    a,
-                    alpha,
-                    d,
-                    theta: 0.0,
-                },
-                1.5,
-                Vec3::new(0.01, -0.02, 0.05),
-            )
-        })
-        .collect();
-    Chain::from_dh(
-        "bench7",
-        DhConvention::Modified,
-        rows,
-        Vec3::new(0.0, 0.0, -9.81),
-        Vec3::new(0.0, 0.0, 0.107),
-    )
-    .unwrap()
+    freeswing_model::testing::seven_joint_chain()
 }
 
 fn bench(c: &mut Criterion) {

@@ -123,3 +123,44 @@ pub fn arb_chain_and_configuration() -> impl Strategy<Value = (Chain, Vec<f64>)>
         (Just(c), q)
     })
 }
+
+/// A Panda-like seven-joint chain (modified D-H), for benchmarks.
+pub fn seven_joint_chain() -> Chain {
+    use crate::dh::DhLink;
+    use std::f64::consts::FRAC_PI_2;
+    let table = [
+        (0.0, 0.0, 0.333),
+        (0.0, -FRAC_PI_2, 0.0),
+        (0.0, FRAC_PI_2, 0.316),
+        (0.0825, FRAC_PI_2, 0.0),
+        (-0.0825, -FRAC_PI_2, 0.384),
+        (0.0, FRAC_PI_2, 0.0),
+        (0.088, FRAC_PI_2, 0.0),
+    ];
+    let rows = table
+        .iter()
+        .map(|&(a, alpha, d)| {
+            DhLink::revolute(
+                DhParams {
+                    a,
+                    alpha,
+                    d,
+                    theta: 0.0,
+                },
+                1.5,
+                Vec3::new(0.01, -0.02, 0.05),
+            )
+        })
+        .collect();
+    let chain = Chain::from_dh(
+        "bench7",
+        DhConvention::Modified,
+        rows,
+        Vec3::new(0.0, 0.0, -9.81),
+        Vec3::new(0.0, 0.0, 0.107),
+    );
+    match chain {
+        Ok(c) => c,
+        Err(e) => unreachable!("the seven-joint table is valid: {e}"),
+    }
+}

@@ -201,23 +201,24 @@ impl Problem {
         r.x.abs().max(r.y.abs()).max(r.z.abs() / self.mass_scale())
     }
 
+    /// The Jacobian of eq. 4's left side with respect to the absolute angles.
+    #[rustfmt::skip]
+    fn jacobian(&self, psi: &[f64; 3]) -> Matrix3<f64> {
+        let l = &self.l;
+        let (s, c) = sc(psi);
+        let m = &self.big_m;
+        Matrix3::new(
+            -l[0] * s[0], -l[1] * s[1], -l[2] * s[2],
+            l[0] * c[0], l[1] * c[1], l[2] * c[2],
+            -m[0] * l[0] * s[0], -m[1] * l[1] * s[1], -m[2] * l[2] * s[2],
+        )
+    }
+
     /// Newton steps on eq. 4 from `psi`; the polished angles and their scaled residual.
     fn polish(&self, mut psi: [f64; 3]) -> ([f64; 3], f64) {
-        let l = &self.l;
         let mut best = (psi, self.scaled_residual(&psi));
         for _ in 0..30 {
-            let (s, c) = sc(&psi);
-            let j = Matrix3::new(
-                -l[0] * s[0],
-                -l[1] * s[1],
-                -l[2] * s[2],
-                l[0] * c[0],
-                l[1] * c[1],
-                l[2] * c[2],
-                -self.big_m[0] * l[0] * s[0],
-                -self.big_m[1] * l[1] * s[1],
-                -self.big_m[2] * l[2] * s[2],
-            );
+            let j = self.jacobian(&psi);
             let r = self.residual(&psi);
             let Some(step) = j.lu().solve(&(-r)) else {
                 break;
@@ -242,19 +243,7 @@ impl Problem {
     /// `|det J| / (|J_1| |J_2| |J_3|)` for the Jacobian of eq. 4 in the absolute angles (rows
     /// normalised): zero exactly at a fold of the zero-torque set.
     fn singularity(&self, psi: &[f64; 3]) -> f64 {
-        let l = &self.l;
-        let (s, c) = sc(psi);
-        let j = Matrix3::new(
-            -l[0] * s[0],
-            -l[1] * s[1],
-            -l[2] * s[2],
-            l[0] * c[0],
-            l[1] * c[1],
-            l[2] * c[2],
-            -self.big_m[0] * l[0] * s[0],
-            -self.big_m[1] * l[1] * s[1],
-            -self.big_m[2] * l[2] * s[2],
-        );
+        let j = self.jacobian(psi);
         let norms: f64 = (0..3).map(|r| j.row(r).norm()).product();
         if norms == 0.0 {
             0.0

@@ -1,14 +1,8 @@
 //! `freeswing solve`, `map` and `draw` end to end.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::{Command, Output};
-
-fn freeswing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_freeswing"))
-        .args(args)
-        .output()
-        .expect("run freeswing")
-}
+mod common;
+use common::*;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("freeswing-cli-{}", std::process::id()));

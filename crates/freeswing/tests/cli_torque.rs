@@ -1,14 +1,8 @@
 //! The `freeswing torque` command end to end.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::{Command, Output};
-
-fn freeswing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_freeswing"))
-        .args(args)
-        .output()
-        .expect("run freeswing")
-}
+mod common;
+use common::*;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = freeswing(args);

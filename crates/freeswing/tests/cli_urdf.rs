@@ -1,23 +1,8 @@
 //! URDF arms through the command line.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn freeswing(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_freeswing"))
-        .args(args)
-        .output()
-        .expect("run freeswing")
-}
-
-fn fixture(rel: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-        .display()
-        .to_string()
-}
+mod common;
+use common::*;
 
 #[test]
 fn info_on_a_urdf_arm_shows_joint_names() {

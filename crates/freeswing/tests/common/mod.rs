@@ -1,0 +1,22 @@
+//! Helpers shared by the command-line tests.
+#![allow(dead_code, clippy::expect_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Runs the `freeswing` binary with `args`.
+pub(crate) fn freeswing(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_freeswing"))
+        .args(args)
+        .output()
+        .expect("run freeswing")
+}
+
+/// A path under the workspace's `fixtures/`.
+pub(crate) fn fixture(rel: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+        .display()
+        .to_string()
+}
