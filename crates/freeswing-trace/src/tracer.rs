@@ -39,7 +39,7 @@ impl CurveStatus {
 /// One point of a traced curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TracePoint {
-    /// Joint values (revolute ones wrapped to `[-pi, pi)`).
+    /// Joint values (revolute ones without a spring wrapped to `[-pi, pi)`).
     pub q: Vec<f64>,
     /// The tip in the base frame.
     pub tip: [f64; 3],
@@ -183,14 +183,23 @@ fn correct(
     Ok(None)
 }
 
+/// Whether a joint's value is an angle modulo 2 pi: revolute without a spring (a spring's torque
+/// tells `q` from `q + 2 pi`).
+fn periodic(j: &freeswing_model::Joint) -> bool {
+    j.kind() == JointKind::Revolute && j.spring().is_none_or(|s| s.stiffness == 0.0)
+}
+
 fn q_distance(sys: &System<'_>, a: &[f64], b: &[f64]) -> f64 {
     let kinds = sys.chain().joints();
     a.iter()
         .zip(b)
         .zip(kinds)
-        .map(|((x, y), j)| match j.kind() {
-            JointKind::Revolute => wrap(x - y).powi(2),
-            JointKind::Prismatic => (x - y).powi(2),
+        .map(|((x, y), j)| {
+            if periodic(j) {
+                wrap(x - y).powi(2)
+            } else {
+                (x - y).powi(2)
+            }
         })
         .sum::<f64>()
         .sqrt()
@@ -220,13 +229,7 @@ fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, ModelErro
     let q = q
         .iter()
         .zip(joints)
-        .map(|(v, j)| {
-            if j.kind() == JointKind::Revolute {
-                wrap(*v)
-            } else {
-                *v
-            }
-        })
+        .map(|(v, j)| if periodic(j) { wrap(*v) } else { *v })
         .collect();
     Ok(TracePoint {
         q,
