@@ -21,9 +21,11 @@
 //! ```
 
 mod rng;
+mod solve;
 mod system;
 mod tracer;
 
 pub use rng::Rng;
+pub use solve::{NumericSolution, NumericSolve, SolveOptions, solve_zero_torque};
 pub use system::{CurveKind, Plane, Problem};
 pub use tracer::{Curve, CurveStatus, Trace, TraceError, TraceOptions, TracePoint, trace};
