@@ -28,6 +28,8 @@ pub(crate) enum Command {
     Map(MapArgs),
     /// Draw arm poses (the paper's Figure 4).
     Draw(DrawArgs),
+    /// Trace the post-failure workspace boundary by continuation (the paper's Figures 5-9).
+    Trace(TraceArgs),
 }
 
 /// The arm to work on.
@@ -114,9 +116,18 @@ pub(crate) struct SolveArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
-    /// The tip point, x,y (planar arms) in metres.
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = parse_values)]
+    /// The tip point: x,y for planar arms, x,y,z for spatial ones, in metres.
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true, value_parser = parse_values)]
     pub(crate) at: Values,
+    /// Random starts of the numeric solver (used for arms the polynomial method cannot take).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub(crate) starts: usize,
+    /// Seed of the numeric solver's starts.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Use the numeric solver even where the polynomial method applies.
+    #[arg(long)]
+    pub(crate) numeric: bool,
     /// Print machine-readable JSON on stdout.
     #[arg(long)]
     pub(crate) json: bool,
@@ -174,4 +185,34 @@ pub(crate) struct DrawArgs {
     /// The picture to write (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub(crate) out: std::path::PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct TraceArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: usize,
+    /// The slice plane for spatial arms: "z=1" (also x=, y=) or "nx,ny,nz,c" for n . p = c.
+    #[arg(long, value_name = "PLANE", allow_hyphen_values = true)]
+    pub(crate) plane: Option<String>,
+    /// Random starting configurations per kind of curve.
+    #[arg(long, value_name = "N", default_value_t = 64)]
+    pub(crate) starts: usize,
+    /// Seed of the starting configurations.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Partial failure: the joint still holds |tau| <= T; traces tau = +T and tau = -T.
+    #[arg(long, value_name = "T")]
+    pub(crate) torque_bound: Option<f64>,
+    /// Write the curves as a picture (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<std::path::PathBuf>,
+    /// Planar arms: draw the curves over the polynomial method's map of stable counts.
+    #[arg(long)]
+    pub(crate) over_map: bool,
+    /// Write the curves as JSON to FILE ("-" for stdout).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<std::path::PathBuf>,
 }

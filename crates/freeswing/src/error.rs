@@ -22,6 +22,8 @@ pub(crate) enum CliError {
     Planar(#[from] freeswing_polyroot::PlanarError),
     #[error("{0}")]
     Grid(#[from] freeswing_regions::GridError),
+    #[error("{0}")]
+    Trace(#[from] freeswing_trace::TraceError),
     #[error("cannot write {path}: {source}")]
     WriteFile {
         path: String,
@@ -51,6 +53,7 @@ impl CliError {
             | CliError::Usage(_)
             | CliError::Planar(_)
             | CliError::Grid(_)
+            | CliError::Trace(_)
             | CliError::UnknownArm { .. } => EXIT_BAD_INPUT,
             CliError::Output(_) | CliError::WriteFile { .. } => EXIT_FAILURE,
         }

@@ -15,3 +15,4 @@ pub use freeswing_gravity as gravity;
 pub use freeswing_model as model;
 pub use freeswing_polyroot as polyroot;
 pub use freeswing_regions as regions;
+pub use freeswing_trace as trace;

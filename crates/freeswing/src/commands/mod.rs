@@ -5,6 +5,7 @@ mod info;
 mod map;
 mod solve;
 mod torque;
+mod trace;
 
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
@@ -16,5 +17,6 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Solve(a) => solve::run(&a),
         Command::Map(a) => map::run(&a),
         Command::Draw(a) => draw::run(&a),
+        Command::Trace(a) => trace::run(&a),
     }
 }

@@ -1,0 +1,306 @@
+//! `freeswing trace ARM --failed-joint K`: boundary curves by continuation.
+
+use crate::arm;
+use crate::cli::TraceArgs;
+use crate::error::CliError;
+use crate::output::{print_json, print_text};
+use freeswing::picture::plots::{Plot, count_colour};
+use freeswing::picture::{Item, Rgb};
+use freeswing_model::{JacobianRows, Vec3};
+use freeswing_polyroot::PlanarArm;
+use freeswing_regions::{Grid, solution_map};
+use freeswing_trace::{Curve, Plane, Problem, TraceOptions, trace};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct PointOut<'a> {
+    q: &'a [f64],
+    tip: [f64; 3],
+    stable: bool,
+}
+
+#[derive(Serialize)]
+struct CurveOut<'a> {
+    kind: &'static str,
+    alpha: f64,
+    closed: bool,
+    status: &'static str,
+    starts: usize,
+    points: Vec<PointOut<'a>>,
+}
+
+#[derive(Serialize)]
+struct TraceOut<'a> {
+    arm: &'a str,
+    failed_joint: usize,
+    plane: Option<[f64; 4]>,
+    starts: usize,
+    seed: u64,
+    starts_converged: usize,
+    seconds: f64,
+    curves: Vec<CurveOut<'a>>,
+}
+
+/// Parses "z=1", "x=-0.5" or "nx,ny,nz,c".
+fn parse_plane(s: &str) -> Result<Plane, CliError> {
+    let bad = || {
+        CliError::Usage(format!(
+            "--plane {s:?}: write z=1 (or x=, y=) or nx,ny,nz,c"
+        ))
+    };
+    if let Some((axis, value)) = s.split_once('=') {
+        let c: f64 = value.trim().parse().map_err(|_| bad())?;
+        let normal = match axis.trim() {
+            "x" => Vec3::x(),
+            "y" => Vec3::y(),
+            "z" => Vec3::z(),
+            _ => return Err(bad()),
+        };
+        if !c.is_finite() {
+            return Err(bad());
+        }
+        return Ok(Plane { normal, offset: c });
+    }
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    match v.as_slice() {
+        [a, b, c, d] if v.iter().all(|x| x.is_finite()) => {
+            let n = Vec3::new(*a, *b, *c);
+            let len = n.norm();
+            if len == 0.0 {
+                return Err(bad());
+            }
+            Ok(Plane {
+                normal: n / len,
+                offset: d / len,
+            })
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// Two orthonormal in-plane directions (x-like, y-like) for drawing a slice.
+fn plane_axes(plane: Option<Plane>) -> (Vec3, Vec3) {
+    match plane {
+        None => (Vec3::x(), Vec3::y()),
+        Some(p) => {
+            let n = p.normal;
+            let helper = if n.z.abs() < 0.9 {
+                Vec3::z()
+            } else {
+                Vec3::y()
+            };
+            let u = if n.z.abs() > 0.9 {
+                Vec3::x() - n * n.x
+            } else {
+                helper.cross(&n)
+            };
+            let u = u.normalize();
+            (u, n.cross(&u))
+        }
+    }
+}
+
+pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
+    let arm = arm::load(&args.arm)?;
+    let chain = &arm.chain;
+    let k = chain.joint_number(args.failed_joint)?;
+    if let Some(path) = &args.out
+        && !freeswing::picture::Scene::supported(path)
+    {
+        return Err(CliError::Usage(format!(
+            "{}: pictures are written as .svg or .png",
+            path.display()
+        )));
+    }
+    let task = chain.task_rows();
+    let plane = args.plane.as_deref().map(parse_plane).transpose()?;
+    if task == JacobianRows::PlanarXY && plane.is_some() {
+        return Err(CliError::Usage(
+            "a planar arm's boundary lies in its plane: drop --plane".into(),
+        ));
+    }
+    if task == JacobianRows::Position && plane.is_none() {
+        return Err(CliError::Usage(
+            "a spatial arm's boundary is a surface: give a slice with --plane (e.g. --plane z=1)"
+                .into(),
+        ));
+    }
+    let alphas: Vec<f64> = match args.torque_bound {
+        None => vec![0.0],
+        Some(t) if t.is_finite() && t > 0.0 => vec![t, -t],
+        Some(t) => {
+            return Err(CliError::Usage(format!(
+                "--torque-bound {t}: give a positive torque"
+            )));
+        }
+    };
+    let opts = TraceOptions {
+        starts: args.starts,
+        seed: args.seed,
+        ..TraceOptions::default()
+    };
+    let start = Instant::now();
+    let mut curves: Vec<(f64, Curve)> = Vec::new();
+    let mut converged = 0;
+    for &alpha in &alphas {
+        let problem = Problem {
+            failed: k,
+            alpha,
+            task,
+            plane,
+        };
+        let t = trace(chain, &problem, &opts)?;
+        converged += t.starts_converged;
+        curves.extend(t.curves.into_iter().map(|c| (alpha, c)));
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.out {
+        let (u, v) = plane_axes(plane);
+        let base = plane
+            .map(|p| p.normal * p.offset)
+            .unwrap_or_else(Vec3::zeros);
+        let proj = |tip: &[f64; 3]| {
+            let p = Vec3::new(tip[0], tip[1], tip[2]) - base;
+            (p.dot(&u), p.dot(&v))
+        };
+        let r = chain.reach().unwrap_or(1.0) * 1.02;
+        let title = format!(
+            "{}: boundary traces, joint {} failed",
+            chain.name(),
+            k.number()
+        );
+        let mut plot = Plot::new([-r, r, -r, r], &title);
+        if args.over_map {
+            let planar = PlanarArm::from_chain(chain)
+                .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
+            let grid = Grid::new(160, [-r, r, -r, r])?;
+            let map = solution_map(&planar, k, grid, &|_| {})?;
+            for (j, row) in map.stable.iter().enumerate() {
+                for (i, &c) in row.iter().enumerate() {
+                    if c > 0 {
+                        let (x0, y1) =
+                            plot.px(grid.x(i) - grid.dx() / 2.0, grid.y(j) - grid.dy() / 2.0);
+                        let (x1, y0) =
+                            plot.px(grid.x(i) + grid.dx() / 2.0, grid.y(j) + grid.dy() / 2.0);
+                        plot.push(Item::Rect(x0, y0, x1 - x0, y1 - y0, count_colour(c)));
+                    }
+                }
+            }
+        }
+        for (_, c) in &curves {
+            // Unstable parts thin and light, stable parts thick and dark (Figures 5-8 show the
+            // stable ones; Figure 9 all).
+            let mut run: Vec<(f64, f64)> = Vec::new();
+            let mut run_stable = None;
+            let stability_curve = c.kind == freeswing_trace::CurveKind::Stability;
+            let flush = |plot: &mut Plot, run: &mut Vec<(f64, f64)>, stable: bool| {
+                if run.len() >= 2 {
+                    let (colour, width) = if stability_curve {
+                        (Rgb(220, 120, 20), 1.8)
+                    } else if stable {
+                        (Rgb(20, 20, 20), 2.5)
+                    } else {
+                        (Rgb(150, 150, 220), 1.2)
+                    };
+                    plot.line(run, colour, width);
+                }
+                run.clear();
+            };
+            for p in &c.points {
+                if run_stable.is_some_and(|s| s != p.stable) {
+                    let last = run.last().copied();
+                    flush(&mut plot, &mut run, run_stable.unwrap_or(false));
+                    if let Some(l) = last {
+                        run.push(l);
+                    }
+                }
+                run_stable = Some(p.stable);
+                run.push(proj(&p.tip));
+            }
+            if c.closed()
+                && let Some(p) = c.points.first()
+            {
+                run.push(proj(&p.tip));
+            }
+            flush(&mut plot, &mut run, run_stable.unwrap_or(false));
+        }
+        plot.legend(0, Rgb(20, 20, 20), "stable");
+        plot.legend(1, Rgb(150, 150, 220), "unstable");
+        plot.legend(2, Rgb(220, 120, 20), "stability change");
+        plot.finish()
+            .write(path)
+            .map_err(|source| CliError::WriteFile {
+                path: path.display().to_string(),
+                source,
+            })?;
+    }
+    let out = TraceOut {
+        arm: chain.name(),
+        failed_joint: k.number(),
+        plane: plane.map(|p| [p.normal.x, p.normal.y, p.normal.z, p.offset]),
+        starts: args.starts,
+        seed: args.seed,
+        starts_converged: converged,
+        seconds,
+        curves: curves
+            .iter()
+            .map(|(alpha, c)| CurveOut {
+                kind: c.kind.as_str(),
+                alpha: *alpha,
+                closed: c.closed(),
+                status: c.status.as_str(),
+                starts: c.starts,
+                points: c
+                    .points
+                    .iter()
+                    .map(|p| PointOut {
+                        q: &p.q,
+                        tip: p.tip,
+                        stable: p.stable,
+                    })
+                    .collect(),
+            })
+            .collect(),
+    };
+    match &args.json {
+        Some(p) if p.as_os_str() == "-" => return print_json(&out),
+        Some(p) => {
+            let text = serde_json::to_string(&out).map_err(std::io::Error::from)?;
+            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
+                path: p.display().to_string(),
+                source,
+            })?;
+        }
+        None => {}
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: joint {} failed, {} curves from {} starts ({} converged), {:.3} s",
+        chain.name(),
+        k.number(),
+        curves.len(),
+        args.starts * alphas.len() * 2,
+        converged,
+        seconds
+    );
+    for (i, (alpha, c)) in curves.iter().enumerate() {
+        let stable = c.points.iter().filter(|p| p.stable).count();
+        let _ = writeln!(
+            s,
+            "  {:>2}. {:<9} tau={alpha:<6} {:<12} {:>5} points ({stable} stable), found by {} starts",
+            i + 1,
+            c.kind.as_str(),
+            c.status.as_str(),
+            c.points.len(),
+            c.starts
+        );
+    }
+    print_text(&s)
+}
