@@ -259,22 +259,29 @@ fn follow(
         *sys.ws.kinematics().tip()
     };
     let mut travelled = 0.0;
+    let mut jumped = false;
     for _ in 0..opts.max_steps {
         let pred = &x + &t * h;
-        let c = correct(sys, &pred, 6, h)?;
+        // Near a branch point (where a fold meets the healthy arm's own singularity, for
+        // example) the corrector slows down and the tangent swings: there a longer step over the
+        // point is tried once, with a looser check, before the curve counts as lost.
+        let (max_iter, max_turn) = if jumped { (12, 0.5) } else { (4, 0.9) };
+        let c = correct(sys, &pred, max_iter + 2, h.max(opts.max_step / 4.0))?;
         let accepted = match c {
-            Some(c) if c.iterations <= 4 => {
+            Some(c) if c.iterations <= max_iter => {
                 let qn: Vec<f64> = c.x.rows(0, n).iter().copied().collect();
                 sys.ws.update(chain, &qn)?;
                 let tip_new = *sys.ws.kinematics().tip();
                 let chord = (tip_new - tip).norm();
                 match unit_tangent(&c.df) {
-                    Some(mut tn) if chord <= opts.max_tip_step * reach => {
+                    Some(mut tn)
+                        if chord <= opts.max_tip_step * reach * if jumped { 4.0 } else { 1.0 } =>
+                    {
                         if tn.dot(&t) < 0.0 {
                             tn = -tn;
                         }
                         // Too sharp a turn: the step skipped part of the curve.
-                        if tn.dot(&t) < 0.9 {
+                        if tn.dot(&t) < max_turn {
                             None
                         } else {
                             Some((c.x, tn, tip_new, c.iterations, chord))
@@ -286,12 +293,17 @@ fn follow(
             _ => None,
         };
         let Some((xn, tn, tip_new, iterations, _chord)) = accepted else {
+            if jumped {
+                return Ok((out, CurveStatus::Lost));
+            }
             h /= 2.0;
             if h < h_min {
-                return Ok((out, CurveStatus::Lost));
+                jumped = true;
+                h = opts.max_step / 2.0;
             }
             continue;
         };
+        jumped = false;
         let qn: Vec<f64> = xn.rows(0, n).iter().copied().collect();
         if !within_limits(chain, &qn) {
             return Ok((out, CurveStatus::JointLimit));

@@ -176,6 +176,15 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             k.number()
         );
         let mut plot = Plot::new([-r, r, -r, r], &title);
+        if let Some(p) = plane
+            && p.normal.z.abs() < 0.9
+        {
+            let name = |a: &Vec3| format!("({:.2}, {:.2}, {:.2}) [m]", a.x, a.y, a.z);
+            plot.axis_labels(
+                &format!("along {}", name(&u)),
+                &format!("along {}", name(&v)),
+            );
+        }
         if args.over_map {
             let planar = PlanarArm::from_chain(chain)
                 .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;

@@ -15,6 +15,7 @@ const BOTTOM: f64 = 60.0;
 pub struct Plot {
     extent: [f64; 4],
     scene: Scene,
+    labels: (String, String),
 }
 
 /// The paper's shades: white for 0, light grey for 2, dark grey for 4; colours for other counts.
@@ -59,7 +60,16 @@ impl Plot {
             Rgb::BLACK,
             Anchor::Middle,
         ));
-        Plot { extent, scene }
+        Plot {
+            extent,
+            scene,
+            labels: ("x [m]".into(), "y [m]".into()),
+        }
+    }
+
+    /// Replaces the axis labels (default `x [m]`, `y [m]`).
+    pub fn axis_labels(&mut self, x: &str, y: &str) {
+        self.labels = (x.into(), y.into());
     }
 
     /// World to pixel coordinates.
