@@ -57,6 +57,7 @@ fn solve_json_contract() {
 
 #[test]
 fn solve_refuses_what_it_cannot_take() {
+    // A spatial point needs three coordinates.
     let out = freeswing(&[
         "solve",
         "paper-spatial",
@@ -84,6 +85,7 @@ fn solve_refuses_what_it_cannot_take() {
         "1,1,1",
     ]);
     assert_eq!(out.status.code(), Some(2));
+    // A spring on the failed joint: the numeric solver takes over.
     let out = freeswing(&[
         "solve",
         "paper-planar-spring",
@@ -91,9 +93,11 @@ fn solve_refuses_what_it_cannot_take() {
         "2",
         "--at",
         "1,1",
+        "--json",
     ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8(out.stderr).unwrap().contains("spring"));
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "numeric");
 }
 
 #[test]
