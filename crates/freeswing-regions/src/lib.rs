@@ -17,6 +17,7 @@
 //! assert!(h.iter().enumerate().all(|(c, &n)| n == 0 || c == 0 || c == 2 || c == 4));
 //! ```
 
+pub mod arrangement;
 mod grid;
 mod map;
 

@@ -26,6 +26,8 @@ mod system;
 mod tracer;
 
 pub use rng::Rng;
-pub use solve::{NumericSolution, NumericSolve, SolveOptions, solve_zero_torque};
+pub use solve::{
+    NumericSolution, NumericSolve, SolveOptions, continue_solution, solve_zero_torque,
+};
 pub use system::{CurveKind, Plane, Problem};
 pub use tracer::{Curve, CurveStatus, Trace, TraceError, TraceOptions, TracePoint, trace};

@@ -64,6 +64,112 @@ pub struct NumericSolve {
     pub redundant: bool,
 }
 
+/// Newton steps on `[f(q) - p; tau_k - alpha] = 0` from `q` (Levenberg-Marquardt damped);
+/// `Some(q)` when it converges within `max_iterations`.
+#[allow(clippy::too_many_arguments)]
+fn converge(
+    chain: &Chain,
+    ws: &mut GravityWorkspace,
+    k: JointIndex,
+    task: JacobianRows,
+    alpha: f64,
+    point: &[f64],
+    mut q: Vec<f64>,
+    max_iterations: usize,
+) -> Result<Option<Vec<f64>>, TraceError> {
+    let n = chain.dof();
+    let m = task.count();
+    let reach = chain.reach().unwrap_or(1.0).max(1e-9);
+    let torque_scale = chain.total_mass() * chain.gravity().norm() * reach + 1e-300;
+    let mut jac = DMatrix::zeros(m, n);
+    let mut grad = DVector::zeros(n);
+    let residual = |ws: &GravityWorkspace| -> DVector<f64> {
+        let tip = ws.kinematics().tip();
+        let mut r = DVector::zeros(m + 1);
+        for i in 0..m {
+            r[i] = (tip[i] - point[i]) / reach;
+        }
+        r[m] = (ws.tau(k).unwrap_or(f64::NAN) - alpha) / torque_scale;
+        r
+    };
+    ws.update(chain, &q)?;
+    let mut r = residual(ws);
+    let mut mu = 1e-3;
+    for _ in 0..max_iterations {
+        if r.amax() <= 1e-13 {
+            return Ok(Some(q));
+        }
+        ws.kinematics().jacobian_into(task, &mut jac);
+        ws.tau_gradient_into(k, &mut grad)?;
+        let mut j = DMatrix::zeros(m + 1, n);
+        for c in 0..n {
+            for i in 0..m {
+                j[(i, c)] = jac[(i, c)] / reach;
+            }
+            j[(m, c)] = grad[c] / torque_scale;
+        }
+        // Levenberg-Marquardt in the form that suits both shapes: (J^T J + mu I) d = -J^T r.
+        let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
+        let Some(step) = a.lu().solve(&(-(j.transpose() * &r))) else {
+            break;
+        };
+        let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        ws.update(chain, &trial)?;
+        let rt = residual(ws);
+        if rt.norm() < r.norm() {
+            q = trial;
+            r = rt;
+            mu = (mu * 0.3).max(1e-15);
+        } else {
+            ws.update(chain, &q)?;
+            mu *= 10.0;
+            if mu > 1e8 {
+                break;
+            }
+        }
+    }
+    Ok((r.amax() <= 1e-13).then_some(q))
+}
+
+/// Continues a zero-torque configuration `q` reaching `from` along the straight path to `to`
+/// in `steps` steps, correcting at each; `None` when the configuration is lost on the way (it
+/// meets a fold: it merges with another and both vanish).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_solution(
+    chain: &Chain,
+    k: JointIndex,
+    task: JacobianRows,
+    alpha: f64,
+    q: &[f64],
+    from: &[f64],
+    to: &[f64],
+    steps: usize,
+) -> Result<Option<Vec<f64>>, TraceError> {
+    let m = task.count();
+    if from.len() != m || to.len() != m {
+        return Err(TraceError::Problem(format!("points need {m} coordinates")));
+    }
+    let mut ws = GravityWorkspace::new(chain);
+    let mut q = q.to_vec();
+    let steps = steps.max(1);
+    for s in 1..=steps {
+        let t = s as f64 / steps as f64;
+        let p: Vec<f64> = from.iter().zip(to).map(|(a, b)| a + t * (b - a)).collect();
+        match converge(chain, &mut ws, k, task, alpha, &p, q.clone(), 30)? {
+            Some(next) => {
+                // A jump to another branch is a loss of this one.
+                let moved: f64 = next.iter().zip(&q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+                if moved > 0.5 {
+                    return Ok(None);
+                }
+                q = next;
+            }
+            None => return Ok(None),
+        }
+    }
+    Ok(Some(q))
+}
+
 fn periodic(j: &freeswing_model::Joint) -> bool {
     j.kind() == JointKind::Revolute && j.spring().is_none_or(|s| s.stiffness == 0.0)
 }
@@ -96,15 +202,12 @@ pub fn solve_zero_torque(
         .into());
     }
     let reach = chain.reach().unwrap_or(1.0).max(1e-9);
-    let torque_scale = chain.total_mass() * chain.gravity().norm() * reach + 1e-300;
     let mut ws = GravityWorkspace::new(chain);
-    let mut jac = DMatrix::zeros(m, n);
-    let mut grad = DVector::zeros(n);
     let mut rng = Rng::new(opts.seed);
     let mut found: Vec<NumericSolution> = Vec::new();
     let mut converged = 0;
     for _ in 0..opts.starts {
-        let mut q: Vec<f64> = chain
+        let q: Vec<f64> = chain
             .joints()
             .iter()
             .map(|j| match (j.kind(), j.limits()) {
@@ -113,56 +216,10 @@ pub fn solve_zero_torque(
                 (JointKind::Prismatic, None) => rng.uniform(-reach, reach),
             })
             .collect();
-        let mut mu = 1e-3;
-        let mut ok = false;
-        let residual = |ws: &GravityWorkspace| -> DVector<f64> {
-            let tip = ws.kinematics().tip();
-            let mut r = DVector::zeros(m + 1);
-            for i in 0..m {
-                r[i] = (tip[i] - point[i]) / reach;
-            }
-            r[m] = (ws.tau(k).unwrap_or(f64::NAN) - opts.alpha) / torque_scale;
-            r
-        };
-        ws.update(chain, &q)?;
-        let mut r = residual(&ws);
-        for _ in 0..opts.max_iterations {
-            if r.amax() <= 1e-13 {
-                ok = true;
-                break;
-            }
-            ws.kinematics().jacobian_into(task, &mut jac);
-            ws.tau_gradient_into(k, &mut grad)?;
-            let mut j = DMatrix::zeros(m + 1, n);
-            for c in 0..n {
-                for i in 0..m {
-                    j[(i, c)] = jac[(i, c)] / reach;
-                }
-                j[(m, c)] = grad[c] / torque_scale;
-            }
-            // Levenberg-Marquardt in the form that suits both shapes: (J^T J + mu I) d = -J^T r.
-            let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
-            let Some(step) = a.lu().solve(&(-(j.transpose() * &r))) else {
-                break;
-            };
-            let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
-            ws.update(chain, &trial)?;
-            let rt = residual(&ws);
-            if rt.norm() < r.norm() {
-                q = trial;
-                r = rt;
-                mu = (mu * 0.3).max(1e-15);
-            } else {
-                ws.update(chain, &q)?;
-                mu *= 10.0;
-                if mu > 1e8 {
-                    break;
-                }
-            }
-        }
-        if !ok {
+        let Some(q) = converge(chain, &mut ws, k, task, opts.alpha, point, q, opts.max_iterations)? else {
             continue;
-        }
+        };
+
         converged += 1;
         let qw: Vec<f64> = q
             .iter()

@@ -43,6 +43,35 @@ pub struct Plane {
     pub offset: f64,
 }
 
+impl Plane {
+    /// Two orthonormal directions in the plane `(u, v)`, with `u x v` along the normal; for a
+    /// plane normal to z they are x and y.
+    pub fn axes(&self) -> (Vec3, Vec3) {
+        let n = self.normal;
+        let u = if n.z.abs() > 0.9 { Vec3::x() - n * n.x } else { Vec3::z().cross(&n) };
+        let u = u.normalize();
+        (u, n.cross(&u))
+    }
+
+    /// The point of the plane closest to the origin.
+    pub fn origin(&self) -> Vec3 {
+        self.normal * self.offset
+    }
+
+    /// In-plane coordinates of a point.
+    pub fn project(&self, p: &Vec3) -> [f64; 2] {
+        let (u, v) = self.axes();
+        let d = p - self.origin();
+        [d.dot(&u), d.dot(&v)]
+    }
+
+    /// The point with in-plane coordinates `c`.
+    pub fn lift(&self, c: [f64; 2]) -> Vec3 {
+        let (u, v) = self.axes();
+        self.origin() + u * c[0] + v * c[1]
+    }
+}
+
 /// The problem being traced.
 #[derive(Clone, Debug)]
 pub struct Problem {

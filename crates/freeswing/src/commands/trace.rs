@@ -84,28 +84,6 @@ fn parse_plane(s: &str) -> Result<Plane, CliError> {
     }
 }
 
-/// Two orthonormal in-plane directions (x-like, y-like) for drawing a slice.
-fn plane_axes(plane: Option<Plane>) -> (Vec3, Vec3) {
-    match plane {
-        None => (Vec3::x(), Vec3::y()),
-        Some(p) => {
-            let n = p.normal;
-            let helper = if n.z.abs() < 0.9 {
-                Vec3::z()
-            } else {
-                Vec3::y()
-            };
-            let u = if n.z.abs() > 0.9 {
-                Vec3::x() - n * n.x
-            } else {
-                helper.cross(&n)
-            };
-            let u = u.normalize();
-            (u, n.cross(&u))
-        }
-    }
-}
-
 pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
@@ -161,13 +139,16 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     }
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
-        let (u, v) = plane_axes(plane);
-        let base = plane
-            .map(|p| p.normal * p.offset)
-            .unwrap_or_else(Vec3::zeros);
+        let (u, v) = plane.map(|p| p.axes()).unwrap_or((Vec3::x(), Vec3::y()));
         let proj = |tip: &[f64; 3]| {
-            let p = Vec3::new(tip[0], tip[1], tip[2]) - base;
-            (p.dot(&u), p.dot(&v))
+            let p = Vec3::new(tip[0], tip[1], tip[2]);
+            match plane {
+                Some(pl) => {
+                    let c = pl.project(&p);
+                    (c[0], c[1])
+                }
+                None => (p.x, p.y),
+            }
         };
         let r = chain.reach().unwrap_or(1.0) * 1.02;
         let title = format!(

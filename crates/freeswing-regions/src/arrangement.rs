@@ -1,0 +1,394 @@
+//! The planar arrangement of polylines: every segment intersection (robust to touching and
+//! nearly parallel segments by snapping within a tolerance), the planar graph, its faces by
+//! half-edge traversal, holes assigned to the faces that contain them, and for every bounded face
+//! its area and a sample point far from its edges.
+
+use std::collections::HashMap;
+
+/// A point in the plane.
+pub type P2 = [f64; 2];
+
+/// One bounded face of the arrangement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    /// The outer boundary, counter-clockwise.
+    pub boundary: Vec<P2>,
+    /// Boundaries of holes (other components inside this face), clockwise.
+    pub holes: Vec<Vec<P2>>,
+    /// Area (outer minus holes).
+    pub area: f64,
+    /// A point inside, as far from every edge as a search over the face finds.
+    pub sample: P2,
+    /// Distance from the sample to the nearest edge.
+    pub clearance: f64,
+    /// Indices of the faces across each boundary edge (neighbours), without repeats.
+    pub neighbours: Vec<usize>,
+}
+
+fn sub(a: P2, b: P2) -> P2 {
+    [a[0] - b[0], a[1] - b[1]]
+}
+fn cross(a: P2, b: P2) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+fn dist(a: P2, b: P2) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn seg_dist(p: P2, a: P2, b: P2) -> f64 {
+    let ab = sub(b, a);
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+}
+
+/// Signed area of a closed polygon (positive counter-clockwise).
+pub fn signed_area(poly: &[P2]) -> f64 {
+    let n = poly.len();
+    (0..n).map(|i| cross(poly[i], poly[(i + 1) % n])).sum::<f64>() / 2.0
+}
+
+/// Whether `p` is inside the closed polygon (even-odd rule).
+pub fn inside(poly: &[P2], p: P2) -> bool {
+    let n = poly.len();
+    let mut c = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if p[0] < x {
+                c = !c;
+            }
+        }
+        j = i;
+    }
+    c
+}
+
+/// Vertices merged within `tol` through a hash grid.
+struct Snapper {
+    tol: f64,
+    cells: HashMap<(i64, i64), Vec<usize>>,
+    points: Vec<P2>,
+}
+
+impl Snapper {
+    fn key(&self, p: P2) -> (i64, i64) {
+        ((p[0] / self.tol).floor() as i64, (p[1] / self.tol).floor() as i64)
+    }
+    fn id(&mut self, p: P2) -> usize {
+        let (kx, ky) = self.key(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(ids) = self.cells.get(&(kx + dx, ky + dy)) {
+                    for &i in ids {
+                        if dist(self.points[i], p) <= self.tol {
+                            return i;
+                        }
+                    }
+                }
+            }
+        }
+        let i = self.points.len();
+        self.points.push(p);
+        self.cells.entry((kx, ky)).or_default().push(i);
+        i
+    }
+}
+
+/// The bounded faces cut out by `polylines` (each closed if its flag is set). `tol` is the
+/// snapping distance: intersections and endpoints closer than it are one vertex, and segments
+/// that pass within it of a vertex go through it.
+pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
+    // Segments.
+    let mut segs: Vec<(P2, P2)> = Vec::new();
+    for (pts, closed) in polylines {
+        let n = pts.len();
+        if n < 2 {
+            continue;
+        }
+        for i in 0..n - 1 {
+            segs.push((pts[i], pts[i + 1]));
+        }
+        if *closed {
+            segs.push((pts[n - 1], pts[0]));
+        }
+    }
+    segs.retain(|(a, b)| dist(*a, *b) > 0.0);
+    // Intersections: parameters along each segment, found through a uniform grid of buckets.
+    let mut params: Vec<Vec<f64>> = vec![vec![0.0, 1.0]; segs.len()];
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (a, b) in &segs {
+        for p in [a, b] {
+            for d in 0..2 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+    }
+    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / 64.0).max(tol * 4.0).max(1e-12);
+    let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, (a, b)) in segs.iter().enumerate() {
+        let (x0, x1) = (a[0].min(b[0]) - tol, a[0].max(b[0]) + tol);
+        let (y0, y1) = (a[1].min(b[1]) - tol, a[1].max(b[1]) + tol);
+        for cx in ((x0 - lo[0]) / cell).floor() as i64..=((x1 - lo[0]) / cell).floor() as i64 {
+            for cy in ((y0 - lo[1]) / cell).floor() as i64..=((y1 - lo[1]) / cell).floor() as i64 {
+                buckets.entry((cx, cy)).or_default().push(i);
+            }
+        }
+    }
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for ids in buckets.values() {
+        for (x, &i) in ids.iter().enumerate() {
+            for &j in &ids[x + 1..] {
+                pairs.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    for (i, j) in pairs {
+        let (a, b) = segs[i];
+        let (c, d) = segs[j];
+        let r = sub(b, a);
+        let s = sub(d, c);
+        let den = cross(r, s);
+        let (lr, ls) = (dist(a, b), dist(c, d));
+        // Touching: an endpoint of one within tol of the other.
+        for (p, k, other, lo_) in [(c, i, (a, b), lr), (d, i, (a, b), lr), (a, j, (c, d), ls), (b, j, (c, d), ls)] {
+            if seg_dist(p, other.0, other.1) <= tol {
+                let rr = sub(other.1, other.0);
+                let t = ((p[0] - other.0[0]) * rr[0] + (p[1] - other.0[1]) * rr[1]) / (lo_ * lo_);
+                params[k].push(t.clamp(0.0, 1.0));
+            }
+        }
+        // Proper crossings; nearly parallel pairs are covered by the touching test above.
+        if den.abs() > 1e-12 * lr * ls {
+            let ac = sub(c, a);
+            let t = cross(ac, s) / den;
+            let u = cross(ac, r) / den;
+            if (-1e-12..=1.0 + 1e-12).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&u) {
+                params[i].push(t.clamp(0.0, 1.0));
+                params[j].push(u.clamp(0.0, 1.0));
+            }
+        }
+    }
+    // Planar graph.
+    let mut snap = Snapper { tol, cells: HashMap::new(), points: Vec::new() };
+    let mut edges: Vec<(usize, usize)> = Vec::new();
+    for (k, (a, b)) in segs.iter().enumerate() {
+        let ps = &mut params[k];
+        ps.sort_by(f64::total_cmp);
+        let mut prev: Option<usize> = None;
+        for &t in ps.iter() {
+            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            let v = snap.id(p);
+            if let Some(u) = prev
+                && u != v
+            {
+                edges.push((u.min(v), u.max(v)));
+            }
+            prev = Some(v);
+        }
+    }
+    edges.sort_unstable();
+    edges.dedup();
+    let pts = snap.points;
+    // Half-edges: 2e and 2e+1 are the two directions of edge e.
+    let he_from = |h: usize| if h % 2 == 0 { edges[h / 2].0 } else { edges[h / 2].1 };
+    let he_to = |h: usize| if h % 2 == 0 { edges[h / 2].1 } else { edges[h / 2].0 };
+    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
+    for h in 0..2 * edges.len() {
+        out_of[he_from(h)].push(h);
+    }
+    let angle = |h: usize| {
+        let d = sub(pts[he_to(h)], pts[he_from(h)]);
+        d[1].atan2(d[0])
+    };
+    for list in &mut out_of {
+        list.sort_by(|&x, &y| angle(x).total_cmp(&angle(y)));
+    }
+    // next(h): at h's head, the outgoing half-edge just clockwise of the reverse of h, which
+    // keeps the face on the left: faces traverse counter-clockwise.
+    let next = |h: usize| -> usize {
+        let v = he_to(h);
+        let list = &out_of[v];
+        let twin = h ^ 1;
+        let pos = list.iter().position(|&x| x == twin).unwrap_or(0);
+        list[(pos + list.len() - 1) % list.len()]
+    };
+    let mut face_of = vec![usize::MAX; 2 * edges.len()];
+    let mut cycles: Vec<Vec<usize>> = Vec::new();
+    for h0 in 0..2 * edges.len() {
+        if face_of[h0] != usize::MAX {
+            continue;
+        }
+        let id = cycles.len();
+        let mut cyc = Vec::new();
+        let mut h = h0;
+        for _ in 0..=2 * edges.len() {
+            face_of[h] = id;
+            cyc.push(h);
+            h = next(h);
+            if h == h0 {
+                break;
+            }
+        }
+        cycles.push(cyc);
+    }
+    let polys: Vec<Vec<P2>> = cycles
+        .iter()
+        .map(|c| c.iter().map(|&h| pts[he_from(h)]).collect())
+        .collect();
+    let areas: Vec<f64> = polys.iter().map(|p| signed_area(p)).collect();
+    // Bounded faces: counter-clockwise cycles. Clockwise ones are outer boundaries of connected
+    // components: each is a hole of the smallest bounded face containing it.
+    let bounded: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] > tol * tol).collect();
+    let mut holes: HashMap<usize, Vec<usize>> = HashMap::new();
+    for c in (0..cycles.len()).filter(|&c| areas[c] < 0.0) {
+        let probe = polys[c][0];
+        // A point just off the component, on the side away from it, would be better; a vertex of
+        // the component is inside the face that contains the component unless it lies on that
+        // face's boundary, which does not happen for disjoint components.
+        let host = bounded
+            .iter()
+            .copied()
+            .filter(|&f| !cycles[f].iter().any(|&h| he_from(h) == he_from(cycles[c][0])))
+            .filter(|&f| inside(&polys[f], probe))
+            .min_by(|&x, &y| areas[x].total_cmp(&areas[y]));
+        if let Some(f) = host {
+            holes.entry(f).or_default().push(c);
+        }
+    }
+    let index_of: HashMap<usize, usize> = bounded.iter().enumerate().map(|(i, &c)| (c, i)).collect();
+    bounded
+        .iter()
+        .map(|&c| {
+            let hole_ids = holes.get(&c).cloned().unwrap_or_default();
+            let hole_polys: Vec<Vec<P2>> = hole_ids.iter().map(|&h| polys[h].clone()).collect();
+            let area = areas[c] + hole_ids.iter().map(|&h| areas[h]).sum::<f64>();
+            let mut all_edges: Vec<usize> = cycles[c].clone();
+            for &h in &hole_ids {
+                all_edges.extend(&cycles[h]);
+            }
+            let (sample, clearance) = sample_point(&polys[c], &hole_polys, &all_edges, &pts, &he_from, &he_to);
+            let mut neighbours: Vec<usize> = all_edges
+                .iter()
+                .filter_map(|&h| index_of.get(&face_of[h ^ 1]).copied())
+                .filter(|&n| n != index_of[&c])
+                .collect();
+            neighbours.sort_unstable();
+            neighbours.dedup();
+            Face {
+                boundary: polys[c].clone(),
+                holes: hole_polys,
+                area,
+                sample,
+                clearance,
+                neighbours,
+            }
+        })
+        .collect()
+}
+
+/// The point of a face farthest from its edges, by a coarse grid search and one refinement.
+fn sample_point(
+    outer: &[P2],
+    holes: &[Vec<P2>],
+    edges: &[usize],
+    pts: &[P2],
+    from: &dyn Fn(usize) -> usize,
+    to: &dyn Fn(usize) -> usize,
+) -> (P2, f64) {
+    let inside_face = |p: P2| inside(outer, p) && !holes.iter().any(|h| inside(h, p));
+    let clearance = |p: P2| {
+        edges
+            .iter()
+            .map(|&h| seg_dist(p, pts[from(h)], pts[to(h)]))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in outer {
+        for d in 0..2 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    let mut best = (outer[0], -1.0);
+    let search = |lo: P2, hi: P2, n: usize, best: &mut (P2, f64)| {
+        for i in 0..n {
+            for j in 0..n {
+                let p = [
+                    lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / n as f64,
+                    lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / n as f64,
+                ];
+                if inside_face(p) {
+                    let c = clearance(p);
+                    if c > best.1 {
+                        *best = (p, c);
+                    }
+                }
+            }
+        }
+    };
+    search(lo, hi, 48, &mut best);
+    if best.1 > 0.0 {
+        let w = [(hi[0] - lo[0]) / 24.0, (hi[1] - lo[1]) / 24.0];
+        let c = best.0;
+        search([c[0] - w[0], c[1] - w[1]], [c[0] + w[0], c[1] + w[1]], 24, &mut best);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(c: P2, r: f64) -> Vec<P2> {
+        vec![[c[0] - r, c[1] - r], [c[0] + r, c[1] - r], [c[0] + r, c[1] + r], [c[0] - r, c[1] + r]]
+    }
+
+    #[test]
+    fn two_overlapping_squares_make_three_faces() {
+        let f = faces(&[(square([0.0, 0.0], 1.0), true), (square([1.0, 0.0], 1.0), true)], 1e-9);
+        assert_eq!(f.len(), 3, "{f:?}");
+        let mut areas: Vec<f64> = f.iter().map(|x| x.area).collect();
+        areas.sort_by(f64::total_cmp);
+        for (a, e) in areas.iter().zip([2.0, 2.0, 2.0]) {
+            assert!((a - e).abs() < 1e-9, "{areas:?}");
+        }
+        for face in &f {
+            assert!(inside(&face.boundary, face.sample) && face.clearance > 0.3);
+        }
+    }
+
+    #[test]
+    fn a_square_inside_another_is_a_hole_and_a_face() {
+        let f = faces(&[(square([0.0, 0.0], 2.0), true), (square([0.0, 0.0], 0.5), true)], 1e-9);
+        assert_eq!(f.len(), 2);
+        let big = f.iter().find(|x| !x.holes.is_empty()).unwrap();
+        assert!((big.area - (16.0 - 1.0)).abs() < 1e-9);
+        assert!(!inside(&big.holes[0], big.sample));
+        assert_eq!(big.neighbours.len(), 1);
+    }
+
+    #[test]
+    fn touching_and_nearly_parallel_segments() {
+        // A square and a line along its top edge offset by less than the tolerance, plus a line
+        // that ends exactly on the left edge.
+        let sq = square([0.0, 0.0], 1.0);
+        let top = vec![[-1.0, 1.0 + 1e-12], [1.0, 1.0 - 1e-12]];
+        let spur = vec![[-1.0, 0.0], [0.0, 0.0]];
+        let f = faces(&[(sq, true), (top, false), (spur, false)], 1e-9);
+        assert_eq!(f.len(), 1, "{f:?}");
+        assert!((f[0].area - 4.0).abs() < 1e-6);
+        let cut = vec![[-1.0, 0.0], [1.0, 0.0]];
+        let f = faces(&[(square([0.0, 0.0], 1.0), true), (cut, false)], 1e-9);
+        assert_eq!(f.len(), 2);
+    }
+}
