@@ -49,7 +49,10 @@ fn seg_dist(p: P2, a: P2, b: P2) -> f64 {
 /// Signed area of a closed polygon (positive counter-clockwise).
 pub fn signed_area(poly: &[P2]) -> f64 {
     let n = poly.len();
-    (0..n).map(|i| cross(poly[i], poly[(i + 1) % n])).sum::<f64>() / 2.0
+    (0..n)
+        .map(|i| cross(poly[i], poly[(i + 1) % n]))
+        .sum::<f64>()
+        / 2.0
 }
 
 /// Whether `p` is inside the closed polygon (even-odd rule).
@@ -79,7 +82,10 @@ struct Snapper {
 
 impl Snapper {
     fn key(&self, p: P2) -> (i64, i64) {
-        ((p[0] / self.tol).floor() as i64, (p[1] / self.tol).floor() as i64)
+        (
+            (p[0] / self.tol).floor() as i64,
+            (p[1] / self.tol).floor() as i64,
+        )
     }
     fn id(&mut self, p: P2) -> usize {
         let (kx, ky) = self.key(p);
@@ -131,7 +137,9 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
             }
         }
     }
-    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / 64.0).max(tol * 4.0).max(1e-12);
+    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / 64.0)
+        .max(tol * 4.0)
+        .max(1e-12);
     let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
     for (i, (a, b)) in segs.iter().enumerate() {
         let (x0, x1) = (a[0].min(b[0]) - tol, a[0].max(b[0]) + tol);
@@ -160,7 +168,12 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
         let den = cross(r, s);
         let (lr, ls) = (dist(a, b), dist(c, d));
         // Touching: an endpoint of one within tol of the other.
-        for (p, k, other, lo_) in [(c, i, (a, b), lr), (d, i, (a, b), lr), (a, j, (c, d), ls), (b, j, (c, d), ls)] {
+        for (p, k, other, lo_) in [
+            (c, i, (a, b), lr),
+            (d, i, (a, b), lr),
+            (a, j, (c, d), ls),
+            (b, j, (c, d), ls),
+        ] {
             if seg_dist(p, other.0, other.1) <= tol {
                 let rr = sub(other.1, other.0);
                 let t = ((p[0] - other.0[0]) * rr[0] + (p[1] - other.0[1]) * rr[1]) / (lo_ * lo_);
@@ -179,7 +192,11 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
         }
     }
     // Planar graph.
-    let mut snap = Snapper { tol, cells: HashMap::new(), points: Vec::new() };
+    let mut snap = Snapper {
+        tol,
+        cells: HashMap::new(),
+        points: Vec::new(),
+    };
     let mut edges: Vec<(usize, usize)> = Vec::new();
     for (k, (a, b)) in segs.iter().enumerate() {
         let ps = &mut params[k];
@@ -200,8 +217,20 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
     edges.dedup();
     let pts = snap.points;
     // Half-edges: 2e and 2e+1 are the two directions of edge e.
-    let he_from = |h: usize| if h % 2 == 0 { edges[h / 2].0 } else { edges[h / 2].1 };
-    let he_to = |h: usize| if h % 2 == 0 { edges[h / 2].1 } else { edges[h / 2].0 };
+    let he_from = |h: usize| {
+        if h.is_multiple_of(2) {
+            edges[h / 2].0
+        } else {
+            edges[h / 2].1
+        }
+    };
+    let he_to = |h: usize| {
+        if h.is_multiple_of(2) {
+            edges[h / 2].1
+        } else {
+            edges[h / 2].0
+        }
+    };
     let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
     for h in 0..2 * edges.len() {
         out_of[he_from(h)].push(h);
@@ -248,7 +277,9 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
     let areas: Vec<f64> = polys.iter().map(|p| signed_area(p)).collect();
     // Bounded faces: counter-clockwise cycles. Clockwise ones are outer boundaries of connected
     // components: each is a hole of the smallest bounded face containing it.
-    let bounded: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] > tol * tol).collect();
+    let bounded: Vec<usize> = (0..cycles.len())
+        .filter(|&c| areas[c] > tol * tol)
+        .collect();
     let mut holes: HashMap<usize, Vec<usize>> = HashMap::new();
     for c in (0..cycles.len()).filter(|&c| areas[c] < 0.0) {
         let probe = polys[c][0];
@@ -258,14 +289,19 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
         let host = bounded
             .iter()
             .copied()
-            .filter(|&f| !cycles[f].iter().any(|&h| he_from(h) == he_from(cycles[c][0])))
+            .filter(|&f| {
+                !cycles[f]
+                    .iter()
+                    .any(|&h| he_from(h) == he_from(cycles[c][0]))
+            })
             .filter(|&f| inside(&polys[f], probe))
             .min_by(|&x, &y| areas[x].total_cmp(&areas[y]));
         if let Some(f) = host {
             holes.entry(f).or_default().push(c);
         }
     }
-    let index_of: HashMap<usize, usize> = bounded.iter().enumerate().map(|(i, &c)| (c, i)).collect();
+    let index_of: HashMap<usize, usize> =
+        bounded.iter().enumerate().map(|(i, &c)| (c, i)).collect();
     bounded
         .iter()
         .map(|&c| {
@@ -276,7 +312,8 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
             for &h in &hole_ids {
                 all_edges.extend(&cycles[h]);
             }
-            let (sample, clearance) = sample_point(&polys[c], &hole_polys, &all_edges, &pts, &he_from, &he_to);
+            let (sample, clearance) =
+                sample_point(&polys[c], &hole_polys, &all_edges, &pts, &he_from, &he_to);
             let mut neighbours: Vec<usize> = all_edges
                 .iter()
                 .filter_map(|&h| index_of.get(&face_of[h ^ 1]).copied())
@@ -340,7 +377,12 @@ fn sample_point(
     if best.1 > 0.0 {
         let w = [(hi[0] - lo[0]) / 24.0, (hi[1] - lo[1]) / 24.0];
         let c = best.0;
-        search([c[0] - w[0], c[1] - w[1]], [c[0] + w[0], c[1] + w[1]], 24, &mut best);
+        search(
+            [c[0] - w[0], c[1] - w[1]],
+            [c[0] + w[0], c[1] + w[1]],
+            24,
+            &mut best,
+        );
     }
     best
 }
@@ -350,12 +392,23 @@ mod tests {
     use super::*;
 
     fn square(c: P2, r: f64) -> Vec<P2> {
-        vec![[c[0] - r, c[1] - r], [c[0] + r, c[1] - r], [c[0] + r, c[1] + r], [c[0] - r, c[1] + r]]
+        vec![
+            [c[0] - r, c[1] - r],
+            [c[0] + r, c[1] - r],
+            [c[0] + r, c[1] + r],
+            [c[0] - r, c[1] + r],
+        ]
     }
 
     #[test]
     fn two_overlapping_squares_make_three_faces() {
-        let f = faces(&[(square([0.0, 0.0], 1.0), true), (square([1.0, 0.0], 1.0), true)], 1e-9);
+        let f = faces(
+            &[
+                (square([0.0, 0.0], 1.0), true),
+                (square([1.0, 0.0], 1.0), true),
+            ],
+            1e-9,
+        );
         assert_eq!(f.len(), 3, "{f:?}");
         let mut areas: Vec<f64> = f.iter().map(|x| x.area).collect();
         areas.sort_by(f64::total_cmp);
@@ -369,7 +422,13 @@ mod tests {
 
     #[test]
     fn a_square_inside_another_is_a_hole_and_a_face() {
-        let f = faces(&[(square([0.0, 0.0], 2.0), true), (square([0.0, 0.0], 0.5), true)], 1e-9);
+        let f = faces(
+            &[
+                (square([0.0, 0.0], 2.0), true),
+                (square([0.0, 0.0], 0.5), true),
+            ],
+            1e-9,
+        );
         assert_eq!(f.len(), 2);
         let big = f.iter().find(|x| !x.holes.is_empty()).unwrap();
         assert!((big.area - (16.0 - 1.0)).abs() < 1e-9);

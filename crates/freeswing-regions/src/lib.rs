@@ -18,8 +18,10 @@
 //! ```
 
 pub mod arrangement;
+mod classify;
 mod grid;
 mod map;
 
+pub use classify::{Evidence, Region, RegionOptions, Regions, classify};
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
 pub use map::{SolutionMap, solution_map};

@@ -158,7 +158,12 @@ pub fn continue_solution(
         match converge(chain, &mut ws, k, task, alpha, &p, q.clone(), 30)? {
             Some(next) => {
                 // A jump to another branch is a loss of this one.
-                let moved: f64 = next.iter().zip(&q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+                let moved: f64 = next
+                    .iter()
+                    .zip(&q)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
                 if moved > 0.5 {
                     return Ok(None);
                 }
@@ -216,7 +221,17 @@ pub fn solve_zero_torque(
                 (JointKind::Prismatic, None) => rng.uniform(-reach, reach),
             })
             .collect();
-        let Some(q) = converge(chain, &mut ws, k, task, opts.alpha, point, q, opts.max_iterations)? else {
+        let Some(q) = converge(
+            chain,
+            &mut ws,
+            k,
+            task,
+            opts.alpha,
+            point,
+            q,
+            opts.max_iterations,
+        )?
+        else {
             continue;
         };
 

@@ -48,7 +48,11 @@ impl Plane {
     /// plane normal to z they are x and y.
     pub fn axes(&self) -> (Vec3, Vec3) {
         let n = self.normal;
-        let u = if n.z.abs() > 0.9 { Vec3::x() - n * n.x } else { Vec3::z().cross(&n) };
+        let u = if n.z.abs() > 0.9 {
+            Vec3::x() - n * n.x
+        } else {
+            Vec3::z().cross(&n)
+        };
         let u = u.normalize();
         (u, n.cross(&u))
     }
