@@ -35,6 +35,34 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    let spatial = embedded::load("paper-spatial").unwrap();
+    let problem = freeswing_trace::Problem {
+        failed: spatial.joint_number(1).unwrap(),
+        alpha: 0.0,
+        task: spatial.task_rows(),
+        plane: Some(freeswing_trace::Plane {
+            normal: freeswing_model::Vec3::z(),
+            offset: 1.0,
+        }),
+    };
+    group.bench_function("figure_9_trace_and_regions", |b| {
+        b.iter(|| {
+            let t = freeswing_trace::trace(
+                &spatial,
+                &problem,
+                &freeswing_trace::TraceOptions::default(),
+            )
+            .unwrap();
+            let r = freeswing_regions::classify(
+                &spatial,
+                &problem,
+                &t,
+                &freeswing_regions::RegionOptions::default(),
+            )
+            .unwrap();
+            black_box(r.regions.len())
+        })
+    });
     group.finish();
 }
 

@@ -30,6 +30,8 @@ pub(crate) enum Command {
     Draw(DrawArgs),
     /// Trace the post-failure workspace boundary by continuation (the paper's Figures 5-9).
     Trace(TraceArgs),
+    /// The regions between the traced curves, labelled with their solution counts (Figure 9).
+    Regions(RegionsArgs),
 }
 
 /// The arm to work on.
@@ -213,6 +215,39 @@ pub(crate) struct TraceArgs {
     #[arg(long)]
     pub(crate) over_map: bool,
     /// Write the curves as JSON to FILE ("-" for stdout).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<std::path::PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct RegionsArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: usize,
+    /// The slice plane for spatial arms: "z=1" (also x=, y=) or "nx,ny,nz,c".
+    #[arg(long, value_name = "PLANE", allow_hyphen_values = true)]
+    pub(crate) plane: Option<String>,
+    /// Random starts of the tracer per kind of curve.
+    #[arg(long, value_name = "N", default_value_t = 64)]
+    pub(crate) trace_starts: usize,
+    /// Random starts of the numeric solver per sample point.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub(crate) starts: usize,
+    /// Seed of both.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Stability-change curves bound regions too (then stable counts are constant per region).
+    #[arg(long)]
+    pub(crate) with_stability: bool,
+    /// Merge neighbouring regions with equal counts.
+    #[arg(long)]
+    pub(crate) merge_equal: bool,
+    /// Write the regions as a picture (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<std::path::PathBuf>,
+    /// Write the regions as JSON to FILE ("-" for stdout).
     #[arg(long, value_name = "FILE")]
     pub(crate) json: Option<std::path::PathBuf>,
 }

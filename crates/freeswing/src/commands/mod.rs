@@ -3,6 +3,7 @@
 mod draw;
 mod info;
 mod map;
+mod regions;
 mod solve;
 mod torque;
 mod trace;
@@ -18,5 +19,6 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Map(a) => map::run(&a),
         Command::Draw(a) => draw::run(&a),
         Command::Trace(a) => trace::run(&a),
+        Command::Regions(a) => regions::run(&a),
     }
 }

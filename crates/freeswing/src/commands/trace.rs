@@ -44,7 +44,7 @@ struct TraceOut<'a> {
 }
 
 /// Parses "z=1", "x=-0.5" or "nx,ny,nz,c".
-fn parse_plane(s: &str) -> Result<Plane, CliError> {
+pub(crate) fn parse_plane(s: &str) -> Result<Plane, CliError> {
     let bad = || {
         CliError::Usage(format!(
             "--plane {s:?}: write z=1 (or x=, y=) or nx,ny,nz,c"

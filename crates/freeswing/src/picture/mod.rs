@@ -42,6 +42,8 @@ pub enum Item {
     Line(Vec<(f64, f64)>, Rgb, f64),
     /// A disk: centre, radius, fill, optional outline.
     Disk((f64, f64), f64, Rgb, Option<Rgb>),
+    /// A filled polygon (even-odd rule).
+    Polygon(Vec<(f64, f64)>, Rgb),
     /// A text: position (baseline-centre vertically), size in pixels, colour, anchor.
     Text((f64, f64), String, f64, Rgb, Anchor),
 }
@@ -101,6 +103,16 @@ impl Scene {
                     writeln!(
                         s,
                         r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{w:.2}" stroke-linejoin="round" stroke-linecap="round"/>"#,
+                        p.join(" "),
+                        c.hex()
+                    )
+                }
+                Item::Polygon(pts, c) => {
+                    let p: Vec<String> =
+                        pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
+                    writeln!(
+                        s,
+                        r#"<polygon points="{}" fill="{}" fill-rule="evenodd"/>"#,
                         p.join(" "),
                         c.hex()
                     )
@@ -174,6 +186,34 @@ impl Scene {
                                 width / 2.0,
                                 *c,
                             );
+                        }
+                    }
+                }
+                Item::Polygon(poly, c) => {
+                    // Scanline fill at pixel centres, even-odd.
+                    let n = poly.len();
+                    let (y0, y1) = poly
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                            (a.0.min(p.1), a.1.max(p.1))
+                        });
+                    let mut xs: Vec<f64> = Vec::new();
+                    for row in y0.floor().max(0.0) as i64..=y1.ceil().min(h as f64) as i64 {
+                        let yc = row as f64 + 0.5;
+                        xs.clear();
+                        for i in 0..n {
+                            let (a, b) = (poly[i], poly[(i + 1) % n]);
+                            if (a.1 > yc) != (b.1 > yc) {
+                                xs.push(a.0 + (yc - a.1) * (b.0 - a.0) / (b.1 - a.1));
+                            }
+                        }
+                        xs.sort_by(f64::total_cmp);
+                        for pair in xs.chunks(2) {
+                            if let [xa, xb] = pair {
+                                for x in (xa - 0.5).ceil() as i64..=(xb - 0.5).floor() as i64 {
+                                    put(x, row, *c);
+                                }
+                            }
                         }
                     }
                 }

@@ -97,6 +97,18 @@ impl Plot {
         self.push(Item::Line(p, colour, width));
     }
 
+    /// A world-coordinate filled polygon.
+    pub fn polygon(&mut self, pts: &[(f64, f64)], colour: Rgb) {
+        let p = pts.iter().map(|&(x, y)| self.px(x, y)).collect();
+        self.push(Item::Polygon(p, colour));
+    }
+
+    /// A world-coordinate text.
+    pub fn text(&mut self, at: (f64, f64), text: &str, size: f64) {
+        let p = self.px(at.0, at.1);
+        self.push(Item::Text(p, text.into(), size, Rgb::BLACK, Anchor::Middle));
+    }
+
     /// Frame, ticks and labels in metres, and the base marker at the origin.
     pub fn finish(mut self) -> Scene {
         let [a, b, c, d] = self.extent;

@@ -1,0 +1,244 @@
+//! `freeswing regions ARM --failed-joint K`: the regions between the traced curves with their
+//! solution counts (Figure 9).
+
+use super::trace::parse_plane;
+use crate::arm;
+use crate::cli::RegionsArgs;
+use crate::error::CliError;
+use crate::output::{print_json, print_text};
+use freeswing::picture::Rgb;
+use freeswing::picture::plots::{Plot, count_colour};
+use freeswing_model::JacobianRows;
+use freeswing_regions::{RegionOptions, classify};
+use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct EvidenceOut {
+    method: &'static str,
+    at_sample: (usize, usize),
+    at_second_sample: (usize, usize),
+    continued: usize,
+    starts: usize,
+}
+
+#[derive(Serialize)]
+struct RegionOut<'a> {
+    label: &'a str,
+    all: usize,
+    stable: usize,
+    area: f64,
+    sample: [f64; 3],
+    certain: bool,
+    stable_certain: bool,
+    neighbours: Vec<&'a str>,
+    evidence: EvidenceOut,
+}
+
+#[derive(Serialize)]
+struct RegionsOut<'a> {
+    arm: &'a str,
+    failed_joint: usize,
+    plane: Option<[f64; 4]>,
+    seconds: f64,
+    regions: Vec<RegionOut<'a>>,
+    equal_neighbours: &'a [(String, String)],
+}
+
+pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
+    let arm = arm::load(&args.arm)?;
+    let chain = &arm.chain;
+    let k = chain.joint_number(args.failed_joint)?;
+    if let Some(path) = &args.out
+        && !freeswing::picture::Scene::supported(path)
+    {
+        return Err(CliError::Usage(format!(
+            "{}: pictures are written as .svg or .png",
+            path.display()
+        )));
+    }
+    let task = chain.task_rows();
+    let plane = args.plane.as_deref().map(parse_plane).transpose()?;
+    match (task, plane) {
+        (JacobianRows::PlanarXY, Some(_)) => {
+            return Err(CliError::Usage(
+                "a planar arm's regions lie in its plane: drop --plane".into(),
+            ));
+        }
+        (JacobianRows::Position, None) => {
+            return Err(CliError::Usage(
+                "give a slice with --plane (e.g. --plane z=1)".into(),
+            ));
+        }
+        _ => {}
+    }
+    let start = Instant::now();
+    let problem = Problem {
+        failed: k,
+        alpha: 0.0,
+        task,
+        plane,
+    };
+    let t = trace(
+        chain,
+        &problem,
+        &TraceOptions {
+            starts: args.trace_starts,
+            seed: args.seed,
+            ..TraceOptions::default()
+        },
+    )?;
+    let kinds = if args.with_stability {
+        vec![CurveKind::Fold, CurveKind::Stability]
+    } else {
+        vec![CurveKind::Fold]
+    };
+    let opts = RegionOptions {
+        kinds: kinds.clone(),
+        starts: args.starts,
+        seed: args.seed,
+        merge_equal: args.merge_equal,
+    };
+    let r = classify(chain, &problem, &t, &opts)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.out {
+        let reach = chain.reach().unwrap_or(1.0) * 1.02;
+        let title = format!("{}: regions, joint {} failed", chain.name(), k.number());
+        let mut plot = Plot::new([-reach, reach, -reach, reach], &title);
+        let mut order: Vec<usize> = (0..r.regions.len()).collect();
+        order.sort_by(|&a, &b| r.regions[b].area.total_cmp(&r.regions[a].area));
+        for &i in &order {
+            let g = &r.regions[i];
+            let pts: Vec<(f64, f64)> = g.boundary.iter().map(|p| (p[0], p[1])).collect();
+            plot.polygon(&pts, count_colour(u8::try_from(g.all).unwrap_or(u8::MAX)));
+        }
+        for c in t.curves.iter().filter(|c| kinds.contains(&c.kind)) {
+            let mut pts: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .map(|p| {
+                    let v = freeswing_model::Vec3::new(p.tip[0], p.tip[1], p.tip[2]);
+                    match plane {
+                        Some(pl) => {
+                            let c = pl.project(&v);
+                            (c[0], c[1])
+                        }
+                        None => (v.x, v.y),
+                    }
+                })
+                .collect();
+            if c.closed()
+                && let Some(&f) = pts.first()
+            {
+                pts.push(f);
+            }
+            plot.line(&pts, Rgb(30, 30, 30), 1.2);
+        }
+        for g in &r.regions {
+            plot.text((g.sample_2d[0], g.sample_2d[1]), &g.label, 12.0);
+        }
+        let mut present: Vec<usize> = r.regions.iter().map(|g| g.all).collect();
+        present.sort_unstable();
+        present.dedup();
+        plot.heading("solutions");
+        for (n, c) in present.iter().enumerate() {
+            plot.legend(
+                n + 1,
+                count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
+                &c.to_string(),
+            );
+        }
+        plot.finish()
+            .write(path)
+            .map_err(|source| CliError::WriteFile {
+                path: path.display().to_string(),
+                source,
+            })?;
+    }
+    let out = RegionsOut {
+        arm: chain.name(),
+        failed_joint: k.number(),
+        plane: plane.map(|p| [p.normal.x, p.normal.y, p.normal.z, p.offset]),
+        seconds,
+        regions: r
+            .regions
+            .iter()
+            .map(|g| RegionOut {
+                label: &g.label,
+                all: g.all,
+                stable: g.stable,
+                area: g.area,
+                sample: g.sample,
+                certain: g.certain,
+                stable_certain: g.stable_certain,
+                neighbours: g
+                    .neighbours
+                    .iter()
+                    .map(|&n| r.regions[n].label.as_str())
+                    .collect(),
+                evidence: EvidenceOut {
+                    method: g.evidence.method,
+                    at_sample: g.evidence.at_sample,
+                    at_second_sample: g.evidence.at_second_sample,
+                    continued: g.evidence.continued,
+                    starts: g.evidence.starts,
+                },
+            })
+            .collect(),
+        equal_neighbours: &r.equal_neighbours,
+    };
+    match &args.json {
+        Some(p) if p.as_os_str() == "-" => return print_json(&out),
+        Some(p) => {
+            let text = serde_json::to_string(&out).map_err(std::io::Error::from)?;
+            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
+                path: p.display().to_string(),
+                source,
+            })?;
+        }
+        None => {}
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: joint {} failed, {} regions, {:.2} s",
+        chain.name(),
+        k.number(),
+        r.regions.len(),
+        seconds
+    );
+    let _ = writeln!(
+        s,
+        "  label   all  stable      area  sample                     evidence"
+    );
+    for g in &r.regions {
+        let _ = writeln!(
+            s,
+            "  {:<5} {:>5} {:>7} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
+            g.label,
+            g.all,
+            g.stable,
+            g.area,
+            g.sample[0],
+            g.sample[1],
+            g.sample[2],
+            g.evidence.method,
+            if g.certain { "" } else { ", UNCERTAIN" }
+        );
+    }
+    if !r.equal_neighbours.is_empty() {
+        let pairs: Vec<String> = r
+            .equal_neighbours
+            .iter()
+            .map(|(a, b)| format!("{a}/{b}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "  neighbours with equal counts (their common curve changes no count): {}",
+            pairs.join(", ")
+        );
+    }
+    print_text(&s)
+}
