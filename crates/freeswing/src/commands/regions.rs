@@ -6,8 +6,7 @@ use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
 use crate::output::{print_json, print_text};
-use freeswing::picture::Rgb;
-use freeswing::picture::plots::{Plot, count_colour};
+use freeswing::picture::plots::regions_scene;
 use freeswing_model::JacobianRows;
 use freeswing_regions::{RegionOptions, classify};
 use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
@@ -104,53 +103,13 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let r = classify(chain, &problem, &t, &opts)?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
-        let reach = chain.reach().unwrap_or(1.0) * 1.02;
         let title = format!("{}: regions, joint {} failed", chain.name(), k.number());
-        let mut plot = Plot::new([-reach, reach, -reach, reach], &title);
-        let mut order: Vec<usize> = (0..r.regions.len()).collect();
-        order.sort_by(|&a, &b| r.regions[b].area.total_cmp(&r.regions[a].area));
-        for &i in &order {
-            let g = &r.regions[i];
-            let pts: Vec<(f64, f64)> = g.boundary.iter().map(|p| (p[0], p[1])).collect();
-            plot.polygon(&pts, count_colour(u8::try_from(g.all).unwrap_or(u8::MAX)));
-        }
-        for c in t.curves.iter().filter(|c| kinds.contains(&c.kind)) {
-            let mut pts: Vec<(f64, f64)> = c
-                .points
-                .iter()
-                .map(|p| {
-                    let v = freeswing_model::Vec3::new(p.tip[0], p.tip[1], p.tip[2]);
-                    match plane {
-                        Some(pl) => {
-                            let c = pl.project(&v);
-                            (c[0], c[1])
-                        }
-                        None => (v.x, v.y),
-                    }
-                })
-                .collect();
-            if c.closed()
-                && let Some(&f) = pts.first()
-            {
-                pts.push(f);
-            }
-            plot.line(&pts, Rgb(30, 30, 30), 1.2);
-        }
-        for g in &r.regions {
-            plot.text((g.sample_2d[0], g.sample_2d[1]), &g.label, 12.0);
-        }
-        let mut present: Vec<usize> = r.regions.iter().map(|g| g.all).collect();
-        present.sort_unstable();
-        present.dedup();
-        plot.heading("solutions");
-        for (n, c) in present.iter().enumerate() {
-            plot.legend(
-                n + 1,
-                count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
-                &c.to_string(),
-            );
-        }
-        plot.finish()
+        let curves: Vec<&freeswing_trace::Curve> = t
+            .curves
+            .iter()
+            .filter(|c| kinds.contains(&c.kind))
+            .collect();
+        regions_scene(chain.reach().unwrap_or(1.0), &r, &curves, plane, &title)
             .write(path)
             .map_err(|source| CliError::WriteFile {
                 path: path.display().to_string(),

@@ -4,8 +4,7 @@ use crate::arm;
 use crate::cli::TraceArgs;
 use crate::error::CliError;
 use crate::output::{print_json, print_text};
-use freeswing::picture::plots::{Plot, count_colour};
-use freeswing::picture::{Item, Rgb};
+use freeswing::picture::plots::trace_scene;
 use freeswing_model::{JacobianRows, Vec3};
 use freeswing_polyroot::PlanarArm;
 use freeswing_regions::{Grid, solution_map};
@@ -139,96 +138,33 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     }
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
-        let (u, v) = plane.map(|p| p.axes()).unwrap_or((Vec3::x(), Vec3::y()));
-        let proj = |tip: &[f64; 3]| {
-            let p = Vec3::new(tip[0], tip[1], tip[2]);
-            match plane {
-                Some(pl) => {
-                    let c = pl.project(&p);
-                    (c[0], c[1])
-                }
-                None => (p.x, p.y),
-            }
+        let map = if args.over_map {
+            let planar = PlanarArm::from_chain(chain)
+                .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
+            let r = chain.reach().unwrap_or(1.0) * 1.02;
+            let grid = Grid::new(160, [-r, r, -r, r])?;
+            Some(solution_map(&planar, k, grid, &|_| {})?)
+        } else {
+            None
         };
-        let r = chain.reach().unwrap_or(1.0) * 1.02;
         let title = format!(
             "{}: boundary traces, joint {} failed",
             chain.name(),
             k.number()
         );
-        let mut plot = Plot::new([-r, r, -r, r], &title);
-        if let Some(p) = plane
-            && p.normal.z.abs() < 0.9
-        {
-            let name = |a: &Vec3| format!("({:.2}, {:.2}, {:.2}) [m]", a.x, a.y, a.z);
-            plot.axis_labels(
-                &format!("along {}", name(&u)),
-                &format!("along {}", name(&v)),
-            );
-        }
-        if args.over_map {
-            let planar = PlanarArm::from_chain(chain)
-                .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
-            let grid = Grid::new(160, [-r, r, -r, r])?;
-            let map = solution_map(&planar, k, grid, &|_| {})?;
-            for (j, row) in map.stable.iter().enumerate() {
-                for (i, &c) in row.iter().enumerate() {
-                    if c > 0 {
-                        let (x0, y1) =
-                            plot.px(grid.x(i) - grid.dx() / 2.0, grid.y(j) - grid.dy() / 2.0);
-                        let (x1, y0) =
-                            plot.px(grid.x(i) + grid.dx() / 2.0, grid.y(j) + grid.dy() / 2.0);
-                        plot.push(Item::Rect(x0, y0, x1 - x0, y1 - y0, count_colour(c)));
-                    }
-                }
-            }
-        }
-        for (_, c) in &curves {
-            // Unstable parts thin and light, stable parts thick and dark (Figures 5-8 show the
-            // stable ones; Figure 9 all).
-            let mut run: Vec<(f64, f64)> = Vec::new();
-            let mut run_stable = None;
-            let stability_curve = c.kind == freeswing_trace::CurveKind::Stability;
-            let flush = |plot: &mut Plot, run: &mut Vec<(f64, f64)>, stable: bool| {
-                if run.len() >= 2 {
-                    let (colour, width) = if stability_curve {
-                        (Rgb(220, 120, 20), 1.8)
-                    } else if stable {
-                        (Rgb(20, 20, 20), 2.5)
-                    } else {
-                        (Rgb(150, 150, 220), 1.2)
-                    };
-                    plot.line(run, colour, width);
-                }
-                run.clear();
-            };
-            for p in &c.points {
-                if run_stable.is_some_and(|s| s != p.stable) {
-                    let last = run.last().copied();
-                    flush(&mut plot, &mut run, run_stable.unwrap_or(false));
-                    if let Some(l) = last {
-                        run.push(l);
-                    }
-                }
-                run_stable = Some(p.stable);
-                run.push(proj(&p.tip));
-            }
-            if c.closed()
-                && let Some(p) = c.points.first()
-            {
-                run.push(proj(&p.tip));
-            }
-            flush(&mut plot, &mut run, run_stable.unwrap_or(false));
-        }
-        plot.legend(0, Rgb(20, 20, 20), "stable");
-        plot.legend(1, Rgb(150, 150, 220), "unstable");
-        plot.legend(2, Rgb(220, 120, 20), "stability change");
-        plot.finish()
-            .write(path)
-            .map_err(|source| CliError::WriteFile {
-                path: path.display().to_string(),
-                source,
-            })?;
+        let refs: Vec<&Curve> = curves.iter().map(|(_, c)| c).collect();
+        trace_scene(
+            chain.reach().unwrap_or(1.0),
+            &refs,
+            plane,
+            map.as_ref(),
+            &title,
+        )
+        .write(path)
+        .map_err(|source| CliError::WriteFile {
+            path: path.display().to_string(),
+            source,
+        })?;
     }
     let out = TraceOut {
         arm: chain.name(),

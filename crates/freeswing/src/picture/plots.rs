@@ -322,3 +322,145 @@ pub fn arms_scene(
     }
     Ok(plot.finish())
 }
+
+/// In-plane coordinates of a tip: the slice's for spatial arms, x and y for planar ones.
+fn slice_xy(plane: Option<freeswing_trace::Plane>, tip: &[f64; 3]) -> (f64, f64) {
+    let v = freeswing_model::Vec3::new(tip[0], tip[1], tip[2]);
+    match plane {
+        Some(pl) => {
+            let c = pl.project(&v);
+            (c[0], c[1])
+        }
+        None => (v.x, v.y),
+    }
+}
+
+fn slice_labels(plot: &mut Plot, plane: Option<freeswing_trace::Plane>) {
+    if let Some(p) = plane
+        && p.normal.z.abs() < 0.9
+    {
+        let (u, v) = p.axes();
+        let name = |a: &freeswing_model::Vec3| format!("({:.2}, {:.2}, {:.2}) [m]", a.x, a.y, a.z);
+        plot.axis_labels(
+            &format!("along {}", name(&u)),
+            &format!("along {}", name(&v)),
+        );
+    }
+}
+
+fn curve_points(
+    c: &freeswing_trace::Curve,
+    plane: Option<freeswing_trace::Plane>,
+) -> Vec<((f64, f64), bool)> {
+    let mut pts: Vec<((f64, f64), bool)> = c
+        .points
+        .iter()
+        .map(|p| (slice_xy(plane, &p.tip), p.stable))
+        .collect();
+    if c.closed()
+        && let Some(&f) = pts.first()
+    {
+        pts.push(f);
+    }
+    pts
+}
+
+/// Traced curves in their plane: stable parts thick and dark, unstable parts thin and light,
+/// stability-change curves orange; optionally over a map of stable counts (Figures 5-9).
+pub fn trace_scene(
+    reach: f64,
+    curves: &[&freeswing_trace::Curve],
+    plane: Option<freeswing_trace::Plane>,
+    map: Option<&SolutionMap>,
+    title: &str,
+) -> Scene {
+    let r = reach * 1.02;
+    let mut plot = Plot::new([-r, r, -r, r], title);
+    slice_labels(&mut plot, plane);
+    if let Some(map) = map {
+        let g = map.grid;
+        for (j, row) in map.stable.iter().enumerate() {
+            for (i, &c) in row.iter().enumerate() {
+                if c > 0 {
+                    let (x0, y1) = plot.px(g.x(i) - g.dx() / 2.0, g.y(j) - g.dy() / 2.0);
+                    let (x1, y0) = plot.px(g.x(i) + g.dx() / 2.0, g.y(j) + g.dy() / 2.0);
+                    plot.push(Item::Rect(x0, y0, x1 - x0, y1 - y0, count_colour(c)));
+                }
+            }
+        }
+    }
+    for c in curves {
+        let stability_curve = c.kind == freeswing_trace::CurveKind::Stability;
+        let style = |stable: bool| {
+            if stability_curve {
+                (Rgb(220, 120, 20), 1.8)
+            } else if stable {
+                (Rgb(20, 20, 20), 2.5)
+            } else {
+                (Rgb(150, 150, 220), 1.2)
+            }
+        };
+        let pts = curve_points(c, plane);
+        let mut run: Vec<(f64, f64)> = Vec::new();
+        let mut run_stable = pts.first().map(|p| p.1).unwrap_or(false);
+        for (p, stable) in pts {
+            if stable != run_stable {
+                if let Some(&last) = run.last() {
+                    let (colour, width) = style(run_stable);
+                    plot.line(&run, colour, width);
+                    run = vec![last];
+                }
+                run_stable = stable;
+            }
+            run.push(p);
+        }
+        if run.len() >= 2 {
+            let (colour, width) = style(run_stable);
+            plot.line(&run, colour, width);
+        }
+    }
+    plot.legend(0, Rgb(20, 20, 20), "stable");
+    plot.legend(1, Rgb(150, 150, 220), "unstable");
+    plot.legend(2, Rgb(220, 120, 20), "stability change");
+    plot.finish()
+}
+
+/// Regions filled by their count of all solutions, their bounding curves, and their letters
+/// (Figure 9).
+pub fn regions_scene(
+    reach: f64,
+    regions: &freeswing_regions::Regions,
+    curves: &[&freeswing_trace::Curve],
+    plane: Option<freeswing_trace::Plane>,
+    title: &str,
+) -> Scene {
+    let r = reach * 1.02;
+    let mut plot = Plot::new([-r, r, -r, r], title);
+    slice_labels(&mut plot, plane);
+    let mut order: Vec<usize> = (0..regions.regions.len()).collect();
+    order.sort_by(|&a, &b| regions.regions[b].area.total_cmp(&regions.regions[a].area));
+    for &i in &order {
+        let g = &regions.regions[i];
+        let pts: Vec<(f64, f64)> = g.boundary.iter().map(|p| (p[0], p[1])).collect();
+        plot.polygon(&pts, count_colour(u8::try_from(g.all).unwrap_or(u8::MAX)));
+    }
+    for c in curves {
+        let pts: Vec<(f64, f64)> = curve_points(c, plane).into_iter().map(|p| p.0).collect();
+        plot.line(&pts, Rgb(30, 30, 30), 1.2);
+    }
+    for g in &regions.regions {
+        plot.text((g.sample_2d[0], g.sample_2d[1]), &g.label, 12.0);
+    }
+    let mut present: Vec<usize> = regions.regions.iter().map(|g| g.all).collect();
+    present.sort_unstable();
+    present.dedup();
+    plot.heading("solutions");
+    for (n, c) in present.iter().enumerate() {
+        plot.legend(
+            n + 1,
+            count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
+            &c.to_string(),
+        );
+    }
+    plot.finish()
+}
