@@ -317,7 +317,7 @@ pub fn arms_scene(
         plot.legend(
             poses.len(),
             Rgb::WHITE,
-            &format!("ring: failed joint {}", k.number()),
+            &format!("failed joint {}", k.number()),
         );
     }
     Ok(plot.finish())

@@ -1,0 +1,742 @@
+//! `cargo xtask figures`: regenerate the paper's Figures 2-10, check the facts of design.md and
+//! the agreement between the methods, compare with golden files, and write a report.
+
+use crate::golden::{approx, check};
+use freeswing::model::{Chain, JacobianRows, JointIndex, Vec3, embedded};
+use freeswing::picture::Scene;
+use freeswing::picture::plots::{arms_scene, map_scene, regions_scene, trace_scene};
+use freeswing::polyroot::{PlanarArm, SolutionSet};
+use freeswing::regions::arrangement::inside;
+use freeswing::regions::{Grid, RegionOptions, SolutionMap, classify, solution_map};
+use freeswing::trace::{
+    Curve, CurveKind, Plane, Problem, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
+};
+use serde::Serialize;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One checked statement.
+#[derive(Serialize)]
+struct Check {
+    what: String,
+    found: String,
+    pass: bool,
+}
+
+/// One figure's report.
+#[derive(Serialize)]
+struct Figure {
+    id: String,
+    paper: String,
+    checks: Vec<Check>,
+    pictures: Vec<String>,
+    seconds: f64,
+}
+
+impl Figure {
+    fn new(id: &str, paper: &str) -> Figure {
+        Figure {
+            id: id.into(),
+            paper: paper.into(),
+            checks: Vec::new(),
+            pictures: Vec::new(),
+            seconds: 0.0,
+        }
+    }
+    fn check(&mut self, what: &str, found: String, pass: bool) {
+        self.checks.push(Check {
+            what: what.into(),
+            found,
+            pass,
+        });
+    }
+    fn pass(&self) -> bool {
+        self.checks.iter().all(|c| c.pass)
+    }
+}
+
+struct Ctx {
+    quick: bool,
+    bless: bool,
+    out: PathBuf,
+    golden: PathBuf,
+    blessed: Vec<String>,
+}
+
+impl Ctx {
+    fn grid_n(&self) -> usize {
+        if self.quick { 80 } else { 160 }
+    }
+    fn starts(&self) -> usize {
+        if self.quick { 64 } else { 128 }
+    }
+    fn picture(&self, fig: &mut Figure, name: &str, scene: &Scene) -> Result<(), String> {
+        for ext in ["svg", "png"] {
+            let path = self.out.join(format!("{name}.{ext}"));
+            scene
+                .write(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        fig.pictures.push(format!("{name}.png"));
+        Ok(())
+    }
+    fn golden(&mut self, fig: &mut Figure, name: &str, value: &Value) -> Result<(), String> {
+        let path = self
+            .golden
+            .join(if self.quick { "quick" } else { "full" })
+            .join(format!("{name}.json"));
+        let diffs = check(&path, value, self.bless)?;
+        if self.bless {
+            for d in &diffs {
+                self.blessed.push(format!("{name}: {d}"));
+            }
+        } else {
+            let found = if diffs.is_empty() {
+                "matches".to_string()
+            } else {
+                diffs.join("; ")
+            };
+            let mode = if self.quick { "quick" } else { "full" };
+            fig.check(
+                &format!("numbers match fixtures/golden/{mode}/{name}.json"),
+                found,
+                diffs.is_empty(),
+            );
+        }
+        Ok(())
+    }
+}
+
+fn arm(name: &str) -> Result<Chain, String> {
+    embedded::load(name).ok_or_else(|| format!("embedded arm {name} is missing"))
+}
+
+fn joint(c: &Chain, k: usize) -> Result<JointIndex, String> {
+    c.joint_number(k).map_err(|e| e.to_string())
+}
+
+fn rows(m: &[Vec<u8>]) -> Value {
+    Value::Array(
+        m.iter()
+            .map(|r| Value::String(r.iter().map(|c| char::from(b'0' + (*c).min(9))).collect()))
+            .collect(),
+    )
+}
+
+fn map_of(c: &Chain, k: JointIndex, n: usize) -> Result<SolutionMap, String> {
+    let planar = PlanarArm::from_chain(c).map_err(|e| e.to_string())?;
+    let grid = Grid::around_reach(n, c.reach().unwrap_or(1.0)).map_err(|e| e.to_string())?;
+    solution_map(&planar, k, grid, &|_| {}).map_err(|e| e.to_string())
+}
+
+fn trace_of(
+    c: &Chain,
+    k: JointIndex,
+    plane: Option<Plane>,
+    starts: usize,
+) -> Result<(Problem, Trace), String> {
+    let problem = Problem {
+        failed: k,
+        alpha: 0.0,
+        task: c.task_rows(),
+        plane,
+    };
+    let t = trace(
+        c,
+        &problem,
+        &TraceOptions {
+            starts,
+            ..TraceOptions::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    Ok((problem, t))
+}
+
+fn curve_length(c: &Curve) -> f64 {
+    c.points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].tip, w[1].tip);
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        })
+        .sum()
+}
+
+fn trace_golden(t: &Trace) -> Value {
+    let mut curves: Vec<(String, String, f64)> = t
+        .curves
+        .iter()
+        .map(|c| {
+            (
+                c.kind.as_str().to_string(),
+                c.status.as_str().to_string(),
+                curve_length(c),
+            )
+        })
+        .collect();
+    curves.sort_by(|a, b| a.0.cmp(&b.0).then(a.2.total_cmp(&b.2)));
+    json!({
+        "curves": curves.iter().map(|(k, s, l)| json!({"kind": k, "status": s, "length": approx(*l, 0.01)})).collect::<Vec<_>>()
+    })
+}
+
+fn histogram_text(h: &[usize]) -> String {
+    h.iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(c, n)| format!("{c}: {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Figures 2 and 3: the polynomial method's maps.
+fn map_figure(
+    ctx: &mut Ctx,
+    id: &str,
+    k: usize,
+    paper: &str,
+) -> Result<(Figure, SolutionMap), String> {
+    let t0 = Instant::now();
+    let mut fig = Figure::new(id, paper);
+    let c = arm("paper-planar")?;
+    let kk = joint(&c, k)?;
+    let map = map_of(&c, kk, ctx.grid_n())?;
+    let h = map.stable_histogram();
+    let only = h
+        .iter()
+        .enumerate()
+        .all(|(c, n)| *n == 0 || [0, 2, 4].contains(&c));
+    fig.check("stable counts are 0, 2 or 4", histogram_text(&h), only);
+    fig.check(
+        "there are regions of 2 and of 4",
+        format!(
+            "{} cells of 2, {} of 4",
+            h.get(2).unwrap_or(&0),
+            h.get(4).unwrap_or(&0)
+        ),
+        h.get(2).is_some_and(|n| *n > 0) && h.get(4).is_some_and(|n| *n > 0),
+    );
+    let odd = map.all.iter().flatten().filter(|c| *c % 2 == 1).count();
+    fig.check(
+        "counts of all solutions are even (folds count twice)",
+        format!("{odd} odd cells"),
+        odd == 0,
+    );
+    ctx.picture(
+        &mut fig,
+        id,
+        &map_scene(&map, true, &format!("{id}: stable, joint {k} failed")),
+    )?;
+    ctx.golden(
+        &mut fig,
+        id,
+        &json!({"n": map.grid.n(), "stable": rows(&map.stable), "all": rows(&map.all)}),
+    )?;
+    fig.seconds = t0.elapsed().as_secs_f64();
+    Ok((fig, map))
+}
+
+/// Figures 5 and 6: the traces against the maps, both ways.
+fn trace_figure(
+    ctx: &mut Ctx,
+    id: &str,
+    k: usize,
+    map: &SolutionMap,
+    paper: &str,
+) -> Result<Figure, String> {
+    let t0 = Instant::now();
+    let mut fig = Figure::new(id, paper);
+    let c = arm("paper-planar")?;
+    let kk = joint(&c, k)?;
+    let (problem, t) = trace_of(&c, kk, None, ctx.starts())?;
+    let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
+    let closed = t.curves.iter().all(|c| c.closed());
+    fig.check(
+        "every curve closes",
+        format!("{} curves", t.curves.len()),
+        closed,
+    );
+    let stability = t
+        .curves
+        .iter()
+        .filter(|c| c.kind == CurveKind::Stability)
+        .count();
+    fig.check(
+        "no stability changes on the paper's planar arm",
+        format!("{stability} stability-change curves"),
+        stability == 0,
+    );
+    let tips: Vec<[f64; 2]> = t
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|p| p.stable)
+        .map(|p| [p.tip[0], p.tip[1]])
+        .collect();
+    let mut off = 0;
+    for p in tips.iter().step_by(3) {
+        let on = [1e-6, 1e-5, 1e-4, 1e-3].iter().any(|eps| {
+            let mut seen = Vec::new();
+            for i in 0..8 {
+                let a = i as f64 * std::f64::consts::FRAC_PI_4;
+                if let Ok(cnt) =
+                    planar.count(problem.failed, [p[0] + eps * a.cos(), p[1] + eps * a.sin()])
+                    && !seen.contains(&cnt.stable)
+                {
+                    seen.push(cnt.stable);
+                }
+            }
+            seen.len() >= 2
+        });
+        if !on {
+            off += 1;
+        }
+    }
+    fig.check(
+        "every stable traced point lies on a border of the map's stable counts",
+        format!("{off} of {} points off a border", tips.len().div_ceil(3)),
+        off == 0 && !tips.is_empty(),
+    );
+    let g = map.grid;
+    let (mut border, mut far) = (0, 0);
+    for j in 0..g.n() {
+        for i in 0..g.n() {
+            let cnt = map.stable[j][i];
+            let differs = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .any(|(di, dj)| {
+                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                    ii >= 0
+                        && jj >= 0
+                        && (ii as usize) < g.n()
+                        && (jj as usize) < g.n()
+                        && map.stable[jj as usize][ii as usize] != cnt
+                });
+            if differs {
+                border += 1;
+                let d = tips
+                    .iter()
+                    .map(|p| (p[0] - g.x(i)).hypot(p[1] - g.y(j)))
+                    .fold(f64::INFINITY, f64::min);
+                if d > 2.0 * g.dx() {
+                    far += 1;
+                }
+            }
+        }
+    }
+    fig.check(
+        "every border cell of the map lies within two cells of the trace",
+        format!("{far} of {border} border cells farther"),
+        far == 0 && border > 0,
+    );
+    let curves: Vec<&Curve> = t.curves.iter().collect();
+    ctx.picture(
+        &mut fig,
+        id,
+        &trace_scene(
+            c.reach().unwrap_or(1.0),
+            &curves,
+            None,
+            Some(map),
+            &format!("{id}: traces, joint {k} failed"),
+        ),
+    )?;
+    ctx.golden(&mut fig, id, &trace_golden(&t))?;
+    fig.seconds = t0.elapsed().as_secs_f64();
+    Ok(fig)
+}
+
+fn winding(c: &Curve, x0: f64, y0: f64) -> f64 {
+    let pts: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .map(|p| (p.tip[0] - x0, p.tip[1] - y0))
+        .collect();
+    let mut w = 0.0;
+    for i in 0..pts.len() {
+        let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+        let d = (b.1.atan2(b.0) - a.1.atan2(a.0) + std::f64::consts::PI)
+            .rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        w += d;
+    }
+    w / (2.0 * std::f64::consts::PI)
+}
+
+pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String> {
+    let out = root.join("target/figures");
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut ctx = Ctx {
+        quick,
+        bless,
+        out: out.clone(),
+        golden: root.join("fixtures/golden"),
+        blessed: Vec::new(),
+    };
+    let start = Instant::now();
+    let mut figs = Vec::new();
+
+    let (f2, map2) = map_figure(
+        &mut ctx,
+        "figure-2",
+        1,
+        "Grid map, joint 1 failed: the numbers of stable solutions are 0, 2 or 4, with regions of 2 (light grey) and of 4 (dark grey).",
+    )?;
+    figs.push(f2);
+    let (f3, map3) = map_figure(
+        &mut ctx,
+        "figure-3",
+        2,
+        "Grid map, joint 2 failed: stable counts 0, 2 or 4, with regions of 2 and of 4.",
+    )?;
+    figs.push(f3);
+
+    // Figure 4.
+    let t0 = Instant::now();
+    let mut f4 = Figure::new(
+        "figure-4",
+        "Four stable configurations reach (0.41, -1.01) with joint 2 failed, for the arm with centres of mass at the link middles.",
+    );
+    let p4 = [0.41, -1.01];
+    let mut poses = Vec::new();
+    for (name, expected, reading) in [
+        ("paper-planar", 2, "the stated arm (d = 1/2)"),
+        ("paper-planar-ends", 4, "masses at the link ends (d = 1)"),
+    ] {
+        let c = arm(name)?;
+        let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
+        let k = joint(&c, 2)?;
+        let SolutionSet::Finite(s) = planar.solve(k, p4).map_err(|e| e.to_string())? else {
+            return Err("infinite at Figure 4's point".into());
+        };
+        let stable: Vec<_> = s.iter().filter(|x| x.stable).collect();
+        f4.check(
+            &format!("{reading}: design.md says {expected} stable"),
+            format!("{} stable of {}", stable.len(), s.len()),
+            stable.len() == expected,
+        );
+        let qs: Vec<Vec<f64>> = stable.iter().map(|x| x.q.to_vec()).collect();
+        let scene = arms_scene(
+            &c,
+            &qs,
+            Some(k),
+            Some(p4),
+            &format!(
+                "figure-4: {}",
+                if name == "paper-planar" {
+                    "d = 1/2"
+                } else {
+                    "d = 1"
+                }
+            ),
+        )
+        .map_err(|e| e.to_string())?;
+        ctx.picture(&mut f4, &format!("figure-4-{name}"), &scene)?;
+        poses.push(json!({"arm": name, "stable": stable.len(), "all": s.len()}));
+    }
+    // Along y = -1.01 the four-solution band of the stated arm.
+    let c = arm("paper-planar")?;
+    let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
+    let k2 = joint(&c, 2)?;
+    let band: Vec<f64> = (0..400)
+        .map(|i| i as f64 * 0.0025)
+        .filter(|&x| planar.count(k2, [x, -1.01]).is_ok_and(|n| n.stable == 4))
+        .collect();
+    let (lo, hi) = (
+        band.first().copied().unwrap_or(f64::NAN),
+        band.last().copied().unwrap_or(f64::NAN),
+    );
+    f4.check(
+        "along y = -1.01 the four-solution band spans roughly x = 0.11..0.34 (design.md)",
+        format!("x = {lo:.3}..{hi:.3}"),
+        (lo - 0.11).abs() < 0.02 && (hi - 0.34).abs() < 0.02,
+    );
+    ctx.golden(
+        &mut f4,
+        "figure-4",
+        &json!({"readings": poses, "band": [approx(lo, 0.02), approx(hi, 0.02)]}),
+    )?;
+    f4.seconds = t0.elapsed().as_secs_f64();
+    figs.push(f4);
+
+    figs.push(trace_figure(
+        &mut ctx,
+        "figure-5",
+        1,
+        &map2,
+        "Traced stable boundary, joint 1 failed: agrees with Figure 2.",
+    )?);
+    figs.push(trace_figure(
+        &mut ctx,
+        "figure-6",
+        2,
+        &map3,
+        "Traced stable boundary, joint 2 failed: agrees with Figure 3.",
+    )?);
+
+    // Figures 7 and 8.
+    for (id, name, k, paper) in [
+        (
+            "figure-7",
+            "paper-planar-offset",
+            1,
+            "Traced boundary, joint 1 failed, centres of mass at (-1/2, 1/4) in each link frame: similar to Figure 5.",
+        ),
+        (
+            "figure-8",
+            "paper-planar-spring",
+            2,
+            "Traced boundary, joint 2 failed, spring tau_2 = g_2 + |g| q_2: a central tear-drop void; the region between the curves is reachable only along paths.",
+        ),
+    ] {
+        let t0 = Instant::now();
+        let mut f = Figure::new(id, paper);
+        let c = arm(name)?;
+        let kk = joint(&c, k)?;
+        let (_, t) = trace_of(&c, kk, None, ctx.starts())?;
+        let folds = t
+            .curves
+            .iter()
+            .filter(|c| c.kind == CurveKind::Fold)
+            .count();
+        f.check(
+            "fold curves traced, every curve closed",
+            format!("{folds} fold curves, {} curves", t.curves.len()),
+            folds >= 2 && t.curves.iter().all(|c| c.closed()),
+        );
+        if id == "figure-8" {
+            let void = t
+                .curves
+                .iter()
+                .filter(|c| c.kind == CurveKind::Fold && c.points.iter().any(|p| p.stable))
+                .any(|c| winding(c, 0.0, -0.2).abs() > 0.5);
+            f.check(
+                "a stable boundary curve encloses the region around the base (the void)",
+                format!("{void}"),
+                void,
+            );
+        }
+        let curves: Vec<&Curve> = t.curves.iter().collect();
+        ctx.picture(
+            &mut f,
+            id,
+            &trace_scene(
+                c.reach().unwrap_or(1.0),
+                &curves,
+                None,
+                None,
+                &format!("{id}: traces, joint {k} failed"),
+            ),
+        )?;
+        ctx.golden(&mut f, id, &trace_golden(&t))?;
+        f.seconds = t0.elapsed().as_secs_f64();
+        figs.push(f);
+    }
+
+    // Figure 9.
+    let t0 = Instant::now();
+    let mut f9 = Figure::new(
+        "figure-9",
+        "Spatial arm, joint 1 failed, slice z = 1: 16 regions a..p; a has 2 solutions; b, d, o have 4; c, e, g, h, j, l, n, p have 6; f, i, k, m have 8; the traces f/i and k/m do not change the count.",
+    );
+    let spatial = arm("paper-spatial")?;
+    let plane = Plane {
+        normal: Vec3::z(),
+        offset: 1.0,
+    };
+    let (problem9, t9) = trace_of(&spatial, joint(&spatial, 1)?, Some(plane), ctx.starts())?;
+    let regions =
+        classify(&spatial, &problem9, &t9, &RegionOptions::default()).map_err(|e| e.to_string())?;
+    let mut counts: Vec<usize> = regions.regions.iter().map(|g| g.all).collect();
+    counts.sort_unstable();
+    f9.check(
+        "16 regions",
+        format!("{} regions", regions.regions.len()),
+        regions.regions.len() == 16,
+    );
+    f9.check(
+        "one region of 2, three of 4, eight of 6, four of 8",
+        format!("{counts:?}"),
+        counts == [2, 4, 4, 4, 6, 6, 6, 6, 6, 6, 6, 6, 8, 8, 8, 8],
+    );
+    let pairs_ok = regions.equal_neighbours.len() == 2
+        && regions.equal_neighbours.iter().all(|(a, b)| {
+            let cnt = |l: &str| regions.regions.iter().find(|g| g.label == l).map(|g| g.all);
+            cnt(a) == Some(8) && cnt(b) == Some(8)
+        });
+    f9.check("exactly two traces separate equal counts, both between regions of 8 (the paper's f/i, k/m)", format!("{:?}", regions.equal_neighbours), pairs_ok);
+    let certain = regions.regions.iter().filter(|g| !g.certain).count();
+    f9.check(
+        "every count's evidence agrees",
+        format!("{certain} uncertain"),
+        certain == 0,
+    );
+    let inside_box = t9
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .all(|p| p.tip[0].abs() < 1.47 + 1e-6 && p.tip[1].abs() < 3.83 + 1e-6);
+    f9.check(
+        "the slice has solutions only for |x| < 1.47 and |y| < 3.83 (design.md)",
+        format!("{inside_box}"),
+        inside_box,
+    );
+    let folds: Vec<&Curve> = t9
+        .curves
+        .iter()
+        .filter(|c| c.kind == CurveKind::Fold)
+        .collect();
+    ctx.picture(
+        &mut f9,
+        "figure-9",
+        &regions_scene(
+            spatial.reach().unwrap_or(1.0),
+            &regions,
+            &folds,
+            Some(plane),
+            "figure-9: regions, z = 1",
+        ),
+    )?;
+    let all_curves: Vec<&Curve> = t9.curves.iter().collect();
+    ctx.picture(
+        &mut f9,
+        "figure-9-traces",
+        &trace_scene(
+            spatial.reach().unwrap_or(1.0),
+            &all_curves,
+            Some(plane),
+            None,
+            "figure-9: traces, z = 1",
+        ),
+    )?;
+    ctx.golden(&mut f9, "figure-9", &json!({
+        "regions": regions.regions.iter().map(|g| json!({"label": g.label, "all": g.all, "stable": g.stable, "area": approx(g.area, 0.02)})).collect::<Vec<_>>(),
+        "curves": trace_golden(&t9)["curves"].clone(),
+    }))?;
+    f9.seconds = t0.elapsed().as_secs_f64();
+    figs.push(f9);
+
+    // Figure 10.
+    let t0 = Instant::now();
+    let mut f10 = Figure::new(
+        "figure-10",
+        "Two zero-torque configurations of the spatial arm reach (0.9, -2.6, 1.0) with joint 1 failed (the letter a of Figure 9); both are stable.",
+    );
+    let k1 = joint(&spatial, 1)?;
+    let s = solve_zero_torque(
+        &spatial,
+        k1,
+        &[0.9, -2.6, 1.0],
+        JacobianRows::Position,
+        &SolveOptions::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let stable = s
+        .solutions
+        .iter()
+        .filter(|x| x.stability == freeswing::gravity::Stability::Stable)
+        .count();
+    f10.check(
+        "two configurations, both stable",
+        format!(
+            "{} configurations, {stable} stable ({} of {} starts converged)",
+            s.solutions.len(),
+            s.converged,
+            s.starts
+        ),
+        s.solutions.len() == 2 && stable == 2,
+    );
+    let point_region = regions
+        .regions
+        .iter()
+        .find(|g| inside(&g.boundary, [0.9, -2.6]))
+        .map(|g| g.all);
+    f10.check(
+        "the point lies in the region of 2 solutions",
+        format!("{point_region:?}"),
+        point_region == Some(2),
+    );
+    let qs: Vec<Vec<f64>> = s.solutions.iter().map(|x| x.q.clone()).collect();
+    let scene = arms_scene(
+        &spatial,
+        &qs,
+        Some(k1),
+        Some([0.9, -2.6]),
+        "figure-10: x-y projection",
+    )
+    .map_err(|e| e.to_string())?;
+    ctx.picture(&mut f10, "figure-10", &scene)?;
+    ctx.golden(
+        &mut f10,
+        "figure-10",
+        &json!({"solutions": s.solutions.len(), "stable": stable}),
+    )?;
+    f10.seconds = t0.elapsed().as_secs_f64();
+    figs.push(f10);
+
+    let seconds = start.elapsed().as_secs_f64();
+    let pass = figs.iter().all(Figure::pass);
+    // Reports.
+    let report = json!({ "mode": if quick { "quick" } else { "full" }, "pass": pass, "seconds": seconds, "figures": figs });
+    std::fs::write(
+        out.join("report.json"),
+        serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n",
+    )
+    .map_err(|e| e.to_string())?;
+    let mut md = format!(
+        "# Paper-figure regression ({} mode)\n\n{} in {seconds:.1} s.\n\n",
+        if quick { "quick" } else { "full" },
+        if pass {
+            "All checks pass"
+        } else {
+            "SOME CHECKS FAIL"
+        }
+    );
+    for f in &figs {
+        md.push_str(&format!(
+            "## {} ({})\n\n**Paper:** {}\n\n| check | found | |\n|---|---|---|\n",
+            f.id,
+            if f.pass() { "pass" } else { "FAIL" },
+            f.paper
+        ));
+        for c in &f.checks {
+            md.push_str(&format!(
+                "| {} | {} | {} |\n",
+                c.what,
+                c.found.replace('|', "/"),
+                if c.pass { "pass" } else { "**FAIL**" }
+            ));
+        }
+        md.push('\n');
+        for p in &f.pictures {
+            md.push_str(&format!("![{p}]({p})\n"));
+        }
+        md.push('\n');
+    }
+    std::fs::write(out.join("report.md"), md).map_err(|e| e.to_string())?;
+    if bless {
+        if ctx.blessed.is_empty() {
+            eprintln!("xtask figures: golden files unchanged");
+        } else {
+            eprintln!("xtask figures: golden files rewritten; what changed:");
+            for b in &ctx.blessed {
+                eprintln!("  {b}");
+            }
+        }
+    }
+    eprintln!(
+        "xtask figures: report in {} ({seconds:.1} s)",
+        out.join("report.md").display()
+    );
+    if !pass {
+        eprintln!("xtask figures: failed:");
+        for f in &figs {
+            for c in f.checks.iter().filter(|c| !c.pass) {
+                eprintln!("  {}: {} (found {})", f.id, c.what, c.found);
+            }
+        }
+    }
+    Ok(pass)
+}
