@@ -38,27 +38,55 @@ fn parse(output: &str) -> BTreeMap<String, String> {
 
 pub(crate) fn run(root: &Path) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("xtask bench: cargo bench --workspace (a few minutes)");
-    let out = Command::new(&cargo)
-        .current_dir(root)
-        .args([
-            "bench",
-            "--workspace",
-            "--",
-            "--warm-up-time",
-            "1",
-            "--measurement-time",
-            "3",
-        ])
-        .output()
-        .map_err(|e| format!("cannot run cargo bench: {e}"))?;
-    if !out.status.success() {
-        return Err(format!(
-            "cargo bench failed:\n{}",
-            String::from_utf8_lossy(&out.stderr)
-        ));
+    // Every criterion target: crates/NAME/benches/BENCH.rs (the libraries' own test harnesses
+    // do not take criterion's options).
+    let mut targets = Vec::new();
+    let crates = std::fs::read_dir(root.join("crates")).map_err(|e| format!("crates/: {e}"))?;
+    for c in crates.flatten() {
+        let Ok(benches) = std::fs::read_dir(c.path().join("benches")) else {
+            continue;
+        };
+        for b in benches.flatten() {
+            let path = b.path();
+            if path.extension().is_some_and(|e| e == "rs")
+                && let Some(stem) = path.file_stem()
+            {
+                targets.push((
+                    c.file_name().to_string_lossy().into_owned(),
+                    stem.to_string_lossy().into_owned(),
+                ));
+            }
+        }
     }
-    let results = parse(&String::from_utf8_lossy(&out.stdout));
+    targets.sort();
+    let mut stdout = String::new();
+    for (krate, bench) in &targets {
+        eprintln!("xtask bench: cargo bench -p {krate} --bench {bench}");
+        let out = Command::new(&cargo)
+            .current_dir(root)
+            .args([
+                "bench",
+                "-p",
+                krate,
+                "--bench",
+                bench,
+                "--",
+                "--warm-up-time",
+                "1",
+                "--measurement-time",
+                "3",
+            ])
+            .output()
+            .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+        if !out.status.success() {
+            return Err(format!(
+                "cargo bench -p {krate} --bench {bench} failed:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        stdout.push_str(&String::from_utf8_lossy(&out.stdout));
+    }
+    let results = parse(&stdout);
     let path = root.join("docs/performance.md");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut changed = 0;

@@ -331,6 +331,43 @@ fn trace_figure(
         format!("{far} of {border} border cells farther"),
         far == 0 && border > 0,
     );
+    // Regions against the map: every cell centre inside exactly one region has its counts.
+    let regions =
+        classify(&c, &problem, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
+    let (mut cells, mut wrong) = (0, 0);
+    for j in 0..g.n() {
+        for i in 0..g.n() {
+            let p = [g.x(i), g.y(j)];
+            let holders: Vec<_> = regions
+                .regions
+                .iter()
+                .filter(|r| inside(&r.boundary, p))
+                .collect();
+            match holders.as_slice() {
+                [] => {
+                    cells += 1;
+                    if map.all[j][i] != 0 {
+                        wrong += 1;
+                    }
+                }
+                [r] => {
+                    cells += 1;
+                    if map.all[j][i] as usize != r.all || map.stable[j][i] as usize != r.stable {
+                        wrong += 1;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    fig.check(
+        "the regions between the traces carry the map's counts (cells inside one region)",
+        format!(
+            "{} regions; {wrong} of {cells} cells differ",
+            regions.regions.len()
+        ),
+        wrong == 0 && cells > 0,
+    );
     let curves: Vec<&Curve> = t.curves.iter().collect();
     ctx.picture(
         &mut fig,
