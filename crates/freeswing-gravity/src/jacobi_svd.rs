@@ -6,7 +6,7 @@
 use nalgebra::DMatrix;
 
 /// Most sweeps before giving up (convergence is quadratic; a handful suffice in practice).
-const MAX_SWEEPS: usize = 60;
+const MAX_SWEEPS: usize = 100;
 
 /// Scratch for [`smallest_singular_triplet`].
 #[derive(Clone, Debug, Default)]
@@ -40,6 +40,10 @@ pub(crate) fn smallest_singular_triplet(
     }
     let w = &mut scratch.w;
     let v = &mut scratch.v;
+    // Columns below rounding of the largest one are numerically zero: rotating them against the
+    // others only stirs rounding noise.
+    let frob2: f64 = w.iter().map(|x| x * x).sum();
+    let negligible = (f64::EPSILON * f64::EPSILON) * frob2;
     let mut converged = false;
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
@@ -52,7 +56,13 @@ pub(crate) fn smallest_singular_triplet(
                     beta += y * y;
                     gamma += x * y;
                 }
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                // Orthogonal to rounding: a few units in the last place relative to the column
+                // norms (a threshold of one unit lets rounding recreate what a rotation removed,
+                // and the sweeps never end).
+                if gamma == 0.0
+                    || alpha.min(beta) <= negligible
+                    || gamma.abs() <= 4.0 * n as f64 * f64::EPSILON * (alpha * beta).sqrt()
+                {
                     continue;
                 }
                 rotated = true;
@@ -146,6 +156,42 @@ mod tests {
             assert!(((u.transpose() * &a * &v)[(0, 0)] - sigma).abs() < 1e-12 * a.norm());
             assert!((u.norm() - 1.0).abs() < 1e-12 && (v.norm() - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn repeated_columns_converge() {
+        // Two pairs of equal columns and a torque row along one axis (a random arm with
+        // coincident joint axes once made the sweeps go on for ever).
+        let a = DMatrix::from_row_slice(
+            4,
+            5,
+            &[
+                0.6972234912118114,
+                0.357078534802444,
+                0.357078534802444,
+                -1.022010761806919,
+                -1.022010761806919,
+                -1.0208185492243533,
+                -0.8593129386938951,
+                -0.8593129386938951,
+                -0.642396557211478,
+                -0.642396557211478,
+                0.9279862603510931,
+                0.3661641617862158,
+                0.3661641617862158,
+                -0.1252654819187805,
+                -0.1252654819187805,
+                30.203319072410494,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        );
+        let mut s = JacobiScratch::default();
+        let (mut u, mut v) = (Vec::new(), Vec::new());
+        let sigma = smallest_singular_triplet(&a, &mut s, &mut u, &mut v).unwrap();
+        assert!(sigma < 1e-12, "{sigma}");
     }
 
     #[test]

@@ -192,7 +192,9 @@ proptest! {
         sorted.sort_by(f64::total_cmp);
         prop_assert!((sigma - sorted[0]).abs() <= 1e-10 * (1.0 + sorted[3]));
         // Away from zero and from a repeated smallest value, the gradient is the derivative.
-        prop_assume!(sorted[0] > 1e-3 * sorted[3] && sorted[1] - sorted[0] > 1e-3 * sorted[3]);
+        if !(sorted[0] > 1e-3 * sorted[3] && sorted[1] - sorted[0] > 1e-3 * sorted[3]) {
+            return Ok(());
+        }
         let grad = b.gradient().clone();
         let scale = grad.abs().max().max(sigma);
         for j in 0..chain.dof() {

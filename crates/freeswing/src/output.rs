@@ -25,3 +25,26 @@ pub(crate) fn print_text(text: &str) -> Result<(), CliError> {
 pub(crate) fn arr3(v: &freeswing_model::Vec3) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
+
+/// Where `--json FILE` asked for JSON: `Ok(true)` when it went to stdout (`-`, so nothing else
+/// should be printed), `Ok(false)` when written to a file or not asked for.
+pub(crate) fn write_json_to<T: Serialize>(
+    target: Option<&std::path::Path>,
+    value: &T,
+) -> Result<bool, CliError> {
+    match target {
+        Some(p) if p.as_os_str() == "-" => {
+            print_json(value)?;
+            Ok(true)
+        }
+        Some(p) => {
+            let text = serde_json::to_string(value).map_err(std::io::Error::from)?;
+            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
+                path: p.display().to_string(),
+                source,
+            })?;
+            Ok(false)
+        }
+        None => Ok(false),
+    }
+}

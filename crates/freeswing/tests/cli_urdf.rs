@@ -55,6 +55,7 @@ fn torque_on_a_urdf_arm_and_gravity_override() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["g"].as_array().unwrap().len(), 7);
     assert_eq!(v["specifier"], "smallest_singular_value");
+    assert_eq!(v["joint_names"][1], "lbr_iiwa_joint_2");
     let g2 = v["g"][1].as_f64().unwrap();
     let out = freeswing(&[
         "torque",

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::{CountKind, MapArgs};
 use crate::error::CliError;
-use crate::output::{print_json, print_text};
+use crate::output::{print_text, write_json_to};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing_polyroot::PlanarArm;
@@ -148,16 +148,8 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         all_histogram: map.all_histogram(),
         seconds,
     };
-    match &args.json {
-        Some(p) if p.as_os_str() == "-" => return print_json(&json),
-        Some(p) => {
-            let text = serde_json::to_string(&json).map_err(std::io::Error::from)?;
-            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
-                path: p.display().to_string(),
-                source,
-            })?;
-        }
-        None => {}
+    if write_json_to(args.json.as_deref(), &json)? {
+        return Ok(());
     }
     print_text(&summary(&map, chain.name(), seconds))
 }

@@ -1,13 +1,12 @@
 //! `freeswing regions ARM --failed-joint K`: the regions between the traced curves with their
 //! solution counts (Figure 9).
 
-use super::trace::parse_plane;
+use super::trace::slice_for;
 use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
-use crate::output::{print_json, print_text};
+use crate::output::{print_text, write_json_to};
 use freeswing::picture::plots::regions_scene;
-use freeswing_model::JacobianRows;
 use freeswing_regions::{RegionOptions, classify};
 use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
 use serde::Serialize;
@@ -59,20 +58,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         )));
     }
     let task = chain.task_rows();
-    let plane = args.plane.as_deref().map(parse_plane).transpose()?;
-    match (task, plane) {
-        (JacobianRows::PlanarXY, Some(_)) => {
-            return Err(CliError::Usage(
-                "a planar arm's regions lie in its plane: drop --plane".into(),
-            ));
-        }
-        (JacobianRows::Position, None) => {
-            return Err(CliError::Usage(
-                "give a slice with --plane (e.g. --plane z=1)".into(),
-            ));
-        }
-        _ => {}
-    }
+    let plane = slice_for(task, args.plane.as_deref())?;
     let start = Instant::now();
     let problem = Problem {
         failed: k,
@@ -148,16 +134,8 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             .collect(),
         equal_neighbours: &r.equal_neighbours,
     };
-    match &args.json {
-        Some(p) if p.as_os_str() == "-" => return print_json(&out),
-        Some(p) => {
-            let text = serde_json::to_string(&out).map_err(std::io::Error::from)?;
-            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
-                path: p.display().to_string(),
-                source,
-            })?;
-        }
-        None => {}
+    if write_json_to(args.json.as_deref(), &out)? {
+        return Ok(());
     }
     let mut s = String::new();
     let _ = writeln!(

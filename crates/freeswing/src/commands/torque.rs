@@ -12,6 +12,8 @@ use std::fmt::Write as _;
 #[derive(Serialize)]
 struct Torque {
     arm: String,
+    /// Joint names where the arm has them (URDF), base first.
+    joint_names: Vec<Option<String>>,
     q: Vec<f64>,
     tip: [f64; 3],
     /// Gravity torques (N m or N), the holding torques `dU/dq`.
@@ -98,6 +100,11 @@ fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
     };
     Ok(Torque {
         arm: chain.name().into(),
+        joint_names: chain
+            .joints()
+            .iter()
+            .map(|j| j.name().map(str::to_owned))
+            .collect(),
         q: q.clone(),
         tip: arr3(ws.kinematics().tip()),
         g: ws.g().to_vec(),
@@ -118,6 +125,15 @@ fn vector(v: &[f64]) -> String {
 fn text(t: &Torque) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "arm    {}", t.arm);
+    if t.joint_names.iter().any(Option::is_some) {
+        let names: Vec<String> = t
+            .joint_names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| format!("{}={}", i + 1, n.as_deref().unwrap_or("-")))
+            .collect();
+        let _ = writeln!(s, "joints {}", names.join(" "));
+    }
     let _ = writeln!(s, "q      {}", vector(&t.q));
     let _ = writeln!(s, "tip    {}", vector(&t.tip));
     let _ = writeln!(s, "g      {}", vector(&t.g));

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::TraceArgs;
 use crate::error::CliError;
-use crate::output::{print_json, print_text};
+use crate::output::{print_text, write_json_to};
 use freeswing::picture::plots::trace_scene;
 use freeswing_model::{JacobianRows, Vec3};
 use freeswing_polyroot::PlanarArm;
@@ -43,7 +43,23 @@ struct TraceOut<'a> {
 }
 
 /// Parses "z=1", "x=-0.5" or "nx,ny,nz,c".
-pub(crate) fn parse_plane(s: &str) -> Result<Plane, CliError> {
+/// The slice for an arm's task space: none for planar arms (refused if given), required for
+/// spatial ones.
+pub(crate) fn slice_for(task: JacobianRows, arg: Option<&str>) -> Result<Option<Plane>, CliError> {
+    let plane = arg.map(parse_plane).transpose()?;
+    match (task, plane) {
+        (JacobianRows::PlanarXY, Some(_)) => Err(CliError::Usage(
+            "a planar arm's boundary lies in its plane: drop --plane".into(),
+        )),
+        (JacobianRows::Position, None) => Err(CliError::Usage(
+            "a spatial arm's boundary is a surface: give a slice with --plane (e.g. --plane z=1)"
+                .into(),
+        )),
+        _ => Ok(plane),
+    }
+}
+
+fn parse_plane(s: &str) -> Result<Plane, CliError> {
     let bad = || {
         CliError::Usage(format!(
             "--plane {s:?}: write z=1 (or x=, y=) or nx,ny,nz,c"
@@ -96,18 +112,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         )));
     }
     let task = chain.task_rows();
-    let plane = args.plane.as_deref().map(parse_plane).transpose()?;
-    if task == JacobianRows::PlanarXY && plane.is_some() {
-        return Err(CliError::Usage(
-            "a planar arm's boundary lies in its plane: drop --plane".into(),
-        ));
-    }
-    if task == JacobianRows::Position && plane.is_none() {
-        return Err(CliError::Usage(
-            "a spatial arm's boundary is a surface: give a slice with --plane (e.g. --plane z=1)"
-                .into(),
-        ));
-    }
+    let plane = slice_for(task, args.plane.as_deref())?;
     let alphas: Vec<f64> = match args.torque_bound {
         None => vec![0.0],
         Some(t) if t.is_finite() && t > 0.0 => vec![t, -t],
@@ -194,16 +199,8 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             })
             .collect(),
     };
-    match &args.json {
-        Some(p) if p.as_os_str() == "-" => return print_json(&out),
-        Some(p) => {
-            let text = serde_json::to_string(&out).map_err(std::io::Error::from)?;
-            std::fs::write(p, text).map_err(|source| CliError::WriteFile {
-                path: p.display().to_string(),
-                source,
-            })?;
-        }
-        None => {}
+    if write_json_to(args.json.as_deref(), &out)? {
+        return Ok(());
     }
     let mut s = String::new();
     let _ = writeln!(
