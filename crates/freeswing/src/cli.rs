@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand};
 /// swings freely under gravity (English & Maciejewski, "Robotic Workspaces after a Free-Swinging
 /// Failure").
 ///
-/// ARM is a path to an arm file (TOML, docs/arm-format.md) or the name of an embedded arm:
+/// ARM is a path to an arm file (TOML, docs/arm-format.md, or URDF) or the name of an embedded arm:
 /// paper-planar, paper-planar-offset, paper-planar-spring, paper-planar-ends, paper-spatial.
 #[derive(Debug, Parser)]
 #[command(name = "freeswing", version, about, long_about)]
