@@ -177,8 +177,8 @@ struct Problem {
 }
 
 impl Problem {
-    fn residual(&self, psi: &[f64; 3]) -> Vector3<f64> {
-        let (s, c): (Vec3a, Vec3a) = sc(psi);
+    /// Eq. 4's residual from the sines and cosines of the absolute angles.
+    fn residual_sc(&self, s: &Vec3a, c: &Vec3a) -> Vector3<f64> {
         let l = &self.l;
         Vector3::new(
             l[0] * c[0] + l[1] * c[1] + l[2] * c[2] - self.px,
@@ -196,16 +196,14 @@ impl Problem {
     }
 
     /// Scaled residual: position rows in metres, the moment row divided by the mass scale.
-    fn scaled_residual(&self, psi: &[f64; 3]) -> f64 {
-        let r = self.residual(psi);
+    fn scaled(&self, r: &Vector3<f64>) -> f64 {
         r.x.abs().max(r.y.abs()).max(r.z.abs() / self.mass_scale())
     }
 
     /// The Jacobian of eq. 4's left side with respect to the absolute angles.
     #[rustfmt::skip]
-    fn jacobian(&self, psi: &[f64; 3]) -> Matrix3<f64> {
+    fn jacobian_sc(&self, s: &Vec3a, c: &Vec3a) -> Matrix3<f64> {
         let l = &self.l;
-        let (s, c) = sc(psi);
         let m = &self.big_m;
         Matrix3::new(
             -l[0] * s[0], -l[1] * s[1], -l[2] * s[2],
@@ -214,13 +212,18 @@ impl Problem {
         )
     }
 
-    /// Newton steps on eq. 4 from `psi`; the polished angles and their scaled residual.
+    /// Newton steps on eq. 4 from `psi`; the polished angles and their scaled residual. One set
+    /// of sines and cosines per step serves the residual, its check and the Jacobian.
     fn polish(&self, mut psi: [f64; 3]) -> ([f64; 3], f64) {
-        let mut best = (psi, self.scaled_residual(&psi));
+        let tiny = 1e-15 * self.l.iter().sum::<f64>();
+        let (mut s, mut c) = sc(&psi);
+        let mut r = self.residual_sc(&s, &c);
+        let mut best = (psi, self.scaled(&r));
         for _ in 0..30 {
-            let j = self.jacobian(&psi);
-            let r = self.residual(&psi);
-            let Some(step) = j.lu().solve(&(-r)) else {
+            if best.1 < tiny {
+                break;
+            }
+            let Some(step) = self.jacobian_sc(&s, &c).lu().solve(&(-r)) else {
                 break;
             };
             if !step.iter().all(|x| x.is_finite()) {
@@ -229,11 +232,13 @@ impl Problem {
             for i in 0..3 {
                 psi[i] += step[i];
             }
-            let res = self.scaled_residual(&psi);
+            (s, c) = sc(&psi);
+            r = self.residual_sc(&s, &c);
+            let res = self.scaled(&r);
             if res < best.1 {
                 best = (psi, res);
             }
-            if step.amax() < 1e-15 || res < 1e-15 * self.l.iter().sum::<f64>() {
+            if step.amax() < 1e-15 {
                 break;
             }
         }
@@ -243,7 +248,8 @@ impl Problem {
     /// `|det J| / (|J_1| |J_2| |J_3|)` for the Jacobian of eq. 4 in the absolute angles (rows
     /// normalised): zero exactly at a fold of the zero-torque set.
     fn singularity(&self, psi: &[f64; 3]) -> f64 {
-        let j = self.jacobian(psi);
+        let (s, c) = sc(psi);
+        let j = self.jacobian_sc(&s, &c);
         let norms: f64 = (0..3).map(|r| j.row(r).norm()).product();
         if norms == 0.0 {
             0.0
