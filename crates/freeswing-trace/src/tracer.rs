@@ -261,11 +261,24 @@ fn follow(
     let mut travelled = 0.0;
     let mut jumped = false;
     for _ in 0..opts.max_steps {
-        let pred = &x + &t * h;
+        let mut pred = &x + &t * h;
         // Near a branch point (where a fold meets the healthy arm's own singularity, for
         // example) the corrector slows down and the tangent swings: there a longer step over the
-        // point is tried once, with a looser check, before the curve counts as lost.
+        // point is tried once, with a looser check, before the curve counts as lost. For the
+        // extended system the null vector is taken afresh at the predicted configuration (at the
+        // branch point it turns within a plane, so extrapolating it is no guide).
         let (max_iter, max_turn) = if jumped { (12, 0.5) } else { (4, 0.9) };
+        if jumped && sys.extended {
+            let qp: Vec<f64> = pred.rows(0, n).iter().copied().collect();
+            let mut l = sys.initial_lambda(&qp)?;
+            let prev = x.rows(n, l.len()).into_owned();
+            if l.dot(&prev) < 0.0 {
+                l = -l;
+            }
+            for i in 0..l.len() {
+                pred[n + i] = l[i];
+            }
+        }
         let c = correct(sys, &pred, max_iter + 2, h.max(opts.max_step / 4.0))?;
         let accepted = match c {
             Some(c) if c.iterations <= max_iter => {
