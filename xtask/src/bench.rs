@@ -36,6 +36,17 @@ fn parse(output: &str) -> BTreeMap<String, String> {
     out
 }
 
+/// The result whose name is the filter, or ends with `/filter`, or else contains it (criterion's
+/// own filter is a substring match; the exact names come first so that `figure_9` rows are not
+/// read from another group's `figure_9_...`).
+fn best_match<'a>(results: &'a BTreeMap<String, String>, filter: &str) -> Option<&'a String> {
+    results
+        .iter()
+        .find(|(n, _)| *n == filter || n.ends_with(&format!("/{filter}")))
+        .or_else(|| results.iter().find(|(n, _)| n.contains(filter)))
+        .map(|(_, t)| t)
+}
+
 pub(crate) fn run(root: &Path) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     // Every criterion target: crates/NAME/benches/BENCH.rs (the libraries' own test harnesses
@@ -98,9 +109,7 @@ pub(crate) fn run(root: &Path) -> Result<(), String> {
             if cells.len() == 6
                 && cells[4].contains("cargo bench")
                 && let Some(filter) = cells[4].trim().trim_matches('`').split(" -- ").nth(1)
-                && let Some((_, t)) = results
-                    .iter()
-                    .find(|(name, _)| name.contains(filter.trim()))
+                && let Some(t) = best_match(&results, filter.trim())
             {
                 changed += 1;
                 let mut c: Vec<String> = cells.iter().map(|s| s.to_string()).collect();
@@ -130,5 +139,19 @@ mod tests {
         let r = super::parse(text);
         assert_eq!(r["fk_only_7dof"], "139.56 ns");
         assert_eq!(r["jacobian_derivatives_7dof_all_k"], "375.32 ns");
+        let mut m = super::BTreeMap::new();
+        m.insert(
+            "large/figure_9_trace_and_regions".to_string(),
+            "1 s".to_string(),
+        );
+        m.insert("trace/figure_9_all_curves".to_string(), "2 ms".to_string());
+        assert_eq!(
+            super::best_match(&m, "figure_9_all_curves").map(String::as_str),
+            Some("2 ms")
+        );
+        assert_eq!(
+            super::best_match(&m, "figure_9_trace_and_regions").map(String::as_str),
+            Some("1 s")
+        );
     }
 }
