@@ -7,8 +7,7 @@
 //! `g_i = gamma_x sigma_y - gamma_y sigma_x` for a revolute joint (eq. 22 with the axis as local z)
 //! and `g_i = -M_i gamma_z` for a prismatic one (eq. 23). It needs no base-frame positions at all.
 
-use freeswing_model::spatial::{post_rot_z, post_trans_z};
-use freeswing_model::{Chain, JointKind, ModelError, Pose, Vec3};
+use freeswing_model::{Chain, JointKind, ModelError, Vec3};
 
 /// Allocation-free evaluator of the gravity torques of one chain.
 ///
@@ -25,7 +24,8 @@ pub struct GravityTorques {
     kinds: Vec<JointKind>,
     mass: Vec<f64>,
     composite_mass: Vec<f64>,
-    transforms: Vec<Pose>,
+    /// `(cos q_i, sin q_i)` of the revolute joints, from the forward pass.
+    motion: Vec<(f64, f64)>,
     gravity_local: Vec<Vec3>,
     g: Vec<f64>,
 }
@@ -44,7 +44,7 @@ impl GravityTorques {
             kinds: chain.joints().iter().map(|j| j.kind()).collect(),
             mass: chain.joints().iter().map(|j| j.link().mass).collect(),
             composite_mass,
-            transforms: vec![Pose::identity(); n],
+            motion: vec![(1.0, 0.0); n],
             gravity_local: vec![Vec3::zeros(); n],
             g: vec![0.0; n],
         }
@@ -60,34 +60,65 @@ impl GravityTorques {
                 got: n,
             });
         }
-        let fixed = chain.canonical_fixed();
+        // Joint i's transform is X_i = F_i Z(q_i). Neither pass builds it: the forward pass
+        // takes gravity through F_i^T and then the z-rotation by -q_i; the backward pass rotates
+        // by q_i and then by F_i (a z-translation moves the origin along F_i's z instead).
+        // Slices of one length, so that the loops below carry no bounds checks.
+        let fixed = &chain.canonical_fixed()[..n];
+        let coms = &chain.canonical_coms()[..n];
+        let (q, kinds, mass, composite) = (
+            &q[..n],
+            &self.kinds[..n],
+            &self.mass[..n],
+            &self.composite_mass[..n],
+        );
+        let (motion, gravity_local, g) = (
+            &mut self.motion[..n],
+            &mut self.gravity_local[..n],
+            &mut self.g[..n],
+        );
         let mut gamma = *chain.gravity();
         for i in 0..n {
-            let x = match self.kinds[i] {
+            let u = fixed[i].rotation.inverse_transform_vector(&gamma);
+            gamma = match kinds[i] {
                 JointKind::Revolute => {
                     let (s, c) = q[i].sin_cos();
-                    post_rot_z(&fixed[i], c, s)
+                    motion[i] = (c, s);
+                    Vec3::new(c * u.x + s * u.y, c * u.y - s * u.x, u.z)
                 }
-                JointKind::Prismatic => post_trans_z(&fixed[i], q[i]),
+                JointKind::Prismatic => u,
             };
-            gamma = x.rotation.inverse_transform_vector(&gamma);
-            self.gravity_local[i] = gamma;
-            self.transforms[i] = x;
+            gravity_local[i] = gamma;
         }
-        let coms = chain.canonical_coms();
         let mut sigma = Vec3::zeros();
         for i in (0..n).rev() {
-            let m = self.mass[i];
-            let mut s = coms[i] * m;
+            let mut s = coms[i] * mass[i];
             if i + 1 < n {
-                let x = &self.transforms[i + 1];
-                s += x.rotation * sigma + x.translation.vector * self.composite_mass[i + 1];
+                let f = &fixed[i + 1];
+                let (rotated, t) = match kinds[i + 1] {
+                    JointKind::Revolute => {
+                        let (c, sn) = motion[i + 1];
+                        (
+                            Vec3::new(
+                                c * sigma.x - sn * sigma.y,
+                                sn * sigma.x + c * sigma.y,
+                                sigma.z,
+                            ),
+                            f.translation.vector,
+                        )
+                    }
+                    JointKind::Prismatic => (
+                        sigma,
+                        f.translation.vector + f.rotation.matrix().column(2) * q[i + 1],
+                    ),
+                };
+                s += f.rotation * rotated + t * composite[i + 1];
             }
             sigma = s;
-            let gm = &self.gravity_local[i];
-            self.g[i] = match self.kinds[i] {
+            let gm = &gravity_local[i];
+            g[i] = match kinds[i] {
                 JointKind::Revolute => gm.x * sigma.y - gm.y * sigma.x,
-                JointKind::Prismatic => -self.composite_mass[i] * gm.z,
+                JointKind::Prismatic => -composite[i] * gm.z,
             };
         }
         Ok(&self.g)
