@@ -167,4 +167,23 @@ impl Joint {
     pub fn limits(&self) -> Option<&Limits> {
         self.limits.as_ref()
     }
+    /// Whether the joint's value is an angle modulo 2 pi: a revolute joint without a spring (a
+    /// spring's torque tells `q` from `q + 2 pi`). Such values are compared and reported wrapped.
+    #[inline]
+    pub fn is_periodic(&self) -> bool {
+        self.kind == JointKind::Revolute && self.spring.is_none_or(|s| s.stiffness == 0.0)
+    }
+}
+
+/// An angle wrapped to `[-pi, pi)` (design.md's convention for reported joint angles).
+///
+/// ```
+/// use freeswing_model::wrap_angle;
+/// assert_eq!(wrap_angle(std::f64::consts::PI), -std::f64::consts::PI);
+/// assert!((wrap_angle(7.0) - (7.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// ```
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w >= PI { w - 2.0 * PI } else { w }
 }

@@ -46,7 +46,7 @@ pub use chain::{Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};
 pub use index::JointIndex;
-pub use joint::{Joint, JointKind, JointSpec, Limits, LinkInertia, Spring};
+pub use joint::{Joint, JointKind, JointSpec, Limits, LinkInertia, Spring, wrap_angle};
 pub use kinematics::{JacobianRows, Kinematics};
 pub use spatial::{Pose, Vec3};
 pub use urdf::{

@@ -21,7 +21,7 @@
 
 use crate::poly::Poly;
 use crate::roots::real_roots_with_bound;
-use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Limits};
+use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Limits, wrap_angle};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -131,13 +131,8 @@ pub struct Counts {
 /// Distinct configurations at one point: at most two per root of a degree-8 polynomial.
 const MAX_SOLUTIONS: usize = 16;
 
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w >= PI { w - 2.0 * PI } else { w }
-}
-
 fn angle_close(a: f64, b: f64, tol: f64) -> bool {
-    wrap(a - b).abs() <= tol
+    wrap_angle(a - b).abs() <= tol
 }
 
 /// A solution as the solver keeps it (compact, so that the per-point buffer stays small).
@@ -589,7 +584,7 @@ impl PlanarArm {
         if res > 1e-9 * scale {
             return;
         }
-        let psi = psi.map(wrap);
+        let psi = psi.map(wrap_angle);
         if found
             .as_slice()
             .iter()
@@ -615,7 +610,7 @@ impl PlanarArm {
         let mut prev = 0.0;
         for i in 0..3 {
             let abs = psi[i] - self.phi[i];
-            q[i] = wrap(self.axis_sign[i] * (abs - prev));
+            q[i] = wrap_angle(self.axis_sign[i] * (abs - prev));
             prev = abs;
         }
         q

@@ -7,7 +7,7 @@
 //! bisection; stability is the general model's. Nothing of the polynomial method is used.
 
 use freeswing_gravity::{GravityWorkspace, Stability};
-use freeswing_model::{Chain, JointIndex, Kinematics, ModelError, Vec3};
+use freeswing_model::{Chain, JointIndex, Kinematics, ModelError, Vec3, wrap_angle};
 use std::f64::consts::PI;
 
 /// A configuration found by the sweep.
@@ -62,8 +62,7 @@ fn ik(
     let o3 = kin.joint_origin(JointIndex::new(2));
     let current = angle(&(o3 - o2));
     let q2 = geo.s2 * (link2_dir - current);
-    let wrap = |a: f64| (a + PI).rem_euclid(2.0 * PI) - PI;
-    Some([wrap(q1), wrap(q2), wrap(q3)])
+    Some([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)])
 }
 
 /// All zero-torque configurations of a planar three-link arm at `p`, by sampling `q1` at
@@ -114,9 +113,9 @@ pub fn sweep(
                 out: &mut Vec<SweepSolution>|
      -> Result<(), ModelError> {
         if let Some(q) = ik(kin, chain, &geo, q1, p, elbow) {
-            let dup = out.iter().any(|s| {
-                (0..3).all(|j| ((s.q[j] - q[j] + PI).rem_euclid(2.0 * PI) - PI).abs() < 1e-6)
-            });
+            let dup = out
+                .iter()
+                .any(|s| (0..3).all(|j| wrap_angle(s.q[j] - q[j]).abs() < 1e-6));
             if !dup {
                 ws.update(chain, &q)?;
                 let stability = ws.stability(k)?.stability;

@@ -11,12 +11,11 @@
 
 use crate::arrangement::{P2, faces, inside};
 use freeswing_gravity::Stability;
-use freeswing_model::{Chain, JacobianRows, Vec3};
+use freeswing_model::{Chain, JacobianRows, Vec3, wrap_angle};
 use freeswing_polyroot::{PlanarArm, SolutionSet};
 use freeswing_trace::{
     CurveKind, Problem, SolveOptions, Trace, TraceError, continue_solution, solve_zero_torque,
 };
-use std::f64::consts::PI;
 
 /// Choices for the classification.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,13 +106,10 @@ fn label(i: usize) -> String {
 
 fn same_q(chain: &Chain, a: &[f64], b: &[f64]) -> bool {
     a.iter().zip(b).zip(chain.joints()).all(|((x, y), j)| {
-        let d = x - y;
-        let periodic = j.kind() == freeswing_model::JointKind::Revolute
-            && j.spring().is_none_or(|s| s.stiffness == 0.0);
-        let d = if periodic {
-            (d + PI).rem_euclid(2.0 * PI) - PI
+        let d = if j.is_periodic() {
+            wrap_angle(x - y)
         } else {
-            d
+            x - y
         };
         d.abs() < 1e-6
     })

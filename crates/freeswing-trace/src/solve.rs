@@ -5,7 +5,7 @@
 use crate::rng::Rng;
 use crate::tracer::TraceError;
 use freeswing_gravity::{GravityWorkspace, Stability};
-use freeswing_model::{Chain, JacobianRows, JointIndex, JointKind};
+use freeswing_model::{Chain, JacobianRows, JointIndex, JointKind, wrap_angle};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
@@ -175,14 +175,6 @@ pub fn continue_solution(
     Ok(Some(q))
 }
 
-fn periodic(j: &freeswing_model::Joint) -> bool {
-    j.kind() == JointKind::Revolute && j.spring().is_none_or(|s| s.stiffness == 0.0)
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
-}
-
 /// Every zero-torque configuration of joint `k` reaching `point` (task coordinates: x, y for
 /// `PlanarXY`, x, y, z for `Position`) that the starts find.
 pub fn solve_zero_torque(
@@ -239,11 +231,15 @@ pub fn solve_zero_torque(
         let qw: Vec<f64> = q
             .iter()
             .zip(chain.joints())
-            .map(|(v, j)| if periodic(j) { wrap(*v) } else { *v })
+            .map(|(v, j)| if j.is_periodic() { wrap_angle(*v) } else { *v })
             .collect();
         if let Some(s) = found.iter_mut().find(|s| {
             s.q.iter().zip(&qw).zip(chain.joints()).all(|((a, b), j)| {
-                let d = if periodic(j) { wrap(a - b) } else { a - b };
+                let d = if j.is_periodic() {
+                    wrap_angle(a - b)
+                } else {
+                    a - b
+                };
                 d.abs() < 1e-6
             })
         }) {

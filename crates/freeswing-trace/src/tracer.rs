@@ -7,7 +7,7 @@
 use crate::rng::Rng;
 use crate::system::{CurveKind, Problem, System, null_vector};
 use freeswing_gravity::Stability;
-use freeswing_model::{Chain, JointKind, ModelError};
+use freeswing_model::{Chain, JointKind, ModelError, wrap_angle};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
@@ -120,10 +120,6 @@ pub enum TraceError {
     Problem(String),
 }
 
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
-}
-
 /// Converged when every equation is within `CONVERGED` of its level set, measured as
 /// `|f_i| / |grad f_i|` (a distance in joint space).
 const CONVERGED: f64 = 1e-12;
@@ -183,20 +179,14 @@ fn correct(
     Ok(None)
 }
 
-/// Whether a joint's value is an angle modulo 2 pi: revolute without a spring (a spring's torque
-/// tells `q` from `q + 2 pi`).
-fn periodic(j: &freeswing_model::Joint) -> bool {
-    j.kind() == JointKind::Revolute && j.spring().is_none_or(|s| s.stiffness == 0.0)
-}
-
 fn q_distance(sys: &System<'_>, a: &[f64], b: &[f64]) -> f64 {
     let kinds = sys.chain().joints();
     a.iter()
         .zip(b)
         .zip(kinds)
         .map(|((x, y), j)| {
-            if periodic(j) {
-                wrap(x - y).powi(2)
+            if j.is_periodic() {
+                wrap_angle(x - y).powi(2)
             } else {
                 (x - y).powi(2)
             }
@@ -229,7 +219,7 @@ fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, ModelErro
     let q = q
         .iter()
         .zip(joints)
-        .map(|(v, j)| if periodic(j) { wrap(*v) } else { *v })
+        .map(|(v, j)| if j.is_periodic() { wrap_angle(*v) } else { *v })
         .collect();
     Ok(TracePoint {
         q,
