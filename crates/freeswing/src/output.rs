@@ -48,3 +48,14 @@ pub(crate) fn write_json_to<T: Serialize>(
         None => Ok(false),
     }
 }
+
+/// Refuses, before any work, a picture path that is not `.svg` or `.png`.
+pub(crate) fn check_picture_path(path: Option<&std::path::Path>) -> Result<(), CliError> {
+    match path {
+        Some(p) if !freeswing::picture::Scene::supported(p) => Err(CliError::Usage(format!(
+            "{}: pictures are written as .svg or .png",
+            p.display()
+        ))),
+        _ => Ok(()),
+    }
+}

@@ -4,12 +4,6 @@
 mod common;
 use common::*;
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("freeswing-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
 #[test]
 fn solve_json_contract() {
     let out = freeswing(&[
@@ -102,8 +96,8 @@ fn solve_refuses_what_it_cannot_take() {
 
 #[test]
 fn map_json_contract_and_pictures() {
-    let json = tmp("map.json");
-    let svg = tmp("map.svg");
+    let json = tmp("cli", "map.json");
+    let svg = tmp("cli", "map.svg");
     let out = freeswing(&[
         "map",
         "paper-planar",
@@ -142,7 +136,7 @@ fn map_json_contract_and_pictures() {
     assert!(bottom > 0 && top == 0, "bottom {bottom}, top {top}");
     let svg_text = std::fs::read_to_string(&svg).unwrap();
     assert!(svg_text.starts_with("<svg") && svg_text.contains("<rect"));
-    let png = tmp("map.png");
+    let png = tmp("cli", "map.png");
     let out = freeswing(&[
         "map",
         "paper-planar",
@@ -220,7 +214,7 @@ fn map_errors() {
 
 #[test]
 fn draw_writes_pictures() {
-    let svg = tmp("draw.svg");
+    let svg = tmp("cli", "draw.svg");
     let out = freeswing(&[
         "draw",
         "paper-planar",

@@ -4,12 +4,6 @@
 mod common;
 use common::*;
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("freeswing-trace-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
 #[test]
 fn trace_json_contract() {
     let out = freeswing(&[
@@ -53,7 +47,7 @@ fn trace_json_contract() {
 
 #[test]
 fn trace_spatial_slice_partial_failure_and_pictures() {
-    let png = tmp("fig9.png");
+    let png = tmp("trace", "fig9.png");
     let out = freeswing(&[
         "trace",
         "paper-spatial",
@@ -104,7 +98,7 @@ fn trace_spatial_slice_partial_failure_and_pictures() {
         .collect();
     assert!(alphas.contains(&1.5) && alphas.contains(&-1.5));
     assert_eq!(v["plane"], serde_json::json!([0.0, 0.0, 1.0, 1.0]));
-    let svg = tmp("fig6.svg");
+    let svg = tmp("trace", "fig6.svg");
     let out = freeswing(&[
         "trace",
         "paper-planar",

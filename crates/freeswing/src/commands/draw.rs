@@ -3,15 +3,11 @@
 use crate::arm;
 use crate::cli::DrawArgs;
 use crate::error::CliError;
+use crate::output::check_picture_path;
 use freeswing::picture::plots::arms_scene;
 
 pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
-    if !freeswing::picture::Scene::supported(&args.out) {
-        return Err(CliError::Usage(format!(
-            "{}: pictures are written as .svg or .png",
-            args.out.display()
-        )));
-    }
+    check_picture_path(Some(&args.out))?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failed = args

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::{CountKind, MapArgs};
 use crate::error::CliError;
-use crate::output::{print_text, write_json_to};
+use crate::output::{check_picture_path, print_text, write_json_to};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing_polyroot::PlanarArm;
@@ -101,14 +101,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             )?
         }
     };
-    if let Some(path) = &args.out
-        && !freeswing::picture::Scene::supported(path)
-    {
-        return Err(CliError::Usage(format!(
-            "{}: pictures are written as .svg or .png",
-            path.display()
-        )));
-    }
+    check_picture_path(args.out.as_deref())?;
     let progress = Progress::new("map", grid.n(), args.quiet || grid.n() < 300);
     let start = Instant::now();
     let map = solution_map(&planar, k, grid, &|done| progress.set(done))?;

@@ -5,7 +5,7 @@ use super::trace::slice_for;
 use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
-use crate::output::{print_text, write_json_to};
+use crate::output::{check_picture_path, print_text, write_json_to};
 use freeswing::picture::plots::regions_scene;
 use freeswing_regions::{RegionOptions, classify};
 use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
@@ -49,14 +49,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let k = chain.joint_number(args.failed_joint)?;
-    if let Some(path) = &args.out
-        && !freeswing::picture::Scene::supported(path)
-    {
-        return Err(CliError::Usage(format!(
-            "{}: pictures are written as .svg or .png",
-            path.display()
-        )));
-    }
+    check_picture_path(args.out.as_deref())?;
     let task = chain.task_rows();
     let plane = slice_for(task, args.plane.as_deref())?;
     let start = Instant::now();

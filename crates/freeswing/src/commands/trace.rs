@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::TraceArgs;
 use crate::error::CliError;
-use crate::output::{print_text, write_json_to};
+use crate::output::{check_picture_path, print_text, write_json_to};
 use freeswing::picture::plots::trace_scene;
 use freeswing_model::{JacobianRows, Vec3};
 use freeswing_polyroot::PlanarArm;
@@ -103,14 +103,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let k = chain.joint_number(args.failed_joint)?;
-    if let Some(path) = &args.out
-        && !freeswing::picture::Scene::supported(path)
-    {
-        return Err(CliError::Usage(format!(
-            "{}: pictures are written as .svg or .png",
-            path.display()
-        )));
-    }
+    check_picture_path(args.out.as_deref())?;
     let task = chain.task_rows();
     let plane = slice_for(task, args.plane.as_deref())?;
     let alphas: Vec<f64> = match args.torque_bound {

@@ -20,3 +20,10 @@ pub(crate) fn fixture(rel: &str) -> String {
         .display()
         .to_string()
 }
+
+/// A path in a per-process scratch directory (`tag` keeps test files apart).
+pub(crate) fn tmp(tag: &str, name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("freeswing-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch directory");
+    dir.join(name)
+}
