@@ -185,6 +185,21 @@ fn py_zero_solves_the_factor_and_finds_mirror_pairs() {
     }
 }
 
+/// The special path against the general model and the sweep at `points`, finding something.
+fn agrees_with_the_sweep(c: &Chain, planar: &PlanarArm, k: JointIndex, points: &[(f64, f64)]) {
+    let mut any = 0;
+    for &(x, y) in points {
+        let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
+            panic!("infinite at ({x}, {y})")
+        };
+        any += sols.len();
+        check_against_general_model(c, planar, k, [x, y]);
+        let brute = sweep(c, k, [x, y], 20_000).unwrap();
+        assert_eq!(sols.len(), brute.len(), "({x}, {y}): {sols:?} vs {brute:?}");
+    }
+    assert!(any > 0);
+}
+
 #[test]
 fn zero_pseudomass_cases_have_their_own_path() {
     // m^_3 = 0 for a joint-1 failure: link 3 massless and link 2's mass at joint 2 (d2 = 0 gives
@@ -199,23 +214,18 @@ fn zero_pseudomass_cases_have_their_own_path() {
     let planar = PlanarArm::from_chain(&c).unwrap();
     let k = JointIndex::new(0);
     assert_eq!(planar.pseudomasses(k).unwrap()[2], 0.0);
-    let mut any = 0;
-    for (x, y) in [
-        (0.4, -0.9),
-        (0.9, 0.7),
-        (-0.5, -1.3),
-        (1.5, -0.2),
-        (0.1, 1.6),
-    ] {
-        let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
-            panic!()
-        };
-        any += sols.len();
-        check_against_general_model(&c, &planar, k, [x, y]);
-        let brute = sweep(&c, k, [x, y], 20_000).unwrap();
-        assert_eq!(sols.len(), brute.len(), "({x}, {y}): {sols:?} vs {brute:?}");
-    }
-    assert!(any > 0);
+    agrees_with_the_sweep(
+        &c,
+        &planar,
+        k,
+        &[
+            (0.4, -0.9),
+            (0.9, 0.7),
+            (-0.5, -1.3),
+            (1.5, -0.2),
+            (0.1, 1.6),
+        ],
+    );
     // m^_2 = 0 for a joint-1 failure: d2 m2 / l2 + (l3 - d3)/l3 m3 = 0 with d2 = 0 and d3 = l3.
     let c = chain(
         [1.0, 0.8, 0.6],
@@ -226,17 +236,12 @@ fn zero_pseudomass_cases_have_their_own_path() {
     );
     let planar = PlanarArm::from_chain(&c).unwrap();
     assert_eq!(planar.pseudomasses(k).unwrap()[1], 0.0);
-    let mut any = 0;
-    for (x, y) in [(0.4, -0.9), (0.9, 0.7), (-0.5, -1.3), (1.5, -0.2)] {
-        let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
-            panic!()
-        };
-        any += sols.len();
-        check_against_general_model(&c, &planar, k, [x, y]);
-        let brute = sweep(&c, k, [x, y], 20_000).unwrap();
-        assert_eq!(sols.len(), brute.len(), "({x}, {y}): {sols:?} vs {brute:?}");
-    }
-    assert!(any > 0);
+    agrees_with_the_sweep(
+        &c,
+        &planar,
+        k,
+        &[(0.4, -0.9), (0.9, 0.7), (-0.5, -1.3), (1.5, -0.2)],
+    );
 }
 
 #[test]
