@@ -11,8 +11,9 @@
 //!
 //! Spatial arms add the slice `v . f(q) = c` (eq. 48).
 
+use crate::tracer::TraceError;
 use freeswing_gravity::{BoundaryWorkspace, GravityWorkspace};
-use freeswing_model::{Chain, JacobianRows, JointIndex, ModelError, Vec3};
+use freeswing_model::{Chain, JacobianRows, JointIndex, Vec3};
 use nalgebra::{DMatrix, DVector};
 
 /// Which kind of curve.
@@ -144,7 +145,7 @@ impl<'a> System<'a> {
     pub(crate) fn eval(
         &mut self,
         x: &DVector<f64>,
-    ) -> Result<(DVector<f64>, DMatrix<f64>), ModelError> {
+    ) -> Result<(DVector<f64>, DMatrix<f64>), TraceError> {
         let n = self.dof();
         let m = self.problem.task.count();
         let k = self.problem.failed;
@@ -159,16 +160,7 @@ impl<'a> System<'a> {
         let mut r = 0;
         if self.extended {
             let lambda = x.rows(n, m + 1).into_owned();
-            let ja = self
-                .bw
-                .augmented_jacobian(&self.ws, k)
-                .map_err(|e| match e {
-                    freeswing_gravity::BoundaryError::Model(m) => m,
-                    _ => ModelError::JointCount {
-                        expected: n,
-                        got: n,
-                    },
-                })?;
+            let ja = self.bw.augmented_jacobian(&self.ws, k)?;
             let ja = ja.clone();
             // J_A^T lambda = 0
             let jtl = ja.transpose() * &lambda;
@@ -216,13 +208,7 @@ impl<'a> System<'a> {
             r += 1;
             match self.kind {
                 CurveKind::Fold => {
-                    let v = self.bw.evaluate(&self.ws, k).map_err(|e| match e {
-                        freeswing_gravity::BoundaryError::Model(m) => m,
-                        _ => ModelError::JointCount {
-                            expected: n,
-                            got: n,
-                        },
-                    })?;
+                    let v = self.bw.evaluate(&self.ws, k)?;
                     f[r] = v;
                     for j in 0..n {
                         df[(r, j)] = self.bw.gradient()[j];
@@ -255,16 +241,11 @@ impl<'a> System<'a> {
 
     /// A starting null vector `lambda` for the extended system at `q`: the left singular vector of
     /// the smallest singular value of `J_A`.
-    pub(crate) fn initial_lambda(&mut self, q: &[f64]) -> Result<DVector<f64>, ModelError> {
-        let n = self.dof();
+    pub(crate) fn initial_lambda(&mut self, q: &[f64]) -> Result<DVector<f64>, TraceError> {
         self.ws.update(self.chain, q)?;
         let ja = self
             .bw
-            .augmented_jacobian(&self.ws, self.problem.failed)
-            .map_err(|_| ModelError::JointCount {
-                expected: n,
-                got: n,
-            })?
+            .augmented_jacobian(&self.ws, self.problem.failed)?
             .clone();
         let m1 = ja.nrows();
         // Eigenvector of J_A J_A^T for its smallest eigenvalue.

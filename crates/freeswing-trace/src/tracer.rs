@@ -115,6 +115,9 @@ pub enum TraceError {
     /// A model error.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The boundary specifier could not be evaluated (for example its SVD did not converge).
+    #[error(transparent)]
+    Boundary(#[from] freeswing_gravity::BoundaryError),
     /// The problem is ill-posed.
     #[error("{0}")]
     Problem(String),
@@ -136,7 +139,7 @@ fn correct(
     x0: &DVector<f64>,
     max_iter: usize,
     max_move: f64,
-) -> Result<Option<Corrected>, ModelError> {
+) -> Result<Option<Corrected>, TraceError> {
     let mut x = x0.clone();
     for it in 0..=max_iter {
         let (f, df) = sys.eval(&x)?;
@@ -209,7 +212,7 @@ fn within_limits(chain: &Chain, q: &[f64]) -> bool {
         .all(|(j, v)| j.limits().is_none_or(|l| l.contains(*v)))
 }
 
-fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, ModelError> {
+fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceError> {
     let n = sys.dof();
     let q: Vec<f64> = x.rows(0, n).iter().copied().collect();
     sys.ws.update(sys.chain(), &q)?;
@@ -235,7 +238,7 @@ fn follow(
     t0: &DVector<f64>,
     opts: &TraceOptions,
     reach: f64,
-) -> Result<(Vec<DVector<f64>>, CurveStatus), ModelError> {
+) -> Result<(Vec<DVector<f64>>, CurveStatus), TraceError> {
     let n = sys.dof();
     let chain = sys.chain();
     let start_q: Vec<f64> = x0.rows(0, n).iter().copied().collect();
@@ -328,7 +331,7 @@ fn follow(
     Ok((out, CurveStatus::BudgetSpent))
 }
 
-fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, ModelError> {
+fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
     let n = sys.dof();
     let q: Vec<f64> = sys
         .chain()
