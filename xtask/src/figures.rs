@@ -2,14 +2,14 @@
 //! the agreement between the methods, compare with golden files, and write a report.
 
 use crate::golden::{approx, check};
-use freeswing::model::{Chain, JacobianRows, JointIndex, Vec3, embedded};
+use freeswing::model::{Chain, Failure, Vec3, embedded};
 use freeswing::picture::Scene;
 use freeswing::picture::plots::{arms_scene, map_scene, regions_scene, trace_scene};
-use freeswing::polyroot::{PlanarArm, SolutionSet};
+use freeswing::polyroot::{PlanarFailure, SolutionSet};
 use freeswing::regions::arrangement::inside;
 use freeswing::regions::{Grid, RegionOptions, SolutionMap, classify, solution_map};
 use freeswing::trace::{
-    Curve, CurveKind, Plane, Problem, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
+    Curve, CurveKind, Plane, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
 };
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -109,11 +109,15 @@ impl Ctx {
 }
 
 fn arm(name: &str) -> Result<Chain, String> {
-    embedded::load(name).ok_or_else(|| format!("embedded arm {name} is missing"))
+    embedded::load(name).map_err(|e| e.to_string())
 }
 
-fn joint(c: &Chain, k: usize) -> Result<JointIndex, String> {
-    c.joint_number(k).map_err(|e| e.to_string())
+fn failure(c: &Chain, k: usize) -> Result<Failure<'_>, String> {
+    Failure::from_number(c, k).map_err(|e| e.to_string())
+}
+
+fn planar<'c>(f: &Failure<'c>) -> Result<PlanarFailure<'c>, String> {
+    PlanarFailure::new(f).map_err(|e| e.to_string())
 }
 
 fn rows(m: &[Vec<u8>]) -> Value {
@@ -124,34 +128,22 @@ fn rows(m: &[Vec<u8>]) -> Value {
     )
 }
 
-fn map_of(c: &Chain, k: JointIndex, n: usize) -> Result<SolutionMap, String> {
-    let planar = PlanarArm::from_chain(c).map_err(|e| e.to_string())?;
-    let grid = Grid::around_reach(n, c.reach().unwrap_or(1.0)).map_err(|e| e.to_string())?;
-    solution_map(&planar, k, grid, &|_| {}).map_err(|e| e.to_string())
+fn map_of(f: &Failure<'_>, n: usize) -> Result<SolutionMap, String> {
+    let reach = f.chain().reach().unwrap_or(1.0);
+    let grid = Grid::around_reach(n, reach).map_err(|e| e.to_string())?;
+    solution_map(&planar(f)?, grid, &|_| {}).map_err(|e| e.to_string())
 }
 
-fn trace_of(
-    c: &Chain,
-    k: JointIndex,
-    plane: Option<Plane>,
-    starts: usize,
-) -> Result<(Problem, Trace), String> {
-    let problem = Problem {
-        failed: k,
-        alpha: 0.0,
-        task: c.task_rows(),
+fn trace_of(f: &Failure<'_>, plane: Option<Plane>, starts: usize) -> Result<Trace, String> {
+    trace(
+        f,
         plane,
-    };
-    let t = trace(
-        c,
-        &problem,
         &TraceOptions {
             starts,
             ..TraceOptions::default()
         },
     )
-    .map_err(|e| e.to_string())?;
-    Ok((problem, t))
+    .map_err(|e| e.to_string())
 }
 
 fn curve_length(c: &Curve) -> f64 {
@@ -201,8 +193,7 @@ fn map_figure(
     let t0 = Instant::now();
     let mut fig = Figure::new(id, paper);
     let c = arm("paper-planar")?;
-    let kk = joint(&c, k)?;
-    let map = map_of(&c, kk, ctx.grid_n())?;
+    let map = map_of(&failure(&c, k)?, ctx.grid_n())?;
     let h = map.stable_histogram();
     let only = h
         .iter()
@@ -249,9 +240,9 @@ fn trace_figure(
     let t0 = Instant::now();
     let mut fig = Figure::new(id, paper);
     let c = arm("paper-planar")?;
-    let kk = joint(&c, k)?;
-    let (problem, t) = trace_of(&c, kk, None, ctx.starts())?;
-    let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
+    let fk = failure(&c, k)?;
+    let t = trace_of(&fk, None, ctx.starts())?;
+    let planar = planar(&fk)?;
     let closed = t.curves.iter().all(|c| c.closed());
     fig.check(
         "every curve closes",
@@ -281,8 +272,7 @@ fn trace_figure(
             let mut seen = Vec::new();
             for i in 0..8 {
                 let a = i as f64 * std::f64::consts::FRAC_PI_4;
-                if let Ok(cnt) =
-                    planar.count(problem.failed, [p[0] + eps * a.cos(), p[1] + eps * a.sin()])
+                if let Ok(cnt) = planar.count([p[0] + eps * a.cos(), p[1] + eps * a.sin()])
                     && !seen.contains(&cnt.stable)
                 {
                     seen.push(cnt.stable);
@@ -332,8 +322,7 @@ fn trace_figure(
         far == 0 && border > 0,
     );
     // Regions against the map: every cell centre inside exactly one region has its counts.
-    let regions =
-        classify(&c, &problem, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
+    let regions = classify(&fk, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
     let (mut cells, mut wrong) = (0, 0);
     for j in 0..g.n() {
         for i in 0..g.n() {
@@ -443,9 +432,9 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         ("paper-planar-ends", 4, "masses at the link ends (d = 1)"),
     ] {
         let c = arm(name)?;
-        let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
-        let k = joint(&c, 2)?;
-        let SolutionSet::Finite(s) = planar.solve(k, p4).map_err(|e| e.to_string())? else {
+        let f2 = failure(&c, 2)?;
+        let k = f2.joint();
+        let SolutionSet::Finite(s) = planar(&f2)?.solve(p4).map_err(|e| e.to_string())? else {
             return Err("infinite at Figure 4's point".into());
         };
         let stable: Vec<_> = s.iter().filter(|x| x.stable).collect();
@@ -475,11 +464,10 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
     }
     // Along y = -1.01 the four-solution band of the stated arm.
     let c = arm("paper-planar")?;
-    let planar = PlanarArm::from_chain(&c).map_err(|e| e.to_string())?;
-    let k2 = joint(&c, 2)?;
+    let planar = planar(&failure(&c, 2)?)?;
     let band: Vec<f64> = (0..400)
         .map(|i| i as f64 * 0.0025)
-        .filter(|&x| planar.count(k2, [x, -1.01]).is_ok_and(|n| n.stable == 4))
+        .filter(|&x| planar.count([x, -1.01]).is_ok_and(|n| n.stable == 4))
         .collect();
     let (lo, hi) = (
         band.first().copied().unwrap_or(f64::NAN),
@@ -531,8 +519,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         let t0 = Instant::now();
         let mut f = Figure::new(id, paper);
         let c = arm(name)?;
-        let kk = joint(&c, k)?;
-        let (_, t) = trace_of(&c, kk, None, ctx.starts())?;
+        let t = trace_of(&failure(&c, k)?, None, ctx.starts())?;
         let folds = t
             .curves
             .iter()
@@ -579,13 +566,10 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         "Spatial arm, joint 1 failed, slice z = 1: 16 regions a..p; a has 2 solutions; b, d, o have 4; c, e, g, h, j, l, n, p have 6; f, i, k, m have 8; the traces f/i and k/m do not change the count.",
     );
     let spatial = arm("paper-spatial")?;
-    let plane = Plane {
-        normal: Vec3::z(),
-        offset: 1.0,
-    };
-    let (problem9, t9) = trace_of(&spatial, joint(&spatial, 1)?, Some(plane), ctx.starts())?;
-    let regions =
-        classify(&spatial, &problem9, &t9, &RegionOptions::default()).map_err(|e| e.to_string())?;
+    let plane = Plane::new(Vec3::z(), 1.0).map_err(|e| e.to_string())?;
+    let f1 = failure(&spatial, 1)?;
+    let t9 = trace_of(&f1, Some(plane), ctx.starts())?;
+    let regions = classify(&f1, &t9, &RegionOptions::default()).map_err(|e| e.to_string())?;
     let mut counts: Vec<usize> = regions.regions.iter().map(|g| g.all).collect();
     counts.sort_unstable();
     f9.check(
@@ -661,15 +645,8 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         "figure-10",
         "Two zero-torque configurations of the spatial arm reach (0.9, -2.6, 1.0) with joint 1 failed (the letter a of Figure 9); both are stable.",
     );
-    let k1 = joint(&spatial, 1)?;
-    let s = solve_zero_torque(
-        &spatial,
-        k1,
-        &[0.9, -2.6, 1.0],
-        JacobianRows::Position,
-        &SolveOptions::default(),
-    )
-    .map_err(|e| e.to_string())?;
+    let s = solve_zero_torque(&f1, &[0.9, -2.6, 1.0], &SolveOptions::default())
+        .map_err(|e| e.to_string())?;
     let stable = s
         .solutions
         .iter()
@@ -699,7 +676,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
     let scene = arms_scene(
         &spatial,
         &qs,
-        Some(k1),
+        Some(f1.joint()),
         Some([0.9, -2.6]),
         "figure-10: x-y projection",
     )

@@ -3,8 +3,8 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use freeswing_gravity::{BoundaryWorkspace, GravityWorkspace};
-use freeswing_model::{Chain, JacobianRows, JointIndex, embedded};
+use freeswing_gravity::{FailureWorkspace, GravityWorkspace};
+use freeswing_model::{Chain, Failure, JointIndex, embedded};
 use nalgebra::DMatrix;
 use std::hint::black_box;
 
@@ -16,16 +16,16 @@ fn bench(c: &mut Criterion) {
     let arm = seven_joint();
     let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.6];
     let mut ws = GravityWorkspace::new(&arm);
-    ws.update(&arm, &q).unwrap();
+    ws.update(&q).unwrap();
     c.bench_function("g_all_7dof_with_fk", |b| {
         b.iter(|| {
-            ws.update(&arm, black_box(&q)).unwrap();
+            ws.update(black_box(&q)).unwrap();
             black_box(ws.g()[3])
         })
     });
     let mut eval = freeswing_gravity::GravityTorques::new(&arm);
     c.bench_function("g_all_7dof_recursion", |b| {
-        b.iter(|| black_box(eval.torques(&arm, black_box(&q)).unwrap()[3]))
+        b.iter(|| black_box(eval.torques(black_box(&q)).unwrap()[3]))
     });
     let mut grad = DMatrix::zeros(7, 7);
     c.bench_function("g_gradient_7dof_given_update", |b| {
@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("g_and_gradient_7dof_with_fk", |b| {
         b.iter(|| {
-            ws.update(&arm, black_box(&q)).unwrap();
+            ws.update(black_box(&q)).unwrap();
             ws.g_gradient_into(&mut grad);
             black_box(grad[(2, 3)])
         })
@@ -52,19 +52,20 @@ fn bench(c: &mut Criterion) {
 
     let spatial = embedded::load("paper-spatial").unwrap();
     let qs = [0.3, -0.7, 1.1, 0.4];
-    let mut ws4 = GravityWorkspace::new(&spatial);
-    let mut bw = BoundaryWorkspace::new(4, JacobianRows::Position);
+    let failure4 = Failure::new(&spatial, JointIndex::new(0)).unwrap();
+    let mut bw = FailureWorkspace::new(&failure4);
     c.bench_function("aleph_and_gradient_spatial4_with_fk", |b| {
         b.iter(|| {
-            ws4.update(&spatial, black_box(&qs)).unwrap();
-            black_box(bw.evaluate(&ws4, JointIndex::new(0)).unwrap())
+            bw.update(black_box(&qs)).unwrap();
+            black_box(bw.boundary_specifier().unwrap())
         })
     });
-    let mut bw7 = BoundaryWorkspace::new(7, JacobianRows::Position);
+    let failure7 = Failure::new(&arm, JointIndex::new(1)).unwrap();
+    let mut bw7 = FailureWorkspace::new(&failure7);
     c.bench_function("aleph_sigma_min_and_gradient_7dof_with_fk", |b| {
         b.iter(|| {
-            ws.update(&arm, black_box(&q)).unwrap();
-            black_box(bw7.evaluate(&ws, JointIndex::new(1)).unwrap())
+            bw7.update(black_box(&q)).unwrap();
+            black_box(bw7.boundary_specifier().unwrap())
         })
     });
 }

@@ -13,64 +13,55 @@ use freeswing_model::{Chain, JointKind, ModelError, Vec3};
 ///
 /// ```
 /// use freeswing_gravity::GravityTorques;
-/// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
+/// let arm = freeswing_model::embedded::load("paper-planar")?;
 /// let mut eval = GravityTorques::new(&arm);
-/// let g = eval.torques(&arm, &[0.0, 0.0, 0.0])?;
+/// let g = eval.torques(&[0.0, 0.0, 0.0])?;
 /// assert!((g[2] - 9.81 * 0.5).abs() < 1e-12);
-/// # Ok::<(), freeswing_model::ModelError>(())
+/// # Ok::<(), freeswing_gravity::GravityError>(())
 /// ```
 #[derive(Clone, Debug)]
-pub struct GravityTorques {
-    kinds: Vec<JointKind>,
-    mass: Vec<f64>,
-    composite_mass: Vec<f64>,
+pub struct GravityTorques<'c> {
+    chain: &'c Chain,
     /// `(cos q_i, sin q_i)` of the revolute joints, from the forward pass.
     motion: Vec<(f64, f64)>,
     gravity_local: Vec<Vec3>,
     g: Vec<f64>,
 }
 
-impl GravityTorques {
+impl<'c> GravityTorques<'c> {
     /// An evaluator for `chain`.
-    pub fn new(chain: &Chain) -> Self {
+    pub fn new(chain: &'c Chain) -> Self {
         let n = chain.dof();
-        let mut composite_mass = vec![0.0; n];
-        let mut acc = 0.0;
-        for (i, j) in chain.joints().iter().enumerate().rev() {
-            acc += j.link().mass;
-            composite_mass[i] = acc;
-        }
         Self {
-            kinds: chain.joints().iter().map(|j| j.kind()).collect(),
-            mass: chain.joints().iter().map(|j| j.link().mass).collect(),
-            composite_mass,
+            chain,
             motion: vec![(1.0, 0.0); n],
             gravity_local: vec![Vec3::zeros(); n],
             g: vec![0.0; n],
         }
     }
 
+    /// The chain.
+    pub fn chain(&self) -> &'c Chain {
+        self.chain
+    }
+
     /// The gravity torques `g_i` at `q` (the same values as [`crate::GravityWorkspace::g`]).
-    pub fn torques(&mut self, chain: &Chain, q: &[f64]) -> Result<&[f64], ModelError> {
+    pub fn torques(&mut self, q: &[f64]) -> Result<&[f64], ModelError> {
+        let chain = self.chain;
         chain.check_configuration(q)?;
         let n = chain.dof();
-        if n != self.g.len() {
-            return Err(ModelError::JointCount {
-                expected: self.g.len(),
-                got: n,
-            });
-        }
+        let canonical = chain.canonical();
         // Joint i's transform is X_i = F_i Z(q_i). Neither pass builds it: the forward pass
         // takes gravity through F_i^T and then the z-rotation by -q_i; the backward pass rotates
         // by q_i and then by F_i (a z-translation moves the origin along F_i's z instead).
         // Slices of one length, so that the loops below carry no bounds checks.
-        let fixed = &chain.canonical_fixed()[..n];
-        let coms = &chain.canonical_coms()[..n];
+        let fixed = &canonical.fixed()[..n];
+        let coms = &canonical.coms()[..n];
         let (q, kinds, mass, composite) = (
             &q[..n],
-            &self.kinds[..n],
-            &self.mass[..n],
-            &self.composite_mass[..n],
+            &canonical.kinds()[..n],
+            &canonical.masses()[..n],
+            &canonical.composite_masses()[..n],
         );
         let (motion, gravity_local, g) = (
             &mut self.motion[..n],

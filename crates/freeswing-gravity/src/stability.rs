@@ -59,7 +59,7 @@ pub struct StabilityReport {
     pub neutral_reason: Option<NeutralReason>,
 }
 
-impl GravityWorkspace {
+impl GravityWorkspace<'_> {
     /// The stability of the current configuration when joint `k` swings freely (eq. 24).
     ///
     /// The margin is `d tau_k / d q_k`. A configuration is [`Stability::Neutral`] when the axis is
@@ -69,12 +69,16 @@ impl GravityWorkspace {
     /// with `tol` = [`NEUTRAL_TOLERANCE`]. The sign of the margin decides otherwise. Meaningful at
     /// zero-torque configurations; defined everywhere.
     pub fn stability(&self, k: JointIndex) -> Result<StabilityReport, ModelError> {
-        let i = self.index(k)?;
+        Ok(self.stability_at(self.chain().check_joint(k)?.get()))
+    }
+
+    /// [`GravityWorkspace::stability`] at a position already checked.
+    pub(crate) fn stability_at(&self, i: usize) -> StabilityReport {
         let tol = NEUTRAL_TOLERANCE;
         let gravity = self.gravity().norm();
         let stiffness = self.stiffness_at(i);
         let mass = self.composite(i);
-        let axis = self.kinematics().axis(k);
+        let axis = &self.kinematics().axes()[i];
         let len = self.length_scale();
         let structural = if self.kinds()[i] == JointKind::Prismatic {
             Some(NeutralReason::PrismaticWithoutSpring)
@@ -88,7 +92,7 @@ impl GravityWorkspace {
         let gravity_part = if structural.is_some() {
             0.0
         } else {
-            self.diag_dg(i)
+            self.dg(i, i)
         };
         let margin = gravity_part + stiffness;
         let scale = gravity * mass * len + stiffness;
@@ -102,10 +106,10 @@ impl GravityWorkspace {
         } else {
             (Stability::Unstable, None)
         };
-        Ok(StabilityReport {
+        StabilityReport {
             stability,
             margin,
             neutral_reason,
-        })
+        }
     }
 }

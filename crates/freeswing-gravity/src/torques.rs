@@ -28,27 +28,21 @@ use nalgebra::{DMatrix, DVector};
 
 /// Reusable per-configuration workspace for gravity torques and their derivatives (like
 /// Pinocchio's `Data`): build once per chain with [`GravityWorkspace::new`], then
-/// [`GravityWorkspace::update`] for each configuration. Updating allocates nothing.
+/// [`GravityWorkspace::update`] for each configuration. Updating allocates nothing. The workspace
+/// borrows its chain and reads every model quantity (masses, springs, gravity) from it.
 ///
 /// ```
 /// use freeswing_gravity::GravityWorkspace;
-/// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
+/// let arm = freeswing_model::embedded::load("paper-planar")?;
 /// let mut ws = GravityWorkspace::new(&arm);
-/// ws.update(&arm, &[0.0, 0.0, 0.0])?;
+/// ws.update(&[0.0, 0.0, 0.0])?;
 /// // Stretched out along x: joint 1 holds the whole arm's first moment, 9.81 * (0.5 + 1.5 + 2.5).
 /// assert!((ws.g()[0] - 9.81 * 4.5).abs() < 1e-12);
-/// # Ok::<(), freeswing_model::ModelError>(())
+/// # Ok::<(), freeswing_gravity::GravityError>(())
 /// ```
 #[derive(Clone, Debug)]
-pub struct GravityWorkspace {
-    kin: Kinematics,
-    kinds: Vec<JointKind>,
-    mass: Vec<f64>,
-    composite_mass: Vec<f64>,
-    stiffness: Vec<f64>,
-    rest: Vec<f64>,
-    gravity: Vec3,
-    length_scale: f64,
+pub struct GravityWorkspace<'c> {
+    kin: Kinematics<'c>,
     /// `s*_i` about the axis point of joint i.
     first_moment: Vec<Vec3>,
     /// `v_i` (see the module docs).
@@ -58,31 +52,12 @@ pub struct GravityWorkspace {
     g: Vec<f64>,
 }
 
-impl GravityWorkspace {
+impl<'c> GravityWorkspace<'c> {
     /// A workspace for `chain`, set to the zero configuration.
-    pub fn new(chain: &Chain) -> Self {
+    pub fn new(chain: &'c Chain) -> Self {
         let n = chain.dof();
-        let mass: Vec<f64> = chain.joints().iter().map(|j| j.link().mass).collect();
-        let mut composite_mass = vec![0.0; n];
-        let mut acc = 0.0;
-        for i in (0..n).rev() {
-            acc += mass[i];
-            composite_mass[i] = acc; // eq. 25
-        }
-        let (stiffness, rest) = chain
-            .joints()
-            .iter()
-            .map(|j| j.spring().map_or((0.0, 0.0), |s| (s.stiffness, s.rest)))
-            .unzip();
         let mut ws = Self {
             kin: Kinematics::new(chain),
-            kinds: chain.joints().iter().map(|j| j.kind()).collect(),
-            mass,
-            composite_mass,
-            stiffness,
-            rest,
-            gravity: *chain.gravity(),
-            length_scale: chain.reach().filter(|r| *r > 0.0).unwrap_or(1.0),
             first_moment: vec![Vec3::zeros(); n],
             v: vec![Vec3::zeros(); n],
             e: vec![Vec3::zeros(); n],
@@ -92,43 +67,49 @@ impl GravityWorkspace {
         ws
     }
 
-    /// Recomputes kinematics and gravity quantities at configuration `q`.
-    pub fn update(&mut self, chain: &Chain, q: &[f64]) -> Result<(), ModelError> {
-        if chain.dof() != self.kinds.len() {
-            return Err(ModelError::JointCount {
-                expected: self.kinds.len(),
-                got: chain.dof(),
-            });
-        }
-        self.kin.update(chain, q)?;
-        self.gravity = *chain.gravity();
+    /// Recomputes kinematics and gravity quantities at configuration `q` (refused: a `q` of the
+    /// wrong length or with a non-finite value).
+    pub fn update(&mut self, q: &[f64]) -> Result<(), ModelError> {
+        self.kin.update(q)?;
         self.refresh();
         Ok(())
     }
 
     /// Recomputes the gravity quantities from the current kinematics: O(n).
     fn refresh(&mut self) {
-        let n = self.kinds.len();
+        let chain = self.kin.chain();
+        let canonical = chain.canonical();
+        let (mass, composite, kinds) = (
+            canonical.masses(),
+            canonical.composite_masses(),
+            canonical.kinds(),
+        );
+        let gravity = *chain.gravity();
+        let n = self.g.len();
         let coms = self.kin.coms();
         let axes = self.kin.axes();
         let origins = self.kin.joint_origins();
         // S_i = sum_{l >= i} m_l c_l, then s*_i = S_i - M_i o_i.
         let mut s = Vec3::zeros();
         for i in (0..n).rev() {
-            s += coms[i] * self.mass[i];
-            self.first_moment[i] = s - origins[i] * self.composite_mass[i];
+            s += coms[i] * mass[i];
+            self.first_moment[i] = s - origins[i] * composite[i];
             let w = axes[i];
-            self.v[i] = match self.kinds[i] {
+            self.v[i] = match kinds[i] {
                 JointKind::Revolute => w.cross(&self.first_moment[i]),
-                JointKind::Prismatic => w * self.composite_mass[i],
+                JointKind::Prismatic => w * composite[i],
             };
-            self.e[i] = w.cross(&self.gravity);
-            self.g[i] = -self.gravity.dot(&self.v[i]);
+            self.e[i] = w.cross(&gravity);
+            self.g[i] = -gravity.dot(&self.v[i]);
         }
     }
 
+    /// The chain.
+    pub fn chain(&self) -> &'c Chain {
+        self.kin.chain()
+    }
     /// The kinematics of the current configuration.
-    pub fn kinematics(&self) -> &Kinematics {
+    pub fn kinematics(&self) -> &Kinematics<'c> {
         &self.kin
     }
     /// The current configuration.
@@ -137,31 +118,24 @@ impl GravityWorkspace {
     }
     /// The number of joints.
     pub fn dof(&self) -> usize {
-        self.kinds.len()
+        self.g.len()
     }
     /// Physical gravity used (base frame).
-    pub fn gravity(&self) -> &Vec3 {
-        &self.gravity
+    pub fn gravity(&self) -> &'c Vec3 {
+        self.chain().gravity()
     }
     /// The joint kinds.
-    pub fn kinds(&self) -> &[JointKind] {
-        &self.kinds
+    pub fn kinds(&self) -> &'c [JointKind] {
+        self.chain().canonical().kinds()
     }
 
     fn check(&self, j: JointIndex) -> Result<usize, ModelError> {
-        if j.get() < self.dof() {
-            Ok(j.get())
-        } else {
-            Err(ModelError::JointOutOfRange {
-                number: j.number(),
-                dof: self.dof(),
-            })
-        }
+        Ok(self.chain().check_joint(j)?.get())
     }
 
     /// Composite mass `M_j` of links `j..n` (eq. 25).
     pub fn composite_mass(&self, j: JointIndex) -> Result<f64, ModelError> {
-        Ok(self.composite_mass[self.check(j)?])
+        Ok(self.composite(self.check(j)?))
     }
     /// Composite first moment `s*` of links `j..n` about the point on joint `j`'s axis, in the
     /// base frame (eq. 26; the paper's `s*_{j-1}`).
@@ -178,19 +152,20 @@ impl GravityWorkspace {
     /// The potential energy `U = -sum m_l gravity . c_l` of the current configuration (gravity
     /// only, springs excluded), relative to the base origin.
     pub fn potential_energy(&self) -> f64 {
+        let gravity = self.gravity();
         self.kin
             .coms()
             .iter()
-            .zip(&self.mass)
-            .map(|(c, m)| -m * self.gravity.dot(c))
+            .zip(self.chain().canonical().masses())
+            .map(|(c, m)| -m * gravity.dot(c))
             .sum()
     }
 
     /// `dg_b/dq_c` for any `b, c` (0-based positions): symmetric.
     #[inline]
-    fn dg(&self, b: usize, c: usize) -> f64 {
+    pub(crate) fn dg(&self, b: usize, c: usize) -> f64 {
         let (a, c) = if b <= c { (b, c) } else { (c, b) };
-        match self.kinds[a] {
+        match self.kinds()[a] {
             JointKind::Revolute => self.e[a].dot(&self.v[c]),
             JointKind::Prismatic => 0.0,
         }
@@ -200,7 +175,8 @@ impl GravityWorkspace {
     #[inline]
     fn d2g(&self, i: usize, j: usize, k: usize) -> f64 {
         let (a, b, c) = sort3(i, j, k);
-        if self.kinds[a] == JointKind::Prismatic || self.kinds[b] == JointKind::Prismatic {
+        let kinds = self.kinds();
+        if kinds[a] == JointKind::Prismatic || kinds[b] == JointKind::Prismatic {
             return 0.0;
         }
         let wb = &self.kin.axes()[b];
@@ -230,9 +206,8 @@ impl GravityWorkspace {
         m
     }
 
-    /// The Hessian of `g_k`: `out[(i, j)] = d^2 g_k / dq_i dq_j` (eqs. 38-45), O(n^2).
-    pub fn g_hessian_into(&self, k: JointIndex, out: &mut DMatrix<f64>) -> Result<(), ModelError> {
-        let k = self.check(k)?;
+    /// The Hessian of `g_k` at a position already checked, into `out` (resized if needed).
+    pub(crate) fn hessian_at(&self, k: usize, out: &mut DMatrix<f64>) {
         let n = self.dof();
         if out.shape() != (n, n) {
             *out = DMatrix::zeros(n, n);
@@ -244,6 +219,11 @@ impl GravityWorkspace {
                 out[(j, i)] = v;
             }
         }
+    }
+
+    /// The Hessian of `g_k`: `out[(i, j)] = d^2 g_k / dq_i dq_j` (eqs. 38-45), O(n^2).
+    pub fn g_hessian_into(&self, k: JointIndex, out: &mut DMatrix<f64>) -> Result<(), ModelError> {
+        self.hessian_at(self.check(k)?, out);
         Ok(())
     }
 
@@ -271,11 +251,28 @@ impl GravityWorkspace {
         all
     }
 
+    /// `tau_k` at a position already checked.
+    #[inline]
+    pub(crate) fn tau_at(&self, k: usize) -> f64 {
+        self.g[k] + self.stiffness_at(k) * (self.kin.q()[k] - self.rest_at(k))
+    }
+
     /// The torque the actuator of joint `k` must supply: `tau_k = g_k + stiffness (q_k - rest)`
     /// (design.md; eq. 47 for the paper's spring).
     pub fn tau(&self, k: JointIndex) -> Result<f64, ModelError> {
-        let k = self.check(k)?;
-        Ok(self.g[k] + self.stiffness[k] * (self.kin.q()[k] - self.rest[k]))
+        Ok(self.tau_at(self.check(k)?))
+    }
+
+    /// The gradient of `tau_k` at a position already checked.
+    pub(crate) fn tau_gradient_at(&self, k: usize, out: &mut DVector<f64>) {
+        let n = self.dof();
+        if out.len() != n {
+            *out = DVector::zeros(n);
+        }
+        for j in 0..n {
+            out[j] = self.dg(k, j);
+        }
+        out[k] += self.stiffness_at(k);
     }
 
     /// The gradient of `tau_k` (row `k` of the gravity gradient plus the spring's stiffness on the
@@ -285,15 +282,7 @@ impl GravityWorkspace {
         k: JointIndex,
         out: &mut DVector<f64>,
     ) -> Result<(), ModelError> {
-        let k = self.check(k)?;
-        let n = self.dof();
-        if out.len() != n {
-            *out = DVector::zeros(n);
-        }
-        for j in 0..n {
-            out[j] = self.dg(k, j);
-        }
-        out[k] += self.stiffness[k];
+        self.tau_gradient_at(self.check(k)?, out);
         Ok(())
     }
 
@@ -315,31 +304,31 @@ impl GravityWorkspace {
 
     /// The spring stiffness of joint `k` (0 without a spring).
     pub fn stiffness(&self, k: JointIndex) -> Result<f64, ModelError> {
-        Ok(self.stiffness[self.check(k)?])
+        Ok(self.stiffness_at(self.check(k)?))
     }
 
-    /// The length used to make tolerances relative: the chain's reach bound, or 1 m when it has
-    /// none.
+    /// The length used to make tolerances relative ([`Chain::length_scale`]).
     pub fn length_scale(&self) -> f64 {
-        self.length_scale
+        self.chain().length_scale()
     }
     pub(crate) fn e(&self, k: usize) -> &Vec3 {
         &self.e[k]
     }
-    pub(crate) fn diag_dg(&self, k: usize) -> f64 {
-        self.dg(k, k)
-    }
     pub(crate) fn composite(&self, k: usize) -> f64 {
-        self.composite_mass[k]
+        self.chain().canonical().composite_masses()[k]
     }
     pub(crate) fn moment(&self, k: usize) -> &Vec3 {
         &self.first_moment[k]
     }
+    #[inline]
     pub(crate) fn stiffness_at(&self, k: usize) -> f64 {
-        self.stiffness[k]
+        self.chain().joints()[k]
+            .spring()
+            .map_or(0.0, |s| s.stiffness)
     }
-    pub(crate) fn index(&self, k: JointIndex) -> Result<usize, ModelError> {
-        self.check(k)
+    #[inline]
+    fn rest_at(&self, k: usize) -> f64 {
+        self.chain().joints()[k].spring().map_or(0.0, |s| s.rest)
     }
 }
 

@@ -3,11 +3,11 @@
 //! formulas (eqs. 29-34), and the boundary specifier's gradient against its differences.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use freeswing_gravity::{BoundaryError, BoundaryWorkspace, GravityWorkspace, SpecifierKind};
+use freeswing_gravity::{FailureWorkspace, GravityError, GravityWorkspace, SpecifierKind};
 use freeswing_model::testing::{
-    arb_chain_and_configuration, arb_chain_with, arb_configuration, arb_kind,
+    arb_chain_and_configuration, arb_chain_with, arb_configuration, arb_kind, arb_planar_chain,
 };
-use freeswing_model::{Chain, JacobianRows, JointIndex, JointKind, Vec3};
+use freeswing_model::{Chain, Failure, JointIndex, JointKind, Vec3};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
@@ -19,9 +19,9 @@ fn shifted(q: &[f64], i: usize, h: f64) -> Vec<f64> {
     q
 }
 
-fn at(chain: &Chain, q: &[f64]) -> GravityWorkspace {
+fn at<'c>(chain: &'c Chain, q: &[f64]) -> GravityWorkspace<'c> {
     let mut ws = GravityWorkspace::new(chain);
-    ws.update(chain, q).unwrap();
+    ws.update(q).unwrap();
     ws
 }
 
@@ -38,7 +38,7 @@ fn paper_gradient(ws: &GravityWorkspace) -> DMatrix<f64> {
     let n = ws.dof();
     let kin = ws.kinematics();
     let up = -ws.gravity();
-    let w = |i: usize| *kin.axis(JointIndex::new(i));
+    let w = |i: usize| *kin.axis(JointIndex::new(i)).unwrap();
     let s = |i: usize| ws.first_moment(JointIndex::new(i)).unwrap();
     let m = |i: usize| ws.composite_mass(JointIndex::new(i)).unwrap();
     let kinds = ws.kinds();
@@ -83,7 +83,7 @@ proptest! {
     fn local_frame_recursion_matches_the_base_frame_torques((chain, q) in arb_chain_and_configuration()) {
         let ws = at(&chain, &q);
         let mut eval = freeswing_gravity::GravityTorques::new(&chain);
-        let g = eval.torques(&chain, &q).unwrap();
+        let g = eval.torques(&q).unwrap();
         let scale = ws.g().iter().fold(0.0f64, |a, x| a.max(x.abs()));
         for (a, b) in g.iter().zip(ws.g()) {
             prop_assert!((a - b).abs() <= 1e-12 * (1.0 + scale), "{a} vs {b}");
@@ -156,22 +156,26 @@ proptest! {
 
     #[test]
     fn square_specifier_gradient_matches_differences(
-        (chain, q) in arb_chain_with(3..=4, arb_kind()).prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q) })
+        (chain, q) in prop_oneof![arb_planar_chain(3..=3), arb_chain_with(4..=4, arb_kind())]
+            .prop_filter("a square augmented Jacobian", |c| c.dof() == c.task_rows().count() + 1)
+            .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q) })
     ) {
-        let task = if chain.dof() == 3 { JacobianRows::PlanarXY } else { JacobianRows::Position };
-        let ws = at(&chain, &q);
         for k in chain.joint_indices() {
-            let mut b = BoundaryWorkspace::new(chain.dof(), task);
-            let value = b.evaluate(&ws, k).unwrap();
-            prop_assert_eq!(b.kind(), SpecifierKind::Determinant);
-            let ja = b.augmented_jacobian(&ws, k).unwrap().clone();
+            let failure = Failure::new(&chain, k).unwrap();
+            let mut b = FailureWorkspace::new(&failure);
+            b.update(&q).unwrap();
+            let value = b.boundary_specifier().unwrap();
+            prop_assert_eq!(b.specifier_kind(), SpecifierKind::Determinant);
+            let ja = b.augmented_jacobian().clone();
             prop_assert!((value - ja.determinant()).abs() <= 1e-9 * (1.0 + value.abs()));
-            let grad = b.gradient().clone();
+            let grad = b.specifier_gradient().clone();
             let scale = grad.abs().max().max(value.abs());
             for j in 0..chain.dof() {
-                let mut bu = BoundaryWorkspace::new(chain.dof(), task);
-                let up = bu.evaluate(&at(&chain, &shifted(&q, j, H)), k).unwrap();
-                let down = bu.evaluate(&at(&chain, &shifted(&q, j, -H)), k).unwrap();
+                let mut bu = FailureWorkspace::new(&failure);
+                bu.update(&shifted(&q, j, H)).unwrap();
+                let up = bu.boundary_specifier().unwrap();
+                bu.update(&shifted(&q, j, -H)).unwrap();
+                let down = bu.boundary_specifier().unwrap();
                 assert_close(grad[j], (up - down) / (2.0 * H), scale, "daleph")?;
             }
         }
@@ -181,12 +185,13 @@ proptest! {
     fn wide_specifier_is_the_smallest_singular_value_with_its_gradient(
         (chain, q) in arb_chain_with(5..=7, arb_kind()).prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q) })
     ) {
-        let ws = at(&chain, &q);
-        let k = JointIndex::new(1);
-        let mut b = BoundaryWorkspace::new(chain.dof(), JacobianRows::Position);
-        let sigma = b.evaluate(&ws, k).unwrap();
-        prop_assert_eq!(b.kind(), SpecifierKind::SmallestSingularValue);
-        let ja = b.augmented_jacobian(&ws, k).unwrap().clone();
+        let failure = Failure::new(&chain, JointIndex::new(1)).unwrap();
+        prop_assume!(chain.dof() > failure.task().count() + 1);
+        let mut b = FailureWorkspace::new(&failure);
+        b.update(&q).unwrap();
+        let sigma = b.boundary_specifier().unwrap();
+        prop_assert_eq!(b.specifier_kind(), SpecifierKind::SmallestSingularValue);
+        let ja = b.augmented_jacobian().clone();
         let sv = ja.clone().singular_values();
         let mut sorted: Vec<f64> = sv.iter().copied().collect();
         sorted.sort_by(f64::total_cmp);
@@ -195,12 +200,14 @@ proptest! {
         if !(sorted[0] > 1e-3 * sorted[3] && sorted[1] - sorted[0] > 1e-3 * sorted[3]) {
             return Ok(());
         }
-        let grad = b.gradient().clone();
+        let grad = b.specifier_gradient().clone();
         let scale = grad.abs().max().max(sigma);
         for j in 0..chain.dof() {
-            let mut bu = BoundaryWorkspace::new(chain.dof(), JacobianRows::Position);
-            let up = bu.evaluate(&at(&chain, &shifted(&q, j, H)), k).unwrap();
-            let down = bu.evaluate(&at(&chain, &shifted(&q, j, -H)), k).unwrap();
+            let mut bu = FailureWorkspace::new(&failure);
+            bu.update(&shifted(&q, j, H)).unwrap();
+            let up = bu.boundary_specifier().unwrap();
+            bu.update(&shifted(&q, j, -H)).unwrap();
+            let down = bu.boundary_specifier().unwrap();
             prop_assert!((grad[j] - (up - down) / (2.0 * H)).abs() <= 1e-5 * (1.0 + scale), "j={} {} vs {}", j, grad[j], (up - down) / (2.0 * H));
         }
     }
@@ -208,16 +215,39 @@ proptest! {
 
 #[test]
 fn too_few_joints_is_an_error_not_a_number() {
-    let arm = freeswing_model::embedded::load("paper-planar").unwrap();
-    let ws = at(&arm, &[0.1, 0.2, 0.3]);
-    let mut b = BoundaryWorkspace::new(3, JacobianRows::Full);
+    // The paper's spatial arm cut after two joints: a position task needs at least four.
+    let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+    let short = Chain::new(freeswing_model::ChainSpec {
+        name: "two joints".into(),
+        joints: arm.joints()[..2]
+            .iter()
+            .map(|jt| freeswing_model::JointSpec {
+                name: None,
+                kind: jt.kind(),
+                origin: *jt.origin(),
+                axis: jt.axis().into_inner(),
+                link_offset: *jt.link_offset(),
+                link: jt.link().clone(),
+                spring: None,
+                limits: None,
+            })
+            .collect(),
+        gravity: *arm.gravity(),
+        tip: Vec3::new(1.0, 0.0, 0.0),
+    })
+    .unwrap();
+    let failure = Failure::new(&short, JointIndex::new(0)).unwrap();
+    let mut b = FailureWorkspace::new(&failure);
+    b.update(&[0.1, 0.2]).unwrap();
     assert!(matches!(
-        b.evaluate(&ws, JointIndex::new(0)),
-        Err(BoundaryError::TooFewJoints {
-            dof: 3,
-            task_dim: 6
+        b.boundary_specifier(),
+        Err(GravityError::TooFewJoints {
+            dof: 2,
+            task_dim: 3
         })
     ));
+    let arm = freeswing_model::embedded::load("paper-planar").unwrap();
+    let ws = at(&arm, &[0.1, 0.2, 0.3]);
     assert!(ws.tau(JointIndex::new(3)).is_err());
     assert!(ws.g_hessian(JointIndex::new(7)).is_err());
     let mut v = DVector::zeros(0);

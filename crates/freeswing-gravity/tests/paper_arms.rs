@@ -2,15 +2,15 @@
 //! with defined answers and no NaN.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use freeswing_gravity::{BoundaryWorkspace, GravityWorkspace, NeutralReason, Stability};
-use freeswing_model::{Chain, ChainSpec, JacobianRows, JointIndex, Vec3, embedded};
+use freeswing_gravity::{FailureWorkspace, GravityWorkspace, NeutralReason, Stability};
+use freeswing_model::{Chain, ChainSpec, JointIndex, Vec3, embedded};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const G: f64 = 9.81;
 
-fn at(chain: &Chain, q: &[f64]) -> GravityWorkspace {
+fn at<'c>(chain: &'c Chain, q: &[f64]) -> GravityWorkspace<'c> {
     let mut ws = GravityWorkspace::new(chain);
-    ws.update(chain, q).unwrap();
+    ws.update(q).unwrap();
     ws
 }
 
@@ -43,7 +43,7 @@ fn planar_g1_is_gravity_times_the_x_first_moment_of_the_whole_arm() {
         let moment_x: f64 = ws.kinematics().coms().iter().map(|c| c.x).sum();
         assert!((ws.g()[0] - G * moment_x).abs() < 1e-12);
         // And joint 2 holds the first moment of links 2-3 about its own axis.
-        let o2 = ws.kinematics().joint_origin(j(2)).x;
+        let o2 = ws.kinematics().joint_origin(j(2)).unwrap().x;
         let m2: f64 = ws.kinematics().coms()[1..].iter().map(|c| c.x - o2).sum();
         assert!((ws.g()[1] - G * m2).abs() < 1e-12);
     }
@@ -72,7 +72,8 @@ fn planar_stability_below_and_above_the_failed_joint() {
 fn spring_arm_torque_is_eq_47() {
     let arm = embedded::load("paper-planar-spring").unwrap();
     let q = [0.4, -0.9, 0.2];
-    let plain = at(&embedded::load("paper-planar").unwrap(), &q);
+    let plain_arm = embedded::load("paper-planar").unwrap();
+    let plain = at(&plain_arm, &q);
     let ws = at(&arm, &q);
     assert!((ws.tau(j(2)).unwrap() - (plain.g()[1] + G * q[1])).abs() < 1e-12);
     assert!((ws.tau(j(1)).unwrap() - plain.g()[0]).abs() < 1e-12);
@@ -143,11 +144,10 @@ fn zero_gravity_is_defined_everywhere() {
     let s = ws.stability(j(2)).unwrap();
     assert_eq!(s.stability, Stability::Neutral);
     assert!(s.margin == 0.0);
-    let mut b = BoundaryWorkspace::new(3, JacobianRows::PlanarXY);
-    let aleph = b.evaluate(&ws, j(2)).unwrap();
+    let aleph = specifier(&arm, 2, ws.q());
     // grad tau = 0, so J_A has a zero row and loses rank everywhere.
-    assert_eq!(aleph, 0.0);
-    assert!(b.gradient().iter().all(|x| x.is_finite()));
+    assert_eq!(aleph.0, 0.0);
+    assert!(aleph.1);
 }
 
 #[test]
@@ -189,16 +189,22 @@ fn singular_jacobian_gives_finite_specifier_and_gradient() {
     // Stretched out: J (2 x 3) has rank 1.
     let ws = at(&arm, &[0.0, 0.0, 0.0]);
     for k in 1..=3 {
-        let mut b = BoundaryWorkspace::new(3, JacobianRows::PlanarXY);
-        let aleph = b.evaluate(&ws, j(k)).unwrap();
+        let (aleph, finite) = specifier(&arm, k, ws.q());
         assert!(aleph.abs() < 1e-12, "{aleph}");
-        assert!(b.gradient().iter().all(|x| x.is_finite()));
+        assert!(finite);
         // The adjugate of a rank-2 3x3 matrix is non-zero, so the gradient is informative.
     }
     // The spatial arm folded onto itself.
     let spatial = embedded::load("paper-spatial").unwrap();
-    let ws = at(&spatial, &[0.0, PI, 0.0, PI]);
-    let mut b = BoundaryWorkspace::new(4, JacobianRows::Position);
-    let aleph = b.evaluate(&ws, j(1)).unwrap();
-    assert!(aleph.is_finite() && b.gradient().iter().all(|x| x.is_finite()));
+    let (aleph, finite) = specifier(&spatial, 1, &[0.0, PI, 0.0, PI]);
+    assert!(aleph.is_finite() && finite);
+}
+
+/// The boundary specifier of joint `k` failed at `q`, and whether its gradient is finite.
+fn specifier(chain: &Chain, k: usize, q: &[f64]) -> (f64, bool) {
+    let failure = freeswing_model::Failure::from_number(chain, k).unwrap();
+    let mut b = FailureWorkspace::new(&failure);
+    b.update(q).unwrap();
+    let aleph = b.boundary_specifier().unwrap();
+    (aleph, b.specifier_gradient().iter().all(|x| x.is_finite()))
 }

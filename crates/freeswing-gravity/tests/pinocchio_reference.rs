@@ -78,7 +78,7 @@ fn check_robot(key: &str, tip: Option<&str>) {
             .collect();
         let q: Vec<f64> = idx.iter().map(|&i| theta[i]).collect();
         let mut ws = GravityWorkspace::new(&arm.chain);
-        ws.update(&arm.chain, &q).unwrap();
+        ws.update(&q).unwrap();
         let grad = ws.g_gradient();
         let hessians = ws.g_hessians();
         for (a, &ia) in idx.iter().enumerate() {
@@ -152,7 +152,7 @@ fn sign_anchor_matches_pinocchio() {
     )
     .unwrap();
     let mut ws = GravityWorkspace::new(&arm.chain);
-    ws.update(&arm.chain, &[0.0]).unwrap();
+    ws.update(&[0.0]).unwrap();
     assert!(
         close(ws.g()[0], f(&anchor["g"][0]), 1e-12, 1e-12),
         "{}",
@@ -184,7 +184,7 @@ fn a_wrong_model_is_caught() {
     )
     .unwrap();
     let mut ws = GravityWorkspace::new(&arm.chain);
-    ws.update(&arm.chain, &theta).unwrap();
+    ws.update(&theta).unwrap();
     let mismatches = (0..7)
         .filter(|&i| !close(ws.g()[i], f(&robot["configs"][0]["g"][i]), 1e-9, 1e-12))
         .count();

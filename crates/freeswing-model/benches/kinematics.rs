@@ -17,14 +17,14 @@ fn bench(c: &mut Criterion) {
     let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.6];
     c.bench_function("fk_jacobian_7dof_full", |b| {
         b.iter(|| {
-            kin.update(&arm, black_box(&q)).unwrap();
+            kin.update(black_box(&q)).unwrap();
             kin.jacobian_into(JacobianRows::Full, &mut jac);
             black_box(jac[(0, 0)])
         })
     });
     c.bench_function("fk_only_7dof", |b| {
         b.iter(|| {
-            kin.update(&arm, black_box(&q)).unwrap();
+            kin.update(black_box(&q)).unwrap();
             black_box(kin.tip().x)
         })
     });
@@ -41,13 +41,13 @@ fn bench(c: &mut Criterion) {
     c.bench_function("fk_jacobian_7dof_position", |b| {
         let mut jac3 = DMatrix::zeros(3, 7);
         b.iter(|| {
-            kin.update(&arm, black_box(&q)).unwrap();
+            kin.update(black_box(&q)).unwrap();
             kin.jacobian_into(JacobianRows::Position, &mut jac3);
             black_box(jac3[(0, 0)])
         })
     });
     c.bench_function("jacobian_derivatives_7dof_all_k", |b| {
-        kin.update(&arm, &q).unwrap();
+        kin.update(&q).unwrap();
         let mut d = DMatrix::zeros(6, 7);
         b.iter(|| {
             for k in arm.joint_indices() {

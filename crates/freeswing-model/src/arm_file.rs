@@ -25,12 +25,12 @@ pub const MAX_ARM_FILE_BYTES: usize = 1 << 20;
 #[non_exhaustive]
 pub enum ArmFileError {
     /// The file could not be read.
-    #[error("{origin}: cannot read the arm file: {source}")]
+    #[error("{origin}: cannot read the arm file: {error}")]
     Read {
         /// Where the arm came from.
         origin: String,
         /// The I/O error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is larger than [`MAX_ARM_FILE_BYTES`].
     #[error("{origin}: the arm file is {bytes} bytes; at most {max} are accepted", max = MAX_ARM_FILE_BYTES)]
@@ -65,14 +65,14 @@ pub enum ArmFileError {
         message: String,
     },
     /// The values are well-formed but do not describe a valid chain.
-    #[error("{origin}{}: {source}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    #[error("{origin}{}: {error}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     Invalid {
         /// Where the arm came from.
         origin: String,
         /// One-based line of the offending value, where known.
         line: Option<usize>,
         /// The chain validation error (it names the joint and field).
-        source: ModelError,
+        error: ModelError,
     },
 }
 
@@ -80,7 +80,7 @@ impl ArmFileError {
     /// The chain validation error, for [`ArmFileError::Invalid`].
     pub fn model_error(&self) -> Option<&ModelError> {
         match self {
-            ArmFileError::Invalid { source, .. } => Some(source),
+            ArmFileError::Invalid { error, .. } => Some(error),
             _ => None,
         }
     }
@@ -484,7 +484,7 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
     let chain = Chain::new(spec).map_err(|e| ArmFileError::Invalid {
         origin: origin.into(),
         line: spans.of(e.field()).map(|s| line_col(text, s.start).0),
-        source: e,
+        error: e,
     })?;
     Ok(ArmFile {
         chain,
@@ -497,9 +497,9 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
 /// Reads and parses an arm file.
 pub fn load_arm_file(path: &Path) -> Result<ArmFile, ArmFileError> {
     let origin = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|source| ArmFileError::Read {
+    let meta = std::fs::metadata(path).map_err(|error| ArmFileError::Read {
         origin: origin.clone(),
-        source,
+        error,
     })?;
     if meta.len() > MAX_ARM_FILE_BYTES as u64 {
         return Err(ArmFileError::TooLarge {
@@ -507,9 +507,9 @@ pub fn load_arm_file(path: &Path) -> Result<ArmFile, ArmFileError> {
             bytes: usize::try_from(meta.len()).unwrap_or(usize::MAX),
         });
     }
-    let text = std::fs::read_to_string(path).map_err(|source| ArmFileError::Read {
+    let text = std::fs::read_to_string(path).map_err(|error| ArmFileError::Read {
         origin: origin.clone(),
-        source,
+        error,
     })?;
     parse_arm(&text, &origin)
 }

@@ -4,7 +4,7 @@
 use crate::error::{Field, ModelError};
 use crate::joint::{Joint, JointKind, JointSpec, LinkInertia};
 use crate::spatial::{Pose, Vec3, rotation_z_to};
-use crate::{JointIndex, MAX_JOINTS};
+use crate::{JacobianRows, JointIndex, MAX_JOINTS};
 use nalgebra::{Isometry, Matrix3, Unit};
 
 /// Everything needed to build a [`Chain`]; [`Chain::new`] validates it.
@@ -33,13 +33,21 @@ pub struct Chain {
     joints: Vec<Joint>,
     gravity: Vec3,
     tip: Vec3,
-    canonical: Canonical,
+    canonical: CanonicalForm,
+    /// Derived once: the reach bound (`None` with an unlimited prismatic joint).
+    reach: Option<f64>,
+    /// Derived once (and again when gravity changes): planar or spatial task rows.
+    task: JacobianRows,
 }
 
-/// The canonical form: motion frame `B_i = B_{i-1} * fixed_i * Z(q_i)`, `B_0 = I`, where `Z` is a
-/// rotation about or translation along z. Link data are re-expressed in the motion frames.
+/// The canonical form every chain is brought into, part of the API for layers that evaluate a
+/// chain without [`crate::Kinematics`] (the gravity crate's local-frame recursion): motion frame
+/// `B_i = B_{i-1} F_i Z(q_i)`, `B_0` the base frame, where `Z(q)` is a rotation about
+/// (revolute) or a translation along (prismatic) the local z axis, and `F_i` is
+/// [`CanonicalForm::fixed`]. Joint `i`'s axis is the z axis of `B_{i-1} F_i` through its origin.
+/// Link data are re-expressed in the motion frames.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Canonical {
+pub struct CanonicalForm {
     pub(crate) kinds: Vec<JointKind>,
     pub(crate) fixed: Vec<Pose>,
     /// Transform from motion frame i to link frame i.
@@ -47,8 +55,43 @@ pub(crate) struct Canonical {
     /// Centre of mass of link i in motion frame i.
     pub(crate) com: Vec<Vec3>,
     pub(crate) mass: Vec<f64>,
+    /// `M_i = sum_{l >= i} m_l` (eq. 25).
+    pub(crate) composite_mass: Vec<f64>,
     /// The tip in the last motion frame.
     pub(crate) tip: Vec3,
+}
+
+impl CanonicalForm {
+    /// The joint kinds, base first.
+    #[inline]
+    pub fn kinds(&self) -> &[JointKind] {
+        &self.kinds
+    }
+    /// The fixed transforms `F_i`, base first.
+    #[inline]
+    pub fn fixed(&self) -> &[Pose] {
+        &self.fixed
+    }
+    /// Link centres of mass in the motion frames `B_i`.
+    #[inline]
+    pub fn coms(&self) -> &[Vec3] {
+        &self.com
+    }
+    /// Link masses, base first.
+    #[inline]
+    pub fn masses(&self) -> &[f64] {
+        &self.mass
+    }
+    /// Composite masses `M_i = sum_{l >= i} m_l` of the links outboard of each joint (eq. 25).
+    #[inline]
+    pub fn composite_masses(&self) -> &[f64] {
+        &self.composite_mass
+    }
+    /// The tip in the last motion frame.
+    #[inline]
+    pub fn tip(&self) -> &Vec3 {
+        &self.tip
+    }
 }
 
 fn check_vec(field: Field, v: &Vec3) -> Result<(), ModelError> {
@@ -197,14 +240,19 @@ impl Chain {
         if total <= 0.0 {
             return Err(ModelError::ZeroTotalMass);
         }
-        let canonical = Canonical::build(&joints, &tip);
-        Ok(Self {
+        let canonical = CanonicalForm::build(&joints, &tip);
+        let mut chain = Self {
             name,
             joints,
             gravity,
             tip,
             canonical,
-        })
+            reach: None,
+            task: JacobianRows::Position,
+        };
+        chain.reach = chain.compute_reach();
+        chain.task = chain.compute_task();
+        Ok(chain)
     }
 
     /// The chain's name.
@@ -232,6 +280,17 @@ impl Chain {
     pub fn joint_indices(&self) -> impl DoubleEndedIterator<Item = JointIndex> + ExactSizeIterator {
         JointIndex::all(self.dof())
     }
+    /// The joint at `j`, or [`ModelError::JointOutOfRange`] when it is not one of this chain's.
+    pub fn check_joint(&self, j: JointIndex) -> Result<JointIndex, ModelError> {
+        if j.get() < self.dof() {
+            Ok(j)
+        } else {
+            Err(ModelError::JointOutOfRange {
+                number: j.number(),
+                dof: self.dof(),
+            })
+        }
+    }
     /// The joint with one-based number `number`, or [`ModelError::JointOutOfRange`].
     pub fn joint_number(&self, number: usize) -> Result<JointIndex, ModelError> {
         JointIndex::from_number(number, self.dof()).ok_or(ModelError::JointOutOfRange {
@@ -252,13 +311,69 @@ impl Chain {
     /// Sum of all link masses.
     #[inline]
     pub fn total_mass(&self) -> f64 {
-        self.joints.iter().map(|j| j.link.mass).sum()
+        self.canonical.composite_mass[0]
     }
     /// The same chain under another gravity vector (it must be finite).
     pub fn with_gravity(mut self, gravity: Vec3) -> Result<Self, ModelError> {
         check_vec(Field::Gravity, &gravity)?;
         self.gravity = gravity;
+        self.task = self.compute_task();
         Ok(self)
+    }
+
+    /// Whether every joint value of `q` lies within its joint's limits (bounds included; joints
+    /// without limits always do). Values past the end of `q` are not checked.
+    pub fn within_limits(&self, q: &[f64]) -> bool {
+        self.joints
+            .iter()
+            .zip(q)
+            .all(|(j, v)| j.limits.is_none_or(|l| l.contains(*v)))
+    }
+
+    /// The Euclidean distance between two configurations in joint space, periodic joints
+    /// ([`Joint::is_periodic`]) compared modulo 2 pi.
+    pub fn configuration_distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&self.joints)
+            .map(|((x, y), j)| {
+                let d = if j.is_periodic() {
+                    crate::wrap_angle(x - y)
+                } else {
+                    x - y
+                };
+                d * d
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Whether two configurations agree joint by joint to within `tol` (periodic joints modulo
+    /// 2 pi).
+    pub fn same_configuration(&self, a: &[f64], b: &[f64], tol: f64) -> bool {
+        a.iter().zip(b).zip(&self.joints).all(|((x, y), j)| {
+            let d = if j.is_periodic() {
+                crate::wrap_angle(x - y)
+            } else {
+                x - y
+            };
+            d.abs() < tol
+        })
+    }
+
+    /// `q` with the values of periodic joints wrapped to `[-pi, pi)` (design.md's reporting
+    /// convention); other values unchanged.
+    pub fn wrap_configuration(&self, q: &[f64]) -> Vec<f64> {
+        q.iter()
+            .zip(&self.joints)
+            .map(|(v, j)| {
+                if j.is_periodic() {
+                    crate::wrap_angle(*v)
+                } else {
+                    *v
+                }
+            })
+            .collect()
     }
 
     /// An upper bound on the distance from the base origin to the tip over all configurations:
@@ -266,7 +381,19 @@ impl Chain {
     /// to the tip, plus the largest travel of each prismatic joint. `None` when a prismatic joint
     /// has no limits. For planar revolute chains without limits (the paper's arms) the bound is
     /// reached with the arm stretched out.
+    #[inline]
     pub fn reach(&self) -> Option<f64> {
+        self.reach
+    }
+
+    /// [`Chain::reach`], or 1 m when the chain has no bound (an unlimited prismatic joint) or a
+    /// zero one: the length that makes tolerances relative.
+    #[inline]
+    pub fn length_scale(&self) -> f64 {
+        self.reach.filter(|r| *r > 0.0).unwrap_or(1.0)
+    }
+
+    fn compute_reach(&self) -> Option<f64> {
         let c = &self.canonical;
         let mut sum: f64 = c.fixed.iter().map(|f| f.translation.vector.norm()).sum();
         sum += c.tip.norm();
@@ -284,7 +411,12 @@ impl Chain {
     /// in `z = 0`, and gravity in the plane (tolerance `1e-12` relative to the reach). Checked at
     /// the zero configuration, which suffices: rotations about z and translations in the plane
     /// keep all of these in the plane.
+    #[inline]
     pub fn is_planar(&self) -> bool {
+        self.task == JacobianRows::PlanarXY
+    }
+
+    fn compute_planar(&self) -> bool {
         let k = crate::Kinematics::new(self);
         let len = self.reach().unwrap_or(1.0).max(1e-300);
         let tol = 1e-12;
@@ -306,11 +438,16 @@ impl Chain {
 
     /// The task-space rows of this chain's Jacobian: the base x-y plane for planar arms, the tip
     /// position otherwise.
-    pub fn task_rows(&self) -> crate::JacobianRows {
-        if self.is_planar() {
-            crate::JacobianRows::PlanarXY
+    #[inline]
+    pub fn task_rows(&self) -> JacobianRows {
+        self.task
+    }
+
+    fn compute_task(&self) -> JacobianRows {
+        if self.compute_planar() {
+            JacobianRows::PlanarXY
         } else {
-            crate::JacobianRows::Position
+            JacobianRows::Position
         }
     }
 
@@ -332,26 +469,14 @@ impl Chain {
         }
     }
 
-    /// The canonical form's fixed transforms: motion frame `B_i = B_{i-1} F_i Z(q_i)` with `Z` a
-    /// rotation about or translation along local z and `B_0` the base frame. Joint `i`'s axis is
-    /// the z axis of `B_{i-1} F_i` through its origin.
+    /// The canonical form (see [`CanonicalForm`]).
     #[inline]
-    pub fn canonical_fixed(&self) -> &[Pose] {
-        &self.canonical.fixed
-    }
-
-    /// Link centres of mass in the canonical motion frames `B_i`.
-    #[inline]
-    pub fn canonical_coms(&self) -> &[Vec3] {
-        &self.canonical.com
-    }
-
-    pub(crate) fn canonical(&self) -> &Canonical {
+    pub fn canonical(&self) -> &CanonicalForm {
         &self.canonical
     }
 }
 
-impl Canonical {
+impl CanonicalForm {
     fn build(joints: &[Joint], tip: &Vec3) -> Self {
         let n = joints.len();
         let mut fixed = Vec::with_capacity(n);
@@ -369,12 +494,20 @@ impl Canonical {
             prev_to_link = m2l;
         }
         let tip = (prev_to_link * nalgebra::Point3::from(*tip)).coords;
-        Canonical {
+        let mass: Vec<f64> = joints.iter().map(|j| j.link.mass).collect();
+        let mut composite_mass = vec![0.0; n];
+        let mut acc = 0.0;
+        for i in (0..n).rev() {
+            acc += mass[i];
+            composite_mass[i] = acc; // eq. 25
+        }
+        CanonicalForm {
             kinds: joints.iter().map(|j| j.kind).collect(),
             fixed,
             motion_to_link,
             com,
-            mass: joints.iter().map(|j| j.link.mass).collect(),
+            mass,
+            composite_mass,
             tip,
         }
     }

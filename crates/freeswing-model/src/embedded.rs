@@ -2,29 +2,24 @@
 
 use crate::arm_file::{ArmFile, ArmFileError, parse_arm};
 use crate::chain::Chain;
+use crate::load::LoadError;
 
-/// Names and texts of the embedded arm files (the same files as `fixtures/arms/`).
+/// Names and texts of the embedded arm files (`crates/freeswing-model/arms/`).
 pub const ARMS: [(&str, &str); 5] = [
-    (
-        "paper-planar",
-        include_str!("../../../fixtures/arms/paper-planar.toml"),
-    ),
+    ("paper-planar", include_str!("../arms/paper-planar.toml")),
     (
         "paper-planar-offset",
-        include_str!("../../../fixtures/arms/paper-planar-offset.toml"),
+        include_str!("../arms/paper-planar-offset.toml"),
     ),
     (
         "paper-planar-spring",
-        include_str!("../../../fixtures/arms/paper-planar-spring.toml"),
+        include_str!("../arms/paper-planar-spring.toml"),
     ),
     (
         "paper-planar-ends",
-        include_str!("../../../fixtures/arms/paper-planar-ends.toml"),
+        include_str!("../arms/paper-planar-ends.toml"),
     ),
-    (
-        "paper-spatial",
-        include_str!("../../../fixtures/arms/paper-spatial.toml"),
-    ),
+    ("paper-spatial", include_str!("../arms/paper-spatial.toml")),
 ];
 
 /// The names of the embedded arms.
@@ -39,13 +34,21 @@ pub fn load_file(name: &str) -> Option<Result<ArmFile, ArmFileError>> {
         .map(|(n, text)| parse_arm(text, &format!("embedded arm {n}")))
 }
 
-/// The embedded arm called `name`, or `None` if there is none (the embedded files are tested to
-/// load, so the inner result is always `Ok` in a released build).
+/// The embedded arm called `name`; [`LoadError::UnknownArm`] when there is none (the embedded
+/// files themselves are tested to load).
 ///
 /// ```
-/// let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+/// let arm = freeswing_model::embedded::load("paper-spatial")?;
 /// assert_eq!(arm.dof(), 4);
+/// assert!(freeswing_model::embedded::load("no-such-arm").is_err());
+/// # Ok::<(), freeswing_model::LoadError>(())
 /// ```
-pub fn load(name: &str) -> Option<Chain> {
-    load_file(name).and_then(|r| r.ok()).map(|f| f.chain)
+pub fn load(name: &str) -> Result<Chain, LoadError> {
+    match load_file(name) {
+        Some(r) => Ok(r?.chain),
+        None => Err(LoadError::UnknownArm {
+            name: name.into(),
+            known: names().collect(),
+        }),
+    }
 }

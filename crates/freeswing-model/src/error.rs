@@ -150,6 +150,12 @@ pub enum ModelError {
         /// The value given.
         value: f64,
     },
+    /// A torque bound that is negative or not finite.
+    #[error("the torque bound of a partial failure must be finite and non-negative, found {value}")]
+    TorqueBound {
+        /// The bound given.
+        value: f64,
+    },
     /// A joint number is outside the chain.
     #[error("joint number {number} is out of range: the chain has joints 1 to {dof}")]
     JointOutOfRange {

@@ -2,6 +2,7 @@
 //!
 //! [`Kinematics`] is the reusable per-configuration workspace (like Pinocchio's `Data`): build it
 //! once for a chain, then [`Kinematics::update`] it for each configuration without allocating.
+//! It borrows the chain it was built for, so a workspace can never be fed another arm's data.
 
 use crate::JointIndex;
 use crate::chain::Chain;
@@ -33,9 +34,19 @@ impl JacobianRows {
 }
 
 /// Kinematic quantities of one configuration of one chain, all in the base frame.
+///
+/// ```
+/// use freeswing_model::{JacobianRows, Kinematics, embedded};
+/// let arm = embedded::load("paper-planar")?;
+/// let mut kin = Kinematics::new(&arm);
+/// kin.update(&[std::f64::consts::FRAC_PI_2, 0.0, 0.0])?;
+/// assert!((kin.tip().y - 3.0).abs() < 1e-12);
+/// assert_eq!(kin.jacobian(JacobianRows::Full).shape(), (6, 3));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
-pub struct Kinematics {
-    kinds: Vec<JointKind>,
+pub struct Kinematics<'c> {
+    chain: &'c Chain,
     q: Vec<f64>,
     /// Motion frames `B_i` (canonical form).
     motion: Vec<Pose>,
@@ -48,12 +59,12 @@ pub struct Kinematics {
     tip: Vec3,
 }
 
-impl Kinematics {
+impl<'c> Kinematics<'c> {
     /// A workspace for `chain`, set to the zero configuration.
-    pub fn new(chain: &Chain) -> Self {
+    pub fn new(chain: &'c Chain) -> Self {
         let n = chain.dof();
         let mut k = Self {
-            kinds: chain.canonical().kinds.clone(),
+            chain,
             q: vec![0.0; n],
             motion: vec![Pose::identity(); n],
             axis: vec![Vec3::z(); n],
@@ -61,28 +72,27 @@ impl Kinematics {
             com: vec![Vec3::zeros(); n],
             tip: Vec3::zeros(),
         };
-        k.compute(chain);
+        k.compute();
         k
     }
 
+    /// The chain this workspace computes.
+    #[inline]
+    pub fn chain(&self) -> &'c Chain {
+        self.chain
+    }
+
     /// Recomputes every frame for configuration `q` (joint values, base first). Refuses a `q` of
-    /// the wrong length or with a non-finite value, or a chain with another number of joints than
-    /// this workspace was built for.
-    pub fn update(&mut self, chain: &Chain, q: &[f64]) -> Result<(), ModelError> {
-        chain.check_configuration(q)?;
-        if chain.dof() != self.q.len() {
-            return Err(ModelError::JointCount {
-                expected: self.q.len(),
-                got: chain.dof(),
-            });
-        }
+    /// the wrong length or with a non-finite value.
+    pub fn update(&mut self, q: &[f64]) -> Result<(), ModelError> {
+        self.chain.check_configuration(q)?;
         self.q.copy_from_slice(q);
-        self.compute(chain);
+        self.compute();
         Ok(())
     }
 
-    fn compute(&mut self, chain: &Chain) {
-        let c = chain.canonical();
+    fn compute(&mut self) {
+        let c = self.chain.canonical();
         let mut prev = Pose::identity();
         let frames = self
             .motion
@@ -129,13 +139,11 @@ impl Kinematics {
     pub fn tip(&self) -> &Vec3 {
         &self.tip
     }
-    /// The unit axis of joint `j` (the paper's `z_{j-1}`).
-    ///
-    /// The accessors taking a [`JointIndex`] panic, like slice indexing, when `j` is not a joint
-    /// of this chain; indices from [`Chain::joint_number`] always are.
+    /// The unit axis of joint `j` (the paper's `z_{j-1}`), or `None` when `j` is not a joint of
+    /// this chain (like every accessor taking a [`JointIndex`]).
     #[inline]
-    pub fn axis(&self, j: JointIndex) -> &Vec3 {
-        &self.axis[j.get()]
+    pub fn axis(&self, j: JointIndex) -> Option<&Vec3> {
+        self.axis.get(j.get())
     }
     /// All joint axes, base first.
     #[inline]
@@ -144,8 +152,8 @@ impl Kinematics {
     }
     /// A point on the axis of joint `j`: the origin of its frame.
     #[inline]
-    pub fn joint_origin(&self, j: JointIndex) -> &Vec3 {
-        &self.origin[j.get()]
+    pub fn joint_origin(&self, j: JointIndex) -> Option<&Vec3> {
+        self.origin.get(j.get())
     }
     /// All joint origins, base first.
     #[inline]
@@ -154,8 +162,8 @@ impl Kinematics {
     }
     /// The centre of mass of link `j`.
     #[inline]
-    pub fn com(&self, j: JointIndex) -> &Vec3 {
-        &self.com[j.get()]
+    pub fn com(&self, j: JointIndex) -> Option<&Vec3> {
+        self.com.get(j.get())
     }
     /// All link centres of mass, base first.
     #[inline]
@@ -164,26 +172,29 @@ impl Kinematics {
     }
     /// The joint kinds, base first.
     #[inline]
-    pub fn kinds(&self) -> &[JointKind] {
-        &self.kinds
+    pub fn kinds(&self) -> &'c [JointKind] {
+        &self.chain.canonical().kinds
     }
     /// The pose of link frame `j` (the frame its centre of mass is given in; D-H frame `j`).
     #[inline]
-    pub fn link_pose(&self, chain: &Chain, j: JointIndex) -> Pose {
-        self.motion[j.get()] * chain.canonical().motion_to_link[j.get()]
+    pub fn link_pose(&self, j: JointIndex) -> Option<Pose> {
+        let m2l = self.chain.canonical().motion_to_link.get(j.get())?;
+        Some(self.motion[j.get()] * m2l)
     }
     /// The poses of all link frames, base first.
-    pub fn link_poses(&self, chain: &Chain) -> Vec<Pose> {
-        chain
-            .joint_indices()
-            .map(|j| self.link_pose(chain, j))
+    pub fn link_poses(&self) -> Vec<Pose> {
+        let c = self.chain.canonical();
+        self.motion
+            .iter()
+            .zip(&c.motion_to_link)
+            .map(|(m, l)| m * l)
             .collect()
     }
 
     /// Column `i` of the Jacobian: (linear part, angular part).
     fn column(&self, i: usize) -> (Vec3, Vec3) {
         let w = self.axis[i];
-        match self.kinds[i] {
+        match self.kinds()[i] {
             JointKind::Revolute => (w.cross(&(self.tip - self.origin[i])), w),
             JointKind::Prismatic => (w, Vec3::zeros()),
         }
@@ -246,13 +257,29 @@ impl Kinematics {
                 dof: n,
             });
         }
+        self.derivative_into(k.get(), rows, out);
+        Ok(())
+    }
+
+    /// Every `dJ/dq_k`, `out[k]` for `k = 0..n`, into reused matrices (the vector and its
+    /// matrices are resized when their shapes are wrong; nothing is allocated otherwise).
+    pub fn jacobian_derivatives_into(&self, rows: JacobianRows, out: &mut Vec<DMatrix<f64>>) {
+        let n = self.dof();
+        out.resize_with(n, || DMatrix::zeros(rows.count(), n));
+        for (k, m) in out.iter_mut().enumerate() {
+            self.derivative_into(k, rows, m);
+        }
+    }
+
+    fn derivative_into(&self, k: usize, rows: JacobianRows, out: &mut DMatrix<f64>) {
+        let n = self.dof();
         Self::shape(rows, out, n);
-        let k = k.get();
+        let kinds = self.kinds();
         let (lin_k, _) = self.column(k);
         let wk = self.axis[k];
         for i in 0..n {
             let (lin, ang) = if k < i {
-                match self.kinds[k] {
+                match kinds[k] {
                     JointKind::Revolute => {
                         let (li, ai) = self.column(i);
                         (wk.cross(&li), wk.cross(&ai))
@@ -260,14 +287,13 @@ impl Kinematics {
                     JointKind::Prismatic => (Vec3::zeros(), Vec3::zeros()),
                 }
             } else {
-                match self.kinds[i] {
+                match kinds[i] {
                     JointKind::Revolute => (self.axis[i].cross(&lin_k), Vec3::zeros()),
                     JointKind::Prismatic => (Vec3::zeros(), Vec3::zeros()),
                 }
             };
             Self::write_column(rows, out, i, &lin, &ang);
         }
-        Ok(())
     }
 
     /// The partial derivative of the Jacobian with respect to `q_k` (allocating).
@@ -286,13 +312,14 @@ impl Chain {
     /// The tip position at configuration `q` (convenience; allocates a [`Kinematics`]).
     ///
     /// ```
-    /// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
-    /// let tip = arm.tip_position(&[std::f64::consts::FRAC_PI_2, 0.0, 0.0]).unwrap();
+    /// let arm = freeswing_model::embedded::load("paper-planar")?;
+    /// let tip = arm.tip_position(&[std::f64::consts::FRAC_PI_2, 0.0, 0.0])?;
     /// assert!((tip - freeswing_model::Vec3::new(0.0, 3.0, 0.0)).norm() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn tip_position(&self, q: &[f64]) -> Result<Vec3, ModelError> {
         let mut k = Kinematics::new(self);
-        k.update(self, q)?;
+        k.update(q)?;
         Ok(k.tip)
     }
 }

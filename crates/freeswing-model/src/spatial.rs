@@ -10,17 +10,17 @@ pub type Pose = nalgebra::IsometryMatrix3<f64>;
 pub type Vec3 = Vector3<f64>;
 
 /// The identity transform.
-pub fn identity() -> Pose {
+pub(crate) fn identity() -> Pose {
     Pose::identity()
 }
 
 /// A pure translation.
-pub fn translation(v: Vec3) -> Pose {
+pub(crate) fn translation(v: Vec3) -> Pose {
     Pose::from_parts(Translation3::from(v), Rotation3::identity())
 }
 
 /// Rotation about the x axis by `angle` radians.
-pub fn rot_x(angle: f64) -> Pose {
+pub(crate) fn rot_x(angle: f64) -> Pose {
     Pose::from_parts(
         Translation3::identity(),
         Rotation3::from_axis_angle(&Vec3::x_axis(), angle),
@@ -28,7 +28,7 @@ pub fn rot_x(angle: f64) -> Pose {
 }
 
 /// Rotation about the z axis by `angle` radians.
-pub fn rot_z(angle: f64) -> Pose {
+pub(crate) fn rot_z(angle: f64) -> Pose {
     Pose::from_parts(
         Translation3::identity(),
         Rotation3::from_axis_angle(&Vec3::z_axis(), angle),
@@ -37,7 +37,7 @@ pub fn rot_z(angle: f64) -> Pose {
 
 /// The URDF `origin` transform: translation `xyz` and fixed-axis roll, pitch, yaw
 /// (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
-pub fn from_xyz_rpy(xyz: Vec3, rpy: Vec3) -> Pose {
+pub(crate) fn from_xyz_rpy(xyz: Vec3, rpy: Vec3) -> Pose {
     Pose::from_parts(
         Translation3::from(xyz),
         Rotation3::from_euler_angles(rpy.x, rpy.y, rpy.z),
@@ -46,7 +46,7 @@ pub fn from_xyz_rpy(xyz: Vec3, rpy: Vec3) -> Pose {
 
 /// A rotation whose third column is `axis`: it maps the local z axis onto `axis`. Used to bring
 /// every joint into the canonical form "fixed transform, then motion along or about z".
-pub fn rotation_z_to(axis: &Unit<Vec3>) -> Rotation3<f64> {
+pub(crate) fn rotation_z_to(axis: &Unit<Vec3>) -> Rotation3<f64> {
     let z = axis.into_inner();
     // Pick the base vector least aligned with z to build an orthonormal frame without cancellation.
     let helper = if z.x.abs() <= z.y.abs() && z.x.abs() <= z.z.abs() {
@@ -64,7 +64,7 @@ pub fn rotation_z_to(axis: &Unit<Vec3>) -> Rotation3<f64> {
 /// The pose `a` followed by a rotation of `angle` about its own z axis, written out so that the hot
 /// path does not build a full rotation matrix (`a * Rz(angle)` with `angle`'s cosine and sine).
 #[inline]
-pub fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
+pub(crate) fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
     let m = a.rotation.matrix();
     let x = m.column(0);
     let y = m.column(1);
@@ -76,7 +76,7 @@ pub fn post_rot_z(a: &Pose, c: f64, s: f64) -> Pose {
 
 /// The pose `a` followed by a translation of `dist` along its own z axis.
 #[inline]
-pub fn post_trans_z(a: &Pose, dist: f64) -> Pose {
+pub(crate) fn post_trans_z(a: &Pose, dist: f64) -> Pose {
     let z = a.rotation.matrix().column(2).into_owned();
     Pose::from_parts(
         Translation3::from(a.translation.vector + z * dist),
@@ -87,7 +87,7 @@ pub fn post_trans_z(a: &Pose, dist: f64) -> Pose {
 /// `a * b`, written as column combinations (the compiler vectorises this better than the
 /// generic matrix product).
 #[inline]
-pub fn compose(a: &Pose, b: &Pose) -> Pose {
+pub(crate) fn compose(a: &Pose, b: &Pose) -> Pose {
     let ar = a.rotation.matrix();
     let (a0, a1, a2) = (ar.column(0), ar.column(1), ar.column(2));
     let br = b.rotation.matrix();

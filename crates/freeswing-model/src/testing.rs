@@ -99,6 +99,46 @@ pub fn arb_chain_with(
         })
 }
 
+/// A random valid planar chain (design.md: every revolute axis along +-z, everything in `z = 0`,
+/// gravity in the plane) of revolute joints, standard D-H rows with `alpha` 0 or pi and `d = 0`.
+pub fn arb_planar_chain(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Chain> {
+    let joint = (
+        0.2f64..1.5,
+        -PI..PI,
+        prop_oneof![3 => Just(0.0), 1 => Just(PI)],
+        0.1f64..3.0,
+        (-1.2f64..1.2, -0.4f64..0.4),
+    )
+        .prop_map(|(a, theta, alpha, mass, (cx, cy))| {
+            DhParams {
+                a,
+                alpha,
+                d: 0.0,
+                theta,
+            }
+            .into_planar_joint(mass, Vec3::new(cx * a, cy, 0.0))
+        });
+    (proptest::collection::vec(joint, dof), -PI..PI, 5.0f64..15.0).prop_filter_map(
+        "not planar",
+        |(joints, dir, g)| {
+            Chain::new(ChainSpec {
+                name: "random-planar".into(),
+                joints,
+                gravity: Vec3::new(g * dir.cos(), g * dir.sin(), 0.0),
+                tip: Vec3::zeros(),
+            })
+            .ok()
+            .filter(Chain::is_planar)
+        },
+    )
+}
+
+impl DhParams {
+    fn into_planar_joint(self, mass: f64, com: Vec3) -> JointSpec {
+        crate::dh::DhLink::revolute(self, mass, com).to_joint_spec(crate::DhConvention::Standard)
+    }
+}
+
 /// A random valid chain with 2 to 8 revolute and prismatic joints.
 pub fn arb_chain() -> impl Strategy<Value = Chain> {
     arb_chain_with(2..=8, arb_kind())

@@ -28,12 +28,20 @@ fn j(n: usize) -> JointIndex {
 #[test]
 fn fixture_arms_load_and_match_the_embedded_ones() {
     for name in embedded::names() {
-        let file = load_arm_file(&fixtures().join("arms").join(format!("{name}.toml"))).unwrap();
+        let file = load_arm_file(
+            &PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("arms")
+                .join(format!("{name}.toml")),
+        )
+        .unwrap();
         let emb = embedded::load_file(name).unwrap().unwrap();
         assert_eq!(file.chain, emb.chain, "{name}");
         assert_eq!(file.chain.name(), name);
     }
-    assert!(embedded::load("no-such-arm").is_none());
+    assert!(matches!(
+        embedded::load("no-such-arm"),
+        Err(freeswing_model::LoadError::UnknownArm { .. })
+    ));
 }
 
 #[test]

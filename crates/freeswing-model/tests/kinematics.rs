@@ -16,9 +16,9 @@ const H: f64 = 1e-6;
 
 fn tip_and_rotation(chain: &Chain, q: &[f64]) -> (Vec3, Matrix3<f64>) {
     let mut k = Kinematics::new(chain);
-    k.update(chain, q).unwrap();
+    k.update(q).unwrap();
     let last = JointIndex::new(chain.dof() - 1);
-    (*k.tip(), *k.link_pose(chain, last).rotation.matrix())
+    (*k.tip(), *k.link_pose(last).unwrap().rotation.matrix())
 }
 
 fn shifted(q: &[f64], i: usize, h: f64) -> Vec<f64> {
@@ -43,7 +43,7 @@ proptest! {
     #[test]
     fn jacobian_matches_differences_of_forward_kinematics((chain, q) in arb_chain_and_configuration()) {
         let mut k = Kinematics::new(&chain);
-        k.update(&chain, &q).unwrap();
+        k.update(&q).unwrap();
         let j = k.jacobian(JacobianRows::Full);
         let mut fd = DMatrix::zeros(6, chain.dof());
         for i in 0..chain.dof() {
@@ -67,13 +67,13 @@ proptest! {
     #[test]
     fn jacobian_derivatives_match_differences_of_the_jacobian((chain, q) in arb_chain_and_configuration()) {
         let mut k = Kinematics::new(&chain);
-        k.update(&chain, &q).unwrap();
+        k.update(&q).unwrap();
         let mut kp = Kinematics::new(&chain);
         let mut km = Kinematics::new(&chain);
         for kk in chain.joint_indices() {
             let analytic = k.jacobian_derivative(kk, JacobianRows::Full).unwrap();
-            kp.update(&chain, &shifted(&q, kk.get(), H)).unwrap();
-            km.update(&chain, &shifted(&q, kk.get(), -H)).unwrap();
+            kp.update(&shifted(&q, kk.get(), H)).unwrap();
+            km.update(&shifted(&q, kk.get(), -H)).unwrap();
             let fd = (kp.jacobian(JacobianRows::Full) - km.jacobian(JacobianRows::Full)) / (2.0 * H);
             close(&analytic, &fd, 1e-7)?;
             // Mixed partials commute: d(J_i)/dq_k = d(J_k)/dq_i for the linear rows (both are
@@ -91,11 +91,11 @@ proptest! {
     #[test]
     fn frames_centres_of_mass_and_tip_are_consistent((chain, q) in arb_chain_and_configuration()) {
         let mut k = Kinematics::new(&chain);
-        k.update(&chain, &q).unwrap();
-        let poses = k.link_poses(&chain);
+        k.update(&q).unwrap();
+        let poses = k.link_poses();
         for (j, joint) in chain.joint_indices().zip(chain.joints()) {
             let com = poses[j.get()] * Point3::from(joint.link().com);
-            prop_assert!((com.coords - k.com(j)).norm() < 1e-12);
+            prop_assert!((com.coords - k.com(j).unwrap()).norm() < 1e-12);
             // The frame follows the user's recursion L_i = L_{i-1} origin Motion(q) offset.
             let prev = if j.get() == 0 { Pose::identity() } else { poses[j.get() - 1] };
             let axis = joint.axis().into_inner();
@@ -104,12 +104,12 @@ proptest! {
                     nalgebra::Translation3::identity(),
                     nalgebra::Rotation3::from_axis_angle(joint.axis(), q[j.get()]),
                 ),
-                freeswing_model::JointKind::Prismatic => freeswing_model::spatial::translation(axis * q[j.get()]),
+                freeswing_model::JointKind::Prismatic => { let t = axis * q[j.get()]; Pose::translation(t.x, t.y, t.z) },
             };
             let expected = prev * joint.origin() * motion * joint.link_offset();
             prop_assert!((expected.to_homogeneous() - poses[j.get()].to_homogeneous()).norm() < 1e-12);
             let world_axis = (prev * joint.origin()).rotation * axis;
-            prop_assert!((world_axis - k.axis(j)).norm() < 1e-12);
+            prop_assert!((world_axis - k.axis(j).unwrap()).norm() < 1e-12);
         }
         let last = poses[chain.dof() - 1];
         prop_assert!(((last * Point3::from(*chain.tip())).coords - k.tip()).norm() < 1e-12);
@@ -171,7 +171,7 @@ fn paper_planar_arm_tips() {
     }
     // Centres of mass at the link middles.
     let mut k = Kinematics::new(&arm);
-    k.update(&arm, &[FRAC_PI_2, -FRAC_PI_2, 0.0]).unwrap();
+    k.update(&[FRAC_PI_2, -FRAC_PI_2, 0.0]).unwrap();
     let coms: Vec<Vec3> = k.coms().to_vec();
     assert!((coms[0] - Vec3::new(0.0, 0.5, 0.0)).norm() < 1e-12);
     assert!((coms[1] - Vec3::new(0.5, 1.0, 0.0)).norm() < 1e-12);
@@ -183,7 +183,7 @@ fn paper_planar_arm_tips() {
 fn paper_offset_arm_centres_of_mass() {
     let arm = embedded::load("paper-planar-offset").unwrap();
     let mut k = Kinematics::new(&arm);
-    k.update(&arm, &[0.0, 0.0, 0.0]).unwrap();
+    k.update(&[0.0, 0.0, 0.0]).unwrap();
     // (-1/2, 1/4) in each link frame.
     for (i, c) in k.coms().iter().enumerate() {
         assert!((c - Vec3::new(i as f64 + 0.5, 0.25, 0.0)).norm() < 1e-12);
@@ -225,18 +225,18 @@ fn bad_configurations_are_refused() {
     let arm = embedded::load("paper-planar").unwrap();
     let mut k = Kinematics::new(&arm);
     assert_eq!(
-        k.update(&arm, &[0.0, 0.0]),
+        k.update(&[0.0, 0.0]),
         Err(ModelError::JointCount {
             expected: 3,
             got: 2
         })
     );
     assert!(matches!(
-        k.update(&arm, &[0.0, f64::NAN, 0.0]),
+        k.update(&[0.0, f64::NAN, 0.0]),
         Err(ModelError::NonFiniteJointValue { joint, .. }) if joint.number() == 2
     ));
     assert!(matches!(
-        k.update(&arm, &[f64::INFINITY, 0.0, 0.0]),
+        k.update(&[f64::INFINITY, 0.0, 0.0]),
         Err(ModelError::NonFiniteJointValue { .. })
     ));
     assert!(matches!(
@@ -245,9 +245,15 @@ fn bad_configurations_are_refused() {
     ));
     assert!(arm.joint_number(0).is_err() && arm.joint_number(4).is_err());
     assert_eq!(arm.joint_number(3).unwrap().get(), 2);
-    // A workspace from another chain is refused, not misused.
-    let spatial = embedded::load("paper-spatial").unwrap();
-    assert!(k.update(&spatial, &[0.0; 4]).is_err());
+    // A workspace computes only the chain it borrows: another arm's configuration is refused.
+    assert!(matches!(
+        k.update(&[0.0; 4]),
+        Err(ModelError::JointCount {
+            expected: 3,
+            got: 4
+        })
+    ));
+    assert!(k.axis(JointIndex::new(3)).is_none() && k.link_pose(JointIndex::new(3)).is_none());
 }
 
 #[test]

@@ -3,7 +3,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_model::{
-    JointKind, Kinematics, UrdfError, UrdfOptions, UrdfProblem, Vec3, load_urdf_file, parse_urdf,
+    JointKind, Kinematics, UrdfError, UrdfOptions, UrdfProblem, UrdfWarning, Vec3, load_urdf_file,
+    parse_urdf,
 };
 use proptest::prelude::*;
 use std::path::PathBuf;
@@ -125,7 +126,10 @@ fn branch_values_move_the_lumped_mass() {
         },
     )
     .unwrap();
-    assert!(clamped.warnings.iter().any(|w| w.contains("clamped")));
+    assert!(clamped.warnings.iter().any(
+        |w| matches!(w, UrdfWarning::BranchValueClamped { clamped, .. } if *clamped == 0.04)
+            && w.to_string().contains("clamped")
+    ));
     assert_eq!(clamped.branch_values[0].1, 0.04);
 }
 
@@ -160,7 +164,7 @@ fn fixed_joints_merge_like_a_single_joint() {
             .all(|j| j.kind() == JointKind::Revolute && j.limits().is_none())
     );
     let mut k = Kinematics::new(&arm.chain);
-    k.update(&arm.chain, &[0.0, 0.0]).unwrap();
+    k.update(&[0.0, 0.0]).unwrap();
     // Link b starts at (1, 0) and points along +y after the weld's 90 degree turn.
     assert!(
         (k.coms()[1] - Vec3::new(1.0, 0.5, 0.0)).norm() < 1e-12,
@@ -174,16 +178,21 @@ fn tip_choice_errors() {
     let path = fixtures().join("urdf/franka_panda/panda.urdf");
     let e = load_urdf_file(&path, &UrdfOptions::default()).unwrap_err();
     assert!(
-        matches!(&*e.problem, UrdfProblem::Tip(m) if m.contains("panda_leftfinger") && m.contains("--tip")),
+        matches!(&*e.problem, UrdfProblem::SeveralLeaves { leaves } if leaves.iter().any(|l| l == "panda_leftfinger"))
+            && e.to_string().contains("panda_leftfinger"),
         "{e}"
     );
     let e = load_urdf_file(&path, &tip("no_such_link")).unwrap_err();
     assert!(
-        matches!(&*e.problem, UrdfProblem::Tip(m) if m.contains("no_such_link")),
+        matches!(&*e.problem, UrdfProblem::TipNotFound { tip, .. } if tip == "no_such_link")
+            && e.to_string().contains("no_such_link"),
         "{e}"
     );
     let e = load_urdf_file(&path, &tip("panda_link0")).unwrap_err();
-    assert!(matches!(*e.problem, UrdfProblem::Tip(_)), "{e}");
+    assert!(
+        matches!(*e.problem, UrdfProblem::NoMovableJoint { .. }),
+        "{e}"
+    );
     let e = load_urdf_file(
         &path,
         &UrdfOptions {
@@ -194,7 +203,7 @@ fn tip_choice_errors() {
     )
     .unwrap_err();
     assert!(
-        matches!(&*e.problem, UrdfProblem::BranchValue(m) if m.contains("on the analysed chain")),
+        matches!(&*e.problem, UrdfProblem::NotABranchJoint { why, .. } if why.contains("on the analysed chain")),
         "{e}"
     );
     let e = load_urdf_file(
@@ -206,7 +215,10 @@ fn tip_choice_errors() {
         },
     )
     .unwrap_err();
-    assert!(matches!(&*e.problem, UrdfProblem::BranchValue(_)), "{e}");
+    assert!(
+        matches!(&*e.problem, UrdfProblem::UnknownBranchJoint(n) if n == "nope"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -274,7 +286,10 @@ fn malformed_corpus() {
         *bad("deep-nesting").problem,
         UrdfProblem::TooDeep(_)
     ));
-    assert!(matches!(*bad("only-fixed").problem, UrdfProblem::Tip(_)));
+    assert!(matches!(
+        *bad("only-fixed").problem,
+        UrdfProblem::NoMovableJoint { .. }
+    ));
 }
 
 #[test]
@@ -314,11 +329,10 @@ fn a_link_without_inertial_is_massless_with_a_warning() {
     let arm = parse_urdf(text, "r", &UrdfOptions::default()).unwrap();
     assert_eq!(arm.chain.joints()[0].link().mass, 0.0);
     assert_eq!(arm.chain.joints()[1].kind(), JointKind::Prismatic);
-    assert!(
-        arm.warnings
-            .iter()
-            .any(|w| w.contains("`a`") && w.contains("no <inertial>"))
-    );
+    assert!(arm.warnings.iter().any(
+        |w| matches!(w, UrdfWarning::NoInertial { link } if link == "a")
+            && w.to_string().contains("no <inertial>")
+    ));
 }
 
 fn panda_text() -> String {

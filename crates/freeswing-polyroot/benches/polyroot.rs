@@ -2,31 +2,25 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use freeswing_model::{JointIndex, embedded};
-use freeswing_polyroot::{PlanarArm, Poly, real_roots};
+use freeswing_model::{Failure, embedded};
+use freeswing_polyroot::{PlanarFailure, Poly, real_roots};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
-    let k = JointIndex::new(1);
+    let planar = PlanarFailure::new(&Failure::from_number(&arm, 2).unwrap()).unwrap();
+    let joint1 = PlanarFailure::new(&Failure::from_number(&arm, 1).unwrap()).unwrap();
     c.bench_function("planar_count_one_point_joint2", |b| {
-        b.iter(|| black_box(planar.count(k, black_box([0.41, -1.01])).unwrap()))
+        b.iter(|| black_box(planar.count(black_box([0.41, -1.01])).unwrap()))
     });
     c.bench_function("planar_count_one_point_joint1", |b| {
-        b.iter(|| {
-            black_box(
-                planar
-                    .count(JointIndex::new(0), black_box([0.8, -1.3]))
-                    .unwrap(),
-            )
-        })
+        b.iter(|| black_box(joint1.count(black_box([0.8, -1.3])).unwrap()))
     });
     c.bench_function("planar_count_unreachable_point", |b| {
-        b.iter(|| black_box(planar.count(k, black_box([2.9, 1.5])).unwrap()))
+        b.iter(|| black_box(planar.count(black_box([2.9, 1.5])).unwrap()))
     });
     c.bench_function("planar_solve_one_point_joint2", |b| {
-        b.iter(|| black_box(planar.solve(k, black_box([0.41, -1.01])).unwrap()))
+        b.iter(|| black_box(planar.solve(black_box([0.41, -1.01])).unwrap()))
     });
     let p = Poly::from_roots(&[-0.9, -0.3, 0.1, 0.5, 0.8, 1.7]).unwrap();
     c.bench_function("real_roots_degree6", |b| {

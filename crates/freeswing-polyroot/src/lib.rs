@@ -7,19 +7,22 @@
 //! * [`Poly`] and [`real_roots`]: low-degree polynomials and all their real roots in an interval,
 //!   isolated by the derivative recursion with certified signs (multiple roots and unresolvable
 //!   clusters reported with their multiplicity).
-//! * [`PlanarArm`]: eligibility from a general chain, pseudomasses (eqs. 16-19), the polynomial,
-//!   and [`PlanarArm::solve`] / [`PlanarArm::count`].
-//! * [`sweep`]: an independent brute-force solver (dense sampling of `psi_1`, two-link inverse
-//!   kinematics in closed form, sign changes of the failed joint's torque from the general gravity
-//!   model), used to check the polynomial method.
+//! * [`PlanarArm`]: eligibility from a general chain and the paper's parameters; pseudomasses
+//!   (eqs. 16-19).
+//! * [`PlanarFailure`]: the method for one [`freeswing_model::Failure`]: the polynomial,
+//!   [`PlanarFailure::solve`] and the allocation-free [`PlanarFailure::count`].
+//!
+//! The polynomial and root-isolation modules ([`Poly`], [`real_roots`]) know nothing of robots;
+//! only the planar module reads a chain. An independent brute-force sweep that checks the method
+//! lives in the tests (`tests/support/sweep.rs`), with the gravity crate as a test dependency
+//! only.
 
 mod planar;
 mod poly;
 mod roots;
-pub mod sweep;
 
-pub use planar::{Counts, PlanarArm, PlanarError, PlanarSolution, SolutionSet};
-pub use poly::{MAX_DEGREE, Poly};
+pub use planar::{Counts, PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
+pub use poly::{DegreeOverflow, MAX_DEGREE, Poly};
 pub use roots::{
     DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
     real_roots_with_tolerance,

@@ -19,9 +19,9 @@
 //! gravity is along `-y`, and angles are mapped back. Joint angle offsets, axis signs and a base
 //! away from the origin are read from the general chain.
 
-use crate::poly::Poly;
+use crate::poly::{DegreeOverflow, Poly};
 use crate::roots::real_roots_with_bound;
-use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Limits, wrap_angle};
+use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, wrap_angle};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -61,22 +61,37 @@ pub enum PlanarError {
     /// The failed joint is not one of the three.
     #[error("failed joint {0} is not one of joints 1 to 3")]
     FailedJoint(usize),
+    /// The failure is partial (the joint still holds some torque): the polynomial is the
+    /// free-swinging case `tau_K = 0`.
+    #[error(
+        "the polynomial method solves the free-swinging case; joint {joint} still holds |tau| <= {bound} (use the numeric solver)"
+    )]
+    PartialFailure {
+        /// One-based joint number.
+        joint: usize,
+        /// The torque bound.
+        bound: f64,
+    },
     /// The point is not finite.
     #[error("the point ({0}, {1}) is not finite")]
     NonFinitePoint(f64, f64),
+    /// A polynomial construction exceeded the polynomial capacity (a bug: eq. 15 has degree 8
+    /// before cancellation).
+    #[error(transparent)]
+    Degree(#[from] DegreeOverflow),
 }
 
 /// A planar three-link arm in the paper's terms, with what is needed to map back to the chain.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanarArm {
     /// Link lengths `l_i` (joint to joint, the last to the tip).
-    pub l: [f64; 3],
+    l: [f64; 3],
     /// Link masses `m_i`.
-    pub m: [f64; 3],
+    m: [f64; 3],
     /// Centre-of-mass distances `d_i` from joint `i` along link `i`.
-    pub d: [f64; 3],
+    d: [f64; 3],
     /// Joint 1's position in the base frame.
-    pub base: [f64; 2],
+    base: [f64; 2],
     /// Rotation taking the base frame to the gravity-aligned frame (gravity along -y).
     beta: f64,
     /// Absolute link angles at `q = 0` in the gravity-aligned frame.
@@ -85,7 +100,6 @@ pub struct PlanarArm {
     axis_sign: [f64; 3],
     gravity: f64,
     springs: [bool; 3],
-    limits: [Option<Limits>; 3],
 }
 
 /// One zero-torque configuration.
@@ -163,7 +177,7 @@ impl Found {
 }
 
 /// The problem at one point in the gravity-aligned frame.
-struct Problem {
+struct PointProblem {
     l: [f64; 3],
     mh: [f64; 3],
     big_m: [f64; 3],
@@ -171,7 +185,7 @@ struct Problem {
     py: f64,
 }
 
-impl Problem {
+impl PointProblem {
     /// Eq. 4's residual from the sines and cosines of the absolute angles.
     fn residual_sc(&self, s: &Vec3a, c: &Vec3a) -> Vector3<f64> {
         let l = &self.l;
@@ -339,7 +353,6 @@ impl PlanarArm {
             axis_sign,
             gravity,
             springs: [0, 1, 2].map(|i| joints[i].spring().is_some_and(|s| s.stiffness != 0.0)),
-            limits: [0, 1, 2].map(|i| joints[i].limits().copied()),
         })
     }
 
@@ -369,98 +382,8 @@ impl PlanarArm {
         }
     }
 
-    fn problem(&self, k: JointIndex, p: [f64; 2]) -> Result<Problem, PlanarError> {
-        if !(p[0].is_finite() && p[1].is_finite()) {
-            return Err(PlanarError::NonFinitePoint(p[0], p[1]));
-        }
-        if k.get() < 3 && self.springs[k.get()] {
-            return Err(PlanarError::Spring(k.number()));
-        }
-        let mh = self.pseudomasses(k)?;
-        let big_m = [mh[0] + mh[1] + mh[2], mh[1] + mh[2], mh[2]]; // eq. 3
-        let (x, y) = (p[0] - self.base[0], p[1] - self.base[1]);
-        let (sb, cb) = self.beta.sin_cos();
-        Ok(Problem {
-            l: self.l,
-            mh,
-            big_m,
-            px: cb * x - sb * y,
-            py: sb * x + cb * y,
-        })
-    }
-
-    /// The coefficients of eq. 15 at tip point `p` (base frame) for failed joint `k`, lowest
-    /// degree first: the degree-6 polynomial in `c1` (its degree-7 and -8 terms cancel exactly and
-    /// are not formed).
-    pub fn polynomial(&self, k: JointIndex, p: [f64; 2]) -> Result<Poly, PlanarError> {
-        let pr = self.problem(k, p)?;
-        Ok(eq15(&pr).0.p)
-    }
-
-    /// Every zero-torque configuration reaching `p` (base frame) with joint `k` failed.
-    ///
-    /// ```
-    /// use freeswing_polyroot::{PlanarArm, SolutionSet};
-    /// let arm = freeswing_model::embedded::load("paper-planar").unwrap();
-    /// let planar = PlanarArm::from_chain(&arm)?;
-    /// let k = arm.joint_number(2).unwrap();
-    /// let SolutionSet::Finite(sols) = planar.solve(k, [0.41, -1.01])? else { unreachable!() };
-    /// // design.md: two stable configurations at (0.41, -1.01) for the arm as stated.
-    /// assert_eq!(sols.iter().filter(|s| s.stable).count(), 2);
-    /// # Ok::<(), freeswing_polyroot::PlanarError>(())
-    /// ```
-    pub fn solve(&self, k: JointIndex, p: [f64; 2]) -> Result<SolutionSet, PlanarError> {
-        let pr = self.problem(k, p)?;
-        let mut found = Found::new();
-        if !self.solve_into(&pr, &mut found) {
-            return Ok(SolutionSet::Infinite);
-        }
-        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
-        let mut sols: Vec<PlanarSolution> = found
-            .as_slice()
-            .iter()
-            .map(|k| {
-                let q = self.joint_values(&k.psi);
-                PlanarSolution {
-                    q,
-                    psi: k.psi,
-                    stable: k.y_moment < -1e-12 * scale,
-                    margin: -self.gravity * k.y_moment,
-                    residual: k.residual,
-                    within_limits: (0..3)
-                        .all(|i| self.limits[i].is_none_or(|lim| lim.contains(q[i]))),
-                    multiplicity: k.multiplicity as usize,
-                }
-            })
-            .collect();
-        sols.sort_by(|a, b| a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal));
-        Ok(SolutionSet::Finite(sols))
-    }
-
-    /// The numbers of stable and of all solutions at `p`, without allocating.
-    pub fn count(&self, k: JointIndex, p: [f64; 2]) -> Result<Counts, PlanarError> {
-        let pr = self.problem(k, p)?;
-        let mut found = Found::new();
-        if !self.solve_into(&pr, &mut found) {
-            return Ok(Counts {
-                stable: 0,
-                all: 0,
-                infinite: true,
-            });
-        }
-        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
-        let mut c = Counts::default();
-        for s in found.as_slice() {
-            c.all += s.multiplicity as usize;
-            if s.y_moment < -1e-12 * scale {
-                c.stable += s.multiplicity as usize;
-            }
-        }
-        Ok(c)
-    }
-
-    /// Solves; `false` for infinitely many solutions.
-    fn solve_into(&self, pr: &Problem, found: &mut Found) -> bool {
+    /// Solves; `Ok(false)` for infinitely many solutions.
+    fn solve_into(&self, pr: &PointProblem, found: &mut Found) -> Result<bool, DegreeOverflow> {
         // Out of reach: no configuration at all (the annulus of the three links).
         let l = pr.l;
         let r = pr.px.hypot(pr.py);
@@ -470,10 +393,10 @@ impl PlanarArm {
             .max(l[2] - l[0] - l[1])
             .max(0.0);
         if r > max_reach * (1.0 + 1e-12) || r < min_reach * (1.0 - 1e-12) {
-            return true;
+            return Ok(true);
         }
         if self.gravity == 0.0 {
-            return false;
+            return Ok(false);
         }
         let scale_m = pr.mass_scale();
         let tiny = 1e-12 * scale_m;
@@ -482,9 +405,9 @@ impl PlanarArm {
             // m^_2 = 0: eq. 4 gives c1 directly (the first and third rows combined).
             if m1.abs() <= tiny {
                 if (m3 * pr.px).abs() <= tiny * l.iter().sum::<f64>() {
-                    return false;
+                    return Ok(false);
                 }
-                return true;
+                return Ok(true);
             }
             let c1 = -m3 * pr.px / (l[0] * m1);
             if c1.abs() <= 1.0 + 1e-12 {
@@ -494,23 +417,23 @@ impl PlanarArm {
                     self.two_link_candidates(pr, psi1, found, 1);
                 }
             }
-            return true;
+            return Ok(true);
         }
         let (tracked, factor) = if m3.abs() <= tiny {
-            circle_polynomial(pr)
+            circle_polynomial(pr)?
         } else {
-            eq15(pr)
+            eq15(pr)?
         };
         // Identically zero (to within its construction's rounding): infinitely many solutions.
         if tracked.p.max_abs_coefficient()
             <= 1e3 * CONSTRUCTION_TOLERANCE * tracked.m.max_abs_coefficient()
         {
-            return false;
+            return Ok(false);
         }
         let Ok(roots) =
             real_roots_with_bound(&tracked.p, &tracked.m, -1.0, 1.0, CONSTRUCTION_TOLERANCE)
         else {
-            return false;
+            return Ok(false);
         };
         for root in roots.as_slice() {
             let before = found.len;
@@ -557,11 +480,11 @@ impl PlanarArm {
                 found.s[before].multiplicity = 2;
             }
         }
-        true
+        Ok(true)
     }
 
     /// Links 2-3 reaching `p - l1 e1` in closed form (both elbows), for a fixed `psi1`.
-    fn two_link_candidates(&self, pr: &Problem, psi1: f64, found: &mut Found, _mult: usize) {
+    fn two_link_candidates(&self, pr: &PointProblem, psi1: f64, found: &mut Found, _mult: usize) {
         let l = pr.l;
         let (rx, ry) = (pr.px - l[0] * psi1.cos(), pr.py - l[0] * psi1.sin());
         let rho2 = rx * rx + ry * ry;
@@ -578,7 +501,7 @@ impl PlanarArm {
     }
 
     /// Polishes a candidate, and keeps it if it solves eq. 4 and is new.
-    fn accept(&self, pr: &Problem, psi: [f64; 3], found: &mut Found) {
+    fn accept(&self, pr: &PointProblem, psi: [f64; 3], found: &mut Found) {
         let (psi, res) = pr.polish(psi);
         let scale = pr.l.iter().sum::<f64>();
         if res > 1e-9 * scale {
@@ -617,6 +540,163 @@ impl PlanarArm {
     }
 }
 
+impl PlanarArm {
+    /// Link lengths `l_i` (joint to joint, the last to the tip).
+    pub fn link_lengths(&self) -> [f64; 3] {
+        self.l
+    }
+    /// Link masses `m_i`.
+    pub fn masses(&self) -> [f64; 3] {
+        self.m
+    }
+    /// Centre-of-mass distances `d_i` from joint `i` along link `i`.
+    pub fn com_distances(&self) -> [f64; 3] {
+        self.d
+    }
+    /// Joint 1's position in the base frame.
+    pub fn base(&self) -> [f64; 2] {
+        self.base
+    }
+}
+
+/// The polynomial method for one failure of a planar three-link arm: the arm's parameters and the
+/// failed joint's pseudomasses (eqs. 16-19), checked and computed once; then any number of points.
+///
+/// ```
+/// use freeswing_model::{Failure, embedded};
+/// use freeswing_polyroot::{PlanarFailure, SolutionSet};
+/// let arm = embedded::load("paper-planar")?;
+/// let failure = Failure::from_number(&arm, 2)?;
+/// let planar = PlanarFailure::new(&failure)?;
+/// let SolutionSet::Finite(sols) = planar.solve([0.41, -1.01])? else { unreachable!() };
+/// // design.md: two stable configurations at (0.41, -1.01) for the arm as stated.
+/// assert_eq!(sols.iter().filter(|s| s.stable).count(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarFailure<'c> {
+    arm: PlanarArm,
+    failure: Failure<'c>,
+    /// Pseudomasses `m^_i` (eqs. 16-19).
+    mh: [f64; 3],
+    /// `M_i` of eq. 3.
+    big_m: [f64; 3],
+    /// `(sin beta, cos beta)` of the rotation into the gravity-aligned frame.
+    rotation: (f64, f64),
+}
+
+impl<'c> PlanarFailure<'c> {
+    /// The polynomial method for `failure`, or why it does not apply: the arm is not an eligible
+    /// planar three-link arm ([`PlanarArm::from_chain`]), the failed joint has a spring, or the
+    /// failure is partial.
+    pub fn new(failure: &Failure<'c>) -> Result<Self, PlanarError> {
+        let arm = PlanarArm::from_chain(failure.chain())?;
+        let k = failure.joint();
+        if arm.springs[k.get()] {
+            return Err(PlanarError::Spring(k.number()));
+        }
+        if failure.is_partial() {
+            return Err(PlanarError::PartialFailure {
+                joint: k.number(),
+                bound: failure.torque_bound(),
+            });
+        }
+        let mh = arm.pseudomasses(k)?;
+        let big_m = [mh[0] + mh[1] + mh[2], mh[1] + mh[2], mh[2]]; // eq. 3
+        let rotation = arm.beta.sin_cos();
+        Ok(Self {
+            arm,
+            failure: *failure,
+            mh,
+            big_m,
+            rotation,
+        })
+    }
+
+    /// The arm's parameters.
+    pub fn arm(&self) -> &PlanarArm {
+        &self.arm
+    }
+    /// The failure.
+    pub fn failure(&self) -> &Failure<'c> {
+        &self.failure
+    }
+
+    fn problem(&self, p: [f64; 2]) -> Result<PointProblem, PlanarError> {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(PlanarError::NonFinitePoint(p[0], p[1]));
+        }
+        let base = self.arm.base;
+        let (x, y) = (p[0] - base[0], p[1] - base[1]);
+        let (sb, cb) = self.rotation;
+        Ok(PointProblem {
+            l: self.arm.l,
+            mh: self.mh,
+            big_m: self.big_m,
+            px: cb * x - sb * y,
+            py: sb * x + cb * y,
+        })
+    }
+
+    /// The coefficients of eq. 15 at tip point `p` (base frame), lowest degree first: the
+    /// degree-6 polynomial in `c1` (its degree-7 and -8 terms cancel exactly and are not formed).
+    pub fn polynomial(&self, p: [f64; 2]) -> Result<Poly, PlanarError> {
+        let pr = self.problem(p)?;
+        Ok(eq15(&pr)?.0.p)
+    }
+
+    /// Every zero-torque configuration reaching `p` (base frame).
+    pub fn solve(&self, p: [f64; 2]) -> Result<SolutionSet, PlanarError> {
+        let pr = self.problem(p)?;
+        let mut found = Found::new();
+        if !self.arm.solve_into(&pr, &mut found)? {
+            return Ok(SolutionSet::Infinite);
+        }
+        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
+        let arm = &self.arm;
+        let mut sols: Vec<PlanarSolution> = found
+            .as_slice()
+            .iter()
+            .map(|k| {
+                let q = arm.joint_values(&k.psi);
+                PlanarSolution {
+                    q,
+                    psi: k.psi,
+                    stable: k.y_moment < -1e-12 * scale,
+                    margin: -arm.gravity * k.y_moment,
+                    residual: k.residual,
+                    within_limits: self.failure.chain().within_limits(&q),
+                    multiplicity: k.multiplicity as usize,
+                }
+            })
+            .collect();
+        sols.sort_by(|a, b| a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal));
+        Ok(SolutionSet::Finite(sols))
+    }
+
+    /// The numbers of stable and of all solutions at `p`, without allocating.
+    pub fn count(&self, p: [f64; 2]) -> Result<Counts, PlanarError> {
+        let pr = self.problem(p)?;
+        let mut found = Found::new();
+        if !self.arm.solve_into(&pr, &mut found)? {
+            return Ok(Counts {
+                stable: 0,
+                all: 0,
+                infinite: true,
+            });
+        }
+        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
+        let mut c = Counts::default();
+        for s in found.as_slice() {
+            c.all += s.multiplicity as usize;
+            if s.y_moment < -1e-12 * scale {
+                c.stable += s.multiplicity as usize;
+            }
+        }
+        Ok(c)
+    }
+}
+
 /// A polynomial with a bound on its coefficients' rounding errors: `m` (non-negative) bounds, up
 /// to a few units in the last place, what each coefficient of `p` may be off by, propagated
 /// through the construction (`m(a +- b) = m(a) + m(b)`, `m(ab) = m(a) m(b)`).
@@ -648,11 +728,11 @@ impl Tracked {
             m: self.m + o.m,
         }
     }
-    fn mul(self, o: Tracked) -> Tracked {
-        Tracked {
-            p: self.p * o.p,
-            m: self.m * o.m,
-        }
+    fn mul(self, o: Tracked) -> Result<Tracked, DegreeOverflow> {
+        Ok(Tracked {
+            p: self.p.checked_mul(&o.p)?,
+            m: self.m.checked_mul(&o.m)?,
+        })
     }
     fn scale(self, s: f64) -> Tracked {
         Tracked {
@@ -660,7 +740,7 @@ impl Tracked {
             m: self.m * s.abs(),
         }
     }
-    fn sq(self) -> Tracked {
+    fn sq(self) -> Result<Tracked, DegreeOverflow> {
         self.mul(self)
     }
 }
@@ -671,32 +751,32 @@ pub(crate) const CONSTRUCTION_TOLERANCE: f64 = 64.0 * f64::EPSILON;
 
 /// Eq. 15 as a polynomial in `c1` with its error bound, and whether it is the factor `F` of the
 /// `p_y = 0` case (each root standing for a double root).
-fn eq15(pr: &Problem) -> (Tracked, bool) {
+fn eq15(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflow> {
     let [l1, l2, l3] = pr.l;
     let [m1, m2, m3] = pr.mh;
     let (px, py) = (pr.px, pr.py);
     let c = Tracked::constant;
     let lin = |a: f64, b: f64| Tracked::of(Poly::linear(a, b));
-    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()); // eq. 9
+    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()?); // eq. 9
     let b = Tracked::of(Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1)); // eq. 10
-    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()); // eq. 11
+    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()?); // eq. 11
     let d = m2 * py; // eq. 12
     let d2 = d * d;
     let e = a.sub(b).sub(cc).sub(c(d2)).scale(0.5); // eq. 13
-    let mut f = e.sq().add(cc.scale(d2)).sub(b.mul(cc)).sub(b.scale(d2)); // eq. 14
+    let mut f = e.sq()?.add(cc.scale(d2)).sub(b.mul(cc)?).sub(b.scale(d2)); // eq. 14
     // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic, exactly.
-    f.p.set_coefficient(4, 0.0);
-    f.m.set_coefficient(4, 0.0);
+    f.p.set_coefficient(4, 0.0)?;
+    f.m.set_coefficient(4, 0.0)?;
     if py == 0.0 {
-        return (f, true);
+        return Ok((f, true));
     }
-    let t = b.add(e).sq().mul(cc).scale(4.0 * d2);
-    (f.sq().sub(t), false) // eq. 15
+    let t = b.add(e).sq()?.mul(cc)?.scale(4.0 * d2);
+    Ok((f.sq()?.sub(t), false)) // eq. 15
 }
 
 /// The `m^_3 = 0` case: `c2 = alpha c1` from eq. 4 and the circle condition on link 3, squared
 /// out to a polynomial of degree 8 in `c1`.
-fn circle_polynomial(pr: &Problem) -> (Tracked, bool) {
+fn circle_polynomial(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflow> {
     let [l1, l2, l3] = pr.l;
     let (px, py) = (pr.px, pr.py);
     let alpha = -pr.big_m[0] * l1 / (pr.mh[1] * l2);
@@ -711,14 +791,14 @@ fn circle_polynomial(pr: &Problem) -> (Tracked, bool) {
     let s2sq = Tracked::of(Poly::quadratic(1.0, 0.0, -alpha * alpha));
     // K - 2 l1 py S1 = S2 (2 l2 py - 2 l1 l2 S1), squared and split by powers of S1.
     let p0 = k
-        .sq()
+        .sq()?
         .add(s1sq.scale(4.0 * l1 * l1 * py * py))
-        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2))));
+        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2)))?);
     if py == 0.0 {
-        return (p0, true);
+        return Ok((p0, true));
     }
     let p1 = k
         .scale(4.0 * l1 * py)
         .sub(s2sq.scale(8.0 * l1 * l2 * l2 * py));
-    (p0.sq().sub(s1sq.mul(p1.sq())), false)
+    Ok((p0.sq()?.sub(s1sq.mul(p1.sq()?)?), false))
 }

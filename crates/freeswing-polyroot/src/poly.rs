@@ -5,10 +5,28 @@ use std::ops::{Add, Mul, Neg, Sub};
 /// The largest degree a [`Poly`] can hold.
 pub const MAX_DEGREE: usize = 16;
 
+/// An operation would give a polynomial of degree above [`MAX_DEGREE`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("a polynomial of degree {degree} was asked for; at most {max} is held", max = MAX_DEGREE)]
+pub struct DegreeOverflow {
+    /// The degree the operation would have produced.
+    pub degree: usize,
+}
+
 /// A real polynomial `c[0] + c[1] x + ... + c[deg] x^deg`, stored inline.
 ///
-/// Arithmetic that would exceed [`MAX_DEGREE`] saturates at the top coefficient: callers in this
-/// crate never build such products (the planar polynomial has degree 8 before cancellation).
+/// Sums, differences and scalings cannot exceed [`MAX_DEGREE`]; products and coefficient
+/// updates that would are refused with [`DegreeOverflow`] ([`Poly::checked_mul`],
+/// [`Poly::set_coefficient`]).
+///
+/// ```
+/// use freeswing_polyroot::Poly;
+/// let p = Poly::linear(-1.0, 1.0).checked_mul(&Poly::linear(1.0, 1.0))?;
+/// assert_eq!(p.coefficients(), &[-1.0, 0.0, 1.0]);
+/// let high = Poly::new(&[1.0; 10]).unwrap();
+/// assert!(high.checked_mul(&high).is_err()); // degree 18
+/// # Ok::<(), freeswing_polyroot::DegreeOverflow>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Poly {
     c: [f64; MAX_DEGREE + 1],
@@ -65,7 +83,7 @@ impl Poly {
         }
         let mut p = Poly::constant(1.0);
         for &r in roots {
-            p = p * Poly::linear(-r, 1.0);
+            p = p.checked_mul(&Poly::linear(-r, 1.0)).ok()?;
         }
         Some(p)
     }
@@ -97,16 +115,36 @@ impl Poly {
         if i < self.len { self.c[i] } else { 0.0 }
     }
 
-    /// Sets coefficient `i` (`i <= MAX_DEGREE`; larger `i` is ignored).
-    pub fn set_coefficient(&mut self, i: usize, v: f64) {
+    /// Sets coefficient `i`; refused for `i > MAX_DEGREE`.
+    pub fn set_coefficient(&mut self, i: usize, v: f64) -> Result<(), DegreeOverflow> {
         if i > MAX_DEGREE {
-            return;
+            return Err(DegreeOverflow { degree: i });
         }
         self.c[i] = v;
         if i >= self.len {
             self.len = i + 1;
         }
         *self = self.trimmed();
+        Ok(())
+    }
+
+    /// The product, or [`DegreeOverflow`] when its degree would exceed [`MAX_DEGREE`].
+    pub fn checked_mul(&self, o: &Poly) -> Result<Poly, DegreeOverflow> {
+        if self.len == 0 || o.len == 0 {
+            return Ok(Poly::ZERO);
+        }
+        let len = self.len + o.len - 1;
+        if len > MAX_DEGREE + 1 {
+            return Err(DegreeOverflow { degree: len - 1 });
+        }
+        let mut p = Poly::ZERO;
+        p.len = len;
+        for i in 0..self.len {
+            for j in 0..o.len {
+                p.c[i + j] += self.c[i] * o.c[j];
+            }
+        }
+        Ok(p.trimmed())
     }
 
     /// The value at `x` (Horner).
@@ -216,24 +254,6 @@ impl Neg for Poly {
     }
 }
 
-impl Mul for Poly {
-    type Output = Poly;
-    fn mul(self, o: Poly) -> Poly {
-        if self.len == 0 || o.len == 0 {
-            return Poly::ZERO;
-        }
-        let mut p = Poly::ZERO;
-        p.len = (self.len + o.len - 1).min(MAX_DEGREE + 1);
-        for i in 0..self.len {
-            for j in 0..o.len {
-                let k = (i + j).min(MAX_DEGREE);
-                p.c[k] += self.c[i] * o.c[j];
-            }
-        }
-        p.trimmed()
-    }
-}
-
 impl Mul<f64> for Poly {
     type Output = Poly;
     fn mul(self, s: f64) -> Poly {
@@ -249,7 +269,7 @@ mod tests {
     fn arithmetic() {
         let a = Poly::quadratic(1.0, 2.0, 3.0);
         let b = Poly::linear(-1.0, 1.0);
-        let p = a * b;
+        let p = a.checked_mul(&b).unwrap();
         assert_eq!(p.coefficients(), &[-1.0, -1.0, -1.0, 3.0]);
         assert_eq!((p - p).degree(), None);
         assert_eq!(p.derivative().coefficients(), &[-1.0, -2.0, 9.0]);
@@ -262,5 +282,13 @@ mod tests {
         }
         assert!(Poly::new(&[0.0; 18]).is_none());
         assert!(Poly::new(&[1.0, 0.0, 0.0]).unwrap().degree() == Some(0));
+        // Degree 9 times degree 9 does not fit: refused, not folded into the top coefficient.
+        let nine = Poly::new(&[1.0; 10]).unwrap();
+        assert_eq!(nine.checked_mul(&nine), Err(DegreeOverflow { degree: 18 }));
+        let eight = Poly::new(&[1.0; 9]).unwrap();
+        assert_eq!(eight.checked_mul(&eight).unwrap().degree(), Some(16));
+        let mut q = Poly::ZERO;
+        assert!(q.set_coefficient(17, 1.0).is_err() && q.is_zero());
+        assert!(q.set_coefficient(16, 1.0).is_ok() && q.degree() == Some(16));
     }
 }

@@ -4,10 +4,13 @@
 
 use freeswing_gravity::{GravityWorkspace, Stability};
 use freeswing_model::{Chain, DhConvention, DhLink, DhParams, JointIndex, Vec3, embedded};
-use freeswing_polyroot::sweep::sweep;
+mod support;
+
 use freeswing_polyroot::{PlanarArm, PlanarError, SolutionSet};
 use proptest::prelude::*;
 use std::f64::consts::PI;
+use support::Planar;
+use support::sweep::sweep;
 
 fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) -> Chain {
     let rows = (0..3)
@@ -33,20 +36,20 @@ fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) 
     .unwrap()
 }
 
-fn counts(planar: &PlanarArm, k: JointIndex, p: [f64; 2]) -> Option<(usize, usize)> {
+fn counts(planar: &Planar, k: JointIndex, p: [f64; 2]) -> Option<(usize, usize)> {
     let c = planar.count(k, p).unwrap();
     (!c.infinite).then_some((c.stable, c.all))
 }
 
 /// Every solution reported satisfies the general model: the tip at p, zero torque on k, and the
 /// general model's stability.
-fn check_against_general_model(chain: &Chain, planar: &PlanarArm, k: JointIndex, p: [f64; 2]) {
+fn check_against_general_model(chain: &Chain, planar: &Planar, k: JointIndex, p: [f64; 2]) {
     let SolutionSet::Finite(sols) = planar.solve(k, p).unwrap() else {
         return;
     };
     let mut ws = GravityWorkspace::new(chain);
     for s in &sols {
-        ws.update(chain, &s.q).unwrap();
+        ws.update(&s.q).unwrap();
         let tip = ws.kinematics().tip();
         assert!(
             (tip.x - p[0]).abs() < 1e-9 && (tip.y - p[1]).abs() < 1e-9,
@@ -90,7 +93,7 @@ proptest! {
         let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
         let g = Vec3::new(gravity_angle.cos(), gravity_angle.sin(), 0.0) * 9.81;
         let c = chain(l, m, d, theta, g);
-        let planar = PlanarArm::from_chain(&c).unwrap();
+        let planar = Planar::from_chain(&c).unwrap();
         let k = c.joint_number(k).unwrap();
         let reach = l.iter().sum::<f64>();
         let p = [radius * reach * angle.cos(), radius * reach * angle.sin()];
@@ -113,7 +116,7 @@ proptest! {
 #[test]
 fn paper_arm_general_model_agreement_on_a_grid() {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let planar = Planar::from_chain(&arm).unwrap();
     for k in 1..=3 {
         let k = arm.joint_number(k).unwrap();
         for i in 0..15 {
@@ -130,7 +133,8 @@ fn figure_4_point_for_both_readings() {
     // design.md: at (0.41, -1.01) the stated arm (d = 1/2) has two stable configurations with
     // joint 2 failed; with the masses at the link ends (d = 1) it has four.
     let k = JointIndex::new(1);
-    let stated = PlanarArm::from_chain(&embedded::load("paper-planar").unwrap()).unwrap();
+    let stated_arm = embedded::load("paper-planar").unwrap();
+    let stated = Planar::from_chain(&stated_arm).unwrap();
     let c = stated.count(k, [0.41, -1.01]).unwrap();
     assert_eq!(c.stable, 2, "{c:?}");
     let ends = chain(
@@ -140,7 +144,7 @@ fn figure_4_point_for_both_readings() {
         [0.0; 3],
         Vec3::new(0.0, -9.81, 0.0),
     );
-    let c = PlanarArm::from_chain(&ends)
+    let c = Planar::from_chain(&ends)
         .unwrap()
         .count(k, [0.41, -1.01])
         .unwrap();
@@ -161,7 +165,7 @@ fn figure_4_point_for_both_readings() {
 #[test]
 fn py_zero_solves_the_factor_and_finds_mirror_pairs() {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let planar = Planar::from_chain(&arm).unwrap();
     for k in 1..=3 {
         let k = arm.joint_number(k).unwrap();
         for x in [0.3, 1.1, 1.7, 2.5, -0.8, -2.2] {
@@ -186,7 +190,7 @@ fn py_zero_solves_the_factor_and_finds_mirror_pairs() {
 }
 
 /// The special path against the general model and the sweep at `points`, finding something.
-fn agrees_with_the_sweep(c: &Chain, planar: &PlanarArm, k: JointIndex, points: &[(f64, f64)]) {
+fn agrees_with_the_sweep(c: &Chain, planar: &Planar, k: JointIndex, points: &[(f64, f64)]) {
     let mut any = 0;
     for &(x, y) in points {
         let SolutionSet::Finite(sols) = planar.solve(k, [x, y]).unwrap() else {
@@ -211,7 +215,7 @@ fn zero_pseudomass_cases_have_their_own_path() {
         [0.0; 3],
         Vec3::new(0.0, -9.81, 0.0),
     );
-    let planar = PlanarArm::from_chain(&c).unwrap();
+    let planar = Planar::from_chain(&c).unwrap();
     let k = JointIndex::new(0);
     assert_eq!(planar.pseudomasses(k).unwrap()[2], 0.0);
     agrees_with_the_sweep(
@@ -234,7 +238,7 @@ fn zero_pseudomass_cases_have_their_own_path() {
         [0.0; 3],
         Vec3::new(0.0, -9.81, 0.0),
     );
-    let planar = PlanarArm::from_chain(&c).unwrap();
+    let planar = Planar::from_chain(&c).unwrap();
     assert_eq!(planar.pseudomasses(k).unwrap()[1], 0.0);
     agrees_with_the_sweep(
         &c,
@@ -251,7 +255,7 @@ fn infinitely_many_solutions_are_reported_as_such() {
         .unwrap()
         .with_gravity(Vec3::zeros())
         .unwrap();
-    let planar = PlanarArm::from_chain(&zero_g).unwrap();
+    let planar = Planar::from_chain(&zero_g).unwrap();
     assert_eq!(
         planar.solve(JointIndex::new(1), [1.0, 0.5]).unwrap(),
         SolutionSet::Infinite
@@ -264,7 +268,7 @@ fn infinitely_many_solutions_are_reported_as_such() {
         [0.0; 3],
         Vec3::new(0.0, -9.81, 0.0),
     );
-    let planar = PlanarArm::from_chain(&c).unwrap();
+    let planar = Planar::from_chain(&c).unwrap();
     assert!(
         planar
             .count(JointIndex::new(2), [1.0, 0.5])
@@ -286,18 +290,33 @@ fn ineligible_arms_are_refused_with_a_reason() {
         Err(PlanarError::ComOffLine { joint: 1, .. })
     ));
     let spring = embedded::load("paper-planar-spring").unwrap();
-    let planar = PlanarArm::from_chain(&spring).unwrap();
+    let planar = Planar::from_chain(&spring).unwrap();
     assert_eq!(
         planar.solve(JointIndex::new(1), [1.0, 0.0]),
         Err(PlanarError::Spring(2))
     );
     // The spring on joint 2 does not matter when joint 1 fails.
     assert!(planar.solve(JointIndex::new(0), [1.0, 0.0]).is_ok());
-    let arm = PlanarArm::from_chain(&embedded::load("paper-planar").unwrap()).unwrap();
+    let paper = embedded::load("paper-planar").unwrap();
+    let arm = Planar::from_chain(&paper).unwrap();
+    // Joint 4 is no joint of the arm: refused once, where the failure is built.
+    assert!(matches!(
+        freeswing_model::Failure::new(&paper, JointIndex::new(3)),
+        Err(freeswing_model::ModelError::JointOutOfRange { number: 4, dof: 3 })
+    ));
     assert_eq!(
-        arm.solve(JointIndex::new(3), [1.0, 0.0]),
+        arm.pseudomasses(JointIndex::new(3)),
         Err(PlanarError::FailedJoint(4))
     );
+    // A partial failure is not the polynomial's case.
+    let partial = freeswing_model::Failure::new(&paper, JointIndex::new(1))
+        .unwrap()
+        .with_torque_bound(1.0)
+        .unwrap();
+    assert!(matches!(
+        freeswing_polyroot::PlanarFailure::new(&partial),
+        Err(PlanarError::PartialFailure { joint: 2, .. })
+    ));
     assert!(matches!(
         arm.solve(JointIndex::new(0), [f64::NAN, 0.0]),
         Err(PlanarError::NonFinitePoint(..))
@@ -314,7 +333,7 @@ fn counts_are_even_everywhere_on_a_fine_grid_of_the_paper_arm() {
     // Points that once gave odd counts (roots next to c1 = 1, clusters of two configurations
     // sharing c1, a genuine root beside a spurious one), then a whole fine grid.
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
+    let planar = Planar::from_chain(&arm).unwrap();
     let cases = [
         (2, [0.9455399999999998, 0.0030600000000000627], 4, 2),
         (3, [-0.21726, -0.97614], 4, 2),
@@ -362,7 +381,7 @@ proptest! {
     ) {
         let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
         let c = chain(l, m, d, [0.0; 3], Vec3::new(0.0, -9.81, 0.0));
-        let planar = PlanarArm::from_chain(&c).unwrap();
+        let planar = Planar::from_chain(&c).unwrap();
         let k = c.joint_number(k).unwrap();
         let reach = l.iter().sum::<f64>();
         let p = [radius * reach * angle.cos(), radius * reach * angle.sin()];
@@ -385,7 +404,7 @@ fn shared_c1_pair_inside_a_wide_cluster() {
         [0.0; 3],
         Vec3::new(0.0, -9.81, 0.0),
     );
-    let planar = PlanarArm::from_chain(&c).unwrap();
+    let planar = Planar::from_chain(&c).unwrap();
     let k = c.joint_number(2).unwrap();
     for y in [0.01951703368030422, 0.03] {
         let p = [-1.7819655644023478, y];

@@ -3,8 +3,8 @@
 //! and the coefficients of eq. 15.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Vec3};
-use freeswing_polyroot::{PlanarArm, SolutionSet};
+use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, Vec3};
+use freeswing_polyroot::{PlanarArm, PlanarFailure, SolutionSet};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -63,6 +63,7 @@ fn every_reference_case_matches() {
         for (kname, fj) in arm["failed_joints"].as_object().unwrap() {
             let k = c.joint_number(kname.parse().unwrap()).unwrap();
             let pm = planar.pseudomasses(k).unwrap();
+            let method = PlanarFailure::new(&Failure::new(&c, k).unwrap()).unwrap();
             for (a, b) in pm.iter().zip(arr(&fj["pseudomasses"])) {
                 assert!(
                     (a - b).abs() < 1e-12,
@@ -75,7 +76,7 @@ fn every_reference_case_matches() {
                 let p = [p[0], p[1]];
                 let label = format!("{} k={kname} p={p:?}", arm["name"]);
                 // eq. 15's coefficients, c1^0 .. c1^6.
-                let poly = planar.polynomial(k, p).unwrap();
+                let poly = method.polynomial(p).unwrap();
                 let expected = arr(&case["poly_coef_c1"]);
                 let scale = expected.iter().fold(0.0f64, |a, x| a.max(x.abs()));
                 for (i, e) in expected.iter().enumerate() {
@@ -86,7 +87,7 @@ fn every_reference_case_matches() {
                     );
                 }
                 assert!(poly.degree().unwrap_or(0) <= 6);
-                let SolutionSet::Finite(sols) = planar.solve(k, p).unwrap() else {
+                let SolutionSet::Finite(sols) = method.solve(p).unwrap() else {
                     panic!("{label}: infinite")
                 };
                 let n_all: usize = sols.iter().map(|s| s.multiplicity).sum();
@@ -105,7 +106,7 @@ fn every_reference_case_matches() {
                     case["n_stable"].as_u64().unwrap() as usize,
                     "{label}: stable"
                 );
-                let counts = planar.count(k, p).unwrap();
+                let counts = method.count(p).unwrap();
                 assert_eq!((counts.all, counts.stable), (n_all, n_stable));
                 for e in case["solutions"].as_array().unwrap() {
                     let q = arr(&e["q"]);

@@ -111,7 +111,7 @@ proptest! {
         };
         let mut others = others;
         others.retain(|o| (o - centre).abs() > 0.2 && (o.abs() - 1.0).abs() > 1e-3);
-        p = p * Poly::from_roots(&others).unwrap();
+        p = p.checked_mul(&Poly::from_roots(&others).unwrap()).unwrap();
         let found = real_roots(&p, -1.0, 1.0).unwrap();
         let near: usize = found
             .as_slice()

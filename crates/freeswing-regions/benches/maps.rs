@@ -2,60 +2,35 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use freeswing_model::embedded;
-use freeswing_polyroot::PlanarArm;
+use freeswing_model::{Failure, embedded};
+use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{Grid, solution_map};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
-    let k = arm.joint_number(2).unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let planar = PlanarFailure::new(&failure).unwrap();
     let g160 = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
     c.bench_function("map_160_joint2", |b| {
-        b.iter(|| {
-            black_box(
-                solution_map(&planar, k, g160, &|_| {})
-                    .unwrap()
-                    .stable
-                    .len(),
-            )
-        })
+        b.iter(|| black_box(solution_map(&planar, g160, &|_| {}).unwrap().stable.len()))
     });
     let mut group = c.benchmark_group("large");
     group.sample_size(10);
     let g1000 = Grid::around_reach(1000, arm.reach().unwrap()).unwrap();
     group.bench_function("map_1000_joint2", |b| {
-        b.iter(|| {
-            black_box(
-                solution_map(&planar, k, g1000, &|_| {})
-                    .unwrap()
-                    .stable
-                    .len(),
-            )
-        })
+        b.iter(|| black_box(solution_map(&planar, g1000, &|_| {}).unwrap().stable.len()))
     });
     let spatial = embedded::load("paper-spatial").unwrap();
-    let problem = freeswing_trace::Problem {
-        failed: spatial.joint_number(1).unwrap(),
-        alpha: 0.0,
-        task: spatial.task_rows(),
-        plane: Some(freeswing_trace::Plane {
-            normal: freeswing_model::Vec3::z(),
-            offset: 1.0,
-        }),
-    };
+    let failure9 = Failure::from_number(&spatial, 1).unwrap();
+    let z1 = Some(freeswing_trace::Plane::new(freeswing_model::Vec3::z(), 1.0).unwrap());
     group.bench_function("figure_9_trace_and_regions", |b| {
         b.iter(|| {
-            let t = freeswing_trace::trace(
-                &spatial,
-                &problem,
-                &freeswing_trace::TraceOptions::default(),
-            )
-            .unwrap();
+            let t =
+                freeswing_trace::trace(&failure9, z1, &freeswing_trace::TraceOptions::default())
+                    .unwrap();
             let r = freeswing_regions::classify(
-                &spatial,
-                &problem,
+                &failure9,
                 &t,
                 &freeswing_regions::RegionOptions::default(),
             )

@@ -3,6 +3,7 @@
 //! half-edge traversal, holes assigned to the faces that contain them, and for every bounded face
 //! its area and a sample point far from its edges.
 
+use crate::error::RegionsError;
 use std::collections::HashMap;
 
 /// A point in the plane.
@@ -35,7 +36,8 @@ fn dist(a: P2, b: P2) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
-fn seg_dist(p: P2, a: P2, b: P2) -> f64 {
+/// The distance from `p` to the segment `a`-`b` (to `a` when the segment has no length).
+pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
     let ab = sub(b, a);
     let len2 = ab[0] * ab[0] + ab[1] * ab[1];
     let t = if len2 > 0.0 {
@@ -55,9 +57,12 @@ pub fn signed_area(poly: &[P2]) -> f64 {
         / 2.0
 }
 
-/// Whether `p` is inside the closed polygon (even-odd rule).
+/// Whether `p` is inside the closed polygon (even-odd rule); never for fewer than three vertices.
 pub fn inside(poly: &[P2], p: P2) -> bool {
     let n = poly.len();
+    if n < 3 {
+        return false;
+    }
     let mut c = false;
     let mut j = n - 1;
     for i in 0..n {
@@ -107,10 +112,40 @@ impl Snapper {
     }
 }
 
+/// The largest ratio of coordinate magnitude to snapping tolerance: the vertex hash grid indexes
+/// cells by `i64`, and far below this its keys and their neighbours are exact.
+const MAX_EXTENT_PER_TOLERANCE: f64 = 1e15;
+
 /// The bounded faces cut out by `polylines` (each closed if its flag is set). `tol` is the
 /// snapping distance: intersections and endpoints closer than it are one vertex, and segments
-/// that pass within it of a vertex go through it.
-pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
+/// that pass within it of a vertex go through it. Refused: a tolerance that is not positive and
+/// finite or too small for the coordinates, a point that is not finite.
+pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, RegionsError> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(RegionsError::BadTolerance(tol));
+    }
+    let mut extent: f64 = 0.0;
+    for (i, (pts, _)) in polylines.iter().enumerate() {
+        for (j, p) in pts.iter().enumerate() {
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err(RegionsError::NonFinitePoint {
+                    polyline: i,
+                    point: j,
+                });
+            }
+            extent = extent.max(p[0].abs()).max(p[1].abs());
+        }
+    }
+    if extent / tol > MAX_EXTENT_PER_TOLERANCE {
+        return Err(RegionsError::ToleranceTooSmall {
+            tolerance: tol,
+            extent,
+        });
+    }
+    Ok(build_faces(polylines, tol))
+}
+
+fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
     // Segments.
     let mut segs: Vec<(P2, P2)> = Vec::new();
     for (pts, closed) in polylines {
@@ -174,7 +209,7 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
             (a, j, (c, d), ls),
             (b, j, (c, d), ls),
         ] {
-            if seg_dist(p, other.0, other.1) <= tol {
+            if point_segment_distance(p, other.0, other.1) <= tol {
                 let rr = sub(other.1, other.0);
                 let t = ((p[0] - other.0[0]) * rr[0] + (p[1] - other.0[1]) * rr[1]) / (lo_ * lo_);
                 params[k].push(t.clamp(0.0, 1.0));
@@ -346,7 +381,7 @@ fn sample_point(
     let clearance = |p: P2| {
         edges
             .iter()
-            .map(|&h| seg_dist(p, pts[from(h)], pts[to(h)]))
+            .map(|&h| point_segment_distance(p, pts[from(h)], pts[to(h)]))
             .fold(f64::INFINITY, f64::min)
     };
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -408,7 +443,8 @@ mod tests {
                 (square([1.0, 0.0], 1.0), true),
             ],
             1e-9,
-        );
+        )
+        .unwrap();
         assert_eq!(f.len(), 3, "{f:?}");
         let mut areas: Vec<f64> = f.iter().map(|x| x.area).collect();
         areas.sort_by(f64::total_cmp);
@@ -428,7 +464,8 @@ mod tests {
                 (square([0.0, 0.0], 0.5), true),
             ],
             1e-9,
-        );
+        )
+        .unwrap();
         assert_eq!(f.len(), 2);
         let big = f.iter().find(|x| !x.holes.is_empty()).unwrap();
         assert!((big.area - (16.0 - 1.0)).abs() < 1e-9);
@@ -443,11 +480,44 @@ mod tests {
         let sq = square([0.0, 0.0], 1.0);
         let top = vec![[-1.0, 1.0 + 1e-12], [1.0, 1.0 - 1e-12]];
         let spur = vec![[-1.0, 0.0], [0.0, 0.0]];
-        let f = faces(&[(sq, true), (top, false), (spur, false)], 1e-9);
+        let f = faces(&[(sq, true), (top, false), (spur, false)], 1e-9).unwrap();
         assert_eq!(f.len(), 1, "{f:?}");
         assert!((f[0].area - 4.0).abs() < 1e-6);
         let cut = vec![[-1.0, 0.0], [1.0, 0.0]];
-        let f = faces(&[(square([0.0, 0.0], 1.0), true), (cut, false)], 1e-9);
+        let f = faces(&[(square([0.0, 0.0], 1.0), true), (cut, false)], 1e-9).unwrap();
         assert_eq!(f.len(), 2);
+    }
+
+    #[test]
+    fn hostile_inputs_are_refused_not_panicked_on() {
+        assert!(!inside(&[], [0.0, 0.0]));
+        assert!(!inside(&[[0.0, 0.0], [1.0, 1.0]], [0.5, 0.5]));
+        assert_eq!(signed_area(&[]), 0.0);
+        let sq = square([0.0, 0.0], 1.0);
+        for tol in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                faces(&[(sq.clone(), true)], tol),
+                Err(RegionsError::BadTolerance(_))
+            ));
+        }
+        assert!(matches!(
+            faces(&[(sq.clone(), true)], 1e-300),
+            Err(RegionsError::ToleranceTooSmall { .. })
+        ));
+        let mut bad = sq.clone();
+        bad[2][1] = f64::NAN;
+        assert!(matches!(
+            faces(&[(sq, true), (bad, true)], 1e-9),
+            Err(RegionsError::NonFinitePoint {
+                polyline: 1,
+                point: 2
+            })
+        ));
+        assert!(faces(&[], 1e-9).unwrap().is_empty());
+        assert!(
+            faces(&[(vec![[0.0, 0.0]], false)], 1e-9)
+                .unwrap()
+                .is_empty()
+        );
     }
 }

@@ -2,20 +2,23 @@
 //!
 //! The fold curves of a trace, in the slice plane's coordinates, cut the plane into faces
 //! ([`crate::arrangement`]); inside each bounded face the number of zero-torque configurations is
-//! constant. Each face is counted at its sample point: by the polynomial method where it applies
-//! (certified), otherwise by the numeric solver made trustworthy: many seeded starts, plus the
-//! continuation of every solution of each neighbouring face into this one (a solution deforms
-//! continuously across a curve that is not a true boundary), plus a second sample point in the
-//! face that must give the same count. The evidence is reported with the count; a face whose
-//! evidence disagrees is marked uncertain.
+//! constant. Each face is counted at its sample point by the [`PointSolver`]: the polynomial
+//! method where it applies (certified), otherwise the numeric solver made trustworthy: many
+//! seeded starts, plus the continuation of every solution of each neighbouring face into this one
+//! (a solution deforms continuously across a curve that is not a true boundary), plus a second
+//! sample point in the face that must give the same count. The evidence is reported with the
+//! count; a face whose evidence disagrees is marked uncertain.
+//!
+//! The steps: [`project`] the curves, [`faces_without_slivers`], [`count_at_samples`],
+//! [`confirm`] each count, [`merge`] equal neighbours on request, and [`in_reading_order`].
 
-use crate::arrangement::{P2, faces, inside};
-use freeswing_gravity::Stability;
-use freeswing_model::{Chain, JacobianRows, Vec3, wrap_angle};
-use freeswing_polyroot::{PlanarArm, SolutionSet};
-use freeswing_trace::{
-    CurveKind, Problem, SolveOptions, Trace, TraceError, continue_solution, solve_zero_torque,
-};
+use crate::arrangement::{Face, P2, faces, inside, point_segment_distance};
+use crate::error::RegionsError;
+use crate::solver::{Method, MethodChoice, PointSolver};
+use freeswing_gravity::{FailureWorkspace, Stability};
+use freeswing_model::{Chain, Failure, JacobianRows, Level, Vec3};
+use freeswing_trace::{CurveKind, Plane, Segment, SolveOptions, Trace, continue_solution};
+use std::collections::HashMap;
 
 /// Choices for the classification.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,15 +48,16 @@ impl Default for RegionOptions {
 /// How a region's count was established.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evidence {
-    /// `"polyroot"` (certified) or `"numeric"`.
-    pub method: &'static str,
-    /// (all, stable) found at the first sample point by the starts alone.
+    /// The method that counted.
+    pub method: Method,
+    /// (all, stable) found at the first sample point by the method alone.
     pub at_sample: (usize, usize),
-    /// (all, stable) at the second sample point (starts and continuation from the first).
+    /// (all, stable) at the second sample point (for the numeric method: starts and
+    /// continuation from the first).
     pub at_second_sample: (usize, usize),
     /// Solutions added at the first sample by continuation from neighbouring regions.
     pub continued: usize,
-    /// Numeric starts per sample.
+    /// Numeric starts per sample (0 for the polynomial method).
     pub starts: usize,
 }
 
@@ -95,6 +99,32 @@ pub struct Regions {
     pub equal_neighbours: Vec<(String, String)>,
 }
 
+/// The map between slice coordinates and task-space points.
+#[derive(Clone, Copy, Debug)]
+struct Slice {
+    plane: Option<Plane>,
+    task: JacobianRows,
+}
+
+impl Slice {
+    fn in_slice(&self, tip: &[f64; 3]) -> P2 {
+        match self.plane {
+            Some(pl) => pl.project(&Vec3::new(tip[0], tip[1], tip[2])),
+            None => [tip[0], tip[1]],
+        }
+    }
+    fn lifted(&self, c: P2) -> Vec<f64> {
+        match (self.plane, self.task) {
+            (Some(pl), _) => {
+                let p = pl.lift(c);
+                vec![p.x, p.y, p.z]
+            }
+            (None, JacobianRows::PlanarXY) => vec![c[0], c[1]],
+            (None, _) => vec![c[0], c[1], 0.0],
+        }
+    }
+}
+
 fn label(i: usize) -> String {
     let letters = b"abcdefghijklmnopqrstuvwxyz";
     if i < 26 {
@@ -104,15 +134,62 @@ fn label(i: usize) -> String {
     }
 }
 
-fn same_q(chain: &Chain, a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).zip(chain.joints()).all(|((x, y), j)| {
-        let d = if j.is_periodic() {
-            wrap_angle(x - y)
-        } else {
-            x - y
-        };
-        d.abs() < 1e-6
-    })
+/// The traced curves of the bounding kinds, as polylines in slice coordinates.
+fn project(trace: &Trace, kinds: &[CurveKind], slice: &Slice) -> Vec<(Vec<P2>, bool)> {
+    trace
+        .curves
+        .iter()
+        .filter(|c| kinds.contains(&c.kind))
+        .map(|c| {
+            (
+                c.points.iter().map(|p| slice.in_slice(&p.tip)).collect(),
+                c.closed(),
+            )
+        })
+        .collect()
+}
+
+/// The faces of the arrangement with slivers dropped and their neighbours joined across them.
+///
+/// Two traces of one task-space curve (different configuration branches over the same arc, like
+/// the paper's f/i arcs) are polylines whose chords differ by up to about L^2 / 8R: vertices are
+/// snapped within `snap`, and faces thinner than that (slivers between coincident traces) are
+/// dropped.
+fn faces_without_slivers(
+    polylines: &[(Vec<P2>, bool)],
+    snap: f64,
+) -> Result<Vec<Face>, RegionsError> {
+    let all_faces = faces(polylines, snap)?;
+    let sliver = |f: &Face| f.clearance < 2.0 * snap || f.area < (20.0 * snap).powi(2);
+    let keep: Vec<usize> = (0..all_faces.len())
+        .filter(|&i| !sliver(&all_faces[i]))
+        .collect();
+    let new_index: HashMap<usize, usize> = keep.iter().enumerate().map(|(n, &o)| (o, n)).collect();
+    Ok(keep
+        .iter()
+        .map(|&o| {
+            let mut f = all_faces[o].clone();
+            // Neighbours, through any chain of dropped slivers.
+            let mut seen = vec![false; all_faces.len()];
+            let mut stack = all_faces[o].neighbours.clone();
+            let mut nb = Vec::new();
+            seen[o] = true;
+            while let Some(x) = stack.pop() {
+                if seen[x] {
+                    continue;
+                }
+                seen[x] = true;
+                match new_index.get(&x) {
+                    Some(&n) => nb.push(n),
+                    None => stack.extend(all_faces[x].neighbours.iter().copied()),
+                }
+            }
+            nb.sort_unstable();
+            nb.dedup();
+            f.neighbours = nb;
+            f
+        })
+        .collect())
 }
 
 /// A second interior point of a face, far from its edges and from the first sample.
@@ -125,16 +202,7 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
     let clear = |p: P2| {
         edges
             .iter()
-            .map(|(a, b)| {
-                let ab = [b[0] - a[0], b[1] - a[1]];
-                let l2 = ab[0] * ab[0] + ab[1] * ab[1];
-                let t = if l2 > 0.0 {
-                    (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                (p[0] - a[0] - t * ab[0]).hypot(p[1] - a[1] - t * ab[1])
-            })
+            .map(|(a, b)| point_segment_distance(p, *a, *b))
             .fold(f64::INFINITY, f64::min)
     };
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -163,192 +231,144 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
     if best.1 > 0.0 { best.0 } else { first }
 }
 
-/// Classifies the regions of `trace` (made for `problem` on `chain`).
-pub fn classify(
-    chain: &Chain,
-    problem: &Problem,
-    trace: &Trace,
-    opts: &RegionOptions,
-) -> Result<Regions, TraceError> {
-    let plane = problem.plane;
-    let to_2d = |tip: &[f64; 3]| -> P2 {
-        match plane {
-            Some(pl) => pl.project(&Vec3::new(tip[0], tip[1], tip[2])),
-            None => [tip[0], tip[1]],
-        }
-    };
-    let to_task = |c: P2| -> Vec<f64> {
-        match (plane, problem.task) {
-            (Some(pl), _) => {
-                let p = pl.lift(c);
-                vec![p.x, p.y, p.z]
-            }
-            (None, JacobianRows::PlanarXY) => vec![c[0], c[1]],
-            (None, _) => vec![c[0], c[1], 0.0],
-        }
-    };
-    let polylines: Vec<(Vec<P2>, bool)> = trace
-        .curves
-        .iter()
-        .filter(|c| opts.kinds.contains(&c.kind))
-        .map(|c| (c.points.iter().map(|p| to_2d(&p.tip)).collect(), c.closed()))
-        .collect();
-    let reach = chain.reach().unwrap_or(1.0);
-    // Two traces of one task-space curve (different configuration branches over the same arc,
-    // like the paper's f/i arcs) are polylines whose chords differ by up to about L^2 / 8R: vertices
-    // are snapped within a small fraction of the reach, and faces thinner than that (slivers
-    // between coincident traces) are dropped, their neighbours joined across them.
-    let snap = 2e-4 * reach;
-    let all_faces = faces(&polylines, snap);
-    let sliver =
-        |f: &crate::arrangement::Face| f.clearance < 2.0 * snap || f.area < (20.0 * snap).powi(2);
-    let keep: Vec<usize> = (0..all_faces.len())
-        .filter(|&i| !sliver(&all_faces[i]))
-        .collect();
-    let new_index: std::collections::HashMap<usize, usize> =
-        keep.iter().enumerate().map(|(n, &o)| (o, n)).collect();
-    let fs: Vec<crate::arrangement::Face> = keep
-        .iter()
-        .map(|&o| {
-            let mut f = all_faces[o].clone();
-            // Neighbours, through any chain of dropped slivers.
-            let mut seen = vec![false; all_faces.len()];
-            let mut stack = all_faces[o].neighbours.clone();
-            let mut nb = Vec::new();
-            seen[o] = true;
-            while let Some(x) = stack.pop() {
-                if seen[x] {
-                    continue;
-                }
-                seen[x] = true;
-                match new_index.get(&x) {
-                    Some(&n) => nb.push(n),
-                    None => stack.extend(all_faces[x].neighbours.iter().copied()),
-                }
-            }
-            nb.sort_unstable();
-            nb.dedup();
-            f.neighbours = nb;
-            f
+/// A configuration with its stability: what the passes carry between faces.
+type Found = Vec<(Vec<f64>, bool)>;
+
+/// The solutions at a point by the solver's method, folds repeated by their multiplicity.
+fn solutions_at(solver: &PointSolver<'_>, p: &[f64], seed: u64) -> Result<Found, RegionsError> {
+    let s = solver.solve_with_seed(p, seed)?;
+    Ok(s.rests
+        .into_iter()
+        .flat_map(|r| {
+            let stable = r.stability == Stability::Stable;
+            std::iter::repeat_n((r.q, stable), r.multiplicity)
         })
-        .collect();
-    let planar = PlanarArm::from_chain(chain)
-        .ok()
-        .filter(|p| problem.alpha == 0.0 && p.count(problem.failed, [0.0, 0.0]).is_ok());
-    let k = problem.failed;
-    let solve_at = |p: &[f64], seed: u64| -> Result<Vec<(Vec<f64>, bool)>, TraceError> {
-        let s = solve_zero_torque(
-            chain,
-            k,
-            p,
-            problem.task,
-            &SolveOptions {
-                starts: opts.starts,
-                seed,
-                alpha: problem.alpha,
-                ..SolveOptions::default()
-            },
-        )?;
-        Ok(s.solutions
-            .into_iter()
-            .map(|x| (x.q, x.stability == Stability::Stable))
-            .collect())
-    };
-    // Pass 1: solutions at each face's sample by the starts (or the polynomial method).
-    let mut first: Vec<Vec<(Vec<f64>, bool)>> = Vec::with_capacity(fs.len());
-    let mut seconds: Vec<P2> = Vec::with_capacity(fs.len());
-    for (i, f) in fs.iter().enumerate() {
-        let p = to_task(f.sample);
-        let sols = match &planar {
-            Some(pa) => match pa
-                .solve(k, [p[0], p[1]])
-                .map_err(|e| TraceError::Problem(e.to_string()))?
-            {
-                SolutionSet::Finite(s) => s
-                    .into_iter()
-                    .flat_map(|x| std::iter::repeat_n((x.q.to_vec(), x.stable), x.multiplicity))
-                    .collect(),
-                SolutionSet::Infinite => Vec::new(),
-            },
-            None => solve_at(&p, opts.seed.wrapping_add(i as u64))?,
-        };
-        first.push(sols);
-        seconds.push(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
+        .collect())
+}
+
+/// Pass 1: the solutions at each face's sample by the method alone.
+fn count_at_samples(
+    solver: &PointSolver<'_>,
+    fs: &[Face],
+    slice: &Slice,
+    seed: u64,
+) -> Result<Vec<Found>, RegionsError> {
+    fs.iter()
+        .enumerate()
+        .map(|(i, f)| {
+            solutions_at(
+                solver,
+                &slice.lifted(f.sample),
+                seed.wrapping_add(i as u64),
+            )
+        })
+        .collect()
+}
+
+/// The configurations of `from_sols` continued from `from` to `to`, those not yet in `into`
+/// added with their stability; returns how many were added.
+fn continue_into(
+    failure: &Failure<'_>,
+    ws: &mut FailureWorkspace<'_>,
+    from_sols: &Found,
+    segment: &Segment<'_>,
+    into: &mut Found,
+) -> Result<usize, RegionsError> {
+    let chain: &Chain = failure.chain();
+    let mut added = 0;
+    for (q, _) in from_sols {
+        if let Some(qc) = continue_solution(failure, Level::Free, q, segment)?
+            && !into
+                .iter()
+                .any(|(s, _)| chain.same_configuration(s, &qc, 1e-6))
+        {
+            ws.update(&qc)?;
+            let stable = ws.stability().stability == Stability::Stable;
+            into.push((qc, stable));
+            added += 1;
+        }
     }
-    // Pass 2: continuation from the neighbours, and the second sample.
+    Ok(added)
+}
+
+/// Pass 2: each face's count confirmed. The polynomial method counts a second sample; the numeric
+/// method adds the neighbours' solutions continued into the face, then counts a second sample by
+/// starts plus continuation from the first.
+fn confirm(
+    solver: &PointSolver<'_>,
+    fs: &[Face],
+    first: &[Found],
+    slice: &Slice,
+    opts: &RegionOptions,
+) -> Result<Vec<Region>, RegionsError> {
+    let failure = solver.failure();
+    let mut ws = FailureWorkspace::new(failure);
     let mut regions = Vec::with_capacity(fs.len());
     for (i, f) in fs.iter().enumerate() {
-        let p = to_task(f.sample);
+        let p = slice.lifted(f.sample);
+        let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
         let mut sols = first[i].clone();
         let at_sample = (sols.len(), sols.iter().filter(|s| s.1).count());
         let mut continued = 0;
-        let (at_second, method) = if let Some(pa) = &planar {
-            let s2 = to_task(seconds[i]);
-            let c = pa
-                .count(k, [s2[0], s2[1]])
-                .map_err(|e| TraceError::Problem(e.to_string()))?;
-            ((c.all, c.stable), "polyroot")
-        } else {
-            for &nb in &f.neighbours {
-                let from = to_task(fs[nb].sample);
-                for (q, _) in &first[nb] {
-                    if let Some(qc) =
-                        continue_solution(chain, k, problem.task, problem.alpha, q, &from, &p, 50)?
-                        && !sols.iter().any(|(s, _)| same_q(chain, s, &qc))
-                    {
-                        let mut ws = freeswing_gravity::GravityWorkspace::new(chain);
-                        ws.update(chain, &qc)?;
-                        let stable = ws.stability(k)?.stability == Stability::Stable;
-                        sols.push((qc, stable));
-                        continued += 1;
-                    }
-                }
+        let at_second = match solver.planar() {
+            Some(pa) => {
+                let c = pa.count([s2[0], s2[1]])?;
+                (c.all, c.stable)
             }
-            let s2 = to_task(seconds[i]);
-            let mut at2 = solve_at(&s2, opts.seed.wrapping_add(7919 + i as u64))?;
-            for (q, _) in &sols {
-                if let Some(qc) =
-                    continue_solution(chain, k, problem.task, problem.alpha, q, &p, &s2, 50)?
-                    && !at2.iter().any(|(s, _)| same_q(chain, s, &qc))
-                {
-                    let mut ws = freeswing_gravity::GravityWorkspace::new(chain);
-                    ws.update(chain, &qc)?;
-                    at2.push((qc.clone(), ws.stability(k)?.stability == Stability::Stable));
+            None => {
+                for &nb in &f.neighbours {
+                    let from = slice.lifted(fs[nb].sample);
+                    let segment = Segment {
+                        from: &from,
+                        to: &p,
+                        steps: 50,
+                    };
+                    continued += continue_into(failure, &mut ws, &first[nb], &segment, &mut sols)?;
                 }
+                let mut at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+                let segment = Segment {
+                    from: &p,
+                    to: &s2,
+                    steps: 50,
+                };
+                continue_into(failure, &mut ws, &sols, &segment, &mut at2)?;
+                (at2.len(), at2.iter().filter(|s| s.1).count())
             }
-            ((at2.len(), at2.iter().filter(|s| s.1).count()), "numeric")
         };
+        let method = solver.method();
         let all = sols.len();
         let stable = sols.iter().filter(|s| s.1).count();
-        let sample3 = to_task(f.sample);
         regions.push(Region {
             label: String::new(),
             all,
             stable,
             area: f.area,
-            sample: [
-                sample3[0],
-                sample3[1],
-                sample3.get(2).copied().unwrap_or(0.0),
-            ],
+            sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
             sample_2d: f.sample,
-            certain: at_second.0 == all && (method == "polyroot" || at_sample.0 + continued == all),
+            certain: at_second.0 == all
+                && (method == Method::Polynomial || at_sample.0 + continued == all),
             stable_certain: at_second.1 == stable,
             evidence: Evidence {
                 method,
                 at_sample,
                 at_second_sample: at_second,
                 continued,
-                starts: if method == "numeric" { opts.starts } else { 0 },
+                starts: if method == Method::Numeric {
+                    opts.starts
+                } else {
+                    0
+                },
             },
             neighbours: f.neighbours.clone(),
             boundary: f.boundary.clone(),
         });
     }
-    if opts.merge_equal {
-        regions = merge(regions);
-    }
-    // Reading order: rows of a twentieth of the reach, top first, then left to right.
+    Ok(regions)
+}
+
+/// The regions relabelled in reading order (rows of a twentieth of the reach, top first, then
+/// left to right), neighbour indices following, and the pairs of equal neighbours.
+fn in_reading_order(regions: Vec<Region>, reach: f64) -> Regions {
     let row = reach / 20.0;
     let mut order: Vec<usize> = (0..regions.len()).collect();
     order.sort_by(|&a, &b| {
@@ -374,10 +394,55 @@ pub fn classify(
             }
         }
     }
-    Ok(Regions {
+    Regions {
         regions: sorted,
         equal_neighbours: equal,
-    })
+    }
+}
+
+/// Classifies the regions of `trace`, which must have been made for `failure` (a free-swinging
+/// one: region counts are counts of rests at `tau_K = 0`).
+pub fn classify(
+    failure: &Failure<'_>,
+    trace: &Trace,
+    opts: &RegionOptions,
+) -> Result<Regions, RegionsError> {
+    if trace.failed_joint != failure.joint() || trace.torque_bound != failure.torque_bound() {
+        return Err(RegionsError::TraceMismatch {
+            traced: trace.failed_joint.number(),
+            traced_bound: trace.torque_bound,
+            joint: failure.joint().number(),
+            bound: failure.torque_bound(),
+        });
+    }
+    if failure.is_partial() {
+        return Err(RegionsError::PartialFailure {
+            joint: failure.joint().number(),
+            bound: failure.torque_bound(),
+        });
+    }
+    let slice = Slice {
+        plane: Plane::check_for(failure, trace.plane)?,
+        task: failure.task(),
+    };
+    let reach = failure.chain().reach().unwrap_or(1.0);
+    let polylines = project(trace, &opts.kinds, &slice);
+    let fs = faces_without_slivers(&polylines, 2e-4 * reach)?;
+    let solver = PointSolver::new(
+        failure,
+        MethodChoice::Automatic,
+        SolveOptions {
+            starts: opts.starts,
+            seed: opts.seed,
+            ..SolveOptions::default()
+        },
+    );
+    let first = count_at_samples(&solver, &fs, &slice, opts.seed)?;
+    let mut regions = confirm(&solver, &fs, &first, &slice, opts)?;
+    if opts.merge_equal {
+        regions = merge(regions);
+    }
+    Ok(in_reading_order(regions, reach))
 }
 
 /// Merges neighbouring regions with equal counts (union-find); the merged region keeps the
@@ -414,7 +479,7 @@ fn merge(regions: Vec<Region>) -> Vec<Region> {
         let r = find(&mut parent, i);
         groups.entry(r).or_default().push(i);
     }
-    let root_index: std::collections::HashMap<usize, usize> =
+    let root_index: HashMap<usize, usize> =
         groups.keys().enumerate().map(|(k, r)| (*r, k)).collect();
     groups
         .values()

@@ -2,26 +2,36 @@
 //!
 //! The post-failure workspace as regions of constant solution count: solution-count maps on grids
 //! of cell centres by the polynomial method (the paper's Figures 2 and 3), computed in parallel
-//! and deterministically. The arrangement of traced boundaries and its labelled faces (Figure 9)
-//! join here with the tracer.
+//! and deterministically; the arrangement of traced boundaries and its labelled faces (Figure 9);
+//! and [`PointSolver`], the one policy that picks the method for a point (the polynomial where it
+//! applies, the numeric solver otherwise), shared by the classifier, the command line and
+//! embedders.
 //!
 //! ```
+//! use freeswing_model::{Failure, embedded};
+//! use freeswing_polyroot::PlanarFailure;
 //! use freeswing_regions::{Grid, solution_map};
-//! let arm = freeswing_model::embedded::load("paper-planar").unwrap();
-//! let planar = freeswing_polyroot::PlanarArm::from_chain(&arm).unwrap();
-//! let grid = Grid::around_reach(20, arm.reach().unwrap()).unwrap();
-//! let map = solution_map(&planar, arm.joint_number(2).unwrap(), grid, &|_| {}).unwrap();
+//! let arm = embedded::load("paper-planar")?;
+//! let failure = Failure::from_number(&arm, 2)?;
+//! let planar = PlanarFailure::new(&failure)?;
+//! let grid = Grid::around_reach(20, arm.reach().unwrap_or(1.0))?;
+//! let map = solution_map(&planar, grid, &|_| {})?;
 //! assert_eq!(map.stable.len(), 20);
 //! // Figure 3: stable counts 0, 2 and 4 only.
 //! let h = map.stable_histogram();
 //! assert!(h.iter().enumerate().all(|(c, &n)| n == 0 || c == 0 || c == 2 || c == 4));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 pub mod arrangement;
 mod classify;
+mod error;
 mod grid;
 mod map;
+mod solver;
 
 pub use classify::{Evidence, Region, RegionOptions, Regions, classify};
+pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
 pub use map::{SolutionMap, solution_map};
+pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Rest};

@@ -3,7 +3,7 @@
 
 use crate::grid::Grid;
 use freeswing_model::JointIndex;
-use freeswing_polyroot::{PlanarArm, PlanarError};
+use freeswing_polyroot::{PlanarError, PlanarFailure};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -48,17 +48,14 @@ fn histogram(rows: &[Vec<u8>]) -> Vec<usize> {
 /// One row of a map: stable counts, all counts, columns with infinitely many solutions.
 type Row = (Vec<u8>, Vec<u8>, Vec<usize>);
 
-/// The solution-count map of `arm` with joint `k` failed over `grid`, rows in parallel (rayon).
-/// Deterministic: each cell is computed on its own. `progress` is called with the number of rows
-/// done so far, from the worker threads.
+/// The solution-count map of a failure of a planar arm over `grid`, by the polynomial method, rows
+/// in parallel (rayon). Deterministic: each cell is computed on its own. `progress` is called
+/// with the number of rows done so far, from the worker threads.
 pub fn solution_map(
-    arm: &PlanarArm,
-    k: JointIndex,
+    arm: &PlanarFailure<'_>,
     grid: Grid,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SolutionMap, PlanarError> {
-    // Validate the joint and the arm once (spring on the failed joint, joint number).
-    arm.count(k, [grid.x(0), grid.y(0)])?;
     let done = AtomicUsize::new(0);
     let rows: Vec<Result<Row, PlanarError>> = (0..grid.n())
         .into_par_iter()
@@ -68,7 +65,7 @@ pub fn solution_map(
             let mut all = Vec::with_capacity(grid.n());
             let mut inf = Vec::new();
             for i in 0..grid.n() {
-                let c = arm.count(k, [grid.x(i), y])?;
+                let c = arm.count([grid.x(i), y])?;
                 if c.infinite {
                     inf.push(i);
                 }
@@ -81,7 +78,7 @@ pub fn solution_map(
         .collect();
     let mut map = SolutionMap {
         grid,
-        failed_joint: k,
+        failed_joint: arm.failure().joint(),
         stable: Vec::with_capacity(grid.n()),
         all: Vec::with_capacity(grid.n()),
         infinite: Vec::new(),

@@ -2,26 +2,19 @@
 //! grid maps for planar arms (Figures 2 and 3).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use freeswing_model::{Vec3, embedded};
-use freeswing_polyroot::PlanarArm;
+use freeswing_model::{Failure, Vec3, embedded};
+use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::arrangement::inside;
-use freeswing_regions::{Grid, RegionOptions, classify, solution_map};
-use freeswing_trace::{Plane, Problem, TraceOptions, trace};
+use freeswing_regions::{Grid, Method, RegionOptions, classify, solution_map};
+use freeswing_trace::{Plane, TraceOptions, trace};
 
 #[test]
 fn figure_9_sixteen_regions_with_the_papers_counts() {
     let arm = embedded::load("paper-spatial").unwrap();
-    let problem = Problem {
-        failed: arm.joint_number(1).unwrap(),
-        alpha: 0.0,
-        task: arm.task_rows(),
-        plane: Some(Plane {
-            normal: Vec3::z(),
-            offset: 1.0,
-        }),
-    };
-    let t = trace(&arm, &problem, &TraceOptions::default()).unwrap();
-    let r = classify(&arm, &problem, &t, &RegionOptions::default()).unwrap();
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
     assert_eq!(
         r.regions.len(),
         16,
@@ -45,8 +38,7 @@ fn figure_9_sixteen_regions_with_the_papers_counts() {
     }
     // Merging them leaves fourteen.
     let merged = classify(
-        &arm,
-        &problem,
+        &failure,
         &t,
         &RegionOptions {
             merge_equal: true,
@@ -67,23 +59,18 @@ fn figure_9_sixteen_regions_with_the_papers_counts() {
 #[test]
 fn planar_regions_agree_with_the_grid_maps() {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
     for k in [1, 2] {
-        let problem = Problem {
-            failed: arm.joint_number(k).unwrap(),
-            alpha: 0.0,
-            task: arm.task_rows(),
-            plane: None,
-        };
-        let t = trace(&arm, &problem, &TraceOptions::default()).unwrap();
-        let r = classify(&arm, &problem, &t, &RegionOptions::default()).unwrap();
+        let failure = Failure::from_number(&arm, k).unwrap();
+        let planar = PlanarFailure::new(&failure).unwrap();
+        let t = trace(&failure, None, &TraceOptions::default()).unwrap();
+        let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
         assert!(
             r.regions
                 .iter()
-                .all(|g| g.certain && g.evidence.method == "polyroot")
+                .all(|g| g.certain && g.evidence.method == Method::Polynomial)
         );
         let grid = Grid::around_reach(80, arm.reach().unwrap()).unwrap();
-        let map = solution_map(&planar, problem.failed, grid, &|_| {}).unwrap();
+        let map = solution_map(&planar, grid, &|_| {}).unwrap();
         let mut checked = 0;
         for j in 0..grid.n() {
             for i in 0..grid.n() {
@@ -115,4 +102,42 @@ fn planar_regions_agree_with_the_grid_maps() {
         }
         assert!(checked > 1000, "{checked}");
     }
+}
+
+#[test]
+fn a_trace_of_another_failure_is_refused() {
+    let arm = embedded::load("paper-planar").unwrap();
+    let one = Failure::from_number(&arm, 1).unwrap();
+    let two = Failure::from_number(&arm, 2).unwrap();
+    let t = trace(
+        &one,
+        None,
+        &TraceOptions {
+            starts: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        classify(&two, &t, &RegionOptions::default()),
+        Err(freeswing_regions::RegionsError::TraceMismatch {
+            traced: 1,
+            joint: 2,
+            ..
+        })
+    ));
+    let partial = one.with_torque_bound(1.0).unwrap();
+    let tp = trace(
+        &partial,
+        None,
+        &TraceOptions {
+            starts: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        classify(&partial, &tp, &RegionOptions::default()),
+        Err(freeswing_regions::RegionsError::PartialFailure { joint: 1, .. })
+    ));
 }

@@ -2,24 +2,19 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use freeswing_model::{Vec3, embedded};
-use freeswing_trace::{Plane, Problem, TraceOptions, trace};
+use freeswing_model::{Failure, Vec3, embedded};
+use freeswing_trace::{Plane, TraceOptions, trace};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("trace");
     group.sample_size(20);
     let planar = embedded::load("paper-planar").unwrap();
-    let p6 = Problem {
-        failed: planar.joint_number(2).unwrap(),
-        alpha: 0.0,
-        task: planar.task_rows(),
-        plane: None,
-    };
+    let p6 = Failure::from_number(&planar, 2).unwrap();
     group.bench_function("figure_6_all_curves", |b| {
         b.iter(|| {
             black_box(
-                trace(&planar, &p6, &TraceOptions::default())
+                trace(&p6, None, &TraceOptions::default())
                     .unwrap()
                     .curves
                     .len(),
@@ -27,19 +22,12 @@ fn bench(c: &mut Criterion) {
         })
     });
     let spatial = embedded::load("paper-spatial").unwrap();
-    let p9 = Problem {
-        failed: spatial.joint_number(1).unwrap(),
-        alpha: 0.0,
-        task: spatial.task_rows(),
-        plane: Some(Plane {
-            normal: Vec3::z(),
-            offset: 1.0,
-        }),
-    };
+    let p9 = Failure::from_number(&spatial, 1).unwrap();
+    let z1 = Some(Plane::new(Vec3::z(), 1.0).unwrap());
     group.bench_function("figure_9_all_curves", |b| {
         b.iter(|| {
             black_box(
-                trace(&spatial, &p9, &TraceOptions::default())
+                trace(&p9, z1, &TraceOptions::default())
                     .unwrap()
                     .curves
                     .len(),

@@ -1,33 +1,40 @@
 //! # freeswing-trace
 //!
 //! The post-failure workspace boundary of any serial arm, planar or spatial, by predictor-
-//! corrector continuation of the curves where `tau_k = alpha` and the boundary specifier vanishes
-//! (English & Maciejewski, Sections 3, 4.A.2 and 4.B), and of the curves where a zero-torque
-//! configuration changes stability.
+//! corrector continuation of the curves where `tau_k` sits at its level and the boundary
+//! specifier vanishes (English & Maciejewski, Sections 3, 4.A.2 and 4.B), and of the curves where
+//! a rest configuration changes stability; and the general numeric solver of rest configurations
+//! at a point, with continuation of a solution along a path.
+//!
+//! Every entry point takes a [`freeswing_model::Failure`]; spatial arms are traced in a slice
+//! [`Plane`] (eq. 48).
 //!
 //! ```
-//! use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
-//! let arm = freeswing_model::embedded::load("paper-planar").unwrap();
-//! let problem = Problem {
-//!     failed: arm.joint_number(2).unwrap(),
-//!     alpha: 0.0,
-//!     task: arm.task_rows(),
-//!     plane: None,
-//! };
-//! let opts = TraceOptions { starts: 8, kinds: vec![CurveKind::Fold], ..Default::default() };
-//! let t = trace(&arm, &problem, &opts).unwrap();
+//! use freeswing_model::{Failure, embedded};
+//! use freeswing_trace::{CurveKind, Plane, TraceOptions, trace};
+//! let arm = embedded::load("paper-spatial")?;
+//! let failure = Failure::from_number(&arm, 1)?;
+//! let opts = TraceOptions { starts: 16, kinds: vec![CurveKind::Fold], ..Default::default() };
+//! let t = trace(&failure, Some("z=1".parse::<Plane>()?), &opts)?;
 //! assert!(!t.curves.is_empty());
-//! assert!(t.curves.iter().all(|c| c.closed()));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod error;
+mod plane;
 mod rng;
 mod solve;
+mod starts;
 mod system;
 mod tracer;
 
-pub use rng::Rng;
+/// The linear-algebra crate of the model, re-exported so that callers use the matching version.
+pub use freeswing_model::nalgebra;
+
+pub use error::TraceError;
+pub use plane::Plane;
 pub use solve::{
-    NumericSolution, NumericSolve, SolveOptions, continue_solution, solve_zero_torque,
+    NumericSolution, NumericSolve, Segment, SolveOptions, continue_solution, solve_zero_torque,
 };
-pub use system::{CurveKind, Plane, Problem};
-pub use tracer::{Curve, CurveStatus, Trace, TraceError, TraceOptions, TracePoint, trace};
+pub use system::CurveKind;
+pub use tracer::{Curve, CurveStatus, Trace, TraceOptions, TracePoint, trace};

@@ -4,12 +4,14 @@
 //! onto the curve (the paper's feedback correction), step control by the corrector's behaviour and
 //! a bound on the chord in tip space, closure detection, and a status for every curve.
 
+use crate::error::TraceError;
+use crate::plane::Plane;
 use crate::rng::Rng;
-use crate::system::{CurveKind, Problem, System, null_vector};
+use crate::starts::random_configuration;
+use crate::system::{CurveKind, System, null_vector};
 use freeswing_gravity::Stability;
-use freeswing_model::{Chain, JointKind, ModelError, wrap_angle};
+use freeswing_model::{Failure, JointIndex, Level};
 use nalgebra::{DMatrix, DVector};
-use std::f64::consts::PI;
 
 /// How a traced curve ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -52,6 +54,10 @@ pub struct TracePoint {
 pub struct Curve {
     /// Fold or stability change.
     pub kind: CurveKind,
+    /// The torque level its rests sit at ([`Level::Free`] for a free-swinging joint).
+    pub level: Level,
+    /// `tau_K` at that level (0, `+T` or `-T`).
+    pub torque: f64,
     /// How it ended.
     pub status: CurveStatus,
     /// How many random starts converged onto it.
@@ -97,30 +103,22 @@ impl Default for TraceOptions {
     }
 }
 
-/// A whole trace: every curve found, with how many starts were tried and converged.
+/// A whole trace: every curve found, with how many starts were tried and converged, and what it
+/// was traced for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
+    /// The failed joint.
+    pub failed_joint: JointIndex,
+    /// The failure's torque bound.
+    pub torque_bound: f64,
+    /// The slice plane (spatial arms).
+    pub plane: Option<Plane>,
     /// The curves.
     pub curves: Vec<Curve>,
     /// Starts tried.
     pub starts_tried: usize,
     /// Starts whose corrector converged onto a curve.
     pub starts_converged: usize,
-}
-
-/// Why a trace could not run.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum TraceError {
-    /// A model error.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// The boundary specifier could not be evaluated (for example its SVD did not converge).
-    #[error(transparent)]
-    Boundary(#[from] freeswing_gravity::BoundaryError),
-    /// The problem is ill-posed.
-    #[error("{0}")]
-    Problem(String),
 }
 
 /// Converged when every equation is within `CONVERGED` of its level set, measured as
@@ -182,53 +180,27 @@ fn correct(
     Ok(None)
 }
 
-fn q_distance(sys: &System<'_>, a: &[f64], b: &[f64]) -> f64 {
-    let kinds = sys.chain().joints();
-    a.iter()
-        .zip(b)
-        .zip(kinds)
-        .map(|((x, y), j)| {
-            if j.is_periodic() {
-                wrap_angle(x - y).powi(2)
-            } else {
-                (x - y).powi(2)
-            }
-        })
-        .sum::<f64>()
-        .sqrt()
-}
-
 fn unit_tangent(df: &DMatrix<f64>) -> Option<DVector<f64>> {
     let t = null_vector(df);
     let n = t.norm();
     (n > 0.0 && n.is_finite()).then(|| t / n)
 }
 
-fn within_limits(chain: &Chain, q: &[f64]) -> bool {
-    chain
-        .joints()
-        .iter()
-        .zip(q)
-        .all(|(j, v)| j.limits().is_none_or(|l| l.contains(*v)))
-}
-
 fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceError> {
-    let n = sys.dof();
-    let q: Vec<f64> = x.rows(0, n).iter().copied().collect();
-    sys.ws.update(sys.chain(), &q)?;
-    let tip = *sys.ws.kinematics().tip();
-    let stable = sys.ws.stability(sys.problem.failed)?.stability == Stability::Stable;
-    let joints = sys.chain().joints();
-    let q = q
-        .iter()
-        .zip(joints)
-        .map(|(v, j)| if j.is_periodic() { wrap_angle(*v) } else { *v })
-        .collect();
+    sys.set(x)?;
+    let tip = *sys.ws.gravity().kinematics().tip();
+    let stable = sys.ws.stability().stability == Stability::Stable;
     Ok(TracePoint {
-        q,
+        q: sys.chain().wrap_configuration(sys.ws.q()),
         tip: [tip.x, tip.y, tip.z],
         stable,
     })
+}
+
+/// The tip at the joint values of `x`.
+fn tip_at(sys: &mut System<'_>, x: &DVector<f64>) -> Result<freeswing_model::Vec3, TraceError> {
+    sys.set(x)?;
+    Ok(*sys.ws.gravity().kinematics().tip())
 }
 
 /// Follows the curve from `x0` along `t0`; returns the points after `x0` and how it ended.
@@ -247,10 +219,7 @@ fn follow(
     let mut h = opts.max_step / 4.0;
     let h_min = 1e-9;
     let mut out = Vec::new();
-    let mut tip = {
-        sys.ws.update(chain, &start_q)?;
-        *sys.ws.kinematics().tip()
-    };
+    let mut tip = tip_at(sys, x0)?;
     let mut travelled = 0.0;
     let mut jumped = false;
     for _ in 0..opts.max_steps {
@@ -275,9 +244,7 @@ fn follow(
         let c = correct(sys, &pred, max_iter + 2, h.max(opts.max_step / 4.0))?;
         let accepted = match c {
             Some(c) if c.iterations <= max_iter => {
-                let qn: Vec<f64> = c.x.rows(0, n).iter().copied().collect();
-                sys.ws.update(chain, &qn)?;
-                let tip_new = *sys.ws.kinematics().tip();
+                let tip_new = tip_at(sys, &c.x)?;
                 let chord = (tip_new - tip).norm();
                 match unit_tangent(&c.df) {
                     Some(mut tn)
@@ -311,12 +278,12 @@ fn follow(
         };
         jumped = false;
         let qn: Vec<f64> = xn.rows(0, n).iter().copied().collect();
-        if !within_limits(chain, &qn) {
+        if !chain.within_limits(&qn) {
             return Ok((out, CurveStatus::JointLimit));
         }
         travelled += h;
         // Closed: back within one step of the start after having gone somewhere.
-        let back = q_distance(sys, &qn, &start_q);
+        let back = chain.configuration_distance(&qn, &start_q);
         x = xn;
         t = tn;
         tip = tip_new;
@@ -333,16 +300,7 @@ fn follow(
 
 fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
     let n = sys.dof();
-    let q: Vec<f64> = sys
-        .chain()
-        .joints()
-        .iter()
-        .map(|j| match (j.kind(), j.limits()) {
-            (_, Some(l)) => rng.uniform(l.lower, l.upper),
-            (JointKind::Revolute, None) => rng.uniform(-PI, PI),
-            (JointKind::Prismatic, None) => rng.uniform(-1.0, 1.0),
-        })
-        .collect();
+    let q = random_configuration(sys.chain(), rng);
     let mut x = DVector::zeros(sys.dim());
     for i in 0..n {
         x[i] = q[i];
@@ -356,95 +314,113 @@ fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, Tra
     Ok(x)
 }
 
-/// Traces the boundary curves of `problem` on `chain`.
-pub fn trace(chain: &Chain, problem: &Problem, opts: &TraceOptions) -> Result<Trace, TraceError> {
+/// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
+/// planar one): for each of the failure's levels ([`Failure::levels`]) and each kind in
+/// `opts.kinds`, every curve that the seeded starts find.
+///
+/// ```
+/// use freeswing_model::{Failure, embedded};
+/// use freeswing_trace::{CurveKind, TraceOptions, trace};
+/// let arm = embedded::load("paper-planar")?;
+/// let failure = Failure::from_number(&arm, 2)?;
+/// let opts = TraceOptions { starts: 8, kinds: vec![CurveKind::Fold], ..Default::default() };
+/// let t = trace(&failure, None, &opts)?;
+/// assert!(!t.curves.is_empty());
+/// assert!(t.curves.iter().all(|c| c.closed()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn trace(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    opts: &TraceOptions,
+) -> Result<Trace, TraceError> {
+    let chain = failure.chain();
     let n = chain.dof();
-    let m = problem.task.count();
-    let slice = usize::from(problem.plane.is_some());
-    if n < m + slice {
-        return Err(TraceError::Problem(format!(
-            "{n} joints cannot trace a curve in a {m}-dimensional task space{}",
-            if slice > 0 { " with a slice plane" } else { "" }
-        )));
-    }
-    if problem.failed.get() >= n {
-        return Err(ModelError::JointOutOfRange {
-            number: problem.failed.number(),
+    let m = failure.task().count();
+    let plane = Plane::check_for(failure, plane)?;
+    let sliced = plane.is_some();
+    if n < m + usize::from(sliced) {
+        return Err(TraceError::TooFewJoints {
             dof: n,
-        }
-        .into());
-    }
-    if m == 3 && problem.plane.is_none() {
-        return Err(TraceError::Problem(
-            "a spatial arm's boundary is a surface: give a slice plane (eq. 48)".into(),
-        ));
+            task_dim: m,
+            sliced,
+        });
     }
     let reach = chain.reach().unwrap_or(1.0).max(1e-9);
-    let mut rng = Rng::new(opts.seed);
     let mut curves: Vec<Curve> = Vec::new();
     let mut tried = 0;
     let mut converged = 0;
-    for &kind in &opts.kinds {
-        let mut sys = System::new(chain, problem.clone(), kind);
-        for _ in 0..opts.starts {
-            tried += 1;
-            let x0 = random_start(&mut sys, &mut rng)?;
-            let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
-                continue;
-            };
-            converged += 1;
-            let q0: Vec<f64> = c.x.rows(0, n).iter().copied().collect();
-            if !within_limits(chain, &q0) {
-                continue;
-            }
-            // Already on a traced curve?
-            let near = curves.iter().position(|cv| {
-                cv.kind == kind
-                    && cv
-                        .points
-                        .iter()
-                        .any(|p| q_distance(&sys, &p.q, &q0) < 2.0 * opts.max_step)
-            });
-            if let Some(i) = near {
-                curves[i].starts += 1;
-                continue;
-            }
-            let Some(t0) = unit_tangent(&c.df) else {
-                continue;
-            };
-            let (fwd, status) = follow(&mut sys, &c.x, &t0, opts, reach)?;
-            let (mut xs, status) = if status == CurveStatus::Closed {
-                let mut xs = vec![c.x.clone()];
-                xs.extend(fwd);
-                (xs, status)
-            } else {
-                let (back, status_back) = follow(&mut sys, &c.x, &(-&t0), opts, reach)?;
-                let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
-                xs.push(c.x.clone());
-                xs.extend(fwd);
-                // The worse of the two ends describes the curve.
-                let s = match (status, status_back) {
-                    (CurveStatus::Lost, _) | (_, CurveStatus::Lost) => CurveStatus::Lost,
-                    (CurveStatus::BudgetSpent, _) | (_, CurveStatus::BudgetSpent) => {
-                        CurveStatus::BudgetSpent
-                    }
-                    _ => CurveStatus::JointLimit,
+    for &level in failure.levels() {
+        // Each level draws the same starts, so that a level's curves do not depend on the others.
+        let mut rng = Rng::new(opts.seed);
+        for &kind in &opts.kinds {
+            let mut sys = System::new(failure, level, plane, kind);
+            for _ in 0..opts.starts {
+                tried += 1;
+                let x0 = random_start(&mut sys, &mut rng)?;
+                let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
+                    continue;
                 };
-                (xs, s)
-            };
-            let points = xs
-                .drain(..)
-                .map(|x| point(&mut sys, &x))
-                .collect::<Result<Vec<_>, _>>()?;
-            curves.push(Curve {
-                kind,
-                status,
-                starts: 1,
-                points,
-            });
+                converged += 1;
+                let q0: Vec<f64> = c.x.rows(0, n).iter().copied().collect();
+                if !chain.within_limits(&q0) {
+                    continue;
+                }
+                // Already on a traced curve?
+                let near = curves.iter().position(|cv| {
+                    cv.kind == kind
+                        && cv.level == level
+                        && cv
+                            .points
+                            .iter()
+                            .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
+                });
+                if let Some(i) = near {
+                    curves[i].starts += 1;
+                    continue;
+                }
+                let Some(t0) = unit_tangent(&c.df) else {
+                    continue;
+                };
+                let (fwd, status) = follow(&mut sys, &c.x, &t0, opts, reach)?;
+                let (mut xs, status) = if status == CurveStatus::Closed {
+                    let mut xs = vec![c.x.clone()];
+                    xs.extend(fwd);
+                    (xs, status)
+                } else {
+                    let (back, status_back) = follow(&mut sys, &c.x, &(-&t0), opts, reach)?;
+                    let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
+                    xs.push(c.x.clone());
+                    xs.extend(fwd);
+                    // The worse of the two ends describes the curve.
+                    let s = match (status, status_back) {
+                        (CurveStatus::Lost, _) | (_, CurveStatus::Lost) => CurveStatus::Lost,
+                        (CurveStatus::BudgetSpent, _) | (_, CurveStatus::BudgetSpent) => {
+                            CurveStatus::BudgetSpent
+                        }
+                        _ => CurveStatus::JointLimit,
+                    };
+                    (xs, s)
+                };
+                let points = xs
+                    .drain(..)
+                    .map(|x| point(&mut sys, &x))
+                    .collect::<Result<Vec<_>, _>>()?;
+                curves.push(Curve {
+                    kind,
+                    level,
+                    torque: failure.torque_at(level),
+                    status,
+                    starts: 1,
+                    points,
+                });
+            }
         }
     }
     Ok(Trace {
+        failed_joint: failure.joint(),
+        torque_bound: failure.torque_bound(),
+        plane,
         curves,
         starts_tried: tried,
         starts_converged: converged,

@@ -1,20 +1,14 @@
-//! The traces of the paper's figures: Figures 5 and 6 against the polynomial method's maps,
-//! Figures 7, 8 and 9 traced, a redundant URDF arm (the Panda) in a plane through its base.
+//! The traces of the paper's figures: Figures 7, 8 and 9 traced, a redundant URDF arm (the Panda)
+//! in a plane through its base. (Figures 5 and 6 against the polynomial method's maps are in the
+//! regions crate's tests, where the maps are.)
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use freeswing_gravity::{BoundaryWorkspace, GravityWorkspace};
-use freeswing_model::{Chain, JacobianRows, UrdfOptions, Vec3, embedded, load_urdf_file};
-use freeswing_polyroot::PlanarArm;
-use freeswing_regions::{Grid, solution_map};
-use freeswing_trace::{CurveKind, CurveStatus, Plane, Problem, Trace, TraceOptions, trace};
+use freeswing_gravity::FailureWorkspace;
+use freeswing_model::{Chain, Failure, UrdfOptions, Vec3, embedded, load_urdf_file};
+use freeswing_trace::{CurveKind, CurveStatus, Plane, Trace, TraceOptions, trace};
 
-fn problem(arm: &Chain, k: usize, plane: Option<Plane>) -> Problem {
-    Problem {
-        failed: arm.joint_number(k).unwrap(),
-        alpha: 0.0,
-        task: arm.task_rows(),
-        plane,
-    }
+fn traced(arm: &Chain, k: usize, plane: Option<Plane>, opts: &TraceOptions) -> Trace {
+    trace(&Failure::from_number(arm, k).unwrap(), plane, opts).unwrap()
 }
 
 fn stable_tips(t: &Trace) -> Vec<[f64; 2]> {
@@ -26,92 +20,10 @@ fn stable_tips(t: &Trace) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// Figures 5 and 6: every stable traced point lies on a border between different stable counts
-/// of the polynomial map, and every border cell of the 160 x 160 map lies within two cells of a
-/// stable traced point.
-fn check_against_map(k: usize) {
-    let arm = embedded::load("paper-planar").unwrap();
-    let t = trace(&arm, &problem(&arm, k, None), &TraceOptions::default()).unwrap();
-    assert!(
-        t.curves.iter().all(|c| c.closed()),
-        "{:?}",
-        t.curves.iter().map(|c| c.status).collect::<Vec<_>>()
-    );
-    // The paper's planar arm has no stability changes.
-    assert!(t.curves.iter().all(|c| c.kind == CurveKind::Fold));
-    let planar = PlanarArm::from_chain(&arm).unwrap();
-    let kk = arm.joint_number(k).unwrap();
-    let tips = stable_tips(&t);
-    assert!(tips.len() > 200);
-    // Near the cusps the region of four is a sliver, so look at several radii.
-    for p in tips.iter().step_by(3) {
-        let on_border = [1e-6, 1e-5, 1e-4, 1e-3].iter().any(|eps| {
-            let mut seen = Vec::new();
-            for i in 0..8 {
-                let a = i as f64 * std::f64::consts::FRAC_PI_4;
-                let c = planar
-                    .count(kk, [p[0] + eps * a.cos(), p[1] + eps * a.sin()])
-                    .unwrap()
-                    .stable;
-                if !seen.contains(&c) {
-                    seen.push(c);
-                }
-            }
-            seen.len() >= 2
-        });
-        assert!(
-            on_border,
-            "joint {k}: traced point {p:?} is not on a border"
-        );
-    }
-    let grid = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
-    let map = solution_map(&planar, kk, grid, &|_| {}).unwrap();
-    let n = grid.n();
-    let mut border = 0;
-    for j in 0..n {
-        for i in 0..n {
-            let c = map.stable[j][i];
-            let differs = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
-                .iter()
-                .any(|(di, dj)| {
-                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
-                    ii >= 0
-                        && jj >= 0
-                        && (ii as usize) < n
-                        && (jj as usize) < n
-                        && map.stable[jj as usize][ii as usize] != c
-                });
-            if differs {
-                border += 1;
-                let (x, y) = (grid.x(i), grid.y(j));
-                let d = tips
-                    .iter()
-                    .map(|p| (p[0] - x).hypot(p[1] - y))
-                    .fold(f64::INFINITY, f64::min);
-                assert!(
-                    d <= 2.0 * grid.dx(),
-                    "joint {k}: border cell ({x}, {y}) is {d} from the trace"
-                );
-            }
-        }
-    }
-    assert!(border > 100);
-}
-
-#[test]
-fn figure_5_joint_1_agrees_with_figure_2() {
-    check_against_map(1);
-}
-
-#[test]
-fn figure_6_joint_2_agrees_with_figure_3() {
-    check_against_map(2);
-}
-
 #[test]
 fn figure_7_offset_centres_of_mass_traced() {
     let arm = embedded::load("paper-planar-offset").unwrap();
-    let t = trace(&arm, &problem(&arm, 1, None), &TraceOptions::default()).unwrap();
+    let t = traced(&arm, 1, None, &TraceOptions::default());
     assert!(
         t.curves
             .iter()
@@ -126,7 +38,7 @@ fn figure_7_offset_centres_of_mass_traced() {
 #[test]
 fn figure_8_spring_on_joint_2_has_a_central_void() {
     let arm = embedded::load("paper-planar-spring").unwrap();
-    let t = trace(&arm, &problem(&arm, 2, None), &TraceOptions::default()).unwrap();
+    let t = traced(&arm, 2, None, &TraceOptions::default());
     assert!(t.curves.iter().all(|c| c.closed()));
     // Two fold curves carry stable configurations: the outer boundary and the tear-drop void
     // around the base; the void's stable curve winds around a point near the base.
@@ -167,16 +79,8 @@ fn figure_8_spring_on_joint_2_has_a_central_void() {
 #[test]
 fn figure_9_spatial_arm_in_the_plane_z_1() {
     let arm = embedded::load("paper-spatial").unwrap();
-    let plane = Plane {
-        normal: Vec3::z(),
-        offset: 1.0,
-    };
-    let t = trace(
-        &arm,
-        &problem(&arm, 1, Some(plane)),
-        &TraceOptions::default(),
-    )
-    .unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = traced(&arm, 1, Some(plane), &TraceOptions::default());
     let folds = t
         .curves
         .iter()
@@ -212,32 +116,28 @@ fn panda_traced_in_a_plane_through_its_base() {
     )
     .unwrap()
     .chain;
-    let plane = Plane {
-        normal: Vec3::y(),
-        offset: 0.0,
-    };
+    let plane = Plane::new(Vec3::y(), 0.0).unwrap();
     let opts = TraceOptions {
         starts: 24,
         kinds: vec![CurveKind::Fold],
         max_steps: 4000,
         ..Default::default()
     };
-    let pr = problem(&arm, 2, Some(plane));
-    let t = trace(&arm, &pr, &opts).unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let t = trace(&failure, Some(plane), &opts).unwrap();
     assert!(
         !t.curves.is_empty(),
         "no curve found from {} converged starts",
         t.starts_converged
     );
-    let mut ws = GravityWorkspace::new(&arm);
-    let mut b = BoundaryWorkspace::new(7, JacobianRows::Position);
+    let mut ws = FailureWorkspace::new(&failure);
     let scale = arm.total_mass() * 9.81 * arm.reach().unwrap();
     for c in &t.curves {
         for p in c.points.iter().step_by(10) {
-            ws.update(&arm, &p.q).unwrap();
-            assert!(ws.tau(pr.failed).unwrap().abs() < 1e-9 * scale);
+            ws.update(&p.q).unwrap();
+            assert!(ws.tau().abs() < 1e-9 * scale);
             assert!(p.tip[1].abs() < 1e-9);
-            let sigma = b.evaluate(&ws, pr.failed).unwrap();
+            let sigma = ws.boundary_specifier().unwrap();
             assert!(sigma < 1e-8 * scale, "sigma_min {sigma}");
             assert!(
                 arm.joints()

@@ -3,16 +3,16 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_gravity::Stability;
-use freeswing_model::{JacobianRows, embedded};
-use freeswing_polyroot::{PlanarArm, SolutionSet};
-use freeswing_trace::{SolveOptions, solve_zero_torque};
+use freeswing_model::{Failure, embedded};
+use freeswing_polyroot::{PlanarFailure, SolutionSet};
+use freeswing_trace::{SolveOptions, TraceError, solve_zero_torque};
 
 #[test]
 fn numeric_solver_finds_every_polynomial_solution_on_the_paper_arm() {
     let arm = embedded::load("paper-planar").unwrap();
-    let planar = PlanarArm::from_chain(&arm).unwrap();
     for k in 1..=3 {
-        let k = arm.joint_number(k).unwrap();
+        let failure = Failure::from_number(&arm, k).unwrap();
+        let planar = PlanarFailure::new(&failure).unwrap();
         for p in [
             [0.41, -1.01],
             [1.2, -0.8],
@@ -20,17 +20,10 @@ fn numeric_solver_finds_every_polynomial_solution_on_the_paper_arm() {
             [0.3, 0.4],
             [2.0, -1.5],
         ] {
-            let SolutionSet::Finite(exact) = planar.solve(k, p).unwrap() else {
+            let SolutionSet::Finite(exact) = planar.solve(p).unwrap() else {
                 panic!()
             };
-            let num = solve_zero_torque(
-                &arm,
-                k,
-                &p,
-                JacobianRows::PlanarXY,
-                &SolveOptions::default(),
-            )
-            .unwrap();
+            let num = solve_zero_torque(&failure, &p, &SolveOptions::default()).unwrap();
             assert_eq!(num.solutions.len(), exact.len(), "k={k} p={p:?}");
             for e in &exact {
                 let hit = num.solutions.iter().find(|s| {
@@ -52,15 +45,8 @@ fn numeric_solver_finds_every_polynomial_solution_on_the_paper_arm() {
 #[test]
 fn figure_10_two_stable_configurations_at_the_letter_a() {
     let arm = embedded::load("paper-spatial").unwrap();
-    let k = arm.joint_number(1).unwrap();
-    let num = solve_zero_torque(
-        &arm,
-        k,
-        &[0.9, -2.6, 1.0],
-        JacobianRows::Position,
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let num = solve_zero_torque(&failure, &[0.9, -2.6, 1.0], &SolveOptions::default()).unwrap();
     assert_eq!(num.solutions.len(), 2, "{:?}", num.solutions);
     assert!(
         num.solutions
@@ -73,25 +59,16 @@ fn figure_10_two_stable_configurations_at_the_letter_a() {
 #[test]
 fn bad_points_are_errors() {
     let arm = embedded::load("paper-spatial").unwrap();
-    let k = arm.joint_number(1).unwrap();
-    assert!(
-        solve_zero_torque(
-            &arm,
-            k,
-            &[0.9, -2.6],
-            JacobianRows::Position,
-            &SolveOptions::default()
-        )
-        .is_err()
-    );
-    assert!(
-        solve_zero_torque(
-            &arm,
-            k,
-            &[0.9, f64::NAN, 1.0],
-            JacobianRows::Position,
-            &SolveOptions::default()
-        )
-        .is_err()
-    );
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    assert!(matches!(
+        solve_zero_torque(&failure, &[0.9, -2.6], &SolveOptions::default()),
+        Err(TraceError::PointDimension {
+            expected: 3,
+            got: 2
+        })
+    ));
+    assert!(matches!(
+        solve_zero_torque(&failure, &[0.9, f64::NAN, 1.0], &SolveOptions::default()),
+        Err(TraceError::NonFinitePoint { .. })
+    ));
 }

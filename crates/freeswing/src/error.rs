@@ -1,61 +1,54 @@
-//! Errors of the command-line tool and their exit codes.
+//! One error type for everything the toolkit can refuse, so that an embedder's `?` works across
+//! the layers.
 
-use freeswing_gravity::BoundaryError;
-use freeswing_model::{ArmFileError, ModelError, UrdfError};
+use crate::picture::PictureError;
+use freeswing_gravity::GravityError;
+use freeswing_model::{ArmFileError, LoadError, ModelError, UrdfError};
+use freeswing_polyroot::PlanarError;
+use freeswing_regions::{GridError, RegionsError};
+use freeswing_trace::TraceError;
 
-/// Exit code for bad input: a bad arm file, a bad argument value.
-pub(crate) const EXIT_BAD_INPUT: u8 = 2;
-/// Exit code for a failure that is not the input's fault (writing output).
-pub(crate) const EXIT_FAILURE: u8 = 1;
-
+/// Any error of the freeswing layers, with its type kept.
 #[derive(Debug, thiserror::Error)]
-pub(crate) enum CliError {
+#[non_exhaustive]
+pub enum Error {
+    /// A chain or an evaluation on it.
     #[error(transparent)]
-    ArmFile(#[from] ArmFileError),
-    #[error("{0}")]
     Model(#[from] ModelError),
+    /// Loading an arm.
     #[error(transparent)]
-    Urdf(#[from] UrdfError),
-    #[error("{0}")]
-    Usage(String),
-    #[error("{0}")]
-    Planar(#[from] freeswing_polyroot::PlanarError),
-    #[error("{0}")]
-    Grid(#[from] freeswing_regions::GridError),
-    #[error("{0}")]
-    Trace(#[from] freeswing_trace::TraceError),
-    #[error("cannot write {path}: {source}")]
-    WriteFile {
-        path: String,
-        source: std::io::Error,
-    },
-    #[error("no arm file or embedded arm called {name:?}; the embedded arms are {known}")]
-    UnknownArm { name: String, known: String },
-    #[error("{0}")]
-    Boundary(#[from] BoundaryError),
-    #[error("cannot write output: {0}")]
-    Output(#[from] std::io::Error),
+    Load(#[from] LoadError),
+    /// Gravity torques and the boundary specifier.
+    #[error(transparent)]
+    Gravity(#[from] GravityError),
+    /// The polynomial method.
+    #[error(transparent)]
+    Planar(#[from] PlanarError),
+    /// The tracer and the numeric solver.
+    #[error(transparent)]
+    Trace(#[from] TraceError),
+    /// Maps, regions and point solves.
+    #[error(transparent)]
+    Regions(#[from] RegionsError),
+    /// Writing a picture.
+    #[error(transparent)]
+    Picture(#[from] PictureError),
 }
 
-impl CliError {
-    /// Whether the error is only that the reader of stdout went away (`freeswing ... | head`):
-    /// then the tool stops quietly.
-    pub(crate) fn is_broken_pipe(&self) -> bool {
-        matches!(self, CliError::Output(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+impl From<ArmFileError> for Error {
+    fn from(e: ArmFileError) -> Self {
+        Error::Load(e.into())
     }
+}
 
-    pub(crate) fn exit_code(&self) -> u8 {
-        match self {
-            CliError::ArmFile(_)
-            | CliError::Model(_)
-            | CliError::Boundary(_)
-            | CliError::Urdf(_)
-            | CliError::Usage(_)
-            | CliError::Planar(_)
-            | CliError::Grid(_)
-            | CliError::Trace(_)
-            | CliError::UnknownArm { .. } => EXIT_BAD_INPUT,
-            CliError::Output(_) | CliError::WriteFile { .. } => EXIT_FAILURE,
-        }
+impl From<UrdfError> for Error {
+    fn from(e: UrdfError) -> Self {
+        Error::Load(e.into())
+    }
+}
+
+impl From<GridError> for Error {
+    fn from(e: GridError) -> Self {
+        Error::Regions(e.into())
     }
 }

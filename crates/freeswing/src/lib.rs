@@ -1,14 +1,28 @@
 //! # freeswing
 //!
-//! Workspaces of robot arms after a free-swinging joint failure (English & Maciejewski). This
-//! facade crate re-exports the layers so that one dependency gives the whole toolkit; the
-//! `freeswing` binary is the command-line tool built on it.
+//! Workspaces of robot arms after a free-swinging joint failure (English & Maciejewski, "Robotic
+//! Workspaces after a Free-Swinging Failure"): if one joint loses its actuator torque and swings
+//! freely under gravity, what can the arm still reach, and in which configurations?
+//!
+//! This facade is the library an embedder depends on: it re-exports the layers ([`model`],
+//! [`gravity`], [`polyroot`], [`trace`], [`regions`]), brings the everyday types to the top
+//! level, adds the few calls that combine layers ([`map`], [`regions_of`], [`solve_at`]), one
+//! [`Error`] for `?` across all of them, and [`picture`]s (SVG and PNG). The `freeswing`
+//! command-line tool is a thin layer over it (the `freeswing-cli` package).
 //!
 //! ```
-//! let arm = freeswing::model::embedded::load("paper-planar").unwrap();
-//! assert_eq!(arm.dof(), 3);
+//! use freeswing::{Failure, LoadOptions, MethodChoice, load, solve_at};
+//! let arm = load("paper-planar", &LoadOptions::default())?;
+//! let failure = Failure::from_number(&arm.chain, 2)?;
+//! let found = solve_at(&failure, &[0.41, -1.01], MethodChoice::Automatic, &Default::default())?;
+//! // design.md: two stable configurations at (0.41, -1.01), found by the paper's polynomial.
+//! assert_eq!(found.stable_count(), 2);
+//! assert_eq!(found.method.as_str(), "polyroot");
+//! # Ok::<(), freeswing::Error>(())
 //! ```
 
+mod analysis;
+mod error;
 pub mod picture;
 
 pub use freeswing_gravity as gravity;
@@ -16,3 +30,18 @@ pub use freeswing_model as model;
 pub use freeswing_polyroot as polyroot;
 pub use freeswing_regions as regions;
 pub use freeswing_trace as trace;
+
+/// The linear-algebra crate whose types the API returns, re-exported so that callers use the
+/// matching version.
+pub use freeswing_model::nalgebra;
+
+pub use analysis::{MapOptions, RegionsOptions, default_map_grid, map, regions_of, solve_at};
+pub use error::Error;
+pub use freeswing_gravity::{FailureWorkspace, GravityWorkspace, Stability};
+pub use freeswing_model::{
+    Chain, Failure, JacobianRows, JointIndex, Level, LoadOptions, LoadedArm, Vec3, load,
+};
+pub use freeswing_regions::{
+    Grid, Method, MethodChoice, PointSolutions, PointSolver, Regions, SolutionMap,
+};
+pub use freeswing_trace::{Plane, SolveOptions, Trace, TraceOptions};

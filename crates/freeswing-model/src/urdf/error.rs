@@ -3,13 +3,124 @@
 use crate::error::ModelError;
 use std::fmt;
 
+/// Something a user should know about how a URDF file became a chain; the chain is still built.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum UrdfWarning {
+    /// A mimic joint off the chain follows a joint on the chain; it is lumped at its zero-master
+    /// value, not coupled.
+    MimicOfChainJoint {
+        /// The mimic joint.
+        joint: String,
+        /// Its master on the chain.
+        master: String,
+    },
+    /// A branch joint value was moved into the joint's limits.
+    BranchValueClamped {
+        /// The branch joint.
+        joint: String,
+        /// The value asked for (given, mimic-derived or the default 0).
+        value: f64,
+        /// The joint's limits.
+        limits: (f64, f64),
+        /// The value used.
+        clamped: f64,
+    },
+    /// A branch joint that is not a one-degree-of-freedom joint was lumped at its zero pose.
+    BranchAtZeroPose {
+        /// The branch joint.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+    },
+    /// A link has no `<inertial>`: it is massless.
+    NoInertial {
+        /// The link.
+        link: String,
+    },
+    /// A link's inertia tensor is not physical (gravity torques do not use it).
+    UnphysicalInertia {
+        /// The link.
+        link: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The lumped inertia of a body was not physical and was dropped (masses and centres of mass
+    /// are kept).
+    LumpedInertiaDropped {
+        /// The chain joint moving the body.
+        joint: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A chain joint has no `<limit>`: treated as unlimited.
+    NoLimit {
+        /// The joint.
+        joint: String,
+    },
+}
+
+impl fmt::Display for UrdfWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UrdfWarning::MimicOfChainJoint { joint, master } => write!(
+                f,
+                "mimic joint `{joint}` follows `{master}` on the chain; lumped with `{master}` at 0"
+            ),
+            UrdfWarning::BranchValueClamped {
+                joint,
+                value,
+                limits: (lo, hi),
+                clamped,
+            } => write!(
+                f,
+                "branch joint `{joint}`: value {value} clamped into its limits [{lo}, {hi}] to {clamped}"
+            ),
+            UrdfWarning::BranchAtZeroPose { joint, kind } => {
+                write!(f, "branch joint `{joint}` ({kind}) lumped at its zero pose")
+            }
+            UrdfWarning::NoInertial { link } => {
+                write!(f, "link `{link}` has no <inertial>: massless")
+            }
+            UrdfWarning::UnphysicalInertia { link, reason } => write!(f, "link `{link}`: {reason}"),
+            UrdfWarning::LumpedInertiaDropped { joint, reason } => write!(
+                f,
+                "lumped inertia of the body moved by `{joint}` dropped: {reason}"
+            ),
+            UrdfWarning::NoLimit { joint } => {
+                write!(f, "joint `{joint}` has no <limit>: treated as unlimited")
+            }
+        }
+    }
+}
+
+/// A list of names for a message: the first few, then how many more.
+pub(crate) fn name_list(names: &[String]) -> String {
+    const SHOWN: usize = 12;
+    let mut s = names
+        .iter()
+        .take(SHOWN)
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        s.push_str(&format!(" and {} more", names.len() - SHOWN));
+    }
+    s
+}
+
 /// What is wrong with a URDF file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum UrdfProblem {
     /// The file could not be read.
-    #[error("cannot read the file: {0}")]
-    Read(String),
+    #[error("cannot read the file: {message}")]
+    Read {
+        /// The kind of I/O error.
+        kind: std::io::ErrorKind,
+        /// The I/O error's message.
+        message: String,
+    },
     /// The file is larger than [`super::MAX_URDF_BYTES`].
     #[error("the file is {0} bytes; at most {max} are accepted", max = super::MAX_URDF_BYTES)]
     TooLarge(usize),
@@ -120,9 +231,20 @@ pub enum UrdfProblem {
     /// There are no links.
     #[error("the robot has no links")]
     NoLinks,
-    /// The chain's tip cannot be chosen.
-    #[error("{0}")]
-    Tip(String),
+    /// The tip link asked for does not exist.
+    #[error("the tip link `{tip}` does not exist; links: {}", name_list(links))]
+    TipNotFound {
+        /// The link asked for.
+        tip: String,
+        /// The robot's links.
+        links: Vec<String>,
+    },
+    /// No tip link was given and the robot has several leaves.
+    #[error("the robot has {} leaf links ({}): name the chain's tip link", leaves.len(), name_list(leaves))]
+    SeveralLeaves {
+        /// The leaf links.
+        leaves: Vec<String>,
+    },
     /// A joint on the analysed chain cannot be part of a serial chain.
     #[error(
         "joint `{joint}` on the chain is {what}; only revolute, continuous, prismatic and fixed joints can be on the analysed chain"
@@ -133,19 +255,47 @@ pub enum UrdfProblem {
         /// What it is ("a floating joint", "a mimic joint", ...).
         what: String,
     },
-    /// A `--branch-q` value names no branch joint.
-    #[error("{0}")]
-    BranchValue(String),
+    /// No movable joint lies between the root and the tip.
+    #[error(
+        "no revolute, continuous or prismatic joint lies between the root `{root}` and the tip `{tip}`"
+    )]
+    NoMovableJoint {
+        /// The root link.
+        root: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// A branch value names no joint of the robot.
+    #[error("a branch value names `{0}`, which is no joint of this robot")]
+    UnknownBranchJoint(String),
+    /// A branch value names a joint that takes none.
+    #[error(
+        "a branch value names `{joint}`, which is {why}: only movable joints off the analysed chain take branch values"
+    )]
+    NotABranchJoint {
+        /// The joint.
+        joint: String,
+        /// Why it takes no value.
+        why: &'static str,
+    },
+    /// A branch value is not finite.
+    #[error("the branch value of `{joint}` is {value}: it must be finite")]
+    NonFiniteBranchValue {
+        /// The joint.
+        joint: String,
+        /// The value.
+        value: f64,
+    },
     /// urdf-rs refused the file after our checks passed.
     #[error("the URDF parser refused the file: {0}")]
     Parser(String),
     /// The chain built from the file is not valid.
-    #[error("{context}{source}")]
+    #[error("{context}{error}")]
     Chain {
         /// The joint names, where known.
         context: String,
         /// The chain validation error.
-        source: ModelError,
+        error: ModelError,
     },
 }
 
@@ -196,8 +346,5 @@ impl fmt::Display for UrdfError {
     }
 }
 
-impl std::error::Error for UrdfError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&*self.problem)
-    }
-}
+/// The message prints the problem; it is not repeated as a `source()`.
+impl std::error::Error for UrdfError {}

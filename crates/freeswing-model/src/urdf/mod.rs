@@ -9,7 +9,7 @@ mod error;
 mod prepass;
 mod tree;
 
-pub use error::{UrdfError, UrdfProblem};
+pub use error::{UrdfError, UrdfProblem, UrdfWarning};
 
 use crate::chain::Chain;
 use crate::spatial::Vec3;
@@ -48,7 +48,7 @@ pub struct UrdfArm {
     /// The values the branch joints were lumped at.
     pub branch_values: Vec<(String, f64)>,
     /// Things the user should know: massless links, clamped branch values, dropped inertias.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<UrdfWarning>,
 }
 
 /// Parses URDF text (`origin` names it in errors) into a chain. Never panics, whatever the bytes.
@@ -78,16 +78,14 @@ pub fn parse_urdf(text: &str, origin: &str, opts: &UrdfOptions) -> Result<UrdfAr
 /// Reads and parses a URDF file.
 pub fn load_urdf_file(path: &Path, opts: &UrdfOptions) -> Result<UrdfArm, UrdfError> {
     let origin = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| UrdfError::new(&origin, UrdfProblem::Read(e.to_string())))?;
+    let meta = std::fs::metadata(path).map_err(|e| UrdfError::new(&origin, read_problem(&e)))?;
     if meta.len() > MAX_URDF_BYTES as u64 {
         return Err(UrdfError::new(
             &origin,
             UrdfProblem::TooLarge(usize::try_from(meta.len()).unwrap_or(usize::MAX)),
         ));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| UrdfError::new(&origin, UrdfProblem::Read(e.to_string())))?;
+    let bytes = std::fs::read(path).map_err(|e| UrdfError::new(&origin, read_problem(&e)))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         UrdfError::new(
             &origin,
@@ -95,4 +93,11 @@ pub fn load_urdf_file(path: &Path, opts: &UrdfOptions) -> Result<UrdfArm, UrdfEr
         )
     })?;
     parse_urdf(&text, &origin, opts)
+}
+
+fn read_problem(e: &std::io::Error) -> UrdfProblem {
+    UrdfProblem::Read {
+        kind: e.kind(),
+        message: e.to_string(),
+    }
 }

@@ -1,7 +1,7 @@
 //! From the checked outline and urdf-rs's values to a serial chain: topology checks, the tip,
 //! fixed joints merged, branches lumped rigidly at their joint values.
 
-use super::error::{UrdfError, UrdfProblem};
+use super::error::{UrdfError, UrdfProblem, UrdfWarning};
 use super::prepass::{Outline, UrdfJointType};
 use super::{UrdfArm, UrdfOptions};
 use crate::chain::{Chain, ChainSpec, inertia_problem};
@@ -208,15 +208,10 @@ pub(crate) fn build(
         Some(t) => *link_index.get(t.as_str()).ok_or_else(|| {
             UrdfError::new(
                 origin,
-                UrdfProblem::Tip(format!(
-                    "the tip link `{t}` does not exist; links: {}",
-                    outline
-                        .links
-                        .iter()
-                        .map(|l| format!("`{}`", l.name))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )),
+                UrdfProblem::TipNotFound {
+                    tip: t.clone(),
+                    links: outline.links.iter().map(|l| l.name.clone()).collect(),
+                },
             )
         })?,
         None => {
@@ -228,14 +223,12 @@ pub(crate) fn build(
                 many => {
                     return Err(UrdfError::new(
                         origin,
-                        UrdfProblem::Tip(format!(
-                            "the robot has {} leaf links ({}): choose the chain's tip with --tip LINK",
-                            many.len(),
-                            many.iter()
-                                .map(|&i| format!("`{}`", outline.links[i].name))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        )),
+                        UrdfProblem::SeveralLeaves {
+                            leaves: many
+                                .iter()
+                                .map(|&i| outline.links[i].name.clone())
+                                .collect(),
+                        },
                     ));
                 }
             }
@@ -281,10 +274,10 @@ pub(crate) fn build(
     if chain_joints.is_empty() {
         return Err(UrdfError::new(
             origin,
-            UrdfProblem::Tip(format!(
-                "no revolute, continuous or prismatic joint lies between the root `{}` and the tip `{}`",
-                outline.links[root].name, outline.links[tip].name
-            )),
+            UrdfProblem::NoMovableJoint {
+                root: outline.links[root].name.clone(),
+                tip: outline.links[tip].name.clone(),
+            },
         ));
     }
 
@@ -317,37 +310,36 @@ pub(crate) fn build(
         let Some(&ji) = name_to_joint.get(name.as_str()) else {
             return Err(UrdfError::new(
                 origin,
-                UrdfProblem::BranchValue(format!(
-                    "--branch-q names `{name}`, which is no joint of this robot"
-                )),
+                UrdfProblem::UnknownBranchJoint(name.clone()),
             ));
         };
         let info = &outline.joints[ji];
         if on_path[ji] || !info.kind.is_movable_1dof() {
             return Err(UrdfError::new(
                 origin,
-                UrdfProblem::BranchValue(format!(
-                    "--branch-q names `{name}`, which is {}: only movable joints off the analysed chain take branch values",
-                    if on_path[ji] {
+                UrdfProblem::NotABranchJoint {
+                    joint: name.clone(),
+                    why: if on_path[ji] {
                         "on the analysed chain"
                     } else {
                         "not a revolute, continuous or prismatic joint"
-                    }
-                )),
+                    },
+                },
             ));
         }
         if !value.is_finite() {
             return Err(UrdfError::new(
                 origin,
-                UrdfProblem::BranchValue(format!(
-                    "--branch-q {name}={value}: the value must be finite"
-                )),
+                UrdfProblem::NonFiniteBranchValue {
+                    joint: name.clone(),
+                    value: *value,
+                },
             ));
         }
         given.insert(name.as_str(), *value);
     }
     let mut branch_values = Vec::new();
-    let mut branch_value = |ji: usize, warnings: &mut Vec<String>| -> f64 {
+    let mut branch_value = |ji: usize, warnings: &mut Vec<UrdfWarning>| -> f64 {
         let info = &outline.joints[ji];
         let mut v = match (given.get(info.name.as_str()), &info.mimic) {
             (Some(v), _) => *v,
@@ -357,10 +349,10 @@ pub(crate) fn build(
                     .get(m.joint.as_str())
                     .is_some_and(|&mj| on_path[mj])
                 {
-                    warnings.push(format!(
-                        "mimic joint `{}` follows `{}` on the chain; lumped with `{}` at 0",
-                        info.name, m.joint, m.joint
-                    ));
+                    warnings.push(UrdfWarning::MimicOfChainJoint {
+                        joint: info.name.clone(),
+                        master: m.joint.clone(),
+                    });
                 }
                 m.multiplier * master + m.offset
             }
@@ -369,10 +361,12 @@ pub(crate) fn build(
         if let (Some((lo, hi)), false) = (info.limits, info.kind == UrdfJointType::Continuous) {
             let c = v.clamp(lo, hi);
             if c != v {
-                warnings.push(format!(
-                    "branch joint `{}`: value {v} clamped into its limits [{lo}, {hi}] to {c}",
-                    info.name
-                ));
+                warnings.push(UrdfWarning::BranchValueClamped {
+                    joint: info.name.clone(),
+                    value: v,
+                    limits: (lo, hi),
+                    clamped: c,
+                });
                 v = c;
             }
         }
@@ -402,10 +396,10 @@ pub(crate) fn build(
             } else {
                 let q = if on_path[ji] || !info.kind.is_movable_1dof() {
                     if !on_path[ji] && !matches!(info.kind, UrdfJointType::Fixed) {
-                        warnings.push(format!(
-                            "branch joint `{}` ({:?}) lumped at its zero pose",
-                            info.name, info.kind
-                        ));
+                        warnings.push(UrdfWarning::BranchAtZeroPose {
+                            joint: info.name.clone(),
+                            kind: format!("{:?}", info.kind).to_lowercase(),
+                        });
                     }
                     0.0
                 } else {
@@ -422,7 +416,9 @@ pub(crate) fn build(
     let mut lumps: Vec<Lump> = (0..=n).map(|_| Lump::default()).collect();
     for (li, info) in outline.links.iter().enumerate() {
         if !info.has_inertial {
-            warnings.push(format!("link `{}` has no <inertial>: massless", info.name));
+            warnings.push(UrdfWarning::NoInertial {
+                link: info.name.clone(),
+            });
             continue;
         }
         let Some(rl) = rlink.get(info.name.as_str()) else {
@@ -435,7 +431,10 @@ pub(crate) fn build(
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         );
         if let Some(p) = inertia_problem(&local) {
-            warnings.push(format!("link `{}`: {p}", info.name));
+            warnings.push(UrdfWarning::UnphysicalInertia {
+                link: info.name.clone(),
+                reason: p,
+            });
         }
         let r = frame.rotation.matrix();
         let com = (frame * Point3::origin()).coords;
@@ -449,19 +448,18 @@ pub(crate) fn build(
         let rj = joint_of(ji)?;
         let (link, problem) = lumps[b + 1].finish();
         if let Some(p) = problem {
-            warnings.push(format!(
-                "lumped inertia of the body moved by `{}` dropped: {p}",
-                info.name
-            ));
+            warnings.push(UrdfWarning::LumpedInertiaDropped {
+                joint: info.name.clone(),
+                reason: p,
+            });
         }
         let limits = match (info.kind, info.limits) {
             (UrdfJointType::Continuous, _) => None,
             (_, Some((lower, upper))) => Some(Limits { lower, upper }),
             (_, None) => {
-                warnings.push(format!(
-                    "joint `{}` has no <limit>: treated as unlimited",
-                    info.name
-                ));
+                warnings.push(UrdfWarning::NoLimit {
+                    joint: info.name.clone(),
+                });
                 None
             }
         };
@@ -501,7 +499,7 @@ pub(crate) fn build(
             .and_then(|j| names.get(j.get()))
             .map(|n| format!("URDF joint `{n}`: "))
             .unwrap_or_default();
-        UrdfError::new(origin, UrdfProblem::Chain { context, source: e })
+        UrdfError::new(origin, UrdfProblem::Chain { context, error: e })
     })?;
     Ok(UrdfArm {
         chain,

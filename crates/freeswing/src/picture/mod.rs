@@ -6,7 +6,30 @@ pub mod plots;
 
 use std::fmt::Write as _;
 use std::io::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why a picture could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PictureError {
+    /// The path does not end in `.svg` or `.png`.
+    #[error("{}: pictures are written as .svg or .png", path.display())]
+    UnsupportedFormat {
+        /// The path.
+        path: PathBuf,
+    },
+    /// The PNG encoder refused the image.
+    #[error("cannot encode the PNG image: {0}")]
+    Encode(String),
+    /// The file could not be written.
+    #[error("cannot write {}: {error}", path.display())]
+    Write {
+        /// The path.
+        path: PathBuf,
+        /// The I/O error.
+        error: std::io::Error,
+    },
+}
 
 /// An RGB colour.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -258,15 +281,15 @@ impl Scene {
     }
 
     /// The scene as PNG bytes.
-    pub fn to_png(&self) -> Result<Vec<u8>, std::io::Error> {
+    pub fn to_png(&self) -> Result<Vec<u8>, PictureError> {
+        let encode = |e: png::EncodingError| PictureError::Encode(e.to_string());
         let mut out = Vec::new();
         {
             let mut enc = png::Encoder::new(&mut out, self.width, self.height);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
-            let mut w = enc.write_header().map_err(std::io::Error::other)?;
-            w.write_image_data(&self.to_rgb())
-                .map_err(std::io::Error::other)?;
+            let mut w = enc.write_header().map_err(encode)?;
+            w.write_image_data(&self.to_rgb()).map_err(encode)?;
         }
         Ok(out)
     }
@@ -280,7 +303,7 @@ impl Scene {
     }
 
     /// Writes the scene to `path`: SVG for `.svg`, PNG for `.png`; any other ending is refused.
-    pub fn write(&self, path: &Path) -> Result<(), std::io::Error> {
+    pub fn write(&self, path: &Path) -> Result<(), PictureError> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -288,14 +311,17 @@ impl Scene {
             Some("svg") => self.to_svg().into_bytes(),
             Some("png") => self.to_png()?,
             _ => {
-                return Err(std::io::Error::new(
-                    std::io::ErrorKind::InvalidInput,
-                    format!("{}: pictures are written as .svg or .png", path.display()),
-                ));
+                return Err(PictureError::UnsupportedFormat {
+                    path: path.to_path_buf(),
+                });
             }
         };
-        let mut f = std::fs::File::create(path)?;
-        f.write_all(&bytes)?;
+        let write = |error| PictureError::Write {
+            path: path.to_path_buf(),
+            error,
+        };
+        let mut f = std::fs::File::create(path).map_err(write)?;
+        f.write_all(&bytes).map_err(write)?;
         Ok(())
     }
 }

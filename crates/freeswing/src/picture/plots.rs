@@ -272,7 +272,7 @@ pub fn arms_scene(
     let mut plot = Plot::new([-r, r, -r, r], title);
     let mut kin = Kinematics::new(chain);
     for (n, q) in poses.iter().enumerate() {
-        kin.update(chain, q)?;
+        kin.update(q)?;
         let colour = POSE_COLOURS[n % POSE_COLOURS.len()];
         let mut pts: Vec<(f64, f64)> = kin.joint_origins().iter().map(|o| (o.x, o.y)).collect();
         pts.push((kin.tip().x, kin.tip().y));
@@ -337,7 +337,7 @@ fn slice_xy(plane: Option<freeswing_trace::Plane>, tip: &[f64; 3]) -> (f64, f64)
 
 fn slice_labels(plot: &mut Plot, plane: Option<freeswing_trace::Plane>) {
     if let Some(p) = plane
-        && p.normal.z.abs() < 0.9
+        && p.normal().z.abs() < 0.9
     {
         let (u, v) = p.axes();
         let name = |a: &freeswing_model::Vec3| format!("({:.2}, {:.2}, {:.2}) [m]", a.x, a.y, a.z);

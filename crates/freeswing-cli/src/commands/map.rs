@@ -6,8 +6,9 @@ use crate::error::CliError;
 use crate::output::{check_picture_path, print_text, write_json_to};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
-use freeswing_polyroot::PlanarArm;
-use freeswing_regions::{Grid, SolutionMap, solution_map};
+use freeswing::polyroot::PlanarFailure;
+use freeswing::regions::solution_map;
+use freeswing::{Failure, Grid, SolutionMap, default_map_grid};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -76,12 +77,13 @@ fn summary(map: &SolutionMap, name: &str, seconds: f64) -> String {
 pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let k = chain.joint_number(args.failed_joint)?;
-    let planar = PlanarArm::from_chain(chain).map_err(|e| {
+    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let planar = PlanarFailure::new(&failure).map_err(|e| {
         CliError::Usage(format!(
             "{e}. Maps use the polynomial method, which takes planar three-link arms"
         ))
     })?;
+    let k = failure.joint();
     let grid = match &args.extent {
         Some(v) => match v.0.as_slice() {
             [a, b, c, d] => Grid::new(args.grid, [*a, *b, *c, *d])?,
@@ -92,19 +94,12 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
                 )));
             }
         },
-        None => {
-            let base = planar.base;
-            let r = chain.reach().unwrap_or(1.0) * 1.02;
-            Grid::new(
-                args.grid,
-                [base[0] - r, base[0] + r, base[1] - r, base[1] + r],
-            )?
-        }
+        None => default_map_grid(&planar, args.grid)?,
     };
     check_picture_path(args.out.as_deref())?;
     let progress = Progress::new("map", grid.n(), args.quiet || grid.n() < 300);
     let start = Instant::now();
-    let map = solution_map(&planar, k, grid, &|done| progress.set(done))?;
+    let map = solution_map(&planar, grid, &|done| progress.set(done))?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
@@ -118,12 +113,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             },
             k.number()
         );
-        map_scene(&map, args.counts == CountKind::Stable, &title)
-            .write(path)
-            .map_err(|source| CliError::WriteFile {
-                path: path.display().to_string(),
-                source,
-            })?;
+        map_scene(&map, args.counts == CountKind::Stable, &title).write(path)?;
     }
     let json = MapOut {
         arm: chain.name(),

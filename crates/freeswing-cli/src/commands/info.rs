@@ -1,10 +1,10 @@
 //! `freeswing info ARM`: the joint table, masses, total mass, reach and gravity.
 
 use crate::arm;
-use crate::arm::LoadedArm;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
-use crate::output::{arr3, print_json, print_text};
+use crate::output::{arr3, print_text, write_json_to};
+use freeswing::LoadedArm;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -63,7 +63,7 @@ struct JointInfo {
 
 fn collect(file: &LoadedArm) -> Info {
     let chain = &file.chain;
-    let mut warnings = file.warnings.clone();
+    let mut warnings: Vec<String> = file.warnings.iter().map(|w| w.to_string()).collect();
     let joints = chain
         .joint_indices()
         .zip(chain.joints())
@@ -103,11 +103,15 @@ fn collect(file: &LoadedArm) -> Info {
     Info {
         name: chain.name().into(),
         origin: file.origin.clone(),
-        format: file.format,
+        format: file.format.as_str(),
         convention: file.convention.map(|c| c.as_str()),
-        root_link: file.root_link.clone(),
-        tip_link: file.tip_link.clone(),
-        branch_values: file.branch_values.clone(),
+        root_link: file.urdf.as_ref().map(|u| u.root_link.clone()),
+        tip_link: file.urdf.as_ref().map(|u| u.tip_link.clone()),
+        branch_values: file
+            .urdf
+            .as_ref()
+            .map(|u| u.branch_values.clone())
+            .unwrap_or_default(),
         dof: chain.dof(),
         gravity: arr3(chain.gravity()),
         tip: arr3(chain.tip()),
@@ -222,9 +226,8 @@ fn table(info: &Info) -> String {
 pub(crate) fn run(args: &InfoArgs) -> Result<(), CliError> {
     let file = arm::load(&args.arm)?;
     let info = collect(&file);
-    if args.json {
-        print_json(&info)
-    } else {
-        print_text(&table(&info))
+    if write_json_to(args.json.as_deref(), &info)? {
+        return Ok(());
     }
+    print_text(&table(&info))
 }

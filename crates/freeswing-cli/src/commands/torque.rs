@@ -3,9 +3,10 @@
 use crate::arm;
 use crate::cli::TorqueArgs;
 use crate::error::CliError;
-use crate::output::{arr3, print_json, print_text};
-use freeswing_gravity::{BoundaryError, BoundaryWorkspace, GravityWorkspace};
-use nalgebra::DMatrix;
+use crate::output::{arr3, print_text, write_json_to};
+use freeswing::gravity::GravityError;
+use freeswing::nalgebra::{DMatrix, DVector};
+use freeswing::{Failure, FailureWorkspace, GravityWorkspace, JacobianRows};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -54,42 +55,46 @@ fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
     let q = &args.q.0;
     // Validate the joint number before the (cheap) computation so that both errors are reported
     // the same way.
-    let k = args
+    let failure = args
         .failed_joint
-        .map(|n| chain.joint_number(n))
+        .map(|n| Failure::from_number(chain, n))
         .transpose()?;
     let mut ws = GravityWorkspace::new(chain);
-    ws.update(chain, q)?;
-    let failed = match k {
+    ws.update(q)?;
+    let failed = match failure {
         None => None,
-        Some(k) => {
-            let report = ws.stability(k)?;
-            let task = chain.task_rows();
-            let mut b = BoundaryWorkspace::new(chain.dof(), task);
-            let (specifier, aleph, aleph_gradient, aleph_note) = match b.evaluate(&ws, k) {
+        Some(failure) => {
+            let mut fw = FailureWorkspace::new(&failure);
+            fw.update(q)?;
+            let report = fw.stability();
+            let (specifier, aleph, aleph_gradient, aleph_note) = match fw.boundary_specifier() {
                 Ok(v) => (
-                    Some(b.kind().as_str()),
+                    Some(fw.specifier_kind().as_str()),
                     Some(v),
-                    Some(b.gradient().iter().copied().collect()),
+                    Some(fw.specifier_gradient().iter().copied().collect()),
                     None,
                 ),
-                Err(e @ BoundaryError::TooFewJoints { .. }) => {
+                Err(e @ GravityError::TooFewJoints { .. }) => {
                     (None, None, None, Some(e.to_string()))
                 }
                 Err(e) => return Err(e.into()),
             };
+            let mut grad = DVector::zeros(chain.dof());
+            fw.tau_gradient_into(&mut grad);
+            let mut hess = DMatrix::zeros(chain.dof(), chain.dof());
+            fw.tau_hessian_into(&mut hess);
             Some(Failed {
-                failed_joint: k.number(),
-                tau: ws.tau(k)?,
-                tau_gradient: ws.tau_gradient(k)?.iter().copied().collect(),
-                hessian: rows(&ws.g_hessian(k)?),
+                failed_joint: failure.joint().number(),
+                tau: fw.tau(),
+                tau_gradient: grad.iter().copied().collect(),
+                hessian: rows(&hess),
                 stability: report.stability.as_str(),
                 margin: report.margin,
                 neutral_reason: report.neutral_reason.map(|r| format!("{r:?}")),
-                task: match task {
-                    freeswing_model::JacobianRows::PlanarXY => "planar-xy",
-                    freeswing_model::JacobianRows::Position => "position",
-                    freeswing_model::JacobianRows::Full => "full",
+                task: match failure.task() {
+                    JacobianRows::PlanarXY => "planar-xy",
+                    JacobianRows::Position => "position",
+                    JacobianRows::Full => "full",
                 },
                 specifier,
                 aleph,
@@ -178,9 +183,8 @@ fn text(t: &Torque) -> String {
 
 pub(crate) fn run(args: &TorqueArgs) -> Result<(), CliError> {
     let t = compute(args)?;
-    if args.json {
-        print_json(&t)
-    } else {
-        print_text(&text(&t))
+    if write_json_to(args.json.as_deref(), &t)? {
+        return Ok(());
     }
+    print_text(&text(&t))
 }

@@ -5,10 +5,10 @@ use crate::cli::TraceArgs;
 use crate::error::CliError;
 use crate::output::{check_picture_path, print_text, write_json_to};
 use freeswing::picture::plots::trace_scene;
-use freeswing_model::{JacobianRows, Vec3};
-use freeswing_polyroot::PlanarArm;
-use freeswing_regions::{Grid, solution_map};
-use freeswing_trace::{Curve, Plane, Problem, TraceOptions, trace};
+use freeswing::polyroot::PlanarFailure;
+use freeswing::regions::solution_map;
+use freeswing::trace::{Curve, trace};
+use freeswing::{Failure, Grid, Plane, TraceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -42,106 +42,45 @@ struct TraceOut<'a> {
     curves: Vec<CurveOut<'a>>,
 }
 
-/// Parses "z=1", "x=-0.5" or "nx,ny,nz,c".
-/// The slice for an arm's task space: none for planar arms (refused if given), required for
-/// spatial ones.
-pub(crate) fn slice_for(task: JacobianRows, arg: Option<&str>) -> Result<Option<Plane>, CliError> {
-    let plane = arg.map(parse_plane).transpose()?;
-    match (task, plane) {
-        (JacobianRows::PlanarXY, Some(_)) => Err(CliError::Usage(
-            "a planar arm's boundary lies in its plane: drop --plane".into(),
-        )),
-        (JacobianRows::Position, None) => Err(CliError::Usage(
-            "a spatial arm's boundary is a surface: give a slice with --plane (e.g. --plane z=1)"
-                .into(),
-        )),
-        _ => Ok(plane),
-    }
-}
-
-fn parse_plane(s: &str) -> Result<Plane, CliError> {
-    let bad = || {
-        CliError::Usage(format!(
-            "--plane {s:?}: write z=1 (or x=, y=) or nx,ny,nz,c"
-        ))
-    };
-    if let Some((axis, value)) = s.split_once('=') {
-        let c: f64 = value.trim().parse().map_err(|_| bad())?;
-        let normal = match axis.trim() {
-            "x" => Vec3::x(),
-            "y" => Vec3::y(),
-            "z" => Vec3::z(),
-            _ => return Err(bad()),
-        };
-        if !c.is_finite() {
-            return Err(bad());
-        }
-        return Ok(Plane { normal, offset: c });
-    }
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|t| t.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| bad())?;
-    match v.as_slice() {
-        [a, b, c, d] if v.iter().all(|x| x.is_finite()) => {
-            let n = Vec3::new(*a, *b, *c);
-            let len = n.norm();
-            if len == 0.0 {
-                return Err(bad());
-            }
-            Ok(Plane {
-                normal: n / len,
-                offset: d / len,
-            })
-        }
-        _ => Err(bad()),
-    }
+/// The `--plane` argument parsed ([`Plane`]'s `z=1` or `nx,ny,nz,c`).
+pub(crate) fn plane_arg(arg: Option<&str>) -> Result<Option<Plane>, CliError> {
+    Ok(arg.map(str::parse::<Plane>).transpose()?)
 }
 
 pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let k = chain.joint_number(args.failed_joint)?;
+    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let k = failure.joint();
     check_picture_path(args.out.as_deref())?;
-    let task = chain.task_rows();
-    let plane = slice_for(task, args.plane.as_deref())?;
-    let alphas: Vec<f64> = match args.torque_bound {
-        None => vec![0.0],
-        Some(t) if t.is_finite() && t > 0.0 => vec![t, -t],
+    let failure = match args.torque_bound {
+        None => failure,
+        Some(t) if t.is_finite() && t > 0.0 => failure.with_torque_bound(t)?,
         Some(t) => {
             return Err(CliError::Usage(format!(
                 "--torque-bound {t}: give a positive torque"
             )));
         }
     };
+    let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let opts = TraceOptions {
         starts: args.starts,
         seed: args.seed,
         ..TraceOptions::default()
     };
     let start = Instant::now();
-    let mut curves: Vec<(f64, Curve)> = Vec::new();
-    let mut converged = 0;
-    for &alpha in &alphas {
-        let problem = Problem {
-            failed: k,
-            alpha,
-            task,
-            plane,
-        };
-        let t = trace(chain, &problem, &opts)?;
-        converged += t.starts_converged;
-        curves.extend(t.curves.into_iter().map(|c| (alpha, c)));
-    }
+    let t = trace(&failure, plane, &opts)?;
+    let converged = t.starts_converged;
+    let curves = &t.curves;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
         let map = if args.over_map {
-            let planar = PlanarArm::from_chain(chain)
+            let free = Failure::new(chain, k)?;
+            let planar = PlanarFailure::new(&free)
                 .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
             let r = chain.reach().unwrap_or(1.0) * 1.02;
             let grid = Grid::new(160, [-r, r, -r, r])?;
-            Some(solution_map(&planar, k, grid, &|_| {})?)
+            Some(solution_map(&planar, grid, &|_| {})?)
         } else {
             None
         };
@@ -150,7 +89,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             chain.name(),
             k.number()
         );
-        let refs: Vec<&Curve> = curves.iter().map(|(_, c)| c).collect();
+        let refs: Vec<&Curve> = curves.iter().collect();
         trace_scene(
             chain.reach().unwrap_or(1.0),
             &refs,
@@ -158,25 +97,21 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             map.as_ref(),
             &title,
         )
-        .write(path)
-        .map_err(|source| CliError::WriteFile {
-            path: path.display().to_string(),
-            source,
-        })?;
+        .write(path)?;
     }
     let out = TraceOut {
         arm: chain.name(),
         failed_joint: k.number(),
-        plane: plane.map(|p| [p.normal.x, p.normal.y, p.normal.z, p.offset]),
+        plane: plane.map(|p| p.to_array()),
         starts: args.starts,
         seed: args.seed,
         starts_converged: converged,
         seconds,
         curves: curves
             .iter()
-            .map(|(alpha, c)| CurveOut {
+            .map(|c| CurveOut {
                 kind: c.kind.as_str(),
-                alpha: *alpha,
+                alpha: c.torque,
                 closed: c.closed(),
                 status: c.status.as_str(),
                 starts: c.starts,
@@ -202,11 +137,12 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         chain.name(),
         k.number(),
         curves.len(),
-        args.starts * alphas.len() * 2,
+        t.starts_tried,
         converged,
         seconds
     );
-    for (i, (alpha, c)) in curves.iter().enumerate() {
+    for (i, c) in curves.iter().enumerate() {
+        let alpha = c.torque;
         let stable = c.points.iter().filter(|p| p.stable).count();
         let _ = writeln!(
             s,

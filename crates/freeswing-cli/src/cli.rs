@@ -72,9 +72,9 @@ fn parse_branch(s: &str) -> Result<Branch, String> {
 pub(crate) struct InfoArgs {
     #[command(flatten)]
     pub(crate) arm: ArmArg,
-    /// Print machine-readable JSON on stdout instead of the table.
-    #[arg(long)]
-    pub(crate) json: bool,
+    /// Print JSON (docs/json.md) on stdout instead of the table, or write it to FILE.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -88,9 +88,9 @@ pub(crate) struct TorqueArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: Option<usize>,
-    /// Print machine-readable JSON on stdout.
-    #[arg(long)]
-    pub(crate) json: bool,
+    /// Print JSON (docs/json.md) on stdout instead of the table, or write it to FILE.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
 }
 
 /// A comma-separated list of numbers.
@@ -103,7 +103,7 @@ fn parse_values(s: &str) -> Result<Values, String> {
             let t = t.trim();
             t.parse::<f64>()
                 .ok()
-                .or_else(|| freeswing_model::parse_angle(t))
+                .or_else(|| freeswing::model::parse_angle(t))
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| format!("{t:?} is not a finite number or angle (like 0.5, -1e-3, \"pi/2\", \"90deg\")"))
         })
@@ -130,9 +130,9 @@ pub(crate) struct SolveArgs {
     /// Use the numeric solver even where the polynomial method applies.
     #[arg(long)]
     pub(crate) numeric: bool,
-    /// Print machine-readable JSON on stdout.
-    #[arg(long)]
-    pub(crate) json: bool,
+    /// Print JSON (docs/json.md) on stdout instead of the table, or write it to FILE.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
 }
 
 /// Which counts a map picture shows.
@@ -163,8 +163,8 @@ pub(crate) struct MapArgs {
     /// Which counts the picture shows.
     #[arg(long, value_enum, default_value_t = CountKind::Stable)]
     pub(crate) counts: CountKind,
-    /// Write the counts as JSON to FILE ("-" for stdout).
-    #[arg(long, value_name = "FILE")]
+    /// Write the counts as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
     /// No progress bar.
     #[arg(long)]
@@ -214,8 +214,8 @@ pub(crate) struct TraceArgs {
     /// Planar arms: draw the curves over the polynomial method's map of stable counts.
     #[arg(long)]
     pub(crate) over_map: bool,
-    /// Write the curves as JSON to FILE ("-" for stdout).
-    #[arg(long, value_name = "FILE")]
+    /// Write the curves as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
 }
 
@@ -247,7 +247,7 @@ pub(crate) struct RegionsArgs {
     /// Write the regions as a picture (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub(crate) out: Option<std::path::PathBuf>,
-    /// Write the regions as JSON to FILE ("-" for stdout).
-    #[arg(long, value_name = "FILE")]
+    /// Write the regions as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
 }

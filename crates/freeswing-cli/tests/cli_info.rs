@@ -45,7 +45,14 @@ fn info_json_has_the_documented_fields() {
 
 #[test]
 fn info_reads_a_file() {
-    let out = freeswing(&["info", &fixture("arms/paper-planar-spring.toml"), "--json"]);
+    let out = freeswing(&[
+        "info",
+        &format!(
+            "{}/../freeswing-model/arms/paper-planar-spring.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+        "--json",
+    ]);
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["joints"][1]["spring"]["stiffness"], 9.81);

@@ -37,10 +37,6 @@ pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
         ),
         None => format!("{}: {} poses", chain.name(), poses.len()),
     };
-    arms_scene(chain, &poses, failed, point, &title)?
-        .write(&args.out)
-        .map_err(|source| CliError::WriteFile {
-            path: args.out.display().to_string(),
-            source,
-        })
+    arms_scene(chain, &poses, failed, point, &title)?.write(&args.out)?;
+    Ok(())
 }

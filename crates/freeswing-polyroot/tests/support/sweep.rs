@@ -5,6 +5,7 @@
 //! quantities; the failed joint's torque comes from the general gravity model
 //! (`freeswing-gravity`). Sign changes along each elbow branch are bracketed and refined by
 //! bisection; stability is the general model's. Nothing of the polynomial method is used.
+#![allow(unreachable_pub, missing_docs)]
 
 use freeswing_gravity::{GravityWorkspace, Stability};
 use freeswing_model::{Chain, JointIndex, Kinematics, ModelError, Vec3, wrap_angle};
@@ -37,16 +38,9 @@ fn angle(v: &Vec3) -> f64 {
 
 /// Joint values of links 2-3 placing the tip at `p` for joint value `q1`, one elbow (`elbow` =
 /// +1 or -1), or `None` when out of reach.
-fn ik(
-    kin: &mut Kinematics,
-    chain: &Chain,
-    geo: &TwoLink,
-    q1: f64,
-    p: [f64; 2],
-    elbow: f64,
-) -> Option<[f64; 3]> {
-    kin.update(chain, &[q1, 0.0, 0.0]).ok()?;
-    let o2 = kin.joint_origin(JointIndex::new(1));
+fn ik(kin: &mut Kinematics, geo: &TwoLink, q1: f64, p: [f64; 2], elbow: f64) -> Option<[f64; 3]> {
+    kin.update(&[q1, 0.0, 0.0]).ok()?;
+    let o2 = *kin.joint_origin(JointIndex::new(1))?;
     let r = Vec3::new(p[0] - o2.x, p[1] - o2.y, 0.0);
     let rho2 = r.norm_squared();
     let c = (rho2 - geo.l2 * geo.l2 - geo.l3 * geo.l3) / (2.0 * geo.l2 * geo.l3);
@@ -59,7 +53,7 @@ fn ik(
     // Direction of link 2 so that the tip lands on r.
     let link2_dir = angle(&r) - (geo.l3 * rel.sin()).atan2(geo.l2 + geo.l3 * rel.cos());
     // At q2 = 0 (after q1) link 2 points along a2 + q1 * s1; the rotation q2 turns it by s2 q2.
-    let o3 = kin.joint_origin(JointIndex::new(2));
+    let o3 = *kin.joint_origin(JointIndex::new(2))?;
     let current = angle(&(o3 - o2));
     let q2 = geo.s2 * (link2_dir - current);
     Some([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)])
@@ -95,7 +89,7 @@ pub fn sweep(
     let _ = geo.a2;
     let mut ws = GravityWorkspace::new(chain);
     let tau = |ws: &mut GravityWorkspace, q: &[f64; 3]| -> Option<f64> {
-        ws.update(chain, q).ok()?;
+        ws.update(q).ok()?;
         ws.tau(k).ok()
     };
     let mut out: Vec<SweepSolution> = Vec::new();
@@ -103,21 +97,21 @@ pub fn sweep(
     let q1_at = |i: usize| -PI + 2.0 * PI * i as f64 / n as f64;
     // Torque along one elbow branch at q1, where the point is reachable.
     let value = |kin: &mut Kinematics, ws: &mut GravityWorkspace, q1: f64, elbow: f64| {
-        ik(kin, chain, &geo, q1, p, elbow).and_then(|q| tau(ws, &q))
+        ik(kin, &geo, q1, p, elbow).and_then(|q| tau(ws, &q))
     };
-    let reachable = |kin: &mut Kinematics, q1: f64| ik(kin, chain, &geo, q1, p, 1.0).is_some();
+    let reachable = |kin: &mut Kinematics, q1: f64| ik(kin, &geo, q1, p, 1.0).is_some();
     let push = |kin: &mut Kinematics,
                 ws: &mut GravityWorkspace,
                 q1: f64,
                 elbow: f64,
                 out: &mut Vec<SweepSolution>|
      -> Result<(), ModelError> {
-        if let Some(q) = ik(kin, chain, &geo, q1, p, elbow) {
+        if let Some(q) = ik(kin, &geo, q1, p, elbow) {
             let dup = out
                 .iter()
                 .any(|s| (0..3).all(|j| wrap_angle(s.q[j] - q[j]).abs() < 1e-6));
             if !dup {
-                ws.update(chain, &q)?;
+                ws.update(&q)?;
                 let stability = ws.stability(k)?.stability;
                 out.push(SweepSolution { q, stability });
             }

@@ -1,14 +1,15 @@
 //! `freeswing regions ARM --failed-joint K`: the regions between the traced curves with their
 //! solution counts (Figure 9).
 
-use super::trace::slice_for;
+use super::trace::plane_arg;
 use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
 use crate::output::{check_picture_path, print_text, write_json_to};
 use freeswing::picture::plots::regions_scene;
-use freeswing_regions::{RegionOptions, classify};
-use freeswing_trace::{CurveKind, Problem, TraceOptions, trace};
+use freeswing::regions::RegionOptions;
+use freeswing::trace::{Curve, CurveKind};
+use freeswing::{Failure, Plane, RegionsOptions, TraceOptions, regions_of};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -48,57 +49,44 @@ struct RegionsOut<'a> {
 pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let k = chain.joint_number(args.failed_joint)?;
+    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let k = failure.joint();
     check_picture_path(args.out.as_deref())?;
-    let task = chain.task_rows();
-    let plane = slice_for(task, args.plane.as_deref())?;
+    let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
-    let problem = Problem {
-        failed: k,
-        alpha: 0.0,
-        task,
-        plane,
-    };
-    let t = trace(
-        chain,
-        &problem,
-        &TraceOptions {
-            starts: args.trace_starts,
-            seed: args.seed,
-            ..TraceOptions::default()
-        },
-    )?;
     let kinds = if args.with_stability {
         vec![CurveKind::Fold, CurveKind::Stability]
     } else {
         vec![CurveKind::Fold]
     };
-    let opts = RegionOptions {
-        kinds: kinds.clone(),
-        starts: args.starts,
-        seed: args.seed,
-        merge_equal: args.merge_equal,
+    let opts = RegionsOptions {
+        trace: TraceOptions {
+            starts: args.trace_starts,
+            seed: args.seed,
+            ..TraceOptions::default()
+        },
+        classify: RegionOptions {
+            kinds: kinds.clone(),
+            starts: args.starts,
+            seed: args.seed,
+            merge_equal: args.merge_equal,
+        },
     };
-    let r = classify(chain, &problem, &t, &opts)?;
+    let (t, r) = regions_of(&failure, plane, &opts)?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
         let title = format!("{}: regions, joint {} failed", chain.name(), k.number());
-        let curves: Vec<&freeswing_trace::Curve> = t
+        let curves: Vec<&Curve> = t
             .curves
             .iter()
             .filter(|c| kinds.contains(&c.kind))
             .collect();
-        regions_scene(chain.reach().unwrap_or(1.0), &r, &curves, plane, &title)
-            .write(path)
-            .map_err(|source| CliError::WriteFile {
-                path: path.display().to_string(),
-                source,
-            })?;
+        regions_scene(chain.reach().unwrap_or(1.0), &r, &curves, plane, &title).write(path)?;
     }
     let out = RegionsOut {
         arm: chain.name(),
         failed_joint: k.number(),
-        plane: plane.map(|p| [p.normal.x, p.normal.y, p.normal.z, p.offset]),
+        plane: plane.map(|p| p.to_array()),
         seconds,
         regions: r
             .regions
@@ -117,7 +105,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
                     .map(|&n| r.regions[n].label.as_str())
                     .collect(),
                 evidence: EvidenceOut {
-                    method: g.evidence.method,
+                    method: g.evidence.method.as_str(),
                     at_sample: g.evidence.at_sample,
                     at_second_sample: g.evidence.at_second_sample,
                     continued: g.evidence.continued,
@@ -154,7 +142,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             g.sample[0],
             g.sample[1],
             g.sample[2],
-            g.evidence.method,
+            g.evidence.method.as_str(),
             if g.certain { "" } else { ", UNCERTAIN" }
         );
     }

@@ -1,0 +1,29 @@
+//! The ARM argument and its options, loaded by the library's one loader.
+
+use crate::cli::ArmArg;
+use crate::error::CliError;
+use freeswing::{LoadOptions, LoadedArm, Vec3};
+
+fn parse_gravity(v: &[f64]) -> Result<Vec3, CliError> {
+    match v {
+        [x, y, z] => Ok(Vec3::new(*x, *y, *z)),
+        _ => Err(CliError::Usage(format!(
+            "--gravity takes three numbers x,y,z; got {}",
+            v.len()
+        ))),
+    }
+}
+
+/// Loads the arm named by `arg` ([`freeswing::load`]: a URDF or TOML file, else an embedded arm).
+pub(crate) fn load(arg: &ArmArg) -> Result<LoadedArm, CliError> {
+    let opts = LoadOptions {
+        tip: arg.tip.clone(),
+        branch_q: arg.branch_q.iter().map(|b| (b.0.clone(), b.1)).collect(),
+        gravity: arg
+            .gravity
+            .as_ref()
+            .map(|g| parse_gravity(&g.0))
+            .transpose()?,
+    };
+    Ok(freeswing::load(&arg.arm, &opts)?)
+}

@@ -1,0 +1,75 @@
+//! The regions layer's error type: its own refusals and the errors of the layers beneath it.
+
+use crate::grid::GridError;
+use freeswing_gravity::GravityError;
+use freeswing_model::{LoadError, ModelError};
+use freeswing_polyroot::PlanarError;
+use freeswing_trace::TraceError;
+
+/// Why a map, a classification, an arrangement or a point solve could not be made.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RegionsError {
+    /// From the tracer or the numeric solver.
+    #[error(transparent)]
+    Trace(#[from] TraceError),
+    /// From the polynomial method.
+    #[error(transparent)]
+    Planar(#[from] PlanarError),
+    /// From the gravity layer.
+    #[error(transparent)]
+    Gravity(#[from] GravityError),
+    /// From the model.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The arm could not be loaded.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// A grid that is not valid.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// An arrangement tolerance that is not a positive finite number.
+    #[error("the snapping tolerance must be positive and finite, got {0}")]
+    BadTolerance(f64),
+    /// An arrangement tolerance so small against the coordinates that the vertex grid cannot
+    /// index it.
+    #[error("the snapping tolerance {tolerance} is too small for coordinates as large as {extent}")]
+    ToleranceTooSmall {
+        /// The tolerance.
+        tolerance: f64,
+        /// The largest coordinate magnitude.
+        extent: f64,
+    },
+    /// A polyline point that is NaN or infinite.
+    #[error("point {point} of polyline {polyline} is not finite")]
+    NonFinitePoint {
+        /// Which polyline (from 0).
+        polyline: usize,
+        /// Which point of it (from 0).
+        point: usize,
+    },
+    /// A trace made for another failure than the one being classified.
+    #[error(
+        "the trace was made for joint {traced} with torque bound {traced_bound}, not for the failure being classified (joint {joint}, bound {bound})"
+    )]
+    TraceMismatch {
+        /// One-based joint of the trace.
+        traced: usize,
+        /// The trace's torque bound.
+        traced_bound: f64,
+        /// One-based joint of the failure.
+        joint: usize,
+        /// The failure's torque bound.
+        bound: f64,
+    },
+    /// Region counts are counts of rests of a free-swinging joint.
+    #[error(
+        "regions are counted for a free-swinging joint; joint {joint} still holds |tau| <= {bound}, and its rests at a point form a band, not a count"
+    )]
+    PartialFailure {
+        /// One-based joint number.
+        joint: usize,
+        /// The torque bound.
+        bound: f64,
+    },
+}

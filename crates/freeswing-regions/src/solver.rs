@@ -1,0 +1,231 @@
+//! Every rest configuration reaching a point, by the best method that applies: the one policy
+//! that the command-line `solve`, the classifier and embedders share.
+
+use crate::error::RegionsError;
+use freeswing_gravity::Stability;
+use freeswing_model::{Failure, Level};
+use freeswing_polyroot::{PlanarFailure, SolutionSet};
+use freeswing_trace::{SolveOptions, solve_zero_torque};
+
+/// Which method found a point's solutions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// The paper's polynomial (eqs. 1-19): certified, every solution.
+    Polynomial,
+    /// The numeric solver from seeded starts: what the starts find.
+    Numeric,
+}
+
+impl Method {
+    /// `"polyroot"` or `"numeric"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Polynomial => "polyroot",
+            Method::Numeric => "numeric",
+        }
+    }
+}
+
+/// How to choose the method.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MethodChoice {
+    /// The polynomial method where it applies (a free-swinging failure of an eligible planar
+    /// three-link arm with no spring on the failed joint), the numeric solver otherwise.
+    #[default]
+    Automatic,
+    /// The numeric solver always.
+    Numeric,
+}
+
+/// One rest configuration at a point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rest {
+    /// Joint values (periodic ones wrapped to `[-pi, pi)`).
+    pub q: Vec<f64>,
+    /// The torque level it rests at.
+    pub level: Level,
+    /// Stability for the failed joint (eq. 24 / eq. 5).
+    pub stability: Stability,
+    /// `d tau_K / d q_K`.
+    pub margin: f64,
+    /// Tip error of the solution (m; the polynomial method's eq. 4 residual).
+    pub residual: f64,
+    /// Whether every joint value lies within its limits.
+    pub within_limits: bool,
+    /// 1, or 2 on a fold (where two solutions meet), so that counts stay even.
+    pub multiplicity: usize,
+    /// The polynomial method's absolute link angles in the gravity-aligned frame (eq. 2).
+    pub psi: Option<[f64; 3]>,
+}
+
+/// Everything found at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointSolutions {
+    /// The method used.
+    pub method: Method,
+    /// Infinitely many solutions (the polynomial vanishes identically, or zero gravity).
+    pub infinite: bool,
+    /// The solutions found.
+    pub rests: Vec<Rest>,
+    /// Numeric method: starts tried and converged.
+    pub starts: Option<(usize, usize)>,
+    /// More joints than the task dimension plus one: the rests reaching a point form a family,
+    /// of which these are samples.
+    pub redundant: bool,
+}
+
+impl PointSolutions {
+    /// The number of solutions, folds counted twice.
+    pub fn count(&self) -> usize {
+        self.rests.iter().map(|r| r.multiplicity).sum()
+    }
+    /// The number of stable solutions, folds counted twice.
+    pub fn stable_count(&self) -> usize {
+        self.rests
+            .iter()
+            .filter(|r| r.stability == Stability::Stable)
+            .map(|r| r.multiplicity)
+            .sum()
+    }
+}
+
+/// The solver of one failure at any number of points, with its method chosen once.
+///
+/// ```
+/// use freeswing_model::{Failure, embedded};
+/// use freeswing_regions::{Method, MethodChoice, PointSolver};
+/// let arm = embedded::load("paper-planar")?;
+/// let failure = Failure::from_number(&arm, 2)?;
+/// let solver = PointSolver::new(&failure, MethodChoice::Automatic, Default::default());
+/// assert_eq!(solver.method(), Method::Polynomial);
+/// let s = solver.solve(&[0.41, -1.01])?;
+/// assert_eq!(s.stable_count(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct PointSolver<'c> {
+    failure: Failure<'c>,
+    planar: Option<PlanarFailure<'c>>,
+    numeric: SolveOptions,
+}
+
+impl<'c> PointSolver<'c> {
+    /// The solver of `failure`: `numeric` are the numeric solver's options (starts, seed), used
+    /// when the numeric method is chosen.
+    pub fn new(failure: &Failure<'c>, choice: MethodChoice, numeric: SolveOptions) -> Self {
+        let planar = match choice {
+            MethodChoice::Automatic => PlanarFailure::new(failure).ok(),
+            MethodChoice::Numeric => None,
+        };
+        Self {
+            failure: *failure,
+            planar,
+            numeric,
+        }
+    }
+
+    /// The failure.
+    pub fn failure(&self) -> &Failure<'c> {
+        &self.failure
+    }
+    /// The method chosen.
+    pub fn method(&self) -> Method {
+        if self.planar.is_some() {
+            Method::Polynomial
+        } else {
+            Method::Numeric
+        }
+    }
+    /// The polynomial method, when it was chosen (for allocation-free counts).
+    pub fn planar(&self) -> Option<&PlanarFailure<'c>> {
+        self.planar.as_ref()
+    }
+
+    /// Every rest reaching `point` (task coordinates) that the method finds.
+    pub fn solve(&self, point: &[f64]) -> Result<PointSolutions, RegionsError> {
+        self.solve_with_seed(point, self.numeric.seed)
+    }
+
+    /// [`PointSolver::solve`] with the numeric solver's seed replaced (the classifier seeds each
+    /// sample point differently).
+    pub fn solve_with_seed(
+        &self,
+        point: &[f64],
+        seed: u64,
+    ) -> Result<PointSolutions, RegionsError> {
+        let redundant = {
+            let chain = self.failure.chain();
+            chain.dof() > self.failure.task().count() + 1
+        };
+        match &self.planar {
+            Some(pf) => {
+                let p = match point {
+                    [x, y] => [*x, *y],
+                    _ => {
+                        return Err(freeswing_trace::TraceError::PointDimension {
+                            expected: 2,
+                            got: point.len(),
+                        }
+                        .into());
+                    }
+                };
+                let (infinite, rests) = match pf.solve(p)? {
+                    SolutionSet::Infinite => (true, Vec::new()),
+                    SolutionSet::Finite(s) => (
+                        false,
+                        s.into_iter()
+                            .map(|s| Rest {
+                                q: s.q.to_vec(),
+                                level: Level::Free,
+                                stability: if s.stable {
+                                    Stability::Stable
+                                } else {
+                                    Stability::Unstable
+                                },
+                                margin: s.margin,
+                                residual: s.residual,
+                                within_limits: s.within_limits,
+                                multiplicity: s.multiplicity,
+                                psi: Some(s.psi),
+                            })
+                            .collect(),
+                    ),
+                };
+                Ok(PointSolutions {
+                    method: Method::Polynomial,
+                    infinite,
+                    rests,
+                    starts: None,
+                    redundant,
+                })
+            }
+            None => {
+                let opts = SolveOptions {
+                    seed,
+                    ..self.numeric.clone()
+                };
+                let r = solve_zero_torque(&self.failure, point, &opts)?;
+                Ok(PointSolutions {
+                    method: Method::Numeric,
+                    infinite: false,
+                    rests: r
+                        .solutions
+                        .into_iter()
+                        .map(|s| Rest {
+                            q: s.q,
+                            level: s.level,
+                            stability: s.stability,
+                            margin: s.margin,
+                            residual: s.residual,
+                            within_limits: s.within_limits,
+                            multiplicity: 1,
+                            psi: None,
+                        })
+                        .collect(),
+                    starts: Some((r.starts, r.converged)),
+                    redundant: r.redundant,
+                })
+            }
+        }
+    }
+}

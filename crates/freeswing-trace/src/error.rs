@@ -1,0 +1,67 @@
+//! The trace layer's error type: its own refusals and the errors of the layers beneath it.
+
+use freeswing_gravity::GravityError;
+use freeswing_model::{LoadError, ModelError};
+
+/// Why a trace, a solve or a continuation could not run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TraceError {
+    /// A model error (a configuration of the wrong length, a bad joint).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// A gravity or boundary-specifier error (for example its SVD did not converge).
+    #[error(transparent)]
+    Gravity(#[from] GravityError),
+    /// The arm could not be loaded.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// A point with the wrong number of coordinates for the arm's task space.
+    #[error("the point needs {expected} coordinates for this arm's task space, got {got}")]
+    PointDimension {
+        /// Task-space dimension.
+        expected: usize,
+        /// Coordinates given.
+        got: usize,
+    },
+    /// A point coordinate that is NaN or infinite.
+    #[error("the point {point:?} is not finite")]
+    NonFinitePoint {
+        /// The coordinates given.
+        point: Vec<f64>,
+    },
+    /// A slice plane whose normal is zero or not finite, or whose offset is not finite.
+    #[error(
+        "a slice plane needs a finite non-zero normal and a finite offset, got {normal:?} and {offset}"
+    )]
+    BadPlane {
+        /// The normal given.
+        normal: [f64; 3],
+        /// The offset given.
+        offset: f64,
+    },
+    /// A spatial arm's boundary is a surface: it is traced in a slice plane.
+    #[error("a spatial arm's boundary is a surface: give a slice plane (eq. 48)")]
+    SliceRequired,
+    /// A planar arm's boundary lies in its plane: it takes no slice.
+    #[error("a planar arm's boundary lies in its plane: it takes no slice plane")]
+    SliceNotAllowed,
+    /// Too few joints for a curve in this task space.
+    #[error("{dof} joints cannot trace a curve in a {task_dim}-dimensional task space{}", if *sliced { " with a slice plane" } else { "" })]
+    TooFewJoints {
+        /// Joints of the arm.
+        dof: usize,
+        /// Task-space dimension.
+        task_dim: usize,
+        /// Whether a slice plane adds an equation.
+        sliced: bool,
+    },
+    /// An option out of its range.
+    #[error("{option}: {problem}")]
+    BadOption {
+        /// The option's name.
+        option: &'static str,
+        /// What is wrong with its value.
+        problem: String,
+    },
+}
