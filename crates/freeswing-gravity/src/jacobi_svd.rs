@@ -204,4 +204,77 @@ mod tests {
         assert_eq!(v.len(), 3);
         assert!(u.iter().chain(&v).all(|x| x.is_finite()));
     }
+
+    /// The smallest singular value of a 2 x n matrix to full relative accuracy, independently of
+    /// any SVD: by Cauchy-Binet, `sigma_1 sigma_2 = sqrt(sum of squared 2 x 2 minors)`, and
+    /// `sigma_1` (the larger) from the 2 x 2 Gram matrix without cancellation.
+    fn two_row_sigma_min(a: &DMatrix<f64>) -> f64 {
+        let n = a.ncols();
+        let mut minors = 0.0;
+        for i in 0..n {
+            for j in i + 1..n {
+                let m = a[(0, i)] * a[(1, j)] - a[(0, j)] * a[(1, i)];
+                minors += m * m;
+            }
+        }
+        let (r0, r1) = (a.row(0), a.row(1));
+        let (p, q, r) = (r0.dot(&r0), r1.dot(&r1), r0.dot(&r1));
+        let max2 = 0.5 * (p + q) + (0.25 * (p - q) * (p - q) + r * r).sqrt();
+        minors.sqrt() / max2.sqrt()
+    }
+
+    /// Graded matrices (rows and columns of very different sizes, as the augmented Jacobian's
+    /// torque row is `M g L` times its position rows and joints near the tip move it little):
+    /// one-sided Jacobi keeps the smallest singular value to full relative accuracy where a
+    /// bidiagonalising SVD (nalgebra's) loses it completely (it returns 0); and near rank loss
+    /// (a fold) with a heavy torque row Jacobi is at least as accurate. This is why the specifier
+    /// and the tracer use this routine.
+    #[test]
+    fn graded_matrices_keep_relative_accuracy_where_nalgebra_does_not() {
+        let b = DMatrix::from_fn(2, 5, |r, c| {
+            ((14 + r * 7 + c * 3) as f64).sin() + if r == c { 1.5 } else { 0.0 }
+        });
+        let sigma = |a: &DMatrix<f64>| {
+            let mut s = JacobiScratch::default();
+            let (mut u, mut v) = (Vec::new(), Vec::new());
+            let jacobi = smallest_singular_triplet(a, &mut s, &mut u, &mut v).unwrap();
+            (jacobi, a.clone().singular_values().min())
+        };
+        for scale in [1e-12, 1e-14] {
+            // Row 2 and the later columns graded down.
+            let a = DMatrix::from_fn(2, 5, |r, c| {
+                b[(r, c)] * if r == 1 { scale } else { 1.0 } * scale.powf(c as f64 / 4.0)
+            });
+            let reference = two_row_sigma_min(&a);
+            let (jacobi, nalgebra) = sigma(&a);
+            assert!(
+                (jacobi - reference).abs() <= 1e-14 * reference,
+                "{scale:e}: Jacobi {jacobi:e} vs {reference:e}"
+            );
+            assert!(
+                (nalgebra - reference).abs() > 0.5 * reference,
+                "{scale:e}: nalgebra {nalgebra:e} vs {reference:e} (the advantage is gone)"
+            );
+        }
+        for scale in [1e-6, 1e-9, 1e-12] {
+            // A torque row 100 times the position row and nearly parallel to it.
+            let a = DMatrix::from_fn(2, 5, |r, c| {
+                if r == 0 {
+                    b[(0, c)]
+                } else {
+                    100.0 * (b[(0, c)] + scale * b[(1, c)])
+                }
+            });
+            let reference = two_row_sigma_min(&a);
+            let (jacobi, nalgebra) = sigma(&a);
+            let (ej, en) = (
+                (jacobi - reference).abs() / reference,
+                (nalgebra - reference).abs() / reference,
+            );
+            assert!(
+                ej <= en.max(1e-15),
+                "{scale:e}: Jacobi {ej:e}, nalgebra {en:e}"
+            );
+        }
+    }
 }

@@ -208,3 +208,72 @@ fn specifier(chain: &Chain, k: usize, q: &[f64]) -> (f64, bool) {
     let aleph = b.boundary_specifier().unwrap();
     (aleph, b.specifier_gradient().iter().all(|x| x.is_finite()))
 }
+
+/// The paper's planar arm with every link's mass and length scaled.
+fn scaled_paper_arm(mass: f64, length: f64) -> Chain {
+    use freeswing_model::{DhConvention, DhLink, DhParams};
+    let row = DhLink::revolute(
+        DhParams {
+            a: length,
+            ..Default::default()
+        },
+        mass,
+        Vec3::new(-0.5 * length, 0.0, 0.0),
+    );
+    Chain::from_dh(
+        "scaled",
+        DhConvention::Standard,
+        vec![row.clone(), row.clone(), row],
+        Vec3::new(0.0, -G, 0.0),
+        Vec3::zeros(),
+    )
+    .unwrap()
+}
+
+/// A workspace built for one arm computes that arm, whatever other arm of the same size is in
+/// use beside it (a workspace built for the unit-mass arm once returned its torques for a 5 kg
+/// arm: g = (40.4, 17.0, 4.05) where 5 times that is right). Each workspace borrows its chain, so
+/// there is no way to hand it another arm's data.
+#[test]
+fn each_workspace_computes_the_chain_it_borrows() {
+    let unit = embedded::load("paper-planar").unwrap();
+    let heavy = scaled_paper_arm(5.0, 1.0);
+    let long = scaled_paper_arm(1.0, 2.0);
+    let q = [0.3, -0.9, 0.4];
+    // Kinematics: the tip of each arm, by hand (absolute angles 0.3, -0.6, -0.2).
+    let mut kin_unit = freeswing_model::Kinematics::new(&unit);
+    let mut kin_long = freeswing_model::Kinematics::new(&long);
+    kin_unit.update(&q).unwrap();
+    kin_long.update(&q).unwrap();
+    let hand = |l: f64| {
+        let psi = [0.3f64, -0.6, -0.2];
+        Vec3::new(
+            l * psi.iter().map(|p| p.cos()).sum::<f64>(),
+            l * psi.iter().map(|p| p.sin()).sum::<f64>(),
+            0.0,
+        )
+    };
+    assert!((kin_unit.tip() - hand(1.0)).norm() < 1e-12);
+    assert!((kin_long.tip() - hand(2.0)).norm() < 1e-12);
+    // Gravity: both workspaces alive, each with its own masses: the heavy arm's torques are five
+    // times the unit arm's, and match g_1 = 9.81 sum m_l x_l (the first moment about joint 1).
+    let ws_unit = at(&unit, &q);
+    let ws_heavy = at(&heavy, &q);
+    for i in 0..3 {
+        assert!((ws_heavy.g()[i] - 5.0 * ws_unit.g()[i]).abs() < 1e-12 * ws_heavy.g()[i].abs());
+    }
+    let com_x: f64 = ws_heavy.kinematics().coms().iter().map(|c| 5.0 * c.x).sum();
+    assert!((ws_heavy.g()[0] - G * com_x).abs() < 1e-12);
+    // The local-frame recursion and the failure workspace agree with the heavy arm's own torques.
+    let mut rec = freeswing_gravity::GravityTorques::new(&heavy);
+    let g = rec.torques(&q).unwrap().to_vec();
+    close(&g, ws_heavy.g());
+    let failure = freeswing_model::Failure::from_number(&heavy, 2).unwrap();
+    let mut fw = FailureWorkspace::new(&failure);
+    fw.update(&q).unwrap();
+    assert_eq!(fw.tau(), ws_heavy.g()[1]);
+    assert!(std::ptr::eq(fw.failure().chain(), &heavy));
+    // A configuration of another arm's size is refused, not misread.
+    let mut ws = GravityWorkspace::new(&heavy);
+    assert!(ws.update(&[0.0; 4]).is_err());
+}

@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
     });
     let p = Poly::from_roots(&[-0.9, -0.3, 0.1, 0.5, 0.8, 1.7]).unwrap();
     c.bench_function("real_roots_degree6", |b| {
-        b.iter(|| black_box(real_roots(black_box(&p), -1.0, 1.0).unwrap().len()))
+        b.iter(|| black_box(real_roots(black_box(&p), -1.0..=1.0).unwrap().len()))
     });
 }
 

@@ -431,7 +431,7 @@ impl PlanarArm {
             return Ok(false);
         }
         let Ok(roots) =
-            real_roots_with_bound(&tracked.p, &tracked.m, -1.0, 1.0, CONSTRUCTION_TOLERANCE)
+            real_roots_with_bound(&tracked.p, &tracked.m, -1.0..=1.0, CONSTRUCTION_TOLERANCE)
         else {
             return Ok(false);
         };

@@ -11,6 +11,7 @@
 //! bounded: at most `degree` levels, 100 steps per root.
 
 use crate::poly::{MAX_DEGREE, Poly};
+use std::ops::RangeInclusive;
 
 /// Relative size of evaluation error below which a polynomial's sign counts as unknown: a few
 /// hundred units in the last place of `sum |c_i| |x|^i`.
@@ -51,6 +52,9 @@ pub enum RootError {
     /// A coefficient is NaN or infinite.
     #[error("a coefficient is not finite")]
     NonFinite,
+    /// A sign tolerance that is negative or not finite.
+    #[error("the sign tolerance must be finite and non-negative, got {0}")]
+    BadTolerance(f64),
 }
 
 /// Up to [`MAX_DEGREE`] roots, stored inline, in increasing order.
@@ -104,186 +108,232 @@ enum Sign {
     Pos,
 }
 
-/// The sign of `p(x)`, `Zero` when `|p(x)| <= tol * bound(|x|)`; `bound` has non-negative
-/// coefficients bounding the absolute error of each coefficient of `p` (relative to `tol`).
-fn sign(p: &Poly, bound: &Poly, x: f64, tol: f64) -> (Sign, f64) {
-    let y = p.eval(x);
-    let m = bound.eval(x.abs());
-    let s = if y.abs() <= tol * m {
-        Sign::Zero
-    } else if y > 0.0 {
-        Sign::Pos
-    } else {
-        Sign::Neg
-    };
-    (s, y)
+/// An interval `[a, b]` with the values of `p` at its ends, of strictly opposite signs.
+#[derive(Clone, Copy)]
+struct Bracket {
+    a: f64,
+    b: f64,
+    fa: f64,
+    fb: f64,
 }
 
-/// The root of `p` in `(a, b)` where `p(a) = fa` and `p(b) = fb` have strictly opposite signs and
-/// `p` is monotonic: Newton steps from the secant point, kept inside the shrinking bracket, falling
-/// back to bisection.
-fn refine(p: &Poly, mut a: f64, mut b: f64, fa: f64, fb: f64, tol: f64, rel_step: f64) -> f64 {
-    let fa_pos = fa > 0.0;
-    let mut x = a - fa * (b - a) / (fb - fa);
-    if !(x > a && x < b) {
-        x = 0.5 * (a + b);
+/// One root search: the polynomial, the bound on its coefficients' errors, the sign tolerance
+/// and the relative Newton step at which a root counts as converged.
+#[derive(Clone, Copy)]
+struct Search {
+    p: Poly,
+    bound: Poly,
+    tol: f64,
+    rel_step: f64,
+}
+
+impl Search {
+    /// The sign of `p(x)`, `Zero` when `|p(x)| <= tol * bound(|x|)`; `bound` has non-negative
+    /// coefficients bounding the absolute error of each coefficient of `p` (relative to `tol`).
+    fn sign(&self, x: f64) -> (Sign, f64) {
+        let y = self.p.eval(x);
+        let m = self.bound.eval(x.abs());
+        let s = if y.abs() <= self.tol * m {
+            Sign::Zero
+        } else if y > 0.0 {
+            Sign::Pos
+        } else {
+            Sign::Neg
+        };
+        (s, y)
     }
-    for _ in 0..100 {
-        let (y, d, m) = p.eval_all(x);
-        if y.abs() <= tol * m * 0.25 {
-            return x;
-        }
-        if (y > 0.0) == fa_pos {
-            a = x;
-        } else {
-            b = x;
-        }
-        let step = y / d;
-        let newton = x - step;
-        if d != 0.0 && newton > a && newton < b {
-            if step.abs() <= rel_step * x.abs().max(1e-3) {
-                return newton;
-            }
-            x = newton;
-        } else {
+
+    /// The root in a bracket where `p` is monotonic: Newton steps from the secant point, kept
+    /// inside the shrinking bracket, falling back to bisection.
+    fn refine(&self, bracket: Bracket) -> f64 {
+        let Bracket {
+            mut a,
+            mut b,
+            fa,
+            fb,
+        } = bracket;
+        let p = &self.p;
+        let fa_pos = fa > 0.0;
+        let mut x = a - fa * (b - a) / (fb - fa);
+        if !(x > a && x < b) {
             x = 0.5 * (a + b);
         }
-        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE) {
-            return x;
+        for _ in 0..100 {
+            let (y, d, m) = p.eval_all(x);
+            if y.abs() <= self.tol * m * 0.25 {
+                return x;
+            }
+            if (y > 0.0) == fa_pos {
+                a = x;
+            } else {
+                b = x;
+            }
+            let step = y / d;
+            let newton = x - step;
+            if d != 0.0 && newton > a && newton < b {
+                if step.abs() <= self.rel_step * x.abs().max(1e-3) {
+                    return newton;
+                }
+                x = newton;
+            } else {
+                x = 0.5 * (a + b);
+            }
+            if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE) {
+                return x;
+            }
+        }
+        x
+    }
+
+    /// The search for the roots of the derivative: its critical points need less precision (an
+    /// error `e` in one changes `p` there only by `O(e^2)`).
+    fn derivative(&self) -> Search {
+        Search {
+            p: self.p.derivative(),
+            bound: self.bound.derivative(),
+            tol: self.tol,
+            rel_step: 1e-9,
         }
     }
-    x
-}
 
-/// `rel_step`: the relative Newton step at which a root counts as converged. Critical points (the
-/// roots of derivatives) need less: an error `e` in one changes `p` there only by `O(e^2)`.
-fn isolate(p: &Poly, bound: &Poly, lo: f64, hi: f64, tol: f64, rel_step: f64) -> Roots {
-    let mut out = Roots::EMPTY;
-    match p.degree() {
-        None | Some(0) => return out,
-        Some(1) => {
-            let x = -p.coefficient(0) / p.coefficient(1);
-            if x >= lo && x <= hi {
-                out.push(Root { x, multiplicity: 1 });
-            } else {
-                // A root just outside the interval within rounding counts at the end.
-                for end in [lo, hi] {
-                    if sign(p, bound, end, tol).0 == Sign::Zero {
-                        out.push(Root {
-                            x: end,
-                            multiplicity: 1,
-                        });
-                        break;
+    /// Every root in `[lo, hi]`, by the derivative recursion.
+    fn isolate(&self, lo: f64, hi: f64) -> Roots {
+        let p = &self.p;
+        let mut out = Roots::EMPTY;
+        match p.degree() {
+            None | Some(0) => return out,
+            Some(1) => {
+                let x = -p.coefficient(0) / p.coefficient(1);
+                if x >= lo && x <= hi {
+                    out.push(Root { x, multiplicity: 1 });
+                } else {
+                    // A root just outside the interval within rounding counts at the end.
+                    for end in [lo, hi] {
+                        if self.sign(end).0 == Sign::Zero {
+                            out.push(Root {
+                                x: end,
+                                multiplicity: 1,
+                            });
+                            break;
+                        }
                     }
                 }
+                return out;
             }
-            return out;
+            Some(_) => {}
         }
-        Some(_) => {}
-    }
-    let crit = isolate(&p.derivative(), &bound.derivative(), lo, hi, tol, 1e-9);
-    // Points: lo, the critical points strictly inside, hi.
-    let mut pts = [0.0; MAX_DEGREE + 2];
-    let mut n = 0;
-    pts[n] = lo;
-    n += 1;
-    for r in crit.as_slice() {
-        if r.x > lo && r.x < hi && r.x > pts[n - 1] {
-            pts[n] = r.x;
-            n += 1;
+        let crit = self.derivative().isolate(lo, hi);
+        // Points: lo, the critical points strictly inside, hi.
+        let mut pts = [0.0; MAX_DEGREE + 2];
+        let mut n = 0;
+        pts[n] = lo;
+        n += 1;
+        for r in crit.as_slice() {
+            if r.x > lo && r.x < hi && r.x > pts[n - 1] {
+                pts[n] = r.x;
+                n += 1;
+            }
         }
-    }
-    pts[n] = hi;
-    n += 1;
-    let mut signs = [Sign::Zero; MAX_DEGREE + 2];
-    let mut vals = [0.0; MAX_DEGREE + 2];
-    for i in 0..n {
-        (signs[i], vals[i]) = sign(p, bound, pts[i], tol);
-    }
-    for i in 0..n {
-        if signs[i] == Sign::Zero {
-            let interior = i > 0 && i + 1 < n;
-            let multiplicity = if interior {
-                // Look past neighbouring points that are themselves (near) zero.
-                let left = (0..i).rev().map(|j| signs[j]).find(|s| *s != Sign::Zero);
-                let right = (i + 1..n).map(|j| signs[j]).find(|s| *s != Sign::Zero);
-                match (left, right) {
-                    (Some(l), Some(r)) if l != r => 3,
-                    _ => 2,
+        pts[n] = hi;
+        n += 1;
+        let mut signs = [Sign::Zero; MAX_DEGREE + 2];
+        let mut vals = [0.0; MAX_DEGREE + 2];
+        for i in 0..n {
+            (signs[i], vals[i]) = self.sign(pts[i]);
+        }
+        for i in 0..n {
+            if signs[i] == Sign::Zero {
+                let interior = i > 0 && i + 1 < n;
+                let multiplicity = if interior {
+                    // Look past neighbouring points that are themselves (near) zero.
+                    let left = (0..i).rev().map(|j| signs[j]).find(|s| *s != Sign::Zero);
+                    let right = (i + 1..n).map(|j| signs[j]).find(|s| *s != Sign::Zero);
+                    match (left, right) {
+                        (Some(l), Some(r)) if l != r => 3,
+                        _ => 2,
+                    }
+                } else {
+                    1
+                };
+                // Merge with a previous zero at (nearly) the same place.
+                let close = out.len > 0 && {
+                    let last = out.r[out.len - 1];
+                    (pts[i] - last.x).abs() <= 1e-12 * (1.0 + pts[i].abs())
+                };
+                if close {
+                    let last = &mut out.r[out.len - 1];
+                    last.multiplicity = last.multiplicity.max(multiplicity);
+                } else {
+                    out.push(Root {
+                        x: pts[i],
+                        multiplicity,
+                    });
                 }
-            } else {
-                1
-            };
-            // Merge with a previous zero at (nearly) the same place.
-            let close = out.len > 0 && {
-                let last = out.r[out.len - 1];
-                (pts[i] - last.x).abs() <= 1e-12 * (1.0 + pts[i].abs())
-            };
-            if close {
-                let last = &mut out.r[out.len - 1];
-                last.multiplicity = last.multiplicity.max(multiplicity);
-            } else {
-                out.push(Root {
-                    x: pts[i],
-                    multiplicity,
-                });
+            }
+            if i + 1 < n {
+                let (a, b) = (signs[i], signs[i + 1]);
+                if (a == Sign::Neg && b == Sign::Pos) || (a == Sign::Pos && b == Sign::Neg) {
+                    out.push(Root {
+                        x: self.refine(Bracket {
+                            a: pts[i],
+                            b: pts[i + 1],
+                            fa: vals[i],
+                            fb: vals[i + 1],
+                        }),
+                        multiplicity: 1,
+                    });
+                }
             }
         }
-        if i + 1 < n {
-            let (a, b) = (signs[i], signs[i + 1]);
-            if (a == Sign::Neg && b == Sign::Pos) || (a == Sign::Pos && b == Sign::Neg) {
-                out.push(Root {
-                    x: refine(p, pts[i], pts[i + 1], vals[i], vals[i + 1], tol, rel_step),
-                    multiplicity: 1,
-                });
-            }
-        }
+        out
     }
-    out
 }
 
-/// Every real root of `p` in `[lo, hi]`, increasing, with multiplicities (see the module docs),
-/// using [`DEFAULT_TOLERANCE`].
+/// Every real root of `p` in `interval` (`lo..=hi`), increasing, with multiplicities (see the
+/// module docs), using [`DEFAULT_TOLERANCE`].
 ///
 /// ```
 /// use freeswing_polyroot::{Poly, real_roots};
 /// // (x - 0.5)^2 (x + 0.25): a double root and a simple one.
 /// let p = Poly::from_roots(&[0.5, 0.5, -0.25]).unwrap();
-/// let roots = real_roots(&p, -1.0, 1.0).unwrap();
+/// let roots = real_roots(&p, -1.0..=1.0).unwrap();
 /// assert_eq!(roots.len(), 2);
 /// assert_eq!(roots.count_with_multiplicity(), 3);
 /// assert!((roots.as_slice()[0].x + 0.25).abs() < 1e-15);
 /// assert_eq!(roots.as_slice()[1].multiplicity, 2);
 /// ```
-pub fn real_roots(p: &Poly, lo: f64, hi: f64) -> Result<Roots, RootError> {
-    real_roots_with_tolerance(p, lo, hi, DEFAULT_TOLERANCE)
+pub fn real_roots(p: &Poly, interval: RangeInclusive<f64>) -> Result<Roots, RootError> {
+    real_roots_with_tolerance(p, interval, DEFAULT_TOLERANCE)
 }
 
 /// [`real_roots`] with a chosen relative sign tolerance (use a larger one when the coefficients
 /// carry more than rounding error).
 pub fn real_roots_with_tolerance(
     p: &Poly,
-    lo: f64,
-    hi: f64,
+    interval: RangeInclusive<f64>,
     tolerance: f64,
 ) -> Result<Roots, RootError> {
     let bound = p.abs_coefficients();
-    real_roots_with_bound(p, &bound, lo, hi, tolerance)
+    real_roots_with_bound(p, &bound, interval, tolerance)
 }
 
 /// [`real_roots`] where the coefficients of `p` carry absolute errors up to `tolerance` times the
 /// coefficients of `bound` (non-negative): a polynomial computed as a difference of larger terms
 /// passes the magnitudes of those terms, so that signs are trusted only beyond what its
-/// construction could have rounded away.
+/// construction could have rounded away. Refused: an empty or infinite interval, a tolerance that
+/// is negative or not finite, a coefficient that is not finite, the zero polynomial.
 pub fn real_roots_with_bound(
     p: &Poly,
     bound: &Poly,
-    lo: f64,
-    hi: f64,
+    interval: RangeInclusive<f64>,
     tolerance: f64,
 ) -> Result<Roots, RootError> {
+    let (lo, hi) = interval.into_inner();
     if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
         return Err(RootError::BadInterval { lo, hi });
+    }
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(RootError::BadTolerance(tolerance));
     }
     if p.coefficients()
         .iter()
@@ -295,11 +345,24 @@ pub fn real_roots_with_bound(
     if p.is_zero() {
         return Err(RootError::ZeroPolynomial);
     }
-    // Normalise so that tolerances and steps are scale-free.
-    let s = 1.0 / p.max_abs_coefficient();
-    let q = p.scale(s);
-    let b = bound.abs_coefficients().scale(s);
+    // Normalise so that tolerances and steps are scale-free (in two steps when the largest
+    // coefficient is so small that its reciprocal would overflow).
+    let mut q = *p;
+    let mut b = bound.abs_coefficients();
+    if q.max_abs_coefficient() < 1e-300 {
+        q = q.scale(1e300);
+        b = b.scale(1e300);
+    }
+    let s = 1.0 / q.max_abs_coefficient();
+    let q = q.scale(s);
+    let b = b.scale(s);
     // Horner's own rounding on top of the coefficient errors.
     let b = b + q.abs_coefficients();
-    Ok(isolate(&q, &b, lo, hi, tolerance, 2.0 * f64::EPSILON))
+    Ok(Search {
+        p: q,
+        bound: b,
+        tol: tolerance,
+        rel_step: 2.0 * f64::EPSILON,
+    }
+    .isolate(lo, hi))
 }

@@ -81,7 +81,7 @@ proptest! {
         prop_assume!(scale != 0.0);
         prop_assume!(sorted.iter().all(|r| (r.abs() - 1.0).abs() > 1e-6));
         let p = Poly::from_roots(&sorted).unwrap().scale(scale);
-        let found = real_roots(&p, -1.0, 1.0).unwrap();
+        let found = real_roots(&p, -1.0..=1.0).unwrap();
         let inside: Vec<f64> = sorted.iter().copied().filter(|r| r.abs() <= 1.0).collect();
         prop_assert_eq!(found.len(), inside.len(), "{:?} vs {:?}", found, inside);
         for (f, r) in found.as_slice().iter().zip(&inside) {
@@ -112,7 +112,7 @@ proptest! {
         let mut others = others;
         others.retain(|o| (o - centre).abs() > 0.2 && (o.abs() - 1.0).abs() > 1e-3);
         p = p.checked_mul(&Poly::from_roots(&others).unwrap()).unwrap();
-        let found = real_roots(&p, -1.0, 1.0).unwrap();
+        let found = real_roots(&p, -1.0..=1.0).unwrap();
         let near: usize = found
             .as_slice()
             .iter()
@@ -139,7 +139,7 @@ proptest! {
         prop_assume!(all_eig.windows(2).all(|w| w[1] - w[0] > 1e-3));
         prop_assume!(all_eig.iter().all(|r| (r.abs() - 1.0).abs() > 1e-3));
         prop_assume!(all_eig.len() == companion_real_roots(&p, -1.2, 1.2, 1e-9).len());
-        let found = real_roots(&p, -1.0, 1.0).unwrap();
+        let found = real_roots(&p, -1.0..=1.0).unwrap();
         prop_assert_eq!(found.len(), eig.len(), "{:?} vs eigenvalues {:?}", found, eig);
         for (f, e) in found.as_slice().iter().zip(&eig) {
             prop_assert!((f.x - e).abs() < 1e-7, "{} vs {}", f.x, e);
@@ -151,7 +151,7 @@ proptest! {
 fn exact_multiple_roots() {
     // (x - 0.3)^2 (x + 0.6)^3 (x - 0.9)
     let p = Poly::from_roots(&[0.3, 0.3, -0.6, -0.6, -0.6, 0.9]).unwrap();
-    let r = real_roots(&p, -1.0, 1.0).unwrap();
+    let r = real_roots(&p, -1.0..=1.0).unwrap();
     let total: usize = r.count_with_multiplicity();
     assert!(total == 6 || total == 4, "{r:?}");
     let near = |c: f64| -> usize {
@@ -169,7 +169,7 @@ fn exact_multiple_roots() {
 #[test]
 fn roots_at_the_interval_ends() {
     let p = Poly::from_roots(&[-1.0, 1.0, 0.0]).unwrap();
-    let r = real_roots(&p, -1.0, 1.0).unwrap();
+    let r = real_roots(&p, -1.0..=1.0).unwrap();
     assert_eq!(r.len(), 3, "{r:?}");
     assert!(r.as_slice().iter().all(|x| x.is_simple()));
 }
@@ -177,23 +177,23 @@ fn roots_at_the_interval_ends() {
 #[test]
 fn bad_input_is_an_error() {
     assert_eq!(
-        real_roots(&Poly::ZERO, -1.0, 1.0),
+        real_roots(&Poly::ZERO, -1.0..=1.0),
         Err(RootError::ZeroPolynomial)
     );
     let p = Poly::linear(1.0, 1.0);
     assert!(matches!(
-        real_roots(&p, 1.0, -1.0),
+        real_roots(&p, 1.0..=-1.0),
         Err(RootError::BadInterval { .. })
     ));
     assert!(matches!(
-        real_roots(&p, f64::NAN, 1.0),
+        real_roots(&p, f64::NAN..=1.0),
         Err(RootError::BadInterval { .. })
     ));
     let nan = Poly::new(&[1.0, f64::NAN]).unwrap();
-    assert_eq!(real_roots(&nan, -1.0, 1.0), Err(RootError::NonFinite));
+    assert_eq!(real_roots(&nan, -1.0..=1.0), Err(RootError::NonFinite));
     // A constant has no roots.
     assert!(
-        real_roots(&Poly::constant(3.0), -1.0, 1.0)
+        real_roots(&Poly::constant(3.0), -1.0..=1.0)
             .unwrap()
             .is_empty()
     );

@@ -255,13 +255,7 @@ fn count_at_samples(
 ) -> Result<Vec<Found>, RegionsError> {
     fs.iter()
         .enumerate()
-        .map(|(i, f)| {
-            solutions_at(
-                solver,
-                &slice.lifted(f.sample),
-                seed.wrapping_add(i as u64),
-            )
-        })
+        .map(|(i, f)| solutions_at(solver, &slice.lifted(f.sample), seed.wrapping_add(i as u64)))
         .collect()
 }
 
