@@ -19,7 +19,14 @@ pub(crate) enum CliError {
     #[error("cannot write {path}: {error}")]
     WriteFile { path: String, error: std::io::Error },
     #[error("cannot write output: {0}")]
-    Output(#[from] std::io::Error),
+    Output(std::io::Error),
+}
+
+/// Writing to stdout or stderr failed (the message prints the cause; it is not also a source).
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError::Output(e)
+    }
 }
 
 /// Every library error converts (through [`freeswing::Error`]).

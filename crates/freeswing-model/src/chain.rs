@@ -321,18 +321,25 @@ impl Chain {
         Ok(self)
     }
 
-    /// Whether every joint value of `q` lies within its joint's limits (bounds included; joints
-    /// without limits always do). Values past the end of `q` are not checked.
+    /// Whether `q` is a configuration of this chain with every joint value within its joint's
+    /// limits (bounds included; joints without limits always are). `false` for a `q` of another
+    /// length or with a value that is not finite.
     pub fn within_limits(&self, q: &[f64]) -> bool {
-        self.joints
-            .iter()
-            .zip(q)
-            .all(|(j, v)| j.limits.is_none_or(|l| l.contains(*v)))
+        q.len() == self.dof()
+            && self
+                .joints
+                .iter()
+                .zip(q)
+                .all(|(j, v)| v.is_finite() && j.limits.is_none_or(|l| l.contains(*v)))
     }
 
     /// The Euclidean distance between two configurations in joint space, periodic joints
-    /// ([`Joint::is_periodic`]) compared modulo 2 pi.
+    /// ([`Joint::is_periodic`]) compared modulo 2 pi; infinite when either is not a configuration
+    /// of this chain (another length).
     pub fn configuration_distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        if a.len() != self.dof() || b.len() != self.dof() {
+            return f64::INFINITY;
+        }
         a.iter()
             .zip(b)
             .zip(&self.joints)
@@ -348,9 +355,12 @@ impl Chain {
             .sqrt()
     }
 
-    /// Whether two configurations agree joint by joint to within `tol` (periodic joints modulo
-    /// 2 pi).
+    /// Whether two configurations of this chain agree joint by joint to within `tol` (periodic
+    /// joints modulo 2 pi); `false` when either has another length.
     pub fn same_configuration(&self, a: &[f64], b: &[f64], tol: f64) -> bool {
+        if a.len() != self.dof() || b.len() != self.dof() {
+            return false;
+        }
         a.iter().zip(b).zip(&self.joints).all(|((x, y), j)| {
             let d = if j.is_periodic() {
                 crate::wrap_angle(x - y)
@@ -362,9 +372,10 @@ impl Chain {
     }
 
     /// `q` with the values of periodic joints wrapped to `[-pi, pi)` (design.md's reporting
-    /// convention); other values unchanged.
-    pub fn wrap_configuration(&self, q: &[f64]) -> Vec<f64> {
-        q.iter()
+    /// convention); other values unchanged. Refused: a `q` of the wrong length or not finite.
+    pub fn wrap_configuration(&self, q: &[f64]) -> Result<Vec<f64>, ModelError> {
+        self.check_configuration(q)?;
+        Ok(q.iter()
             .zip(&self.joints)
             .map(|(v, j)| {
                 if j.is_periodic() {
@@ -373,7 +384,7 @@ impl Chain {
                     *v
                 }
             })
-            .collect()
+            .collect())
     }
 
     /// An upper bound on the distance from the base origin to the tip over all configurations:

@@ -56,10 +56,11 @@ impl Limits {
         self.lower <= q && q <= self.upper
     }
 
-    /// `q` moved into the limits.
+    /// `q` moved into the limits (never panics: with reversed limits the upper one wins, and a
+    /// NaN `q` comes out as a limit).
     #[inline]
     pub fn clamp(&self, q: f64) -> f64 {
-        q.clamp(self.lower, self.upper)
+        q.max(self.lower).min(self.upper)
     }
 }
 

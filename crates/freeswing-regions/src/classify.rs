@@ -415,6 +415,19 @@ pub fn classify(
             bound: failure.torque_bound(),
         });
     }
+    if opts.kinds.is_empty() {
+        return Err(freeswing_trace::TraceError::BadOption {
+            option: "kinds",
+            problem: "no kind of curve bounds the regions".into(),
+        }
+        .into());
+    }
+    let numeric = SolveOptions {
+        starts: opts.starts,
+        seed: opts.seed,
+        ..SolveOptions::default()
+    };
+    numeric.validate()?;
     let slice = Slice {
         plane: Plane::check_for(failure, trace.plane)?,
         task: failure.task(),
@@ -422,15 +435,7 @@ pub fn classify(
     let reach = failure.chain().reach().unwrap_or(1.0);
     let polylines = project(trace, &opts.kinds, &slice);
     let fs = faces_without_slivers(&polylines, 2e-4 * reach)?;
-    let solver = PointSolver::new(
-        failure,
-        MethodChoice::Automatic,
-        SolveOptions {
-            starts: opts.starts,
-            seed: opts.seed,
-            ..SolveOptions::default()
-        },
-    );
+    let solver = PointSolver::new(failure, MethodChoice::Automatic, numeric);
     let first = count_at_samples(&solver, &fs, &slice, opts.seed)?;
     let mut regions = confirm(&solver, &fs, &first, &slice, opts)?;
     if opts.merge_equal {

@@ -34,7 +34,10 @@ pub use freeswing_model::nalgebra;
 pub use error::TraceError;
 pub use plane::Plane;
 pub use solve::{
-    NumericSolution, NumericSolve, Segment, SolveOptions, continue_solution, solve_zero_torque,
+    MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,
+    Segment, SolveOptions, continue_solution, solve_zero_torque,
 };
 pub use system::CurveKind;
-pub use tracer::{Curve, CurveStatus, Trace, TraceOptions, TracePoint, trace};
+pub use tracer::{
+    Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, Trace, TraceOptions, TracePoint, trace,
+};

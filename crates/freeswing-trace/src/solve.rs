@@ -20,6 +20,33 @@ pub struct SolveOptions {
     pub max_iterations: usize,
 }
 
+/// The most random starts per torque level the solver accepts.
+pub const MAX_SOLVE_STARTS: usize = 100_000;
+/// The most Levenberg-Marquardt iterations per start the solver accepts.
+pub const MAX_SOLVE_ITERATIONS: usize = 10_000;
+/// The most steps a continuation accepts.
+pub const MAX_CONTINUATION_STEPS: usize = 100_000;
+
+impl SolveOptions {
+    /// Checks every choice: `starts` in 1..=[`MAX_SOLVE_STARTS`], `max_iterations` in
+    /// 1..=[`MAX_SOLVE_ITERATIONS`].
+    pub fn validate(&self) -> Result<(), TraceError> {
+        if !(1..=MAX_SOLVE_STARTS).contains(&self.starts) {
+            return Err(TraceError::BadOption {
+                option: "starts",
+                problem: format!("{}: give 1 to {MAX_SOLVE_STARTS}", self.starts),
+            });
+        }
+        if !(1..=MAX_SOLVE_ITERATIONS).contains(&self.max_iterations) {
+            return Err(TraceError::BadOption {
+                option: "max_iterations",
+                problem: format!("{}: give 1 to {MAX_SOLVE_ITERATIONS}", self.max_iterations),
+            });
+        }
+        Ok(())
+    }
+}
+
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions {
@@ -70,7 +97,7 @@ pub struct Segment<'a> {
     pub from: &'a [f64],
     /// Where it ends.
     pub to: &'a [f64],
-    /// Number of steps (at least one is taken).
+    /// Number of steps (at least one is taken; at most [`MAX_CONTINUATION_STEPS`]).
     pub steps: usize,
 }
 
@@ -144,6 +171,10 @@ impl<'c> Newton<'c> {
                 break;
             };
             let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+            // A diverging start (a point far out of reach) ends here, not in an error.
+            if !trial.iter().all(|v| v.is_finite()) {
+                break;
+            }
             self.ws.update(&trial)?;
             let rt = self.residual(point);
             if rt.norm() < r.norm() {
@@ -190,6 +221,12 @@ pub fn continue_solution(
     check_point(failure, segment.from)?;
     check_point(failure, segment.to)?;
     failure.chain().check_configuration(q)?;
+    if segment.steps > MAX_CONTINUATION_STEPS {
+        return Err(TraceError::BadOption {
+            option: "steps",
+            problem: format!("{}: give at most {MAX_CONTINUATION_STEPS}", segment.steps),
+        });
+    }
     let mut newton = Newton::new(failure, level);
     let mut q = q.to_vec();
     let steps = segment.steps.max(1);
@@ -231,6 +268,7 @@ pub fn solve_zero_torque(
     opts: &SolveOptions,
 ) -> Result<NumericSolve, TraceError> {
     check_point(failure, point)?;
+    opts.validate()?;
     let chain = failure.chain();
     let (n, m) = (chain.dof(), failure.task().count());
     let mut rng = Rng::new(opts.seed);
@@ -246,7 +284,7 @@ pub fn solve_zero_torque(
                 continue;
             };
             converged += 1;
-            let qw = chain.wrap_configuration(&q);
+            let qw = chain.wrap_configuration(&q)?;
             if let Some(s) = found
                 .iter_mut()
                 .find(|s| s.level == level && chain.same_configuration(&s.q, &qw, 1e-6))

@@ -90,6 +90,46 @@ pub struct TraceOptions {
     pub kinds: Vec<CurveKind>,
 }
 
+/// The most random starts per curve kind and torque level a trace accepts.
+pub const MAX_TRACE_STARTS: usize = 100_000;
+/// The most continuation steps per curve and direction a trace accepts.
+pub const MAX_TRACE_STEPS: usize = 1_000_000;
+
+fn bad(option: &'static str, problem: String) -> TraceError {
+    TraceError::BadOption { option, problem }
+}
+
+impl TraceOptions {
+    /// Checks every choice: `starts` in 1..=[`MAX_TRACE_STARTS`], `max_steps` in
+    /// 1..=[`MAX_TRACE_STEPS`], positive finite step bounds, at least one kind of curve.
+    pub fn validate(&self) -> Result<(), TraceError> {
+        if !(1..=MAX_TRACE_STARTS).contains(&self.starts) {
+            return Err(bad(
+                "starts",
+                format!("{}: give 1 to {MAX_TRACE_STARTS}", self.starts),
+            ));
+        }
+        if !(1..=MAX_TRACE_STEPS).contains(&self.max_steps) {
+            return Err(bad(
+                "max_steps",
+                format!("{}: give 1 to {MAX_TRACE_STEPS}", self.max_steps),
+            ));
+        }
+        for (name, v) in [
+            ("max_step", self.max_step),
+            ("max_tip_step", self.max_tip_step),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(name, format!("{v}: give a positive finite number")));
+            }
+        }
+        if self.kinds.is_empty() {
+            return Err(bad("kinds", "no kind of curve to trace".into()));
+        }
+        Ok(())
+    }
+}
+
 impl Default for TraceOptions {
     fn default() -> Self {
         TraceOptions {
@@ -191,7 +231,7 @@ fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceErro
     let tip = *sys.ws.gravity().kinematics().tip();
     let stable = sys.ws.stability().stability == Stability::Stable;
     Ok(TracePoint {
-        q: sys.chain().wrap_configuration(sys.ws.q()),
+        q: sys.chain().wrap_configuration(sys.ws.q())?,
         tip: [tip.x, tip.y, tip.z],
         stable,
     })
@@ -316,7 +356,8 @@ fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, Tra
 
 /// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
 /// planar one): for each of the failure's levels ([`Failure::levels`]) and each kind in
-/// `opts.kinds`, every curve that the seeded starts find.
+/// `opts.kinds`, every curve that the seeded starts find. Refused: options out of their ranges
+/// ([`TraceOptions::validate`]), a missing or superfluous slice, too few joints.
 ///
 /// ```
 /// use freeswing_model::{Failure, embedded};
@@ -334,6 +375,7 @@ pub fn trace(
     plane: Option<Plane>,
     opts: &TraceOptions,
 ) -> Result<Trace, TraceError> {
+    opts.validate()?;
     let chain = failure.chain();
     let n = chain.dof();
     let m = failure.task().count();

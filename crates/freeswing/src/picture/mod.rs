@@ -18,6 +18,14 @@ pub enum PictureError {
         /// The path.
         path: PathBuf,
     },
+    /// The picture has more pixels than [`MAX_PIXELS`] (or none).
+    #[error("a picture of {width} x {height} pixels: give 1 to {max} pixels", max = MAX_PIXELS)]
+    Size {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+    },
     /// The PNG encoder refused the image.
     #[error("cannot encode the PNG image: {0}")]
     Encode(String),
@@ -30,6 +38,9 @@ pub enum PictureError {
         error: std::io::Error,
     },
 }
+
+/// The most pixels a raster picture may have (about 8000 x 8000).
+pub const MAX_PIXELS: u64 = 64 << 20;
 
 /// An RGB colour.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -166,7 +177,7 @@ impl Scene {
     }
 
     /// The scene rasterised as RGB pixels, row-major, top row first.
-    pub fn to_rgb(&self) -> Vec<u8> {
+    fn to_rgb(&self) -> Vec<u8> {
         let (w, h) = (self.width as usize, self.height as usize);
         let mut px = vec![255u8; w * h * 3];
         let mut put = |x: i64, y: i64, c: Rgb| {
@@ -282,6 +293,13 @@ impl Scene {
 
     /// The scene as PNG bytes.
     pub fn to_png(&self) -> Result<Vec<u8>, PictureError> {
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        if pixels == 0 || pixels > MAX_PIXELS {
+            return Err(PictureError::Size {
+                width: self.width,
+                height: self.height,
+            });
+        }
         let encode = |e: png::EncodingError| PictureError::Encode(e.to_string());
         let mut out = Vec::new();
         {
