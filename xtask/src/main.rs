@@ -24,8 +24,8 @@ struct Xtask {
 
 #[derive(Debug, Subcommand)]
 enum Task {
-    /// Run the checks CI runs: formatting, clippy with warnings denied, the tests, the quick
-    /// figure suite.
+    /// Run the checks CI runs (`.ci/run`): formatting, clippy with warnings denied, the tests,
+    /// the quick figure suite, the examples, packaging.
     Check,
     /// Regenerate the paper's Figures 2-10 and check them (exit code 1 on any failure).
     Figures {
@@ -45,35 +45,18 @@ fn root() -> PathBuf {
     p.canonicalize().unwrap_or(p)
 }
 
-fn cargo(args: &[&str]) -> Result<(), String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("xtask: cargo {}", args.join(" "));
-    let status = Command::new(&cargo)
+/// Runs `.ci/run`, so that the task and CI can never disagree.
+fn check() -> Result<(), String> {
+    eprintln!("xtask: bash .ci/run");
+    let status = Command::new("bash")
         .current_dir(root())
-        .args(args)
+        .arg(".ci/run")
         .status()
-        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
+        .map_err(|e| format!("cannot run bash: {e}"))?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("`cargo {}` failed ({status})", args.join(" ")))
-    }
-}
-
-fn check() -> Result<(), String> {
-    cargo(&["fmt", "--all", "--check"])?;
-    cargo(&[
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ])?;
-    cargo(&["test", "--workspace", "--release"])?;
-    match figures::run(true, false, &root())? {
-        true => Ok(()),
-        false => Err("the figure suite failed".into()),
+        Err(format!(".ci/run failed ({status})"))
     }
 }
 
