@@ -43,6 +43,8 @@ use nalgebra::{DMatrix, DVector};
 #[derive(Clone, Debug)]
 pub struct GravityWorkspace<'c> {
     kin: Kinematics<'c>,
+    /// The chain's joint kinds (borrowed, for the inner loops).
+    kinds: &'c [JointKind],
     /// `s*_i` about the axis point of joint i.
     first_moment: Vec<Vec3>,
     /// `v_i` (see the module docs).
@@ -58,6 +60,7 @@ impl<'c> GravityWorkspace<'c> {
         let n = chain.dof();
         let mut ws = Self {
             kin: Kinematics::new(chain),
+            kinds: chain.canonical().kinds(),
             first_moment: vec![Vec3::zeros(); n],
             v: vec![Vec3::zeros(); n],
             e: vec![Vec3::zeros(); n],
@@ -125,8 +128,9 @@ impl<'c> GravityWorkspace<'c> {
         self.chain().gravity()
     }
     /// The joint kinds.
+    #[inline]
     pub fn kinds(&self) -> &'c [JointKind] {
-        self.chain().canonical().kinds()
+        self.kinds
     }
 
     fn check(&self, j: JointIndex) -> Result<usize, ModelError> {

@@ -19,7 +19,7 @@
 //! gravity is along `-y`, and angles are mapped back. Joint angle offsets, axis signs and a base
 //! away from the origin are read from the general chain.
 
-use crate::poly::{DegreeOverflow, Poly};
+use crate::poly::{DegreeOverflow, MAX_DEGREE, Poly};
 use crate::roots::real_roots_with_bound;
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, wrap_angle};
 use nalgebra::{Matrix3, Vector3};
@@ -699,11 +699,14 @@ impl<'c> PlanarFailure<'c> {
 
 /// A polynomial with a bound on its coefficients' rounding errors: `m` (non-negative) bounds, up
 /// to a few units in the last place, what each coefficient of `p` may be off by, propagated
-/// through the construction (`m(a +- b) = m(a) + m(b)`, `m(ab) = m(a) m(b)`).
+/// through the construction (`m(a +- b) = m(a) + m(b)`, `m(ab) = m(a) m(b)`). A product beyond
+/// the polynomial capacity sets `overflow`, which sticks through every later operation and is
+/// turned into an error once, when the construction ends ([`Tracked::done`]).
 #[derive(Clone, Copy)]
 struct Tracked {
     p: Poly,
     m: Poly,
+    overflow: bool,
 }
 
 impl Tracked {
@@ -711,6 +714,7 @@ impl Tracked {
         Tracked {
             p,
             m: p.abs_coefficients(),
+            overflow: false,
         }
     }
     fn constant(a: f64) -> Tracked {
@@ -720,28 +724,45 @@ impl Tracked {
         Tracked {
             p: self.p + o.p,
             m: self.m + o.m,
+            overflow: self.overflow || o.overflow,
         }
     }
     fn sub(self, o: Tracked) -> Tracked {
         Tracked {
             p: self.p - o.p,
             m: self.m + o.m,
+            overflow: self.overflow || o.overflow,
         }
     }
-    fn mul(self, o: Tracked) -> Result<Tracked, DegreeOverflow> {
-        Ok(Tracked {
-            p: self.p.checked_mul(&o.p)?,
-            m: self.m.checked_mul(&o.m)?,
-        })
+    fn mul(self, o: Tracked) -> Tracked {
+        let mut t = Tracked {
+            p: Poly::ZERO,
+            m: Poly::ZERO,
+            overflow: self.overflow || o.overflow,
+        };
+        let fits = self.p.mul_into(&o.p, &mut t.p) && self.m.mul_into(&o.m, &mut t.m);
+        t.overflow |= !fits;
+        t
     }
     fn scale(self, s: f64) -> Tracked {
         Tracked {
             p: self.p * s,
             m: self.m * s.abs(),
+            overflow: self.overflow,
         }
     }
-    fn sq(self) -> Result<Tracked, DegreeOverflow> {
+    fn sq(self) -> Tracked {
         self.mul(self)
+    }
+    /// The construction's result, or the overflow it met.
+    fn done(self) -> Result<Tracked, DegreeOverflow> {
+        if self.overflow {
+            Err(DegreeOverflow {
+                degree: MAX_DEGREE + 1,
+            })
+        } else {
+            Ok(self)
+        }
     }
 }
 
@@ -757,21 +778,21 @@ fn eq15(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflow> {
     let (px, py) = (pr.px, pr.py);
     let c = Tracked::constant;
     let lin = |a: f64, b: f64| Tracked::of(Poly::linear(a, b));
-    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()?); // eq. 9
+    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()); // eq. 9
     let b = Tracked::of(Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1)); // eq. 10
-    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()?); // eq. 11
+    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()); // eq. 11
     let d = m2 * py; // eq. 12
     let d2 = d * d;
     let e = a.sub(b).sub(cc).sub(c(d2)).scale(0.5); // eq. 13
-    let mut f = e.sq()?.add(cc.scale(d2)).sub(b.mul(cc)?).sub(b.scale(d2)); // eq. 14
+    let mut f = e.sq().add(cc.scale(d2)).sub(b.mul(cc)).sub(b.scale(d2)); // eq. 14
     // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic, exactly.
     f.p.set_coefficient(4, 0.0)?;
     f.m.set_coefficient(4, 0.0)?;
     if py == 0.0 {
-        return Ok((f, true));
+        return Ok((f.done()?, true));
     }
-    let t = b.add(e).sq()?.mul(cc)?.scale(4.0 * d2);
-    Ok((f.sq()?.sub(t), false)) // eq. 15
+    let t = b.add(e).sq().mul(cc).scale(4.0 * d2);
+    Ok((f.sq().sub(t).done()?, false)) // eq. 15
 }
 
 /// The `m^_3 = 0` case: `c2 = alpha c1` from eq. 4 and the circle condition on link 3, squared
@@ -791,14 +812,14 @@ fn circle_polynomial(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflo
     let s2sq = Tracked::of(Poly::quadratic(1.0, 0.0, -alpha * alpha));
     // K - 2 l1 py S1 = S2 (2 l2 py - 2 l1 l2 S1), squared and split by powers of S1.
     let p0 = k
-        .sq()?
+        .sq()
         .add(s1sq.scale(4.0 * l1 * l1 * py * py))
-        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2)))?);
+        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2))));
     if py == 0.0 {
-        return Ok((p0, true));
+        return Ok((p0.done()?, true));
     }
     let p1 = k
         .scale(4.0 * l1 * py)
         .sub(s2sq.scale(8.0 * l1 * l2 * l2 * py));
-    Ok((p0.sq()?.sub(s1sq.mul(p1.sq()?)?), false))
+    Ok((p0.sq().sub(s1sq.mul(p1.sq())).done()?, false))
 }

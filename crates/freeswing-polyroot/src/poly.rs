@@ -2,8 +2,9 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// The largest degree a [`Poly`] can hold.
-pub const MAX_DEGREE: usize = 16;
+/// The largest degree a [`Poly`] can hold: more than the method needs (eq. 15 has degree 6, the
+/// `m^_3 = 0` circle polynomial 8), few enough that a `Poly` is cheap to copy.
+pub const MAX_DEGREE: usize = 12;
 
 /// An operation would give a polynomial of degree above [`MAX_DEGREE`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
@@ -89,10 +90,15 @@ impl Poly {
     }
 
     fn trimmed(mut self) -> Poly {
+        self.trim();
+        self
+    }
+
+    /// Drops trailing zero coefficients, in place.
+    fn trim(&mut self) {
         while self.len > 0 && self.c[self.len - 1] == 0.0 {
             self.len -= 1;
         }
-        self
     }
 
     /// The coefficients, lowest degree first (empty for the zero polynomial).
@@ -130,21 +136,37 @@ impl Poly {
 
     /// The product, or [`DegreeOverflow`] when its degree would exceed [`MAX_DEGREE`].
     pub fn checked_mul(&self, o: &Poly) -> Result<Poly, DegreeOverflow> {
+        let mut p = Poly::ZERO;
+        if self.mul_into(o, &mut p) {
+            Ok(p)
+        } else {
+            Err(DegreeOverflow {
+                degree: self.len + o.len - 2,
+            })
+        }
+    }
+
+    /// The product written into `out`; `false` (and `out` zero) when its degree would exceed
+    /// [`MAX_DEGREE`]. For constructions that check once at the end instead of at every product.
+    pub(crate) fn mul_into(&self, o: &Poly, out: &mut Poly) -> bool {
+        // Coefficients beyond `len` are zero (the invariant), so only those below are cleared.
+        out.c[..out.len].fill(0.0);
+        out.len = 0;
         if self.len == 0 || o.len == 0 {
-            return Ok(Poly::ZERO);
+            return true;
         }
         let len = self.len + o.len - 1;
         if len > MAX_DEGREE + 1 {
-            return Err(DegreeOverflow { degree: len - 1 });
+            return false;
         }
-        let mut p = Poly::ZERO;
-        p.len = len;
+        out.len = len;
         for i in 0..self.len {
             for j in 0..o.len {
-                p.c[i + j] += self.c[i] * o.c[j];
+                out.c[i + j] += self.c[i] * o.c[j];
             }
         }
-        Ok(p.trimmed())
+        out.trim();
+        true
     }
 
     /// The value at `x` (Horner).
@@ -280,15 +302,16 @@ mod tests {
         for x in [1.0, -2.0, 0.5] {
             assert!(r.eval(x).abs() < 1e-15);
         }
-        assert!(Poly::new(&[0.0; 18]).is_none());
+        assert!(Poly::new(&[0.0; MAX_DEGREE + 2]).is_none());
         assert!(Poly::new(&[1.0, 0.0, 0.0]).unwrap().degree() == Some(0));
         // Degree 9 times degree 9 does not fit: refused, not folded into the top coefficient.
         let nine = Poly::new(&[1.0; 10]).unwrap();
         assert_eq!(nine.checked_mul(&nine), Err(DegreeOverflow { degree: 18 }));
-        let eight = Poly::new(&[1.0; 9]).unwrap();
-        assert_eq!(eight.checked_mul(&eight).unwrap().degree(), Some(16));
+        let six = Poly::new(&[1.0; 7]).unwrap();
+        assert_eq!(six.checked_mul(&six).unwrap().degree(), Some(MAX_DEGREE));
+        assert!(six.checked_mul(&Poly::new(&[1.0; 8]).unwrap()).is_err());
         let mut q = Poly::ZERO;
-        assert!(q.set_coefficient(17, 1.0).is_err() && q.is_zero());
-        assert!(q.set_coefficient(16, 1.0).is_ok() && q.degree() == Some(16));
+        assert!(q.set_coefficient(MAX_DEGREE + 1, 1.0).is_err() && q.is_zero());
+        assert!(q.set_coefficient(MAX_DEGREE, 1.0).is_ok() && q.degree() == Some(MAX_DEGREE));
     }
 }

@@ -120,17 +120,17 @@ struct Bracket {
 /// One root search: the polynomial, the bound on its coefficients' errors, the sign tolerance
 /// and the relative Newton step at which a root counts as converged.
 #[derive(Clone, Copy)]
-struct Search {
-    p: Poly,
-    bound: Poly,
+struct Search<'a> {
+    p: &'a Poly,
+    bound: &'a Poly,
     tol: f64,
     rel_step: f64,
 }
 
-impl Search {
+impl Search<'_> {
     /// The sign of `p(x)`, `Zero` when `|p(x)| <= tol * bound(|x|)`; `bound` has non-negative
     /// coefficients bounding the absolute error of each coefficient of `p` (relative to `tol`).
-    fn sign(&self, x: f64) -> (Sign, f64) {
+    fn sign(self, x: f64) -> (Sign, f64) {
         let y = self.p.eval(x);
         let m = self.bound.eval(x.abs());
         let s = if y.abs() <= self.tol * m {
@@ -145,14 +145,14 @@ impl Search {
 
     /// The root in a bracket where `p` is monotonic: Newton steps from the secant point, kept
     /// inside the shrinking bracket, falling back to bisection.
-    fn refine(&self, bracket: Bracket) -> f64 {
+    fn refine(self, bracket: Bracket) -> f64 {
         let Bracket {
             mut a,
             mut b,
             fa,
             fb,
         } = bracket;
-        let p = &self.p;
+        let p = self.p;
         let fa_pos = fa > 0.0;
         let mut x = a - fa * (b - a) / (fb - fa);
         if !(x > a && x < b) {
@@ -185,20 +185,9 @@ impl Search {
         x
     }
 
-    /// The search for the roots of the derivative: its critical points need less precision (an
-    /// error `e` in one changes `p` there only by `O(e^2)`).
-    fn derivative(&self) -> Search {
-        Search {
-            p: self.p.derivative(),
-            bound: self.bound.derivative(),
-            tol: self.tol,
-            rel_step: 1e-9,
-        }
-    }
-
     /// Every root in `[lo, hi]`, by the derivative recursion.
-    fn isolate(&self, lo: f64, hi: f64) -> Roots {
-        let p = &self.p;
+    fn isolate(self, lo: f64, hi: f64) -> Roots {
+        let p = self.p;
         let mut out = Roots::EMPTY;
         match p.degree() {
             None | Some(0) => return out,
@@ -222,7 +211,16 @@ impl Search {
             }
             Some(_) => {}
         }
-        let crit = self.derivative().isolate(lo, hi);
+        // The critical points, the roots of the derivative, need less precision: an error `e` in
+        // one changes `p` there only by `O(e^2)`.
+        let (dp, dbound) = (p.derivative(), self.bound.derivative());
+        let crit = Search {
+            p: &dp,
+            bound: &dbound,
+            tol: self.tol,
+            rel_step: 1e-9,
+        }
+        .isolate(lo, hi);
         // Points: lo, the critical points strictly inside, hi.
         let mut pts = [0.0; MAX_DEGREE + 2];
         let mut n = 0;
@@ -359,8 +357,8 @@ pub fn real_roots_with_bound(
     // Horner's own rounding on top of the coefficient errors.
     let b = b + q.abs_coefficients();
     Ok(Search {
-        p: q,
-        bound: b,
+        p: &q,
+        bound: &b,
         tol: tolerance,
         rel_step: 2.0 * f64::EPSILON,
     }

@@ -42,6 +42,6 @@ pub use freeswing_model::{
     Chain, Failure, JacobianRows, JointIndex, Level, LoadOptions, LoadedArm, Vec3, load,
 };
 pub use freeswing_regions::{
-    Grid, Method, MethodChoice, PointSolutions, PointSolver, Regions, SolutionMap,
+    Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
 };
 pub use freeswing_trace::{Plane, SolveOptions, Trace, TraceOptions};
