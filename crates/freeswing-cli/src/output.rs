@@ -81,3 +81,31 @@ pub(crate) fn check_picture_path(path: Option<&Path>) -> Result<(), CliError> {
         _ => Ok(()),
     }
 }
+
+/// A number for a table: `decimals` places, in exponent form from 10^7 up so that a huge value
+/// stays short, and never `-0`.
+pub(crate) fn number(x: f64, decimals: usize) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    if x.is_finite() && x.abs() >= 1e7 {
+        format!("{x:.decimals$e}")
+    } else {
+        let s = format!("{x:.decimals$}");
+        if s.trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    }
+}
+
+/// [`number`] with trailing zeros (and a trailing point) removed.
+pub(crate) fn short_number(x: f64, decimals: usize) -> String {
+    let s = number(x, decimals);
+    if s.contains('e') || !s.contains('.') {
+        return s;
+    }
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}

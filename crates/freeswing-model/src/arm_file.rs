@@ -7,6 +7,7 @@ use crate::chain::{Chain, ChainSpec};
 use crate::dh::{DhConvention, DhParams};
 use crate::error::{Field, ModelError};
 use crate::joint::{JointKind, JointSpec, Limits, LinkInertia, Spring};
+use crate::read::{ReadFailure, read_bounded};
 use crate::spatial::{Vec3, from_xyz_rpy};
 use nalgebra::Matrix3;
 use serde::Deserialize;
@@ -33,12 +34,16 @@ pub enum ArmFileError {
         error: std::io::Error,
     },
     /// The file is larger than [`MAX_ARM_FILE_BYTES`].
-    #[error("{origin}: the arm file is {bytes} bytes; at most {max} are accepted", max = MAX_ARM_FILE_BYTES)]
+    #[error("{origin}: the arm file is larger than the {max} bytes accepted", max = MAX_ARM_FILE_BYTES)]
     TooLarge {
         /// Where the arm came from.
         origin: String,
-        /// Its size.
-        bytes: usize,
+    },
+    /// Not a regular file (a FIFO, a device, a directory).
+    #[error("{origin}: not a regular file; an arm file is read from a regular file")]
+    NotAFile {
+        /// Where the arm came from.
+        origin: String,
     },
     /// TOML syntax, an unknown key, a missing field or a value of the wrong type.
     #[error("{origin}:{line}:{column}: {message}")]
@@ -346,7 +351,6 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
     if text.len() > MAX_ARM_FILE_BYTES {
         return Err(ArmFileError::TooLarge {
             origin: origin.into(),
-            bytes: text.len(),
         });
     }
     let raw: RawArm = toml::from_str(text).map_err(|e| {
@@ -497,19 +501,21 @@ pub fn parse_arm(text: &str, origin: &str) -> Result<ArmFile, ArmFileError> {
 /// Reads and parses an arm file.
 pub fn load_arm_file(path: &Path) -> Result<ArmFile, ArmFileError> {
     let origin = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|error| ArmFileError::Read {
-        origin: origin.clone(),
-        error,
+    let bytes = read_bounded(path, MAX_ARM_FILE_BYTES).map_err(|f| match f {
+        ReadFailure::Io(error) => ArmFileError::Read {
+            origin: origin.clone(),
+            error,
+        },
+        ReadFailure::NotRegular => ArmFileError::NotAFile {
+            origin: origin.clone(),
+        },
+        ReadFailure::TooLarge => ArmFileError::TooLarge {
+            origin: origin.clone(),
+        },
     })?;
-    if meta.len() > MAX_ARM_FILE_BYTES as u64 {
-        return Err(ArmFileError::TooLarge {
-            origin,
-            bytes: usize::try_from(meta.len()).unwrap_or(usize::MAX),
-        });
-    }
-    let text = std::fs::read_to_string(path).map_err(|error| ArmFileError::Read {
+    let text = String::from_utf8(bytes).map_err(|e| ArmFileError::Read {
         origin: origin.clone(),
-        error,
+        error: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
     })?;
     parse_arm(&text, &origin)
 }

@@ -95,26 +95,27 @@ impl CanonicalForm {
 }
 
 fn check_vec(field: Field, v: &Vec3) -> Result<(), ModelError> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(&value) => Err(ModelError::NonFinite { field, value }),
-        None => Ok(()),
-    }
+    v.iter().try_for_each(|&x| check_scalar(field, x))
 }
 
+/// A number of a chain: finite, and at most [`crate::MAX_MAGNITUDE`] in size, so that no sum,
+/// product or square of the derived quantities (total mass, reach, torque scale) overflows.
 fn check_scalar(field: Field, value: f64) -> Result<(), ModelError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
+    if !value.is_finite() {
         Err(ModelError::NonFinite { field, value })
+    } else if value.abs() > crate::MAX_MAGNITUDE {
+        Err(ModelError::TooLarge { field, value })
+    } else {
+        Ok(())
     }
 }
 
 fn check_pose(field: Field, p: &Pose) -> Result<(), ModelError> {
     check_vec(field, &p.translation.vector)?;
-    match p.rotation.matrix().iter().find(|x| !x.is_finite()) {
-        Some(&value) => Err(ModelError::NonFinite { field, value }),
-        None => Ok(()),
-    }
+    p.rotation
+        .matrix()
+        .iter()
+        .try_for_each(|&x| check_scalar(field, x))
 }
 
 /// Why an inertia tensor is not a physical one (not symmetric, not positive semi-definite, or its
@@ -142,12 +143,8 @@ pub(crate) fn inertia_problem(m: &Matrix3<f64>) -> Option<String> {
 }
 
 fn check_inertia(joint: JointIndex, m: &Matrix3<f64>) -> Result<(), ModelError> {
-    if let Some(&value) = m.iter().find(|x| !x.is_finite()) {
-        return Err(ModelError::NonFinite {
-            field: Field::Inertia(joint),
-            value,
-        });
-    }
+    m.iter()
+        .try_for_each(|&x| check_scalar(Field::Inertia(joint), x))?;
     match inertia_problem(m) {
         Some(reason) => Err(ModelError::InvalidInertia { joint, reason }),
         None => Ok(()),
@@ -313,7 +310,8 @@ impl Chain {
     pub fn total_mass(&self) -> f64 {
         self.canonical.composite_mass[0]
     }
-    /// The same chain under another gravity vector (it must be finite).
+    /// The same chain under another gravity vector (it must be finite, and so must the torque
+    /// scale it gives).
     pub fn with_gravity(mut self, gravity: Vec3) -> Result<Self, ModelError> {
         check_vec(Field::Gravity, &gravity)?;
         self.gravity = gravity;
@@ -471,7 +469,10 @@ impl Chain {
                 got: q.len(),
             });
         }
-        match q.iter().position(|x| !x.is_finite()) {
+        match q
+            .iter()
+            .position(|x| !x.is_finite() || x.abs() > crate::MAX_MAGNITUDE)
+        {
             Some(i) => Err(ModelError::NonFiniteJointValue {
                 joint: JointIndex::new(i),
                 value: q[i],

@@ -143,11 +143,20 @@ pub enum ModelError {
         got: usize,
     },
     /// A joint value is NaN or infinite.
-    #[error("the value of {joint} is {value}: joint values must be finite")]
+    #[error("the value of {joint} is {value:e}: joint values must be finite and at most {max:e} in magnitude", max = crate::MAX_MAGNITUDE)]
     NonFiniteJointValue {
         /// Which joint.
         joint: JointIndex,
         /// The value given.
+        value: f64,
+    },
+    /// A number larger than [`crate::MAX_MAGNITUDE`]: sums and products of such numbers (total
+    /// mass, reach, torque scale) would overflow.
+    #[error("{field}: {value:e} is too large to compute with (at most {max:e} in magnitude)", max = crate::MAX_MAGNITUDE)]
+    TooLarge {
+        /// Where.
+        field: Field,
+        /// The offending value.
         value: f64,
     },
     /// A torque bound that is negative or not finite.
@@ -176,6 +185,7 @@ impl ModelError {
             ModelError::LimitsReversed { joint, .. } => Some(Field::Limits(*joint)),
             ModelError::NegativeStiffness { joint, .. } => Some(Field::Spring(*joint)),
             ModelError::InvalidInertia { joint, .. } => Some(Field::Inertia(*joint)),
+            ModelError::TooLarge { field, .. } => Some(*field),
             _ => None,
         }
     }

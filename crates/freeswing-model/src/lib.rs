@@ -41,6 +41,7 @@ mod index;
 mod joint;
 mod kinematics;
 mod load;
+mod read;
 mod spatial;
 #[cfg(feature = "proptest")]
 pub mod testing;
@@ -69,3 +70,8 @@ pub use urdf::{
 
 /// The largest number of joints a chain may have.
 pub const MAX_JOINTS: usize = 64;
+
+/// The largest magnitude of any number of a chain (lengths, masses, gravity, stiffness, limits,
+/// inertias) and of a joint value. With at most [`MAX_JOINTS`] joints, every derived quantity
+/// (total mass, reach, the torque scale `M |gravity| L`, squared distances) stays finite.
+pub const MAX_MAGNITUDE: f64 = 1e100;

@@ -141,16 +141,20 @@ pub enum LoadError {
 /// How many leading bytes are read to tell XML from TOML.
 const SNIFF_BYTES: u64 = 512;
 
-/// Whether `path` holds a URDF file: by extension (`.urdf`, `.xml`; `.toml` is never URDF), else
-/// by content (XML starts with `<` after whitespace or a byte-order mark).
+/// Whether `path` holds a URDF file: by extension (`.urdf`, `.xml`, `.xacro`; `.toml` is never
+/// URDF), else by content (XML starts with `<` after whitespace or a byte-order mark).
 fn is_urdf(path: &Path) -> bool {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
-        Some("urdf" | "xml") => return true,
+        Some("urdf" | "xml" | "xacro") => return true,
         Some("toml") => return false,
         _ => {}
+    }
+    // Sniff only regular files: opening a FIFO would wait for a writer.
+    if !path.is_file() {
+        return false;
     }
     let mut head = Vec::new();
     let read = std::fs::File::open(path)

@@ -172,7 +172,10 @@ impl<'c> Newton<'c> {
             };
             let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
             // A diverging start (a point far out of reach) ends here, not in an error.
-            if !trial.iter().all(|v| v.is_finite()) {
+            if !trial
+                .iter()
+                .all(|v| v.abs() <= freeswing_model::MAX_MAGNITUDE)
+            {
                 break;
             }
             self.ws.update(&trial)?;

@@ -139,6 +139,15 @@ fn models_and_loading() {
     ] {
         refused(what, || Chain::new(spec(|j| f(j))));
     }
+    refused("huge mass", || Chain::new(spec(|j| j.link.mass = HUGE)));
+    refused("huge link", || {
+        Chain::new(spec(|j| j.link_offset = Pose::translation(HUGE, 0.0, 0.0)))
+    });
+    refused("huge gravity", || {
+        let mut s = spec(|_| {});
+        s.gravity = Vec3::new(HUGE, HUGE, HUGE);
+        Chain::new(s)
+    });
     refused("NaN gravity", || {
         let mut s = spec(|_| {});
         s.gravity.x = NAN;
@@ -325,8 +334,12 @@ fn gravity_workspaces() {
     let failure = Failure::from_number(&arm, 1).unwrap();
     let mut fw = FailureWorkspace::new(&failure);
     refused("failure workspace NaN", || fw.update(&[0.0, 0.0, NAN, 0.0]));
-    // Huge but finite joint values are angles like any other.
-    fw.update(&[HUGE, -HUGE, 1e15, 0.0]).unwrap();
+    // Joint values beyond the model's magnitude bound are refused; large ones within it are
+    // angles like any other.
+    refused("failure workspace huge", || {
+        fw.update(&[HUGE, 0.0, 0.0, 0.0])
+    });
+    fw.update(&[1e50, -1e50, 1e15, 0.0]).unwrap();
     assert!(fw.tau().is_finite() && fw.boundary_specifier().unwrap().is_finite());
     // Too few joints for the specifier.
     let one = Chain::new(spec(|j| j.axis = Vec3::x())).unwrap();

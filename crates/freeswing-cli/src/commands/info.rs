@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
-use crate::output::{arr3, print_text, write_json_to};
+use crate::output::{arr3, print_text, short_number, write_json_to};
 use freeswing::LoadedArm;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -123,9 +123,7 @@ fn collect(file: &LoadedArm) -> Info {
 }
 
 fn num(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
+    short_number(x, 4)
 }
 
 fn v3(v: &[f64; 3]) -> String {

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::TorqueArgs;
 use crate::error::CliError;
-use crate::output::{arr3, print_text, write_json_to};
+use crate::output::{arr3, number, print_text, write_json_to};
 use freeswing::gravity::GravityError;
 use freeswing::nalgebra::{DMatrix, DVector};
 use freeswing::{Failure, FailureWorkspace, GravityWorkspace, JacobianRows};
@@ -122,7 +122,7 @@ fn vector(v: &[f64]) -> String {
     // Print values that round to zero as 0, not -0.
     let parts: Vec<String> = v
         .iter()
-        .map(|&x| format!("{:>12.6}", if x.abs() < 5e-7 { 0.0 } else { x }))
+        .map(|&x| format!("{:>12}", number(if x.abs() < 5e-7 { 0.0 } else { x }, 6)))
         .collect();
     format!("[{}]", parts.join(" "))
 }

@@ -122,8 +122,16 @@ pub enum UrdfProblem {
         message: String,
     },
     /// The file is larger than [`super::MAX_URDF_BYTES`].
-    #[error("the file is {0} bytes; at most {max} are accepted", max = super::MAX_URDF_BYTES)]
-    TooLarge(usize),
+    #[error("the file is larger than the {max} bytes accepted", max = super::MAX_URDF_BYTES)]
+    TooLarge,
+    /// Not a regular file (a FIFO, a device, a directory).
+    #[error("not a regular file; a URDF is read from a regular file")]
+    NotAFile,
+    /// A xacro file: a macro language that expands into URDF.
+    #[error(
+        "a .xacro file is a macro file, not URDF: expand it first (`xacro model.urdf.xacro > model.urdf`)"
+    )]
+    Xacro,
     /// Not well-formed XML.
     #[error("not well-formed XML: {0}")]
     Xml(String),
@@ -254,6 +262,12 @@ pub enum UrdfProblem {
         joint: String,
         /// What it is ("a floating joint", "a mimic joint", ...).
         what: String,
+    },
+    /// More movable joints between the root and the tip than a chain may have.
+    #[error("more than {max} movable joints lie between the root and the tip `{tip}`", max = crate::MAX_JOINTS)]
+    TooManyJoints {
+        /// The tip link.
+        tip: String,
     },
     /// No movable joint lies between the root and the tip.
     #[error(

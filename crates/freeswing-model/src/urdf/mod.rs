@@ -12,6 +12,7 @@ mod tree;
 pub use error::{UrdfError, UrdfProblem, UrdfWarning};
 
 use crate::chain::Chain;
+use crate::read::{ReadFailure, read_bounded};
 use crate::spatial::Vec3;
 use std::path::Path;
 
@@ -75,17 +76,26 @@ pub fn parse_urdf(text: &str, origin: &str, opts: &UrdfOptions) -> Result<UrdfAr
     tree::build(origin, &outline, &robot, opts)
 }
 
-/// Reads and parses a URDF file.
+/// Reads and parses a URDF file (a regular file of at most [`MAX_URDF_BYTES`]; a `.xacro` file is
+/// recognised and refused with the advice to expand it first).
 pub fn load_urdf_file(path: &Path, opts: &UrdfOptions) -> Result<UrdfArm, UrdfError> {
     let origin = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| UrdfError::new(&origin, read_problem(&e)))?;
-    if meta.len() > MAX_URDF_BYTES as u64 {
-        return Err(UrdfError::new(
-            &origin,
-            UrdfProblem::TooLarge(usize::try_from(meta.len()).unwrap_or(usize::MAX)),
-        ));
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"))
+    {
+        return Err(UrdfError::new(&origin, UrdfProblem::Xacro));
     }
-    let bytes = std::fs::read(path).map_err(|e| UrdfError::new(&origin, read_problem(&e)))?;
+    let bytes = read_bounded(path, MAX_URDF_BYTES).map_err(|f| {
+        UrdfError::new(
+            &origin,
+            match f {
+                ReadFailure::Io(e) => read_problem(&e),
+                ReadFailure::NotRegular => UrdfProblem::NotAFile,
+                ReadFailure::TooLarge => UrdfProblem::TooLarge,
+            },
+        )
+    })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         UrdfError::new(
             &origin,

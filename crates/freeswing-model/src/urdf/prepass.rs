@@ -73,15 +73,37 @@ pub(crate) struct Outline {
     pub(crate) joints: Vec<JointInfo>,
 }
 
+/// Line and column of byte offsets in O(log n) each (roxmltree's own `text_pos_at` scans from
+/// the start, which made loading quadratic in the number of elements).
+struct LineIndex<'t> {
+    text: &'t str,
+    starts: Vec<usize>,
+}
+
+impl<'t> LineIndex<'t> {
+    fn new(text: &'t str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        Self { text, starts }
+    }
+
+    /// One-based line and column (in characters) of byte offset `at`.
+    fn pos(&self, at: usize) -> (usize, usize) {
+        let line = self.starts.partition_point(|&s| s <= at).max(1);
+        let start = self.starts[line - 1];
+        let col = self.text.get(start..at).map_or(0, |s| s.chars().count());
+        (line, col + 1)
+    }
+}
+
 struct Ctx<'a> {
     origin: &'a str,
-    doc: &'a Document<'a>,
+    lines: LineIndex<'a>,
 }
 
 impl Ctx<'_> {
     fn pos(&self, node: Node<'_, '_>) -> (usize, usize) {
-        let p = self.doc.text_pos_at(node.range().start);
-        (p.row as usize, p.col as usize)
+        self.lines.pos(node.range().start)
     }
 
     fn err(&self, node: Node<'_, '_>, problem: UrdfProblem) -> UrdfError {
@@ -189,7 +211,7 @@ impl Ctx<'_> {
     }
 }
 
-fn check_depth(origin: &str, doc: &Document<'_>) -> Result<(), UrdfError> {
+fn check_depth(ctx: &Ctx<'_>, doc: &Document<'_>) -> Result<(), UrdfError> {
     // Pre-order traversal visits parents before children, so one pass fills the depths.
     let mut depth: Vec<usize> = Vec::new();
     for n in doc.root().descendants() {
@@ -202,12 +224,7 @@ fn check_depth(origin: &str, doc: &Document<'_>) -> Result<(), UrdfError> {
         }
         depth[id] = d;
         if n.is_element() && d > MAX_URDF_DEPTH {
-            let p = doc.text_pos_at(n.range().start);
-            return Err(UrdfError::at(
-                origin,
-                Some((p.row as usize, p.col as usize)),
-                UrdfProblem::TooDeep(d),
-            ));
+            return Err(ctx.err(n, UrdfProblem::TooDeep(d)));
         }
     }
     Ok(())
@@ -341,7 +358,7 @@ fn joint(ctx: &Ctx<'_>, node: Node<'_, '_>) -> Result<JointInfo, UrdfError> {
 /// Runs the pre-pass over `text`.
 pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
     if text.len() > MAX_URDF_BYTES {
-        return Err(UrdfError::new(origin, UrdfProblem::TooLarge(text.len())));
+        return Err(UrdfError::new(origin, UrdfProblem::TooLarge));
     }
     let opts = ParsingOptions {
         allow_dtd: false,
@@ -364,8 +381,11 @@ pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
             UrdfProblem::Xml(e.to_string()),
         )
     })?;
-    check_depth(origin, &doc)?;
-    let ctx = Ctx { origin, doc: &doc };
+    let ctx = Ctx {
+        origin,
+        lines: LineIndex::new(text),
+    };
+    check_depth(&ctx, &doc)?;
     let robot = doc.root_element();
     if !robot.has_tag_name("robot") {
         return Err(ctx.err(

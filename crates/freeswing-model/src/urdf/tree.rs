@@ -1,9 +1,10 @@
 //! From the checked outline and urdf-rs's values to a serial chain: topology checks, the tip,
 //! fixed joints merged, branches lumped rigidly at their joint values.
 
-use super::error::{UrdfError, UrdfProblem, UrdfWarning};
+use super::error::{UrdfError, UrdfProblem, UrdfWarning, name_list};
 use super::prepass::{Outline, UrdfJointType};
 use super::{UrdfArm, UrdfOptions};
+use crate::MAX_JOINTS;
 use crate::chain::{Chain, ChainSpec, inertia_problem};
 use crate::joint::{JointKind, JointSpec, Limits, LinkInertia};
 use crate::spatial::{Pose, Vec3, from_xyz_rpy, translation};
@@ -20,7 +21,15 @@ fn pose(p: &urdf_rs::Pose) -> Pose {
 
 /// Topology: unique names, existing links, one parent per link, one root, no cycle. Returns the
 /// root link's index and, per link, the index of the joint whose child it is.
-fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), UrdfError> {
+/// The tree of a URDF model: its root link, the joint above each link, and the joints below each
+/// link (all found in one pass over the joints).
+struct Topology {
+    root: usize,
+    parent_joint: Vec<Option<usize>>,
+    child_joints: Vec<Vec<usize>>,
+}
+
+fn topology(origin: &str, o: &Outline) -> Result<Topology, UrdfError> {
     if o.links.is_empty() {
         return Err(UrdfError::new(origin, UrdfProblem::NoLinks));
     }
@@ -51,6 +60,7 @@ fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), Ur
         }
     }
     let mut parent_joint: Vec<Option<usize>> = vec![None; o.links.len()];
+    let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); o.links.len()];
     for (ji, j) in o.joints.iter().enumerate() {
         for (role, link) in [("parent", &j.parent), ("child", &j.child)] {
             if !by_name.contains_key(link.as_str()) {
@@ -78,15 +88,17 @@ fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), Ur
             ));
         }
         parent_joint[c] = Some(ji);
+        child_joints[by_name[j.parent.as_str()]].push(ji);
     }
     let roots: Vec<usize> = (0..o.links.len())
         .filter(|&i| parent_joint[i].is_none())
         .collect();
     let list = |ids: &[usize]| {
-        ids.iter()
-            .map(|&i| format!("`{}`", o.links[i].name))
-            .collect::<Vec<_>>()
-            .join(", ")
+        name_list(
+            &ids.iter()
+                .map(|&i| o.links[i].name.clone())
+                .collect::<Vec<_>>(),
+        )
     };
     // Each link has at most one parent, so a component without a root is a cycle.
     let root = match roots.as_slice() {
@@ -106,8 +118,8 @@ fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), Ur
     seen[root] = true;
     let mut queue = VecDeque::from([root]);
     while let Some(l) = queue.pop_front() {
-        for j in o.joints.iter().filter(|j| j.parent == o.links[l].name) {
-            let c = by_name[j.child.as_str()];
+        for &ji in &child_joints[l] {
+            let c = by_name[o.joints[ji].child.as_str()];
             if !seen[c] {
                 seen[c] = true;
                 queue.push_back(c);
@@ -118,7 +130,11 @@ fn topology(origin: &str, o: &Outline) -> Result<(usize, Vec<Option<usize>>), Ur
     if !unreached.is_empty() {
         return Err(UrdfError::new(origin, UrdfProblem::Cycle(list(&unreached))));
     }
-    Ok((root, parent_joint))
+    Ok(Topology {
+        root,
+        parent_joint,
+        child_joints,
+    })
 }
 
 /// Accumulates link masses of one rigid body in the body's frame.
@@ -189,7 +205,11 @@ pub(crate) fn build(
     robot: &urdf_rs::Robot,
     opts: &UrdfOptions,
 ) -> Result<UrdfArm, UrdfError> {
-    let (root, parent_joint) = topology(origin, outline)?;
+    let Topology {
+        root,
+        parent_joint,
+        child_joints,
+    } = topology(origin, outline)?;
     let link_index: HashMap<&str, usize> = outline
         .links
         .iter()
@@ -199,11 +219,7 @@ pub(crate) fn build(
     let mut warnings = Vec::new();
 
     // The tip: given, or the single leaf.
-    let has_child: Vec<bool> = outline
-        .links
-        .iter()
-        .map(|l| outline.joints.iter().any(|j| j.parent == l.name))
-        .collect();
+    let has_child: Vec<bool> = child_joints.iter().map(|c| !c.is_empty()).collect();
     let tip = match &opts.tip {
         Some(t) => *link_index.get(t.as_str()).ok_or_else(|| {
             UrdfError::new(
@@ -238,14 +254,27 @@ pub(crate) fn build(
     // The path of joints from the root to the tip.
     let mut path = Vec::new();
     let mut at = tip;
+    let mut movable = 0;
     while let Some(j) = parent_joint[at] {
         path.push(j);
+        if outline.joints[j].kind.is_movable_1dof() {
+            movable += 1;
+            if movable > MAX_JOINTS {
+                return Err(UrdfError::new(
+                    origin,
+                    UrdfProblem::TooManyJoints {
+                        tip: outline.links[tip].name.clone(),
+                    },
+                ));
+            }
+        }
         at = link_index[outline.joints[j].parent.as_str()];
     }
     path.reverse();
-    let on_path: Vec<bool> = (0..outline.joints.len())
-        .map(|j| path.contains(&j))
-        .collect();
+    let mut on_path = vec![false; outline.joints.len()];
+    for &j in &path {
+        on_path[j] = true;
+    }
     for &j in &path {
         let info = &outline.joints[j];
         let what = match info.kind {
@@ -374,6 +403,10 @@ pub(crate) fn build(
         v
     };
 
+    let mut chain_index: Vec<Option<usize>> = vec![None; outline.joints.len()];
+    for (b, &ji) in chain_joints.iter().enumerate() {
+        chain_index[ji] = Some(b);
+    }
     // Walk the tree from the root: each link gets a body (0 = base, b = child of chain joint b)
     // and its pose in that body's frame.
     let n = chain_joints.len();
@@ -382,14 +415,12 @@ pub(crate) fn build(
     let mut joint_origin_in_body = vec![Pose::identity(); n];
     let mut queue = VecDeque::from([root]);
     while let Some(l) = queue.pop_front() {
-        for (ji, info) in outline.joints.iter().enumerate() {
-            if info.parent != outline.links[l].name {
-                continue;
-            }
+        for &ji in &child_joints[l] {
+            let info = &outline.joints[ji];
             let c = link_index[info.child.as_str()];
             let rj = joint_of(ji)?;
             let to_joint = pose_in_body[l] * pose(&rj.origin);
-            if let Some(b) = chain_joints.iter().position(|&x| x == ji) {
+            if let Some(b) = chain_index[ji] {
                 joint_origin_in_body[b] = to_joint;
                 body_of[c] = b + 1;
                 pose_in_body[c] = Pose::identity();
