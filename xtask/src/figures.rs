@@ -131,7 +131,7 @@ fn rows(m: &[Vec<u8>]) -> Value {
 fn map_of(f: &Failure<'_>, n: usize) -> Result<SolutionMap, String> {
     let reach = f.chain().reach().unwrap_or(1.0);
     let grid = Grid::around_reach(n, reach).map_err(|e| e.to_string())?;
-    solution_map(&planar(f)?, grid, &|_| {}).map_err(|e| e.to_string())
+    solution_map(&planar(f)?, grid, &|_, _| {}).map_err(|e| e.to_string())
 }
 
 fn trace_of(f: &Failure<'_>, plane: Option<Plane>, starts: usize) -> Result<Trace, String> {

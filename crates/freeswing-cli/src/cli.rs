@@ -217,6 +217,9 @@ pub(crate) struct TraceArgs {
     /// Write the curves as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -250,4 +253,11 @@ pub(crate) struct RegionsArgs {
     /// Write the regions as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
+    /// The most regions to count (each costs two solves); more is refused as a sign of wandering
+    /// curves.
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    pub(crate) max_regions: usize,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }

@@ -13,13 +13,27 @@ fn bench(c: &mut Criterion) {
     let planar = PlanarFailure::new(&failure).unwrap();
     let g160 = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
     c.bench_function("map_160_joint2", |b| {
-        b.iter(|| black_box(solution_map(&planar, g160, &|_| {}).unwrap().stable.len()))
+        b.iter(|| {
+            black_box(
+                solution_map(&planar, g160, &|_, _| {})
+                    .unwrap()
+                    .stable
+                    .len(),
+            )
+        })
     });
     let mut group = c.benchmark_group("large");
     group.sample_size(10);
     let g1000 = Grid::around_reach(1000, arm.reach().unwrap()).unwrap();
     group.bench_function("map_1000_joint2", |b| {
-        b.iter(|| black_box(solution_map(&planar, g1000, &|_| {}).unwrap().stable.len()))
+        b.iter(|| {
+            black_box(
+                solution_map(&planar, g1000, &|_, _| {})
+                    .unwrap()
+                    .stable
+                    .len(),
+            )
+        })
     });
     let spatial = embedded::load("paper-spatial").unwrap();
     let failure9 = Failure::from_number(&spatial, 1).unwrap();

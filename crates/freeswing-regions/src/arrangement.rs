@@ -33,11 +33,17 @@ fn cross(a: P2, b: P2) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 fn dist(a: P2, b: P2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    (dx * dx + dy * dy).sqrt()
 }
 
 /// The distance from `p` to the segment `a`-`b` (to `a` when the segment has no length).
 pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
+    point_segment_distance_squared(p, a, b).sqrt()
+}
+
+/// The squared distance from `p` to the segment `a`-`b`: what searches compare (no square root).
+pub(crate) fn point_segment_distance_squared(p: P2, a: P2, b: P2) -> f64 {
     let ab = sub(b, a);
     let len2 = ab[0] * ab[0] + ab[1] * ab[1];
     let t = if len2 > 0.0 {
@@ -45,7 +51,8 @@ pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
     } else {
         0.0
     };
-    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+    let (dx, dy) = (p[0] - a[0] - t * ab[0], p[1] - a[1] - t * ab[1]);
+    dx * dx + dy * dy
 }
 
 /// Signed area of a closed polygon (positive counter-clockwise).
@@ -136,19 +143,34 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Regio
             extent = extent.max(p[0].abs()).max(p[1].abs());
         }
     }
+    if extent > freeswing_model::MAX_MAGNITUDE {
+        return Err(RegionsError::ToleranceTooSmall {
+            tolerance: tol,
+            extent,
+        });
+    }
     if extent / tol > MAX_EXTENT_PER_TOLERANCE {
         return Err(RegionsError::ToleranceTooSmall {
             tolerance: tol,
             extent,
         });
     }
-    Ok(build_faces(polylines, tol))
+    build_faces(polylines, tol)
 }
 
-fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
+/// The most segments an arrangement takes (after thinning).
+pub const MAX_SEGMENTS: usize = 2_000_000;
+/// The most segment pairs an arrangement tests for crossings.
+pub const MAX_PAIR_TESTS: usize = 100_000_000;
+
+fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, RegionsError> {
     // Segments.
+    // Points within the snapping distance of the previous one would be snapped together anyway:
+    // dropping them first keeps the work proportional to the geometry, not to how densely a
+    // tracer sampled it.
     let mut segs: Vec<(P2, P2)> = Vec::new();
     for (pts, closed) in polylines {
+        let pts = thinned(pts, tol);
         let n = pts.len();
         if n < 2 {
             continue;
@@ -161,7 +183,14 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
         }
     }
     segs.retain(|(a, b)| dist(*a, *b) > 0.0);
-    // Intersections: parameters along each segment, found through a uniform grid of buckets.
+    if segs.len() > MAX_SEGMENTS {
+        return Err(RegionsError::ArrangementTooLarge {
+            segments: segs.len(),
+            pair_tests: 0,
+        });
+    }
+    // Intersections: parameters along each segment, found through a uniform grid of buckets
+    // about as many as there are segments.
     let mut params: Vec<Vec<f64>> = vec![vec![0.0, 1.0]; segs.len()];
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for (a, b) in &segs {
@@ -172,57 +201,46 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
             }
         }
     }
-    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / 64.0)
+    let per_side = (segs.len() as f64).sqrt().ceil().max(1.0);
+    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / per_side)
         .max(tol * 4.0)
         .max(1e-12);
     let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    let mut ranges: Vec<[i64; 4]> = Vec::with_capacity(segs.len());
     for (i, (a, b)) in segs.iter().enumerate() {
         let (x0, x1) = (a[0].min(b[0]) - tol, a[0].max(b[0]) + tol);
         let (y0, y1) = (a[1].min(b[1]) - tol, a[1].max(b[1]) + tol);
-        for cx in ((x0 - lo[0]) / cell).floor() as i64..=((x1 - lo[0]) / cell).floor() as i64 {
-            for cy in ((y0 - lo[1]) / cell).floor() as i64..=((y1 - lo[1]) / cell).floor() as i64 {
+        let r = [
+            ((x0 - lo[0]) / cell).floor() as i64,
+            ((x1 - lo[0]) / cell).floor() as i64,
+            ((y0 - lo[1]) / cell).floor() as i64,
+            ((y1 - lo[1]) / cell).floor() as i64,
+        ];
+        for cx in r[0]..=r[1] {
+            for cy in r[2]..=r[3] {
                 buckets.entry((cx, cy)).or_default().push(i);
             }
         }
+        ranges.push(r);
     }
-    let mut pairs: Vec<(usize, usize)> = Vec::new();
-    for ids in buckets.values() {
+    // Each pair is tested once, in the first bucket (lowest corner) the two share: no list of
+    // pairs is kept.
+    let mut pair_tests = 0usize;
+    for (&(bx, by), ids) in &buckets {
         for (x, &i) in ids.iter().enumerate() {
             for &j in &ids[x + 1..] {
-                pairs.push((i.min(j), i.max(j)));
-            }
-        }
-    }
-    pairs.sort_unstable();
-    pairs.dedup();
-    for (i, j) in pairs {
-        let (a, b) = segs[i];
-        let (c, d) = segs[j];
-        let r = sub(b, a);
-        let s = sub(d, c);
-        let den = cross(r, s);
-        let (lr, ls) = (dist(a, b), dist(c, d));
-        // Touching: an endpoint of one within tol of the other.
-        for (p, k, other, lo_) in [
-            (c, i, (a, b), lr),
-            (d, i, (a, b), lr),
-            (a, j, (c, d), ls),
-            (b, j, (c, d), ls),
-        ] {
-            if point_segment_distance(p, other.0, other.1) <= tol {
-                let rr = sub(other.1, other.0);
-                let t = ((p[0] - other.0[0]) * rr[0] + (p[1] - other.0[1]) * rr[1]) / (lo_ * lo_);
-                params[k].push(t.clamp(0.0, 1.0));
-            }
-        }
-        // Proper crossings; nearly parallel pairs are covered by the touching test above.
-        if den.abs() > 1e-12 * lr * ls {
-            let ac = sub(c, a);
-            let t = cross(ac, s) / den;
-            let u = cross(ac, r) / den;
-            if (-1e-12..=1.0 + 1e-12).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&u) {
-                params[i].push(t.clamp(0.0, 1.0));
-                params[j].push(u.clamp(0.0, 1.0));
+                let (ri, rj) = (&ranges[i], &ranges[j]);
+                if ri[0].max(rj[0]) != bx || ri[2].max(rj[2]) != by {
+                    continue;
+                }
+                pair_tests += 1;
+                if pair_tests > MAX_PAIR_TESTS {
+                    return Err(RegionsError::ArrangementTooLarge {
+                        segments: segs.len(),
+                        pair_tests,
+                    });
+                }
+                intersect(&segs, (i.min(j), i.max(j)), tol, &mut params);
             }
         }
     }
@@ -337,7 +355,7 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
     }
     let index_of: HashMap<usize, usize> =
         bounded.iter().enumerate().map(|(i, &c)| (c, i)).collect();
-    bounded
+    Ok(bounded
         .iter()
         .map(|&c| {
             let hole_ids = holes.get(&c).cloned().unwrap_or_default();
@@ -365,7 +383,70 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<Face> {
                 neighbours,
             }
         })
-        .collect()
+        .collect())
+}
+
+/// Records where segments `i` and `j` cross or touch, as parameters along each.
+fn intersect(segs: &[(P2, P2)], (i, j): (usize, usize), tol: f64, params: &mut [Vec<f64>]) {
+    let (a, b) = segs[i];
+    let (c, d) = segs[j];
+    // Boxes (widened by the tolerance) apart: neither crossing nor touching.
+    for axis in 0..2 {
+        let (lo1, hi1) = (a[axis].min(b[axis]), a[axis].max(b[axis]));
+        let (lo2, hi2) = (c[axis].min(d[axis]), c[axis].max(d[axis]));
+        if lo1 > hi2 + tol || lo2 > hi1 + tol {
+            return;
+        }
+    }
+    let r = sub(b, a);
+    let s = sub(d, c);
+    let den = cross(r, s);
+    let (lr2, ls2) = (r[0] * r[0] + r[1] * r[1], s[0] * s[0] + s[1] * s[1]);
+    let tol2 = tol * tol;
+    // Touching: an endpoint of one within tol of the other.
+    for (p, k, other, len2) in [
+        (c, i, (a, b), lr2),
+        (d, i, (a, b), lr2),
+        (a, j, (c, d), ls2),
+        (b, j, (c, d), ls2),
+    ] {
+        if point_segment_distance_squared(p, other.0, other.1) <= tol2 {
+            let rr = sub(other.1, other.0);
+            let t = ((p[0] - other.0[0]) * rr[0] + (p[1] - other.0[1]) * rr[1]) / len2;
+            params[k].push(t.clamp(0.0, 1.0));
+        }
+    }
+    let (lr, ls) = (lr2.sqrt(), ls2.sqrt());
+    // Proper crossings; nearly parallel pairs are covered by the touching test above.
+    if den.abs() > 1e-12 * lr * ls {
+        let ac = sub(c, a);
+        let t = cross(ac, s) / den;
+        let u = cross(ac, r) / den;
+        if (-1e-12..=1.0 + 1e-12).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&u) {
+            params[i].push(t.clamp(0.0, 1.0));
+            params[j].push(u.clamp(0.0, 1.0));
+        }
+    }
+}
+
+/// `pts` without the points closer than `tol` to the last one kept (the last point of all is
+/// kept in place of the last one kept, so that an open curve still ends where it ended).
+fn thinned(pts: &[P2], tol: f64) -> Vec<P2> {
+    let mut out: Vec<P2> = Vec::with_capacity(pts.len());
+    for &p in pts {
+        match out.last() {
+            Some(&q) if dist(p, q) <= tol => {}
+            _ => out.push(p),
+        }
+    }
+    if let (Some(&end), Some(&kept)) = (pts.last(), out.last())
+        && end != kept
+        && out.len() > 1
+    {
+        let n = out.len();
+        out[n - 1] = end;
+    }
+    out
 }
 
 /// The point of a face farthest from its edges, by a coarse grid search and one refinement.
@@ -378,11 +459,18 @@ fn sample_point(
     to: &dyn Fn(usize) -> usize,
 ) -> (P2, f64) {
     let inside_face = |p: P2| inside(outer, p) && !holes.iter().any(|h| inside(h, p));
-    let clearance = |p: P2| {
-        edges
-            .iter()
-            .map(|&h| point_segment_distance(p, pts[from(h)], pts[to(h)]))
-            .fold(f64::INFINITY, f64::min)
+    // The squared clearance of `p` when it exceeds `beat`, else `None` (a candidate stops being
+    // measured as soon as one edge is closer than the best found so far).
+    let clearance_above = |p: P2, beat: f64| {
+        let mut min = f64::INFINITY;
+        for &h in edges {
+            let d = point_segment_distance_squared(p, pts[from(h)], pts[to(h)]);
+            if d <= beat {
+                return None;
+            }
+            min = min.min(d);
+        }
+        Some(min)
     };
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for p in outer {
@@ -391,6 +479,7 @@ fn sample_point(
             hi[d] = hi[d].max(p[d]);
         }
     }
+    // (point, squared clearance); -1 until a point inside is found.
     let mut best = (outer[0], -1.0);
     let search = |lo: P2, hi: P2, n: usize, best: &mut (P2, f64)| {
         for i in 0..n {
@@ -399,11 +488,10 @@ fn sample_point(
                     lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / n as f64,
                     lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / n as f64,
                 ];
-                if inside_face(p) {
-                    let c = clearance(p);
-                    if c > best.1 {
-                        *best = (p, c);
-                    }
+                if let Some(c) = clearance_above(p, best.1)
+                    && inside_face(p)
+                {
+                    *best = (p, c);
                 }
             }
         }
@@ -419,7 +507,7 @@ fn sample_point(
             &mut best,
         );
     }
-    best
+    (best.0, if best.1 > 0.0 { best.1.sqrt() } else { best.1 })
 }
 
 #[cfg(test)]

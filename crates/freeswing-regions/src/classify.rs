@@ -17,7 +17,9 @@ use crate::error::RegionsError;
 use crate::solver::{Method, MethodChoice, PointSolver};
 use freeswing_gravity::{FailureWorkspace, Stability};
 use freeswing_model::{Chain, Failure, JacobianRows, Level, Vec3};
-use freeswing_trace::{CurveKind, Plane, Segment, SolveOptions, Trace, continue_solution};
+use freeswing_trace::{
+    CurveKind, Plane, ProgressFn, Segment, SolveOptions, Trace, continue_solution,
+};
 use std::collections::HashMap;
 
 /// Choices for the classification.
@@ -32,6 +34,9 @@ pub struct RegionOptions {
     pub seed: u64,
     /// Merge neighbouring regions with equal counts.
     pub merge_equal: bool,
+    /// The most regions to count: more is refused before any counting, as a sign of curves
+    /// that wander (each region costs two solves).
+    pub max_regions: usize,
 }
 
 impl Default for RegionOptions {
@@ -41,6 +46,7 @@ impl Default for RegionOptions {
             starts: 200,
             seed: 1,
             merge_equal: false,
+            max_regions: 500,
         }
     }
 }
@@ -252,10 +258,14 @@ fn count_at_samples(
     fs: &[Face],
     slice: &Slice,
     seed: u64,
+    done: &dyn Fn(usize),
 ) -> Result<Vec<Found>, RegionsError> {
     fs.iter()
         .enumerate()
-        .map(|(i, f)| solutions_at(solver, &slice.lifted(f.sample), seed.wrapping_add(i as u64)))
+        .map(|(i, f)| {
+            done(i);
+            solutions_at(solver, &slice.lifted(f.sample), seed.wrapping_add(i as u64))
+        })
         .collect()
 }
 
@@ -294,11 +304,13 @@ fn confirm(
     first: &[Found],
     slice: &Slice,
     opts: &RegionOptions,
+    done: &dyn Fn(usize),
 ) -> Result<Vec<Region>, RegionsError> {
     let failure = solver.failure();
     let mut ws = FailureWorkspace::new(failure);
     let mut regions = Vec::with_capacity(fs.len());
     for (i, f) in fs.iter().enumerate() {
+        done(i);
         let p = slice.lifted(f.sample);
         let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
         let mut sols = first[i].clone();
@@ -401,6 +413,17 @@ pub fn classify(
     trace: &Trace,
     opts: &RegionOptions,
 ) -> Result<Regions, RegionsError> {
+    classify_with_progress(failure, trace, opts, &|_, _| {})
+}
+
+/// [`classify`], reporting progress: `progress(counts done, counts in all)`, two per region (its
+/// sample, then its confirmation).
+pub fn classify_with_progress(
+    failure: &Failure<'_>,
+    trace: &Trace,
+    opts: &RegionOptions,
+    progress: &ProgressFn<'_>,
+) -> Result<Regions, RegionsError> {
     if trace.failed_joint != failure.joint() || trace.torque_bound != failure.torque_bound() {
         return Err(RegionsError::TraceMismatch {
             traced: trace.failed_joint.number(),
@@ -436,8 +459,20 @@ pub fn classify(
     let polylines = project(trace, &opts.kinds, &slice);
     let fs = faces_without_slivers(&polylines, 2e-4 * reach)?;
     let solver = PointSolver::new(failure, MethodChoice::Automatic, numeric);
-    let first = count_at_samples(&solver, &fs, &slice, opts.seed)?;
-    let mut regions = confirm(&solver, &fs, &first, &slice, opts)?;
+    if fs.len() > opts.max_regions {
+        return Err(RegionsError::TooManyRegions {
+            found: fs.len(),
+            max: opts.max_regions,
+        });
+    }
+    let total = 2 * fs.len();
+    let first = count_at_samples(&solver, &fs, &slice, opts.seed, &|done| {
+        progress(done, total)
+    })?;
+    let mut regions = confirm(&solver, &fs, &first, &slice, opts, &|done| {
+        progress(fs.len() + done, total)
+    })?;
+    progress(total, total);
     if opts.merge_equal {
         regions = merge(regions);
     }

@@ -40,6 +40,29 @@ pub enum RegionsError {
         /// The largest coordinate magnitude.
         extent: f64,
     },
+    /// More segments or crossing tests than the arrangement's budget
+    /// ([`crate::arrangement::MAX_SEGMENTS`], [`crate::arrangement::MAX_PAIR_TESTS`]).
+    #[error(
+        "the traced curves make an arrangement too large to cut into regions ({segments} segments, {pair_tests} crossing tests; the budget is {} and {}): trace fewer or coarser curves",
+        crate::arrangement::MAX_SEGMENTS,
+        crate::arrangement::MAX_PAIR_TESTS
+    )]
+    ArrangementTooLarge {
+        /// Segments after thinning.
+        segments: usize,
+        /// Crossing tests made when the budget ran out.
+        pair_tests: usize,
+    },
+    /// More regions than the classification's budget (`RegionOptions::max_regions`).
+    #[error(
+        "the traced curves cut the slice into {found} regions, more than the {max} to be counted (the curves may wander: trace fewer kinds, or raise the limit)"
+    )]
+    TooManyRegions {
+        /// Regions found.
+        found: usize,
+        /// The budget.
+        max: usize,
+    },
     /// A polyline point that is NaN or infinite.
     #[error("point {point} of polyline {polyline} is not finite")]
     NonFinitePoint {

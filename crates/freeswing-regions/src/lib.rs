@@ -15,7 +15,7 @@
 //! let failure = Failure::from_number(&arm, 2)?;
 //! let planar = PlanarFailure::new(&failure)?;
 //! let grid = Grid::around_reach(20, arm.reach().unwrap_or(1.0))?;
-//! let map = solution_map(&planar, grid, &|_| {})?;
+//! let map = solution_map(&planar, grid, &|_, _| {})?;
 //! assert_eq!(map.stable.len(), 20);
 //! // Figure 3: stable counts 0, 2 and 4 only.
 //! let h = map.stable_histogram();
@@ -30,7 +30,7 @@ mod grid;
 mod map;
 mod solver;
 
-pub use classify::{Evidence, Region, RegionOptions, Regions, classify};
+pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
 pub use map::{SolutionMap, solution_map};

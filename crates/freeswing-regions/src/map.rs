@@ -4,6 +4,7 @@
 use crate::grid::Grid;
 use freeswing_model::JointIndex;
 use freeswing_polyroot::{PlanarError, PlanarFailure};
+use freeswing_trace::ProgressFn;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -50,11 +51,11 @@ type Row = (Vec<u8>, Vec<u8>, Vec<usize>);
 
 /// The solution-count map of a failure of a planar arm over `grid`, by the polynomial method, rows
 /// in parallel (rayon). Deterministic: each cell is computed on its own. `progress` is called
-/// with the number of rows done so far, from the worker threads.
+/// with (rows done, rows in all), from the worker threads.
 pub fn solution_map(
     arm: &PlanarFailure<'_>,
     grid: Grid,
-    progress: &(dyn Fn(usize) + Sync),
+    progress: &ProgressFn<'_>,
 ) -> Result<SolutionMap, PlanarError> {
     let done = AtomicUsize::new(0);
     let rows: Vec<Result<Row, PlanarError>> = (0..grid.n())
@@ -72,7 +73,7 @@ pub fn solution_map(
                 stable.push(u8::try_from(c.stable).unwrap_or(u8::MAX));
                 all.push(u8::try_from(c.all).unwrap_or(u8::MAX));
             }
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, grid.n());
             Ok((stable, all, inf))
         })
         .collect();

@@ -12,7 +12,7 @@ fn figures_2_and_3_stable_counts_are_0_2_or_4_with_regions_of_2_and_4() {
     let grid = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
     for k in [1, 2] {
         let planar = PlanarFailure::new(&Failure::from_number(&arm, k).unwrap()).unwrap();
-        let map = solution_map(&planar, grid, &|_| {}).unwrap();
+        let map = solution_map(&planar, grid, &|_, _| {}).unwrap();
         let h = map.stable_histogram();
         for (c, n) in h.iter().enumerate() {
             assert!(
@@ -30,8 +30,8 @@ fn maps_are_deterministic_and_match_the_point_solver() {
     let arm = embedded::load("paper-planar").unwrap();
     let planar = PlanarFailure::new(&Failure::from_number(&arm, 2).unwrap()).unwrap();
     let grid = Grid::new(37, [-2.5, 2.0, -3.0, 1.5]).unwrap();
-    let a = solution_map(&planar, grid, &|_| {}).unwrap();
-    let b = solution_map(&planar, grid, &|_| {}).unwrap();
+    let a = solution_map(&planar, grid, &|_, _| {}).unwrap();
+    let b = solution_map(&planar, grid, &|_, _| {}).unwrap();
     assert_eq!(a, b);
     for j in (0..37).step_by(5) {
         for i in (0..37).step_by(3) {
@@ -41,7 +41,7 @@ fn maps_are_deterministic_and_match_the_point_solver() {
         }
     }
     let rows = std::sync::atomic::AtomicUsize::new(0);
-    solution_map(&planar, grid, &|_| {
+    solution_map(&planar, grid, &|_, _| {
         rows.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     })
     .unwrap();
@@ -58,5 +58,5 @@ fn ineligible_failed_joint_is_an_error() {
         Err(PlanarError::Spring(2))
     );
     let joint1 = PlanarFailure::new(&Failure::from_number(&arm, 1).unwrap()).unwrap();
-    assert!(solution_map(&joint1, grid, &|_| {}).is_ok());
+    assert!(solution_map(&joint1, grid, &|_, _| {}).is_ok());
 }

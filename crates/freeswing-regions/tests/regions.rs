@@ -70,7 +70,7 @@ fn planar_regions_agree_with_the_grid_maps() {
                 .all(|g| g.certain && g.evidence.method == Method::Polynomial)
         );
         let grid = Grid::around_reach(80, arm.reach().unwrap()).unwrap();
-        let map = solution_map(&planar, grid, &|_| {}).unwrap();
+        let map = solution_map(&planar, grid, &|_, _| {}).unwrap();
         let mut checked = 0;
         for j in 0..grid.n() {
             for i in 0..grid.n() {

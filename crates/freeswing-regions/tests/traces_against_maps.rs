@@ -55,7 +55,7 @@ fn check_against_map(k: usize) {
         );
     }
     let grid = Grid::around_reach(160, arm.reach().unwrap()).unwrap();
-    let map = solution_map(&planar, grid, &|_| {}).unwrap();
+    let map = solution_map(&planar, grid, &|_, _| {}).unwrap();
     let n = grid.n();
     let mut border = 0;
     for j in 0..n {

@@ -13,6 +13,9 @@ use freeswing_gravity::Stability;
 use freeswing_model::{Failure, JointIndex, Level};
 use nalgebra::{DMatrix, DVector};
 
+/// Reports work done: called with (steps done, steps in all), possibly from several threads.
+pub type ProgressFn<'a> = dyn Fn(usize, usize) + Sync + 'a;
+
 /// How a traced curve ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CurveStatus {
@@ -375,6 +378,16 @@ pub fn trace(
     plane: Option<Plane>,
     opts: &TraceOptions,
 ) -> Result<Trace, TraceError> {
+    trace_with_progress(failure, plane, opts, &|_, _| {})
+}
+
+/// [`trace`], reporting progress: `progress(starts done, starts in all)` after every start.
+pub fn trace_with_progress(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    opts: &TraceOptions,
+    progress: &ProgressFn<'_>,
+) -> Result<Trace, TraceError> {
     opts.validate()?;
     let chain = failure.chain();
     let n = chain.dof();
@@ -392,12 +405,14 @@ pub fn trace(
     let mut curves: Vec<Curve> = Vec::new();
     let mut tried = 0;
     let mut converged = 0;
+    let total = failure.levels().len() * opts.kinds.len() * opts.starts;
     for &level in failure.levels() {
         // Each level draws the same starts, so that a level's curves do not depend on the others.
         let mut rng = Rng::new(opts.seed);
         for &kind in &opts.kinds {
             let mut sys = System::new(failure, level, plane, kind);
             for _ in 0..opts.starts {
+                progress(tried, total);
                 tried += 1;
                 let x0 = random_start(&mut sys, &mut rng)?;
                 let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
@@ -459,6 +474,7 @@ pub fn trace(
             }
         }
     }
+    progress(total, total);
     Ok(Trace {
         failed_joint: failure.joint(),
         torque_bound: failure.torque_bound(),

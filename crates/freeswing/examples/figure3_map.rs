@@ -13,7 +13,7 @@ fn main() -> Result<(), freeswing::Error> {
         .unwrap_or_else(|| std::env::temp_dir().join("figure3.svg"));
     let arm = load("paper-planar", &LoadOptions::default())?;
     let failure = Failure::from_number(&arm.chain, 2)?;
-    let counts = map(&failure, &MapOptions::default(), &|_| {})?;
+    let counts = map(&failure, &MapOptions::default(), &|_, _| {})?;
     let h = counts.stable_histogram();
     let cells: usize = h.iter().sum();
     for (c, n) in h.iter().enumerate().filter(|(_, n)| **n > 0) {

@@ -9,7 +9,12 @@ fn main() -> Result<(), freeswing::Error> {
     let arm = load("paper-spatial", &LoadOptions::default())?;
     let failure = Failure::from_number(&arm.chain, 1)?;
     let slice = Plane::new(Vec3::z(), 1.0)?;
-    let (trace, regions) = regions_of(&failure, Some(slice), &RegionsOptions::default())?;
+    let (trace, regions) = regions_of(
+        &failure,
+        Some(slice),
+        &RegionsOptions::default(),
+        &|_, _, _| {},
+    )?;
     println!(
         "{}: {failure}, slice z = 1: {} curves, {} regions",
         arm.chain.name(),

@@ -6,9 +6,9 @@ use freeswing_model::Failure;
 use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{
     Grid, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
-    solution_map,
+    classify_with_progress, solution_map,
 };
-use freeswing_trace::{Plane, SolveOptions, Trace, TraceOptions, trace};
+use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions, trace_with_progress};
 
 /// Every rest configuration of `failure` reaching `point` (x, y for planar arms; x, y, z for
 /// spatial ones), by the polynomial method where it applies and the numeric solver otherwise
@@ -52,20 +52,20 @@ pub fn default_map_grid(planar: &PlanarFailure<'_>, cells: usize) -> Result<Grid
 }
 
 /// The solution-count map of a failure of a planar three-link arm by the polynomial method
-/// (Figures 2 and 3). `progress` is called with the number of rows done, from worker threads.
+/// (Figures 2 and 3). `progress` is called with (rows done, rows in all), from worker threads.
 ///
 /// ```
 /// let arm = freeswing::load("paper-planar", &Default::default())?;
 /// let failure = freeswing::Failure::from_number(&arm.chain, 2)?;
 /// let opts = freeswing::MapOptions { cells: 40, extent: None };
-/// let map = freeswing::map(&failure, &opts, &|_| {})?;
+/// let map = freeswing::map(&failure, &opts, &|_, _| {})?;
 /// assert_eq!(map.stable.len(), 40);
 /// # Ok::<(), freeswing::Error>(())
 /// ```
 pub fn map(
     failure: &Failure<'_>,
     opts: &MapOptions,
-    progress: &(dyn Fn(usize) + Sync),
+    progress: &ProgressFn<'_>,
 ) -> Result<SolutionMap, Error> {
     let planar = PlanarFailure::new(failure)?;
     let grid = match opts.extent {
@@ -85,13 +85,44 @@ pub struct RegionsOptions {
 }
 
 /// The boundary curves of `failure` (in `plane` for a spatial arm) and the regions between them,
-/// labelled with their solution counts (Figure 9).
+/// labelled with their solution counts (Figure 9). Only the kinds of curve that bound the regions
+/// (`opts.classify.kinds`) are traced; `opts.trace.kinds` is not used. `progress` is called with
+/// (steps done, steps in all) of the current stage, `Stage::Trace` then `Stage::Count`.
 pub fn regions_of(
     failure: &Failure<'_>,
     plane: Option<Plane>,
     opts: &RegionsOptions,
+    progress: &(dyn Fn(Stage, usize, usize) + Sync),
 ) -> Result<(Trace, Regions), Error> {
-    let t = trace(failure, plane, &opts.trace)?;
-    let r = freeswing_regions::classify(failure, &t, &opts.classify)?;
+    // Only the kinds of curve that bound regions are traced.
+    let traced = TraceOptions {
+        kinds: opts.classify.kinds.clone(),
+        ..opts.trace.clone()
+    };
+    let t = trace_with_progress(failure, plane, &traced, &|done, total| {
+        progress(Stage::Trace, done, total)
+    })?;
+    let r = classify_with_progress(failure, &t, &opts.classify, &|done, total| {
+        progress(Stage::Count, done, total)
+    })?;
     Ok((t, r))
+}
+
+/// The stages of a long computation, for progress reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Tracing the boundary curves.
+    Trace,
+    /// Counting the rest configurations of each region.
+    Count,
+}
+
+impl Stage {
+    /// `"trace"` or `"count"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stage::Trace => "trace",
+            Stage::Count => "count",
+        }
+    }
 }

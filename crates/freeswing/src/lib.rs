@@ -35,7 +35,9 @@ pub use freeswing_trace as trace;
 /// matching version.
 pub use freeswing_model::nalgebra;
 
-pub use analysis::{MapOptions, RegionsOptions, default_map_grid, map, regions_of, solve_at};
+pub use analysis::{
+    MapOptions, RegionsOptions, Stage, default_map_grid, map, regions_of, solve_at,
+};
 pub use error::Error;
 pub use freeswing_gravity::{FailureWorkspace, GravityWorkspace, Stability};
 pub use freeswing_model::{
@@ -44,4 +46,4 @@ pub use freeswing_model::{
 pub use freeswing_regions::{
     Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
 };
-pub use freeswing_trace::{Plane, SolveOptions, Trace, TraceOptions};
+pub use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions};

@@ -696,7 +696,7 @@ fn facade_and_pictures() {
     let fs = Failure::from_number(&spatial, 1).unwrap();
     let f2 = Failure::from_number(&arm, 2).unwrap();
     refused("map of a spatial arm", || {
-        map(&fs, &MapOptions::default(), &|_| {})
+        map(&fs, &MapOptions::default(), &|_, _| {})
     });
     refused("map of no cells", || {
         map(
@@ -705,7 +705,7 @@ fn facade_and_pictures() {
                 cells: 0,
                 extent: None,
             },
-            &|_| {},
+            &|_, _| {},
         )
     });
     refused("map of too many cells", || {
@@ -715,7 +715,7 @@ fn facade_and_pictures() {
                 cells: usize::MAX,
                 extent: None,
             },
-            &|_| {},
+            &|_, _| {},
         )
     });
     refused("map of a NaN extent", || {
@@ -725,11 +725,11 @@ fn facade_and_pictures() {
                 cells: 4,
                 extent: Some([NAN, 1.0, 0.0, 1.0]),
             },
-            &|_| {},
+            &|_, _| {},
         )
     });
     refused("regions of a spatial arm without a slice", || {
-        regions_of(&fs, None, &RegionsOptions::default())
+        regions_of(&fs, None, &RegionsOptions::default(), &|_, _, _| {})
     });
     refused("solve at NaN", || {
         solve_at(

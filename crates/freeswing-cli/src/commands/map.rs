@@ -97,9 +97,11 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         None => default_map_grid(&planar, args.grid)?,
     };
     check_picture_path(args.out.as_deref())?;
-    let progress = Progress::new("map", grid.n(), args.quiet || grid.n() < 300);
+    let progress = Progress::new(args.quiet);
     let start = Instant::now();
-    let map = solution_map(&planar, grid, &|done| progress.set(done))?;
+    let map = solution_map(&planar, grid, &|done, total| {
+        progress.set("map", done, total)
+    })?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {

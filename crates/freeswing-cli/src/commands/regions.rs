@@ -6,6 +6,7 @@ use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
 use crate::output::{check_picture_path, print_text, write_json_to};
+use crate::progress::Progress;
 use freeswing::picture::plots::regions_scene;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::{Curve, CurveKind};
@@ -70,9 +71,14 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             starts: args.starts,
             seed: args.seed,
             merge_equal: args.merge_equal,
+            max_regions: args.max_regions,
         },
     };
-    let (t, r) = regions_of(&failure, plane, &opts)?;
+    let progress = Progress::new(args.quiet);
+    let (t, r) = regions_of(&failure, plane, &opts, &|stage, done, total| {
+        progress.set(stage.as_str(), done, total)
+    })?;
+    progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
         let title = format!("{}: regions, joint {} failed", chain.name(), k.number());

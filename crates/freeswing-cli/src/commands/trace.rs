@@ -4,10 +4,11 @@ use crate::arm;
 use crate::cli::TraceArgs;
 use crate::error::CliError;
 use crate::output::{check_picture_path, print_text, write_json_to};
+use crate::progress::Progress;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::trace::{Curve, trace};
+use freeswing::trace::{Curve, trace_with_progress};
 use freeswing::{Failure, Grid, Plane, TraceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -69,7 +70,11 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         ..TraceOptions::default()
     };
     let start = Instant::now();
-    let t = trace(&failure, plane, &opts)?;
+    let progress = Progress::new(args.quiet);
+    let t = trace_with_progress(&failure, plane, &opts, &|done, total| {
+        progress.set("trace", done, total)
+    })?;
+    progress.finish();
     let converged = t.starts_converged;
     let curves = &t.curves;
     let seconds = start.elapsed().as_secs_f64();
@@ -80,7 +85,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
                 .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
             let r = chain.reach().unwrap_or(1.0) * 1.02;
             let grid = Grid::new(160, [-r, r, -r, r])?;
-            Some(solution_map(&planar, grid, &|_| {})?)
+            Some(solution_map(&planar, grid, &|_, _| {})?)
         } else {
             None
         };
