@@ -111,6 +111,9 @@ proptest! {
         };
         let mut others = others;
         others.retain(|o| (o - centre).abs() > 0.2 && (o.abs() - 1.0).abs() > 1e-3);
+        // The other roots are separated ones: a cluster among them is a case of its own (above).
+        others.sort_by(f64::total_cmp);
+        others.dedup_by(|a, b| (*a - *b).abs() < 1e-3);
         p = p.checked_mul(&Poly::from_roots(&others).unwrap()).unwrap();
         let found = real_roots(&p, -1.0..=1.0).unwrap();
         let near: usize = found
