@@ -16,8 +16,9 @@ pub enum GridError {
     BadExtent(f64, f64, f64, f64),
 }
 
-/// The largest number of cells per side.
-pub const MAX_CELLS_PER_SIDE: usize = 20_000;
+/// The largest number of cells per side (16 million cells; a map of them takes about half a
+/// minute on two cores).
+pub const MAX_CELLS_PER_SIDE: usize = 4_000;
 
 /// A square grid of `n x n` cells over a rectangle.
 #[derive(Clone, Copy, Debug, PartialEq)]

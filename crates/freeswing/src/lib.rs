@@ -23,6 +23,7 @@
 
 mod analysis;
 mod error;
+mod files;
 pub mod picture;
 
 pub use freeswing_gravity as gravity;
@@ -39,6 +40,7 @@ pub use analysis::{
     MapOptions, RegionsOptions, Stage, default_map_grid, map, regions_of, solve_at,
 };
 pub use error::Error;
+pub use files::{temporary_sibling, write_whole};
 pub use freeswing_gravity::{FailureWorkspace, GravityWorkspace, Stability};
 pub use freeswing_model::{
     Chain, Failure, JacobianRows, JointIndex, Level, LoadOptions, LoadedArm, Vec3, load,

@@ -3,11 +3,11 @@
 use crate::arm;
 use crate::cli::DrawArgs;
 use crate::error::CliError;
-use crate::output::check_picture_path;
+use crate::output::{Outputs, print_text};
 use freeswing::picture::plots::arms_scene;
 
 pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
-    check_picture_path(Some(&args.out))?;
+    let mut outputs = Outputs::check(Some(&args.out), None)?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failed = args
@@ -37,6 +37,9 @@ pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
         ),
         None => format!("{}: {} poses", chain.name(), poses.len()),
     };
-    arms_scene(chain, &poses, failed, point, &title)?.write(&args.out)?;
+    outputs.picture(|| Ok(arms_scene(chain, &poses, failed, point, &title)?))?;
+    for p in outputs.commit()? {
+        print_text(&format!("wrote {}\n", p.display()))?;
+    }
     Ok(())
 }

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
-use crate::output::{arr3, print_text, short_number, write_json_to};
+use crate::output::{Outputs, arr3, finish, short_number};
 use freeswing::LoadedArm;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -222,10 +222,8 @@ fn table(info: &Info) -> String {
 }
 
 pub(crate) fn run(args: &InfoArgs) -> Result<(), CliError> {
+    let outputs = Outputs::check(None, args.json.as_deref())?;
     let file = arm::load(&args.arm)?;
     let info = collect(&file);
-    if write_json_to(args.json.as_deref(), &info)? {
-        return Ok(());
-    }
-    print_text(&table(&info))
+    finish(outputs, args.json.as_deref(), &info, || table(&info))
 }

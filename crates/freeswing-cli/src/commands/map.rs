@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::{CountKind, MapArgs};
 use crate::error::CliError;
-use crate::output::{check_picture_path, print_text, write_json_to};
+use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::polyroot::PlanarFailure;
@@ -75,12 +75,15 @@ fn summary(map: &SolutionMap, name: &str, seconds: f64) -> String {
 }
 
 pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
+    let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failure = Failure::from_number(chain, args.failed_joint)?;
     let planar = PlanarFailure::new(&failure).map_err(|e| {
         CliError::Usage(format!(
-            "{e}. Maps use the polynomial method, which takes planar three-link arms"
+            "{e}. Maps use the polynomial method, which takes planar three-link arms; for another \
+             arm trace its boundary in a slice and count the regions: \
+             `freeswing regions ARM --failed-joint K --plane z=0.5`"
         ))
     })?;
     let k = failure.joint();
@@ -96,7 +99,6 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         },
         None => default_map_grid(&planar, args.grid)?,
     };
-    check_picture_path(args.out.as_deref())?;
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
     let map = solution_map(&planar, grid, &|done, total| {
@@ -104,7 +106,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     })?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
-    if let Some(path) = &args.out {
+    outputs.picture(|| {
         let title = format!(
             "{}: {} solutions, joint {} failed",
             chain.name(),
@@ -115,8 +117,8 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             },
             k.number()
         );
-        map_scene(&map, args.counts == CountKind::Stable, &title).write(path)?;
-    }
+        Ok(map_scene(&map, args.counts == CountKind::Stable, &title))
+    })?;
     let json = MapOut {
         arm: chain.name(),
         failed_joint: k.number(),
@@ -133,8 +135,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         all_histogram: map.all_histogram(),
         seconds,
     };
-    if write_json_to(args.json.as_deref(), &json)? {
-        return Ok(());
-    }
-    print_text(&summary(&map, chain.name(), seconds))
+    finish(outputs, args.json.as_deref(), &json, || {
+        summary(&map, chain.name(), seconds)
+    })
 }

@@ -5,7 +5,7 @@ use super::trace::plane_arg;
 use crate::arm;
 use crate::cli::RegionsArgs;
 use crate::error::CliError;
-use crate::output::{check_picture_path, print_text, write_json_to};
+use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::regions_scene;
 use freeswing::regions::RegionOptions;
@@ -48,11 +48,11 @@ struct RegionsOut<'a> {
 }
 
 pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
+    let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failure = Failure::from_number(chain, args.failed_joint)?;
     let k = failure.joint();
-    check_picture_path(args.out.as_deref())?;
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
     let kinds = if args.with_stability {
@@ -80,15 +80,21 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     })?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
-    if let Some(path) = &args.out {
+    outputs.picture(|| {
         let title = format!("{}: regions, joint {} failed", chain.name(), k.number());
         let curves: Vec<&Curve> = t
             .curves
             .iter()
             .filter(|c| kinds.contains(&c.kind))
             .collect();
-        regions_scene(chain.reach().unwrap_or(1.0), &r, &curves, plane, &title).write(path)?;
-    }
+        Ok(regions_scene(
+            chain.reach().unwrap_or(1.0),
+            &r,
+            &curves,
+            plane,
+            &title,
+        ))
+    })?;
     let out = RegionsOut {
         arm: chain.name(),
         failed_joint: k.number(),
@@ -121,48 +127,47 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             .collect(),
         equal_neighbours: &r.equal_neighbours,
     };
-    if write_json_to(args.json.as_deref(), &out)? {
-        return Ok(());
-    }
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{}: joint {} failed, {} regions, {:.2} s",
-        chain.name(),
-        k.number(),
-        r.regions.len(),
-        seconds
-    );
-    let _ = writeln!(
-        s,
-        "  label   all  stable      area  sample                     evidence"
-    );
-    for g in &r.regions {
+    finish(outputs, args.json.as_deref(), &out, || {
+        let mut s = String::new();
         let _ = writeln!(
             s,
-            "  {:<5} {:>5} {:>7} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
-            g.label,
-            g.all,
-            g.stable,
-            g.area,
-            g.sample[0],
-            g.sample[1],
-            g.sample[2],
-            g.evidence.method.as_str(),
-            if g.certain { "" } else { ", UNCERTAIN" }
+            "{}: joint {} failed, {} regions, {:.2} s",
+            chain.name(),
+            k.number(),
+            r.regions.len(),
+            seconds
         );
-    }
-    if !r.equal_neighbours.is_empty() {
-        let pairs: Vec<String> = r
-            .equal_neighbours
-            .iter()
-            .map(|(a, b)| format!("{a}/{b}"))
-            .collect();
         let _ = writeln!(
             s,
-            "  neighbours with equal counts (their common curve changes no count): {}",
-            pairs.join(", ")
+            "  label   all  stable      area  sample                     evidence"
         );
-    }
-    print_text(&s)
+        for g in &r.regions {
+            let _ = writeln!(
+                s,
+                "  {:<5} {:>5} {:>7} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
+                g.label,
+                g.all,
+                g.stable,
+                g.area,
+                g.sample[0],
+                g.sample[1],
+                g.sample[2],
+                g.evidence.method.as_str(),
+                if g.certain { "" } else { ", UNCERTAIN" }
+            );
+        }
+        if !r.equal_neighbours.is_empty() {
+            let pairs: Vec<String> = r
+                .equal_neighbours
+                .iter()
+                .map(|(a, b)| format!("{a}/{b}"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "  neighbours with equal counts (their common curve changes no count): {}",
+                pairs.join(", ")
+            );
+        }
+        s
+    })
 }

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::SolveArgs;
 use crate::error::CliError;
-use crate::output::{print_text, write_json_to};
+use crate::output::{Outputs, finish};
 use freeswing::regions::Rest;
 use freeswing::{Failure, Method, MethodChoice, PointSolver, SolveOptions, Stability};
 use serde::Serialize;
@@ -50,6 +50,7 @@ fn out(r: &Rest) -> SolutionOut {
 }
 
 pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
+    let outputs = Outputs::check(None, args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failure = Failure::from_number(chain, args.failed_joint)?;
@@ -87,13 +88,10 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         n_all: found.count(),
         solutions: found.rests.iter().map(out).collect(),
     };
-    report(args, &result)
+    finish(outputs, args.json.as_deref(), &result, || text(&result))
 }
 
-fn report(args: &SolveArgs, result: &Solve) -> Result<(), CliError> {
-    if write_json_to(args.json.as_deref(), result)? {
-        return Ok(());
-    }
+fn text(result: &Solve) -> String {
     let mut t = String::new();
     let at: Vec<String> = result.point.iter().map(|v| v.to_string()).collect();
     let method = match result.method {
@@ -150,5 +148,5 @@ fn report(args: &SolveArgs, result: &Solve) -> Result<(), CliError> {
             );
         }
     }
-    print_text(&t)
+    t
 }

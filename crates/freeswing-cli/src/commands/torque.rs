@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::TorqueArgs;
 use crate::error::CliError;
-use crate::output::{arr3, number, print_text, write_json_to};
+use crate::output::{Outputs, arr3, finish, number};
 use freeswing::gravity::GravityError;
 use freeswing::nalgebra::{DMatrix, DVector};
 use freeswing::{Failure, FailureWorkspace, GravityWorkspace, JacobianRows};
@@ -182,9 +182,7 @@ fn text(t: &Torque) -> String {
 }
 
 pub(crate) fn run(args: &TorqueArgs) -> Result<(), CliError> {
+    let outputs = Outputs::check(None, args.json.as_deref())?;
     let t = compute(args)?;
-    if write_json_to(args.json.as_deref(), &t)? {
-        return Ok(());
-    }
-    print_text(&text(&t))
+    finish(outputs, args.json.as_deref(), &t, || text(&t))
 }

@@ -3,7 +3,7 @@
 use crate::arm;
 use crate::cli::TraceArgs;
 use crate::error::CliError;
-use crate::output::{check_picture_path, print_text, write_json_to};
+use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
@@ -49,11 +49,11 @@ pub(crate) fn plane_arg(arg: Option<&str>) -> Result<Option<Plane>, CliError> {
 }
 
 pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
+    let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failure = Failure::from_number(chain, args.failed_joint)?;
     let k = failure.joint();
-    check_picture_path(args.out.as_deref())?;
     let failure = match args.torque_bound {
         None => failure,
         Some(t) if t.is_finite() && t > 0.0 => failure.with_torque_bound(t)?,
@@ -78,7 +78,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let converged = t.starts_converged;
     let curves = &t.curves;
     let seconds = start.elapsed().as_secs_f64();
-    if let Some(path) = &args.out {
+    outputs.picture(|| {
         let map = if args.over_map {
             let free = Failure::new(chain, k)?;
             let planar = PlanarFailure::new(&free)
@@ -95,15 +95,14 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             k.number()
         );
         let refs: Vec<&Curve> = curves.iter().collect();
-        trace_scene(
+        Ok(trace_scene(
             chain.reach().unwrap_or(1.0),
             &refs,
             plane,
             map.as_ref(),
             &title,
-        )
-        .write(path)?;
-    }
+        ))
+    })?;
     let out = TraceOut {
         arm: chain.name(),
         failed_joint: k.number(),
@@ -132,32 +131,31 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             })
             .collect(),
     };
-    if write_json_to(args.json.as_deref(), &out)? {
-        return Ok(());
-    }
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{}: joint {} failed, {} curves from {} starts ({} converged), {:.3} s",
-        chain.name(),
-        k.number(),
-        curves.len(),
-        t.starts_tried,
-        converged,
-        seconds
-    );
-    for (i, c) in curves.iter().enumerate() {
-        let alpha = c.torque;
-        let stable = c.points.iter().filter(|p| p.stable).count();
+    finish(outputs, args.json.as_deref(), &out, || {
+        let mut s = String::new();
         let _ = writeln!(
             s,
-            "  {:>2}. {:<9} tau={alpha:<6} {:<12} {:>5} points ({stable} stable), found by {} starts",
-            i + 1,
-            c.kind.as_str(),
-            c.status.as_str(),
-            c.points.len(),
-            c.starts
+            "{}: joint {} failed, {} curves from {} starts ({} converged), {:.3} s",
+            chain.name(),
+            k.number(),
+            curves.len(),
+            t.starts_tried,
+            converged,
+            seconds
         );
-    }
-    print_text(&s)
+        for (i, c) in curves.iter().enumerate() {
+            let alpha = c.torque;
+            let stable = c.points.iter().filter(|p| p.stable).count();
+            let _ = writeln!(
+                s,
+                "  {:>2}. {:<9} tau={alpha:<6} {:<12} {:>5} points ({stable} stable), found by {} starts",
+                i + 1,
+                c.kind.as_str(),
+                c.status.as_str(),
+                c.points.len(),
+                c.starts
+            );
+        }
+        s
+    })
 }

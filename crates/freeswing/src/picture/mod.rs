@@ -5,7 +5,6 @@ mod font;
 pub mod plots;
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Why a picture could not be written.
@@ -93,10 +92,21 @@ pub struct Scene {
     pub items: Vec<Item>,
 }
 
+/// Text for SVG: markup characters escaped, and control characters (which XML cannot hold)
+/// written visibly as `\u{..}`.
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            c if c.is_control() => out.push_str(&c.escape_unicode().to_string()),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 impl Scene {
@@ -320,26 +330,27 @@ impl Scene {
         matches!(ext.as_deref(), Some("svg" | "png"))
     }
 
-    /// Writes the scene to `path`: SVG for `.svg`, PNG for `.png`; any other ending is refused.
-    pub fn write(&self, path: &Path) -> Result<(), PictureError> {
+    /// The scene encoded for `path`: SVG for `.svg`, PNG for `.png`; any other ending is refused.
+    pub fn encode(&self, path: &Path) -> Result<Vec<u8>, PictureError> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
-        let bytes = match ext.as_deref() {
-            Some("svg") => self.to_svg().into_bytes(),
-            Some("png") => self.to_png()?,
-            _ => {
-                return Err(PictureError::UnsupportedFormat {
-                    path: path.to_path_buf(),
-                });
-            }
-        };
-        let write = |error| PictureError::Write {
+        match ext.as_deref() {
+            Some("svg") => Ok(self.to_svg().into_bytes()),
+            Some("png") => self.to_png(),
+            _ => Err(PictureError::UnsupportedFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+
+    /// Writes the scene to `path` ([`Scene::encode`]), whole or not at all
+    /// ([`crate::write_whole`]).
+    pub fn write(&self, path: &Path) -> Result<(), PictureError> {
+        let bytes = self.encode(path)?;
+        crate::write_whole(path, &bytes).map_err(|error| PictureError::Write {
             path: path.to_path_buf(),
             error,
-        };
-        let mut f = std::fs::File::create(path).map_err(write)?;
-        f.write_all(&bytes).map_err(write)?;
-        Ok(())
+        })
     }
 }
