@@ -4,7 +4,7 @@
 use crate::golden::{approx, check};
 use freeswing::model::{Chain, Failure, Vec3, embedded};
 use freeswing::picture::Scene;
-use freeswing::picture::plots::{arms_scene, map_scene, regions_scene, trace_scene};
+use freeswing::picture::plots::{Marks, View, arms_scene, map_scene, regions_scene, trace_scene};
 use freeswing::polyroot::{PlanarFailure, SolutionSet};
 use freeswing::regions::arrangement::inside;
 use freeswing::regions::{Grid, RegionOptions, SolutionMap, classify, solution_map};
@@ -218,7 +218,7 @@ fn map_figure(
     ctx.picture(
         &mut fig,
         id,
-        &map_scene(&map, true, &format!("{id}: stable, joint {k} failed")),
+        &map_scene(&map, &c, true, &format!("{id}: stable, joint {k} failed")),
     )?;
     ctx.golden(
         &mut fig,
@@ -362,7 +362,7 @@ fn trace_figure(
         &mut fig,
         id,
         &trace_scene(
-            c.reach().unwrap_or(1.0),
+            &c,
             &curves,
             None,
             Some(map),
@@ -444,11 +444,16 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
             stable.len() == expected,
         );
         let qs: Vec<Vec<f64>> = stable.iter().map(|x| x.q.to_vec()).collect();
+        let marks = Marks {
+            failed: Some(k),
+            target: Some(Vec3::new(p4[0], p4[1], 0.0)),
+            on_stop: Vec::new(),
+        };
         let scene = arms_scene(
             &c,
             &qs,
-            Some(k),
-            Some(p4),
+            &marks,
+            View::Top,
             &format!(
                 "figure-4: {}",
                 if name == "paper-planar" {
@@ -547,7 +552,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
             &mut f,
             id,
             &trace_scene(
-                c.reach().unwrap_or(1.0),
+                &c,
                 &curves,
                 None,
                 None,
@@ -613,7 +618,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         &mut f9,
         "figure-9",
         &regions_scene(
-            spatial.reach().unwrap_or(1.0),
+            &spatial,
             &regions,
             &folds,
             Some(plane),
@@ -625,7 +630,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         &mut f9,
         "figure-9-traces",
         &trace_scene(
-            spatial.reach().unwrap_or(1.0),
+            &spatial,
             &all_curves,
             Some(plane),
             None,
@@ -673,11 +678,16 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         point_region == Some(2),
     );
     let qs: Vec<Vec<f64>> = s.solutions.iter().map(|x| x.q.clone()).collect();
+    let marks = Marks {
+        failed: Some(f1.joint()),
+        target: Some(Vec3::new(0.9, -2.6, 1.0)),
+        on_stop: Vec::new(),
+    };
     let scene = arms_scene(
         &spatial,
         &qs,
-        Some(f1.joint()),
-        Some([0.9, -2.6]),
+        &marks,
+        View::Top,
         "figure-10: x-y projection",
     )
     .map_err(|e| e.to_string())?;

@@ -171,6 +171,17 @@ pub(crate) struct MapArgs {
     pub(crate) quiet: bool,
 }
 
+/// The view of `draw`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ViewArg {
+    /// From above: x to the right, y up.
+    Top,
+    /// From the front: x to the right, z up.
+    Front,
+    /// From the side: y to the right, z up.
+    Side,
+}
+
 #[derive(Debug, Args)]
 pub(crate) struct DrawArgs {
     #[command(flatten)]
@@ -181,9 +192,13 @@ pub(crate) struct DrawArgs {
     /// Mark this joint as the failed one.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: Option<usize>,
-    /// Mark a target point x,y.
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = parse_values)]
+    /// Mark a target point: x,y (planar arms) or x,y,z.
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true, value_parser = parse_values)]
     pub(crate) at: Option<Values>,
+    /// The view: top (x-y), front (x-z) or side (y-z); by default top for a planar arm, front for
+    /// a spatial one.
+    #[arg(long, value_enum)]
+    pub(crate) view: Option<ViewArg>,
     /// The picture to write (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub(crate) out: std::path::PathBuf,

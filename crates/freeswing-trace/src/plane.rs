@@ -56,17 +56,38 @@ impl Plane {
         [self.normal.x, self.normal.y, self.normal.z, self.offset]
     }
 
-    /// Two orthonormal directions in the plane `(u, v)`, with `u x v` along the normal; for a
-    /// plane normal to z they are x and y.
+    /// Two orthonormal directions in the plane `(u, v)`, as a picture shows them: for a plane
+    /// normal to z, x and y; for a vertical plane, `u` horizontal (its largest component
+    /// positive, so the slice `y = 0` is seen with x to the right) and `v` up, as nearly along z
+    /// as the plane allows.
     pub fn axes(&self) -> (Vec3, Vec3) {
         let n = self.normal;
-        let u = if n.z.abs() > 0.9 {
-            Vec3::x() - n * n.x
-        } else {
-            Vec3::z().cross(&n)
-        };
-        let u = u.normalize();
-        (u, n.cross(&u))
+        if n.z.abs() > 0.9 {
+            let u = (Vec3::x() - n * n.x).normalize();
+            return (u, n.cross(&u));
+        }
+        let u = Vec3::z().cross(&n).normalize();
+        let v = n.cross(&u);
+        let dominant = if u.x.abs() >= u.y.abs() { u.x } else { u.y };
+        (if dominant < 0.0 { -u } else { u }, v)
+    }
+
+    /// A short name of an in-plane direction for an axis label: `x`, `-y`, ... when it is a base
+    /// axis, else its components.
+    pub fn axis_name(direction: &Vec3) -> String {
+        for (i, name) in ["x", "y", "z"].iter().enumerate() {
+            if (direction[i].abs() - 1.0).abs() < 1e-9 {
+                return if direction[i] > 0.0 {
+                    (*name).to_string()
+                } else {
+                    format!("-{name}")
+                };
+            }
+        }
+        format!(
+            "({:.2}, {:.2}, {:.2})",
+            direction.x, direction.y, direction.z
+        )
     }
 
     /// The point of the plane closest to the origin.

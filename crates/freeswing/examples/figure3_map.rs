@@ -24,6 +24,7 @@ fn main() -> Result<(), freeswing::Error> {
     }
     map_scene(
         &counts,
+        &arm.chain,
         true,
         "paper-planar: stable solutions, joint 2 failed",
     )

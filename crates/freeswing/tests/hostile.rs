@@ -11,7 +11,7 @@ use freeswing::model::{
     load_arm_file, load_urdf_file, parse_angle, parse_arm, parse_urdf,
 };
 use freeswing::picture::Scene;
-use freeswing::picture::plots::arms_scene;
+use freeswing::picture::plots::{Marks, View, arms_scene};
 use freeswing::polyroot::{PlanarArm, PlanarFailure};
 use freeswing::polyroot::{Poly, real_roots, real_roots_with_bound, real_roots_with_tolerance};
 use freeswing::regions::arrangement::{faces, inside, point_segment_distance, signed_area};
@@ -758,9 +758,9 @@ fn facade_and_pictures() {
     refused("empty PNG", || Scene::new(0, 0).to_png());
     refused("enormous PNG", || Scene::new(u32::MAX, u32::MAX).to_png());
     refused("arm poses of the wrong size", || {
-        arms_scene(&arm, &[vec![0.0; 2]], None, None, "x")
+        arms_scene(&arm, &[vec![0.0; 2]], &Marks::default(), View::Top, "x")
     });
     refused("arm poses with NaN", || {
-        arms_scene(&arm, &[vec![NAN; 3]], None, None, "x")
+        arms_scene(&arm, &[vec![NAN; 3]], &Marks::default(), View::Top, "x")
     });
 }

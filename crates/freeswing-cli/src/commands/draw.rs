@@ -2,9 +2,11 @@
 
 use crate::arm;
 use crate::cli::DrawArgs;
+use crate::cli::ViewArg;
 use crate::error::CliError;
 use crate::output::{Outputs, print_text};
-use freeswing::picture::plots::arms_scene;
+use freeswing::Vec3;
+use freeswing::picture::plots::{Marks, View, arms_scene};
 
 pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(Some(&args.out), None)?;
@@ -14,15 +16,23 @@ pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
         .failed_joint
         .map(|n| chain.joint_number(n))
         .transpose()?;
-    let point = match args.at.as_ref().map(|v| v.0.as_slice()) {
+    let target = match args.at.as_ref().map(|v| v.0.as_slice()) {
         None => None,
-        Some([x, y]) => Some([*x, *y]),
+        Some([x, y]) if chain.is_planar() => Some(Vec3::new(*x, *y, 0.0)),
+        Some([x, y, z]) if !chain.is_planar() => Some(Vec3::new(*x, *y, *z)),
         Some(other) => {
             return Err(CliError::Usage(format!(
-                "--at takes x,y; got {} numbers",
+                "--at takes {} for this arm; got {} numbers",
+                if chain.is_planar() { "x,y" } else { "x,y,z" },
                 other.len()
             )));
         }
+    };
+    let view = match args.view {
+        None => View::for_chain(chain),
+        Some(ViewArg::Top) => View::Top,
+        Some(ViewArg::Front) => View::Front,
+        Some(ViewArg::Side) => View::Side,
     };
     let poses: Vec<Vec<f64>> = args.q.iter().map(|v| v.0.clone()).collect();
     for q in &poses {
@@ -30,14 +40,25 @@ pub(crate) fn run(args: &DrawArgs) -> Result<(), CliError> {
     }
     let title = match failed {
         Some(k) => format!(
-            "{}: {} poses, joint {} failed",
+            "{}: {} poses, joint {} failed ({} view)",
             chain.name(),
             poses.len(),
-            k.number()
+            k.number(),
+            view.as_str()
         ),
-        None => format!("{}: {} poses", chain.name(), poses.len()),
+        None => format!(
+            "{}: {} poses ({} view)",
+            chain.name(),
+            poses.len(),
+            view.as_str()
+        ),
     };
-    outputs.picture(|| Ok(arms_scene(chain, &poses, failed, point, &title)?))?;
+    let marks = Marks {
+        failed,
+        target,
+        on_stop: Vec::new(),
+    };
+    outputs.picture(|| Ok(arms_scene(chain, &poses, &marks, view, &title)?))?;
     for p in outputs.commit()? {
         print_text(&format!("wrote {}\n", p.display()))?;
     }

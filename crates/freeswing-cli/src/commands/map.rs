@@ -117,7 +117,12 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             },
             k.number()
         );
-        Ok(map_scene(&map, args.counts == CountKind::Stable, &title))
+        Ok(map_scene(
+            &map,
+            chain,
+            args.counts == CountKind::Stable,
+            &title,
+        ))
     })?;
     let json = MapOut {
         arm: chain.name(),

@@ -22,3 +22,15 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Regions(a) => regions::run(&a),
     }
 }
+
+/// The values a command line holds beyond what clap checks (the slice plane), checked without
+/// loading an arm.
+pub(crate) fn check_values(cli: &Cli) -> Result<(), CliError> {
+    let plane = match &cli.command {
+        Command::Trace(a) => a.plane.as_deref(),
+        Command::Regions(a) => a.plane.as_deref(),
+        _ => None,
+    };
+    trace::plane_arg(plane)?;
+    Ok(())
+}

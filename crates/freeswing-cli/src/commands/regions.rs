@@ -87,13 +87,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             .iter()
             .filter(|c| kinds.contains(&c.kind))
             .collect();
-        Ok(regions_scene(
-            chain.reach().unwrap_or(1.0),
-            &r,
-            &curves,
-            plane,
-            &title,
-        ))
+        Ok(regions_scene(chain, &r, &curves, plane, &title))
     })?;
     let out = RegionsOut {
         arm: chain.name(),

@@ -95,13 +95,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             k.number()
         );
         let refs: Vec<&Curve> = curves.iter().collect();
-        Ok(trace_scene(
-            chain.reach().unwrap_or(1.0),
-            &refs,
-            plane,
-            map.as_ref(),
-            &title,
-        ))
+        Ok(trace_scene(chain, &refs, plane, map.as_ref(), &title))
     })?;
     let out = TraceOut {
         arm: chain.name(),

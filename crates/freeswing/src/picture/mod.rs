@@ -1,8 +1,8 @@
 //! Pictures: one scene description drawn as SVG (vector) or PNG (raster, with a built-in pixel
 //! font), so every figure exists in both forms from the same drawing code.
 
-mod font;
 pub mod plots;
+mod raster;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -130,7 +130,7 @@ impl Scene {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif">"#,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Verdana, sans-serif">"#,
             w = self.width,
             h = self.height
         );
@@ -186,122 +186,7 @@ impl Scene {
         s
     }
 
-    /// The scene rasterised as RGB pixels, row-major, top row first.
-    fn to_rgb(&self) -> Vec<u8> {
-        let (w, h) = (self.width as usize, self.height as usize);
-        let mut px = vec![255u8; w * h * 3];
-        let mut put = |x: i64, y: i64, c: Rgb| {
-            if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
-                let i = (y as usize * w + x as usize) * 3;
-                px[i..i + 3].copy_from_slice(&[c.0, c.1, c.2]);
-            }
-        };
-        let disk = |put: &mut dyn FnMut(i64, i64, Rgb), cx: f64, cy: f64, r: f64, c: Rgb| {
-            let r = r.max(0.5);
-            for y in (cy - r).floor() as i64..=(cy + r).ceil() as i64 {
-                for x in (cx - r).floor() as i64..=(cx + r).ceil() as i64 {
-                    let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
-                    if dx * dx + dy * dy <= r * r {
-                        put(x, y, c);
-                    }
-                }
-            }
-        };
-        for item in &self.items {
-            match item {
-                Item::Rect(x, y, rw, rh, c) => {
-                    for yy in y.round() as i64..(y + rh).round() as i64 {
-                        for xx in x.round() as i64..(x + rw).round() as i64 {
-                            put(xx, yy, *c);
-                        }
-                    }
-                }
-                Item::Line(pts, c, width) => {
-                    for seg in pts.windows(2) {
-                        let ((x0, y0), (x1, y1)) = (seg[0], seg[1]);
-                        let len = (x1 - x0).hypot(y1 - y0);
-                        let steps = (len * 2.0).ceil().max(1.0) as usize;
-                        for s in 0..=steps {
-                            let t = s as f64 / steps as f64;
-                            disk(
-                                &mut put,
-                                x0 + t * (x1 - x0),
-                                y0 + t * (y1 - y0),
-                                width / 2.0,
-                                *c,
-                            );
-                        }
-                    }
-                }
-                Item::Polygon(poly, c) => {
-                    // Scanline fill at pixel centres, even-odd.
-                    let n = poly.len();
-                    let (y0, y1) = poly
-                        .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-                            (a.0.min(p.1), a.1.max(p.1))
-                        });
-                    let mut xs: Vec<f64> = Vec::new();
-                    for row in y0.floor().max(0.0) as i64..=y1.ceil().min(h as f64) as i64 {
-                        let yc = row as f64 + 0.5;
-                        xs.clear();
-                        for i in 0..n {
-                            let (a, b) = (poly[i], poly[(i + 1) % n]);
-                            if (a.1 > yc) != (b.1 > yc) {
-                                xs.push(a.0 + (yc - a.1) * (b.0 - a.0) / (b.1 - a.1));
-                            }
-                        }
-                        xs.sort_by(f64::total_cmp);
-                        for pair in xs.chunks(2) {
-                            if let [xa, xb] = pair {
-                                for x in (xa - 0.5).ceil() as i64..=(xb - 0.5).floor() as i64 {
-                                    put(x, row, *c);
-                                }
-                            }
-                        }
-                    }
-                }
-                Item::Disk((x, y), r, f, o) => {
-                    if let Some(o) = o {
-                        disk(&mut put, *x, *y, r + 1.0, *o);
-                    }
-                    disk(&mut put, *x, *y, *r, *f);
-                }
-                Item::Text((x, y), t, size, c, a) => {
-                    let scale = (size / 8.0).round().max(1.0) as i64;
-                    let advance = 6 * scale;
-                    let total = advance * t.chars().count() as i64;
-                    let x0 = match a {
-                        Anchor::Start => x.round() as i64,
-                        Anchor::Middle => x.round() as i64 - total / 2,
-                        Anchor::End => x.round() as i64 - total,
-                    };
-                    let y0 = y.round() as i64 - (7 * scale) / 2;
-                    for (n, ch) in t.chars().enumerate() {
-                        let g = font::glyph(ch);
-                        for (row, bits) in g.iter().enumerate() {
-                            for col in 0..5 {
-                                if bits & (1 << (4 - col)) != 0 {
-                                    for sy in 0..scale {
-                                        for sx in 0..scale {
-                                            put(
-                                                x0 + n as i64 * advance + col * scale + sx,
-                                                y0 + row as i64 * scale + sy,
-                                                *c,
-                                            );
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        px
-    }
-
-    /// The scene as PNG bytes.
+    /// The scene as PNG bytes: anti-aliased, with real text in the bundled DejaVu Sans.
     pub fn to_png(&self) -> Result<Vec<u8>, PictureError> {
         let pixels = u64::from(self.width) * u64::from(self.height);
         if pixels == 0 || pixels > MAX_PIXELS {
@@ -310,16 +195,7 @@ impl Scene {
                 height: self.height,
             });
         }
-        let encode = |e: png::EncodingError| PictureError::Encode(e.to_string());
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, self.width, self.height);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            let mut w = enc.write_header().map_err(encode)?;
-            w.write_image_data(&self.to_rgb()).map_err(encode)?;
-        }
-        Ok(out)
+        raster::png(self)
     }
 
     /// Whether `path` ends in a picture format the scenes are written as (`.svg`, `.png`).

@@ -2,8 +2,10 @@
 //! (Figure 4), with axes in metres.
 
 use super::{Anchor, Item, Rgb, Scene};
-use freeswing_model::{Chain, JointIndex, Kinematics};
+use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Vec3};
 use freeswing_regions::SolutionMap;
+use freeswing_regions::arrangement::inside;
+use freeswing_trace::Plane;
 
 const LEFT: f64 = 70.0;
 const TOP: f64 = 40.0;
@@ -153,19 +155,20 @@ impl Plot {
             ));
             t += step;
         }
+        let (xl, yl) = std::mem::take(&mut self.labels);
         self.push(Item::Text(
             (LEFT + SIDE / 2.0, TOP + SIDE + 42.0),
-            "x [m]".into(),
+            xl,
             14.0,
             Rgb::BLACK,
             Anchor::Middle,
         ));
         self.push(Item::Text(
             (LEFT - 10.0, TOP - 14.0),
-            "y [m]".into(),
+            yl,
             14.0,
             Rgb::BLACK,
-            Anchor::Middle,
+            Anchor::Start,
         ));
         // The base.
         if a < 0.0 && b > 0.0 && c < 0.0 && d > 0.0 {
@@ -194,6 +197,49 @@ impl Plot {
         ));
     }
 
+    /// A legend entry with a line sample.
+    pub fn legend_line(&mut self, row: usize, colour: Rgb, text: &str) {
+        let y = TOP + 20.0 + row as f64 * 26.0;
+        let x = LEFT + SIDE + 20.0;
+        self.push(Item::Line(vec![(x, y), (x + 18.0, y)], colour, 2.0));
+        self.legend_text(x, y, text);
+    }
+
+    /// A legend entry with a disk sample.
+    pub fn legend_disk(&mut self, row: usize, fill: Rgb, outline: Option<Rgb>, text: &str) {
+        let y = TOP + 20.0 + row as f64 * 26.0;
+        let x = LEFT + SIDE + 20.0;
+        self.push(Item::Disk((x + 9.0, y), 6.0, fill, outline));
+        self.legend_text(x, y, text);
+    }
+
+    /// A legend entry with a cross.
+    pub fn legend_cross(&mut self, row: usize, text: &str) {
+        let y = TOP + 20.0 + row as f64 * 26.0;
+        let x = LEFT + SIDE + 20.0;
+        self.push(Item::Line(
+            vec![(x + 3.0, y - 6.0), (x + 15.0, y + 6.0)],
+            Rgb::BLACK,
+            2.0,
+        ));
+        self.push(Item::Line(
+            vec![(x + 3.0, y + 6.0), (x + 15.0, y - 6.0)],
+            Rgb::BLACK,
+            2.0,
+        ));
+        self.legend_text(x, y, text);
+    }
+
+    fn legend_text(&mut self, x: f64, y: f64, text: &str) {
+        self.push(Item::Text(
+            (x + 26.0, y),
+            text.into(),
+            12.0,
+            Rgb::BLACK,
+            Anchor::Start,
+        ));
+    }
+
     /// A legend entry (swatch and text) in the right margin, `row` from the top.
     pub fn legend(&mut self, row: usize, colour: Rgb, text: &str) {
         let y = TOP + 20.0 + row as f64 * 26.0;
@@ -210,9 +256,62 @@ impl Plot {
     }
 }
 
-/// A solution-count map (stable or all counts) in the paper's style, with a legend of the counts
-/// that occur.
-pub fn map_scene(map: &SolutionMap, stable: bool, title: &str) -> Scene {
+/// The healthy arm's workspace in the picture's plane, for comparison with the post-failure one:
+/// for a planar arm of revolute joints without limits, exactly the annulus its links sweep around
+/// joint 1; otherwise the circle where the reach bound (a sphere about the base) meets the plane,
+/// an outer bound. Returns the legend text, or `None` when nothing was drawn.
+fn healthy_outline(plot: &mut Plot, chain: &Chain, plane: Option<Plane>) -> Option<&'static str> {
+    let colour = Rgb(40, 110, 200);
+    let circle = |plot: &mut Plot, c: (f64, f64), r: f64| {
+        let pts: Vec<(f64, f64)> = (0..=180)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 180.0;
+                (c.0 + r * a.cos(), c.1 + r * a.sin())
+            })
+            .collect();
+        plot.line(&pts, colour, 1.2);
+    };
+    let reach = chain.reach()?;
+    match plane {
+        None => {
+            let kin = Kinematics::new(chain);
+            let o = kin.joint_origins();
+            let exact = chain
+                .joints()
+                .iter()
+                .all(|j| j.kind() == JointKind::Revolute && j.limits().is_none());
+            let base = (o[0].x, o[0].y);
+            let mut ends: Vec<&Vec3> = o.iter().skip(1).collect();
+            ends.push(kin.tip());
+            let lengths: Vec<f64> = o.iter().zip(&ends).map(|(a, b)| (*b - a).norm()).collect();
+            let outer: f64 = lengths.iter().sum();
+            circle(plot, base, if exact { outer } else { reach });
+            if exact {
+                let longest = lengths.iter().copied().fold(0.0, f64::max);
+                let inner = (2.0 * longest - outer).max(0.0);
+                if inner > 1e-9 * outer {
+                    circle(plot, base, inner);
+                }
+                Some("healthy workspace")
+            } else {
+                Some("healthy reach (a bound)")
+            }
+        }
+        Some(p) => {
+            let d = p.offset().abs();
+            if d >= reach {
+                return None;
+            }
+            let c = p.project(&Vec3::zeros());
+            circle(plot, (c[0], c[1]), (reach * reach - d * d).sqrt());
+            Some("healthy reach (a bound)")
+        }
+    }
+}
+
+/// A solution-count map (stable or all counts) in the paper's style, with the healthy arm's
+/// workspace outlined and a legend of the counts that occur.
+pub fn map_scene(map: &SolutionMap, chain: &Chain, stable: bool, title: &str) -> Scene {
     let mut plot = Plot::new(map.grid.extent(), title);
     let g = map.grid;
     let counts = if stable { &map.stable } else { &map.all };
@@ -235,6 +334,7 @@ pub fn map_scene(map: &SolutionMap, stable: bool, title: &str) -> Scene {
             plot.push(Item::Rect(px0, py0, px1 - px0, py1 - py0, count_colour(c)));
         }
     }
+    let outline = healthy_outline(&mut plot, chain, None);
     let mut present: Vec<u8> = counts.iter().flatten().copied().collect();
     present.sort_unstable();
     present.dedup();
@@ -243,8 +343,13 @@ pub fn map_scene(map: &SolutionMap, stable: bool, title: &str) -> Scene {
     } else {
         "solutions"
     });
-    for (n, c) in present.iter().enumerate() {
-        plot.legend(n + 1, count_colour(*c), &c.to_string());
+    let mut row = 1;
+    for c in &present {
+        plot.legend(row, count_colour(*c), &c.to_string());
+        row += 1;
+    }
+    if let Some(text) = outline {
+        plot.legend_line(row, Rgb(40, 110, 200), text);
     }
     plot.finish()
 }
@@ -259,29 +364,93 @@ const POSE_COLOURS: [Rgb; 6] = [
     Rgb(40, 150, 160),
 ];
 
-/// Arm poses of a planar (or any, projected on x-y) chain: links as lines, centres of mass as
-/// shaded disks, the failed joint ringed, and an optional target point.
+/// Which base-frame plane an arm is drawn in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// From above: x to the right, y up (a planar arm's own plane).
+    Top,
+    /// From the front: x to the right, z up.
+    Front,
+    /// From the side: y to the right, z up.
+    Side,
+}
+
+impl View {
+    /// The view that shows a chain: its own plane for a planar arm, the front for a spatial one
+    /// (gravity, usually along -z, points down the picture).
+    pub fn for_chain(chain: &Chain) -> View {
+        if chain.is_planar() {
+            View::Top
+        } else {
+            View::Front
+        }
+    }
+    fn project(self, p: &Vec3) -> (f64, f64) {
+        match self {
+            View::Top => (p.x, p.y),
+            View::Front => (p.x, p.z),
+            View::Side => (p.y, p.z),
+        }
+    }
+    fn labels(self) -> (&'static str, &'static str) {
+        match self {
+            View::Top => ("x [m]", "y [m]"),
+            View::Front => ("x [m]", "z [m]"),
+            View::Side => ("y [m]", "z [m]"),
+        }
+    }
+    /// `"top"`, `"front"` or `"side"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            View::Top => "top",
+            View::Front => "front",
+            View::Side => "side",
+        }
+    }
+}
+
+/// What [`arms_scene`] marks besides the poses.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marks {
+    /// The failed joint, ringed in red.
+    pub failed: Option<JointIndex>,
+    /// A target point (base frame), crossed.
+    pub target: Option<Vec3>,
+    /// The joints resting on a stop, by pose: drawn as red squares.
+    pub on_stop: Vec<bool>,
+}
+
+/// Arm poses seen in `view`: links as lines, centres of mass as shaded disks, the failed joint
+/// ringed, a target crossed, every mark explained in the legend.
 pub fn arms_scene(
     chain: &Chain,
     poses: &[Vec<f64>],
-    failed: Option<JointIndex>,
-    point: Option<[f64; 2]>,
+    marks: &Marks,
+    view: View,
     title: &str,
 ) -> Result<Scene, freeswing_model::ModelError> {
     let r = chain.reach().unwrap_or(1.0) * 1.1;
     let mut plot = Plot::new([-r, r, -r, r], title);
+    let (xl, yl) = view.labels();
+    plot.axis_labels(xl, yl);
     let mut kin = Kinematics::new(chain);
+    let mut row = 0;
     for (n, q) in poses.iter().enumerate() {
         kin.update(q)?;
         let colour = POSE_COLOURS[n % POSE_COLOURS.len()];
-        let mut pts: Vec<(f64, f64)> = kin.joint_origins().iter().map(|o| (o.x, o.y)).collect();
-        pts.push((kin.tip().x, kin.tip().y));
+        let mut pts: Vec<(f64, f64)> = kin
+            .joint_origins()
+            .iter()
+            .map(|o| view.project(o))
+            .collect();
+        pts.push(view.project(kin.tip()));
         plot.line(&pts, colour, 3.0);
         let s = plot.scale();
         for (i, c) in kin.coms().iter().enumerate() {
             let m = chain.joints()[i].link().mass;
             if m > 0.0 {
-                let p = plot.px(c.x, c.y);
+                let (x, y) = view.project(c);
+                let p = plot.px(x, y);
                 plot.push(Item::Disk(
                     p,
                     (0.06 * s).clamp(3.0, 9.0),
@@ -291,16 +460,31 @@ pub fn arms_scene(
             }
         }
         for (i, o) in kin.joint_origins().iter().enumerate() {
-            let p = plot.px(o.x, o.y);
-            if failed.is_some_and(|k| k.get() == i) {
-                plot.push(Item::Disk(p, 7.0, Rgb::WHITE, Some(Rgb(220, 0, 0))));
+            let (x, y) = view.project(o);
+            let p = plot.px(x, y);
+            if marks.failed.is_some_and(|k| k.get() == i) {
+                if marks.on_stop.get(n).copied().unwrap_or(false) {
+                    plot.push(Item::Rect(p.0 - 7.0, p.1 - 7.0, 14.0, 14.0, Rgb(220, 0, 0)));
+                    plot.push(Item::Rect(p.0 - 4.0, p.1 - 4.0, 8.0, 8.0, Rgb::WHITE));
+                } else {
+                    plot.push(Item::Disk(p, 7.0, Rgb::WHITE, Some(Rgb(220, 0, 0))));
+                }
             } else {
                 plot.push(Item::Disk(p, 3.0, colour, None));
             }
         }
-        plot.legend(n, colour, &format!("pose {}", n + 1));
+        plot.legend(row, colour, &format!("pose {}", n + 1));
+        row += 1;
     }
-    if let Some([x, y]) = point {
+    plot.legend_disk(
+        row,
+        Rgb(150, 150, 150),
+        Some(Rgb(60, 60, 60)),
+        "centre of mass",
+    );
+    row += 1;
+    if let Some(t) = &marks.target {
+        let (x, y) = view.project(t);
         let (px, py) = plot.px(x, y);
         plot.push(Item::Line(
             vec![(px - 7.0, py - 7.0), (px + 7.0, py + 7.0)],
@@ -312,20 +496,31 @@ pub fn arms_scene(
             Rgb::BLACK,
             2.0,
         ));
+        plot.legend_cross(row, "target point");
+        row += 1;
     }
-    if let Some(k) = failed {
-        plot.legend(
-            poses.len(),
+    if let Some(k) = marks.failed {
+        plot.legend_disk(
+            row,
             Rgb::WHITE,
+            Some(Rgb(220, 0, 0)),
             &format!("failed joint {}", k.number()),
         );
+        row += 1;
+        if marks.on_stop.iter().any(|s| *s) {
+            plot.legend(
+                row,
+                Rgb(220, 0, 0),
+                &format!("joint {} on a stop", k.number()),
+            );
+        }
     }
     Ok(plot.finish())
 }
 
 /// In-plane coordinates of a tip: the slice's for spatial arms, x and y for planar ones.
-fn slice_xy(plane: Option<freeswing_trace::Plane>, tip: &[f64; 3]) -> (f64, f64) {
-    let v = freeswing_model::Vec3::new(tip[0], tip[1], tip[2]);
+fn slice_xy(plane: Option<Plane>, tip: &[f64; 3]) -> (f64, f64) {
+    let v = Vec3::new(tip[0], tip[1], tip[2]);
     match plane {
         Some(pl) => {
             let c = pl.project(&v);
@@ -335,23 +530,16 @@ fn slice_xy(plane: Option<freeswing_trace::Plane>, tip: &[f64; 3]) -> (f64, f64)
     }
 }
 
-fn slice_labels(plot: &mut Plot, plane: Option<freeswing_trace::Plane>) {
-    if let Some(p) = plane
-        && p.normal().z.abs() < 0.9
-    {
+/// Axis labels of a slice: the in-plane directions (x and y for planar arms).
+fn slice_labels(plot: &mut Plot, plane: Option<Plane>) {
+    if let Some(p) = plane {
         let (u, v) = p.axes();
-        let name = |a: &freeswing_model::Vec3| format!("({:.2}, {:.2}, {:.2}) [m]", a.x, a.y, a.z);
-        plot.axis_labels(
-            &format!("along {}", name(&u)),
-            &format!("along {}", name(&v)),
-        );
+        let name = Plane::axis_name;
+        plot.axis_labels(&format!("{} [m]", name(&u)), &format!("{} [m]", name(&v)));
     }
 }
 
-fn curve_points(
-    c: &freeswing_trace::Curve,
-    plane: Option<freeswing_trace::Plane>,
-) -> Vec<((f64, f64), bool)> {
+fn curve_points(c: &freeswing_trace::Curve, plane: Option<Plane>) -> Vec<((f64, f64), bool)> {
     let mut pts: Vec<((f64, f64), bool)> = c
         .points
         .iter()
@@ -365,17 +553,27 @@ fn curve_points(
     pts
 }
 
+/// The extent of a slice picture: the square holding the arm's reach about the base's projection.
+fn slice_extent(chain: &Chain, plane: Option<Plane>) -> [f64; 4] {
+    let r = chain.reach().unwrap_or(1.0) * 1.02;
+    let c = match plane {
+        Some(p) => p.project(&Vec3::zeros()),
+        None => [0.0, 0.0],
+    };
+    [c[0] - r, c[0] + r, c[1] - r, c[1] + r]
+}
+
 /// Traced curves in their plane: stable parts thick and dark, unstable parts thin and light,
-/// stability-change curves orange; optionally over a map of stable counts (Figures 5-9).
+/// stability-change curves orange; optionally over a map of stable counts (Figures 5-9); the
+/// healthy arm's workspace outlined.
 pub fn trace_scene(
-    reach: f64,
+    chain: &Chain,
     curves: &[&freeswing_trace::Curve],
-    plane: Option<freeswing_trace::Plane>,
+    plane: Option<Plane>,
     map: Option<&SolutionMap>,
     title: &str,
 ) -> Scene {
-    let r = reach * 1.02;
-    let mut plot = Plot::new([-r, r, -r, r], title);
+    let mut plot = Plot::new(slice_extent(chain, plane), title);
     slice_labels(&mut plot, plane);
     if let Some(map) = map {
         let g = map.grid;
@@ -389,6 +587,7 @@ pub fn trace_scene(
             }
         }
     }
+    let outline = healthy_outline(&mut plot, chain, plane);
     for c in curves {
         let stability_curve = c.kind == freeswing_trace::CurveKind::Stability;
         let style = |stable: bool| {
@@ -419,48 +618,108 @@ pub fn trace_scene(
             plot.line(&run, colour, width);
         }
     }
-    plot.legend(0, Rgb(20, 20, 20), "stable");
-    plot.legend(1, Rgb(150, 150, 220), "unstable");
-    plot.legend(2, Rgb(220, 120, 20), "stability change");
+    plot.legend_line(0, Rgb(20, 20, 20), "boundary, stable rests");
+    plot.legend_line(1, Rgb(150, 150, 220), "boundary, unstable rests");
+    plot.legend_line(2, Rgb(220, 120, 20), "stability change");
+    let mut row = 3;
+    if map.is_some() {
+        plot.legend(row, count_colour(2), "map: stable solutions");
+        row += 1;
+    }
+    if let Some(text) = outline {
+        plot.legend_line(row, Rgb(40, 110, 200), text);
+    }
     plot.finish()
 }
 
-/// Regions filled by their count of all solutions, their bounding curves, and their letters
-/// (Figure 9).
+/// Where a region's letter goes: its sample point, or the nearest point of the region (on a
+/// spiral around the sample) whose letter box meets neither a letter already placed nor the
+/// base marker.
+fn letter_position(
+    plot: &Plot,
+    region: &freeswing_regions::Region,
+    taken: &[(f64, f64, f64, f64)],
+) -> (f64, f64) {
+    let (w, h) = (8.0 * region.label.chars().count() as f64 + 4.0, 16.0);
+    let free = |p: (f64, f64)| {
+        let (x, y) = plot.px(p.0, p.1);
+        let b = (x - w / 2.0, y - h / 2.0, x + w / 2.0, y + h / 2.0);
+        taken
+            .iter()
+            .all(|t| b.2 < t.0 || b.0 > t.2 || b.3 < t.1 || b.1 > t.3)
+    };
+    let s = region.sample_2d;
+    let first = (s[0], s[1]);
+    if free(first) {
+        return first;
+    }
+    let step = 4.0 / plot.scale();
+    for k in 1..400 {
+        let a = k as f64 * 0.5;
+        let r = step * (k as f64).sqrt() * 2.0;
+        let p = (s[0] + r * a.cos(), s[1] + r * a.sin());
+        if inside(&region.boundary, [p.0, p.1]) && free(p) {
+            return p;
+        }
+    }
+    first
+}
+
+/// Regions filled by their number of stable rests (the post-failure workspace), their bounding
+/// curves, the healthy arm's workspace outlined, and their letters placed apart (Figure 9).
 pub fn regions_scene(
-    reach: f64,
+    chain: &Chain,
     regions: &freeswing_regions::Regions,
     curves: &[&freeswing_trace::Curve],
-    plane: Option<freeswing_trace::Plane>,
+    plane: Option<Plane>,
     title: &str,
 ) -> Scene {
-    let r = reach * 1.02;
-    let mut plot = Plot::new([-r, r, -r, r], title);
+    let mut plot = Plot::new(slice_extent(chain, plane), title);
     slice_labels(&mut plot, plane);
     let mut order: Vec<usize> = (0..regions.regions.len()).collect();
     order.sort_by(|&a, &b| regions.regions[b].area.total_cmp(&regions.regions[a].area));
     for &i in &order {
         let g = &regions.regions[i];
         let pts: Vec<(f64, f64)> = g.boundary.iter().map(|p| (p[0], p[1])).collect();
-        plot.polygon(&pts, count_colour(u8::try_from(g.all).unwrap_or(u8::MAX)));
+        plot.polygon(
+            &pts,
+            count_colour(u8::try_from(g.stable).unwrap_or(u8::MAX)),
+        );
     }
     for c in curves {
         let pts: Vec<(f64, f64)> = curve_points(c, plane).into_iter().map(|p| p.0).collect();
         plot.line(&pts, Rgb(30, 30, 30), 1.2);
     }
-    for g in &regions.regions {
-        plot.text((g.sample_2d[0], g.sample_2d[1]), &g.label, 12.0);
+    let outline = healthy_outline(&mut plot, chain, plane);
+    // Letters: the base marker's box is taken, then each letter's, smallest regions first (they
+    // have the least room).
+    let (bx, by) = plot.px(0.0, 0.0);
+    let mut taken = vec![(bx - 8.0, by - 8.0, bx + 40.0, by + 20.0)];
+    for &i in order.iter().rev() {
+        let g = &regions.regions[i];
+        let (x, y) = letter_position(&plot, g, &taken);
+        let (px, py) = plot.px(x, y);
+        let w = 8.0 * g.label.chars().count() as f64 + 4.0;
+        taken.push((px - w / 2.0, py - 8.0, px + w / 2.0, py + 8.0));
+        plot.text((x, y), &g.label, 13.0);
     }
-    let mut present: Vec<usize> = regions.regions.iter().map(|g| g.all).collect();
+    let mut present: Vec<usize> = regions.regions.iter().map(|g| g.stable).collect();
     present.sort_unstable();
     present.dedup();
-    plot.heading("solutions");
-    for (n, c) in present.iter().enumerate() {
+    plot.heading("stable solutions");
+    let mut row = 1;
+    for c in &present {
         plot.legend(
-            n + 1,
+            row,
             count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
             &c.to_string(),
         );
+        row += 1;
+    }
+    plot.legend_line(row, Rgb(30, 30, 30), "boundary curves");
+    row += 1;
+    if let Some(text) = outline {
+        plot.legend_line(row, Rgb(40, 110, 200), text);
     }
     plot.finish()
 }
