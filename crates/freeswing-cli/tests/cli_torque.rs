@@ -120,5 +120,5 @@ fn torque_text_output() {
     ]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("neutral (AxisAlongGravity)"), "{text}");
+    assert!(text.contains("neutral (axis along gravity)"), "{text}");
 }

@@ -46,6 +46,28 @@ pub enum NeutralReason {
     ZeroMargin,
 }
 
+impl NeutralReason {
+    /// The reason in a word: `"axis_along_gravity"`, `"centre_of_mass_on_axis"`,
+    /// `"prismatic_without_spring"` or `"zero_margin"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NeutralReason::AxisAlongGravity => "axis_along_gravity",
+            NeutralReason::CentreOfMassOnAxis => "centre_of_mass_on_axis",
+            NeutralReason::PrismaticWithoutSpring => "prismatic_without_spring",
+            NeutralReason::ZeroMargin => "zero_margin",
+        }
+    }
+    /// The reason for a person: `"axis along gravity"`, ...
+    pub fn describe(self) -> &'static str {
+        match self {
+            NeutralReason::AxisAlongGravity => "axis along gravity",
+            NeutralReason::CentreOfMassOnAxis => "centre of mass on the axis",
+            NeutralReason::PrismaticWithoutSpring => "prismatic joint without a spring",
+            NeutralReason::ZeroMargin => "zero margin",
+        }
+    }
+}
+
 /// The stability of a configuration for a failed joint, with its signed margin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StabilityReport {

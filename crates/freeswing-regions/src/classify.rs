@@ -76,6 +76,8 @@ pub struct Region {
     pub all: usize,
     /// Stable ones.
     pub stable: usize,
+    /// Neutral ones (no restoring torque to first order: an axis along gravity, for example).
+    pub neutral: usize,
     /// Area in the slice (m^2).
     pub area: f64,
     /// The sample point in the base frame.
@@ -238,17 +240,18 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
 }
 
 /// A configuration with its stability: what the passes carry between faces.
-type Found = Vec<(Vec<f64>, bool)>;
+type Found = Vec<(Vec<f64>, Stability)>;
+
+fn stable_in(found: &Found) -> usize {
+    found.iter().filter(|s| s.1 == Stability::Stable).count()
+}
 
 /// The solutions at a point by the solver's method, folds repeated by their multiplicity.
 fn solutions_at(solver: &PointSolver<'_>, p: &[f64], seed: u64) -> Result<Found, RegionsError> {
     let s = solver.solve_with_seed(p, seed)?;
     Ok(s.rests
         .into_iter()
-        .flat_map(|r| {
-            let stable = r.stability == Stability::Stable;
-            std::iter::repeat_n((r.q, stable), r.multiplicity)
-        })
+        .flat_map(|r| std::iter::repeat_n((r.q, r.stability), r.multiplicity))
         .collect())
 }
 
@@ -287,8 +290,7 @@ fn continue_into(
                 .any(|(s, _)| chain.same_configuration(s, &qc, 1e-6))
         {
             ws.update(&qc)?;
-            let stable = ws.stability().stability == Stability::Stable;
-            into.push((qc, stable));
+            into.push((qc, ws.stability().stability));
             added += 1;
         }
     }
@@ -314,7 +316,7 @@ fn confirm(
         let p = slice.lifted(f.sample);
         let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
         let mut sols = first[i].clone();
-        let at_sample = (sols.len(), sols.iter().filter(|s| s.1).count());
+        let at_sample = (sols.len(), stable_in(&sols));
         let mut continued = 0;
         let at_second = match solver.planar() {
             Some(pa) => {
@@ -338,16 +340,18 @@ fn confirm(
                     steps: 50,
                 };
                 continue_into(failure, &mut ws, &sols, &segment, &mut at2)?;
-                (at2.len(), at2.iter().filter(|s| s.1).count())
+                (at2.len(), stable_in(&at2))
             }
         };
         let method = solver.method();
         let all = sols.len();
-        let stable = sols.iter().filter(|s| s.1).count();
+        let stable = stable_in(&sols);
+        let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
         regions.push(Region {
             label: String::new(),
             all,
             stable,
+            neutral,
             area: f.area,
             sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
             sample_2d: f.sample,

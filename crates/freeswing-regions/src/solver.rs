@@ -169,6 +169,12 @@ impl<'c> PointSolver<'c> {
                         .into());
                     }
                 };
+                // The gravity layer's relative tolerance for a zero margin (eq. 24).
+                let chain = self.failure.chain();
+                let neutral_margin = freeswing_gravity::NEUTRAL_TOLERANCE
+                    * chain.gravity().norm()
+                    * chain.total_mass()
+                    * chain.length_scale();
                 let (infinite, rests) = match pf.solve(p)? {
                     SolutionSet::Infinite => (true, Vec::new()),
                     SolutionSet::Finite(s) => (
@@ -179,6 +185,8 @@ impl<'c> PointSolver<'c> {
                                 level: Level::Free,
                                 stability: if s.stable {
                                     Stability::Stable
+                                } else if s.margin.abs() <= neutral_margin {
+                                    Stability::Neutral
                                 } else {
                                     Stability::Unstable
                                 },

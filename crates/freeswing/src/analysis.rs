@@ -126,3 +126,55 @@ impl Stage {
         }
     }
 }
+
+/// The healthy arm's workspace of a planar arm: the annulus its links sweep about joint 1. Exact
+/// for revolute joints without limits; for others the outer circle is the reach bound and the
+/// annulus an outer bound of the workspace.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Annulus {
+    /// Joint 1's position in the base frame (x, y).
+    pub centre: [f64; 2],
+    /// Inner radius (0 when the arm can fold back onto joint 1).
+    pub inner: f64,
+    /// Outer radius.
+    pub outer: f64,
+    /// Whether it is the workspace itself rather than a bound of it.
+    pub exact: bool,
+}
+
+impl Annulus {
+    /// Its area, m^2.
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * (self.outer * self.outer - self.inner * self.inner)
+    }
+}
+
+/// The healthy workspace of a planar arm ([`Annulus`]); `None` for a spatial arm or an unlimited
+/// prismatic joint.
+pub fn healthy_annulus(chain: &freeswing_model::Chain) -> Option<Annulus> {
+    use freeswing_model::JointKind;
+    if !chain.is_planar() {
+        return None;
+    }
+    let reach = chain.reach()?;
+    let kin = freeswing_model::Kinematics::new(chain);
+    let o = kin.joint_origins();
+    let exact = chain
+        .joints()
+        .iter()
+        .all(|j| j.kind() == JointKind::Revolute && j.limits().is_none());
+    let ends = o.iter().skip(1).chain(std::iter::once(kin.tip()));
+    let lengths: Vec<f64> = o.iter().zip(ends).map(|(a, b)| (b - a).norm()).collect();
+    let outer: f64 = lengths.iter().sum();
+    let longest = lengths.iter().copied().fold(0.0, f64::max);
+    Some(Annulus {
+        centre: [o[0].x, o[0].y],
+        inner: if exact {
+            (2.0 * longest - outer).max(0.0)
+        } else {
+            0.0
+        },
+        outer: if exact { outer } else { reach },
+        exact,
+    })
+}

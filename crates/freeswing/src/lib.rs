@@ -37,7 +37,8 @@ pub use freeswing_trace as trace;
 pub use freeswing_model::nalgebra;
 
 pub use analysis::{
-    MapOptions, RegionsOptions, Stage, default_map_grid, map, regions_of, solve_at,
+    Annulus, MapOptions, RegionsOptions, Stage, default_map_grid, healthy_annulus, map, regions_of,
+    solve_at,
 };
 pub use error::Error;
 pub use files::{temporary_sibling, write_whole};

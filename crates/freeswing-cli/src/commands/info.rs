@@ -134,7 +134,7 @@ fn v3(v: &[f64; 3]) -> String {
 fn row(s: &mut String, c: [&str; 8]) {
     let _ = writeln!(
         s,
-        "{:>3}  {:<20} {:<9}  {:<34}  {:>7}  {:<24}  {:<16}  {}",
+        "{:>3}  {:<20} {:<9}  {:<52}  {:>7}  {:<24}  {:<16}  {}",
         c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]
     );
 }
@@ -174,9 +174,9 @@ fn table(info: &Info) -> String {
             "#",
             "name",
             "kind",
-            "geometry",
-            "mass",
-            "com (link frame)",
+            "geometry [m, rad]",
+            "mass kg",
+            "com [m] (link frame)",
             "spring",
             "limits",
         ],
@@ -190,7 +190,12 @@ fn table(info: &Info) -> String {
                 num(d.d),
                 num(d.theta)
             ),
-            None => format!("xyz={} axis={}", v3(&j.origin.xyz), v3(&j.axis)),
+            None => format!(
+                "xyz={} rpy={} axis={}",
+                v3(&j.origin.xyz),
+                v3(&j.origin.rpy),
+                v3(&j.axis)
+            ),
         };
         let spring = j
             .spring

@@ -3,12 +3,13 @@
 use crate::arm;
 use crate::cli::{CountKind, MapArgs};
 use crate::error::CliError;
+use crate::output::number;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::{Failure, Grid, SolutionMap, default_map_grid};
+use freeswing::{Failure, Grid, SolutionMap, default_map_grid, healthy_annulus};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -35,26 +36,57 @@ struct MapOut<'a> {
     seconds: f64,
 }
 
-fn summary(map: &SolutionMap, name: &str, seconds: f64) -> String {
+fn summary(map: &SolutionMap, chain: &freeswing::Chain, seconds: f64) -> String {
     let mut s = String::new();
     let g = map.grid;
     let e = g.extent();
     let _ = writeln!(
         s,
-        "{name}: joint {} failed, {} x {} cells over [{}, {}] x [{}, {}] m, {:.3} s",
+        "{}: joint {} failed, {} x {} cells over [{}, {}] x [{}, {}] m, polynomial method, {:.3} s",
+        chain.name(),
         map.failed_joint.number(),
         g.n(),
         g.n(),
-        e[0],
-        e[1],
-        e[2],
-        e[3],
+        number(e[0], 3),
+        number(e[1], 3),
+        number(e[2], 3),
+        number(e[3], 3),
         seconds
     );
+    let cell = g.dx() * g.dy();
+    let area = |rows: &[Vec<u8>]| rows.iter().flatten().filter(|c| **c > 0).count() as f64 * cell;
+    let (stable, all) = (area(&map.stable), area(&map.all));
+    let share = |a: f64| match healthy_annulus(chain) {
+        Some(h) => format!(
+            ", {:.1} % of the healthy workspace{} ({:.3} m^2)",
+            100.0 * a / h.area(),
+            if h.exact { "" } else { " bound" },
+            h.area()
+        ),
+        None => String::new(),
+    };
+    let _ = writeln!(
+        s,
+        "  reachable with a stable rest: {stable:.3} m^2{}",
+        share(stable)
+    );
+    let _ = writeln!(
+        s,
+        "  reachable only with unstable rests: {:.3} m^2",
+        all - stable
+    );
     let cells = (g.n() * g.n()) as f64;
-    for (label, h) in [
-        ("stable", map.stable_histogram()),
-        ("all", map.all_histogram()),
+    for (label, meaning, h) in [
+        (
+            "stable",
+            "rests the failed joint comes back to after a push",
+            map.stable_histogram(),
+        ),
+        (
+            "all",
+            "every zero-torque configuration reaching the cell, stable or not",
+            map.all_histogram(),
+        ),
     ] {
         let parts: Vec<String> = h
             .iter()
@@ -62,7 +94,8 @@ fn summary(map: &SolutionMap, name: &str, seconds: f64) -> String {
             .filter(|(_, n)| **n > 0)
             .map(|(c, n)| format!("{c}: {n} ({:.1}%)", 100.0 * *n as f64 / cells))
             .collect();
-        let _ = writeln!(s, "  {label:>6} counts  {}", parts.join(", "));
+        let _ = writeln!(s, "  {label} counts ({meaning}), cells with each count:");
+        let _ = writeln!(s, "      {}", parts.join(", "));
     }
     if !map.infinite.is_empty() {
         let _ = writeln!(
@@ -141,6 +174,6 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         seconds,
     };
     finish(outputs, args.json.as_deref(), &json, || {
-        summary(&map, chain.name(), seconds)
+        summary(&map, chain, seconds)
     })
 }

@@ -29,6 +29,7 @@ struct RegionOut<'a> {
     label: &'a str,
     all: usize,
     stable: usize,
+    neutral: usize,
     area: f64,
     sample: [f64; 3],
     certain: bool,
@@ -101,6 +102,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
                 label: &g.label,
                 all: g.all,
                 stable: g.stable,
+                neutral: g.neutral,
                 area: g.area,
                 sample: g.sample,
                 certain: g.certain,
@@ -133,15 +135,16 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         );
         let _ = writeln!(
             s,
-            "  label   all  stable      area  sample                     evidence"
+            "  label   all  stable  neutral  area m^2  sample [m]                 evidence"
         );
         for g in &r.regions {
             let _ = writeln!(
                 s,
-                "  {:<5} {:>5} {:>7} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
+                "  {:<5} {:>5} {:>7} {:>8} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
                 g.label,
                 g.all,
                 g.stable,
+                g.neutral,
                 g.area,
                 g.sample[0],
                 g.sample[1],

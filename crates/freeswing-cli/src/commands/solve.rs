@@ -14,6 +14,8 @@ struct SolutionOut {
     q: Vec<f64>,
     psi: Option<[f64; 3]>,
     stable: bool,
+    /// `"stable"`, `"unstable"` or `"neutral"`.
+    stability: &'static str,
     margin: f64,
     residual: f64,
     within_limits: bool,
@@ -33,6 +35,7 @@ struct Solve {
     redundant: Option<bool>,
     infinite: bool,
     n_stable: usize,
+    n_neutral: usize,
     n_all: usize,
     solutions: Vec<SolutionOut>,
 }
@@ -42,6 +45,7 @@ fn out(r: &Rest) -> SolutionOut {
         q: r.q.clone(),
         psi: r.psi,
         stable: r.stability == Stability::Stable,
+        stability: r.stability.as_str(),
         margin: r.margin,
         residual: r.residual,
         within_limits: r.within_limits,
@@ -85,6 +89,12 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         redundant: numeric.then_some(found.redundant),
         infinite: found.infinite,
         n_stable: found.stable_count(),
+        n_neutral: found
+            .rests
+            .iter()
+            .filter(|r| r.stability == Stability::Neutral)
+            .map(|r| r.multiplicity)
+            .sum(),
         n_all: found.count(),
         solutions: found.rests.iter().map(out).collect(),
     };
@@ -123,17 +133,23 @@ fn text(result: &Solve) -> String {
     } else {
         let _ = writeln!(
             t,
-            "{} zero-torque configurations, {} stable",
-            result.n_all, result.n_stable
+            "{} zero-torque configurations, {} stable{}",
+            result.n_all,
+            result.n_stable,
+            if result.n_neutral > 0 {
+                format!(", {} neutral", result.n_neutral)
+            } else {
+                String::new()
+            }
         );
         for (i, s) in result.solutions.iter().enumerate() {
             let q: Vec<String> = s.q.iter().map(|v| format!("{v:>9.6}")).collect();
             let _ = writeln!(
                 t,
-                "  {}. q = ({})  {}{}{}  residual {:.1e}",
+                "  {}. q = ({})  {:<8}{}{}  residual {:.1e}",
                 i + 1,
                 q.join(", "),
-                if s.stable { "stable  " } else { "unstable" },
+                s.stability,
                 if s.within_limits {
                     ""
                 } else {

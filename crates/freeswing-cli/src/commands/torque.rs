@@ -35,7 +35,7 @@ struct Failed {
     hessian: Vec<Vec<f64>>,
     stability: &'static str,
     margin: f64,
-    neutral_reason: Option<String>,
+    neutral_reason: Option<&'static str>,
     task: &'static str,
     specifier: Option<&'static str>,
     aleph: Option<f64>,
@@ -90,7 +90,7 @@ fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
                 hessian: rows(&hess),
                 stability: report.stability.as_str(),
                 margin: report.margin,
-                neutral_reason: report.neutral_reason.map(|r| format!("{r:?}")),
+                neutral_reason: report.neutral_reason.map(|r| r.as_str()),
                 task: match failure.task() {
                     JacobianRows::PlanarXY => "planar-xy",
                     JacobianRows::Position => "position",
@@ -140,15 +140,15 @@ fn text(t: &Torque) -> String {
         let _ = writeln!(s, "joints {}", names.join(" "));
     }
     let _ = writeln!(s, "q      {}", vector(&t.q));
-    let _ = writeln!(s, "tip    {}", vector(&t.tip));
-    let _ = writeln!(s, "g      {}", vector(&t.g));
+    let _ = writeln!(s, "tip    {} m", vector(&t.tip));
+    let _ = writeln!(s, "g      {} (N m, N for prismatic joints)", vector(&t.g));
     let _ = writeln!(s, "dg/dq");
     for r in &t.dg_dq {
         let _ = writeln!(s, "       {}", vector(r));
     }
     if let Some(f) = &t.failed {
         let _ = writeln!(s, "failed joint {}", f.failed_joint);
-        let _ = writeln!(s, "tau    {:.6}", f.tau);
+        let _ = writeln!(s, "tau    {} (N m or N)", number(f.tau, 6));
         let _ = writeln!(s, "grad tau {}", vector(&f.tau_gradient));
         let _ = writeln!(s, "hessian of tau");
         for r in &f.hessian {
@@ -156,13 +156,13 @@ fn text(t: &Torque) -> String {
         }
         let reason = f
             .neutral_reason
-            .as_ref()
-            .map(|r| format!(" ({r})"))
+            .map(|r| format!(" ({})", r.replace('_', " ")))
             .unwrap_or_default();
         let _ = writeln!(
             s,
-            "stability {}{reason}, margin {:.6}",
-            f.stability, f.margin
+            "stability {}{reason}, margin {} (N m/rad or N/m)",
+            f.stability,
+            number(f.margin, 6)
         );
         match (&f.aleph, &f.aleph_gradient, f.specifier) {
             (Some(a), Some(g), Some(kind)) => {

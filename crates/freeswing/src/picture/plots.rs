@@ -2,7 +2,7 @@
 //! (Figure 4), with axes in metres.
 
 use super::{Anchor, Item, Rgb, Scene};
-use freeswing_model::{Chain, JointIndex, JointKind, Kinematics, Vec3};
+use freeswing_model::{Chain, JointIndex, Kinematics, Vec3};
 use freeswing_regions::SolutionMap;
 use freeswing_regions::arrangement::inside;
 use freeswing_trace::Plane;
@@ -274,28 +274,17 @@ fn healthy_outline(plot: &mut Plot, chain: &Chain, plane: Option<Plane>) -> Opti
     let reach = chain.reach()?;
     match plane {
         None => {
-            let kin = Kinematics::new(chain);
-            let o = kin.joint_origins();
-            let exact = chain
-                .joints()
-                .iter()
-                .all(|j| j.kind() == JointKind::Revolute && j.limits().is_none());
-            let base = (o[0].x, o[0].y);
-            let mut ends: Vec<&Vec3> = o.iter().skip(1).collect();
-            ends.push(kin.tip());
-            let lengths: Vec<f64> = o.iter().zip(&ends).map(|(a, b)| (*b - a).norm()).collect();
-            let outer: f64 = lengths.iter().sum();
-            circle(plot, base, if exact { outer } else { reach });
-            if exact {
-                let longest = lengths.iter().copied().fold(0.0, f64::max);
-                let inner = (2.0 * longest - outer).max(0.0);
-                if inner > 1e-9 * outer {
-                    circle(plot, base, inner);
-                }
-                Some("healthy workspace")
-            } else {
-                Some("healthy reach (a bound)")
+            let a = crate::healthy_annulus(chain)?;
+            let centre = (a.centre[0], a.centre[1]);
+            circle(plot, centre, a.outer);
+            if a.inner > 1e-9 * a.outer {
+                circle(plot, centre, a.inner);
             }
+            Some(if a.exact {
+                "healthy workspace"
+            } else {
+                "healthy reach (a bound)"
+            })
         }
         Some(p) => {
             let d = p.offset().abs();
