@@ -363,3 +363,104 @@ fn errors_name_the_right_problem() {
     let out = freeswing(&["info", &fixture("urdf/ur5/ur5_robot.urdf"), "--tip", "nope"]);
     refused(&out, "nope");
 }
+
+#[test]
+fn long_computations_end_with_a_result_or_a_message() {
+    // The UR5 in a vertical slice once ran six minutes and took 20 GB (every segment pair of
+    // 16 dense curves kept in memory); the paper's spatial arm with joint 2 failed, whose torque
+    // vanishes on a whole set, aborted on an 8 GiB allocation.
+    let out = within(
+        120,
+        &[
+            "regions",
+            &fixture("urdf/ur5/ur5_robot.urdf"),
+            "--tip",
+            "tool0",
+            "--failed-joint",
+            "2",
+            "--plane",
+            "y=0",
+        ],
+    );
+    assert!(
+        matches!(out.status.code(), Some(0 | 2)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = within(
+        120,
+        &["regions", "paper-spatial", "--failed-joint", "2", "--plane", "z=1"],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // A budget ends a classification that would count too many regions, with the count.
+    let out = within(
+        120,
+        &[
+            "regions",
+            "paper-spatial",
+            "--failed-joint",
+            "1",
+            "--plane",
+            "z=1",
+            "--max-regions",
+            "5",
+        ],
+    );
+    refused(&out, "more than the 5 to be counted");
+}
+
+#[test]
+fn pictures_label_their_axes_by_the_slice_and_the_view() {
+    let svg = tmp("hostile", "panda-y0.svg");
+    let out = freeswing(&[
+        "trace",
+        &fixture("urdf/franka_panda/panda.urdf"),
+        "--tip",
+        "panda_hand_tcp",
+        "--failed-joint",
+        "2",
+        "--plane",
+        "y=0",
+        "--starts",
+        "4",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains(">x [m]<") && text.contains(">z [m]<"), "slice y = 0 shows x and z");
+    assert!(text.contains("healthy reach"));
+    let svg = tmp("hostile", "iiwa.svg");
+    let out = freeswing(&[
+        "draw",
+        &fixture("urdf/kuka_iiwa/model.urdf"),
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--failed-joint",
+        "4",
+        "--at",
+        "0.5,0,0.6",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("front view") && text.contains(">z [m]<"));
+    for mark in ["centre of mass", "target point", "failed joint 4"] {
+        assert!(text.contains(mark), "legend lacks {mark}");
+    }
+    // A PNG is a real PNG.
+    let png = tmp("hostile", "iiwa.png");
+    let out = freeswing(&[
+        "draw",
+        &fixture("urdf/kuka_iiwa/model.urdf"),
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--view",
+        "side",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+}
