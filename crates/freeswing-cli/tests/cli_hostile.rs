@@ -389,9 +389,20 @@ fn long_computations_end_with_a_result_or_a_message() {
     );
     let out = within(
         120,
-        &["regions", "paper-spatial", "--failed-joint", "2", "--plane", "z=1"],
+        &[
+            "regions",
+            "paper-spatial",
+            "--failed-joint",
+            "2",
+            "--plane",
+            "z=1",
+        ],
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // A budget ends a classification that would count too many regions, with the count.
     let out = within(
         120,
@@ -426,9 +437,16 @@ fn pictures_label_their_axes_by_the_slice_and_the_view() {
         "--out",
         svg.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.contains(">x [m]<") && text.contains(">z [m]<"), "slice y = 0 shows x and z");
+    assert!(
+        text.contains(">x [m]<") && text.contains(">z [m]<"),
+        "slice y = 0 shows x and z"
+    );
     assert!(text.contains("healthy reach"));
     let svg = tmp("hostile", "iiwa.svg");
     let out = freeswing(&[
@@ -443,7 +461,11 @@ fn pictures_label_their_axes_by_the_slice_and_the_view() {
         "--out",
         svg.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("front view") && text.contains(">z [m]<"));
     for mark in ["centre of mass", "target point", "failed joint 4"] {

@@ -2,7 +2,7 @@
 //! kinematics.
 
 use crate::error::{Field, ModelError};
-use crate::joint::{Joint, JointKind, JointSpec, LinkInertia};
+use crate::joint::{Joint, JointKind, JointSpec, Limits, LinkInertia};
 use crate::spatial::{Pose, Vec3, rotation_z_to};
 use crate::{JacobianRows, JointIndex, MAX_JOINTS};
 use nalgebra::{Isometry, Matrix3, Unit};
@@ -319,16 +319,42 @@ impl Chain {
         Ok(self)
     }
 
+    /// The same chain with joint `j`'s limits replaced (`None` removes them); checked as
+    /// [`Chain::new`] checks limits.
+    pub fn with_limits(
+        mut self,
+        j: JointIndex,
+        limits: Option<Limits>,
+    ) -> Result<Self, ModelError> {
+        let j = self.check_joint(j)?;
+        if let Some(l) = &limits {
+            check_scalar(Field::Limits(j), l.lower)?;
+            check_scalar(Field::Limits(j), l.upper)?;
+            if l.lower > l.upper {
+                return Err(ModelError::LimitsReversed {
+                    joint: j,
+                    lower: l.lower,
+                    upper: l.upper,
+                });
+            }
+        }
+        self.joints[j.get()].limits = limits;
+        self.reach = self.compute_reach();
+        self.task = self.compute_task();
+        Ok(self)
+    }
+
     /// Whether `q` is a configuration of this chain with every joint value within its joint's
-    /// limits (bounds included; joints without limits always are). `false` for a `q` of another
-    /// length or with a value that is not finite.
+    /// limits (bounds included, to within [`crate::LIMIT_SLACK`]; a revolute angle when some
+    /// `q + 2 pi n` is, [`Limits::representative`]; joints without limits always are). `false`
+    /// for a `q` of another length or with a value that is not finite.
     pub fn within_limits(&self, q: &[f64]) -> bool {
         q.len() == self.dof()
-            && self
-                .joints
-                .iter()
-                .zip(q)
-                .all(|(j, v)| v.is_finite() && j.limits.is_none_or(|l| l.contains(*v)))
+            && self.joints.iter().zip(q).all(|(j, v)| {
+                v.is_finite()
+                    && j.limits
+                        .is_none_or(|l| l.representative(*v, j.is_periodic(), false).is_some())
+            })
     }
 
     /// The Euclidean distance between two configurations in joint space, periodic joints

@@ -5,7 +5,7 @@ use crate::chain::Chain;
 use crate::load::LoadError;
 
 /// Names and texts of the embedded arm files (`crates/freeswing-model/arms/`).
-pub const ARMS: [(&str, &str); 5] = [
+pub const ARMS: [(&str, &str); 6] = [
     ("paper-planar", include_str!("../arms/paper-planar.toml")),
     (
         "paper-planar-offset",
@@ -18,6 +18,10 @@ pub const ARMS: [(&str, &str); 5] = [
     (
         "paper-planar-ends",
         include_str!("../arms/paper-planar-ends.toml"),
+    ),
+    (
+        "paper-planar-limited",
+        include_str!("../arms/paper-planar-limited.toml"),
     ),
     ("paper-spatial", include_str!("../arms/paper-spatial.toml")),
 ];

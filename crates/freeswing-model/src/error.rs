@@ -159,6 +159,16 @@ pub enum ModelError {
         /// The offending value.
         value: f64,
     },
+    /// The failed joint's limits coincide: it is locked and cannot swing.
+    #[error(
+        "{joint} is locked: its lower and upper limits are both {value}, so it cannot swing after a failure (analyse the arm with that joint fixed, or ignore limits)"
+    )]
+    LockedJoint {
+        /// The failed joint.
+        joint: JointIndex,
+        /// Its only value.
+        value: f64,
+    },
     /// A torque bound that is negative or not finite.
     #[error("the torque bound of a partial failure must be finite and non-negative, found {value}")]
     TorqueBound {
@@ -186,6 +196,7 @@ impl ModelError {
             ModelError::NegativeStiffness { joint, .. } => Some(Field::Spring(*joint)),
             ModelError::InvalidInertia { joint, .. } => Some(Field::Inertia(*joint)),
             ModelError::TooLarge { field, .. } => Some(*field),
+            ModelError::LockedJoint { joint, .. } => Some(Field::Limits(*joint)),
             _ => None,
         }
     }

@@ -1,5 +1,23 @@
 //! The failure being analysed: which joint lost its actuator, how much torque it can still hold,
-//! and the task space its post-failure workspace lives in.
+//! whether the chain's joint limits and the failed joint's hard stops count, and the task space
+//! its post-failure workspace lives in.
+//!
+//! ## The rest model with limits (design notes, "Joint limits and hard stops")
+//!
+//! For a failed joint `K` with limits `[lo, hi]` and the torque `tau_K = g_K + spring` an
+//! actuator would have to supply (`g_K = dU/dq_K`), a configuration whose other joints are within
+//! their limits (bounds included) rests
+//! - **free** when `lo < q_K < hi` and `|tau_K| <= T` (`tau_K = 0` for a free-swinging joint,
+//!   `T = 0`); stable when `d tau_K / d q_K > 0` (eq. 24);
+//! - **on the lower stop** when `q_K = lo` and `tau_K > T`: gravity's torque `-tau_K` pushes the
+//!   joint into the stop, which holds it; always stable;
+//! - **on the upper stop** when `q_K = hi` and `tau_K < -T`; always stable.
+//!
+//! A revolute joint's angle is physical modulo 2 pi: it satisfies `[lo, hi]` when some
+//! `q + 2 pi n` lies within them, and that value is the one reported
+//! ([`Limits::representative`]). A failed joint without limits has no stops (the paper's model);
+//! [`LimitPolicy::Ignore`] gives the paper's model for any chain (no limits, no stops). A failed
+//! joint whose limits coincide is locked and cannot swing: [`Failure::new`] refuses it.
 //!
 //! Every analysis layer (gravity workspaces, the planar polynomial method, the numeric solver,
 //! continuation, the tracer, the classifier, maps) takes one [`Failure`], validated once when it
@@ -7,8 +25,56 @@
 //! contradicts the chain.
 
 use crate::error::ModelError;
-use crate::{Chain, JacobianRows, JointIndex};
+use crate::{Chain, JacobianRows, JointIndex, Limits};
 use std::fmt;
+
+/// Whether a failure's analysis uses the chain's joint limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LimitPolicy {
+    /// Actuated joints stay within their limits and the failed joint rests on its stops where
+    /// gravity pushes it into them (the model of this module's documentation). The default.
+    #[default]
+    Respect,
+    /// The paper's model: no limits and no stops, whatever the chain says.
+    Ignore,
+}
+
+/// How a rest configuration holds the failed joint still.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum RestKind {
+    /// Between its limits, with gravity's torque balanced (`|tau_K| <= T`).
+    Free,
+    /// On its lower limit, pushed into the stop (`tau_K > T`).
+    LowerStop,
+    /// On its upper limit, pushed into the stop (`tau_K < -T`).
+    UpperStop,
+}
+
+impl RestKind {
+    /// `"free"`, `"lower_stop"` or `"upper_stop"` (the JSON spelling).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RestKind::Free => "free",
+            RestKind::LowerStop => "lower_stop",
+            RestKind::UpperStop => "upper_stop",
+        }
+    }
+    /// Whether the joint rests on a stop.
+    #[inline]
+    pub fn is_stop(self) -> bool {
+        self != RestKind::Free
+    }
+}
+
+impl fmt::Display for RestKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            RestKind::Free => "free",
+            RestKind::LowerStop => "lower stop",
+            RestKind::UpperStop => "upper stop",
+        })
+    }
+}
 
 /// The torque level a rest configuration of the failed joint sits at: the equation
 /// `tau_K = level` (design.md; the paper's Section 4.A.2 for partial failures).
@@ -28,7 +94,8 @@ pub enum Level {
 }
 
 /// One validated failure of one chain: the failed joint `K`, the torque bound `T` it can still
-/// hold (`|tau_K| <= T`; 0 for the free-swinging case) and the task rows of the chain's
+/// hold (`|tau_K| <= T`; 0 for the free-swinging case), whether joint limits and stops count
+/// ([`LimitPolicy`]; respected unless asked otherwise) and the task rows of the chain's
 /// post-failure workspace (derived from the chain: the base x-y plane for planar arms, the tip
 /// position otherwise).
 ///
@@ -44,6 +111,8 @@ pub enum Level {
 /// let partial = failure.with_torque_bound(1.5)?;
 /// assert_eq!(partial.torque_at(Level::Lower), -1.5);
 /// assert!(Failure::new(&arm, freeswing_model::JointIndex::new(3)).is_err());
+/// // The paper's arms have no limits: no stops, only free rests.
+/// assert_eq!(failure.rests(), &[freeswing_model::RestKind::Free]);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,17 +120,41 @@ pub struct Failure<'c> {
     chain: &'c Chain,
     joint: JointIndex,
     torque_bound: f64,
+    policy: LimitPolicy,
 }
 
 impl<'c> Failure<'c> {
-    /// A free-swinging failure of joint `joint` of `chain`; refused when the joint is not one of
-    /// the chain's.
+    /// A free-swinging failure of joint `joint` of `chain`, with the chain's limits respected;
+    /// refused when the joint is not one of the chain's, or when its limits coincide (a locked
+    /// joint cannot swing: analyse the arm without it, or ignore limits with
+    /// [`Failure::with_limit_policy`]).
     pub fn new(chain: &'c Chain, joint: JointIndex) -> Result<Self, ModelError> {
-        Ok(Self {
+        Self {
             chain,
             joint: chain.check_joint(joint)?,
             torque_bound: 0.0,
-        })
+            policy: LimitPolicy::Respect,
+        }
+        .checked()
+    }
+
+    fn checked(self) -> Result<Self, ModelError> {
+        if self.policy == LimitPolicy::Respect
+            && let Some(l) = self.chain.joints()[self.joint.get()].limits()
+            && l.is_locked()
+        {
+            return Err(ModelError::LockedJoint {
+                joint: self.joint,
+                value: l.lower,
+            });
+        }
+        Ok(self)
+    }
+
+    /// The same failure with joint limits and stops respected or ignored. Respecting them
+    /// refuses a failed joint whose limits coincide.
+    pub fn with_limit_policy(self, policy: LimitPolicy) -> Result<Self, ModelError> {
+        Self { policy, ..self }.checked()
     }
 
     /// A free-swinging failure of the joint with one-based number `number`.
@@ -126,6 +219,124 @@ impl<'c> Failure<'c> {
             Level::Lower => -self.torque_bound,
         }
     }
+
+    /// Whether limits and stops count.
+    #[inline]
+    pub fn limit_policy(&self) -> LimitPolicy {
+        self.policy
+    }
+
+    /// The limits in force on joint `j`: the chain's, unless they are ignored; `None` for a joint
+    /// without limits or not of the chain.
+    #[inline]
+    pub fn limits(&self, j: JointIndex) -> Option<&'c Limits> {
+        match self.policy {
+            LimitPolicy::Respect => self.chain.joints().get(j.get())?.limits(),
+            LimitPolicy::Ignore => None,
+        }
+    }
+
+    /// Whether some joint has limits in force.
+    pub fn has_limits(&self) -> bool {
+        (0..self.chain.dof()).any(|j| self.limits(JointIndex::new(j)).is_some())
+    }
+
+    /// The failed joint's stops (its limits, when in force).
+    #[inline]
+    pub fn stops(&self) -> Option<&'c Limits> {
+        self.limits(self.joint)
+    }
+
+    /// The ways the failed joint can rest: `[Free]` without stops, `[Free, LowerStop, UpperStop]`
+    /// with them.
+    #[inline]
+    pub fn rests(&self) -> &'static [RestKind] {
+        if self.stops().is_some() {
+            &[RestKind::Free, RestKind::LowerStop, RestKind::UpperStop]
+        } else {
+            &[RestKind::Free]
+        }
+    }
+
+    /// The failed joint's value on a stop: `lo` or `hi`; `None` for [`RestKind::Free`] or
+    /// without stops.
+    #[inline]
+    pub fn stop_value(&self, rest: RestKind) -> Option<f64> {
+        let l = self.stops()?;
+        match rest {
+            RestKind::Free => None,
+            RestKind::LowerStop => Some(l.lower),
+            RestKind::UpperStop => Some(l.upper),
+        }
+    }
+
+    /// Whether the failed joint's torque `tau_K` keeps a rest of kind `rest`: `|tau_K| <= T` for a
+    /// free rest (at the level the solver used, up to its rounding), `tau_K > T` against the lower
+    /// stop, `tau_K < -T` against the upper one.
+    #[inline]
+    pub fn torque_holds(&self, rest: RestKind, tau: f64) -> bool {
+        match rest {
+            RestKind::Free => tau.abs() <= self.torque_bound * (1.0 + 1e-12),
+            RestKind::LowerStop => tau > self.torque_bound,
+            RestKind::UpperStop => tau < -self.torque_bound,
+        }
+    }
+
+    /// Moves the configuration `q` onto the values this failure reports and says whether it is
+    /// one of its configurations for a rest of kind `rest`: every actuated joint within its
+    /// limits in force (bounds included; revolute angles as the representative of
+    /// [`Limits::representative`], joints without limits in force wrapped as
+    /// [`Chain::wrap_configuration`] does), the failed joint strictly between its stops for a
+    /// free rest, or set exactly onto the stop for a stop rest (its value must be within rounding
+    /// of it). The torque condition is not checked here ([`Failure::torque_holds`]). `false`
+    /// (with `q` partly moved) for a `q` of another length, not finite, or outside the limits.
+    pub fn place(&self, q: &mut [f64], rest: RestKind) -> bool {
+        let joints = self.chain.joints();
+        if q.len() != joints.len() {
+            return false;
+        }
+        let k = self.joint.get();
+        for (i, (v, joint)) in q.iter_mut().zip(joints).enumerate() {
+            let periodic = joint.is_periodic();
+            let limits = self.limits(JointIndex::new(i));
+            let placed = match limits {
+                None => {
+                    if !v.is_finite() {
+                        return false;
+                    }
+                    if periodic { crate::wrap_angle(*v) } else { *v }
+                }
+                Some(l) if i == k => match rest {
+                    RestKind::Free => match l.representative(*v, periodic, true) {
+                        Some(r) => r,
+                        None => return false,
+                    },
+                    RestKind::LowerStop | RestKind::UpperStop => {
+                        let stop = if rest == RestKind::LowerStop {
+                            l.lower
+                        } else {
+                            l.upper
+                        };
+                        let on = Limits {
+                            lower: stop,
+                            upper: stop,
+                        };
+                        match on.representative(*v, periodic, false) {
+                            Some(_) => stop,
+                            None => return false,
+                        }
+                    }
+                },
+                Some(l) => match l.representative(*v, periodic, false) {
+                    Some(r) => r,
+                    None => return false,
+                },
+            };
+            *v = placed;
+        }
+        // A stop rest needs the failed joint to have stops.
+        rest == RestKind::Free || self.stops().is_some()
+    }
 }
 
 impl fmt::Display for Failure<'_> {
@@ -135,5 +346,148 @@ impl fmt::Display for Failure<'_> {
             write!(f, " (holding |tau| <= {})", self.torque_bound)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+    use super::*;
+    use crate::{embedded, wrap_angle};
+    use proptest::prelude::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn limited(lower: f64, upper: f64) -> Chain {
+        let arm = embedded::load("paper-planar").unwrap();
+        let l = Some(Limits { lower, upper });
+        (0..3).fold(arm, |a, j| a.with_limits(JointIndex::new(j), l).unwrap())
+    }
+
+    #[test]
+    fn a_locked_failed_joint_is_refused_unless_limits_are_ignored() {
+        let arm = limited(0.5, 0.5);
+        let err = Failure::from_number(&arm, 2).unwrap_err();
+        assert!(matches!(err, ModelError::LockedJoint { value, .. } if value == 0.5));
+        assert!(err.to_string().contains("locked"), "{err}");
+        let ignored = Failure::new(&arm, JointIndex::new(1));
+        assert!(ignored.is_err());
+        let arm2 = embedded::load("paper-planar").unwrap();
+        let free = Failure::from_number(&arm2, 2).unwrap();
+        let f = Failure {
+            chain: &arm,
+            ..free
+        }
+        .with_limit_policy(LimitPolicy::Ignore)
+        .unwrap();
+        assert_eq!(f.rests(), &[RestKind::Free]);
+        assert!(f.with_limit_policy(LimitPolicy::Respect).is_err());
+    }
+
+    #[test]
+    fn stops_and_torque_conditions_follow_the_model() {
+        let arm = limited(-FRAC_PI_2, FRAC_PI_2);
+        let f = Failure::from_number(&arm, 2).unwrap();
+        assert_eq!(f.rests().len(), 3);
+        assert_eq!(f.stop_value(RestKind::LowerStop), Some(-FRAC_PI_2));
+        assert_eq!(f.stop_value(RestKind::UpperStop), Some(FRAC_PI_2));
+        assert_eq!(f.stop_value(RestKind::Free), None);
+        assert!(f.torque_holds(RestKind::LowerStop, 0.1));
+        assert!(!f.torque_holds(RestKind::LowerStop, -0.1));
+        assert!(f.torque_holds(RestKind::UpperStop, -0.1));
+        assert!(!f.torque_holds(RestKind::UpperStop, 0.0));
+        let p = f.with_torque_bound(1.0).unwrap();
+        assert!(!p.torque_holds(RestKind::LowerStop, 0.5));
+        assert!(p.torque_holds(RestKind::LowerStop, 1.5));
+        assert!(p.torque_holds(RestKind::Free, -0.9));
+        assert!(!p.torque_holds(RestKind::Free, -1.1));
+        let ignored = f.with_limit_policy(LimitPolicy::Ignore).unwrap();
+        assert_eq!(ignored.stops(), None);
+        assert!(!ignored.has_limits());
+        assert!(f.has_limits());
+    }
+
+    #[test]
+    fn place_reports_representatives_and_refuses_outside_values() {
+        let arm = limited(-FRAC_PI_2, FRAC_PI_2);
+        let f = Failure::from_number(&arm, 2).unwrap();
+        let mut q = [0.3 + 2.0 * PI, -0.2, 1.0 - 4.0 * PI];
+        assert!(f.place(&mut q, RestKind::Free));
+        for (a, b) in q.iter().zip([0.3, -0.2, 1.0]) {
+            assert!((a - b).abs() < 1e-12, "{q:?}");
+        }
+        // An actuated joint outside its limits.
+        assert!(!f.place(&mut [2.0, 0.0, 0.0], RestKind::Free));
+        // An actuated joint on its limit is within them.
+        let mut on = [FRAC_PI_2, 0.0, -FRAC_PI_2];
+        assert!(f.place(&mut on, RestKind::Free));
+        // The failed joint on its limit is not a free rest, but is one on that stop only.
+        assert!(!f.place(&mut [0.0, FRAC_PI_2, 0.0], RestKind::Free));
+        let mut s = [0.0, FRAC_PI_2 + 1e-15 - 2.0 * PI, 0.0];
+        assert!(f.place(&mut s, RestKind::UpperStop));
+        assert_eq!(s[1], FRAC_PI_2);
+        assert!(!f.place(&mut [0.0, FRAC_PI_2, 0.0], RestKind::LowerStop));
+        // Without limits in force, angles are wrapped and nothing is refused.
+        let ignored = f.with_limit_policy(LimitPolicy::Ignore).unwrap();
+        let mut w = [3.0 * PI / 2.0, 0.0, 0.0];
+        assert!(ignored.place(&mut w, RestKind::Free));
+        assert!((w[0] + FRAC_PI_2).abs() < 1e-12);
+        assert!(!ignored.place(&mut w, RestKind::LowerStop));
+        assert!(!f.place(&mut [0.0, 0.0], RestKind::Free));
+        assert!(!f.place(&mut [f64::NAN, 0.0, 0.0], RestKind::Free));
+    }
+
+    #[test]
+    fn limits_wider_than_a_turn_or_off_centre_mean_what_users_mean() {
+        let l = Limits {
+            lower: 0.5,
+            upper: 4.0,
+        };
+        // -2.5 rad is 3.78 rad, inside [0.5, 4.0].
+        let r = l.representative(-2.5, true, false).unwrap();
+        assert!((r - (-2.5 + 2.0 * PI)).abs() < 1e-12);
+        let wide = Limits {
+            lower: -2.0 * PI,
+            upper: 2.0 * PI,
+        };
+        for q in [-7.0, -3.0, 0.0, 3.0, 7.0, 100.0] {
+            let r = wide.representative(q, true, true).unwrap();
+            assert!((-PI..PI).contains(&r), "{q} -> {r}");
+        }
+        // A prismatic (non-periodic) value is taken as it is.
+        let metres = Limits {
+            lower: 0.0,
+            upper: 0.3,
+        };
+        assert_eq!(metres.representative(0.1, false, false), Some(0.1));
+        assert_eq!(metres.representative(0.1 + 2.0 * PI, false, false), None);
+        assert_eq!(metres.representative(-1e-16, false, false), Some(0.0));
+        assert_eq!(metres.representative(f64::INFINITY, false, false), None);
+    }
+
+    proptest! {
+        #[test]
+        fn a_representative_is_the_same_angle_within_the_limits(
+            lower in -7.0f64..7.0, width in 0.0f64..8.0, q in -20.0f64..20.0, strict: bool,
+        ) {
+            let l = Limits { lower, upper: lower + width };
+            let found = l.representative(q, true, strict);
+            // Brute force over windings.
+            let any = (-6..=6).map(|n| q + 2.0 * PI * n as f64).any(|v| {
+                if strict { lower + 1e-9 < v && v < lower + width - 1e-9 }
+                else { lower - 1e-9 <= v && v <= lower + width + 1e-9 }
+            });
+            let sure = (-6..=6).map(|n| q + 2.0 * PI * n as f64).any(|v| {
+                if strict { lower + 1e-6 < v && v < lower + width - 1e-6 }
+                else { lower <= v && v <= lower + width }
+            });
+            if let Some(r) = found {
+                prop_assert!(l.lower <= r && r <= l.upper);
+                prop_assert!(wrap_angle(r - q).abs() < 1e-9);
+                prop_assert!(any);
+                prop_assert_eq!(l.representative(q + 2.0 * PI, true, strict).map(|v| (v * 1e6).round()), Some((r * 1e6).round()));
+            } else {
+                prop_assert!(!sure);
+            }
+        }
     }
 }

@@ -62,7 +62,73 @@ impl Limits {
     pub fn clamp(&self, q: f64) -> f64 {
         q.max(self.lower).min(self.upper)
     }
+
+    /// Whether the limits leave the joint no travel (`lower == upper`): a locked joint.
+    #[inline]
+    pub fn is_locked(&self) -> bool {
+        self.lower == self.upper
+    }
+
+    /// The value of the physical joint position `q` that these limits accept, or `None`.
+    ///
+    /// For a `periodic` joint (a revolute one, whose angle is physical modulo 2 pi), that is some
+    /// `q + 2 pi n`: the one nearest to `q` wrapped to `[-pi, pi)`, so that every winding of the
+    /// same angle gives the same answer. Otherwise it is `q` itself. A value within rounding
+    /// ([`LIMIT_SLACK`] relative to the bound) of a limit counts as on it and is moved onto it.
+    /// With `strict`, only values strictly between the limits are accepted (the free rest of a
+    /// failed joint, which on a limit rests on its stop).
+    ///
+    /// ```
+    /// use freeswing_model::Limits;
+    /// use std::f64::consts::PI;
+    /// let l = Limits { lower: 0.5, upper: 4.0 };
+    /// assert_eq!(l.representative(3.5, true, false), Some(3.5));
+    /// let r = l.representative(3.5 - 2.0 * PI, true, false).unwrap();
+    /// assert!((r - 3.5).abs() < 1e-12);
+    /// assert_eq!(l.representative(0.2, true, false), None);
+    /// assert_eq!(l.representative(0.5, true, true), None); // on the stop
+    /// assert_eq!(l.representative(4.5, false, false), None); // prismatic: no winding
+    /// ```
+    pub fn representative(&self, q: f64, periodic: bool, strict: bool) -> Option<f64> {
+        if !q.is_finite() {
+            return None;
+        }
+        let slack = |b: f64| LIMIT_SLACK * (1.0 + b.abs());
+        let (lo, hi) = if strict {
+            (
+                self.lower + slack(self.lower),
+                self.upper - slack(self.upper),
+            )
+        } else {
+            (
+                self.lower - slack(self.lower),
+                self.upper + slack(self.upper),
+            )
+        };
+        let v = if periodic {
+            let tau = 2.0 * std::f64::consts::PI;
+            let w = wrap_angle(q);
+            if w < lo {
+                w + tau * ((lo - w) / tau).ceil()
+            } else if w > hi {
+                w - tau * ((w - hi) / tau).ceil()
+            } else {
+                w
+            }
+        } else {
+            q
+        };
+        if strict {
+            (lo < v && v < hi).then_some(v)
+        } else {
+            (lo <= v && v <= hi).then(|| self.clamp(v))
+        }
+    }
 }
+
+/// How close to a limit, relative to `1 + |limit|`, a joint value counts as on it: a few hundred
+/// rounding units, far below any mechanical tolerance.
+pub const LIMIT_SLACK: f64 = 1e-13;
 
 /// Mass properties of one link, in the link's own frame.
 #[derive(Clone, Debug, PartialEq)]

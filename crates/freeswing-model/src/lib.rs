@@ -57,9 +57,11 @@ pub use arm_file::{
 pub use chain::{CanonicalForm, Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};
-pub use failure::{Failure, Level};
+pub use failure::{Failure, Level, LimitPolicy, RestKind};
 pub use index::JointIndex;
-pub use joint::{Joint, JointKind, JointSpec, Limits, LinkInertia, Spring, wrap_angle};
+pub use joint::{
+    Joint, JointKind, JointSpec, LIMIT_SLACK, Limits, LinkInertia, Spring, wrap_angle,
+};
 pub use kinematics::{JacobianRows, Kinematics};
 pub use load::{ArmFormat, LoadError, LoadOptions, LoadedArm, UrdfDetails, load};
 pub use spatial::{Pose, Vec3};

@@ -18,10 +18,23 @@
 //! Gravity may point anywhere in the plane: the problem is solved in a frame rotated so that
 //! gravity is along `-y`, and angles are mapped back. Joint angle offsets, axis signs and a base
 //! away from the origin are read from the general chain.
+//!
+//! ## Joint limits and hard stops
+//!
+//! With the failure's limits in force ([`Failure::limits`]), free rests are kept only when every
+//! actuated joint is within its limits and the failed joint strictly between its stops. Rests on
+//! a stop come from the reduced arm, the failed joint fixed at the stop: two links move, and a
+//! planar two-link arm reaches a point in at most two ways, in closed form. With joint 1 on its
+//! stop, links 2-3 reach from joint 2; with joint 2 on its stop, links 1 and 2 are one rigid link
+//! from joint 1 to joint 3 (length `|l1 + l2 e^(i delta)|`, `delta` the fixed angle between
+//! them); with joint 3 on its stop, links 2 and 3 are one. Each such configuration is kept when
+//! the torque `tau_K = g s_K sum_i M_i l_i cos psi_i` (the third row of eq. 4 times gravity and
+//! the axis sign) pushes the joint into that stop ([`Failure::torque_holds`]) and the actuated
+//! joints are within their limits; stop rests are always stable.
 
 use crate::poly::{DegreeOverflow, MAX_DEGREE, Poly};
 use crate::roots::real_roots_with_bound;
-use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, wrap_angle};
+use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, RestKind, wrap_angle};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -102,20 +115,31 @@ pub struct PlanarArm {
     springs: [bool; 3],
 }
 
-/// One zero-torque configuration.
+/// One rest configuration: a zero-torque one, or one on a stop of the failed joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlanarSolution {
-    /// Relative joint values of the chain, wrapped to `[-pi, pi)`.
+    /// Relative joint values of the chain: periodic ones wrapped to `[-pi, pi)`, or, for a joint
+    /// with limits in force, the value within them ([`freeswing_model::Limits::representative`];
+    /// exactly the stop for the failed joint on a stop).
     pub q: [f64; 3],
     /// Absolute link angles `psi` in the gravity-aligned frame (the paper's, eq. 2).
     pub psi: [f64; 3],
-    /// Eq. 5: the outboard centre of mass strictly below the failed joint.
+    /// How the failed joint rests.
+    pub rest: RestKind,
+    /// Stable: eq. 5 (the outboard centre of mass strictly below the failed joint) for a free
+    /// rest; always for a stop rest.
     pub stable: bool,
-    /// `d tau_k / d q_k` (positive when stable), as the general model's margin.
+    /// `d tau_k / d q_k` (positive when a free rest is stable), as the general model's margin.
     pub margin: f64,
-    /// The largest residual of eq. 4 after polishing, in metres (first moments scaled by mass).
+    /// The torque `tau_K` an actuator would have to supply there: 0 for a free rest, the torque
+    /// pressing the joint into its stop otherwise (positive on the lower stop, negative on the
+    /// upper one).
+    pub torque: f64,
+    /// The largest residual of eq. 4 (free rests, after polishing; the moment row scaled by mass)
+    /// or of the tip position (stop rests), in metres.
     pub residual: f64,
-    /// Whether all three joint values lie within the chain's limits (true without limits).
+    /// Whether all three joint values lie within the chain's limits, whether or not the failure
+    /// respects them (always true when it does).
     pub within_limits: bool,
     /// 1, or 2 when the configuration sits on a multiplicity boundary (a fold, where two
     /// solutions meet): it then counts twice, so counts stay even across the fold.
@@ -131,13 +155,15 @@ pub enum SolutionSet {
     Infinite,
 }
 
-/// Solution counts at a point (with multiplicity).
+/// Solution counts at a point (with multiplicity), free and stop rests together.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Counts {
-    /// Stable solutions.
+    /// Stable solutions (every stop rest is one).
     pub stable: usize,
     /// All solutions.
     pub all: usize,
+    /// Of them, rests on a stop of the failed joint.
+    pub on_stop: usize,
     /// Infinitely many solutions.
     pub infinite: bool,
 }
@@ -527,6 +553,38 @@ impl PlanarArm {
         found.len += 1;
     }
 
+    /// The two-link arm left when joint `k` is fixed at `q` (`k` is one of the three).
+    fn reduced(&self, k: JointIndex, q: f64) -> ReducedGeometry {
+        // psi_i - phi_i = sum over j <= i of s_j q_j: fixing q_k fixes psi_k - psi_(k-1).
+        let composite = |i: usize| {
+            let delta = self.phi[i] - self.phi[i - 1] + self.axis_sign[i] * q;
+            let (l0, l1) = (self.l[i - 1], self.l[i]);
+            let (x, y) = (l0 + l1 * delta.cos(), l1 * delta.sin());
+            (delta, x.hypot(y), y.atan2(x))
+        };
+        match k.get() {
+            0 => ReducedGeometry::First {
+                psi1: self.phi[0] + self.axis_sign[0] * q,
+            },
+            1 => {
+                let (delta, length, offset) = composite(1);
+                ReducedGeometry::Second {
+                    delta,
+                    length,
+                    offset,
+                }
+            }
+            _ => {
+                let (delta, length, offset) = composite(2);
+                ReducedGeometry::Third {
+                    delta,
+                    length,
+                    offset,
+                }
+            }
+        }
+    }
+
     /// Chain joint values from absolute angles in the gravity-aligned frame.
     pub fn joint_values(&self, psi: &[f64; 3]) -> [f64; 3] {
         let mut q = [0.0; 3];
@@ -583,6 +641,55 @@ pub struct PlanarFailure<'c> {
     big_m: [f64; 3],
     /// `(sin beta, cos beta)` of the rotation into the gravity-aligned frame.
     rotation: (f64, f64),
+    /// Whether any limit is in force (else the filters are skipped).
+    limited: bool,
+    /// The reduced arm on each stop (lower, upper), when the failed joint has stops.
+    stops: Option<[Reduced; 2]>,
+}
+
+/// The planar arm with the failed joint fixed on a stop: a two-link arm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Reduced {
+    rest: RestKind,
+    geometry: ReducedGeometry,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ReducedGeometry {
+    /// Joint 1 fixed: link 1 at absolute angle `psi1`; links 2-3 reach from joint 2.
+    First { psi1: f64 },
+    /// Joint 2 fixed: links 1 and 2 one rigid link of length `length` at angle `offset` from
+    /// link 1; `delta = psi2 - psi1`.
+    Second {
+        delta: f64,
+        length: f64,
+        offset: f64,
+    },
+    /// Joint 3 fixed: links 2 and 3 one rigid link; `delta = psi3 - psi2`.
+    Third {
+        delta: f64,
+        length: f64,
+        offset: f64,
+    },
+}
+
+/// The absolute angles `(theta_a, theta_b)` of a two-link arm with lengths `a`, `b` reaching
+/// `(x, y)` from its base: both elbows, or one (counted twice) at full stretch or fold.
+fn two_link(a: f64, b: f64, x: f64, y: f64, mut emit: impl FnMut(f64, f64, u8)) {
+    let rho2 = x * x + y * y;
+    let c = (rho2 - a * a - b * b) / (2.0 * a * b);
+    if c.is_nan() || c.abs() > 1.0 + 1e-9 {
+        return;
+    }
+    let at_edge = c.abs() >= 1.0 - 1e-15;
+    let c = c.clamp(-1.0, 1.0);
+    let sines: &[f64] = if at_edge { &[0.0] } else { &[1.0, -1.0] };
+    for sign in sines {
+        let s = sign * sine_of(c);
+        let rel = s.atan2(c);
+        let ta = y.atan2(x) - (b * s).atan2(a + b * c);
+        emit(ta, ta + rel, if at_edge { 2 } else { 1 });
+    }
 }
 
 impl<'c> PlanarFailure<'c> {
@@ -604,12 +711,24 @@ impl<'c> PlanarFailure<'c> {
         let mh = arm.pseudomasses(k)?;
         let big_m = [mh[0] + mh[1] + mh[2], mh[1] + mh[2], mh[2]]; // eq. 3
         let rotation = arm.beta.sin_cos();
+        let stops = failure.stops().map(|l| {
+            [
+                (RestKind::LowerStop, l.lower),
+                (RestKind::UpperStop, l.upper),
+            ]
+            .map(|(rest, q)| Reduced {
+                rest,
+                geometry: arm.reduced(k, q),
+            })
+        });
         Ok(Self {
             arm,
             failure: *failure,
             mh,
             big_m,
             rotation,
+            limited: failure.has_limits(),
+            stops,
         })
     }
 
@@ -645,55 +764,151 @@ impl<'c> PlanarFailure<'c> {
         Ok(eq15(&pr)?.0.p)
     }
 
-    /// Every zero-torque configuration reaching `p` (base frame).
+    /// Every rest configuration reaching `p` (base frame): the zero-torque ones within the
+    /// limits in force, and those on a stop of the failed joint (module documentation), sorted
+    /// by rest kind and joint values.
     pub fn solve(&self, p: [f64; 2]) -> Result<SolutionSet, PlanarError> {
-        let pr = self.problem(p)?;
-        let mut found = Found::new();
-        if !self.arm.solve_into(&pr, &mut found)? {
+        let mut sols = Vec::new();
+        if !self.rests(p, |s| sols.push(s))? {
             return Ok(SolutionSet::Infinite);
         }
-        let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
-        let arm = &self.arm;
-        let mut sols: Vec<PlanarSolution> = found
-            .as_slice()
-            .iter()
-            .map(|k| {
-                let q = arm.joint_values(&k.psi);
-                PlanarSolution {
-                    q,
-                    psi: k.psi,
-                    stable: k.y_moment < -1e-12 * scale,
-                    margin: -arm.gravity * k.y_moment,
-                    residual: k.residual,
-                    within_limits: self.failure.chain().within_limits(&q),
-                    multiplicity: k.multiplicity as usize,
-                }
-            })
-            .collect();
-        sols.sort_by(|a, b| a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal));
+        sols.sort_by(|a, b| {
+            a.rest
+                .cmp(&b.rest)
+                .then(a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal))
+        });
         Ok(SolutionSet::Finite(sols))
     }
 
-    /// The numbers of stable and of all solutions at `p`, without allocating.
+    /// The numbers of stable and of all rests at `p` (with multiplicity), without allocating.
     pub fn count(&self, p: [f64; 2]) -> Result<Counts, PlanarError> {
+        let mut c = Counts::default();
+        let finite = self.rests(p, |s| {
+            let n = s.multiplicity;
+            c.all += n;
+            if s.stable {
+                c.stable += n;
+            }
+            if s.rest.is_stop() {
+                c.on_stop += n;
+            }
+        })?;
+        if !finite {
+            return Ok(Counts {
+                infinite: true,
+                ..Counts::default()
+            });
+        }
+        Ok(c)
+    }
+
+    /// Calls `emit` with every rest at `p`; `Ok(false)` for infinitely many free rests.
+    fn rests(
+        &self,
+        p: [f64; 2],
+        mut emit: impl FnMut(PlanarSolution),
+    ) -> Result<bool, PlanarError> {
         let pr = self.problem(p)?;
         let mut found = Found::new();
         if !self.arm.solve_into(&pr, &mut found)? {
-            return Ok(Counts {
-                stable: 0,
-                all: 0,
-                infinite: true,
-            });
+            return Ok(false);
         }
         let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
-        let mut c = Counts::default();
-        for s in found.as_slice() {
-            c.all += s.multiplicity as usize;
-            if s.y_moment < -1e-12 * scale {
-                c.stable += s.multiplicity as usize;
+        let arm = &self.arm;
+        let chain = self.failure.chain();
+        for k in found.as_slice() {
+            let mut q = arm.joint_values(&k.psi);
+            if self.limited && !self.failure.place(&mut q, RestKind::Free) {
+                continue;
+            }
+            emit(PlanarSolution {
+                q,
+                psi: k.psi,
+                rest: RestKind::Free,
+                stable: k.y_moment < -1e-12 * scale,
+                margin: -arm.gravity * k.y_moment,
+                torque: 0.0,
+                residual: k.residual,
+                within_limits: chain.within_limits(&q),
+                multiplicity: k.multiplicity as usize,
+            });
+        }
+        if let Some(stops) = &self.stops {
+            for reduced in stops {
+                self.stop_rests(&pr, reduced, &mut emit);
             }
         }
-        Ok(c)
+        Ok(true)
+    }
+
+    /// The rests on one stop at the point of `pr`.
+    fn stop_rests(
+        &self,
+        pr: &PointProblem,
+        reduced: &Reduced,
+        emit: &mut impl FnMut(PlanarSolution),
+    ) {
+        let l = pr.l;
+        let mut candidate = |psi: [f64; 3], multiplicity: u8| {
+            let (s, c) = sc(&psi);
+            let arm = &self.arm;
+            let mut q = arm.joint_values(&psi);
+            if !self.failure.place(&mut q, reduced.rest) {
+                return;
+            }
+            let k = self.failure.joint().get();
+            let moment: f64 = (0..3).map(|i| pr.big_m[i] * l[i] * c[i]).sum();
+            let torque = arm.gravity * arm.axis_sign[k] * moment;
+            if !self.failure.torque_holds(reduced.rest, torque) {
+                return;
+            }
+            let x = l[0] * c[0] + l[1] * c[1] + l[2] * c[2] - pr.px;
+            let y = l[0] * s[0] + l[1] * s[1] + l[2] * s[2] - pr.py;
+            emit(PlanarSolution {
+                q,
+                psi: psi.map(wrap_angle),
+                rest: reduced.rest,
+                stable: true,
+                margin: -arm.gravity * pr.y_moment(&psi),
+                torque,
+                residual: x.abs().max(y.abs()),
+                within_limits: true,
+                multiplicity: multiplicity as usize,
+            });
+        };
+        match reduced.geometry {
+            ReducedGeometry::First { psi1 } => {
+                let (s1, c1) = psi1.sin_cos();
+                let (x, y) = (pr.px - l[0] * c1, pr.py - l[0] * s1);
+                two_link(l[1], l[2], x, y, |a, b, m| candidate([psi1, a, b], m));
+            }
+            ReducedGeometry::Second {
+                delta,
+                length,
+                offset,
+            } => {
+                if length <= 1e-12 * l[0].max(l[1]) {
+                    return;
+                }
+                two_link(length, l[2], pr.px, pr.py, |a, b, m| {
+                    let psi1 = a - offset;
+                    candidate([psi1, psi1 + delta, b], m)
+                });
+            }
+            ReducedGeometry::Third {
+                delta,
+                length,
+                offset,
+            } => {
+                if length <= 1e-12 * l[1].max(l[2]) {
+                    return;
+                }
+                two_link(l[0], length, pr.px, pr.py, |a, b, m| {
+                    let psi2 = b - offset;
+                    candidate([a, psi2, psi2 + delta], m)
+                });
+            }
+        }
     }
 }
 

@@ -3,14 +3,17 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_gravity::{GravityWorkspace, Stability};
-use freeswing_model::{Chain, DhConvention, DhLink, DhParams, JointIndex, Vec3, embedded};
+use freeswing_model::{
+    Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Limits, RestKind, Vec3, embedded,
+    wrap_angle,
+};
 mod support;
 
-use freeswing_polyroot::{PlanarArm, PlanarError, SolutionSet};
+use freeswing_polyroot::{PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 use proptest::prelude::*;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 use support::Planar;
-use support::sweep::sweep;
+use support::sweep::{LimitedSweepSolution, SweepRest, sweep, sweep_with_limits};
 
 fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) -> Chain {
     let rows = (0..3)
@@ -110,6 +113,185 @@ proptest! {
         prop_assert_eq!(all, brute.len(), "all: polynomial {} vs sweep {:?}", all, brute);
         prop_assert_eq!(stable, brute_stable, "stable");
         check_against_general_model(&c, &planar, k, p);
+    }
+}
+
+/// Joint limits drawn for one joint: none, an ordinary range, one wider than a turn, or one off
+/// centre past pi.
+fn arb_limits() -> impl Strategy<Value = Option<Limits>> {
+    prop_oneof![
+        1 => Just(None),
+        4 => (-PI..PI, 0.3f64..(2.0 * PI)).prop_map(|(lower, w)| Some(Limits { lower, upper: lower + w })),
+        1 => (0.0f64..1.0).prop_map(|x| Some(Limits { lower: -2.0 * PI + x, upper: 2.0 * PI })),
+        1 => (0.3f64..1.5).prop_map(|lower| Some(Limits { lower, upper: lower + 3.5 })),
+    ]
+}
+
+fn rest_of(s: &PlanarSolution) -> SweepRest {
+    match s.rest {
+        RestKind::Free => SweepRest::Free,
+        RestKind::LowerStop => SweepRest::Lower,
+        RestKind::UpperStop => SweepRest::Upper,
+    }
+}
+
+/// Every configuration of `ours` is one of `brute` of the same rest kind and stability, and
+/// the other way round (angles compared modulo 2 pi).
+fn same_rests(
+    ours: &[PlanarSolution],
+    brute: &[LimitedSweepSolution],
+) -> Result<(), TestCaseError> {
+    let close = |a: &[f64; 3], b: &[f64; 3]| (0..3).all(|i| wrap_angle(a[i] - b[i]).abs() < 1e-6);
+    let total: usize = ours.iter().map(|s| s.multiplicity).sum();
+    prop_assert_eq!(
+        total,
+        brute.len(),
+        "polynomial {:?}\nsweep {:?}",
+        ours,
+        brute
+    );
+    for s in ours {
+        let m = brute.iter().find(|b| close(&b.q, &s.q));
+        prop_assert!(m.is_some(), "{:?} not in the sweep {:?}", s, brute);
+        let m = m.unwrap();
+        prop_assert_eq!(rest_of(s), m.rest, "{:?} vs {:?}", s, m);
+        prop_assert_eq!(s.stable, m.stable, "{:?} vs {:?}", s, m);
+        if s.rest.is_stop() {
+            prop_assert!(
+                (s.torque - m.tau).abs() < 1e-8 * (1.0 + m.tau.abs()),
+                "{:?} vs {:?}",
+                s,
+                m
+            );
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The polynomial method with limits and stops against the sweep with limits (the
+    /// independent check of issue 13) on random arms with random limits.
+    #[test]
+    fn limited_polynomial_and_limited_sweep_agree_on_random_arms(
+        l in proptest::array::uniform3(0.3f64..2.0),
+        m in proptest::array::uniform3(0.1f64..3.0),
+        frac in proptest::array::uniform3(0.0f64..1.0),
+        theta in proptest::array::uniform3(-PI..PI),
+        gravity_angle in prop_oneof![Just(-PI / 2.0), -PI..PI],
+        limits in proptest::array::uniform3(arb_limits()),
+        k in 1usize..=3,
+        radius in 0.0f64..1.0,
+        angle in -PI..PI,
+    ) {
+        let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
+        let g = Vec3::new(gravity_angle.cos(), gravity_angle.sin(), 0.0) * 9.81;
+        let c = (0..3).fold(chain(l, m, d, theta, g), |c, j| {
+            c.with_limits(JointIndex::new(j), limits[j]).unwrap()
+        });
+        let failure = Failure::from_number(&c, k).unwrap();
+        let planar = PlanarFailure::new(&failure).unwrap();
+        let reach = l.iter().sum::<f64>();
+        let p = [radius * reach * angle.cos(), radius * reach * angle.sin()];
+        let here = planar.count(p).unwrap();
+        prop_assume!(!here.infinite);
+        // Skip points within 1e-5 of a boundary of any kind (the counts nearby differ).
+        let h = 1e-5;
+        for (dx, dy) in [(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)] {
+            prop_assume!(planar.count([p[0] + dx, p[1] + dy]).unwrap() == here);
+        }
+        let SolutionSet::Finite(ours) = planar.solve(p).unwrap() else { unreachable!() };
+        let brute = sweep_with_limits(&c, failure.joint(), p, 20_000).unwrap();
+        same_rests(&ours, &brute)?;
+        // No configuration outside the limits, every stop rest pushed into its stop.
+        for s in &ours {
+            prop_assert!(c.within_limits(&s.q), "{:?}", s);
+            prop_assert!(s.within_limits);
+            if let Some(v) = failure.stop_value(s.rest) {
+                prop_assert_eq!(s.q[failure.joint().get()], v);
+                prop_assert!(failure.torque_holds(s.rest, s.torque));
+            }
+        }
+        prop_assert_eq!(here.on_stop, ours.iter().filter(|s| s.rest.is_stop()).map(|s| s.multiplicity).sum::<usize>());
+    }
+}
+
+fn limited_paper_arm() -> Chain {
+    embedded::load("paper-planar-limited").unwrap()
+}
+
+#[test]
+fn stop_rests_of_the_limited_paper_arm() {
+    // Joint 2 on its lower stop (-pi/2): links 1 and 2 form one rigid link of length sqrt 2 from
+    // joint 1 to joint 3, so a point reachable only that way is found in closed form.
+    let arm = limited_paper_arm();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let planar = PlanarFailure::new(&failure).unwrap();
+    // q = (pi/4, -pi/2, -pi/4): link 1 at 45 deg, link 2 at -45 deg, link 3 at -90 deg.
+    let q = [PI / 4.0, -FRAC_PI_2, -PI / 4.0];
+    let h = 0.5f64.sqrt();
+    let p = [2.0 * h, -1.0];
+    let SolutionSet::Finite(sols) = planar.solve(p).unwrap() else {
+        panic!("infinite")
+    };
+    let hit = sols
+        .iter()
+        .find(|s| (0..3).all(|i| (s.q[i] - q[i]).abs() < 1e-9))
+        .unwrap_or_else(|| panic!("{q:?} not among {sols:?}"));
+    // The centres of mass of links 2-3 lie right of joint 2 (at x = h): links 2 and 3 at x
+    // h + h/2 and 2h, so tau_2 = g (2 h + 2 h - 2 h) > 0 ... pushes into the lower stop.
+    assert_eq!(hit.rest, RestKind::LowerStop);
+    assert!(hit.stable && hit.torque > 0.0, "{hit:?}");
+    let mut ws = freeswing_gravity::GravityWorkspace::new(&arm);
+    ws.update(&hit.q).unwrap();
+    assert!((ws.tau(failure.joint()).unwrap() - hit.torque).abs() < 1e-12);
+    // Ignoring limits, the same point has no stop rest and no configuration there.
+    let ignored = PlanarFailure::new(
+        &failure
+            .with_limit_policy(freeswing_model::LimitPolicy::Ignore)
+            .unwrap(),
+    )
+    .unwrap();
+    let SolutionSet::Finite(free) = ignored.solve(p).unwrap() else {
+        panic!("infinite")
+    };
+    assert!(free.iter().all(|s| s.rest == RestKind::Free));
+    assert!(
+        free.iter()
+            .all(|s| (0..3).any(|i| (s.q[i] - q[i]).abs() > 1e-6))
+    );
+}
+
+#[test]
+fn limits_filter_free_rests_on_a_grid_of_the_limited_paper_arm() {
+    // Every free rest of the limited arm is a free rest of the unlimited one within the limits,
+    // and every such one is kept.
+    let limited = limited_paper_arm();
+    let plain = embedded::load("paper-planar").unwrap();
+    for k in 1..=3 {
+        let a = PlanarFailure::new(&Failure::from_number(&limited, k).unwrap()).unwrap();
+        let b = PlanarFailure::new(&Failure::from_number(&plain, k).unwrap()).unwrap();
+        for i in 0..13 {
+            for j in 0..13 {
+                let p = [-3.0 + 0.5 * i as f64 + 0.013, -3.0 + 0.5 * j as f64 + 0.007];
+                let (SolutionSet::Finite(sa), SolutionSet::Finite(sb)) =
+                    (a.solve(p).unwrap(), b.solve(p).unwrap())
+                else {
+                    panic!("infinite")
+                };
+                let inside = |q: &[f64; 3]| {
+                    q.iter().all(|v| v.abs() <= FRAC_PI_2) && q[k - 1].abs() < FRAC_PI_2
+                };
+                let expect: Vec<_> = sb.iter().filter(|s| inside(&s.q)).collect();
+                let free: Vec<_> = sa.iter().filter(|s| s.rest == RestKind::Free).collect();
+                assert_eq!(free.len(), expect.len(), "joint {k} at {p:?}");
+                for (x, y) in free.iter().zip(&expect) {
+                    assert_eq!(x.q, y.q);
+                    assert_eq!(x.stable, y.stable);
+                }
+            }
+        }
     }
 }
 
