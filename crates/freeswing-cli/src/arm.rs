@@ -2,7 +2,8 @@
 
 use crate::cli::ArmArg;
 use crate::error::CliError;
-use freeswing::{LoadOptions, LoadedArm, Vec3};
+use freeswing::model::LimitPolicy;
+use freeswing::{Chain, Failure, LoadOptions, LoadedArm, Vec3};
 
 fn parse_gravity(v: &[f64]) -> Result<Vec3, CliError> {
     match v {
@@ -26,4 +27,23 @@ pub(crate) fn load(arg: &ArmArg) -> Result<LoadedArm, CliError> {
             .transpose()?,
     };
     Ok(freeswing::load(&arg.arm, &opts)?)
+}
+
+/// The failure of joint `number` (one-based) of `chain`, with limits respected unless
+/// `--ignore-limits` was given.
+pub(crate) fn failure<'c>(
+    chain: &'c Chain,
+    arg: &ArmArg,
+    number: usize,
+) -> Result<Failure<'c>, CliError> {
+    let policy = if arg.ignore_limits {
+        LimitPolicy::Ignore
+    } else {
+        LimitPolicy::Respect
+    };
+    Ok(Failure::with_policy(
+        chain,
+        chain.joint_number(number)?,
+        policy,
+    )?)
 }

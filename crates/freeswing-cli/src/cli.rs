@@ -51,6 +51,11 @@ pub(crate) struct ArmArg {
     /// for URDF arms).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]
     pub(crate) gravity: Option<Values>,
+    /// The paper's model: ignore joint limits and the failed joint's hard stops. By default
+    /// actuated joints stay within their limits and the failed joint rests on a stop where gravity
+    /// pushes it into one.
+    #[arg(long)]
+    pub(crate) ignore_limits: bool,
 }
 
 /// A `NAME=VALUE` pair.

@@ -129,11 +129,21 @@ impl<'c> Failure<'c> {
     /// joint cannot swing: analyse the arm without it, or ignore limits with
     /// [`Failure::with_limit_policy`]).
     pub fn new(chain: &'c Chain, joint: JointIndex) -> Result<Self, ModelError> {
+        Self::with_policy(chain, joint, LimitPolicy::Respect)
+    }
+
+    /// A free-swinging failure of joint `joint` of `chain` with limits respected or ignored
+    /// (respecting them refuses a failed joint whose limits coincide).
+    pub fn with_policy(
+        chain: &'c Chain,
+        joint: JointIndex,
+        policy: LimitPolicy,
+    ) -> Result<Self, ModelError> {
         Self {
             chain,
             joint: chain.check_joint(joint)?,
             torque_bound: 0.0,
-            policy: LimitPolicy::Respect,
+            policy,
         }
         .checked()
     }
@@ -371,14 +381,7 @@ mod tests {
         assert!(err.to_string().contains("locked"), "{err}");
         let ignored = Failure::new(&arm, JointIndex::new(1));
         assert!(ignored.is_err());
-        let arm2 = embedded::load("paper-planar").unwrap();
-        let free = Failure::from_number(&arm2, 2).unwrap();
-        let f = Failure {
-            chain: &arm,
-            ..free
-        }
-        .with_limit_policy(LimitPolicy::Ignore)
-        .unwrap();
+        let f = Failure::with_policy(&arm, JointIndex::new(1), LimitPolicy::Ignore).unwrap();
         assert_eq!(f.rests(), &[RestKind::Free]);
         assert!(f.with_limit_policy(LimitPolicy::Respect).is_err());
     }

@@ -204,3 +204,34 @@ pub fn seven_joint_chain() -> Chain {
         Err(e) => unreachable!("the seven-joint table is valid: {e}"),
     }
 }
+
+/// Joint limits for one joint of `kind`: none (one time in four), or a range: for a revolute
+/// joint starting anywhere in `[-pi, pi]` and up to a turn and a half wide, for a prismatic one
+/// within `[-1, 1]` m.
+pub fn arb_limits(kind: JointKind) -> impl Strategy<Value = Option<crate::Limits>> {
+    let range = match kind {
+        JointKind::Revolute => (-PI..PI, 0.3f64..(3.0 * PI)).boxed(),
+        JointKind::Prismatic => (-1.0f64..0.5, 0.1f64..1.5).boxed(),
+    };
+    proptest::option::weighted(
+        0.75,
+        range.prop_map(|(lower, width)| crate::Limits {
+            lower,
+            upper: lower + width,
+        }),
+    )
+}
+
+/// `chain` with random limits ([`arb_limits`]) on its joints.
+pub fn arb_limits_on(chain: Chain) -> impl Strategy<Value = Chain> {
+    let kinds: Vec<JointKind> = chain.joints().iter().map(|j| j.kind()).collect();
+    let limits: Vec<_> = kinds.into_iter().map(arb_limits).collect();
+    limits.prop_map(move |ls| {
+        ls.into_iter()
+            .enumerate()
+            .try_fold(chain.clone(), |c, (j, l)| {
+                c.with_limits(crate::JointIndex::new(j), l)
+            })
+            .unwrap_or_else(|_| chain.clone())
+    })
+}

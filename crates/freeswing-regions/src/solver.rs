@@ -3,7 +3,7 @@
 
 use crate::error::RegionsError;
 use freeswing_gravity::Stability;
-use freeswing_model::{Failure, Level};
+use freeswing_model::{Failure, Level, RestKind};
 use freeswing_polyroot::{PlanarFailure, SolutionSet};
 use freeswing_trace::{SolveOptions, solve_zero_torque};
 
@@ -40,17 +40,24 @@ pub enum MethodChoice {
 /// One rest configuration at a point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rest {
-    /// Joint values (periodic ones wrapped to `[-pi, pi)`).
+    /// Joint values: periodic ones wrapped to `[-pi, pi)`, or within their limits where limits
+    /// are in force (exactly the stop for the failed joint on a stop).
     pub q: Vec<f64>,
-    /// The torque level it rests at.
-    pub level: Level,
-    /// Stability for the failed joint (eq. 24 / eq. 5).
+    /// How the failed joint rests: free, or on one of its stops.
+    pub rest: RestKind,
+    /// For a free rest, the torque level it sits at; `None` for a stop rest.
+    pub level: Option<Level>,
+    /// The torque `tau_K` an actuator would have to supply there (the level's torque for a free
+    /// rest, the torque pressing the joint into its stop for a stop rest).
+    pub torque: f64,
+    /// Stability for the failed joint (eq. 24 / eq. 5; a stop rest is stable).
     pub stability: Stability,
     /// `d tau_K / d q_K`.
     pub margin: f64,
     /// Tip error of the solution (m; the polynomial method's eq. 4 residual).
     pub residual: f64,
-    /// Whether every joint value lies within its limits.
+    /// Whether every joint value lies within the chain's limits, whether or not the failure
+    /// respects them (always, when it does).
     pub within_limits: bool,
     /// 1, or 2 on a fold (where two solutions meet), so that counts stay even.
     pub multiplicity: usize,
@@ -69,6 +76,9 @@ pub struct PointSolutions {
     pub rests: Vec<Rest>,
     /// Numeric method: starts tried and converged.
     pub starts: Option<(usize, usize)>,
+    /// Numeric method: converged starts dropped, outside the limits in force or on a stop that
+    /// gravity pulls away from.
+    pub dropped: Option<usize>,
     /// More joints than the task dimension plus one: the rests reaching a point form a family,
     /// of which these are samples.
     pub redundant: bool,
@@ -78,6 +88,14 @@ impl PointSolutions {
     /// The number of solutions, folds counted twice.
     pub fn count(&self) -> usize {
         self.rests.iter().map(|r| r.multiplicity).sum()
+    }
+    /// The number of solutions on a stop of the failed joint, folds counted twice.
+    pub fn on_stop_count(&self) -> usize {
+        self.rests
+            .iter()
+            .filter(|r| r.rest.is_stop())
+            .map(|r| r.multiplicity)
+            .sum()
     }
     /// The number of stable solutions, folds counted twice.
     pub fn stable_count(&self) -> usize {
@@ -182,7 +200,9 @@ impl<'c> PointSolver<'c> {
                         s.into_iter()
                             .map(|s| Rest {
                                 q: s.q.to_vec(),
-                                level: Level::Free,
+                                rest: s.rest,
+                                level: (!s.rest.is_stop()).then_some(Level::Free),
+                                torque: s.torque,
                                 stability: if s.stable {
                                     Stability::Stable
                                 } else if s.margin.abs() <= neutral_margin {
@@ -204,6 +224,7 @@ impl<'c> PointSolver<'c> {
                     infinite,
                     rests,
                     starts: None,
+                    dropped: None,
                     redundant,
                 })
             }
@@ -221,7 +242,9 @@ impl<'c> PointSolver<'c> {
                         .into_iter()
                         .map(|s| Rest {
                             q: s.q,
+                            rest: s.rest,
                             level: s.level,
+                            torque: s.torque,
                             stability: s.stability,
                             margin: s.margin,
                             residual: s.residual,
@@ -231,6 +254,7 @@ impl<'c> PointSolver<'c> {
                         })
                         .collect(),
                     starts: Some((r.starts, r.converged)),
+                    dropped: Some(r.dropped),
                     redundant: r.redundant,
                 })
             }

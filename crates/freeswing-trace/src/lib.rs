@@ -39,6 +39,6 @@ pub use solve::{
 };
 pub use system::CurveKind;
 pub use tracer::{
-    Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn, Trace, TraceOptions,
-    TracePoint, trace, trace_with_progress,
+    AtLimit, Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn, Trace,
+    TraceOptions, TracePoint, trace, trace_with_progress,
 };

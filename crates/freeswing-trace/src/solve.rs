@@ -1,12 +1,18 @@
-//! The general zero-torque solver: damped Newton (Levenberg-Marquardt) on
+//! The general rest solver: damped Newton (Levenberg-Marquardt) on
 //! `[f(q) - p; tau_k(q) - level] = 0` from seeded random starts, with bounded iterations, a
 //! convergence status per start, and solutions deduplicated (angles compared modulo 2 pi).
+//!
+//! With the failure's limits in force (the model in [`freeswing_model::Failure`]'s module):
+//! starts are drawn within the limits, converged configurations outside them are dropped (and
+//! counted), and the rests on each stop of the failed joint come from the reduced arm: the same
+//! iteration on `f(q) - p = 0` alone with `q_K` held on the stop, kept when `tau_K` pushes the
+//! joint into it.
 
 use crate::error::TraceError;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
 use freeswing_gravity::{FailureWorkspace, Stability};
-use freeswing_model::{Failure, Level};
+use freeswing_model::{Failure, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
 
 /// Choices for the numeric solver.
@@ -60,17 +66,26 @@ impl Default for SolveOptions {
 /// One configuration found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NumericSolution {
-    /// Joint values (periodic ones wrapped to `[-pi, pi)`).
+    /// Joint values: periodic ones wrapped to `[-pi, pi)`, or, for a joint with limits in force,
+    /// the value within them ([`freeswing_model::Limits::representative`]; exactly the stop for
+    /// the failed joint on a stop).
     pub q: Vec<f64>,
-    /// The torque level it rests at ([`Level::Free`] for a free-swinging joint).
-    pub level: Level,
-    /// Stability for the failed joint.
+    /// How the failed joint rests.
+    pub rest: RestKind,
+    /// For a free rest, the torque level it sits at ([`Level::Free`] for a free-swinging joint,
+    /// an edge of the band for a partial failure); `None` for a stop rest.
+    pub level: Option<Level>,
+    /// The torque `tau_K` an actuator would have to supply there (the level's torque for a free
+    /// rest; pressing the joint into its stop for a stop rest).
+    pub torque: f64,
+    /// Stability for the failed joint (a stop rest is stable).
     pub stability: Stability,
     /// The stability margin `d tau_k / d q_k`.
     pub margin: f64,
     /// Tip position error (m).
     pub residual: f64,
-    /// Within the joint limits.
+    /// Within the chain's joint limits, whether or not the failure respects them (always, when
+    /// it does).
     pub within_limits: bool,
     /// How many starts converged to it.
     pub starts: usize,
@@ -85,6 +100,9 @@ pub struct NumericSolve {
     pub starts: usize,
     /// Starts that converged.
     pub converged: usize,
+    /// Of them, the ones that converged to a configuration outside the limits in force, or to
+    /// one on a stop that gravity pulls away from (dropped).
+    pub dropped: usize,
     /// The arm has more joints than the task dimension plus one: the zero-torque configurations
     /// reaching a point form a family, of which these are samples.
     pub redundant: bool,
@@ -101,10 +119,19 @@ pub struct Segment<'a> {
     pub steps: usize,
 }
 
-/// The Newton iteration of one failure at one level, with its scales and scratch.
+/// Which equations the iteration solves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Equations {
+    /// The tip at the point and `tau_K` at the level: a free rest.
+    Rest(Level),
+    /// The tip at the point with the failed joint held where it is: a stop rest.
+    Stopped,
+}
+
+/// The Newton iteration of one failure for one kind of rest, with its scales and scratch.
 struct Newton<'c> {
     ws: FailureWorkspace<'c>,
-    level: Level,
+    equations: Equations,
     reach: f64,
     torque_scale: f64,
     jac: DMatrix<f64>,
@@ -112,13 +139,13 @@ struct Newton<'c> {
 }
 
 impl<'c> Newton<'c> {
-    fn new(failure: &Failure<'c>, level: Level) -> Self {
+    fn new(failure: &Failure<'c>, equations: Equations) -> Self {
         let chain = failure.chain();
         let (m, n) = (failure.task().count(), chain.dof());
         let reach = chain.reach().unwrap_or(1.0).max(1e-9);
         Newton {
             ws: FailureWorkspace::new(failure),
-            level,
+            equations,
             reach,
             torque_scale: chain.total_mass() * chain.gravity().norm() * reach + 1e-300,
             jac: DMatrix::zeros(m, n),
@@ -129,11 +156,17 @@ impl<'c> Newton<'c> {
     fn residual(&self, point: &[f64]) -> DVector<f64> {
         let m = point.len();
         let tip = self.ws.gravity().kinematics().tip();
-        let mut r = DVector::zeros(m + 1);
+        let rows = match self.equations {
+            Equations::Rest(_) => m + 1,
+            Equations::Stopped => m,
+        };
+        let mut r = DVector::zeros(rows);
         for i in 0..m {
             r[i] = (tip[i] - point[i]) / self.reach;
         }
-        r[m] = self.ws.residual(self.level) / self.torque_scale;
+        if let Equations::Rest(level) = self.equations {
+            r[m] = self.ws.residual(level) / self.torque_scale;
+        }
         r
     }
 
@@ -146,6 +179,11 @@ impl<'c> Newton<'c> {
     ) -> Result<Option<Vec<f64>>, TraceError> {
         let task = self.ws.failure().task();
         let (m, n) = (task.count(), q.len());
+        // The failed joint's column, when it is held on its stop.
+        let held = match self.equations {
+            Equations::Rest(_) => None,
+            Equations::Stopped => Some(self.ws.failure().joint().get()),
+        };
         self.ws.update(&q)?;
         let mut r = self.residual(point);
         let mut mu = 1e-3;
@@ -157,13 +195,21 @@ impl<'c> Newton<'c> {
                 .gravity()
                 .kinematics()
                 .jacobian_into(task, &mut self.jac);
-            self.ws.tau_gradient_into(&mut self.grad);
-            let mut j = DMatrix::zeros(m + 1, n);
+            let mut j = DMatrix::zeros(r.len(), n);
             for c in 0..n {
+                if held == Some(c) {
+                    // A zero column: (J^T J + mu I) gives this joint no step.
+                    continue;
+                }
                 for i in 0..m {
                     j[(i, c)] = self.jac[(i, c)] / self.reach;
                 }
-                j[(m, c)] = self.grad[c] / self.torque_scale;
+            }
+            if held.is_none() {
+                self.ws.tau_gradient_into(&mut self.grad);
+                for c in 0..n {
+                    j[(m, c)] = self.grad[c] / self.torque_scale;
+                }
             }
             // Levenberg-Marquardt in the form that suits both shapes: (J^T J + mu I) d = -J^T r.
             let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
@@ -230,7 +276,7 @@ pub fn continue_solution(
             problem: format!("{}: give at most {MAX_CONTINUATION_STEPS}", segment.steps),
         });
     }
-    let mut newton = Newton::new(failure, level);
+    let mut newton = Newton::new(failure, Equations::Rest(level));
     let mut q = q.to_vec();
     let steps = segment.steps.max(1);
     for s in 1..=steps {
@@ -262,9 +308,11 @@ pub fn continue_solution(
 }
 
 /// Every rest configuration of `failure` reaching `point` (task coordinates: x, y for planar
-/// arms, x, y, z for spatial ones) that the starts find, at each of the failure's levels
-/// ([`Failure::levels`]: `tau_K = 0` for a free-swinging joint; `tau_K = +T` and `-T`, the edges
-/// of the band of rests, for a partial failure).
+/// arms, x, y, z for spatial ones) that the starts find: free rests at each of the failure's
+/// levels ([`Failure::levels`]: `tau_K = 0` for a free-swinging joint; `tau_K = +T` and `-T`,
+/// the edges of the band of rests, for a partial failure), within the limits in force, and the
+/// rests on each stop of the failed joint ([`Failure::rests`]), with `opts.starts` starts for
+/// each level and each stop.
 pub fn solve_zero_torque(
     failure: &Failure<'_>,
     point: &[f64],
@@ -275,52 +323,117 @@ pub fn solve_zero_torque(
     let chain = failure.chain();
     let (n, m) = (chain.dof(), failure.task().count());
     let mut rng = Rng::new(opts.seed);
-    let mut found: Vec<NumericSolution> = Vec::new();
-    let mut converged = 0;
+    let mut found = Found {
+        failure,
+        point,
+        solutions: Vec::new(),
+        converged: 0,
+        dropped: 0,
+    };
     let mut tried = 0;
+    let k = failure.joint().get();
     for &level in failure.levels() {
-        let mut newton = Newton::new(failure, level);
+        let mut newton = Newton::new(failure, Equations::Rest(level));
         for _ in 0..opts.starts {
             tried += 1;
-            let q = random_configuration(chain, &mut rng);
-            let Some(q) = newton.converge(point, q, opts.max_iterations)? else {
-                continue;
-            };
-            converged += 1;
-            let qw = chain.wrap_configuration(&q)?;
-            if let Some(s) = found
-                .iter_mut()
-                .find(|s| s.level == level && chain.same_configuration(&s.q, &qw, 1e-6))
-            {
-                s.starts += 1;
-                continue;
+            let q = random_configuration(failure, &mut rng);
+            if let Some(q) = newton.converge(point, q, opts.max_iterations)? {
+                found.add(&mut newton, q, RestKind::Free, Some(level))?;
             }
-            newton.ws.update(&qw)?;
-            let st = newton.ws.stability();
-            let tip = newton.ws.gravity().kinematics().tip();
-            let residual = (0..m)
-                .map(|i| (tip[i] - point[i]).abs())
-                .fold(0.0, f64::max);
-            found.push(NumericSolution {
-                within_limits: chain.within_limits(&qw),
-                q: qw,
-                level,
-                stability: st.stability,
-                margin: st.margin,
-                residual,
-                starts: 1,
-            });
         }
     }
-    found.sort_by(|a, b| {
-        a.level
-            .cmp(&b.level)
+    for &rest in failure.rests().iter().filter(|r| r.is_stop()) {
+        let Some(stop) = failure.stop_value(rest) else {
+            continue;
+        };
+        let mut newton = Newton::new(failure, Equations::Stopped);
+        for _ in 0..opts.starts {
+            tried += 1;
+            let mut q = random_configuration(failure, &mut rng);
+            q[k] = stop;
+            if let Some(q) = newton.converge(point, q, opts.max_iterations)? {
+                found.add(&mut newton, q, rest, None)?;
+            }
+        }
+    }
+    let Found {
+        mut solutions,
+        converged,
+        dropped,
+        ..
+    } = found;
+    solutions.sort_by(|a, b| {
+        (a.rest, a.level)
+            .cmp(&(b.rest, b.level))
             .then(a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal))
     });
     Ok(NumericSolve {
-        solutions: found,
+        solutions,
         starts: tried,
         converged,
+        dropped,
         redundant: n > m + 1,
     })
+}
+
+/// The solutions gathered from the starts.
+struct Found<'a, 'c> {
+    failure: &'a Failure<'c>,
+    point: &'a [f64],
+    solutions: Vec<NumericSolution>,
+    converged: usize,
+    dropped: usize,
+}
+
+impl Found<'_, '_> {
+    /// Adds the converged configuration `q` of a rest of kind `rest`: placed within the limits
+    /// (or dropped), checked for the torque condition of a stop (or dropped), merged with an
+    /// equal one found before.
+    fn add(
+        &mut self,
+        newton: &mut Newton<'_>,
+        mut q: Vec<f64>,
+        rest: RestKind,
+        level: Option<Level>,
+    ) -> Result<(), TraceError> {
+        self.converged += 1;
+        let chain = self.failure.chain();
+        if !self.failure.place(&mut q, rest) {
+            self.dropped += 1;
+            return Ok(());
+        }
+        if let Some(s) = self.solutions.iter_mut().find(|s| {
+            s.rest == rest && s.level == level && chain.same_configuration(&s.q, &q, 1e-6)
+        }) {
+            s.starts += 1;
+            return Ok(());
+        }
+        newton.ws.update(&q)?;
+        let torque = newton.ws.tau();
+        if rest.is_stop() && !self.failure.torque_holds(rest, torque) {
+            self.dropped += 1;
+            return Ok(());
+        }
+        let st = newton.ws.stability();
+        let tip = newton.ws.gravity().kinematics().tip();
+        let residual = (0..self.point.len())
+            .map(|i| (tip[i] - self.point[i]).abs())
+            .fold(0.0, f64::max);
+        self.solutions.push(NumericSolution {
+            within_limits: chain.within_limits(&q),
+            q,
+            rest,
+            level,
+            torque,
+            stability: if rest.is_stop() {
+                Stability::Stable
+            } else {
+                st.stability
+            },
+            margin: st.margin,
+            residual,
+            starts: 1,
+        });
+        Ok(())
+    }
 }

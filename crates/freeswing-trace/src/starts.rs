@@ -1,21 +1,25 @@
 //! Random starting configurations, drawn the same way by the tracer and the numeric solver.
 
 use crate::rng::Rng;
-use freeswing_model::{Chain, JointKind};
+use freeswing_model::{Failure, JointIndex, JointKind};
 use std::f64::consts::PI;
 
-/// A configuration drawn uniformly: within a joint's limits where it has them, else over a full
-/// turn for a revolute joint and over `[-L, L]` for a prismatic one (`L` the chain's length
+/// A configuration drawn uniformly: within a joint's limits where they are in force, else over a
+/// full turn for a revolute joint and over `[-L, L]` for a prismatic one (`L` the chain's length
 /// scale).
-pub(crate) fn random_configuration(chain: &Chain, rng: &mut Rng) -> Vec<f64> {
+pub(crate) fn random_configuration(failure: &Failure<'_>, rng: &mut Rng) -> Vec<f64> {
+    let chain = failure.chain();
     let reach = chain.length_scale();
     chain
         .joints()
         .iter()
-        .map(|j| match (j.kind(), j.limits()) {
-            (_, Some(l)) => rng.uniform(l.lower, l.upper),
-            (JointKind::Revolute, None) => rng.uniform(-PI, PI),
-            (JointKind::Prismatic, None) => rng.uniform(-reach, reach),
-        })
+        .enumerate()
+        .map(
+            |(i, j)| match (j.kind(), failure.limits(JointIndex::new(i))) {
+                (_, Some(l)) => rng.uniform(l.lower, l.upper),
+                (JointKind::Revolute, None) => rng.uniform(-PI, PI),
+                (JointKind::Prismatic, None) => rng.uniform(-reach, reach),
+            },
+        )
         .collect()
 }

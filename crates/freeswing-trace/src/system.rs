@@ -1,71 +1,208 @@
 //! The equations whose solution set is a boundary curve, with their Jacobian.
 //!
-//! * **Fold curves** (the boundary condition, eqs. 21, 28, 35): `tau_k = level` and
-//!   `aleph_k = 0`. For a square augmented Jacobian (`n = m + 1`) the unknowns are `q` and the
-//!   equations `[tau_k - level, det J_A]` with gradients from eq. 36. For a redundant arm
-//!   (`n > m + 1`) the determinant does not exist and the smallest singular value is not smooth at
-//!   zero, so the extended system is used: unknowns `(q, lambda)` with `lambda` a left null vector
-//!   of `J_A`, equations `[J_A^T lambda, |lambda|^2 - 1, tau_k - level]`.
-//! * **Stability-change curves**: `tau_k = level` and `d tau_k / d q_k = 0` (the margin of eq. 24
-//!   through zero), gradient from the Hessian of `tau_k`.
+//! A curve belongs to a [`Family`]: which joints are held at a limit (an actuated joint at one
+//! of its limits, the failed joint on one of its stops), whether `tau_K` sits at a level, and
+//! which condition makes the set a curve in the task space (the slice for a spatial arm):
 //!
+//! * **the set itself**, when it already has the task's dimension minus one (the joints left
+//!   free number `m - 1` plus the equations on them): a joint-limit curve of a planar three-link
+//!   arm is the set `{q_j = limit, tau_K = 0}`, one-dimensional;
+//! * **a fold** of the map from the set to the task, when the set has at least the task's
+//!   dimension: the augmented Jacobian restricted to the free joints loses rank. For the whole
+//!   arm with a square augmented Jacobian (`n = m + 1`) that is `det J_A = 0` with gradients
+//!   from eq. 36 (the paper's boundary condition, eqs. 21, 28, 35); otherwise the extended
+//!   system is used, unknowns `(q, lambda)` with `lambda` a left null vector of the restricted
+//!   Jacobian: `[A_F^T lambda, |lambda|^2 - 1]` with `A = [J; grad tau_K]` (or `J` alone when
+//!   no torque equation) and `A_F` its columns of the free joints;
+//! * **a stability change**: `d tau_K / d q_K = 0` (the margin of eq. 24 through zero) while
+//!   `tau_K` is at its level, gradient from the Hessian of `tau_K`.
+//!
+//! Held joints are equations `q_j - limit = 0` (their columns drop out of the fold condition).
 //! Spatial arms add the slice `v . f(q) = c` (eq. 48).
 
 use crate::error::TraceError;
 use crate::plane::Plane;
 use freeswing_gravity::FailureWorkspace;
-use freeswing_model::{Chain, Failure, JacobianRows, Level};
+use freeswing_model::{Chain, Failure, JacobianRows, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
 
 /// Which kind of curve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum CurveKind {
-    /// `aleph_k = 0`: a fold of the zero-torque set, where solution counts change by two.
+    /// `aleph_k = 0`: a fold of the free rests, where solution counts change by two.
     Fold,
     /// The stability margin through zero while `tau_k` is at its level.
     Stability,
+    /// Free rests with an actuated joint at one of its limits (a fold of the arm with that joint
+    /// held, or the set itself): rests cross out of the limits there.
+    JointLimit,
+    /// The failed joint on a stop, at a fold of the reduced arm (the arm with that joint held),
+    /// where `tau_K` pushes it into the stop: two stop rests meet there.
+    Stop,
+    /// The failed joint on a stop and an actuated joint at a limit: a stop rest crosses out of
+    /// the limits there.
+    StopLimit,
+    /// The failed joint on a stop with `tau_K` at the edge of the band (`0` for a free-swinging
+    /// joint): where a stop rest turns into a free rest.
+    Release,
 }
 
 impl CurveKind {
-    /// `"fold"` or `"stability"`.
+    /// Every kind.
+    pub const ALL: [CurveKind; 6] = [
+        CurveKind::Fold,
+        CurveKind::Stability,
+        CurveKind::JointLimit,
+        CurveKind::Stop,
+        CurveKind::StopLimit,
+        CurveKind::Release,
+    ];
+    /// The kinds across which the number of rests can change: all but [`CurveKind::Stability`]
+    /// (across which only the number of stable ones changes).
+    pub const COUNT_BOUNDARIES: [CurveKind; 5] = [
+        CurveKind::Fold,
+        CurveKind::JointLimit,
+        CurveKind::Stop,
+        CurveKind::StopLimit,
+        CurveKind::Release,
+    ];
+
+    /// `"fold"`, `"stability"`, `"joint_limit"`, `"stop"`, `"stop_limit"` or `"release"`.
     pub fn as_str(self) -> &'static str {
         match self {
             CurveKind::Fold => "fold",
             CurveKind::Stability => "stability",
+            CurveKind::JointLimit => "joint_limit",
+            CurveKind::Stop => "stop",
+            CurveKind::StopLimit => "stop_limit",
+            CurveKind::Release => "release",
         }
+    }
+
+    /// The kind called `name` ([`CurveKind::as_str`]).
+    pub fn from_name(name: &str) -> Option<CurveKind> {
+        CurveKind::ALL.into_iter().find(|k| k.as_str() == name)
     }
 }
 
-/// Evaluates the curve equations of one kind at one torque level; owns the per-point workspace.
+/// A joint held at a value during a trace: an actuated joint at a limit or the failed joint on
+/// a stop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Held {
+    /// Zero-based joint index.
+    pub(crate) joint: usize,
+    /// The value it is held at.
+    pub(crate) value: f64,
+}
+
+/// What makes a family's set a curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Condition {
+    /// The set itself is a curve.
+    Set,
+    /// `det J_A = 0` (the whole arm, square augmented Jacobian).
+    Determinant,
+    /// The extended system with a null vector `lambda`.
+    Extended,
+    /// The stability margin through zero.
+    Stability,
+}
+
+/// One family of curves: its kind, how the failed joint rests on it, the torque equation, the
+/// held joints and the condition.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Family {
+    pub(crate) kind: CurveKind,
+    pub(crate) rest: RestKind,
+    pub(crate) level: Option<Level>,
+    /// The actuated joint held at a limit, if any.
+    pub(crate) limit: Option<Held>,
+    /// The failed joint held on its stop, if any.
+    pub(crate) stop: Option<Held>,
+    pub(crate) condition: Condition,
+}
+
+impl Family {
+    /// The family of `kind` with these held joints, or `None` when its set is not a curve in the
+    /// task (fewer free joints than that needs).
+    pub(crate) fn new(
+        failure: &Failure<'_>,
+        kind: CurveKind,
+        level: Option<Level>,
+        rest: RestKind,
+        limit: Option<Held>,
+    ) -> Option<Family> {
+        let n = failure.chain().dof();
+        let m = failure.task().count();
+        let stop = match rest {
+            RestKind::Free => None,
+            r => Some(Held {
+                joint: failure.joint().get(),
+                value: failure.stop_value(r)?,
+            }),
+        };
+        let held = usize::from(limit.is_some()) + usize::from(stop.is_some());
+        let equations = usize::from(level.is_some());
+        let set_dimension = n.checked_sub(held + equations)?;
+        let condition = if kind == CurveKind::Stability {
+            Condition::Stability
+        } else if set_dimension + 1 == m {
+            Condition::Set
+        } else if set_dimension >= m {
+            if held == 0 && level.is_some() && n == m + 1 {
+                Condition::Determinant
+            } else {
+                Condition::Extended
+            }
+        } else {
+            return None;
+        };
+        Some(Family {
+            kind,
+            rest,
+            level,
+            limit,
+            stop,
+            condition,
+        })
+    }
+
+    fn held(&self) -> impl Iterator<Item = &Held> {
+        self.limit.iter().chain(self.stop.iter())
+    }
+
+    fn is_held(&self, j: usize) -> bool {
+        self.held().any(|h| h.joint == j)
+    }
+
+    /// Rows of `A` (task rows plus the torque row when the family has a torque equation).
+    fn a_rows(&self, m: usize) -> usize {
+        m + usize::from(self.level.is_some())
+    }
+}
+
+/// Evaluates the curve equations of one family; owns the per-point workspace.
 pub(crate) struct System<'c> {
     pub(crate) ws: FailureWorkspace<'c>,
-    level: Level,
+    pub(crate) family: Family,
     plane: Option<Plane>,
-    pub(crate) kind: CurveKind,
-    /// Whether the unknowns include the null vector `lambda` (redundant arms, fold curves).
-    pub(crate) extended: bool,
     jac: DMatrix<f64>,
     djac: Vec<DMatrix<f64>>,
     hess: DMatrix<f64>,
     grad: DVector<f64>,
+    a: DMatrix<f64>,
     q: Vec<f64>,
 }
 
 impl<'c> System<'c> {
-    pub(crate) fn new(
-        failure: &Failure<'c>,
-        level: Level,
-        plane: Option<Plane>,
-        kind: CurveKind,
-    ) -> System<'c> {
+    pub(crate) fn new(failure: &Failure<'c>, family: Family, plane: Option<Plane>) -> System<'c> {
         let n = failure.chain().dof();
         let m = failure.task().count();
         System {
             ws: FailureWorkspace::new(failure),
-            level,
+            a: DMatrix::zeros(family.a_rows(m), n),
+            family,
             plane,
-            extended: kind == CurveKind::Fold && n > m + 1,
-            kind,
             jac: DMatrix::zeros(m, n),
             djac: Vec::with_capacity(n),
             hess: DMatrix::zeros(n, n),
@@ -86,11 +223,16 @@ impl<'c> System<'c> {
         self.ws.failure().task()
     }
 
+    /// Whether the unknowns include the null vector `lambda`.
+    pub(crate) fn extended(&self) -> bool {
+        self.family.condition == Condition::Extended
+    }
+
     /// Number of unknowns.
     pub(crate) fn dim(&self) -> usize {
         let n = self.dof();
-        if self.extended {
-            n + self.task().count() + 1
+        if self.extended() {
+            n + self.family.a_rows(self.task().count())
         } else {
             n
         }
@@ -106,6 +248,26 @@ impl<'c> System<'c> {
         Ok(())
     }
 
+    /// Fills `A = [J; grad tau_K]` (or `J`) at the current configuration; the torque gradient
+    /// is left in `grad`.
+    fn fill_a(&mut self) {
+        let task = self.task();
+        let m = task.count();
+        let n = self.dof();
+        self.ws
+            .gravity()
+            .kinematics()
+            .jacobian_into(task, &mut self.jac);
+        for c in 0..n {
+            for r in 0..m {
+                self.a[(r, c)] = self.jac[(r, c)];
+            }
+            if self.family.level.is_some() {
+                self.a[(m, c)] = self.grad[c];
+            }
+        }
+    }
+
     /// Residual `F(x)` and Jacobian `DF(x)` (`dim - 1` rows).
     pub(crate) fn eval(
         &mut self,
@@ -119,75 +281,81 @@ impl<'c> System<'c> {
         let cols = self.dim();
         let mut f = DVector::zeros(rows);
         let mut df = DMatrix::zeros(rows, cols);
-        let residual = self.ws.residual(self.level);
         self.ws.tau_gradient_into(&mut self.grad);
         let k = self.ws.failure().joint().get();
         let mut r = 0;
-        if self.extended {
-            let lambda = x.rows(n, m + 1).into_owned();
-            let ja = self.ws.augmented_jacobian().clone();
-            // J_A^T lambda = 0
-            let jtl = ja.transpose() * &lambda;
-            self.ws.tau_hessian_into(&mut self.hess);
-            for i in 0..n {
-                f[r + i] = jtl[i];
-            }
-            self.ws
-                .gravity()
-                .kinematics()
-                .jacobian_derivatives_into(task, &mut self.djac);
-            for j in 0..n {
-                let djac = &self.djac[j];
-                // d/dq_j (J_A^T lambda)_i = sum_r lambda_r dJ_A[r, i]/dq_j
-                for i in 0..n {
-                    let mut v = 0.0;
-                    for rr in 0..m {
-                        v += lambda[rr] * djac[(rr, i)];
-                    }
-                    v += lambda[m] * self.hess[(j, i)];
-                    df[(r + i, j)] = v;
-                }
-            }
-            for i in 0..n {
-                for rr in 0..=m {
-                    df[(r + i, n + rr)] = ja[(rr, i)];
-                }
-            }
-            r += n;
-            f[r] = lambda.norm_squared() - 1.0;
-            for rr in 0..=m {
-                df[(r, n + rr)] = 2.0 * lambda[rr];
-            }
+        let held: Vec<Held> = self.family.held().copied().collect();
+        for h in &held {
+            f[r] = x[h.joint] - h.value;
+            df[(r, h.joint)] = 1.0;
             r += 1;
-            f[r] = residual;
+        }
+        if let Some(level) = self.family.level {
+            f[r] = self.ws.residual(level);
             for j in 0..n {
                 df[(r, j)] = self.grad[j];
             }
             r += 1;
-        } else {
-            f[r] = residual;
-            for j in 0..n {
-                df[(r, j)] = self.grad[j];
-            }
-            r += 1;
-            match self.kind {
-                CurveKind::Fold => {
-                    let v = self.ws.boundary_specifier()?;
-                    f[r] = v;
-                    for j in 0..n {
-                        df[(r, j)] = self.ws.specifier_gradient()[j];
-                    }
+        }
+        match self.family.condition {
+            Condition::Set => {}
+            Condition::Determinant => {
+                let v = self.ws.boundary_specifier()?;
+                f[r] = v;
+                for j in 0..n {
+                    df[(r, j)] = self.ws.specifier_gradient()[j];
                 }
-                CurveKind::Stability => {
-                    // The margin d tau_k / d q_k and its gradient (row k of the Hessian).
+                r += 1;
+            }
+            Condition::Stability => {
+                // The margin d tau_k / d q_k and its gradient (row k of the Hessian).
+                self.ws.tau_hessian_into(&mut self.hess);
+                f[r] = self.grad[k];
+                for j in 0..n {
+                    df[(r, j)] = self.hess[(k, j)];
+                }
+                r += 1;
+            }
+            Condition::Extended => {
+                let ra = self.family.a_rows(m);
+                let lambda = x.rows(n, ra).into_owned();
+                self.fill_a();
+                let torque_row = self.family.level.is_some();
+                if torque_row {
                     self.ws.tau_hessian_into(&mut self.hess);
-                    f[r] = self.grad[k];
-                    for j in 0..n {
-                        df[(r, j)] = self.hess[(k, j)];
-                    }
                 }
+                self.ws
+                    .gravity()
+                    .kinematics()
+                    .jacobian_derivatives_into(task, &mut self.djac);
+                for i in (0..n).filter(|&i| !self.family.is_held(i)) {
+                    // (A^T lambda)_i = sum_r lambda_r A[r, i]
+                    let mut v = 0.0;
+                    for rr in 0..ra {
+                        v += lambda[rr] * self.a[(rr, i)];
+                        df[(r, n + rr)] = self.a[(rr, i)];
+                    }
+                    f[r] = v;
+                    // d/dq_j (A^T lambda)_i = sum_r lambda_r dA[r, i]/dq_j
+                    for j in 0..n {
+                        let djac = &self.djac[j];
+                        let mut d = 0.0;
+                        for rr in 0..m {
+                            d += lambda[rr] * djac[(rr, i)];
+                        }
+                        if torque_row {
+                            d += lambda[m] * self.hess[(j, i)];
+                        }
+                        df[(r, j)] = d;
+                    }
+                    r += 1;
+                }
+                f[r] = lambda.norm_squared() - 1.0;
+                for rr in 0..ra {
+                    df[(r, n + rr)] = 2.0 * lambda[rr];
+                }
+                r += 1;
             }
-            r += 1;
         }
         if let Some(plane) = self.plane {
             let kin = self.ws.gravity().kinematics();
@@ -199,16 +367,31 @@ impl<'c> System<'c> {
                     + normal.y * self.jac[(1, j)]
                     + normal.z * self.jac[(2, j)];
             }
+            r += 1;
         }
+        debug_assert_eq!(r, rows, "{:?}", self.family);
         Ok((f, df))
     }
 
-    /// A starting null vector `lambda` for the extended system at `q`: the left singular vector of
-    /// the smallest singular value of `J_A`.
+    /// A starting null vector `lambda` for the extended system at `q`: the left singular vector
+    /// of the smallest singular value of the restricted Jacobian `A_F`.
     pub(crate) fn initial_lambda(&mut self, q: &[f64]) -> Result<DVector<f64>, TraceError> {
         self.ws.update(q)?;
-        let triplet = self.ws.smallest_singular_triplet()?;
-        Ok(DVector::from_column_slice(triplet.u))
+        self.ws.tau_gradient_into(&mut self.grad);
+        self.fill_a();
+        let free: Vec<usize> = (0..self.dof())
+            .filter(|&i| !self.family.is_held(i))
+            .collect();
+        let a_f = self.a.select_columns(&free);
+        // Left singular vectors of A_F are the eigenvectors of A_F A_F^T.
+        let eig = (&a_f * a_f.transpose()).symmetric_eigen();
+        let (mut best, mut value) = (0, f64::INFINITY);
+        for (i, v) in eig.eigenvalues.iter().enumerate() {
+            if *v < value {
+                (best, value) = (i, *v);
+            }
+        }
+        Ok(eig.eigenvectors.column(best).into_owned())
     }
 }
 

@@ -8,61 +8,100 @@ use crate::error::TraceError;
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
-use crate::system::{CurveKind, System, null_vector};
+use crate::system::{CurveKind, Family, Held, System, null_vector};
 use freeswing_gravity::Stability;
-use freeswing_model::{Failure, JointIndex, Level};
+use freeswing_model::{Failure, JointIndex, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
 
 /// Reports work done: called with (steps done, steps in all), possibly from several threads.
 pub type ProgressFn<'a> = dyn Fn(usize, usize) + Sync + 'a;
 
 /// How a traced curve ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum CurveStatus {
     /// It returned to its start.
     Closed,
-    /// It reached a joint limit (both directions traced up to the limits).
+    /// An actuated joint reached one of its limits: the curve meets a joint-limit (or
+    /// stop-limit) curve there.
     JointLimit,
-    /// The corrector failed at the smallest step.
-    Lost,
+    /// The failed joint reached one of its stops: the curve meets a release or stop curve.
+    Stop,
+    /// On a stop, the torque stopped pushing the joint into it: the curve meets a release curve.
+    Release,
     /// The step budget ran out.
     BudgetSpent,
+    /// The corrector failed at the smallest step.
+    Lost,
 }
 
 impl CurveStatus {
-    /// `"closed"`, `"joint_limit"`, `"lost"` or `"budget_spent"`.
+    /// `"closed"`, `"joint_limit"`, `"stop"`, `"release"`, `"budget_spent"` or `"lost"`.
     pub fn as_str(self) -> &'static str {
         match self {
             CurveStatus::Closed => "closed",
             CurveStatus::JointLimit => "joint_limit",
-            CurveStatus::Lost => "lost",
+            CurveStatus::Stop => "stop",
+            CurveStatus::Release => "release",
             CurveStatus::BudgetSpent => "budget_spent",
+            CurveStatus::Lost => "lost",
         }
+    }
+
+    /// Whether the curve ended on a limit of the model (a joint limit, a stop, a release): it
+    /// ends where it meets another curve, as it should.
+    pub fn meets_limit(self) -> bool {
+        matches!(
+            self,
+            CurveStatus::JointLimit | CurveStatus::Stop | CurveStatus::Release
+        )
     }
 }
 
 /// One point of a traced curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TracePoint {
-    /// Joint values (revolute ones without a spring wrapped to `[-pi, pi)`).
+    /// Joint values (revolute ones wrapped to `[-pi, pi)`, or within their limits where limits
+    /// are in force).
     pub q: Vec<f64>,
     /// The tip in the base frame.
     pub tip: [f64; 3],
-    /// Whether this zero-torque configuration is stable (eq. 24).
+    /// Whether the number of stable rests changes across the curve here: the rests that appear
+    /// or vanish on crossing it include stable ones. On a fold, a joint-limit or a stability
+    /// curve, the free rest on the curve is stable (eq. 24); stop and stop-limit curves always
+    /// (stop rests are stable); a release curve where its free rest is unstable (a stop rest and
+    /// that free rest appear together; where the free rest is stable, the stop rest turns into
+    /// it and no count changes).
     pub stable: bool,
+}
+
+/// An actuated joint held at one of its limits along a curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtLimit {
+    /// The joint.
+    pub joint: JointIndex,
+    /// The limit it is held at.
+    pub value: f64,
 }
 
 /// One traced curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
-    /// Fold or stability change.
+    /// Which kind of boundary.
     pub kind: CurveKind,
-    /// The torque level its rests sit at ([`Level::Free`] for a free-swinging joint).
-    pub level: Level,
+    /// How the failed joint rests along it: free, or on a stop (stop, stop-limit and release
+    /// curves).
+    pub rest: RestKind,
+    /// The torque level of its torque equation ([`Level::Free`] for a free-swinging joint);
+    /// `None` for stop and stop-limit curves, which have none.
+    pub level: Option<Level>,
     /// `tau_K` at that level (0, `+T` or `-T`).
-    pub torque: f64,
-    /// How it ended.
+    pub torque: Option<f64>,
+    /// The actuated joint held at a limit (joint-limit and stop-limit curves).
+    pub at_limit: Option<AtLimit>,
+    /// How it ended: the worse of its two ends ([`Curve::ends`]).
     pub status: CurveStatus,
+    /// How each end ended (both [`CurveStatus::Closed`] for a closed curve).
+    pub ends: [CurveStatus; 2],
     /// How many random starts converged onto it.
     pub starts: usize,
     /// Its points, in order.
@@ -134,6 +173,9 @@ impl TraceOptions {
 }
 
 impl Default for TraceOptions {
+    /// 64 starts per family, seed 1, 20,000 steps, steps of 0.05 in joint space and 1% of the
+    /// reach at the tip, every kind of curve ([`CurveKind::ALL`]; the kinds of limits and stops
+    /// have no curves on an arm without limits).
     fn default() -> Self {
         TraceOptions {
             starts: 64,
@@ -141,7 +183,7 @@ impl Default for TraceOptions {
             max_steps: 20_000,
             max_step: 0.05,
             max_tip_step: 0.01,
-            kinds: vec![CurveKind::Fold, CurveKind::Stability],
+            kinds: CurveKind::ALL.to_vec(),
         }
     }
 }
@@ -232,12 +274,77 @@ fn unit_tangent(df: &DMatrix<f64>) -> Option<DVector<f64>> {
 fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceError> {
     sys.set(x)?;
     let tip = *sys.ws.gravity().kinematics().tip();
-    let stable = sys.ws.stability().stability == Stability::Stable;
+    let stability = sys.ws.stability().stability;
+    let stable = match sys.family.kind {
+        CurveKind::Stop | CurveKind::StopLimit => true,
+        CurveKind::Release => stability == Stability::Unstable,
+        _ => stability == Stability::Stable,
+    };
+    let mut q = reported(sys.ws.failure(), sys.ws.q());
+    for h in sys.family.limit.iter().chain(sys.family.stop.iter()) {
+        q[h.joint] = h.value;
+    }
     Ok(TracePoint {
-        q: sys.chain().wrap_configuration(sys.ws.q())?,
+        q,
         tip: [tip.x, tip.y, tip.z],
         stable,
     })
+}
+
+/// Joint values as reported: within the limits in force where they are (to rounding), wrapped
+/// where periodic otherwise.
+fn reported(failure: &Failure<'_>, q: &[f64]) -> Vec<f64> {
+    q.iter()
+        .zip(failure.chain().joints())
+        .enumerate()
+        .map(|(i, (v, j))| {
+            let periodic = j.is_periodic();
+            failure
+                .limits(JointIndex::new(i))
+                .and_then(|l| l.representative(*v, periodic, false))
+                .unwrap_or(if periodic {
+                    freeswing_model::wrap_angle(*v)
+                } else {
+                    *v
+                })
+        })
+        .collect()
+}
+
+/// Where the configuration at the current workspace leaves the domain of its family, and how:
+/// an actuated joint not held outside its limits, the failed joint of a free rest on or past a
+/// stop, a stop rest that gravity pulls off its stop. `None` inside.
+fn outside(sys: &System<'_>) -> Option<CurveStatus> {
+    let failure = sys.ws.failure();
+    let q = sys.ws.q();
+    let k = failure.joint().get();
+    let family = &sys.family;
+    for (i, joint) in failure.chain().joints().iter().enumerate() {
+        if i == k || family.limit.is_some_and(|h| h.joint == i) {
+            continue;
+        }
+        if let Some(l) = failure.limits(JointIndex::new(i))
+            && l.representative(q[i], joint.is_periodic(), false).is_none()
+        {
+            return Some(CurveStatus::JointLimit);
+        }
+    }
+    let periodic = failure.chain().joints()[k].is_periodic();
+    match family.rest {
+        RestKind::Free => {
+            if let Some(l) = failure.stops()
+                && l.representative(q[k], periodic, true).is_none()
+            {
+                return Some(CurveStatus::Stop);
+            }
+        }
+        rest => {
+            if family.level.is_none() && !failure.torque_holds(rest, sys.ws.tau()) {
+                return Some(CurveStatus::Release);
+            }
+        }
+    }
+    None
 }
 
 /// The tip at the joint values of `x`.
@@ -257,6 +364,7 @@ fn follow(
     let n = sys.dof();
     let chain = sys.chain();
     let start_q: Vec<f64> = x0.rows(0, n).iter().copied().collect();
+    let reach_scale = reach;
     let mut x = x0.clone();
     let mut t = t0.clone();
     let mut h = opts.max_step / 4.0;
@@ -273,7 +381,7 @@ fn follow(
         // extended system the null vector is taken afresh at the predicted configuration (at the
         // branch point it turns within a plane, so extrapolating it is no guide).
         let (max_iter, max_turn) = if jumped { (12, 0.5) } else { (4, 0.9) };
-        if jumped && sys.extended {
+        if jumped && sys.extended() {
             let qp: Vec<f64> = pred.rows(0, n).iter().copied().collect();
             let mut l = sys.initial_lambda(&qp)?;
             let prev = x.rows(n, l.len()).into_owned();
@@ -321,8 +429,13 @@ fn follow(
         };
         jumped = false;
         let qn: Vec<f64> = xn.rows(0, n).iter().copied().collect();
-        if !chain.within_limits(&qn) {
-            return Ok((out, CurveStatus::JointLimit));
+        sys.set(&xn)?;
+        if let Some(status) = outside(sys) {
+            // End on the limit itself, not a step before it.
+            if let Some(last) = refine_end(sys, &x, &t, h, opts, reach_scale)? {
+                out.push(last);
+            }
+            return Ok((out, status));
         }
         travelled += h;
         // Closed: back within one step of the start after having gone somewhere.
@@ -341,14 +454,57 @@ fn follow(
     Ok((out, CurveStatus::BudgetSpent))
 }
 
+/// The last point inside the family's domain between `x` (inside) and the step `h` along `t`
+/// that left it, by bisection on the step length; `None` when none is found.
+fn refine_end(
+    sys: &mut System<'_>,
+    x: &DVector<f64>,
+    t: &DVector<f64>,
+    h: f64,
+    opts: &TraceOptions,
+    reach: f64,
+) -> Result<Option<DVector<f64>>, TraceError> {
+    let (mut lo, mut hi) = (0.0, h);
+    let mut best = None;
+    sys.set(x)?;
+    let tip0 = *sys.ws.gravity().kinematics().tip();
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        let pred = x + t * mid;
+        let Some(c) = correct(sys, &pred, 8, h.max(opts.max_step / 4.0))? else {
+            hi = mid;
+            continue;
+        };
+        sys.set(&c.x)?;
+        let tip = *sys.ws.gravity().kinematics().tip();
+        if (tip - tip0).norm() > 2.0 * opts.max_tip_step * reach {
+            hi = mid;
+            continue;
+        }
+        if outside(sys).is_none() {
+            lo = mid;
+            best = Some(c.x);
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-12 {
+            break;
+        }
+    }
+    Ok(best)
+}
+
 fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
     let n = sys.dof();
-    let q = random_configuration(sys.chain(), rng);
+    let mut q = random_configuration(sys.ws.failure(), rng);
+    for h in sys.family.limit.iter().chain(sys.family.stop.iter()) {
+        q[h.joint] = h.value;
+    }
     let mut x = DVector::zeros(sys.dim());
     for i in 0..n {
         x[i] = q[i];
     }
-    if sys.extended {
+    if sys.extended() {
         let l = sys.initial_lambda(&q)?;
         for i in 0..l.len() {
             x[n + i] = l[i];
@@ -357,9 +513,90 @@ fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, Tra
     Ok(x)
 }
 
+/// The families of curves of `failure` for the kinds asked for: per torque level the folds,
+/// stability changes and joint-limit curves of free rests; per stop the stop, stop-limit and
+/// release curves. Families whose sets are not curves in the task are left out.
+fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
+    let n = failure.chain().dof();
+    let k = failure.joint().get();
+    let wanted = |kind| kinds.contains(&kind);
+    let limits: Vec<Held> = (0..n)
+        .filter(|&j| j != k)
+        .filter_map(|j| failure.limits(JointIndex::new(j)).map(|l| (j, l)))
+        .flat_map(|(j, l)| {
+            let both = [l.lower, l.upper];
+            let values: &[f64] = if l.is_locked() { &both[..1] } else { &both };
+            values
+                .iter()
+                .map(|&value| Held { joint: j, value })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let mut out = Vec::new();
+    for &level in failure.levels() {
+        for kind in [CurveKind::Fold, CurveKind::Stability] {
+            if wanted(kind) {
+                out.extend(Family::new(
+                    failure,
+                    kind,
+                    Some(level),
+                    RestKind::Free,
+                    None,
+                ));
+            }
+        }
+        if wanted(CurveKind::JointLimit) {
+            for h in &limits {
+                out.extend(Family::new(
+                    failure,
+                    CurveKind::JointLimit,
+                    Some(level),
+                    RestKind::Free,
+                    Some(*h),
+                ));
+            }
+        }
+    }
+    for &rest in failure.rests().iter().filter(|r| r.is_stop()) {
+        if wanted(CurveKind::Stop) {
+            out.extend(Family::new(failure, CurveKind::Stop, None, rest, None));
+        }
+        if wanted(CurveKind::StopLimit) {
+            for h in &limits {
+                out.extend(Family::new(
+                    failure,
+                    CurveKind::StopLimit,
+                    None,
+                    rest,
+                    Some(*h),
+                ));
+            }
+        }
+        if wanted(CurveKind::Release) {
+            // The edge of the band next to the stop: tau_K = +T pushes into the lower stop.
+            let level = match (rest, failure.is_partial()) {
+                (_, false) => Level::Free,
+                (RestKind::LowerStop, true) => Level::Upper,
+                (_, true) => Level::Lower,
+            };
+            out.extend(Family::new(
+                failure,
+                CurveKind::Release,
+                Some(level),
+                rest,
+                None,
+            ));
+        }
+    }
+    out
+}
+
 /// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
-/// planar one): for each of the failure's levels ([`Failure::levels`]) and each kind in
-/// `opts.kinds`, every curve that the seeded starts find. Refused: options out of their ranges
+/// planar one): for each family of curves ([`CurveKind`]: per torque level of the failure
+/// ([`Failure::levels`]) its folds, stability changes and joint-limit curves; per stop of the
+/// failed joint its stop, stop-limit and release curves) of the kinds in `opts.kinds`, every
+/// curve that `opts.starts` seeded starts find. Curves end where they leave their family's
+/// domain (a limit, a stop, a release) with that status. Refused: options out of their ranges
 /// ([`TraceOptions::validate`]), a missing or superfluous slice, too few joints.
 ///
 /// ```
@@ -405,73 +642,72 @@ pub fn trace_with_progress(
     let mut curves: Vec<Curve> = Vec::new();
     let mut tried = 0;
     let mut converged = 0;
-    let total = failure.levels().len() * opts.kinds.len() * opts.starts;
-    for &level in failure.levels() {
-        // Each level draws the same starts, so that a level's curves do not depend on the others.
+    let families = families(failure, &opts.kinds);
+    let total = families.len() * opts.starts;
+    for family in families {
+        // Each family draws the same starts, so that its curves do not depend on the others.
         let mut rng = Rng::new(opts.seed);
-        for &kind in &opts.kinds {
-            let mut sys = System::new(failure, level, plane, kind);
-            for _ in 0..opts.starts {
-                progress(tried, total);
-                tried += 1;
-                let x0 = random_start(&mut sys, &mut rng)?;
-                let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
-                    continue;
-                };
-                converged += 1;
-                let q0: Vec<f64> = c.x.rows(0, n).iter().copied().collect();
-                if !chain.within_limits(&q0) {
-                    continue;
-                }
-                // Already on a traced curve?
-                let near = curves.iter().position(|cv| {
-                    cv.kind == kind
-                        && cv.level == level
-                        && cv
-                            .points
-                            .iter()
-                            .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
-                });
-                if let Some(i) = near {
-                    curves[i].starts += 1;
-                    continue;
-                }
-                let Some(t0) = unit_tangent(&c.df) else {
-                    continue;
-                };
-                let (fwd, status) = follow(&mut sys, &c.x, &t0, opts, reach)?;
-                let (mut xs, status) = if status == CurveStatus::Closed {
-                    let mut xs = vec![c.x.clone()];
-                    xs.extend(fwd);
-                    (xs, status)
-                } else {
-                    let (back, status_back) = follow(&mut sys, &c.x, &(-&t0), opts, reach)?;
-                    let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
-                    xs.push(c.x.clone());
-                    xs.extend(fwd);
-                    // The worse of the two ends describes the curve.
-                    let s = match (status, status_back) {
-                        (CurveStatus::Lost, _) | (_, CurveStatus::Lost) => CurveStatus::Lost,
-                        (CurveStatus::BudgetSpent, _) | (_, CurveStatus::BudgetSpent) => {
-                            CurveStatus::BudgetSpent
-                        }
-                        _ => CurveStatus::JointLimit,
-                    };
-                    (xs, s)
-                };
-                let points = xs
-                    .drain(..)
-                    .map(|x| point(&mut sys, &x))
-                    .collect::<Result<Vec<_>, _>>()?;
-                curves.push(Curve {
-                    kind,
-                    level,
-                    torque: failure.torque_at(level),
-                    status,
-                    starts: 1,
-                    points,
-                });
+        let first = curves.len();
+        let (kind, rest, level) = (family.kind, family.rest, family.level);
+        let at_limit = family.limit.map(|h| AtLimit {
+            joint: JointIndex::new(h.joint),
+            value: h.value,
+        });
+        let mut sys = System::new(failure, family, plane);
+        for _ in 0..opts.starts {
+            progress(tried, total);
+            tried += 1;
+            let x0 = random_start(&mut sys, &mut rng)?;
+            let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
+                continue;
+            };
+            converged += 1;
+            sys.set(&c.x)?;
+            if outside(&sys).is_some() {
+                continue;
             }
+            let q0 = reported(failure, sys.ws.q());
+            // Already on a traced curve of this family?
+            let near = curves[first..].iter().position(|cv| {
+                cv.points
+                    .iter()
+                    .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
+            });
+            if let Some(i) = near {
+                curves[first + i].starts += 1;
+                continue;
+            }
+            let Some(t0) = unit_tangent(&c.df) else {
+                continue;
+            };
+            let (fwd, status) = follow(&mut sys, &c.x, &t0, opts, reach)?;
+            let (mut xs, ends) = if status == CurveStatus::Closed {
+                let mut xs = vec![c.x.clone()];
+                xs.extend(fwd);
+                (xs, [status, status])
+            } else {
+                let (back, status_back) = follow(&mut sys, &c.x, &(-&t0), opts, reach)?;
+                let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
+                xs.push(c.x.clone());
+                xs.extend(fwd);
+                (xs, [status_back, status])
+            };
+            let points = xs
+                .drain(..)
+                .map(|x| point(&mut sys, &x))
+                .collect::<Result<Vec<_>, _>>()?;
+            curves.push(Curve {
+                kind,
+                rest,
+                level,
+                torque: level.map(|l| failure.torque_at(l)),
+                at_limit,
+                // The worse of the two ends describes the curve.
+                status: ends[0].max(ends[1]),
+                ends,
+                starts: 1,
+                points,
+            });
         }
     }
     progress(total, total);

@@ -3,11 +3,12 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_gravity::FailureWorkspace;
-use freeswing_model::testing::{arb_chain_with, arb_kind};
+use freeswing_model::testing::{arb_chain_with, arb_kind, arb_limits_on, arb_planar_chain};
 use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, Vec3};
 use freeswing_trace::{CurveKind, Plane, TraceOptions, trace};
 use proptest::prelude::*;
 
+/// Every traced point satisfies its curve's equations and lies in its family's domain.
 fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseError> {
     let chain = failure.chain();
     let opts = TraceOptions {
@@ -19,16 +20,59 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
     let mut ws = FailureWorkspace::new(failure);
     let torque_scale =
         chain.total_mass() * chain.gravity().norm() * chain.reach().unwrap_or(1.0) + 1.0;
+    let (n, m) = (chain.dof(), failure.task().count());
+    let k = failure.joint().get();
     for c in &t.curves {
-        prop_assert_eq!(c.torque, failure.torque_at(c.level));
+        prop_assert_eq!(c.torque, c.level.map(|l| failure.torque_at(l)));
+        prop_assert_eq!(c.status, c.ends[0].max(c.ends[1]));
+        let stop = failure.stop_value(c.rest);
+        prop_assert_eq!(stop.is_some(), c.rest.is_stop());
+        let held: Vec<usize> = c
+            .at_limit
+            .iter()
+            .map(|l| l.joint.get())
+            .chain(stop.map(|_| k))
+            .collect();
         for p in c.points.iter().step_by(7) {
             ws.update(&p.q).unwrap();
             let tau = ws.tau();
-            prop_assert!(
-                (tau - c.torque).abs() <= 1e-9 * torque_scale,
-                "tau {tau} level {}",
-                c.torque
-            );
+            if let Some(level) = c.torque {
+                prop_assert!(
+                    (tau - level).abs() <= 1e-9 * torque_scale,
+                    "tau {tau} level {level}"
+                );
+            }
+            if let Some(v) = stop {
+                prop_assert!((p.q[k] - v).abs() <= 1e-9, "{} on a stop at {v}", p.q[k]);
+                if c.torque.is_none() {
+                    prop_assert!(
+                        failure.torque_holds(c.rest, tau + tau.signum() * 1e-9 * torque_scale),
+                        "a stop rest pulled off its stop: tau {tau}"
+                    );
+                }
+            }
+            if let Some(l) = c.at_limit {
+                prop_assert!((p.q[l.joint.get()] - l.value).abs() <= 1e-9);
+            }
+            // Within the limits in force (to the tracer's tolerance).
+            for (i, joint) in chain.joints().iter().enumerate() {
+                if let Some(l) = failure.limits(freeswing_model::JointIndex::new(i)) {
+                    let widened = freeswing_model::Limits {
+                        lower: l.lower - 1e-9,
+                        upper: l.upper + 1e-9,
+                    };
+                    prop_assert!(
+                        widened
+                            .representative(p.q[i], joint.is_periodic(), false)
+                            .is_some(),
+                        "joint {} at {} outside {:?}",
+                        i + 1,
+                        p.q[i],
+                        l
+                    );
+                }
+            }
+            let set_dimension = n - held.len() - usize::from(c.torque.is_some());
             match c.kind {
                 CurveKind::Fold => {
                     let aleph = ws.boundary_specifier().unwrap();
@@ -41,6 +85,25 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
                     let m = ws.stability().margin;
                     prop_assert!(m.abs() <= 1e-9 * torque_scale, "margin {m}");
                 }
+                _ if set_dimension >= m => {
+                    // A fold of the arm with the held joints fixed: the restricted Jacobian
+                    // loses rank.
+                    let mut a = if c.torque.is_some() {
+                        ws.augmented_jacobian().clone()
+                    } else {
+                        ws.augmented_jacobian().rows(0, m).into_owned()
+                    };
+                    let free: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+                    a = a.select_columns(&free);
+                    let sv = a.singular_values();
+                    let (lo, hi) = (sv.min(), sv.max());
+                    let rows = a.nrows().min(a.ncols());
+                    prop_assert!(
+                        sv.len() == rows && lo <= 1e-7 * (hi + 1e-300),
+                        "singular values {sv:?} of the restricted Jacobian"
+                    );
+                }
+                _ => {}
             }
             if let Some(plane) = plane {
                 let tip = Vec3::new(p.tip[0], p.tip[1], p.tip[2]);
@@ -88,6 +151,31 @@ proptest! {
         prop_assume!(n.norm() > 0.2);
         prop_assume!(!chain.is_planar());
         let plane = Plane::new(n, offset * n.norm()).unwrap();
+        let failure = Failure::from_number(&chain, k).unwrap();
+        check(&failure, Some(plane))?;
+    }
+
+    #[test]
+    fn planar_arms_with_random_limits(
+        chain in arb_planar_chain(3..=4).prop_flat_map(arb_limits_on),
+        k in 1usize..=4,
+        bound in prop_oneof![3 => Just(0.0), 1 => 0.0f64..2.0],
+    ) {
+        prop_assume!(k <= chain.dof());
+        let Ok(failure) = Failure::from_number(&chain, k) else {
+            return Ok(());
+        };
+        check(&failure.with_torque_bound(bound).unwrap(), None)?;
+    }
+
+    #[test]
+    fn spatial_arms_with_random_limits_in_a_slice(
+        chain in arb_chain_with(4..=4, arb_kind()).prop_flat_map(arb_limits_on),
+        k in 1usize..=4,
+        offset in -0.5f64..0.5,
+    ) {
+        prop_assume!(!chain.is_planar());
+        let plane = Plane::new(Vec3::new(0.0, 0.0, 1.0), offset).unwrap();
         let failure = Failure::from_number(&chain, k).unwrap();
         check(&failure, Some(plane))?;
     }

@@ -9,7 +9,7 @@ use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::{Failure, Grid, SolutionMap, default_map_grid, healthy_annulus};
+use freeswing::{Grid, SolutionMap, default_map_grid, healthy_annulus};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -111,7 +111,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
     let planar = PlanarFailure::new(&failure).map_err(|e| {
         CliError::Usage(format!(
             "{e}. Maps use the polynomial method, which takes planar three-link arms; for another \

@@ -10,7 +10,7 @@ use crate::progress::Progress;
 use freeswing::picture::plots::regions_scene;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::{Curve, CurveKind};
-use freeswing::{Failure, Plane, RegionsOptions, TraceOptions, regions_of};
+use freeswing::{Plane, RegionsOptions, TraceOptions, regions_of};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -52,15 +52,14 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
     let k = failure.joint();
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
-    let kinds = if args.with_stability {
-        vec![CurveKind::Fold, CurveKind::Stability]
-    } else {
-        vec![CurveKind::Fold]
-    };
+    let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
+    if args.with_stability {
+        kinds.push(CurveKind::Stability);
+    }
     let opts = RegionsOptions {
         trace: TraceOptions {
             starts: args.trace_starts,

@@ -4,8 +4,9 @@ use crate::arm;
 use crate::cli::SolveArgs;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
+use freeswing::model::LimitPolicy;
 use freeswing::regions::Rest;
-use freeswing::{Failure, Method, MethodChoice, PointSolver, SolveOptions, Stability};
+use freeswing::{Method, MethodChoice, PointSolver, SolveOptions, Stability};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -13,6 +14,10 @@ use std::fmt::Write as _;
 struct SolutionOut {
     q: Vec<f64>,
     psi: Option<[f64; 3]>,
+    /// `"free"`, `"lower_stop"` or `"upper_stop"`.
+    rest: &'static str,
+    /// The torque an actuator would need on the failed joint (pressing it into a stop).
+    torque: f64,
     stable: bool,
     /// `"stable"`, `"unstable"` or `"neutral"`.
     stability: &'static str,
@@ -31,12 +36,19 @@ struct Solve {
     /// Numeric method: random starts tried and converged.
     starts: Option<usize>,
     converged: Option<usize>,
+    /// Numeric method: converged starts dropped (outside the limits, or on a stop gravity pulls
+    /// away from).
+    dropped: Option<usize>,
+    /// Whether joint limits and stops count (`--ignore-limits` turns them off).
+    limits: bool,
     /// Numeric method on a redundant arm: the solutions are samples of a family.
     redundant: Option<bool>,
     infinite: bool,
     n_stable: usize,
     n_neutral: usize,
     n_all: usize,
+    /// Of them, rests on a stop of the failed joint.
+    n_on_stop: usize,
     solutions: Vec<SolutionOut>,
 }
 
@@ -44,6 +56,8 @@ fn out(r: &Rest) -> SolutionOut {
     SolutionOut {
         q: r.q.clone(),
         psi: r.psi,
+        rest: r.rest.as_str(),
+        torque: r.torque,
         stable: r.stability == Stability::Stable,
         stability: r.stability.as_str(),
         margin: r.margin,
@@ -57,7 +71,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
     let outputs = Outputs::check(None, args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
     let choice = if args.numeric {
         MethodChoice::Numeric
     } else {
@@ -86,6 +100,8 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         method: found.method.as_str(),
         starts: found.starts.map(|s| s.0),
         converged: found.starts.map(|s| s.1),
+        dropped: found.dropped,
+        limits: failure.limit_policy() == LimitPolicy::Respect && failure.has_limits(),
         redundant: numeric.then_some(found.redundant),
         infinite: found.infinite,
         n_stable: found.stable_count(),
@@ -96,6 +112,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
             .map(|r| r.multiplicity)
             .sum(),
         n_all: found.count(),
+        n_on_stop: found.on_stop_count(),
         solutions: found.rests.iter().map(out).collect(),
     };
     finish(outputs, args.json.as_deref(), &result, || text(&result))
@@ -106,9 +123,13 @@ fn text(result: &Solve) -> String {
     let at: Vec<String> = result.point.iter().map(|v| v.to_string()).collect();
     let method = match result.method {
         "numeric" => format!(
-            "numeric solver, {} of {} starts converged",
+            "numeric solver, {} of {} starts converged{}",
             result.converged.unwrap_or(0),
-            result.starts.unwrap_or(0)
+            result.starts.unwrap_or(0),
+            match result.dropped {
+                Some(d) if d > 0 => format!(" ({d} dropped outside the limits)"),
+                _ => String::new(),
+            }
         ),
         _ => "polynomial method".to_string(),
     };
@@ -133,20 +154,38 @@ fn text(result: &Solve) -> String {
     } else {
         let _ = writeln!(
             t,
-            "{} zero-torque configurations, {} stable{}",
+            "{} rest configurations{}, {} stable{}{}",
             result.n_all,
+            if result.limits {
+                " within the joint limits"
+            } else {
+                ""
+            },
             result.n_stable,
             if result.n_neutral > 0 {
                 format!(", {} neutral", result.n_neutral)
+            } else {
+                String::new()
+            },
+            if result.n_on_stop > 0 {
+                format!(
+                    ", {} on a stop of joint {}",
+                    result.n_on_stop, result.failed_joint
+                )
             } else {
                 String::new()
             }
         );
         for (i, s) in result.solutions.iter().enumerate() {
             let q: Vec<String> = s.q.iter().map(|v| format!("{v:>9.6}")).collect();
+            let rest = match s.rest {
+                "lower_stop" => format!("  on the lower stop (tau {:.4} N m)", s.torque),
+                "upper_stop" => format!("  on the upper stop (tau {:.4} N m)", s.torque),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 t,
-                "  {}. q = ({})  {:<8}{}{}  residual {:.1e}",
+                "  {}. q = ({})  {:<8}{rest}{}{}  residual {:.1e}",
                 i + 1,
                 q.join(", "),
                 s.stability,

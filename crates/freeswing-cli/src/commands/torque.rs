@@ -6,7 +6,7 @@ use crate::error::CliError;
 use crate::output::{Outputs, arr3, finish, number};
 use freeswing::gravity::GravityError;
 use freeswing::nalgebra::{DMatrix, DVector};
-use freeswing::{Failure, FailureWorkspace, GravityWorkspace, JacobianRows};
+use freeswing::{FailureWorkspace, GravityWorkspace, JacobianRows};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -57,7 +57,7 @@ fn compute(args: &TorqueArgs) -> Result<Torque, CliError> {
     // the same way.
     let failure = args
         .failed_joint
-        .map(|n| Failure::from_number(chain, n))
+        .map(|n| arm::failure(chain, &args.arm, n))
         .transpose()?;
     let mut ws = GravityWorkspace::new(chain);
     ws.update(q)?;

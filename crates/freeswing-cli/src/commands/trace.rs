@@ -9,7 +9,7 @@ use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
 use freeswing::trace::{Curve, trace_with_progress};
-use freeswing::{Failure, Grid, Plane, TraceOptions};
+use freeswing::{Grid, Plane, TraceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -22,11 +22,24 @@ struct PointOut<'a> {
 }
 
 #[derive(Serialize)]
+struct LimitOut {
+    joint: usize,
+    value: f64,
+}
+
+#[derive(Serialize)]
 struct CurveOut<'a> {
     kind: &'static str,
-    alpha: f64,
+    /// `"free"`, `"lower_stop"` or `"upper_stop"`: how the failed joint rests along the curve.
+    rest: &'static str,
+    /// The torque level of the curve's torque equation; null for stop and stop-limit curves.
+    alpha: Option<f64>,
+    /// The actuated joint held at a limit (joint-limit and stop-limit curves).
+    at_limit: Option<LimitOut>,
     closed: bool,
     status: &'static str,
+    /// How each end ended.
+    ends: [&'static str; 2],
     starts: usize,
     points: Vec<PointOut<'a>>,
 }
@@ -52,7 +65,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = Failure::from_number(chain, args.failed_joint)?;
+    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
     let k = failure.joint();
     let failure = match args.torque_bound {
         None => failure,
@@ -80,7 +93,8 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let seconds = start.elapsed().as_secs_f64();
     outputs.picture(|| {
         let map = if args.over_map {
-            let free = Failure::new(chain, k)?;
+            // The free-swinging map (with the same limits) under a partial failure's bands.
+            let free = arm::failure(chain, &args.arm, k.number())?;
             let planar = PlanarFailure::new(&free)
                 .map_err(|e| CliError::Usage(format!("--over-map: {e}")))?;
             let r = chain.reach().unwrap_or(1.0) * 1.02;
@@ -109,9 +123,15 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             .iter()
             .map(|c| CurveOut {
                 kind: c.kind.as_str(),
+                rest: c.rest.as_str(),
                 alpha: c.torque,
+                at_limit: c.at_limit.map(|l| LimitOut {
+                    joint: l.joint.number(),
+                    value: l.value,
+                }),
                 closed: c.closed(),
                 status: c.status.as_str(),
+                ends: c.ends.map(|e| e.as_str()),
                 starts: c.starts,
                 points: c
                     .points
@@ -138,14 +158,24 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             seconds
         );
         for (i, c) in curves.iter().enumerate() {
-            let alpha = c.torque;
+            let held = match (c.rest.is_stop(), c.at_limit) {
+                (true, Some(l)) => format!(", {} on {}, {} at {:.4}", k, c.rest, l.joint, l.value),
+                (true, None) => format!(", {} on {}", k, c.rest),
+                (false, Some(l)) => format!(", {} at {:.4}", l.joint, l.value),
+                (false, None) => String::new(),
+            };
+            let alpha = c.torque.map_or("".to_string(), |a| format!(" tau={a}"));
             let stable = c.points.iter().filter(|p| p.stable).count();
+            let ends = if c.closed() {
+                "closed".to_string()
+            } else {
+                format!("{}/{}", c.ends[0].as_str(), c.ends[1].as_str())
+            };
             let _ = writeln!(
                 s,
-                "  {:>2}. {:<9} tau={alpha:<6} {:<12} {:>5} points ({stable} stable), found by {} starts",
+                "  {:>2}. {:<11}{alpha}{held}  {ends}  {} points ({stable} changing the stable count), found by {} starts",
                 i + 1,
                 c.kind.as_str(),
-                c.status.as_str(),
                 c.points.len(),
                 c.starts
             );
