@@ -6,8 +6,8 @@ use freeswing::model::{Chain, Failure, Vec3, embedded};
 use freeswing::picture::Scene;
 use freeswing::picture::plots::{Marks, View, arms_scene, map_scene, regions_scene, trace_scene};
 use freeswing::polyroot::{PlanarFailure, SolutionSet};
-use freeswing::regions::arrangement::inside;
-use freeswing::regions::{Grid, RegionOptions, SolutionMap, classify, solution_map};
+use freeswing::regions::arrangement::{inside, point_segment_distance};
+use freeswing::regions::{Grid, RegionOptions, Regions, SolutionMap, classify, solution_map};
 use freeswing::trace::{
     Curve, CurveKind, Plane, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
 };
@@ -229,6 +229,128 @@ fn map_figure(
     Ok((fig, map))
 }
 
+/// The tips of the traced points, only those changing the stable count when `stable`, without
+/// the two end points of each open curve when `!ends` (an open curve ends where it meets another
+/// at a limit, where the two can be tangent and a count change sits in a wedge of zero angle).
+fn traced_tips(t: &Trace, stable: bool, ends: bool) -> Vec<[f64; 2]> {
+    t.curves
+        .iter()
+        .flat_map(|c| {
+            let n = c.points.len();
+            let cut = usize::from(!ends && !c.closed());
+            c.points.iter().take(n.saturating_sub(cut)).skip(cut)
+        })
+        .filter(|p| p.stable || !stable)
+        .map(|p| [p.tip[0], p.tip[1]])
+        .collect()
+}
+
+/// How many of every third of `tips` lie on no border of the polynomial method's counts (stable
+/// ones when `stable`, else all): no two different counts among 32 points around it at any of
+/// four distances from 1e-6 to 1e-3 m (where curves meet at a limit, a count may change only in
+/// a narrow wedge).
+fn off_border(planar: &PlanarFailure<'_>, tips: &[[f64; 2]], stable: bool) -> usize {
+    let mut off = 0;
+    for p in tips.iter().step_by(3) {
+        let on = [1e-6, 1e-5, 1e-4, 1e-3].iter().any(|eps| {
+            let mut seen = Vec::new();
+            for i in 0..32 {
+                let a = i as f64 * std::f64::consts::PI / 16.0;
+                if let Ok(cnt) = planar.count([p[0] + eps * a.cos(), p[1] + eps * a.sin()]) {
+                    let v = if stable { cnt.stable } else { cnt.all };
+                    if !seen.contains(&v) {
+                        seen.push(v);
+                    }
+                }
+            }
+            seen.len() >= 2
+        });
+        if !on {
+            off += 1;
+        }
+    }
+    off
+}
+
+/// The border cells of `counts` (a cell with a different 4-neighbour) and how many of them lie
+/// farther than two cells from every point of `tips`.
+fn far_border_cells(map: &SolutionMap, counts: &[Vec<u8>], tips: &[[f64; 2]]) -> (usize, usize) {
+    let g = map.grid;
+    let (mut border, mut far) = (0, 0);
+    for j in 0..g.n() {
+        for i in 0..g.n() {
+            let cnt = counts[j][i];
+            let differs = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .any(|(di, dj)| {
+                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                    ii >= 0
+                        && jj >= 0
+                        && (ii as usize) < g.n()
+                        && (jj as usize) < g.n()
+                        && counts[jj as usize][ii as usize] != cnt
+                });
+            if differs {
+                border += 1;
+                let d = tips
+                    .iter()
+                    .map(|p| (p[0] - g.x(i)).hypot(p[1] - g.y(j)))
+                    .fold(f64::INFINITY, f64::min);
+                if d > 2.0 * g.dx() {
+                    far += 1;
+                }
+            }
+        }
+    }
+    (border, far)
+}
+
+/// Cells whose centre lies inside exactly one region (or none), and how many of them have counts
+/// other than that region's (or, outside every region, a non-zero count). Centres within
+/// [`ON_BORDER`] of a region's boundary lie on a border at the map's resolution (the traced
+/// polylines are chords of the curves, off them by up to about 1e-4 m) and are left out.
+fn regions_against_map(regions: &Regions, map: &SolutionMap) -> (usize, usize, usize) {
+    let g = map.grid;
+    let near_border = |p: [f64; 2]| {
+        regions.regions.iter().any(|r| {
+            let b = &r.boundary;
+            (0..b.len()).any(|i| point_segment_distance(p, b[i], b[(i + 1) % b.len()]) < ON_BORDER)
+        })
+    };
+    let (mut cells, mut wrong, mut on_border) = (0, 0, 0);
+    for j in 0..g.n() {
+        for i in 0..g.n() {
+            let p = [g.x(i), g.y(j)];
+            let holders: Vec<_> = regions
+                .regions
+                .iter()
+                .filter(|r| inside(&r.boundary, p))
+                .collect();
+            let expected = match holders.as_slice() {
+                [] => None,
+                [r] => Some(r),
+                _ => continue,
+            };
+            let differs = match expected {
+                None => map.all[j][i] != 0,
+                Some(r) => map.all[j][i] as usize != r.all || map.stable[j][i] as usize != r.stable,
+            };
+            if differs && near_border(p) {
+                on_border += 1;
+                continue;
+            }
+            cells += 1;
+            if differs {
+                wrong += 1;
+            }
+        }
+    }
+    (cells, wrong, on_border)
+}
+
+/// Distance (m) from a region's boundary within which a cell centre counts as on it.
+const ON_BORDER: f64 = 1e-3;
+
 /// Figures 5 and 6: the traces against the maps, both ways.
 fn trace_figure(
     ctx: &mut Ctx,
@@ -259,63 +381,14 @@ fn trace_figure(
         format!("{stability} stability-change curves"),
         stability == 0,
     );
-    let tips: Vec<[f64; 2]> = t
-        .curves
-        .iter()
-        .flat_map(|c| c.points.iter())
-        .filter(|p| p.stable)
-        .map(|p| [p.tip[0], p.tip[1]])
-        .collect();
-    let mut off = 0;
-    for p in tips.iter().step_by(3) {
-        let on = [1e-6, 1e-5, 1e-4, 1e-3].iter().any(|eps| {
-            let mut seen = Vec::new();
-            for i in 0..8 {
-                let a = i as f64 * std::f64::consts::FRAC_PI_4;
-                if let Ok(cnt) = planar.count([p[0] + eps * a.cos(), p[1] + eps * a.sin()])
-                    && !seen.contains(&cnt.stable)
-                {
-                    seen.push(cnt.stable);
-                }
-            }
-            seen.len() >= 2
-        });
-        if !on {
-            off += 1;
-        }
-    }
+    let tips = traced_tips(&t, true, true);
+    let off = off_border(&planar, &tips, true);
     fig.check(
         "every stable traced point lies on a border of the map's stable counts",
         format!("{off} of {} points off a border", tips.len().div_ceil(3)),
         off == 0 && !tips.is_empty(),
     );
-    let g = map.grid;
-    let (mut border, mut far) = (0, 0);
-    for j in 0..g.n() {
-        for i in 0..g.n() {
-            let cnt = map.stable[j][i];
-            let differs = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
-                .iter()
-                .any(|(di, dj)| {
-                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
-                    ii >= 0
-                        && jj >= 0
-                        && (ii as usize) < g.n()
-                        && (jj as usize) < g.n()
-                        && map.stable[jj as usize][ii as usize] != cnt
-                });
-            if differs {
-                border += 1;
-                let d = tips
-                    .iter()
-                    .map(|p| (p[0] - g.x(i)).hypot(p[1] - g.y(j)))
-                    .fold(f64::INFINITY, f64::min);
-                if d > 2.0 * g.dx() {
-                    far += 1;
-                }
-            }
-        }
-    }
+    let (border, far) = far_border_cells(map, &map.stable, &tips);
     fig.check(
         "every border cell of the map lies within two cells of the trace",
         format!("{far} of {border} border cells farther"),
@@ -323,36 +396,11 @@ fn trace_figure(
     );
     // Regions against the map: every cell centre inside exactly one region has its counts.
     let regions = classify(&fk, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
-    let (mut cells, mut wrong) = (0, 0);
-    for j in 0..g.n() {
-        for i in 0..g.n() {
-            let p = [g.x(i), g.y(j)];
-            let holders: Vec<_> = regions
-                .regions
-                .iter()
-                .filter(|r| inside(&r.boundary, p))
-                .collect();
-            match holders.as_slice() {
-                [] => {
-                    cells += 1;
-                    if map.all[j][i] != 0 {
-                        wrong += 1;
-                    }
-                }
-                [r] => {
-                    cells += 1;
-                    if map.all[j][i] as usize != r.all || map.stable[j][i] as usize != r.stable {
-                        wrong += 1;
-                    }
-                }
-                _ => {}
-            }
-        }
-    }
+    let (cells, wrong, on_border) = regions_against_map(&regions, map);
     fig.check(
         "the regions between the traces carry the map's counts (cells inside one region)",
         format!(
-            "{} regions; {wrong} of {cells} cells differ",
+            "{} regions; {wrong} of {cells} cells differ ({on_border} centres on a border)",
             regions.regions.len()
         ),
         wrong == 0 && cells > 0,
@@ -700,6 +748,10 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
     f10.seconds = t0.elapsed().as_secs_f64();
     figs.push(f10);
 
+    for k in [2, 1] {
+        figs.push(limits_figure(&mut ctx, k)?);
+    }
+
     let seconds = start.elapsed().as_secs_f64();
     let pass = figs.iter().all(Figure::pass);
     // Reports.
@@ -763,4 +815,179 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         }
     }
     Ok(pass)
+}
+
+/// Joint limits and hard stops (not in the paper): the paper's planar arm with limits
+/// `[-pi/2, pi/2]` on every joint, joint `k` failed: the map, the traces over it both ways and
+/// the regions against it, with the model's conditions checked on the map's solutions.
+fn limits_figure(ctx: &mut Ctx, k: usize) -> Result<Figure, String> {
+    let t0 = Instant::now();
+    let id = format!("limits-joint-{k}");
+    let mut fig = Figure::new(
+        &id,
+        "Not in the paper (which assumes no limits): the paper's planar arm with limits [-pi/2, pi/2] on every joint. The failed joint rests freely between its stops or on a stop that gravity pushes it into; the trace has fold, joint-limit, stop, stop-limit and release curves and bounds the map's counts; the regions carry them.",
+    );
+    let c = arm("paper-planar-limited")?;
+    let fk = failure(&c, k)?;
+    let pf = planar(&fk)?;
+    let map = map_of(&fk, ctx.grid_n())?;
+    // The model's conditions on the solutions of every fourth cell.
+    let (mut outside, mut wrong_sign, mut free, mut stops, mut only_stop) = (0, 0, 0, 0, None);
+    let g = map.grid;
+    for j in (0..g.n()).step_by(4) {
+        for i in (0..g.n()).step_by(4) {
+            let p = [g.x(i), g.y(j)];
+            let SolutionSet::Finite(sols) = pf.solve(p).map_err(|e| e.to_string())? else {
+                return Err(format!("infinitely many rests at {p:?}"));
+            };
+            for s in &sols {
+                if !c.within_limits(&s.q) {
+                    outside += 1;
+                }
+                if s.rest.is_stop() {
+                    stops += 1;
+                    if !fk.torque_holds(s.rest, s.torque) || !s.stable {
+                        wrong_sign += 1;
+                    }
+                } else {
+                    free += 1;
+                }
+            }
+            if only_stop.is_none() && !sols.is_empty() && sols.iter().all(|s| s.rest.is_stop()) {
+                only_stop = Some((p, sols));
+            }
+        }
+    }
+    fig.check(
+        "no rest outside the limits; every stop rest stable and pushed into its stop",
+        format!("{free} free and {stops} stop rests: {outside} outside, {wrong_sign} not pushed"),
+        outside == 0 && wrong_sign == 0 && free > 0 && stops > 0,
+    );
+    fig.check(
+        "points whose only rests are on a stop exist",
+        match &only_stop {
+            Some((p, s)) => format!(
+                "({:.3}, {:.3}): {} rests, all on a stop",
+                p[0],
+                p[1],
+                s.len()
+            ),
+            None => "none".into(),
+        },
+        only_stop.is_some(),
+    );
+    ctx.picture(
+        &mut fig,
+        &format!("{id}-map"),
+        &map_scene(
+            &map,
+            &c,
+            true,
+            &format!("{id}: stable rests, joint {k} failed"),
+        ),
+    )?;
+    if let Some((p, sols)) = &only_stop {
+        let qs: Vec<Vec<f64>> = sols.iter().map(|s| s.q.to_vec()).collect();
+        let marks = Marks {
+            failed: Some(fk.joint()),
+            target: Some(Vec3::new(p[0], p[1], 0.0)),
+            on_stop: sols.iter().map(|s| s.rest.is_stop()).collect(),
+        };
+        let scene = arms_scene(
+            &c,
+            &qs,
+            &marks,
+            View::Top,
+            &format!("{id}: rests on a stop"),
+        )
+        .map_err(|e| e.to_string())?;
+        ctx.picture(&mut fig, &format!("{id}-stop-rests"), &scene)?;
+    }
+    let t = trace_of(&fk, None, ctx.starts())?;
+    let kinds: std::collections::BTreeSet<&str> =
+        t.curves.iter().map(|c| c.kind.as_str()).collect();
+    let ended = t
+        .curves
+        .iter()
+        .all(|c| c.closed() || (c.ends[0].meets_limit() && c.ends[1].meets_limit()));
+    fig.check(
+        "every curve closes or ends where it meets a limit, a stop or a release",
+        format!("{} curves of kinds {kinds:?}", t.curves.len()),
+        ended
+            && ["fold", "joint_limit", "stop", "stop_limit", "release"]
+                .iter()
+                .all(|k| kinds.contains(k)),
+    );
+    let inner_tips = traced_tips(&t, true, false);
+    let off = off_border(&pf, &inner_tips, true);
+    fig.check(
+        "every traced point changing the stable count (but the ends, where curves meet) lies on a border of the map's stable counts",
+        format!("{off} of {} points off a border", inner_tips.len().div_ceil(3)),
+        off == 0 && !inner_tips.is_empty(),
+    );
+    let stable_tips = traced_tips(&t, true, true);
+    let all_tips = traced_tips(&t, false, true);
+    for (what, counts, tips) in [
+        ("stable", &map.stable, &stable_tips),
+        ("all", &map.all, &all_tips),
+    ] {
+        let (border, far) = far_border_cells(&map, counts, tips);
+        fig.check(
+            &format!("every border cell of the map of {what} counts lies within two cells of a traced curve"),
+            format!("{far} of {border} border cells farther"),
+            far == 0 && border > 0,
+        );
+    }
+    let regions = classify(&fk, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
+    let (cells, wrong, on_border) = regions_against_map(&regions, &map);
+    fig.check(
+        "the regions between the traces carry the map's counts (cells inside one region)",
+        format!(
+            "{} regions; {wrong} of {cells} cells differ ({on_border} centres on a border)",
+            regions.regions.len()
+        ),
+        wrong == 0 && cells > 0,
+    );
+    let curves: Vec<&Curve> = t.curves.iter().collect();
+    ctx.picture(
+        &mut fig,
+        &format!("{id}-trace"),
+        &trace_scene(
+            &c,
+            &curves,
+            None,
+            Some(&map),
+            &format!("{id}: traces, joint {k} failed"),
+        ),
+    )?;
+    ctx.picture(
+        &mut fig,
+        &format!("{id}-regions"),
+        &regions_scene(
+            &c,
+            &regions,
+            &curves,
+            None,
+            &format!("{id}: regions, joint {k} failed"),
+        ),
+    )?;
+    let mut region_counts: Vec<(usize, usize, usize)> = regions
+        .regions
+        .iter()
+        .map(|r| (r.all, r.stable, r.on_stop))
+        .collect();
+    region_counts.sort_unstable();
+    ctx.golden(
+        &mut fig,
+        &id,
+        &json!({
+            "n": map.grid.n(),
+            "stable": rows(&map.stable),
+            "all": rows(&map.all),
+            "trace": trace_golden(&t),
+            "regions": region_counts,
+        }),
+    )?;
+    fig.seconds = t0.elapsed().as_secs_f64();
+    Ok(fig)
 }

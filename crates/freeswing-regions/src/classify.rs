@@ -1,8 +1,9 @@
 //! Regions between the traced curves, labelled with their solution counts (the paper's Figure 9).
 //!
-//! The fold curves of a trace, in the slice plane's coordinates, cut the plane into faces
-//! ([`crate::arrangement`]); inside each bounded face the number of zero-torque configurations is
-//! constant. Each face is counted at its sample point by the [`PointSolver`]: the polynomial
+//! The boundary curves of a trace (folds, and with limits in force the joint-limit, stop,
+//! stop-limit and release curves), in the slice plane's coordinates, cut the plane into faces
+//! ([`crate::arrangement`]); inside each bounded face the number of rest configurations (free
+//! and on a stop) is constant. Each face is counted at its sample point by the [`PointSolver`]: the polynomial
 //! method where it applies (certified), otherwise the numeric solver made trustworthy: many
 //! seeded starts, plus the continuation of every solution of each neighbouring face into this one
 //! (a solution deforms continuously across a curve that is not a true boundary), plus a second
@@ -16,17 +17,19 @@ use crate::arrangement::{Face, P2, faces, inside, point_segment_distance};
 use crate::error::RegionsError;
 use crate::solver::{Method, MethodChoice, PointSolver};
 use freeswing_gravity::{FailureWorkspace, Stability};
-use freeswing_model::{Chain, Failure, JacobianRows, Level, Vec3};
+use freeswing_model::{Chain, Failure, JacobianRows, Level, RestKind, Vec3};
 use freeswing_trace::{
     CurveKind, Plane, ProgressFn, Segment, SolveOptions, Trace, continue_solution,
+    continue_stop_rest,
 };
 use std::collections::HashMap;
 
 /// Choices for the classification.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RegionOptions {
-    /// The kinds of curves that bound regions (folds by default: solution counts change only
-    /// across folds).
+    /// The kinds of curves that bound regions (by default [`CurveKind::COUNT_BOUNDARIES`]:
+    /// folds, and with limits in force joint-limit, stop, stop-limit and release curves; the
+    /// numbers of rests change only across them).
     pub kinds: Vec<CurveKind>,
     /// Numeric solver starts per sample point.
     pub starts: usize,
@@ -42,7 +45,7 @@ pub struct RegionOptions {
 impl Default for RegionOptions {
     fn default() -> Self {
         RegionOptions {
-            kinds: vec![CurveKind::Fold],
+            kinds: CurveKind::COUNT_BOUNDARIES.to_vec(),
             starts: 200,
             seed: 1,
             merge_equal: false,
@@ -78,6 +81,8 @@ pub struct Region {
     pub stable: usize,
     /// Neutral ones (no restoring torque to first order: an axis along gravity, for example).
     pub neutral: usize,
+    /// Rests on a stop of the failed joint (all stable, counted in `all` and `stable`).
+    pub on_stop: usize,
     /// Area in the slice (m^2).
     pub area: f64,
     /// The sample point in the base frame.
@@ -239,8 +244,8 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
     if best.1 > 0.0 { best.0 } else { first }
 }
 
-/// A configuration with its stability: what the passes carry between faces.
-type Found = Vec<(Vec<f64>, Stability)>;
+/// A configuration with its stability and how it rests: what the passes carry between faces.
+type Found = Vec<(Vec<f64>, Stability, RestKind)>;
 
 fn stable_in(found: &Found) -> usize {
     found.iter().filter(|s| s.1 == Stability::Stable).count()
@@ -251,7 +256,7 @@ fn solutions_at(solver: &PointSolver<'_>, p: &[f64], seed: u64) -> Result<Found,
     let s = solver.solve_with_seed(p, seed)?;
     Ok(s.rests
         .into_iter()
-        .flat_map(|r| std::iter::repeat_n((r.q, r.stability), r.multiplicity))
+        .flat_map(|r| std::iter::repeat_n((r.q, r.stability, r.rest), r.multiplicity))
         .collect())
 }
 
@@ -283,14 +288,23 @@ fn continue_into(
 ) -> Result<usize, RegionsError> {
     let chain: &Chain = failure.chain();
     let mut added = 0;
-    for (q, _) in from_sols {
-        if let Some(qc) = continue_solution(failure, Level::Free, q, segment)?
+    for (q, _, rest) in from_sols {
+        let continued = match rest {
+            RestKind::Free => continue_solution(failure, Level::Free, q, segment)?,
+            stop => continue_stop_rest(failure, *stop, q, segment)?,
+        };
+        if let Some(qc) = continued
             && !into
                 .iter()
-                .any(|(s, _)| chain.same_configuration(s, &qc, 1e-6))
+                .any(|(s, _, r)| r == rest && chain.same_configuration(s, &qc, 1e-6))
         {
             ws.update(&qc)?;
-            into.push((qc, ws.stability().stability));
+            let stability = if rest.is_stop() {
+                Stability::Stable
+            } else {
+                ws.stability().stability
+            };
+            into.push((qc, stability, *rest));
             added += 1;
         }
     }
@@ -347,11 +361,13 @@ fn confirm(
         let all = sols.len();
         let stable = stable_in(&sols);
         let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
+        let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
         regions.push(Region {
             label: String::new(),
             all,
             stable,
             neutral,
+            on_stop,
             area: f.area,
             sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
             sample_2d: f.sample,

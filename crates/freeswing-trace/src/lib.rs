@@ -35,7 +35,7 @@ pub use error::TraceError;
 pub use plane::Plane;
 pub use solve::{
     MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,
-    Segment, SolveOptions, continue_solution, solve_zero_torque,
+    Segment, SolveOptions, continue_solution, continue_stop_rest, solve_zero_torque,
 };
 pub use system::CurveKind;
 pub use tracer::{

@@ -258,12 +258,45 @@ fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), TraceError> {
     Ok(())
 }
 
-/// Continues a rest configuration `q` at `level` along `segment`, correcting at each step;
+/// Continues a free rest configuration `q` at `level` along `segment`, correcting at each step;
 /// `None` when the configuration is lost on the way (it meets a fold: it merges with another and
-/// both vanish).
+/// both vanish) or ends outside the limits in force (it crossed a joint-limit curve). The result
+/// is placed as [`Failure::place`] reports configurations.
 pub fn continue_solution(
     failure: &Failure<'_>,
     level: Level,
+    q: &[f64],
+    segment: &Segment<'_>,
+) -> Result<Option<Vec<f64>>, TraceError> {
+    continue_along(failure, Equations::Rest(level), RestKind::Free, q, segment)
+}
+
+/// Continues a configuration `q` resting on the failed joint's stop `rest` (the joint held there)
+/// along `segment`; `None` when it is lost on the way (a fold of the reduced arm), ends outside
+/// the limits, or ends where gravity no longer pushes the joint into the stop. Refused: a free
+/// `rest`, or a failure without stops.
+pub fn continue_stop_rest(
+    failure: &Failure<'_>,
+    rest: RestKind,
+    q: &[f64],
+    segment: &Segment<'_>,
+) -> Result<Option<Vec<f64>>, TraceError> {
+    let Some(stop) = failure.stop_value(rest) else {
+        return Err(TraceError::BadOption {
+            option: "rest",
+            problem: format!("{rest} is not a stop of this failure"),
+        });
+    };
+    failure.chain().check_configuration(q)?;
+    let mut q = q.to_vec();
+    q[failure.joint().get()] = stop;
+    continue_along(failure, Equations::Stopped, rest, &q, segment)
+}
+
+fn continue_along(
+    failure: &Failure<'_>,
+    equations: Equations,
+    rest: RestKind,
     q: &[f64],
     segment: &Segment<'_>,
 ) -> Result<Option<Vec<f64>>, TraceError> {
@@ -276,7 +309,7 @@ pub fn continue_solution(
             problem: format!("{}: give at most {MAX_CONTINUATION_STEPS}", segment.steps),
         });
     }
-    let mut newton = Newton::new(failure, Equations::Rest(level));
+    let mut newton = Newton::new(failure, equations);
     let mut q = q.to_vec();
     let steps = segment.steps.max(1);
     for s in 1..=steps {
@@ -302,6 +335,15 @@ pub fn continue_solution(
                 q = next;
             }
             None => return Ok(None),
+        }
+    }
+    if !failure.place(&mut q, rest) {
+        return Ok(None);
+    }
+    if rest.is_stop() {
+        newton.ws.update(&q)?;
+        if !failure.torque_holds(rest, newton.ws.tau()) {
+            return Ok(None);
         }
     }
     Ok(Some(q))

@@ -30,6 +30,8 @@ struct RegionOut<'a> {
     all: usize,
     stable: usize,
     neutral: usize,
+    /// Rests on a stop of the failed joint (counted in `all` and `stable`).
+    on_stop: usize,
     area: f64,
     sample: [f64; 3],
     certain: bool,
@@ -102,6 +104,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
                 all: g.all,
                 stable: g.stable,
                 neutral: g.neutral,
+                on_stop: g.on_stop,
                 area: g.area,
                 sample: g.sample,
                 certain: g.certain,
@@ -134,16 +137,17 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         );
         let _ = writeln!(
             s,
-            "  label   all  stable  neutral  area m^2  sample [m]                 evidence"
+            "  label   all  stable  neutral  on stop  area m^2  sample [m]                 evidence"
         );
         for g in &r.regions {
             let _ = writeln!(
                 s,
-                "  {:<5} {:>5} {:>7} {:>8} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
+                "  {:<5} {:>5} {:>7} {:>8} {:>8} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
                 g.label,
                 g.all,
                 g.stable,
                 g.neutral,
+                g.on_stop,
                 g.area,
                 g.sample[0],
                 g.sample[1],

@@ -158,13 +158,17 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             seconds
         );
         for (i, c) in curves.iter().enumerate() {
-            let held = match (c.rest.is_stop(), c.at_limit) {
-                (true, Some(l)) => format!(", {} on {}, {} at {:.4}", k, c.rest, l.joint, l.value),
-                (true, None) => format!(", {} on {}", k, c.rest),
-                (false, Some(l)) => format!(", {} at {:.4}", l.joint, l.value),
-                (false, None) => String::new(),
-            };
-            let alpha = c.torque.map_or("".to_string(), |a| format!(" tau={a}"));
+            let mut what: Vec<String> = Vec::new();
+            if let Some(a) = c.torque {
+                what.push(format!("tau = {a}"));
+            }
+            if c.rest.is_stop() {
+                what.push(format!("{k} on its {}", c.rest));
+            }
+            if let Some(l) = c.at_limit {
+                what.push(format!("{} at {:.4}", l.joint, l.value));
+            }
+            let what = what.join(", ");
             let stable = c.points.iter().filter(|p| p.stable).count();
             let ends = if c.closed() {
                 "closed".to_string()
@@ -173,7 +177,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             };
             let _ = writeln!(
                 s,
-                "  {:>2}. {:<11}{alpha}{held}  {ends}  {} points ({stable} changing the stable count), found by {} starts",
+                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts",
                 i + 1,
                 c.kind.as_str(),
                 c.points.len(),
