@@ -373,3 +373,11 @@ proptest! {
         let _ = parse_urdf(&text, "mutated", &tip("panda_hand_tcp"));
     }
 }
+
+#[test]
+fn a_reserved_namespace_prefix_is_refused_not_panicked_on() {
+    // Found by the urdf fuzz target: urdf-rs's XML layer panicked on it.
+    let e = bad("reserved-namespace");
+    assert!(matches!(*e.problem, UrdfProblem::Xml(_)), "{e}");
+    assert!(e.to_string().contains("reserved"), "{e}");
+}

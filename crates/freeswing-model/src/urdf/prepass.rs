@@ -355,6 +355,33 @@ fn joint(ctx: &Ctx<'_>, node: Node<'_, '_>) -> Result<JointInfo, UrdfError> {
     })
 }
 
+/// Refuses namespace declarations that the Namespaces in XML recommendation forbids: the prefix
+/// `xmlns` declared, or `xml` bound to another name. urdf-rs's XML layer panics on them (it
+/// finds no prefix for the attribute when it writes the element back out).
+fn check_namespaces(ctx: &Ctx<'_>, doc: &Document<'_>) -> Result<(), UrdfError> {
+    const XML: &str = "http://www.w3.org/XML/1998/namespace";
+    for node in doc.descendants().filter(Node::is_element) {
+        for ns in node.namespaces() {
+            let reserved = match ns.name() {
+                Some("xmlns") => true,
+                Some("xml") => ns.uri() != XML,
+                _ => ns.uri() == XML || ns.uri() == "http://www.w3.org/2000/xmlns/",
+            };
+            if reserved {
+                return Err(ctx.err(
+                    node,
+                    UrdfProblem::Xml(format!(
+                        "the namespace declaration of {:?} for {:?} is reserved by XML and not allowed",
+                        ns.name().unwrap_or(""),
+                        ns.uri()
+                    )),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Runs the pre-pass over `text`.
 pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
     if text.len() > MAX_URDF_BYTES {
@@ -386,6 +413,7 @@ pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
         lines: LineIndex::new(text),
     };
     check_depth(&ctx, &doc)?;
+    check_namespaces(&ctx, &doc)?;
     let robot = doc.root_element();
     if !robot.has_tag_name("robot") {
         return Err(ctx.err(
