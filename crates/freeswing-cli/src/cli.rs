@@ -168,6 +168,16 @@ pub(crate) struct MapArgs {
     /// Which counts the picture shows.
     #[arg(long, value_enum, default_value_t = CountKind::Stable)]
     pub(crate) counts: CountKind,
+    /// Count with the numeric solver even where the polynomial method applies (it is used
+    /// anyway for a planar three-joint arm the polynomial method cannot take). Much slower.
+    #[arg(long)]
+    pub(crate) numeric: bool,
+    /// Random starts of the numeric solver per cell, per torque level and per stop.
+    #[arg(long, value_name = "N", default_value_t = 32)]
+    pub(crate) starts: usize,
+    /// Seed of the numeric solver's starts (each cell adds its index).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
     /// Write the counts as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,

@@ -28,6 +28,9 @@ pub enum RegionsError {
     /// A grid that is not valid.
     #[error(transparent)]
     Grid(#[from] GridError),
+    /// A failure whose counts cannot be mapped.
+    #[error("cannot map this failure: {0}")]
+    NotMappable(String),
     /// An arrangement tolerance that is not a positive finite number.
     #[error("the snapping tolerance must be positive and finite, got {0}")]
     BadTolerance(f64),

@@ -33,5 +33,5 @@ mod solver;
 pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
-pub use map::{SolutionMap, solution_map};
+pub use map::{SolutionMap, numeric_map, solution_map};
 pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Rest};

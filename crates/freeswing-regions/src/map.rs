@@ -1,8 +1,11 @@
-//! Solution-count maps: the numbers of stable and of all zero-torque configurations at every cell
-//! centre of a grid, by the polynomial method (the paper's Figures 2 and 3).
+//! Solution-count maps: the numbers of stable and of all rest configurations (free and, with
+//! limits in force, on a stop) at every cell centre of a grid, by the polynomial method (the
+//! paper's Figures 2 and 3) or by the numeric solver.
 
+use crate::error::RegionsError;
 use crate::grid::Grid;
-use freeswing_model::JointIndex;
+use crate::solver::PointSolver;
+use freeswing_model::{JacobianRows, JointIndex};
 use freeswing_polyroot::{PlanarError, PlanarFailure};
 use freeswing_trace::ProgressFn;
 use rayon::prelude::*;
@@ -89,6 +92,67 @@ pub fn solution_map(
         map.stable.push(s);
         map.all.push(a);
         map.infinite.extend(inf.into_iter().map(|i| (i, j)));
+    }
+    Ok(map)
+}
+
+/// The solution-count map of a failure of a planar arm over `grid` by `solver`'s method, rows in
+/// parallel. With the numeric method each cell is solved from its own seeded starts (the
+/// solver's seed plus the cell's index), so the map is deterministic; counts are what the starts
+/// find, and a map of the polynomial method is [`solution_map`]'s, much faster. Refused: a task
+/// other than the base x-y plane (spatial arms: trace a slice and count regions), and a
+/// redundant arm (its rests reaching a point form a family, not a count).
+pub fn numeric_map(
+    solver: &PointSolver<'_>,
+    grid: Grid,
+    progress: &ProgressFn<'_>,
+) -> Result<SolutionMap, RegionsError> {
+    let failure = solver.failure();
+    if failure.task() != JacobianRows::PlanarXY {
+        return Err(RegionsError::NotMappable(
+            "maps are of planar arms (the base x-y plane); for a spatial arm trace a slice and count its regions".into(),
+        ));
+    }
+    if failure.chain().dof() != 3 {
+        return Err(RegionsError::NotMappable(format!(
+            "a planar arm with {} joints has {} rests reaching a point; a map counts finitely many (three joints)",
+            failure.chain().dof(),
+            if failure.chain().dof() > 3 {
+                "families of"
+            } else {
+                "no or infinitely many"
+            }
+        )));
+    }
+    let done = AtomicUsize::new(0);
+    let n = grid.n();
+    let rows: Vec<Result<(Vec<u8>, Vec<u8>), RegionsError>> = (0..n)
+        .into_par_iter()
+        .map(|j| {
+            let y = grid.y(j);
+            let mut stable = Vec::with_capacity(n);
+            let mut all = Vec::with_capacity(n);
+            for i in 0..n {
+                let seed = solver.seed().wrapping_add((j * n + i) as u64);
+                let s = solver.solve_with_seed(&[grid.x(i), y], seed)?;
+                stable.push(u8::try_from(s.stable_count()).unwrap_or(u8::MAX));
+                all.push(u8::try_from(s.count()).unwrap_or(u8::MAX));
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+            Ok((stable, all))
+        })
+        .collect();
+    let mut map = SolutionMap {
+        grid,
+        failed_joint: failure.joint(),
+        stable: Vec::with_capacity(n),
+        all: Vec::with_capacity(n),
+        infinite: Vec::new(),
+    };
+    for r in rows {
+        let (s, a) = r?;
+        map.stable.push(s);
+        map.all.push(a);
     }
     Ok(map)
 }

@@ -146,6 +146,10 @@ impl<'c> PointSolver<'c> {
     pub fn failure(&self) -> &Failure<'c> {
         &self.failure
     }
+    /// The numeric solver's seed.
+    pub fn seed(&self) -> u64 {
+        self.numeric.seed
+    }
     /// The method chosen.
     pub fn method(&self) -> Method {
         if self.planar.is_some() {

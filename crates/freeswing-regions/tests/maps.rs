@@ -60,3 +60,84 @@ fn ineligible_failed_joint_is_an_error() {
     let joint1 = PlanarFailure::new(&Failure::from_number(&arm, 1).unwrap()).unwrap();
     assert!(solution_map(&joint1, grid, &|_, _| {}).is_ok());
 }
+
+/// With limits and stops, the numeric solver against the polynomial method: the same rests (kind
+/// and configuration) at points away from borders, and numeric maps that agree with polynomial
+/// maps but for cells on a border.
+#[test]
+fn numeric_and_polynomial_agree_with_limits_and_stops() {
+    use freeswing_model::wrap_angle;
+    use freeswing_regions::{MethodChoice, PointSolver, numeric_map};
+    use freeswing_trace::SolveOptions;
+    let arm = embedded::load("paper-planar-limited").unwrap();
+    let grid = Grid::around_reach(17, arm.reach().unwrap()).unwrap();
+    for k in 1..=3 {
+        let failure = Failure::from_number(&arm, k).unwrap();
+        let planar = PlanarFailure::new(&failure).unwrap();
+        let opts = SolveOptions {
+            starts: 48,
+            ..SolveOptions::default()
+        };
+        let numeric = PointSolver::new(&failure, MethodChoice::Numeric, opts);
+        let poly = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        let a = solution_map(&planar, grid, &|_, _| {}).unwrap();
+        let b = numeric_map(&numeric, grid, &|_, _| {}).unwrap();
+        let n = grid.n();
+        let border = |m: &[Vec<u8>], i: usize, j: usize| {
+            [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .any(|(di, dj)| {
+                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                    (0..n as i64).contains(&ii)
+                        && (0..n as i64).contains(&jj)
+                        && m[jj as usize][ii as usize] != m[j][i]
+                })
+        };
+        let mut differ = 0;
+        let mut with_stops = 0;
+        for j in 0..n {
+            for i in 0..n {
+                let p = [grid.x(i), grid.y(j)];
+                if a.all[j][i] != b.all[j][i] || a.stable[j][i] != b.stable[j][i] {
+                    differ += 1;
+                    assert!(
+                        border(&a.all, i, j) || border(&a.stable, i, j),
+                        "joint {k}: cell {p:?} away from a border differs: polynomial {}/{}, numeric {}/{}",
+                        a.stable[j][i],
+                        a.all[j][i],
+                        b.stable[j][i],
+                        b.all[j][i]
+                    );
+                    continue;
+                }
+                if border(&a.all, i, j) || border(&a.stable, i, j) {
+                    continue;
+                }
+                // The same rests, kind by kind.
+                let (x, y) = (poly.solve(&p).unwrap(), numeric.solve(&p).unwrap());
+                assert_eq!(x.count(), y.count(), "joint {k} at {p:?}");
+                for r in &x.rests {
+                    with_stops += usize::from(r.rest.is_stop());
+                    let m = y.rests.iter().find(|s| {
+                        s.rest == r.rest
+                            && s.q
+                                .iter()
+                                .zip(&r.q)
+                                .all(|(u, v)| wrap_angle(u - v).abs() < 1e-6)
+                    });
+                    assert!(
+                        m.is_some(),
+                        "joint {k} at {p:?}: {r:?} not found numerically"
+                    );
+                    assert_eq!(m.unwrap().stability, r.stability);
+                }
+            }
+        }
+        assert!(
+            differ * 20 <= n * n,
+            "joint {k}: {differ} of {} cells differ",
+            n * n
+        );
+        assert!(with_stops > 0, "joint {k}: no stop rests compared");
+    }
+}

@@ -41,13 +41,16 @@ impl Default for MapOptions {
     }
 }
 
-/// The square of `cells` per side around the arm's base, 2 % wider than its reach.
-pub fn default_map_grid(planar: &PlanarFailure<'_>, cells: usize) -> Result<Grid, Error> {
-    let base = planar.arm().base();
-    let r = planar.failure().chain().reach().unwrap_or(1.0) * 1.02;
+/// The square of `cells` per side around the arm's base (joint 1's origin), 2 % wider than its
+/// reach.
+pub fn default_map_grid(failure: &Failure<'_>, cells: usize) -> Result<Grid, Error> {
+    let chain = failure.chain();
+    let kin = freeswing_model::Kinematics::new(chain);
+    let base = kin.joint_origins()[0];
+    let r = chain.length_scale() * 1.02;
     Ok(Grid::new(
         cells,
-        [base[0] - r, base[0] + r, base[1] - r, base[1] + r],
+        [base.x - r, base.x + r, base.y - r, base.y + r],
     )?)
 }
 
@@ -70,7 +73,7 @@ pub fn map(
     let planar = PlanarFailure::new(failure)?;
     let grid = match opts.extent {
         Some(e) => Grid::new(opts.cells, e)?,
-        None => default_map_grid(&planar, opts.cells)?,
+        None => default_map_grid(failure, opts.cells)?,
     };
     Ok(solution_map(&planar, grid, progress)?)
 }

@@ -8,8 +8,10 @@ use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::polyroot::PlanarFailure;
-use freeswing::regions::solution_map;
-use freeswing::{Grid, SolutionMap, default_map_grid, healthy_annulus};
+use freeswing::regions::{numeric_map, solution_map};
+use freeswing::{
+    Grid, MethodChoice, PointSolver, SolutionMap, SolveOptions, default_map_grid, healthy_annulus,
+};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -36,13 +38,13 @@ struct MapOut<'a> {
     seconds: f64,
 }
 
-fn summary(map: &SolutionMap, chain: &freeswing::Chain, seconds: f64) -> String {
+fn summary(map: &SolutionMap, chain: &freeswing::Chain, method: &str, seconds: f64) -> String {
     let mut s = String::new();
     let g = map.grid;
     let e = g.extent();
     let _ = writeln!(
         s,
-        "{}: joint {} failed, {} x {} cells over [{}, {}] x [{}, {}] m, polynomial method, {:.3} s",
+        "{}: joint {} failed, {} x {} cells over [{}, {}] x [{}, {}] m, {method}, {:.3} s",
         chain.name(),
         map.failed_joint.number(),
         g.n(),
@@ -112,13 +114,22 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
     let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
-    let planar = PlanarFailure::new(&failure).map_err(|e| {
-        CliError::Usage(format!(
-            "{e}. Maps use the polynomial method, which takes planar three-link arms; for another \
-             arm trace its boundary in a slice and count the regions: \
-             `freeswing regions ARM --failed-joint K --plane z=0.5`"
-        ))
-    })?;
+    let planar = if args.numeric {
+        None
+    } else {
+        match PlanarFailure::new(&failure) {
+            Ok(p) => Some(p),
+            // A planar three-joint arm the polynomial method cannot take: the numeric solver.
+            Err(_) if chain.is_planar() && chain.dof() == 3 => None,
+            Err(e) => {
+                return Err(CliError::Usage(format!(
+                    "{e}. Maps are of planar three-joint arms; for another arm trace its boundary \
+                     in a slice and count the regions: \
+                     `freeswing regions ARM --failed-joint K --plane z=0.5`"
+                )));
+            }
+        }
+    };
     let k = failure.joint();
     let grid = match &args.extent {
         Some(v) => match v.0.as_slice() {
@@ -130,13 +141,24 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
                 )));
             }
         },
-        None => default_map_grid(&planar, args.grid)?,
+        None => default_map_grid(&failure, args.grid)?,
     };
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
-    let map = solution_map(&planar, grid, &|done, total| {
-        progress.set("map", done, total)
-    })?;
+    let report = |done, total| progress.set("map", done, total);
+    let (map, method) = match &planar {
+        Some(p) => (solution_map(p, grid, &report)?, "polyroot"),
+        None => {
+            let opts = SolveOptions {
+                starts: args.starts,
+                seed: args.seed,
+                ..SolveOptions::default()
+            };
+            opts.validate()?;
+            let solver = PointSolver::new(&failure, MethodChoice::Numeric, opts);
+            (numeric_map(&solver, grid, &report)?, "numeric")
+        }
+    };
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     outputs.picture(|| {
@@ -160,7 +182,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let json = MapOut {
         arm: chain.name(),
         failed_joint: k.number(),
-        method: "polyroot",
+        method,
         grid: GridOut {
             n: grid.n(),
             extent: grid.extent(),
@@ -174,6 +196,15 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         seconds,
     };
     finish(outputs, args.json.as_deref(), &json, || {
-        summary(&map, chain, seconds)
+        summary(
+            &map,
+            chain,
+            if method == "numeric" {
+                "numeric solver (counts are what the starts find)"
+            } else {
+                "polynomial method"
+            },
+            seconds,
+        )
     })
 }
