@@ -49,6 +49,9 @@ fn histogram(rows: &[Vec<u8>]) -> Vec<usize> {
     h
 }
 
+/// One row of counts: stable, all.
+type CountRow = (Vec<u8>, Vec<u8>);
+
 /// One row of a map: stable counts, all counts, columns with infinitely many solutions.
 type Row = (Vec<u8>, Vec<u8>, Vec<usize>);
 
@@ -126,7 +129,7 @@ pub fn numeric_map(
     }
     let done = AtomicUsize::new(0);
     let n = grid.n();
-    let rows: Vec<Result<(Vec<u8>, Vec<u8>), RegionsError>> = (0..n)
+    let rows: Vec<Result<CountRow, RegionsError>> = (0..n)
         .into_par_iter()
         .map(|j| {
             let y = grid.y(j);
