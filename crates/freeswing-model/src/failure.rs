@@ -280,6 +280,29 @@ impl<'c> Failure<'c> {
         }
     }
 
+    /// The stop the failed joint is on in configuration `q` (its value on a stop to within
+    /// [`crate::LIMIT_SLACK`], a revolute angle modulo 2 pi), or `None`: between its stops,
+    /// without stops, or a `q` that is not of this chain.
+    pub fn stop_at(&self, q: &[f64]) -> Option<RestKind> {
+        let v = *q.get(self.joint.get())?;
+        if q.len() != self.chain.dof() {
+            return None;
+        }
+        let periodic = self.chain.joints()[self.joint.get()].is_periodic();
+        [RestKind::LowerStop, RestKind::UpperStop]
+            .into_iter()
+            .find(|&r| {
+                self.stop_value(r).is_some_and(|stop| {
+                    Limits {
+                        lower: stop,
+                        upper: stop,
+                    }
+                    .representative(v, periodic, false)
+                    .is_some()
+                })
+            })
+    }
+
     /// Whether the failed joint's torque `tau_K` keeps a rest of kind `rest`: `|tau_K| <= T` for a
     /// free rest (at the level the solver used, up to its rounding), `tau_K > T` against the lower
     /// stop, `tau_K < -T` against the upper one.
@@ -429,6 +452,13 @@ mod tests {
         assert!(f.place(&mut s, RestKind::UpperStop));
         assert_eq!(s[1], FRAC_PI_2);
         assert!(!f.place(&mut [0.0, FRAC_PI_2, 0.0], RestKind::LowerStop));
+        assert_eq!(f.stop_at(&[0.0, FRAC_PI_2, 0.0]), Some(RestKind::UpperStop));
+        assert_eq!(
+            f.stop_at(&[0.0, -FRAC_PI_2 + 2.0 * PI, 0.0]),
+            Some(RestKind::LowerStop)
+        );
+        assert_eq!(f.stop_at(&[0.0, 0.3, 0.0]), None);
+        assert_eq!(f.stop_at(&[0.0, FRAC_PI_2]), None);
         // Without limits in force, angles are wrapped and nothing is refused.
         let ignored = f.with_limit_policy(LimitPolicy::Ignore).unwrap();
         let mut w = [3.0 * PI / 2.0, 0.0, 0.0];

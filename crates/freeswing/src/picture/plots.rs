@@ -552,9 +552,27 @@ fn slice_extent(chain: &Chain, plane: Option<Plane>) -> [f64; 4] {
     [c[0] - r, c[0] + r, c[1] - r, c[1] + r]
 }
 
-/// Traced curves in their plane: stable parts thick and dark, unstable parts thin and light,
-/// stability-change curves orange; optionally over a map of stable counts (Figures 5-9); the
-/// healthy arm's workspace outlined.
+/// How a traced curve is drawn: colour, width and legend text by kind and by whether the stable
+/// count changes across it there.
+fn curve_style(kind: freeswing_trace::CurveKind, stable: bool) -> (Rgb, f64, &'static str) {
+    use freeswing_trace::CurveKind as K;
+    match (kind, stable) {
+        (K::Fold, true) => (Rgb(20, 20, 20), 2.5, "fold, stable rests"),
+        (K::Fold, false) => (Rgb(150, 150, 220), 1.2, "fold, unstable rests"),
+        (K::Stability, _) => (Rgb(220, 120, 20), 1.8, "stability change"),
+        (K::JointLimit, true) => (Rgb(0, 130, 60), 2.2, "joint at a limit, stable rests"),
+        (K::JointLimit, false) => (Rgb(140, 200, 160), 1.2, "joint at a limit, unstable rests"),
+        (K::Stop, _) => (Rgb(200, 0, 0), 2.2, "failed joint on a stop (fold)"),
+        (K::StopLimit, _) => (Rgb(170, 0, 170), 2.0, "on a stop, joint at a limit"),
+        (K::Release, true) => (Rgb(0, 150, 170), 2.0, "release from a stop"),
+        (K::Release, false) => (Rgb(120, 200, 210), 1.2, "release, into a stable free rest"),
+    }
+}
+
+/// Traced curves in their plane, each kind in its own colour (stable parts thick, unstable parts
+/// thin and light; for a release curve, thick where a stable count changes), optionally over a
+/// map of stable counts (Figures 5-9); the healthy arm's workspace outlined; every style present
+/// in the legend.
 pub fn trace_scene(
     chain: &Chain,
     curves: &[&freeswing_trace::Curve],
@@ -564,6 +582,7 @@ pub fn trace_scene(
 ) -> Scene {
     let mut plot = Plot::new(slice_extent(chain, plane), title);
     slice_labels(&mut plot, plane);
+    let mut counts_shown = Vec::new();
     if let Some(map) = map {
         let g = map.grid;
         for (j, row) in map.stable.iter().enumerate() {
@@ -572,30 +591,30 @@ pub fn trace_scene(
                     let (x0, y1) = plot.px(g.x(i) - g.dx() / 2.0, g.y(j) - g.dy() / 2.0);
                     let (x1, y0) = plot.px(g.x(i) + g.dx() / 2.0, g.y(j) + g.dy() / 2.0);
                     plot.push(Item::Rect(x0, y0, x1 - x0, y1 - y0, count_colour(c)));
+                    if !counts_shown.contains(&c) {
+                        counts_shown.push(c);
+                    }
                 }
             }
         }
     }
     let outline = healthy_outline(&mut plot, chain, plane);
+    let mut styles: Vec<(freeswing_trace::CurveKind, bool)> = Vec::new();
     for c in curves {
-        let stability_curve = c.kind == freeswing_trace::CurveKind::Stability;
-        let style = |stable: bool| {
-            if stability_curve {
-                (Rgb(220, 120, 20), 1.8)
-            } else if stable {
-                (Rgb(20, 20, 20), 2.5)
-            } else {
-                (Rgb(150, 150, 220), 1.2)
-            }
-        };
         let pts = curve_points(c, plane);
         let mut run: Vec<(f64, f64)> = Vec::new();
         let mut run_stable = pts.first().map(|p| p.1).unwrap_or(false);
+        let mut draw = |run: &[(f64, f64)], stable: bool, plot: &mut Plot| {
+            let (colour, width, _) = curve_style(c.kind, stable);
+            plot.line(run, colour, width);
+            if !styles.contains(&(c.kind, stable)) {
+                styles.push((c.kind, stable));
+            }
+        };
         for (p, stable) in pts {
             if stable != run_stable {
                 if let Some(&last) = run.last() {
-                    let (colour, width) = style(run_stable);
-                    plot.line(&run, colour, width);
+                    draw(&run, run_stable, &mut plot);
                     run = vec![last];
                 }
                 run_stable = stable;
@@ -603,16 +622,19 @@ pub fn trace_scene(
             run.push(p);
         }
         if run.len() >= 2 {
-            let (colour, width) = style(run_stable);
-            plot.line(&run, colour, width);
+            draw(&run, run_stable, &mut plot);
         }
     }
-    plot.legend_line(0, Rgb(20, 20, 20), "boundary, stable rests");
-    plot.legend_line(1, Rgb(150, 150, 220), "boundary, unstable rests");
-    plot.legend_line(2, Rgb(220, 120, 20), "stability change");
-    let mut row = 3;
-    if map.is_some() {
-        plot.legend(row, count_colour(2), "map: stable solutions");
+    styles.sort_by_key(|(k, s)| (*k, !*s));
+    let mut row = 0;
+    for (kind, stable) in styles {
+        let (colour, _, text) = curve_style(kind, stable);
+        plot.legend_line(row, colour, text);
+        row += 1;
+    }
+    counts_shown.sort_unstable();
+    for c in counts_shown {
+        plot.legend(row, count_colour(c), &format!("map: {c} stable"));
         row += 1;
     }
     if let Some(text) = outline {
