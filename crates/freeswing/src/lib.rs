@@ -44,7 +44,8 @@ pub use error::Error;
 pub use files::{temporary_sibling, write_whole};
 pub use freeswing_gravity::{FailureWorkspace, GravityWorkspace, Stability};
 pub use freeswing_model::{
-    Chain, Failure, JacobianRows, JointIndex, Level, LoadOptions, LoadedArm, Vec3, load,
+    Chain, Failure, JacobianRows, JointIndex, Level, LimitPolicy, LoadOptions, LoadedArm, RestKind,
+    Vec3, load,
 };
 pub use freeswing_regions::{
     Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
