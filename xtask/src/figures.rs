@@ -751,6 +751,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
     for k in [2, 1] {
         figs.push(limits_figure(&mut ctx, k)?);
     }
+    figs.push(panda_stop_figure(&mut ctx, root)?);
 
     let seconds = start.elapsed().as_secs_f64();
     let pass = figs.iter().all(Figure::pass);
@@ -988,6 +989,124 @@ fn limits_figure(ctx: &mut Ctx, k: usize) -> Result<Figure, String> {
             "regions": region_counts,
         }),
     )?;
+    fig.seconds = t0.elapsed().as_secs_f64();
+    Ok(fig)
+}
+
+/// A real arm with limits: the Panda with joint 4 (the elbow) failed. Its rests at a point lie
+/// within its limits, and a point reached only with the elbow on a stop is found and drawn.
+fn panda_stop_figure(ctx: &mut Ctx, root: &Path) -> Result<Figure, String> {
+    use freeswing::gravity::GravityWorkspace;
+    use freeswing::model::{LoadOptions, RestKind};
+    use freeswing::regions::{MethodChoice, PointSolver};
+    let t0 = Instant::now();
+    let mut fig = Figure::new(
+        "limits-panda-joint-4",
+        "Not in the paper: the Franka Panda (fixtures/urdf/franka_panda) with joint 4 failed. Every rest found lies within the arm's limits, and at some points the only rests found hold the elbow on a stop (the arm is redundant: rests are samples of families).",
+    );
+    let path = root.join("fixtures/urdf/franka_panda/panda.urdf");
+    let opts = LoadOptions {
+        tip: Some("panda_hand_tcp".into()),
+        ..Default::default()
+    };
+    let arm = freeswing::model::load(&path.to_string_lossy(), &opts)
+        .map_err(|e| e.to_string())?
+        .chain;
+    let fk = failure(&arm, 4)?;
+    let solver = PointSolver::new(
+        &fk,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 100,
+            ..SolveOptions::default()
+        },
+    );
+    let stops = *fk.stops().ok_or("the Panda's joint 4 has no limits")?;
+    let mut ws = GravityWorkspace::new(&arm);
+    // Configurations with the elbow on a stop that gravity pushes it into, drawn uniformly
+    // within the limits by a fixed generator, give the candidate points.
+    let mut state: u64 = 12345;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut outside, mut solved, mut found) = (0, 0, None);
+    for trial in 0..200 {
+        let mut q: Vec<f64> = arm
+            .joints()
+            .iter()
+            .map(|j| {
+                j.limits()
+                    .map_or(0.0, |l| l.lower + (l.upper - l.lower) * uniform())
+            })
+            .collect();
+        let rest = if trial % 2 == 0 {
+            RestKind::LowerStop
+        } else {
+            RestKind::UpperStop
+        };
+        q[3] = if rest == RestKind::LowerStop {
+            stops.lower
+        } else {
+            stops.upper
+        };
+        ws.update(&q).map_err(|e| e.to_string())?;
+        if !fk.torque_holds(rest, ws.tau(fk.joint()).map_err(|e| e.to_string())?) {
+            continue;
+        }
+        let t = *ws.kinematics().tip();
+        let s = solver.solve(&[t.x, t.y, t.z]).map_err(|e| e.to_string())?;
+        solved += 1;
+        outside += s.rests.iter().filter(|r| !arm.within_limits(&r.q)).count();
+        if !s.rests.is_empty() && s.rests.iter().all(|r| r.rest.is_stop()) {
+            found = Some((t, s));
+            break;
+        }
+    }
+    fig.check(
+        "every rest found lies within the Panda's limits",
+        format!("{outside} outside, at {solved} points"),
+        outside == 0 && solved > 0,
+    );
+    fig.check(
+        "a point whose only rests found hold joint 4 on a stop",
+        match &found {
+            Some((t, s)) => format!(
+                "({:.4}, {:.4}, {:.4}): {} rests, all on a stop",
+                t.x,
+                t.y,
+                t.z,
+                s.count()
+            ),
+            None => "none".into(),
+        },
+        found.is_some(),
+    );
+    if let Some((t, s)) = &found {
+        let shown: Vec<_> = s.rests.iter().take(2).collect();
+        let qs: Vec<Vec<f64>> = shown.iter().map(|r| r.q.clone()).collect();
+        let marks = Marks {
+            failed: Some(fk.joint()),
+            target: Some(*t),
+            on_stop: shown.iter().map(|r| r.rest.is_stop()).collect(),
+        };
+        let scene = arms_scene(
+            &arm,
+            &qs,
+            &marks,
+            View::Front,
+            "limits-panda-joint-4: elbow on a stop",
+        )
+        .map_err(|e| e.to_string())?;
+        ctx.picture(&mut fig, "limits-panda-joint-4", &scene)?;
+        ctx.golden(
+            &mut fig,
+            "limits-panda-joint-4",
+            &json!({"point": [approx(t.x, 1e-6), approx(t.y, 1e-6), approx(t.z, 1e-6)], "points_solved": solved}),
+        )?;
+    }
     fig.seconds = t0.elapsed().as_secs_f64();
     Ok(fig)
 }

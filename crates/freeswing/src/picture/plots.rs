@@ -409,6 +409,45 @@ pub struct Marks {
     pub on_stop: Vec<bool>,
 }
 
+/// The square that holds every drawn point (the base, the joints and tips of every pose, the
+/// target) with a margin, and at least a fifth of the reach wide: poses folded near the base are
+/// drawn large enough to read.
+fn pose_extent(
+    chain: &Chain,
+    kin: &mut Kinematics<'_>,
+    poses: &[Vec<f64>],
+    marks: &Marks,
+    view: View,
+) -> Result<[f64; 4], freeswing_model::ModelError> {
+    let mut pts = vec![(0.0, 0.0)];
+    for q in poses {
+        kin.update(q)?;
+        pts.extend(kin.joint_origins().iter().map(|o| view.project(o)));
+        pts.push(view.project(kin.tip()));
+    }
+    if let Some(t) = &marks.target {
+        pts.push(view.project(t));
+    }
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for (x, y) in &pts {
+        lo = (lo.0.min(*x), lo.1.min(*y));
+        hi = (hi.0.max(*x), hi.1.max(*y));
+    }
+    let centre = ((lo.0 + hi.0) / 2.0, (lo.1 + hi.1) / 2.0);
+    let half = ((hi.0 - lo.0).max(hi.1 - lo.1) / 2.0 * 1.15)
+        .max(chain.length_scale() * 0.1)
+        .max(1e-9);
+    Ok([
+        centre.0 - half,
+        centre.0 + half,
+        centre.1 - half,
+        centre.1 + half,
+    ])
+}
+
 /// Arm poses seen in `view`: links as lines, centres of mass as shaded disks, the failed joint
 /// ringed, a target crossed, every mark explained in the legend.
 pub fn arms_scene(
@@ -418,11 +457,10 @@ pub fn arms_scene(
     view: View,
     title: &str,
 ) -> Result<Scene, freeswing_model::ModelError> {
-    let r = chain.reach().unwrap_or(1.0) * 1.1;
-    let mut plot = Plot::new([-r, r, -r, r], title);
+    let mut kin = Kinematics::new(chain);
+    let mut plot = Plot::new(pose_extent(chain, &mut kin, poses, marks, view)?, title);
     let (xl, yl) = view.labels();
     plot.axis_labels(xl, yl);
-    let mut kin = Kinematics::new(chain);
     let mut row = 0;
     for (n, q) in poses.iter().enumerate() {
         kin.update(q)?;
