@@ -1,4 +1,5 @@
-//! Solution-count maps of the paper's arm (targets: 160 x 160 under 30 ms, 1000 x 1000 under 2 s).
+//! Solution-count maps of the paper's arm (targets: 160 x 160 under 30 ms, 1000 x 1000 under 2 s;
+//! with limits and stops at most 1.3 times the map without).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -16,6 +17,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 solution_map(&planar, g160, &|_, _| {})
+                    .unwrap()
+                    .stable
+                    .len(),
+            )
+        })
+    });
+    let limited = embedded::load("paper-planar-limited").unwrap();
+    let limited_failure = Failure::from_number(&limited, 2).unwrap();
+    let limited_planar = PlanarFailure::new(&limited_failure).unwrap();
+    c.bench_function("map_160_joint2_with_limits", |b| {
+        b.iter(|| {
+            black_box(
+                solution_map(&limited_planar, g160, &|_, _| {})
                     .unwrap()
                     .stable
                     .len(),

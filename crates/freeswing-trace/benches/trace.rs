@@ -21,6 +21,18 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    let limited = embedded::load("paper-planar-limited").unwrap();
+    let pl = Failure::from_number(&limited, 2).unwrap();
+    group.bench_function("limits_joint_2_all_curves", |b| {
+        b.iter(|| {
+            black_box(
+                trace(&pl, None, &TraceOptions::default())
+                    .unwrap()
+                    .curves
+                    .len(),
+            )
+        })
+    });
     let spatial = embedded::load("paper-spatial").unwrap();
     let p9 = Failure::from_number(&spatial, 1).unwrap();
     let z1 = Some(Plane::new(Vec3::z(), 1.0).unwrap());
