@@ -246,3 +246,173 @@ fn draw_writes_pictures() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// Joint limits from the command line: rests on a stop in `solve` (JSON and table), every
+/// command taking `--ignore-limits`, a locked failed joint refused with exit 2.
+#[test]
+fn limits_and_stops_on_the_command_line() {
+    // (sqrt 2, -1) is reached with joint 2 on its lower stop (-pi/2).
+    let at = "1.41421356237,-1";
+    let out = freeswing(&[
+        "solve",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["limits"], true);
+    let sols = v["solutions"].as_array().unwrap();
+    let on_stop: Vec<_> = sols.iter().filter(|s| s["rest"] == "lower_stop").collect();
+    assert!(!on_stop.is_empty(), "{v}");
+    for s in &on_stop {
+        assert_eq!(s["q"][1].as_f64().unwrap(), -std::f64::consts::FRAC_PI_2);
+        assert!(s["torque"].as_f64().unwrap() > 0.0);
+        assert_eq!(s["stable"], true);
+    }
+    assert_eq!(v["n_on_stop"].as_u64().unwrap() as usize, on_stop.len());
+    for s in sols {
+        assert_eq!(s["within_limits"], true);
+        assert!(["free", "lower_stop", "upper_stop"].contains(&s["rest"].as_str().unwrap()));
+    }
+    let table = freeswing(&[
+        "solve",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+    ]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(text.contains("within the joint limits"), "{text}");
+    assert!(text.contains("on the lower stop"), "{text}");
+    // The paper's model: no stop rests.
+    let ignored = freeswing(&[
+        "solve",
+        "paper-planar-limited",
+        "--ignore-limits",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+        "--json",
+    ]);
+    let w: serde_json::Value = serde_json::from_slice(&ignored.stdout).unwrap();
+    assert_eq!(w["limits"], false);
+    assert!(
+        w["solutions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|s| s["rest"] == "free")
+    );
+    // Every command takes --ignore-limits.
+    for args in [
+        &["info", "paper-planar-limited"][..],
+        &[
+            "torque",
+            "paper-planar-limited",
+            "--q",
+            "0,0,0",
+            "--failed-joint",
+            "2",
+        ],
+        &[
+            "map",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--grid",
+            "20",
+            "--quiet",
+        ],
+        &[
+            "trace",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--quiet",
+        ],
+        &[
+            "regions",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--quiet",
+        ],
+    ] {
+        let mut a: Vec<&str> = args.to_vec();
+        a.push("--ignore-limits");
+        let out = freeswing(&a);
+        assert!(
+            out.status.success(),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // Trace JSON names the new kinds, with rest, held joint and ends.
+    let t = freeswing(&[
+        "trace",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--quiet",
+        "--json",
+    ]);
+    let tv: serde_json::Value = serde_json::from_slice(&t.stdout).unwrap();
+    let kinds: Vec<&str> = tv["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["kind"].as_str().unwrap())
+        .collect();
+    for k in ["fold", "joint_limit", "stop", "stop_limit", "release"] {
+        assert!(kinds.contains(&k), "{kinds:?}");
+    }
+    for c in tv["curves"].as_array().unwrap() {
+        assert_eq!(c["ends"].as_array().unwrap().len(), 2);
+        match c["kind"].as_str().unwrap() {
+            "stop" | "stop_limit" => assert!(c["alpha"].is_null() && c["rest"] != "free"),
+            "joint_limit" => assert!(c["at_limit"]["joint"].is_u64()),
+            _ => {}
+        }
+    }
+    // A locked failed joint: exit 2 and a message.
+    let dir = tmp("locked", "x");
+    let path = dir.with_file_name("locked.toml");
+    // The paper's arm with joint 2's limits both 0.3.
+    let text = std::fs::read_to_string(fixture("../crates/freeswing-model/arms/paper-planar.toml"))
+        .unwrap()
+        .replace(
+        "joint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\n[[links]]\njoint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n",
+        "joint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\n[[links]]\njoint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\nlimits = [0.3, 0.3]\n",
+    );
+    assert!(text.contains("limits = [0.3, 0.3]"));
+    std::fs::write(&path, text).unwrap();
+    let p = path.to_str().unwrap();
+    let locked = freeswing(&["solve", p, "--failed-joint", "2", "--at", "1,1"]);
+    assert_eq!(locked.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&locked.stderr);
+    assert!(err.contains("locked"), "{err}");
+    let fine = freeswing(&[
+        "solve",
+        p,
+        "--failed-joint",
+        "2",
+        "--at",
+        "1,1",
+        "--ignore-limits",
+    ]);
+    assert!(
+        fine.status.success(),
+        "{}",
+        String::from_utf8_lossy(&fine.stderr)
+    );
+}
