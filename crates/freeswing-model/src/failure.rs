@@ -15,7 +15,8 @@
 //!
 //! A revolute joint's angle is physical modulo 2 pi: it satisfies `[lo, hi]` when some
 //! `q + 2 pi n` lies within them, and that value is the one reported
-//! ([`Limits::representative`]). A failed joint without limits has no stops (the paper's model);
+//! ([`Limits::representative`]); limits spanning a full turn or more therefore limit nothing, and
+//! such a joint has no stops. A failed joint without limits has no stops (the paper's model);
 //! [`LimitPolicy::Ignore`] gives the paper's model for any chain (no limits, no stops). A failed
 //! joint whose limits coincide is locked and cannot swing: [`Failure::new`] refuses it.
 //!
@@ -237,11 +238,19 @@ impl<'c> Failure<'c> {
     }
 
     /// The limits in force on joint `j`: the chain's, unless they are ignored; `None` for a joint
-    /// without limits or not of the chain.
+    /// without limits or not of the chain, and for a revolute joint (without a spring) whose
+    /// limits span a full turn or more: every angle lies within them, and an angle known modulo
+    /// 2 pi has no winding to put it on a stop (UR arms' `[-2 pi, 2 pi]`).
     #[inline]
     pub fn limits(&self, j: JointIndex) -> Option<&'c Limits> {
         match self.policy {
-            LimitPolicy::Respect => self.chain.joints().get(j.get())?.limits(),
+            LimitPolicy::Respect => {
+                let joint = self.chain.joints().get(j.get())?;
+                let l = joint.limits()?;
+                let full_turn =
+                    joint.is_periodic() && l.upper - l.lower >= 2.0 * std::f64::consts::PI;
+                (!full_turn).then_some(l)
+            }
             LimitPolicy::Ignore => None,
         }
     }

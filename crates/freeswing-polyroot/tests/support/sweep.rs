@@ -283,7 +283,13 @@ pub fn sweep_with_limits(
     p: [f64; 2],
     samples: usize,
 ) -> Result<Vec<LimitedSweepSolution>, ModelError> {
-    let limits: Vec<Option<Limits>> = chain.joints().iter().map(|j| j.limits().copied()).collect();
+    // Limits spanning a full turn or more limit nothing (every angle lies within them) and give
+    // no stops (docs/limits.md).
+    let limits: Vec<Option<Limits>> = chain
+        .joints()
+        .iter()
+        .map(|j| j.limits().copied().filter(|l| l.upper - l.lower < 2.0 * PI))
+        .collect();
     let kk = k.get();
     let others_within = |q: &[f64; 3]| {
         (0..3)
