@@ -764,3 +764,89 @@ fn facade_and_pictures() {
         arms_scene(&arm, &[vec![NAN; 3]], &Marks::default(), View::Top, "x")
     });
 }
+
+#[test]
+fn limits_and_stops() {
+    let arm = embedded::load("paper-planar-limited").unwrap();
+    let f = Failure::from_number(&arm, 2).unwrap();
+    // Limits.
+    refused("NaN limits", || {
+        arm.clone().with_limits(
+            JointIndex::new(0),
+            Some(Limits {
+                lower: NAN,
+                upper: 1.0,
+            }),
+        )
+    });
+    refused("reversed limits", || {
+        arm.clone().with_limits(
+            JointIndex::new(0),
+            Some(Limits {
+                lower: 1.0,
+                upper: -1.0,
+            }),
+        )
+    });
+    refused("huge limits", || {
+        arm.clone().with_limits(
+            JointIndex::new(0),
+            Some(Limits {
+                lower: -HUGE,
+                upper: 0.0,
+            }),
+        )
+    });
+    refused("limits on a joint of another chain", || {
+        arm.clone().with_limits(JointIndex::new(9), None)
+    });
+    let l = Limits {
+        lower: -1.0,
+        upper: 1.0,
+    };
+    for v in [NAN, INF, -INF, HUGE] {
+        assert!(no_panic("representative", || l.representative(v, true, false)).is_none());
+        assert!(no_panic("representative", || l.representative(v, false, true)).is_none());
+    }
+    // Placing and stops.
+    assert!(!no_panic("place short", || f
+        .place(&mut [0.0], freeswing::RestKind::Free)));
+    assert!(!no_panic("place NaN", || f
+        .place(&mut [NAN, 0.0, 0.0], freeswing::RestKind::LowerStop)));
+    assert!(no_panic("stop_at empty", || f.stop_at(&[])).is_none());
+    assert!(no_panic("stop_at NaN", || f.stop_at(&[0.0, NAN, 0.0])).is_none());
+    // Continuing a stop rest.
+    let (a, b) = ([1.4, -1.0], [1.5, -1.0]);
+    let seg = Segment {
+        from: &a,
+        to: &b,
+        steps: 10,
+    };
+    let q = [0.78, -std::f64::consts::FRAC_PI_2, -0.78];
+    refused("continue a free rest as a stop rest", || {
+        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::Free, &q, &seg)
+    });
+    refused("continue a stop rest of a failure without stops", || {
+        let plain = embedded::load("paper-planar").unwrap();
+        let pf = Failure::from_number(&plain, 2).unwrap();
+        freeswing::trace::continue_stop_rest(&pf, freeswing::RestKind::LowerStop, &q, &seg)
+            .map(|_| ())
+    });
+    refused("continue a NaN stop rest", || {
+        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[NAN; 3], &seg)
+    });
+    refused("continue a short stop rest", || {
+        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[0.0], &seg)
+    });
+    // Numeric maps of arms that cannot be mapped.
+    let spatial = embedded::load("paper-spatial").unwrap();
+    let fs = Failure::from_number(&spatial, 1).unwrap();
+    let solver = PointSolver::new(&fs, MethodChoice::Numeric, SolveOptions::default());
+    refused("numeric map of a spatial arm", || {
+        freeswing::regions::numeric_map(
+            &solver,
+            Grid::new(4, [0.0, 1.0, 0.0, 1.0]).unwrap(),
+            &|_, _| {},
+        )
+    });
+}
