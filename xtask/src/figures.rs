@@ -348,6 +348,19 @@ fn regions_against_map(regions: &Regions, map: &SolutionMap) -> (usize, usize, u
     (cells, wrong, on_border)
 }
 
+/// The check that the regions carry the map's counts.
+fn check_regions_against_map(fig: &mut Figure, regions: &Regions, map: &SolutionMap) {
+    let (cells, wrong, on_border) = regions_against_map(regions, map);
+    fig.check(
+        "the regions between the traces carry the map's counts (cells inside one region)",
+        format!(
+            "{} regions; {wrong} of {cells} cells differ ({on_border} centres on a border)",
+            regions.regions.len()
+        ),
+        wrong == 0 && cells > 0,
+    );
+}
+
 /// Distance (m) from a region's boundary within which a cell centre counts as on it.
 const ON_BORDER: f64 = 1e-3;
 
@@ -396,15 +409,7 @@ fn trace_figure(
     );
     // Regions against the map: every cell centre inside exactly one region has its counts.
     let regions = classify(&fk, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
-    let (cells, wrong, on_border) = regions_against_map(&regions, map);
-    fig.check(
-        "the regions between the traces carry the map's counts (cells inside one region)",
-        format!(
-            "{} regions; {wrong} of {cells} cells differ ({on_border} centres on a border)",
-            regions.regions.len()
-        ),
-        wrong == 0 && cells > 0,
-    );
+    check_regions_against_map(&mut fig, &regions, map);
     let curves: Vec<&Curve> = t.curves.iter().collect();
     ctx.picture(
         &mut fig,
@@ -940,15 +945,7 @@ fn limits_figure(ctx: &mut Ctx, k: usize) -> Result<Figure, String> {
         );
     }
     let regions = classify(&fk, &t, &RegionOptions::default()).map_err(|e| e.to_string())?;
-    let (cells, wrong, on_border) = regions_against_map(&regions, &map);
-    fig.check(
-        "the regions between the traces carry the map's counts (cells inside one region)",
-        format!(
-            "{} regions; {wrong} of {cells} cells differ ({on_border} centres on a border)",
-            regions.regions.len()
-        ),
-        wrong == 0 && cells > 0,
-    );
+    check_regions_against_map(&mut fig, &regions, &map);
     let curves: Vec<&Curve> = t.curves.iter().collect();
     ctx.picture(
         &mut fig,

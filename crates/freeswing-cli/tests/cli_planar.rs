@@ -253,7 +253,7 @@ fn draw_writes_pictures() {
 fn limits_and_stops_on_the_command_line() {
     // (sqrt 2, -1) is reached with joint 2 on its lower stop (-pi/2).
     let at = "1.41421356237,-1";
-    let out = freeswing(&[
+    let v = json_of(&[
         "solve",
         "paper-planar-limited",
         "--failed-joint",
@@ -262,12 +262,6 @@ fn limits_and_stops_on_the_command_line() {
         at,
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["limits"], true);
     let sols = v["solutions"].as_array().unwrap();
     let on_stop: Vec<_> = sols.iter().filter(|s| s["rest"] == "lower_stop").collect();
@@ -294,7 +288,7 @@ fn limits_and_stops_on_the_command_line() {
     assert!(text.contains("within the joint limits"), "{text}");
     assert!(text.contains("on the lower stop"), "{text}");
     // The paper's model: no stop rests.
-    let ignored = freeswing(&[
+    let w = json_of(&[
         "solve",
         "paper-planar-limited",
         "--ignore-limits",
@@ -304,7 +298,6 @@ fn limits_and_stops_on_the_command_line() {
         at,
         "--json",
     ]);
-    let w: serde_json::Value = serde_json::from_slice(&ignored.stdout).unwrap();
     assert_eq!(w["limits"], false);
     assert!(
         w["solutions"]
@@ -358,7 +351,7 @@ fn limits_and_stops_on_the_command_line() {
         );
     }
     // Trace JSON names the new kinds, with rest, held joint and ends.
-    let t = freeswing(&[
+    let tv = json_of(&[
         "trace",
         "paper-planar-limited",
         "--failed-joint",
@@ -366,7 +359,6 @@ fn limits_and_stops_on_the_command_line() {
         "--quiet",
         "--json",
     ]);
-    let tv: serde_json::Value = serde_json::from_slice(&t.stdout).unwrap();
     let kinds: Vec<&str> = tv["curves"]
         .as_array()
         .unwrap()

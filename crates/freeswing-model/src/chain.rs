@@ -151,6 +151,20 @@ fn check_inertia(joint: JointIndex, m: &Matrix3<f64>) -> Result<(), ModelError> 
     }
 }
 
+/// Finite, not too large, lower at most upper.
+fn check_limits(j: JointIndex, l: &Limits) -> Result<(), ModelError> {
+    check_scalar(Field::Limits(j), l.lower)?;
+    check_scalar(Field::Limits(j), l.upper)?;
+    if l.lower > l.upper {
+        return Err(ModelError::LimitsReversed {
+            joint: j,
+            lower: l.lower,
+            upper: l.upper,
+        });
+    }
+    Ok(())
+}
+
 fn validate_joint(j: JointIndex, spec: JointSpec) -> Result<Joint, ModelError> {
     check_pose(Field::Origin(j), &spec.origin)?;
     check_vec(Field::Axis(j), &spec.axis)?;
@@ -182,15 +196,7 @@ fn validate_joint(j: JointIndex, spec: JointSpec) -> Result<Joint, ModelError> {
         }
     }
     if let Some(l) = &spec.limits {
-        check_scalar(Field::Limits(j), l.lower)?;
-        check_scalar(Field::Limits(j), l.upper)?;
-        if l.lower > l.upper {
-            return Err(ModelError::LimitsReversed {
-                joint: j,
-                lower: l.lower,
-                upper: l.upper,
-            });
-        }
+        check_limits(j, l)?;
     }
     Ok(Joint {
         name: spec.name,
@@ -328,15 +334,7 @@ impl Chain {
     ) -> Result<Self, ModelError> {
         let j = self.check_joint(j)?;
         if let Some(l) = &limits {
-            check_scalar(Field::Limits(j), l.lower)?;
-            check_scalar(Field::Limits(j), l.upper)?;
-            if l.lower > l.upper {
-                return Err(ModelError::LimitsReversed {
-                    joint: j,
-                    lower: l.lower,
-                    upper: l.upper,
-                });
-            }
+            check_limits(j, l)?;
         }
         self.joints[j.get()].limits = limits;
         self.reach = self.compute_reach();

@@ -27,3 +27,14 @@ pub(crate) fn tmp(tag: &str, name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).expect("scratch directory");
     dir.join(name)
 }
+
+/// Runs the `freeswing` binary with `args`, requires success, and parses its stdout as JSON.
+pub(crate) fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = freeswing(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
