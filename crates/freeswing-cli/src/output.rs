@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The schema every JSON document names (docs/json.md); bumped on a breaking change.
-pub(crate) const SCHEMA: &str = "freeswing/1";
+pub(crate) const SCHEMA: &str = "freeswing/2";
 
 /// A JSON document: the schema tag, then the command's own fields.
 #[derive(Serialize)]

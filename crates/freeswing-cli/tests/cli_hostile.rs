@@ -326,7 +326,7 @@ fn nothing_is_left_half_written() {
     assert!(text.contains(&format!("wrote {}", svg.display())), "{text}");
     assert!(std::fs::read_to_string(&svg).unwrap().ends_with("</svg>\n"));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    assert_eq!(v["schema"], "freeswing/1");
+    assert_eq!(v["schema"], "freeswing/2");
 }
 
 #[test]
