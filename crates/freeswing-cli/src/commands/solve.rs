@@ -127,7 +127,9 @@ fn text(result: &Solve) -> String {
             result.converged.unwrap_or(0),
             result.starts.unwrap_or(0),
             match result.dropped {
-                Some(d) if d > 0 => format!(" ({d} dropped outside the limits)"),
+                Some(d) if d > 0 => format!(
+                    " ({d} dropped: outside the limits, or on a stop gravity pulls away from)"
+                ),
                 _ => String::new(),
             }
         ),
