@@ -408,3 +408,67 @@ fn limits_and_stops_on_the_command_line() {
         String::from_utf8_lossy(&fine.stderr)
     );
 }
+
+/// A redundant arm's rests form a family: `solve` answers reachability with witnesses, and no
+/// counts; an arm with isolated rests keeps its counts.
+#[test]
+fn families_are_answered_with_reachability() {
+    let panda = fixture("urdf/franka_panda/panda.urdf");
+    let v = json_of(&[
+        "solve",
+        &panda,
+        "--tip",
+        "panda_hand_tcp",
+        "--failed-joint",
+        "4",
+        "--at",
+        "0.5,0,0.4",
+        "--json",
+    ]);
+    assert_eq!(v["family"], true);
+    assert_eq!(v["family_dimension"], 3);
+    assert_eq!(v["reachable"], "stable");
+    assert!(v["n_all"].is_null() && v["n_stable"].is_null());
+    let w = v["solutions"].as_array().unwrap();
+    assert!(!w.is_empty() && w.len() <= 5);
+    assert_eq!(w[0]["stable"], true);
+    let planar = json_of(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--at",
+        "0.41,-1.01",
+        "--json",
+    ]);
+    assert_eq!(planar["family"], false);
+    assert_eq!(planar["family_dimension"], 0);
+    assert_eq!(planar["n_stable"], 2);
+    let spatial = json_of(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "1",
+        "--at",
+        "1,1,1",
+        "--json",
+    ]);
+    assert_eq!(spatial["family"], false);
+    assert!(spatial["n_all"].as_u64().unwrap() >= 1);
+    // The Panda cut at link 4 has four joints for three task rows (not redundant by count), but
+    // its tip lies on joint 4's axis, so its task Jacobian is deficient everywhere: a family.
+    let cut = json_of(&[
+        "solve",
+        &panda,
+        "--tip",
+        "panda_link4",
+        "--failed-joint",
+        "3",
+        "--at",
+        "0.20767654060535556,0.0813983710181253,0.5715519014340228",
+        "--json",
+    ]);
+    assert_eq!(cut["redundant"], false);
+    assert_eq!(cut["family"], true, "{cut}");
+    assert!(cut["family_dimension"].as_u64().unwrap() >= 1);
+}

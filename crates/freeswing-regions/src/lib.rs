@@ -34,4 +34,4 @@ pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
 pub use map::{SolutionMap, numeric_map, solution_map};
-pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Rest};
+pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Reach, Rest};

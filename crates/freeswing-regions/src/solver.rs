@@ -61,6 +61,8 @@ pub struct Rest {
     pub within_limits: bool,
     /// 1, or 2 on a fold (where two solutions meet), so that counts stay even.
     pub multiplicity: usize,
+    /// The dimension of the family of rests of this kind through this one (0: isolated).
+    pub family_dimension: usize,
     /// The polynomial method's absolute link angles in the gravity-aligned frame (eq. 2).
     pub psi: Option<[f64; 3]>,
 }
@@ -82,9 +84,85 @@ pub struct PointSolutions {
     /// More joints than the task dimension plus one: the rests reaching a point form a family,
     /// of which these are samples.
     pub redundant: bool,
+    /// The largest dimension of a family of rests found (0: every rest is isolated, and the
+    /// rests are a count). With a family the rests are samples, and the answer is whether the
+    /// point is reachable ([`PointSolutions::reach`]), with witnesses.
+    pub family_dimension: usize,
+}
+
+/// Whether a point is reachable after the failure, for an arm whose rests form families.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// Some rest found is stable.
+    Stable,
+    /// Rests were found, none stable.
+    UnstableOnly,
+    /// No rest was found (for the numeric method: from its starts, not a proof).
+    NoneFound,
+}
+
+impl Reach {
+    /// `"stable"`, `"unstable_only"` or `"none_found"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Reach::Stable => "stable",
+            Reach::UnstableOnly => "unstable_only",
+            Reach::NoneFound => "none_found",
+        }
+    }
 }
 
 impl PointSolutions {
+    /// Whether the rests found form a family (so that they are samples, not a count).
+    pub fn is_family(&self) -> bool {
+        self.family_dimension > 0
+    }
+    /// Whether the point is reachable with a stable rest, only with unstable ones, or with none
+    /// found.
+    pub fn reach(&self) -> Reach {
+        if self.rests.iter().any(|r| r.stability == Stability::Stable) {
+            Reach::Stable
+        } else if self.rests.is_empty() {
+            Reach::NoneFound
+        } else {
+            Reach::UnstableOnly
+        }
+    }
+    /// Up to `most` rests as different from one another as the set allows: stable ones first,
+    /// each next the one farthest (in joint space, angles modulo 2 pi) from those chosen.
+    pub fn witnesses(&self, chain: &freeswing_model::Chain, most: usize) -> Vec<&Rest> {
+        let stable: Vec<&Rest> = self
+            .rests
+            .iter()
+            .filter(|r| r.stability == Stability::Stable)
+            .collect();
+        let others: Vec<&Rest> = self
+            .rests
+            .iter()
+            .filter(|r| r.stability != Stability::Stable)
+            .collect();
+        let mut chosen: Vec<&Rest> = Vec::new();
+        for pool in [stable, others] {
+            let mut pool = pool;
+            while chosen.len() < most && !pool.is_empty() {
+                let pick = if chosen.is_empty() {
+                    0
+                } else {
+                    let spread = |r: &Rest| {
+                        chosen
+                            .iter()
+                            .map(|c| chain.configuration_distance(&c.q, &r.q))
+                            .fold(f64::INFINITY, f64::min)
+                    };
+                    (0..pool.len())
+                        .max_by(|&a, &b| spread(pool[a]).total_cmp(&spread(pool[b])))
+                        .unwrap_or(0)
+                };
+                chosen.push(pool.swap_remove(pick));
+            }
+        }
+        chosen
+    }
     /// The number of solutions, folds counted twice.
     pub fn count(&self) -> usize {
         self.rests.iter().map(|r| r.multiplicity).sum()
@@ -218,6 +296,7 @@ impl<'c> PointSolver<'c> {
                                 residual: s.residual,
                                 within_limits: s.within_limits,
                                 multiplicity: s.multiplicity,
+                                family_dimension: 0,
                                 psi: Some(s.psi),
                             })
                             .collect(),
@@ -230,6 +309,7 @@ impl<'c> PointSolver<'c> {
                     starts: None,
                     dropped: None,
                     redundant,
+                    family_dimension: 0,
                 })
             }
             None => {
@@ -254,12 +334,14 @@ impl<'c> PointSolver<'c> {
                             residual: s.residual,
                             within_limits: s.within_limits,
                             multiplicity: 1,
+                            family_dimension: s.family_dimension,
                             psi: None,
                         })
                         .collect(),
                     starts: Some((r.starts, r.converged)),
                     dropped: Some(r.dropped),
                     redundant: r.redundant,
+                    family_dimension: r.family_dimension,
                 })
             }
         }

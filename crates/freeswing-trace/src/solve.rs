@@ -87,6 +87,12 @@ pub struct NumericSolution {
     /// Within the chain's joint limits, whether or not the failure respects them (always, when
     /// it does).
     pub within_limits: bool,
+    /// The dimension of the set of rests of this kind reaching the point, near this one: the
+    /// joints free to move (all, or all but the failed joint on a stop) minus the rank of the
+    /// equations' Jacobian (`[J; grad tau_K]`, or `J` without the failed joint's column on a
+    /// stop), rows scaled to one unit. 0 for an isolated solution; more for a redundant arm, or a
+    /// chain whose task Jacobian is deficient everywhere (a tip on a joint axis).
+    pub family_dimension: usize,
     /// How many starts converged to it.
     pub starts: usize,
 }
@@ -106,6 +112,9 @@ pub struct NumericSolve {
     /// The arm has more joints than the task dimension plus one: the zero-torque configurations
     /// reaching a point form a family, of which these are samples.
     pub redundant: bool,
+    /// The largest [`NumericSolution::family_dimension`] found (0 when every solution is
+    /// isolated, or none was found).
+    pub family_dimension: usize,
 }
 
 /// A straight path in task space, walked in `steps` equal steps.
@@ -410,6 +419,11 @@ pub fn solve_zero_torque(
             .then(a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal))
     });
     Ok(NumericSolve {
+        family_dimension: solutions
+            .iter()
+            .map(|s| s.family_dimension)
+            .max()
+            .unwrap_or(0),
         solutions,
         starts: tried,
         converged,
@@ -457,6 +471,7 @@ impl Found<'_, '_> {
             return Ok(());
         }
         let st = newton.ws.stability();
+        let family_dimension = local_dimension(newton, rest);
         let tip = newton.ws.gravity().kinematics().tip();
         let residual = (0..self.point.len())
             .map(|i| (tip[i] - self.point[i]).abs())
@@ -474,8 +489,32 @@ impl Found<'_, '_> {
             },
             margin: st.margin,
             residual,
+            family_dimension,
             starts: 1,
         });
         Ok(())
     }
+}
+
+/// Relative size below which a singular value of the scaled equations' Jacobian counts as zero.
+const RANK_TOLERANCE: f64 = 1e-8;
+
+/// The local dimension of the rest set of kind `rest` at the workspace's configuration (see
+/// [`NumericSolution::family_dimension`]).
+fn local_dimension(newton: &mut Newton<'_>, rest: RestKind) -> usize {
+    let k = newton.ws.failure().joint().get();
+    let (reach, torque_scale) = (newton.reach, newton.torque_scale);
+    let ja = newton.ws.augmented_jacobian();
+    let (rows, n) = ja.shape();
+    let m = rows - 1;
+    let free: Vec<usize> = (0..n).filter(|&c| !(rest.is_stop() && c == k)).collect();
+    let used = if rest.is_stop() { m } else { m + 1 };
+    let a = DMatrix::from_fn(used, free.len(), |r, c| {
+        let scale = if r < m { reach } else { torque_scale };
+        ja[(r, free[c])] / scale
+    });
+    let sv = a.singular_values();
+    let top = sv.iter().fold(0.0f64, |x, v| x.max(*v));
+    let rank = sv.iter().filter(|v| **v > RANK_TOLERANCE * top).count();
+    free.len().saturating_sub(rank)
 }

@@ -41,16 +41,27 @@ struct Solve {
     dropped: Option<usize>,
     /// Whether joint limits and stops count (`--ignore-limits` turns them off).
     limits: bool,
-    /// Numeric method on a redundant arm: the solutions are samples of a family.
+    /// Numeric method on a redundant arm: more joints than the task needs.
     redundant: Option<bool>,
+    /// The rests found form a family (a continuum): `solutions` are witnesses, not a count.
+    family: bool,
+    /// The family's largest dimension (0 when the rests are isolated).
+    family_dimension: usize,
+    /// `"stable"`, `"unstable_only"` or `"none_found"`: whether the point is reachable with a
+    /// stable rest.
+    reachable: &'static str,
     infinite: bool,
-    n_stable: usize,
-    n_neutral: usize,
-    n_all: usize,
+    /// Counts: null for a family.
+    n_stable: Option<usize>,
+    n_neutral: Option<usize>,
+    n_all: Option<usize>,
     /// Of them, rests on a stop of the failed joint.
-    n_on_stop: usize,
+    n_on_stop: Option<usize>,
     solutions: Vec<SolutionOut>,
 }
+
+/// Witnesses shown for a family.
+const WITNESSES: usize = 5;
 
 fn out(r: &Rest) -> SolutionOut {
     SolutionOut {
@@ -93,6 +104,13 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
     }
     let found = solver.solve(&args.at.0)?;
     let numeric = found.method == Method::Numeric;
+    let family = found.is_family();
+    let count = |v: usize| (!family).then_some(v);
+    let shown: Vec<&Rest> = if family {
+        found.witnesses(chain, WITNESSES)
+    } else {
+        found.rests.iter().collect()
+    };
     let result = Solve {
         arm: chain.name().into(),
         failed_joint: failure.joint().number(),
@@ -103,17 +121,22 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         dropped: found.dropped,
         limits: failure.limit_policy() == LimitPolicy::Respect && failure.has_limits(),
         redundant: numeric.then_some(found.redundant),
+        family,
+        family_dimension: found.family_dimension,
+        reachable: found.reach().as_str(),
         infinite: found.infinite,
-        n_stable: found.stable_count(),
-        n_neutral: found
-            .rests
-            .iter()
-            .filter(|r| r.stability == Stability::Neutral)
-            .map(|r| r.multiplicity)
-            .sum(),
-        n_all: found.count(),
-        n_on_stop: found.on_stop_count(),
-        solutions: found.rests.iter().map(out).collect(),
+        n_stable: count(found.stable_count()),
+        n_neutral: count(
+            found
+                .rests
+                .iter()
+                .filter(|r| r.stability == Stability::Neutral)
+                .map(|r| r.multiplicity)
+                .sum(),
+        ),
+        n_all: count(found.count()),
+        n_on_stop: count(found.on_stop_count()),
+        solutions: shown.into_iter().map(out).collect(),
     };
     finish(outputs, args.json.as_deref(), &result, || text(&result))
 }
@@ -142,42 +165,60 @@ fn text(result: &Solve) -> String {
         result.failed_joint,
         at.join(", ")
     );
-    if result.redundant == Some(true) {
+    if result.family {
         let _ = writeln!(
             t,
-            "the arm is redundant: these are samples of a family of configurations"
+            "the rests reaching this point form a family of dimension {} (a continuum, not a count): {}",
+            result.family_dimension,
+            match result.reachable {
+                "stable" => "reachable with a stable rest",
+                "unstable_only" => "reachable, but only with unstable rests found",
+                _ => "no rest found",
+            }
         );
-    }
-    if result.infinite {
+        let _ = writeln!(
+            t,
+            "{} witnesses{}, as different as the starts found them, stable first:",
+            result.solutions.len(),
+            if result.limits {
+                " within the joint limits"
+            } else {
+                ""
+            }
+        );
+    } else if result.infinite {
         let _ = writeln!(
             t,
             "infinitely many zero-torque configurations reach this point"
         );
     } else {
+        let (all, stable, neutral, on_stop) = (
+            result.n_all.unwrap_or(0),
+            result.n_stable.unwrap_or(0),
+            result.n_neutral.unwrap_or(0),
+            result.n_on_stop.unwrap_or(0),
+        );
         let _ = writeln!(
             t,
-            "{} rest configurations{}, {} stable{}{}",
-            result.n_all,
+            "{all} rest configurations{}, {stable} stable{}{}",
             if result.limits {
                 " within the joint limits"
             } else {
                 ""
             },
-            result.n_stable,
-            if result.n_neutral > 0 {
-                format!(", {} neutral", result.n_neutral)
+            if neutral > 0 {
+                format!(", {neutral} neutral")
             } else {
                 String::new()
             },
-            if result.n_on_stop > 0 {
-                format!(
-                    ", {} on a stop of joint {}",
-                    result.n_on_stop, result.failed_joint
-                )
+            if on_stop > 0 {
+                format!(", {on_stop} on a stop of joint {}", result.failed_joint)
             } else {
                 String::new()
             }
         );
+    }
+    if !result.infinite {
         for (i, s) in result.solutions.iter().enumerate() {
             let q: Vec<String> = s.q.iter().map(|v| format!("{v:>9.6}")).collect();
             let rest = match s.rest {
