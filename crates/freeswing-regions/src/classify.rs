@@ -15,7 +15,7 @@
 
 use crate::arrangement::{Face, P2, faces, inside, point_segment_distance};
 use crate::error::RegionsError;
-use crate::solver::{Method, MethodChoice, PointSolver};
+use crate::solver::{Method, MethodChoice, PointSolver, Reach};
 use freeswing_gravity::{FailureWorkspace, Stability};
 use freeswing_model::{Chain, Failure, JacobianRows, Level, RestKind, Vec3};
 use freeswing_trace::{
@@ -54,6 +54,20 @@ impl Default for RegionOptions {
     }
 }
 
+fn reach_of(found: &Found) -> Reach {
+    reach_from(found.len(), stable_in(found))
+}
+
+fn reach_from(all: usize, stable: usize) -> Reach {
+    if stable > 0 {
+        Reach::Stable
+    } else if all > 0 {
+        Reach::UnstableOnly
+    } else {
+        Reach::NoneFound
+    }
+}
+
 /// How a region's count was established.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evidence {
@@ -83,6 +97,14 @@ pub struct Region {
     pub neutral: usize,
     /// Rests on a stop of the failed joint (all stable, counted in `all` and `stable`).
     pub on_stop: usize,
+    /// The dimension of the family the rests at the sample belong to (0: isolated, and the
+    /// counts are counts; otherwise they are samples, and [`Region::reach`] is the answer).
+    pub family_dimension: usize,
+    /// Whether the region is reachable with a stable rest, only with unstable ones, or with none
+    /// found, at its sample.
+    pub reach: Reach,
+    /// A configuration reaching the sample: a stable one when there is one.
+    pub witness: Option<Vec<f64>>,
     /// Area in the slice (m^2).
     pub area: f64,
     /// The sample point in the base frame.
@@ -251,23 +273,33 @@ fn stable_in(found: &Found) -> usize {
     found.iter().filter(|s| s.1 == Stability::Stable).count()
 }
 
-/// The solutions at a point by the solver's method, folds repeated by their multiplicity.
-fn solutions_at(solver: &PointSolver<'_>, p: &[f64], seed: u64) -> Result<Found, RegionsError> {
+/// The solutions at a point by the solver's method, folds repeated by their multiplicity, and the
+/// dimension of the family they belong to (0: isolated).
+fn solutions_at(
+    solver: &PointSolver<'_>,
+    p: &[f64],
+    seed: u64,
+) -> Result<(Found, usize), RegionsError> {
     let s = solver.solve_with_seed(p, seed)?;
-    Ok(s.rests
-        .into_iter()
-        .flat_map(|r| std::iter::repeat_n((r.q, r.stability, r.rest), r.multiplicity))
-        .collect())
+    let dimension = s.family_dimension;
+    Ok((
+        s.rests
+            .into_iter()
+            .flat_map(|r| std::iter::repeat_n((r.q, r.stability, r.rest), r.multiplicity))
+            .collect(),
+        dimension,
+    ))
 }
 
-/// Pass 1: the solutions at each face's sample by the method alone.
+/// Pass 1: the solutions at each face's sample by the method alone, with their family
+/// dimensions.
 fn count_at_samples(
     solver: &PointSolver<'_>,
     fs: &[Face],
     slice: &Slice,
     seed: u64,
     done: &dyn Fn(usize),
-) -> Result<Vec<Found>, RegionsError> {
+) -> Result<Vec<(Found, usize)>, RegionsError> {
     fs.iter()
         .enumerate()
         .map(|(i, f)| {
@@ -317,7 +349,7 @@ fn continue_into(
 fn confirm(
     solver: &PointSolver<'_>,
     fs: &[Face],
-    first: &[Found],
+    first: &[(Found, usize)],
     slice: &Slice,
     opts: &RegionOptions,
     done: &dyn Fn(usize),
@@ -329,13 +361,19 @@ fn confirm(
         done(i);
         let p = slice.lifted(f.sample);
         let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
-        let mut sols = first[i].clone();
+        let (mut sols, family_dimension) = first[i].clone();
         let at_sample = (sols.len(), stable_in(&sols));
         let mut continued = 0;
         let at_second = match solver.planar() {
             Some(pa) => {
                 let c = pa.count([s2[0], s2[1]])?;
                 (c.all, c.stable)
+            }
+            // A family's answer is reachability, which the starts at two samples give;
+            // continuing every sample of the neighbours' families would only add samples.
+            None if family_dimension > 0 => {
+                let (at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+                (at2.len(), stable_in(&at2))
             }
             None => {
                 for &nb in &f.neighbours {
@@ -345,9 +383,11 @@ fn confirm(
                         to: &p,
                         steps: 50,
                     };
-                    continued += continue_into(failure, &mut ws, &first[nb], &segment, &mut sols)?;
+                    continued +=
+                        continue_into(failure, &mut ws, &first[nb].0, &segment, &mut sols)?;
                 }
-                let mut at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+                let (mut at2, _) =
+                    solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
                 let segment = Segment {
                     from: &p,
                     to: &s2,
@@ -362,17 +402,32 @@ fn confirm(
         let stable = stable_in(&sols);
         let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
         let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
+        let reach = reach_of(&sols);
+        let witness = sols
+            .iter()
+            .find(|s| s.1 == Stability::Stable)
+            .or(sols.first())
+            .map(|s| s.0.clone());
+        // For a family the counts are samples: the evidence is whether both samples agree on
+        // reachability.
+        let certain = if family_dimension > 0 {
+            reach_from(at_second.0, at_second.1) == reach
+        } else {
+            at_second.0 == all && (method == Method::Polynomial || at_sample.0 + continued == all)
+        };
         regions.push(Region {
             label: String::new(),
             all,
             stable,
             neutral,
             on_stop,
+            family_dimension,
+            reach,
+            witness,
             area: f.area,
             sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
             sample_2d: f.sample,
-            certain: at_second.0 == all
-                && (method == Method::Polynomial || at_sample.0 + continued == all),
+            certain,
             stable_certain: at_second.1 == stable,
             evidence: Evidence {
                 method,
@@ -415,7 +470,7 @@ fn in_reading_order(regions: Vec<Region>, reach: f64) -> Regions {
     let mut equal = Vec::new();
     for (i, r) in sorted.iter().enumerate() {
         for &n in &r.neighbours {
-            if n > i && sorted[n].all == r.all && sorted[n].stable == r.stable {
+            if n > i && same_answer(&sorted[n], r) {
                 equal.push((r.label.clone(), sorted[n].label.clone()));
             }
         }
@@ -499,6 +554,16 @@ pub fn classify_with_progress(
     Ok(in_reading_order(regions, reach))
 }
 
+/// Whether two regions give the same answer: equal counts, or for families the same
+/// reachability.
+fn same_answer(a: &Region, b: &Region) -> bool {
+    if a.family_dimension > 0 || b.family_dimension > 0 {
+        a.reach == b.reach
+    } else {
+        a.all == b.all && a.stable == b.stable
+    }
+}
+
 /// Merges neighbouring regions with equal counts (union-find); the merged region keeps the
 /// sample of its largest part.
 fn merge(regions: Vec<Region>) -> Vec<Region> {
@@ -519,7 +584,7 @@ fn merge(regions: Vec<Region>) -> Vec<Region> {
     }
     for i in 0..n {
         for &j in &regions[i].neighbours {
-            if regions[i].all == regions[j].all && regions[i].stable == regions[j].stable {
+            if same_answer(&regions[i], &regions[j]) {
                 let (a, b) = (find(&mut parent, i), find(&mut parent, j));
                 if a != b {
                     parent[a] = b;

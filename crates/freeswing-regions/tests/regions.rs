@@ -141,3 +141,102 @@ fn a_trace_of_another_failure_is_refused() {
         Err(freeswing_regions::RegionsError::PartialFailure { joint: 1, .. })
     ));
 }
+
+/// A redundant planar arm: its regions are labelled by reachability (no counts), and the labels
+/// agree with independent solves (other seeds, more starts) at points well inside the regions.
+#[test]
+fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm() {
+    use freeswing_regions::arrangement::point_segment_distance;
+    use freeswing_regions::{MethodChoice, PointSolver, Reach};
+    use freeswing_trace::SolveOptions;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/arms/planar-four.toml");
+    let arm = freeswing_model::load_arm_file(&path).unwrap().chain;
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let t = trace(&failure, None, &TraceOptions::default()).unwrap();
+    let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
+    assert!(r.regions.len() >= 10, "{} regions", r.regions.len());
+    assert!(r.regions.iter().all(|g| g.family_dimension == 1));
+    assert!(r.regions.iter().any(|g| g.reach == Reach::Stable));
+    assert!(r.regions.iter().any(|g| g.reach == Reach::UnstableOnly));
+    for g in &r.regions {
+        if g.reach == Reach::Stable {
+            assert!(g.witness.is_some());
+        }
+    }
+    let solver = PointSolver::new(
+        &failure,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 100,
+            seed: 99,
+            ..SolveOptions::default()
+        },
+    );
+    let outside = PointSolver::new(
+        &failure,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 40,
+            seed: 7,
+            max_iterations: 40,
+        },
+    );
+    // Points on a coarse grid, kept where they lie inside one region (or none) and 0.02 m from
+    // its boundary.
+    let mut checked = 0;
+    for i in 0..25 {
+        for j in 0..25 {
+            let p = [
+                -2.7 + 0.225 * i as f64 + 0.01,
+                -2.7 + 0.225 * j as f64 + 0.013,
+            ];
+            let holders: Vec<_> = r
+                .regions
+                .iter()
+                .filter(|g| inside(&g.boundary, p))
+                .collect();
+            if holders.is_empty() {
+                // Outside every region: unreachable, far from every boundary.
+                let clear = r
+                    .regions
+                    .iter()
+                    .flat_map(|g| {
+                        let b = &g.boundary;
+                        (0..b.len())
+                            .map(move |k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if clear > 0.02 && (i + j) % 7 == 0 {
+                    assert_eq!(
+                        outside.solve(&p).unwrap().reach(),
+                        Reach::NoneFound,
+                        "at {p:?}"
+                    );
+                    checked += 1;
+                }
+                continue;
+            }
+            let [g] = holders.as_slice() else {
+                continue;
+            };
+            let b = &g.boundary;
+            let clear = (0..b.len())
+                .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+                .fold(f64::INFINITY, f64::min);
+            if clear < 0.02 {
+                continue;
+            }
+            let s = solver.solve(&p).unwrap();
+            assert_eq!(
+                s.reach(),
+                g.reach,
+                "at {p:?}: region {} says {:?}",
+                g.label,
+                g.reach
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "{checked} points checked");
+}

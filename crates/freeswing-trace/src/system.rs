@@ -145,7 +145,15 @@ impl Family {
         let equations = usize::from(level.is_some());
         let set_dimension = n.checked_sub(held + equations)?;
         let condition = if kind == CurveKind::Stability {
-            Condition::Stability
+            // The margin is one more equation; its set is a curve in the task only when it has
+            // the task's dimension minus one. For a redundant arm it is wider, and its boundary
+            // (where the stable rests end) would need the margin's gradient's derivatives: not
+            // traced.
+            if set_dimension == m {
+                Condition::Stability
+            } else {
+                return None;
+            }
         } else if set_dimension + 1 == m {
             Condition::Set
         } else if set_dimension >= m {

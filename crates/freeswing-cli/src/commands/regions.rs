@@ -8,6 +8,7 @@ use crate::error::CliError;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::regions_scene;
+use freeswing::regions::Reach;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::{Curve, CurveKind};
 use freeswing::{Plane, RegionsOptions, TraceOptions, regions_of};
@@ -27,11 +28,18 @@ struct EvidenceOut {
 #[derive(Serialize)]
 struct RegionOut<'a> {
     label: &'a str,
-    all: usize,
-    stable: usize,
-    neutral: usize,
+    /// Counts at the sample; null when the rests form a family.
+    all: Option<usize>,
+    stable: Option<usize>,
+    neutral: Option<usize>,
     /// Rests on a stop of the failed joint (counted in `all` and `stable`).
-    on_stop: usize,
+    on_stop: Option<usize>,
+    /// The rests at the sample form a family of this dimension (0: isolated).
+    family_dimension: usize,
+    /// `"stable"`, `"unstable_only"` or `"none_found"`.
+    reachable: &'static str,
+    /// A configuration reaching the sample, stable when there is one.
+    witness: Option<&'a [f64]>,
     area: f64,
     sample: [f64; 3],
     certain: bool,
@@ -99,28 +107,34 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         regions: r
             .regions
             .iter()
-            .map(|g| RegionOut {
-                label: &g.label,
-                all: g.all,
-                stable: g.stable,
-                neutral: g.neutral,
-                on_stop: g.on_stop,
-                area: g.area,
-                sample: g.sample,
-                certain: g.certain,
-                stable_certain: g.stable_certain,
-                neighbours: g
-                    .neighbours
-                    .iter()
-                    .map(|&n| r.regions[n].label.as_str())
-                    .collect(),
-                evidence: EvidenceOut {
-                    method: g.evidence.method.as_str(),
-                    at_sample: g.evidence.at_sample,
-                    at_second_sample: g.evidence.at_second_sample,
-                    continued: g.evidence.continued,
-                    starts: g.evidence.starts,
-                },
+            .map(|g| {
+                let count = |v: usize| (g.family_dimension == 0).then_some(v);
+                RegionOut {
+                    label: &g.label,
+                    all: count(g.all),
+                    stable: count(g.stable),
+                    neutral: count(g.neutral),
+                    on_stop: count(g.on_stop),
+                    family_dimension: g.family_dimension,
+                    reachable: g.reach.as_str(),
+                    witness: g.witness.as_deref(),
+                    area: g.area,
+                    sample: g.sample,
+                    certain: g.certain,
+                    stable_certain: g.stable_certain,
+                    neighbours: g
+                        .neighbours
+                        .iter()
+                        .map(|&n| r.regions[n].label.as_str())
+                        .collect(),
+                    evidence: EvidenceOut {
+                        method: g.evidence.method.as_str(),
+                        at_sample: g.evidence.at_sample,
+                        at_second_sample: g.evidence.at_second_sample,
+                        continued: g.evidence.continued,
+                        starts: g.evidence.starts,
+                    },
+                }
             })
             .collect(),
         equal_neighbours: &r.equal_neighbours,
@@ -135,6 +149,35 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             r.regions.len(),
             seconds
         );
+        if r.regions.iter().any(|g| g.family_dimension > 0) {
+            let _ = writeln!(
+                s,
+                "  the rests form families (a continuum at each point): each region says whether it is reachable"
+            );
+            let _ = writeln!(
+                s,
+                "  label   reachable                 area m^2  sample [m]                 evidence"
+            );
+            for g in &r.regions {
+                let _ = writeln!(
+                    s,
+                    "  {:<5} {:<24} {:>9.4}  ({:>7.3}, {:>7.3}, {:>6.3})  {}{}",
+                    g.label,
+                    match g.reach {
+                        Reach::Stable => "with a stable rest",
+                        Reach::UnstableOnly => "only with unstable rests",
+                        Reach::NoneFound => "no rest found",
+                    },
+                    g.area,
+                    g.sample[0],
+                    g.sample[1],
+                    g.sample[2],
+                    g.evidence.method.as_str(),
+                    if g.certain { "" } else { ", UNCERTAIN" }
+                );
+            }
+            return s;
+        }
         let _ = writeln!(
             s,
             "  label   all  stable  neutral  on stop  area m^2  sample [m]                 evidence"

@@ -3,8 +3,8 @@
 
 use super::{Anchor, Item, Rgb, Scene};
 use freeswing_model::{Chain, JointIndex, Kinematics, Vec3};
-use freeswing_regions::SolutionMap;
 use freeswing_regions::arrangement::inside;
+use freeswing_regions::{Reach, SolutionMap};
 use freeswing_trace::Plane;
 
 const LEFT: f64 = 70.0;
@@ -681,6 +681,15 @@ pub fn trace_scene(
     plot.finish()
 }
 
+/// The fill of a region of a family arm by its reachability.
+fn reach_colour(reach: Reach) -> Rgb {
+    match reach {
+        Reach::Stable => count_colour(1),
+        Reach::UnstableOnly => Rgb(200, 200, 215),
+        Reach::NoneFound => Rgb::WHITE,
+    }
+}
+
 /// Where a region's letter goes: its sample point, or the nearest point of the region (on a
 /// spiral around the sample) whose letter box meets neither a letter already placed nor the
 /// base marker.
@@ -727,13 +736,19 @@ pub fn regions_scene(
     slice_labels(&mut plot, plane);
     let mut order: Vec<usize> = (0..regions.regions.len()).collect();
     order.sort_by(|&a, &b| regions.regions[b].area.total_cmp(&regions.regions[a].area));
+    // A family's regions are coloured by reachability, others by their stable counts.
+    let family = regions.regions.iter().any(|g| g.family_dimension > 0);
+    let fill = |g: &freeswing_regions::Region| {
+        if family {
+            reach_colour(g.reach)
+        } else {
+            count_colour(u8::try_from(g.stable).unwrap_or(u8::MAX))
+        }
+    };
     for &i in &order {
         let g = &regions.regions[i];
         let pts: Vec<(f64, f64)> = g.boundary.iter().map(|p| (p[0], p[1])).collect();
-        plot.polygon(
-            &pts,
-            count_colour(u8::try_from(g.stable).unwrap_or(u8::MAX)),
-        );
+        plot.polygon(&pts, fill(g));
     }
     for c in curves {
         let pts: Vec<(f64, f64)> = curve_points(c, plane).into_iter().map(|p| p.0).collect();
@@ -752,18 +767,32 @@ pub fn regions_scene(
         taken.push((px - w / 2.0, py - 8.0, px + w / 2.0, py + 8.0));
         plot.text((x, y), &g.label, 13.0);
     }
-    let mut present: Vec<usize> = regions.regions.iter().map(|g| g.stable).collect();
-    present.sort_unstable();
-    present.dedup();
-    plot.heading("stable solutions");
     let mut row = 1;
-    for c in &present {
-        plot.legend(
-            row,
-            count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
-            &c.to_string(),
-        );
-        row += 1;
+    if family {
+        plot.heading("reachable (rests form families)");
+        for (reach, text) in [
+            (Reach::Stable, "with a stable rest"),
+            (Reach::UnstableOnly, "only with unstable rests"),
+            (Reach::NoneFound, "no rest found"),
+        ] {
+            if regions.regions.iter().any(|g| g.reach == reach) {
+                plot.legend(row, reach_colour(reach), text);
+                row += 1;
+            }
+        }
+    } else {
+        let mut present: Vec<usize> = regions.regions.iter().map(|g| g.stable).collect();
+        present.sort_unstable();
+        present.dedup();
+        plot.heading("stable solutions");
+        for c in &present {
+            plot.legend(
+                row,
+                count_colour(u8::try_from(*c).unwrap_or(u8::MAX)),
+                &c.to_string(),
+            );
+            row += 1;
+        }
     }
     plot.legend_line(row, Rgb(30, 30, 30), "boundary curves");
     row += 1;
