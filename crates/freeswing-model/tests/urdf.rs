@@ -381,3 +381,36 @@ fn a_reserved_namespace_prefix_is_refused_not_panicked_on() {
     assert!(matches!(*e.problem, UrdfProblem::Xml(_)), "{e}");
     assert!(e.to_string().contains("reserved"), "{e}");
 }
+
+#[test]
+fn appearance_never_makes_a_file_unloadable() {
+    // iCub's URDF has materials with a <texture/> and no filename; urdfdom and Pinocchio ignore
+    // them, and so does the loader (with a warning naming the line).
+    let text = r#"<robot name="skin">
+  <material name="skin"><texture/></material>
+  <link name="base">
+    <visual><geometry><mesh filename="missing.stl"/></geometry>
+      <material name="m"><texture/></material></visual>
+    <collision><geometry><box size="1 1 1"/></geometry></collision>
+  </link>
+  <link name="arm"><inertial><origin xyz="0.5 0 0"/><mass value="2"/>
+    <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let arm = parse_urdf(text, "skin", &UrdfOptions::default()).unwrap();
+    assert_eq!(arm.chain.dof(), 1);
+    let lines: Vec<usize> = arm
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            freeswing_model::UrdfWarning::TextureWithoutFile { line } => Some(*line),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(lines, [2, 5]);
+    // Positions after blanked appearance are unchanged: an error on line 11 is reported there.
+    let bad = text.replace("lower=\"-1\"", "lower=\"x\"");
+    let e = parse_urdf(&bad, "skin", &UrdfOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("skin:11:"), "{e}");
+}

@@ -58,6 +58,12 @@ pub enum UrdfWarning {
         /// The joint.
         joint: String,
     },
+    /// A `<texture>` without a `filename` (ignored, as urdfdom and Pinocchio do: appearance
+    /// plays no part in gravity torques).
+    TextureWithoutFile {
+        /// Its line.
+        line: usize,
+    },
 }
 
 impl fmt::Display for UrdfWarning {
@@ -90,6 +96,10 @@ impl fmt::Display for UrdfWarning {
             UrdfWarning::NoLimit { joint } => {
                 write!(f, "joint `{joint}` has no <limit>: treated as unlimited")
             }
+            UrdfWarning::TextureWithoutFile { line } => write!(
+                f,
+                "line {line}: a <texture> without a filename, ignored (appearance plays no part)"
+            ),
         }
     }
 }

@@ -70,10 +70,20 @@ pub struct UrdfArm {
 /// ```
 pub fn parse_urdf(text: &str, origin: &str, opts: &UrdfOptions) -> Result<UrdfArm, UrdfError> {
     let outline = prepass::check(text, origin)?;
-    let robot = std::panic::catch_unwind(|| urdf_rs::read_from_string(text))
+    // Appearance (visuals, collisions, materials) plays no part in gravity torques: blanked, so
+    // that what urdfdom and Pinocchio ignore (a texture without a file) cannot refuse the file.
+    let text = prepass::blanked(text, &outline.appearance);
+    let robot = std::panic::catch_unwind(|| urdf_rs::read_from_string(&text))
         .map_err(|_| UrdfError::new(origin, UrdfProblem::Parser("urdf-rs panicked".into())))?
         .map_err(|e| UrdfError::new(origin, UrdfProblem::Parser(e.to_string())))?;
-    tree::build(origin, &outline, &robot, opts)
+    let mut arm = tree::build(origin, &outline, &robot, opts)?;
+    arm.warnings.extend(
+        outline
+            .bare_textures
+            .iter()
+            .map(|&line| UrdfWarning::TextureWithoutFile { line }),
+    );
+    Ok(arm)
 }
 
 /// Reads and parses a URDF file (a regular file of at most [`MAX_URDF_BYTES`]; a `.xacro` file is

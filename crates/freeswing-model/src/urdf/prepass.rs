@@ -71,6 +71,12 @@ pub(crate) struct JointInfo {
 pub(crate) struct Outline {
     pub(crate) links: Vec<LinkInfo>,
     pub(crate) joints: Vec<JointInfo>,
+    /// Byte ranges of appearance content (`<visual>`, `<collision>`, materials) that gravity
+    /// torques do not use: blanked before the text goes to urdf-rs, so that nothing in them can
+    /// make a file unloadable.
+    pub(crate) appearance: Vec<std::ops::Range<usize>>,
+    /// Lines of `<texture>` elements without a `filename` (ignored, with a warning).
+    pub(crate) bare_textures: Vec<usize>,
 }
 
 /// Line and column of byte offsets in O(log n) each (roxmltree's own `text_pos_at` scans from
@@ -382,6 +388,21 @@ fn check_namespaces(ctx: &Ctx<'_>, doc: &Document<'_>) -> Result<(), UrdfError> 
     Ok(())
 }
 
+/// `text` with the byte ranges in `blank` replaced by spaces, line breaks kept (so that
+/// positions in the rest stay where they were).
+pub(crate) fn blanked(text: &str, blank: &[std::ops::Range<usize>]) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    for r in blank {
+        for b in &mut bytes[r.clone()] {
+            if *b != b'\n' {
+                *b = b' ';
+            }
+        }
+    }
+    // Only ASCII bytes of whole elements were replaced by ASCII: still UTF-8.
+    String::from_utf8(bytes).unwrap_or_else(|_| text.to_string())
+}
+
 /// Runs the pre-pass over `text`.
 pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
     if text.len() > MAX_URDF_BYTES {
@@ -423,12 +444,32 @@ pub(crate) fn check(text: &str, origin: &str) -> Result<Outline, UrdfError> {
     }
     let mut links = Vec::new();
     let mut joints = Vec::new();
+    let mut appearance = Vec::new();
     for child in robot.children().filter(Node::is_element) {
         match child.tag_name().name() {
-            "link" => links.push(link(&ctx, child)?),
+            "link" => {
+                links.push(link(&ctx, child)?);
+                appearance.extend(
+                    child
+                        .children()
+                        .filter(|n| n.has_tag_name("visual") || n.has_tag_name("collision"))
+                        .map(|n| n.range()),
+                );
+            }
             "joint" => joints.push(joint(&ctx, child)?),
+            "material" => appearance.push(child.range()),
             _ => {}
         }
     }
-    Ok(Outline { links, joints })
+    let bare_textures = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("texture") && n.attribute("filename").is_none())
+        .map(|n| ctx.pos(n).0)
+        .collect();
+    Ok(Outline {
+        links,
+        joints,
+        appearance,
+        bare_textures,
+    })
 }
