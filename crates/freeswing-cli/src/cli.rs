@@ -232,6 +232,10 @@ pub(crate) struct TraceArgs {
     /// Random starting configurations per kind of curve.
     #[arg(long, value_name = "N", default_value_t = 64)]
     pub(crate) starts: usize,
+    /// Starts aimed at the boundary: the extremes of the tip over the rests in the slice in N
+    /// in-plane directions (docs/limits.md); 0 for random starts only.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub(crate) aimed: usize,
     /// Seed of the starting configurations.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub(crate) seed: u64,
@@ -265,6 +269,10 @@ pub(crate) struct RegionsArgs {
     /// Random starts of the tracer per kind of curve.
     #[arg(long, value_name = "N", default_value_t = 64)]
     pub(crate) trace_starts: usize,
+    /// Starts of the tracer aimed at the boundary, in N in-plane directions (as for trace); 0
+    /// for random starts only.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub(crate) aimed: usize,
     /// Random starts of the numeric solver per sample point.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub(crate) starts: usize,

@@ -38,6 +38,8 @@ pub struct Chain {
     reach: Option<f64>,
     /// Derived once (and again when gravity changes): planar or spatial task rows.
     task: JacobianRows,
+    /// Derived once: which joints are inert ([`Chain::is_inert`]).
+    inert: Vec<bool>,
 }
 
 /// The canonical form every chain is brought into, part of the API for layers that evaluate a
@@ -252,9 +254,11 @@ impl Chain {
             canonical,
             reach: None,
             task: JacobianRows::Position,
+            inert: Vec::new(),
         };
         chain.reach = chain.compute_reach();
         chain.task = chain.compute_task();
+        chain.inert = chain.compute_inert();
         Ok(chain)
     }
 
@@ -474,6 +478,57 @@ impl Chain {
     #[inline]
     pub fn task_rows(&self) -> JacobianRows {
         self.task
+    }
+
+    /// Whether joint `j` is inert: a revolute joint whose motion moves neither the tip nor any
+    /// massive link after it (the tip and every such centre of mass on its axis, as with the
+    /// last joint of a UR arm whose tool frame lies on the flange axis). Its value changes
+    /// nothing a failure analysis sees: no torque, no tip position; it is a free parameter of
+    /// every solution. Out-of-range indices are not inert.
+    #[inline]
+    pub fn is_inert(&self, j: JointIndex) -> bool {
+        self.inert.get(j.get()).copied().unwrap_or(false)
+    }
+
+    /// The inert joints ([`Chain::is_inert`]), base first.
+    pub fn inert_joints(&self) -> Vec<JointIndex> {
+        self.joint_indices().filter(|&j| self.is_inert(j)).collect()
+    }
+
+    /// Inertness at three configurations (zero and two fixed irregular ones), tolerance `1e-12`
+    /// relative to the length scale: whether a point lies on an axis can depend on the joints
+    /// after it, so one configuration is not enough; three irregular ones leave no room for a
+    /// coincidence short of a structural property.
+    fn compute_inert(&self) -> Vec<bool> {
+        let n = self.dof();
+        let tol = 1e-12 * self.length_scale();
+        let mut k = crate::Kinematics::new(self);
+        let mut inert = vec![true; n];
+        for pass in 0..3 {
+            if pass > 0 {
+                let q: Vec<f64> = (0..n)
+                    .map(|i| (0.7 + 1.3 * i as f64 * pass as f64).sin() * 2.0)
+                    .collect();
+                if k.update(&q).is_err() {
+                    return vec![false; n];
+                }
+            }
+            for (j, flag) in inert.iter_mut().enumerate() {
+                if self.joints[j].kind != JointKind::Revolute {
+                    *flag = false;
+                    continue;
+                }
+                let (axis, origin) = (k.axes()[j], k.joint_origins()[j]);
+                let off_axis = |p: &Vec3| axis.cross(&(p - origin)).norm() > tol;
+                let moved_mass = (j..n)
+                    .filter(|&i| self.joints[i].link.mass > 0.0)
+                    .any(|i| off_axis(&k.coms()[i]));
+                if off_axis(k.tip()) || moved_mass {
+                    *flag = false;
+                }
+            }
+        }
+        inert
     }
 
     fn compute_task(&self) -> JacobianRows {

@@ -21,6 +21,7 @@
 //! ```
 
 mod error;
+mod extremes;
 mod plane;
 mod rng;
 mod solve;
@@ -32,6 +33,10 @@ mod tracer;
 pub use freeswing_model::nalgebra;
 
 pub use error::TraceError;
+pub use extremes::{
+    Bound, Extreme, ExtremeOptions, MAX_EXTREME_DIRECTIONS, MAX_EXTREME_ITERATIONS,
+    MAX_EXTREME_STARTS, extremes,
+};
 pub use plane::Plane;
 pub use solve::{
     MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,

@@ -15,7 +15,11 @@
 //!   Jacobian: `[A_F^T lambda, |lambda|^2 - 1]` with `A = [J; grad tau_K]` (or `J` alone when
 //!   no torque equation) and `A_F` its columns of the free joints;
 //! * **a stability change**: `d tau_K / d q_K = 0` (the margin of eq. 24 through zero) while
-//!   `tau_K` is at its level, gradient from the Hessian of `tau_K`.
+//!   `tau_K` is at its level, gradient from the Hessian of `tau_K`; for a redundant arm, whose
+//!   set of rests with a zero margin is wider than a curve, the boundary of the stable rests is
+//!   where that set folds: the extended system with `A = [J; grad tau_K; grad margin]`, whose
+//!   derivatives need the third derivatives of `tau_K`, taken by central differences of the
+//!   analytic Hessian (they only steer Newton's method and the tangent; every residual is exact).
 //!
 //! Held joints are equations `q_j - limit = 0` (their columns drop out of the fold condition).
 //! Spatial arms add the slice `v . f(q) = c` (eq. 48).
@@ -23,7 +27,7 @@
 use crate::error::TraceError;
 use crate::plane::Plane;
 use freeswing_gravity::FailureWorkspace;
-use freeswing_model::{Chain, Failure, JacobianRows, Level, RestKind};
+use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
 
 /// Which kind of curve.
@@ -106,6 +110,9 @@ pub(crate) enum Condition {
     Extended,
     /// The stability margin through zero.
     Stability,
+    /// The margin through zero and the extended system on `[J; grad tau_K; grad margin]`:
+    /// the stability boundary of a redundant arm.
+    StabilityExtended,
 }
 
 /// One family of curves: its kind, how the failed joint rests on it, the torque equation, the
@@ -115,10 +122,15 @@ pub(crate) struct Family {
     pub(crate) kind: CurveKind,
     pub(crate) rest: RestKind,
     pub(crate) level: Option<Level>,
-    /// The actuated joint held at a limit, if any.
-    pub(crate) limit: Option<Held>,
+    /// The actuated joints held at a limit (at most one for the families traced from random
+    /// starts; several where an extreme of the tip finds them held together), by joint.
+    pub(crate) limits: Vec<Held>,
     /// The failed joint held on its stop, if any.
     pub(crate) stop: Option<Held>,
+    /// Inert actuated joints ([`freeswing_model::Chain::is_inert`]), held at a value within their
+    /// limits (0 where it can be): they move nothing, so their value is a free parameter of the
+    /// curve, and left free they would make the curve equations singular everywhere.
+    pub(crate) inert: Vec<Held>,
     pub(crate) condition: Condition,
 }
 
@@ -130,7 +142,7 @@ impl Family {
         kind: CurveKind,
         level: Option<Level>,
         rest: RestKind,
-        limit: Option<Held>,
+        limits: Vec<Held>,
     ) -> Option<Family> {
         let n = failure.chain().dof();
         let m = failure.task().count();
@@ -141,16 +153,35 @@ impl Family {
                 value: failure.stop_value(r)?,
             }),
         };
-        let held = usize::from(limit.is_some()) + usize::from(stop.is_some());
+        let k = failure.joint().get();
+        if limits
+            .iter()
+            .any(|h| failure.chain().is_inert(JointIndex::new(h.joint)))
+        {
+            // Holding an inert joint at a limit changes nothing: no curve of its own.
+            return None;
+        }
+        let inert: Vec<Held> = failure
+            .chain()
+            .inert_joints()
+            .into_iter()
+            .filter(|j| j.get() != k)
+            .map(|j| Held {
+                joint: j.get(),
+                value: failure.limits(j).map_or(0.0, |l| l.clamp(0.0)),
+            })
+            .collect();
+        let held = limits.len() + usize::from(stop.is_some()) + inert.len();
         let equations = usize::from(level.is_some());
         let set_dimension = n.checked_sub(held + equations)?;
         let condition = if kind == CurveKind::Stability {
-            // The margin is one more equation; its set is a curve in the task only when it has
-            // the task's dimension minus one. For a redundant arm it is wider, and its boundary
-            // (where the stable rests end) would need the margin's gradient's derivatives: not
-            // traced.
+            // The margin is one more equation; its set is a curve in the task when it has the
+            // task's dimension minus one. For a redundant arm it is wider, and its fold (where
+            // the stable rests end) is the curve.
             if set_dimension == m {
                 Condition::Stability
+            } else if set_dimension > m && level.is_some() && stop.is_none() {
+                Condition::StabilityExtended
             } else {
                 return None;
             }
@@ -169,23 +200,33 @@ impl Family {
             kind,
             rest,
             level,
-            limit,
+            limits,
             stop,
+            inert,
             condition,
         })
     }
 
-    fn held(&self) -> impl Iterator<Item = &Held> {
-        self.limit.iter().chain(self.stop.iter())
+    /// Every held joint: the one at a limit, the failed one on its stop, the inert ones.
+    pub(crate) fn held(&self) -> impl Iterator<Item = &Held> {
+        self.limits
+            .iter()
+            .chain(self.stop.iter())
+            .chain(self.inert.iter())
     }
 
     fn is_held(&self, j: usize) -> bool {
         self.held().any(|h| h.joint == j)
     }
 
-    /// Rows of `A` (task rows plus the torque row when the family has a torque equation).
+    /// Rows of `A` (task rows plus the torque row when the family has a torque equation, plus
+    /// the margin row for the stability boundary of a redundant arm).
     fn a_rows(&self, m: usize) -> usize {
-        m + usize::from(self.level.is_some())
+        m + usize::from(self.level.is_some()) + usize::from(self.has_margin_row())
+    }
+
+    fn has_margin_row(&self) -> bool {
+        self.condition == Condition::StabilityExtended
     }
 }
 
@@ -198,6 +239,8 @@ pub(crate) struct System<'c> {
     djac: Vec<DMatrix<f64>>,
     hess: DMatrix<f64>,
     grad: DVector<f64>,
+    /// Derivatives of the margin's gradient (stability boundary of a redundant arm).
+    third: Vec<DVector<f64>>,
     a: DMatrix<f64>,
     q: Vec<f64>,
 }
@@ -215,6 +258,7 @@ impl<'c> System<'c> {
             djac: Vec::with_capacity(n),
             hess: DMatrix::zeros(n, n),
             grad: DVector::zeros(n),
+            third: Vec::new(),
             q: vec![0.0; n],
         }
     }
@@ -233,7 +277,10 @@ impl<'c> System<'c> {
 
     /// Whether the unknowns include the null vector `lambda`.
     pub(crate) fn extended(&self) -> bool {
-        self.family.condition == Condition::Extended
+        matches!(
+            self.family.condition,
+            Condition::Extended | Condition::StabilityExtended
+        )
     }
 
     /// Number of unknowns.
@@ -256,9 +303,14 @@ impl<'c> System<'c> {
         Ok(())
     }
 
-    /// Fills `A = [J; grad tau_K]` (or `J`) at the current configuration; the torque gradient
-    /// is left in `grad`.
+    /// Fills `A = [J; grad tau_K]` (or `J`; with the margin's gradient, row `K` of the Hessian
+    /// left in `hess`, for the stability boundary) at the current configuration; the torque
+    /// gradient must be in `grad`.
     fn fill_a(&mut self) {
+        if self.family.has_margin_row() {
+            self.ws.tau_hessian_into(&mut self.hess);
+        }
+        let k = self.ws.failure().joint().get();
         let task = self.task();
         let m = task.count();
         let n = self.dof();
@@ -273,7 +325,35 @@ impl<'c> System<'c> {
             if self.family.level.is_some() {
                 self.a[(m, c)] = self.grad[c];
             }
+            if self.family.has_margin_row() {
+                self.a[(m + 1, c)] = self.hess[(k, c)];
+            }
         }
+    }
+
+    /// `d/dq_j` of row `K` of the Hessian of `tau_K` (the margin's gradient), by central
+    /// differences of the analytic Hessian, into `third[j]`; the workspace is left at `q`.
+    fn margin_gradient_derivatives(&mut self) -> Result<(), TraceError> {
+        let n = self.dof();
+        let k = self.ws.failure().joint().get();
+        let q = self.q.clone();
+        let step = 1e-6;
+        self.third.resize(n, DVector::zeros(n));
+        for j in 0..n {
+            let mut plus = q.clone();
+            plus[j] += step;
+            self.ws.update(&plus)?;
+            self.ws.tau_hessian_into(&mut self.hess);
+            let up = self.hess.row(k).transpose();
+            let mut minus = q.clone();
+            minus[j] -= step;
+            self.ws.update(&minus)?;
+            self.ws.tau_hessian_into(&mut self.hess);
+            let down = self.hess.row(k).transpose();
+            self.third[j] = (up - down) / (2.0 * step);
+        }
+        self.ws.update(&q)?;
+        Ok(())
     }
 
     /// Residual `F(x)` and Jacobian `DF(x)` (`dim - 1` rows).
@@ -324,9 +404,19 @@ impl<'c> System<'c> {
                 }
                 r += 1;
             }
-            Condition::Extended => {
+            Condition::Extended | Condition::StabilityExtended => {
                 let ra = self.family.a_rows(m);
                 let lambda = x.rows(n, ra).into_owned();
+                let margin_row = self.family.has_margin_row();
+                if margin_row {
+                    self.margin_gradient_derivatives()?;
+                    self.ws.tau_hessian_into(&mut self.hess);
+                    f[r] = self.grad[k];
+                    for j in 0..n {
+                        df[(r, j)] = self.hess[(k, j)];
+                    }
+                    r += 1;
+                }
                 self.fill_a();
                 let torque_row = self.family.level.is_some();
                 if torque_row {
@@ -353,6 +443,9 @@ impl<'c> System<'c> {
                         }
                         if torque_row {
                             d += lambda[m] * self.hess[(j, i)];
+                        }
+                        if margin_row {
+                            d += lambda[m + 1] * self.third[j][i];
                         }
                         df[(r, j)] = d;
                     }

@@ -5,6 +5,7 @@
 //! a bound on the chord in tip space, closure detection, and a status for every curve.
 
 use crate::error::TraceError;
+use crate::extremes::{Extreme, ExtremeOptions, extremes};
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
@@ -12,6 +13,8 @@ use crate::system::{CurveKind, Family, Held, System, null_vector};
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, JointIndex, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Reports work done: called with (steps done, steps in all), possibly from several threads.
 pub type ProgressFn<'a> = dyn Fn(usize, usize) + Sync + 'a;
@@ -96,16 +99,51 @@ pub struct Curve {
     pub level: Option<Level>,
     /// `tau_K` at that level (0, `+T` or `-T`).
     pub torque: Option<f64>,
-    /// The actuated joint held at a limit (joint-limit and stop-limit curves).
-    pub at_limit: Option<AtLimit>,
+    /// The actuated joints held at a limit (joint-limit and stop-limit curves, and curves of any
+    /// kind found from an extreme of the tip with several joints at limits), by joint.
+    pub at_limits: Vec<AtLimit>,
     /// How it ended: the worse of its two ends ([`Curve::ends`]).
     pub status: CurveStatus,
     /// How each end ended (both [`CurveStatus::Closed`] for a closed curve).
     pub ends: [CurveStatus; 2],
-    /// How many random starts converged onto it.
+    /// How many starts converged onto it (random and aimed: [`Curve::found_by`]).
     pub starts: usize,
+    /// How it was found: how many random starts and how many extremes of the tip
+    /// ([`crate::extremes`]) converged onto it.
+    pub found_by: FoundBy,
     /// Its points, in order.
     pub points: Vec<TracePoint>,
+}
+
+/// How a curve was found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FoundBy {
+    /// Random starts that converged onto it.
+    pub random: usize,
+    /// Extremes of the tip over the rests in the slice (aimed starts) that converged onto it.
+    pub extremes: usize,
+}
+
+/// Where a start came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Seed {
+    Random,
+    Extreme,
+}
+
+impl FoundBy {
+    fn one(seed: Seed) -> FoundBy {
+        let mut f = FoundBy::default();
+        f.add(seed);
+        f
+    }
+
+    fn add(&mut self, seed: Seed) {
+        match seed {
+            Seed::Random => self.random += 1,
+            Seed::Extreme => self.extremes += 1,
+        }
+    }
 }
 
 impl Curve {
@@ -130,6 +168,10 @@ pub struct TraceOptions {
     pub max_tip_step: f64,
     /// Which kinds of curves to trace.
     pub kinds: Vec<CurveKind>,
+    /// Starts aimed at the boundary: extremes of the tip over the rests in the slice
+    /// ([`crate::extremes()`]), each a start for the families it lies on; `None` for random
+    /// starts only.
+    pub extremes: Option<ExtremeOptions>,
 }
 
 /// The most random starts per curve kind and torque level a trace accepts.
@@ -168,6 +210,9 @@ impl TraceOptions {
         if self.kinds.is_empty() {
             return Err(bad("kinds", "no kind of curve to trace".into()));
         }
+        if let Some(e) = &self.extremes {
+            e.validate()?;
+        }
         Ok(())
     }
 }
@@ -175,7 +220,8 @@ impl TraceOptions {
 impl Default for TraceOptions {
     /// 64 starts per family, seed 1, 20,000 steps, steps of 0.05 in joint space and 1% of the
     /// reach at the tip, every kind of curve ([`CurveKind::ALL`]; the kinds of limits and stops
-    /// have no curves on an arm without limits).
+    /// have no curves on an arm without limits), aimed starts from the default extremes
+    /// ([`ExtremeOptions::default`]).
     fn default() -> Self {
         TraceOptions {
             starts: 64,
@@ -184,6 +230,7 @@ impl Default for TraceOptions {
             max_step: 0.05,
             max_tip_step: 0.01,
             kinds: CurveKind::ALL.to_vec(),
+            extremes: Some(ExtremeOptions::default()),
         }
     }
 }
@@ -276,12 +323,12 @@ fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceErro
     let tip = *sys.ws.gravity().kinematics().tip();
     let stability = sys.ws.stability().stability;
     let stable = match sys.family.kind {
-        CurveKind::Stop | CurveKind::StopLimit => true,
+        CurveKind::Stop | CurveKind::StopLimit | CurveKind::Stability => true,
         CurveKind::Release => stability == Stability::Unstable,
         _ => stability == Stability::Stable,
     };
     let mut q = reported(sys.ws.failure(), sys.ws.q());
-    for h in sys.family.limit.iter().chain(sys.family.stop.iter()) {
+    for h in sys.family.held() {
         q[h.joint] = h.value;
     }
     Ok(TracePoint {
@@ -320,7 +367,7 @@ fn outside(sys: &System<'_>) -> Option<CurveStatus> {
     let k = failure.joint().get();
     let family = &sys.family;
     for (i, joint) in failure.chain().joints().iter().enumerate() {
-        if i == k || family.limit.is_some_and(|h| h.joint == i) {
+        if i == k || family.limits.iter().any(|h| h.joint == i) {
             continue;
         }
         if let Some(l) = failure.limits(JointIndex::new(i))
@@ -497,7 +544,7 @@ fn refine_end(
 fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
     let n = sys.dof();
     let mut q = random_configuration(sys.ws.failure(), rng);
-    for h in sys.family.limit.iter().chain(sys.family.stop.iter()) {
+    for h in sys.family.held() {
         q[h.joint] = h.value;
     }
     let mut x = DVector::zeros(sys.dim());
@@ -541,7 +588,7 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
                     kind,
                     Some(level),
                     RestKind::Free,
-                    None,
+                    Vec::new(),
                 ));
             }
         }
@@ -552,14 +599,20 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
                     CurveKind::JointLimit,
                     Some(level),
                     RestKind::Free,
-                    Some(*h),
+                    vec![*h],
                 ));
             }
         }
     }
     for &rest in failure.rests().iter().filter(|r| r.is_stop()) {
         if wanted(CurveKind::Stop) {
-            out.extend(Family::new(failure, CurveKind::Stop, None, rest, None));
+            out.extend(Family::new(
+                failure,
+                CurveKind::Stop,
+                None,
+                rest,
+                Vec::new(),
+            ));
         }
         if wanted(CurveKind::StopLimit) {
             for h in &limits {
@@ -568,7 +621,7 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
                     CurveKind::StopLimit,
                     None,
                     rest,
-                    Some(*h),
+                    vec![*h],
                 ));
             }
         }
@@ -584,11 +637,173 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
                 CurveKind::Release,
                 Some(level),
                 rest,
-                None,
+                Vec::new(),
             ));
         }
     }
     out
+}
+
+/// Whether the extreme `e` lies on a curve of `family`: the family's held limits are exactly
+/// the extreme's active ones, and it is a stability boundary exactly when the extreme holds the
+/// margin at zero (a fold point with nothing active, a point of a joint-limit curve, of the
+/// stability boundary, or of a curve where several of these hold together). Extremes with the
+/// failed joint on a stop bound stop curves, which are seeded at random.
+fn lies_on(family: &Family, e: &Extreme, failed: JointIndex) -> bool {
+    if family.rest != RestKind::Free
+        || family.level != Some(e.level)
+        || e.bounds.iter().any(|b| b.joint == failed)
+        || (family.kind == CurveKind::Stability) != e.on_margin
+        || !matches!(
+            family.kind,
+            CurveKind::Fold | CurveKind::Stability | CurveKind::JointLimit
+        )
+        || family.limits.len() != e.bounds.len()
+    {
+        return false;
+    }
+    family.limits.iter().zip(&e.bounds).all(|(h, b)| {
+        h.joint == b.joint.get() && (h.value - b.value).abs() <= 1e-12 * (1.0 + h.value.abs())
+    })
+}
+
+/// The families the extremes lie on that `families` does not list (several joints at limits, a
+/// stability boundary with joints at limits), once each, for the kinds asked for.
+fn aimed_families(
+    failure: &Failure<'_>,
+    kinds: &[CurveKind],
+    listed: &[Family],
+    aimed: &[Extreme],
+) -> Vec<Family> {
+    let mut out: Vec<Family> = Vec::new();
+    for e in aimed {
+        if e.bounds.iter().any(|b| b.joint == failure.joint()) {
+            continue;
+        }
+        let kind = match (e.on_margin, e.bounds.is_empty()) {
+            (true, _) => CurveKind::Stability,
+            (false, true) => CurveKind::Fold,
+            (false, false) => CurveKind::JointLimit,
+        };
+        if !kinds.contains(&kind) {
+            continue;
+        }
+        let known = |f: &Family| lies_on(f, e, failure.joint());
+        if listed.iter().any(known) || out.iter().any(known) {
+            continue;
+        }
+        let limits = e
+            .bounds
+            .iter()
+            .map(|b| Held {
+                joint: b.joint.get(),
+                value: b.value,
+            })
+            .collect();
+        out.extend(Family::new(
+            failure,
+            kind,
+            Some(e.level),
+            RestKind::Free,
+            limits,
+        ));
+    }
+    out
+}
+
+/// A start at the configuration `q` of an extreme: the family's held joints set, and for the
+/// extended system the null vector of the restricted Jacobian there.
+fn aimed_start(sys: &mut System<'_>, q: &[f64]) -> Result<DVector<f64>, TraceError> {
+    let n = sys.dof();
+    let mut q = q.to_vec();
+    for h in sys.family.held() {
+        q[h.joint] = h.value;
+    }
+    let mut x = DVector::zeros(sys.dim());
+    for i in 0..n {
+        x[i] = q[i];
+    }
+    if sys.extended() {
+        let l = sys.initial_lambda(&q)?;
+        for i in 0..l.len() {
+            x[n + i] = l[i];
+        }
+    }
+    Ok(x)
+}
+
+/// Corrects the start `x0` onto a curve of the system's family and traces that curve unless one
+/// already traced (in `known`) passes there (then that one counts the start). `None` when the
+/// start does not converge; `Some(None)` when it converged onto a known curve or outside the
+/// family's domain.
+fn follow_start(
+    sys: &mut System<'_>,
+    x0: &DVector<f64>,
+    seed: Seed,
+    known: &mut [Curve],
+    opts: &TraceOptions,
+) -> Result<Option<Option<Curve>>, TraceError> {
+    let failure = *sys.ws.failure();
+    let chain = failure.chain();
+    let reach = chain.reach().unwrap_or(1.0).max(1e-9);
+    let Some(c) = correct(sys, x0, 60, 0.3)? else {
+        return Ok(None);
+    };
+    sys.set(&c.x)?;
+    if outside(sys).is_some() {
+        return Ok(Some(None));
+    }
+    let q0 = reported(&failure, sys.ws.q());
+    // Already on a traced curve of this family?
+    if let Some(cv) = known.iter_mut().find(|cv| {
+        cv.points
+            .iter()
+            .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
+    }) {
+        cv.starts += 1;
+        cv.found_by.add(seed);
+        return Ok(Some(None));
+    }
+    let Some(t0) = unit_tangent(&c.df) else {
+        return Ok(Some(None));
+    };
+    let (fwd, status) = follow(sys, &c.x, &t0, opts, reach)?;
+    let (mut xs, ends) = if status == CurveStatus::Closed {
+        let mut xs = vec![c.x.clone()];
+        xs.extend(fwd);
+        (xs, [status, status])
+    } else {
+        let (back, status_back) = follow(sys, &c.x, &(-&t0), opts, reach)?;
+        let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
+        xs.push(c.x.clone());
+        xs.extend(fwd);
+        (xs, [status_back, status])
+    };
+    let points = xs
+        .drain(..)
+        .map(|x| point(sys, &x))
+        .collect::<Result<Vec<_>, _>>()?;
+    let family = &sys.family;
+    Ok(Some(Some(Curve {
+        kind: family.kind,
+        rest: family.rest,
+        level: family.level,
+        torque: family.level.map(|l| failure.torque_at(l)),
+        at_limits: family
+            .limits
+            .iter()
+            .map(|h| AtLimit {
+                joint: JointIndex::new(h.joint),
+                value: h.value,
+            })
+            .collect(),
+        // The worse of the two ends describes the curve.
+        status: ends[0].max(ends[1]),
+        ends,
+        starts: 1,
+        found_by: FoundBy::one(seed),
+        points,
+    })))
 }
 
 /// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
@@ -638,78 +853,63 @@ pub fn trace_with_progress(
             sliced,
         });
     }
-    let reach = chain.reach().unwrap_or(1.0).max(1e-9);
-    let mut curves: Vec<Curve> = Vec::new();
-    let mut tried = 0;
+    let aimed = match &opts.extremes {
+        Some(e) => extremes(failure, plane, e)?,
+        None => Vec::new(),
+    };
+    let listed = families(failure, &opts.kinds);
+    let random = listed.len();
+    let mut families = listed;
+    let more = aimed_families(failure, &opts.kinds, &families, &aimed);
+    families.extend(more);
+    // Random starts for the listed families; the families only extremes found get only those.
+    let jobs: Vec<(Family, usize, Vec<&Extreme>)> = families
+        .into_iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let seeds = aimed
+                .iter()
+                .filter(|e| lies_on(&f, e, failure.joint()))
+                .collect();
+            (f, if i < random { opts.starts } else { 0 }, seeds)
+        })
+        .collect();
+    let total: usize = jobs.iter().map(|(_, r, s)| r + s.len()).sum();
+    let tried = AtomicUsize::new(0);
+    // Families are independent: traced in parallel, gathered in order (the result does not
+    // depend on the number of threads).
+    let per_family = jobs
+        .into_par_iter()
+        .map(|(family, random_starts, seeds)| {
+            // Each family draws the same starts, so that its curves do not depend on the others.
+            let mut rng = Rng::new(opts.seed);
+            let mut sys = System::new(failure, family, plane);
+            let mut starts = Vec::with_capacity(random_starts + seeds.len());
+            for _ in 0..random_starts {
+                starts.push((random_start(&mut sys, &mut rng)?, Seed::Random));
+            }
+            for e in seeds {
+                starts.push((aimed_start(&mut sys, &e.q)?, Seed::Extreme));
+            }
+            let mut curves: Vec<Curve> = Vec::new();
+            let mut converged = 0;
+            for (x0, seed) in starts {
+                progress(tried.fetch_add(1, Ordering::Relaxed), total);
+                if let Some(curve) = follow_start(&mut sys, &x0, seed, &mut curves, opts)? {
+                    converged += 1;
+                    curves.extend(curve);
+                }
+            }
+            Ok((curves, converged))
+        })
+        .collect::<Result<Vec<_>, TraceError>>()?;
+    let mut curves = Vec::new();
     let mut converged = 0;
-    let families = families(failure, &opts.kinds);
-    let total = families.len() * opts.starts;
-    for family in families {
-        // Each family draws the same starts, so that its curves do not depend on the others.
-        let mut rng = Rng::new(opts.seed);
-        let first = curves.len();
-        let (kind, rest, level) = (family.kind, family.rest, family.level);
-        let at_limit = family.limit.map(|h| AtLimit {
-            joint: JointIndex::new(h.joint),
-            value: h.value,
-        });
-        let mut sys = System::new(failure, family, plane);
-        for _ in 0..opts.starts {
-            progress(tried, total);
-            tried += 1;
-            let x0 = random_start(&mut sys, &mut rng)?;
-            let Some(c) = correct(&mut sys, &x0, 60, 0.3)? else {
-                continue;
-            };
-            converged += 1;
-            sys.set(&c.x)?;
-            if outside(&sys).is_some() {
-                continue;
-            }
-            let q0 = reported(failure, sys.ws.q());
-            // Already on a traced curve of this family?
-            let near = curves[first..].iter().position(|cv| {
-                cv.points
-                    .iter()
-                    .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
-            });
-            if let Some(i) = near {
-                curves[first + i].starts += 1;
-                continue;
-            }
-            let Some(t0) = unit_tangent(&c.df) else {
-                continue;
-            };
-            let (fwd, status) = follow(&mut sys, &c.x, &t0, opts, reach)?;
-            let (mut xs, ends) = if status == CurveStatus::Closed {
-                let mut xs = vec![c.x.clone()];
-                xs.extend(fwd);
-                (xs, [status, status])
-            } else {
-                let (back, status_back) = follow(&mut sys, &c.x, &(-&t0), opts, reach)?;
-                let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
-                xs.push(c.x.clone());
-                xs.extend(fwd);
-                (xs, [status_back, status])
-            };
-            let points = xs
-                .drain(..)
-                .map(|x| point(&mut sys, &x))
-                .collect::<Result<Vec<_>, _>>()?;
-            curves.push(Curve {
-                kind,
-                rest,
-                level,
-                torque: level.map(|l| failure.torque_at(l)),
-                at_limit,
-                // The worse of the two ends describes the curve.
-                status: ends[0].max(ends[1]),
-                ends,
-                starts: 1,
-                points,
-            });
-        }
+    for (c, n) in per_family {
+        curves.extend(c);
+        converged += n;
     }
+    let tried = tried.into_inner();
     progress(total, total);
     Ok(Trace {
         failed_joint: failure.joint(),

@@ -28,7 +28,7 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
         let stop = failure.stop_value(c.rest);
         prop_assert_eq!(stop.is_some(), c.rest.is_stop());
         let held: Vec<usize> = c
-            .at_limit
+            .at_limits
             .iter()
             .map(|l| l.joint.get())
             .chain(stop.map(|_| k))
@@ -51,7 +51,7 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
                     );
                 }
             }
-            if let Some(l) = c.at_limit {
+            for l in &c.at_limits {
                 prop_assert!((p.q[l.joint.get()] - l.value).abs() <= 1e-9);
             }
             // Within the limits in force (to the tracer's tolerance).
@@ -82,8 +82,24 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
                     prop_assert!(aleph.abs() <= 1e-9 * scale, "aleph {aleph} scale {scale}");
                 }
                 CurveKind::Stability => {
-                    let m = ws.stability().margin;
-                    prop_assert!(m.abs() <= 1e-9 * torque_scale, "margin {m}");
+                    let margin = ws.stability().margin;
+                    prop_assert!(margin.abs() <= 1e-9 * torque_scale, "margin {margin}");
+                    if set_dimension > m {
+                        // A redundant arm's stability boundary: [J; grad tau; grad margin]
+                        // restricted to the free joints loses rank.
+                        let mut hess = nalgebra::DMatrix::zeros(n, n);
+                        ws.tau_hessian_into(&mut hess);
+                        let ja = ws.augmented_jacobian().clone();
+                        let mut a = nalgebra::DMatrix::zeros(ja.nrows() + 1, n);
+                        a.rows_mut(0, ja.nrows()).copy_from(&ja);
+                        a.row_mut(ja.nrows()).copy_from(&hess.row(k));
+                        let free: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+                        let sv = a.select_columns(&free).singular_values();
+                        prop_assert!(
+                            sv.min() <= 1e-6 * (sv.max() + 1e-300),
+                            "singular values {sv:?} on a stability boundary"
+                        );
+                    }
                 }
                 _ if set_dimension >= m => {
                     // A fold of the arm with the held joints fixed: the restricted Jacobian

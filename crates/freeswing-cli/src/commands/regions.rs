@@ -74,6 +74,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         trace: TraceOptions {
             starts: args.trace_starts,
             seed: args.seed,
+            extremes: super::trace::aimed_options(args.aimed, args.seed),
             ..TraceOptions::default()
         },
         classify: RegionOptions {

@@ -8,7 +8,7 @@ use crate::progress::Progress;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::trace::{Curve, trace_with_progress};
+use freeswing::trace::{AtLimit, Curve, ExtremeOptions, trace_with_progress};
 use freeswing::{Grid, Plane, TraceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -27,6 +27,13 @@ struct LimitOut {
     value: f64,
 }
 
+fn limit_out(l: &AtLimit) -> LimitOut {
+    LimitOut {
+        joint: l.joint.number(),
+        value: l.value,
+    }
+}
+
 #[derive(Serialize)]
 struct CurveOut<'a> {
     kind: &'static str,
@@ -34,14 +41,25 @@ struct CurveOut<'a> {
     rest: &'static str,
     /// The torque level of the curve's torque equation; null for stop and stop-limit curves.
     alpha: Option<f64>,
-    /// The actuated joint held at a limit (joint-limit and stop-limit curves).
+    /// The first of `at_limits` (kept for readers of freeswing/2 before `at_limits`).
     at_limit: Option<LimitOut>,
+    /// The actuated joints held at a limit (joint-limit and stop-limit curves, and curves found
+    /// from an extreme with several joints at limits).
+    at_limits: Vec<LimitOut>,
     closed: bool,
     status: &'static str,
     /// How each end ended.
     ends: [&'static str; 2],
     starts: usize,
+    /// How many random starts and how many aimed ones (extremes) converged onto it.
+    found_by: FoundByOut,
     points: Vec<PointOut<'a>>,
+}
+
+#[derive(Serialize)]
+struct FoundByOut {
+    random: usize,
+    extremes: usize,
 }
 
 #[derive(Serialize)]
@@ -54,6 +72,15 @@ struct TraceOut<'a> {
     starts_converged: usize,
     seconds: f64,
     curves: Vec<CurveOut<'a>>,
+}
+
+/// The `--aimed N` argument: the extremes searched in `N` directions, none for 0.
+pub(crate) fn aimed_options(directions: usize, seed: u64) -> Option<ExtremeOptions> {
+    (directions > 0).then(|| ExtremeOptions {
+        directions,
+        seed,
+        ..ExtremeOptions::default()
+    })
 }
 
 /// The `--plane` argument parsed ([`Plane`]'s `z=1` or `nx,ny,nz,c`).
@@ -80,6 +107,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let opts = TraceOptions {
         starts: args.starts,
         seed: args.seed,
+        extremes: aimed_options(args.aimed, args.seed),
         ..TraceOptions::default()
     };
     let start = Instant::now();
@@ -125,14 +153,16 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
                 kind: c.kind.as_str(),
                 rest: c.rest.as_str(),
                 alpha: c.torque,
-                at_limit: c.at_limit.map(|l| LimitOut {
-                    joint: l.joint.number(),
-                    value: l.value,
-                }),
+                at_limit: c.at_limits.first().map(limit_out),
+                at_limits: c.at_limits.iter().map(limit_out).collect(),
                 closed: c.closed(),
                 status: c.status.as_str(),
                 ends: c.ends.map(|e| e.as_str()),
                 starts: c.starts,
+                found_by: FoundByOut {
+                    random: c.found_by.random,
+                    extremes: c.found_by.extremes,
+                },
                 points: c
                     .points
                     .iter()
@@ -165,7 +195,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             if c.rest.is_stop() {
                 what.push(format!("{k} on its {}", c.rest));
             }
-            if let Some(l) = c.at_limit {
+            for l in &c.at_limits {
                 what.push(format!("{} at {:.4}", l.joint, l.value));
             }
             let what = what.join(", ");
@@ -177,11 +207,12 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             };
             let _ = writeln!(
                 s,
-                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts",
+                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts ({} aimed)",
                 i + 1,
                 c.kind.as_str(),
                 c.points.len(),
-                c.starts
+                c.starts,
+                c.found_by.extremes
             );
         }
         s
