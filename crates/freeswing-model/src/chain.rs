@@ -40,6 +40,8 @@ pub struct Chain {
     task: JacobianRows,
     /// Derived once: which joints are inert ([`Chain::is_inert`]).
     inert: Vec<bool>,
+    /// Derived once: which joints leave the tip in place ([`Chain::keeps_tip`]).
+    keeps_tip: Vec<bool>,
 }
 
 /// The canonical form every chain is brought into, part of the API for layers that evaluate a
@@ -255,10 +257,11 @@ impl Chain {
             reach: None,
             task: JacobianRows::Position,
             inert: Vec::new(),
+            keeps_tip: Vec::new(),
         };
         chain.reach = chain.compute_reach();
         chain.task = chain.compute_task();
-        chain.inert = chain.compute_inert();
+        (chain.inert, chain.keeps_tip) = chain.compute_inert();
         Ok(chain)
     }
 
@@ -490,6 +493,14 @@ impl Chain {
         self.inert.get(j.get()).copied().unwrap_or(false)
     }
 
+    /// Whether joint `j`'s motion leaves the tip where it is: a revolute joint with the tip on
+    /// its axis at every configuration (the masses after it may still move). Every inert joint
+    /// keeps the tip. Out-of-range indices do not.
+    #[inline]
+    pub fn keeps_tip(&self, j: JointIndex) -> bool {
+        self.keeps_tip.get(j.get()).copied().unwrap_or(false)
+    }
+
     /// The inert joints ([`Chain::is_inert`]), base first.
     pub fn inert_joints(&self) -> Vec<JointIndex> {
         self.joint_indices().filter(|&j| self.is_inert(j)).collect()
@@ -499,23 +510,25 @@ impl Chain {
     /// relative to the length scale: whether a point lies on an axis can depend on the joints
     /// after it, so one configuration is not enough; three irregular ones leave no room for a
     /// coincidence short of a structural property.
-    fn compute_inert(&self) -> Vec<bool> {
+    fn compute_inert(&self) -> (Vec<bool>, Vec<bool>) {
         let n = self.dof();
         let tol = 1e-12 * self.length_scale();
         let mut k = crate::Kinematics::new(self);
         let mut inert = vec![true; n];
+        let mut keeps_tip = vec![true; n];
         for pass in 0..3 {
             if pass > 0 {
                 let q: Vec<f64> = (0..n)
                     .map(|i| (0.7 + 1.3 * i as f64 * pass as f64).sin() * 2.0)
                     .collect();
                 if k.update(&q).is_err() {
-                    return vec![false; n];
+                    return (vec![false; n], vec![false; n]);
                 }
             }
-            for (j, flag) in inert.iter_mut().enumerate() {
+            for j in 0..n {
                 if self.joints[j].kind != JointKind::Revolute {
-                    *flag = false;
+                    inert[j] = false;
+                    keeps_tip[j] = false;
                     continue;
                 }
                 let (axis, origin) = (k.axes()[j], k.joint_origins()[j]);
@@ -523,12 +536,16 @@ impl Chain {
                 let moved_mass = (j..n)
                     .filter(|&i| self.joints[i].link.mass > 0.0)
                     .any(|i| off_axis(&k.coms()[i]));
-                if off_axis(k.tip()) || moved_mass {
-                    *flag = false;
+                if off_axis(k.tip()) {
+                    keeps_tip[j] = false;
+                    inert[j] = false;
+                }
+                if moved_mass {
+                    inert[j] = false;
                 }
             }
         }
-        inert
+        (inert, keeps_tip)
     }
 
     fn compute_task(&self) -> JacobianRows {

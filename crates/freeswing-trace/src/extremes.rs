@@ -21,7 +21,7 @@ use crate::error::TraceError;
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
-use freeswing_gravity::{FailureWorkspace, Stability};
+use freeswing_gravity::{FailureWorkspace, NeutralReason, Stability};
 use freeswing_model::{Failure, JacobianRows, JointIndex, Level, Vec3};
 use nalgebra::{DMatrix, DVector};
 
@@ -113,6 +113,9 @@ pub struct Extreme {
     pub bounds: Vec<Bound>,
     /// Whether the stability margin is held at zero there (the stable rests end).
     pub on_margin: bool,
+    /// Whether the failed axis is parallel to gravity there (a neutral rest whatever the joints
+    /// after it do: the extreme lies on a neutral curve, [`crate::CurveKind::Neutral`]).
+    pub neutral: bool,
     /// Whether the projected gradient fell below its tolerance (else the run stopped at its
     /// iteration budget or could not step further; the point is still a rest, just not known to
     /// be extreme).
@@ -125,7 +128,7 @@ impl Extreme {
     /// What kind of boundary point it is: a fold point (nothing active), a point of one
     /// joint-limit curve, a point of the stability boundary, or a corner where several meet.
     pub fn is_fold(&self) -> bool {
-        self.bounds.is_empty() && !self.on_margin
+        self.bounds.is_empty() && !self.on_margin && !self.neutral
     }
 }
 
@@ -410,7 +413,9 @@ fn run(
     }
     runner.set(&q)?;
     let tip = runner.tip();
-    let stability = runner.ws.stability().stability;
+    let report = runner.ws.stability();
+    let stability = report.stability;
+    let neutral = report.neutral_reason == Some(NeutralReason::AxisAlongGravity);
     let mut bounds = active.bounds.clone();
     bounds.sort_by_key(|b| b.joint);
     Ok(Some(Extreme {
@@ -422,6 +427,7 @@ fn run(
         stability,
         bounds,
         on_margin: active.margin,
+        neutral,
         converged,
         iterations,
     }))

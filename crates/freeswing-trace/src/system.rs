@@ -49,17 +49,24 @@ pub enum CurveKind {
     /// The failed joint on a stop with `tau_K` at the edge of the band (`0` for a free-swinging
     /// joint): where a stop rest turns into a free rest.
     Release,
+    /// The failed (revolute) joint's axis parallel to gravity: there `tau_K` vanishes whatever
+    /// the joints after it do, so every such configuration is a (neutral) rest; for a redundant
+    /// arm these rests reach a whole area of the slice, and the curve is where that area ends
+    /// (a fold of the set `{z_K x g = 0}`). Stable rests lie arbitrarily close to them, so the
+    /// stable reach can end there too.
+    Neutral,
 }
 
 impl CurveKind {
     /// Every kind.
-    pub const ALL: [CurveKind; 6] = [
+    pub const ALL: [CurveKind; 7] = [
         CurveKind::Fold,
         CurveKind::Stability,
         CurveKind::JointLimit,
         CurveKind::Stop,
         CurveKind::StopLimit,
         CurveKind::Release,
+        CurveKind::Neutral,
     ];
     /// The kinds across which the number of rests can change: all but [`CurveKind::Stability`]
     /// (across which only the number of stable ones changes).
@@ -71,7 +78,8 @@ impl CurveKind {
         CurveKind::Release,
     ];
 
-    /// `"fold"`, `"stability"`, `"joint_limit"`, `"stop"`, `"stop_limit"` or `"release"`.
+    /// `"fold"`, `"stability"`, `"joint_limit"`, `"stop"`, `"stop_limit"`, `"release"` or
+    /// `"neutral"`.
     pub fn as_str(self) -> &'static str {
         match self {
             CurveKind::Fold => "fold",
@@ -80,6 +88,7 @@ impl CurveKind {
             CurveKind::Stop => "stop",
             CurveKind::StopLimit => "stop_limit",
             CurveKind::Release => "release",
+            CurveKind::Neutral => "neutral",
         }
     }
 
@@ -161,20 +170,35 @@ impl Family {
             // Holding an inert joint at a limit changes nothing: no curve of its own.
             return None;
         }
-        let inert: Vec<Held> = failure
-            .chain()
-            .inert_joints()
-            .into_iter()
-            .filter(|j| j.get() != k)
+        // On the neutral set nothing after the failed joint matters but the tip: there the
+        // joints after it that keep the tip in place are inert too.
+        let neutral = kind == CurveKind::Neutral;
+        let chain = failure.chain();
+        let inert: Vec<Held> = chain
+            .joint_indices()
+            .filter(|j| j.get() != k && !limits.iter().any(|h| h.joint == j.get()))
+            .filter(|&j| chain.is_inert(j) || (neutral && j.get() > k && chain.keeps_tip(j)))
             .map(|j| Held {
                 joint: j.get(),
                 value: failure.limits(j).map_or(0.0, |l| l.clamp(0.0)),
             })
             .collect();
         let held = limits.len() + usize::from(stop.is_some()) + inert.len();
-        let equations = usize::from(level.is_some());
+        if kind == CurveKind::Neutral && !neutral_set_exists(failure, level, rest) {
+            return None;
+        }
+        let equations =
+            usize::from(level.is_some()) + if kind == CurveKind::Neutral { 2 } else { 0 };
         let set_dimension = n.checked_sub(held + equations)?;
-        let condition = if kind == CurveKind::Stability {
+        let condition = if kind == CurveKind::Neutral {
+            // Only where the neutral rests reach an area of the slice (a redundant arm); for
+            // an arm that is not, they reach a curve or points, not traced.
+            if set_dimension >= m {
+                Condition::Extended
+            } else {
+                return None;
+            }
+        } else if kind == CurveKind::Stability {
             // The margin is one more equation; its set is a curve in the task when it has the
             // task's dimension minus one. For a redundant arm it is wider, and its fold (where
             // the stable rests end) is the curve.
@@ -222,11 +246,22 @@ impl Family {
     /// Rows of `A` (task rows plus the torque row when the family has a torque equation, plus
     /// the margin row for the stability boundary of a redundant arm).
     fn a_rows(&self, m: usize) -> usize {
-        m + usize::from(self.level.is_some()) + usize::from(self.has_margin_row())
+        m + usize::from(self.level.is_some())
+            + usize::from(self.has_margin_row())
+            + self.axis_rows()
     }
 
     fn has_margin_row(&self) -> bool {
         self.condition == Condition::StabilityExtended
+    }
+
+    /// The two rows of the axis across gravity (neutral families).
+    fn axis_rows(&self) -> usize {
+        if self.kind == CurveKind::Neutral {
+            2
+        } else {
+            0
+        }
     }
 }
 
@@ -241,6 +276,8 @@ pub(crate) struct System<'c> {
     grad: DVector<f64>,
     /// Derivatives of the margin's gradient (stability boundary of a redundant arm).
     third: Vec<DVector<f64>>,
+    /// The failed axis across gravity (neutral families): values, gradients, Hessians.
+    across: [AxisTerm; 2],
     a: DMatrix<f64>,
     q: Vec<f64>,
 }
@@ -259,6 +296,7 @@ impl<'c> System<'c> {
             hess: DMatrix::zeros(n, n),
             grad: DVector::zeros(n),
             third: Vec::new(),
+            across: [AxisTerm::new(n), AxisTerm::new(n)],
             q: vec![0.0; n],
         }
     }
@@ -310,6 +348,9 @@ impl<'c> System<'c> {
         if self.family.has_margin_row() {
             self.ws.tau_hessian_into(&mut self.hess);
         }
+        if self.family.axis_rows() > 0 {
+            self.axis_terms();
+        }
         let k = self.ws.failure().joint().get();
         let task = self.task();
         let m = task.count();
@@ -327,6 +368,45 @@ impl<'c> System<'c> {
             }
             if self.family.has_margin_row() {
                 self.a[(m + 1, c)] = self.hess[(k, c)];
+            }
+            for (a, term) in self.across.iter().enumerate().take(self.family.axis_rows()) {
+                self.a[(m + a, c)] = term.gradient[c];
+            }
+        }
+    }
+
+    /// The components of the failed joint's axis across gravity at the current configuration,
+    /// with gradients and Hessians: `d z_K / d q_i = z_i x z_K` for a revolute joint `i < K`,
+    /// and `d/dq_j (z_i x z_K) = (d z_i / d q_j) x z_K + z_i x (z_j x z_K)` with
+    /// `d z_i / d q_j = z_j x z_i` for a revolute `j < i`.
+    fn axis_terms(&mut self) {
+        let kin = self.ws.gravity().kinematics();
+        let (axes, kinds) = (kin.axes(), kin.kinds());
+        let k = self.ws.failure().joint().get();
+        let n = self.dof();
+        let zk = axes[k];
+        let turns = |i: usize| i < k && kinds[i] == freeswing_model::JointKind::Revolute;
+        let across = across_gravity(self.chain().gravity());
+        for (term, e) in self.across.iter_mut().zip(across) {
+            term.value = e.dot(&zk);
+            for i in 0..n {
+                term.gradient[i] = if turns(i) {
+                    e.dot(&axes[i].cross(&zk))
+                } else {
+                    0.0
+                };
+                for j in 0..n {
+                    term.hessian[(i, j)] = if turns(i) && turns(j) {
+                        let dzi = if j < i {
+                            axes[j].cross(&axes[i])
+                        } else {
+                            freeswing_model::Vec3::zeros()
+                        };
+                        e.dot(&(dzi.cross(&zk) + axes[i].cross(&axes[j].cross(&zk))))
+                    } else {
+                        0.0
+                    };
+                }
             }
         }
     }
@@ -385,6 +465,16 @@ impl<'c> System<'c> {
             }
             r += 1;
         }
+        if self.family.axis_rows() > 0 {
+            self.axis_terms();
+            for term in &self.across {
+                f[r] = term.value;
+                for j in 0..n {
+                    df[(r, j)] = term.gradient[j];
+                }
+                r += 1;
+            }
+        }
         match self.family.condition {
             Condition::Set => {}
             Condition::Determinant => {
@@ -408,6 +498,7 @@ impl<'c> System<'c> {
                 let ra = self.family.a_rows(m);
                 let lambda = x.rows(n, ra).into_owned();
                 let margin_row = self.family.has_margin_row();
+                let axis_rows = self.family.axis_rows();
                 if margin_row {
                     self.margin_gradient_derivatives()?;
                     self.ws.tau_hessian_into(&mut self.hess);
@@ -446,6 +537,9 @@ impl<'c> System<'c> {
                         }
                         if margin_row {
                             d += lambda[m + 1] * self.third[j][i];
+                        }
+                        for (a, term) in self.across.iter().enumerate().take(axis_rows) {
+                            d += lambda[m + a] * term.hessian[(i, j)];
                         }
                         df[(r, j)] = d;
                     }
@@ -494,6 +588,52 @@ impl<'c> System<'c> {
         }
         Ok(eig.eigenvectors.column(best).into_owned())
     }
+}
+
+/// One component of the failed axis across gravity, with its derivatives.
+struct AxisTerm {
+    value: f64,
+    gradient: DVector<f64>,
+    hessian: DMatrix<f64>,
+}
+
+impl AxisTerm {
+    fn new(n: usize) -> AxisTerm {
+        AxisTerm {
+            value: 0.0,
+            gradient: DVector::zeros(n),
+            hessian: DMatrix::zeros(n, n),
+        }
+    }
+}
+
+/// Two unit vectors across gravity `g` (orthogonal to it and to each other): the failed axis is
+/// parallel to gravity exactly where both its components along them vanish.
+fn across_gravity(g: &freeswing_model::Vec3) -> [freeswing_model::Vec3; 2] {
+    let down = g.normalize();
+    let least = [
+        freeswing_model::Vec3::x(),
+        freeswing_model::Vec3::y(),
+        freeswing_model::Vec3::z(),
+    ]
+    .into_iter()
+    .min_by(|a, b| down.dot(a).abs().total_cmp(&down.dot(b).abs()))
+    .unwrap_or_else(freeswing_model::Vec3::x);
+    let e1 = down.cross(&least).normalize();
+    [e1, down.cross(&e1)]
+}
+
+/// Whether the neutral set (the failed axis along gravity, every configuration of the joints
+/// after it a rest) is a family's set: a free-swinging revolute joint without a spring, free
+/// rests, gravity non-zero.
+fn neutral_set_exists(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> bool {
+    let joint = &failure.chain().joints()[failure.joint().get()];
+    level.is_none()
+        && rest == RestKind::Free
+        && !failure.is_partial()
+        && joint.kind() == freeswing_model::JointKind::Revolute
+        && joint.spring().is_none_or(|s| s.stiffness == 0.0)
+        && failure.chain().gravity().norm() > 0.0
 }
 
 /// The null vector of a `(d - 1) x d` matrix by signed minors (the generalised cross product; for

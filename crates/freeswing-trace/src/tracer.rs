@@ -95,7 +95,7 @@ pub struct Curve {
     /// curves).
     pub rest: RestKind,
     /// The torque level of its torque equation ([`Level::Free`] for a free-swinging joint);
-    /// `None` for stop and stop-limit curves, which have none.
+    /// `None` for stop, stop-limit and neutral curves, which have none.
     pub level: Option<Level>,
     /// `tau_K` at that level (0, `+T` or `-T`).
     pub torque: Option<f64>,
@@ -323,7 +323,7 @@ fn point(sys: &mut System<'_>, x: &DVector<f64>) -> Result<TracePoint, TraceErro
     let tip = *sys.ws.gravity().kinematics().tip();
     let stability = sys.ws.stability().stability;
     let stable = match sys.family.kind {
-        CurveKind::Stop | CurveKind::StopLimit | CurveKind::Stability => true,
+        CurveKind::Stop | CurveKind::StopLimit | CurveKind::Stability | CurveKind::Neutral => true,
         CurveKind::Release => stability == Stability::Unstable,
         _ => stability == Stability::Stable,
     };
@@ -580,6 +580,15 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
         })
         .collect();
     let mut out = Vec::new();
+    if wanted(CurveKind::Neutral) {
+        out.extend(Family::new(
+            failure,
+            CurveKind::Neutral,
+            None,
+            RestKind::Free,
+            Vec::new(),
+        ));
+    }
     for &level in failure.levels() {
         for kind in [CurveKind::Fold, CurveKind::Stability] {
             if wanted(kind) {
@@ -650,14 +659,11 @@ fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family> {
 /// stability boundary, or of a curve where several of these hold together). Extremes with the
 /// failed joint on a stop bound stop curves, which are seeded at random.
 fn lies_on(family: &Family, e: &Extreme, failed: JointIndex) -> bool {
+    let level = if e.neutral { None } else { Some(e.level) };
     if family.rest != RestKind::Free
-        || family.level != Some(e.level)
+        || family.level != level
         || e.bounds.iter().any(|b| b.joint == failed)
-        || (family.kind == CurveKind::Stability) != e.on_margin
-        || !matches!(
-            family.kind,
-            CurveKind::Fold | CurveKind::Stability | CurveKind::JointLimit
-        )
+        || family.kind != extreme_kind(e)
         || family.limits.len() != e.bounds.len()
     {
         return false;
@@ -680,11 +686,7 @@ fn aimed_families(
         if e.bounds.iter().any(|b| b.joint == failure.joint()) {
             continue;
         }
-        let kind = match (e.on_margin, e.bounds.is_empty()) {
-            (true, _) => CurveKind::Stability,
-            (false, true) => CurveKind::Fold,
-            (false, false) => CurveKind::JointLimit,
-        };
+        let kind = extreme_kind(e);
         if !kinds.contains(&kind) {
             continue;
         }
@@ -700,15 +702,22 @@ fn aimed_families(
                 value: b.value,
             })
             .collect();
-        out.extend(Family::new(
-            failure,
-            kind,
-            Some(e.level),
-            RestKind::Free,
-            limits,
-        ));
+        let level = (kind != CurveKind::Neutral).then_some(e.level);
+        out.extend(Family::new(failure, kind, level, RestKind::Free, limits));
     }
     out
+}
+
+/// The kind of curve an extreme lies on: neutral where the failed axis is along gravity, a
+/// stability boundary where the margin is held at zero, a fold with nothing active, a
+/// joint-limit curve with joints at limits.
+fn extreme_kind(e: &Extreme) -> CurveKind {
+    match (e.neutral, e.on_margin, e.bounds.is_empty()) {
+        (true, _, _) => CurveKind::Neutral,
+        (false, true, _) => CurveKind::Stability,
+        (false, false, true) => CurveKind::Fold,
+        (false, false, false) => CurveKind::JointLimit,
+    }
 }
 
 /// A start at the configuration `q` of an extreme: the family's held joints set, and for the

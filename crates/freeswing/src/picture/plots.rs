@@ -604,6 +604,7 @@ fn curve_style(kind: freeswing_trace::CurveKind, stable: bool) -> (Rgb, f64, &'s
         (K::StopLimit, _) => (Rgb(170, 0, 170), 2.0, "on a stop, joint at a limit"),
         (K::Release, true) => (Rgb(0, 150, 170), 2.0, "release from a stop"),
         (K::Release, false) => (Rgb(120, 200, 210), 1.2, "release, into a stable free rest"),
+        (K::Neutral, _) => (Rgb(120, 80, 20), 1.6, "failed axis along gravity (neutral)"),
     }
 }
 

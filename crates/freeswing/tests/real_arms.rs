@@ -1,0 +1,132 @@
+//! Real arms traced completely: for UR3, UR10 and the Panda (fixtures/urdf, licences in
+//! SOURCES.md) in a slice, every extreme of the tip over the rests in the slice that an
+//! independent search finds (a different seed from the one that aimed the trace's starts) lies
+//! within 1e-3 x reach of a traced curve, for the stable rests and for all of them. Extremes with
+//! the failed joint on a stop are left out: there a free rest meets a stop rest, and the set of
+//! rests goes on past it (such points bound nothing).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use freeswing::trace::{Extreme, ExtremeOptions, extremes};
+use freeswing::{Chain, Failure, LoadOptions, Plane, Trace, TraceOptions};
+use std::path::Path;
+
+fn load(dir_file: &str, tip: &str) -> Chain {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/urdf")
+        .join(dir_file);
+    let opts = LoadOptions {
+        tip: Some(tip.into()),
+        ..Default::default()
+    };
+    freeswing::load(path.to_str().unwrap(), &opts)
+        .unwrap()
+        .chain
+}
+
+/// Distance from `p` to the segment `a`-`b`.
+fn segment_distance(a: &[f64; 3], b: &[f64; 3], p: &[f64; 3]) -> f64 {
+    let ab: Vec<f64> = (0..3).map(|i| b[i] - a[i]).collect();
+    let ap: Vec<f64> = (0..3).map(|i| p[i] - a[i]).collect();
+    let l2: f64 = ab.iter().map(|x| x * x).sum();
+    let t = if l2 > 0.0 {
+        (ab.iter().zip(&ap).map(|(x, y)| x * y).sum::<f64>() / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (0..3)
+        .map(|i| (ap[i] - t * ab[i]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn distance_to_trace(t: &Trace, p: &[f64; 3]) -> f64 {
+    t.curves
+        .iter()
+        .flat_map(|c| c.points.windows(2))
+        .map(|w| segment_distance(&w[0].tip, &w[1].tip, p))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Traces `failure` in `plane` and checks every converged extreme of an independent search.
+/// Returns (extremes checked, of them stable-only) for the caller's expectations.
+fn traced_boundary_holds_every_extreme(chain: &Chain, joint: usize, plane: &str) -> (usize, usize) {
+    let failure = Failure::from_number(chain, joint).unwrap();
+    let plane: Plane = plane.parse().unwrap();
+    let t = freeswing::trace::trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    let check = ExtremeOptions {
+        seed: 7,
+        ..ExtremeOptions::default()
+    };
+    let found = extremes(&failure, Some(plane), &check).unwrap();
+    let reach = chain.reach().unwrap();
+    let counted: Vec<&Extreme> = found
+        .iter()
+        .filter(|e| e.converged && e.bounds.iter().all(|b| b.joint != failure.joint()))
+        .collect();
+    let mut far = Vec::new();
+    for e in &counted {
+        // Each is a rest in the slice within the limits.
+        assert!(chain.within_limits(&e.q), "{:?}", e.q);
+        let tip = freeswing::Vec3::from(e.tip);
+        assert!((plane.normal().dot(&tip) - plane.offset()).abs() < 1e-9);
+        let d = distance_to_trace(&t, &e.tip);
+        if d > 1e-3 * reach {
+            far.push(format!(
+                "the extreme at {:?} (stable only: {}, {:?}, bounds {:?}, on the margin: {}, \
+                 q {:?}) is {d:.2e} m from every traced curve",
+                e.tip, e.stable_only, e.stability, e.bounds, e.on_margin, e.q
+            ));
+        }
+    }
+    assert!(
+        far.is_empty(),
+        "{} joint {joint} {plane:?}: {} of {} extremes off the trace:\n{}",
+        chain.name(),
+        far.len(),
+        counted.len(),
+        far.join("\n")
+    );
+    let stable = counted.iter().filter(|e| e.stable_only).count();
+    (counted.len(), stable)
+}
+
+#[test]
+fn ur10_shoulder_failure_boundary_is_complete() {
+    let arm = load("ur10/ur10_robot.urdf", "tool0");
+    // The last joint moves nothing (tool0 on its axis): inert, and held by the tracer.
+    assert_eq!(
+        arm.inert_joints()
+            .iter()
+            .map(|j| j.number())
+            .collect::<Vec<_>>(),
+        vec![6]
+    );
+    let (checked, _) = traced_boundary_holds_every_extreme(&arm, 2, "z=0.5");
+    assert!(checked >= 16, "only {checked} extremes converged");
+}
+
+#[test]
+fn ur10_elbow_failure_boundary_is_complete() {
+    let arm = load("ur10/ur10_robot.urdf", "tool0");
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.3");
+    assert!(checked >= 16, "only {checked} extremes converged");
+    assert!(stable > 0, "no stable extremes");
+}
+
+#[test]
+fn ur3_elbow_failure_boundary_is_complete() {
+    let arm = load("ur3/ur3_robot.urdf", "tool0");
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.2");
+    assert!(checked >= 16, "only {checked} extremes converged");
+    assert!(stable > 0, "no stable extremes");
+}
+
+#[test]
+fn panda_elbow_failure_boundary_is_complete() {
+    let arm = load("franka_panda/panda.urdf", "panda_hand_tcp");
+    // The outer boundary of the stable rests at z = 0.5 is a stability boundary (the margin
+    // reaches zero while J has full rank), at r = 0.8747 m.
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 4, "z=0.5");
+    assert!(checked >= 32, "only {checked} extremes converged");
+    assert!(stable >= 16, "only {stable} stable extremes");
+}
