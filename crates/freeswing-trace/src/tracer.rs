@@ -106,6 +106,10 @@ pub struct Curve {
     pub status: CurveStatus,
     /// How each end ended (both [`CurveStatus::Closed`] for a closed curve).
     pub ends: [CurveStatus; 2],
+    /// At an end where an actuated joint reached a limit ([`CurveStatus::JointLimit`]): that
+    /// joint and limit. The curve meets there the curve of the same kind with that joint held
+    /// too, which the tracer follows from this end ([`FoundBy::ends`]).
+    pub end_limits: [Option<AtLimit>; 2],
     /// How many starts converged onto it (random and aimed: [`Curve::found_by`]).
     pub starts: usize,
     /// How it was found: how many random starts and how many extremes of the tip
@@ -122,6 +126,8 @@ pub struct FoundBy {
     pub random: usize,
     /// Extremes of the tip over the rests in the slice (aimed starts) that converged onto it.
     pub extremes: usize,
+    /// Ends of other curves at a joint limit ([`Curve::end_limits`]) that converged onto it.
+    pub ends: usize,
 }
 
 /// Where a start came from.
@@ -129,6 +135,7 @@ pub struct FoundBy {
 enum Seed {
     Random,
     Extreme,
+    End,
 }
 
 impl FoundBy {
@@ -142,6 +149,7 @@ impl FoundBy {
         match seed {
             Seed::Random => self.random += 1,
             Seed::Extreme => self.extremes += 1,
+            Seed::End => self.ends += 1,
         }
     }
 }
@@ -358,22 +366,61 @@ fn reported(failure: &Failure<'_>, q: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// How a curve left its family's domain: the status, and for [`CurveStatus::JointLimit`] the
+/// joint and the limit it reached.
+#[derive(Clone, Copy, Debug)]
+struct Exit {
+    status: CurveStatus,
+    limit: Option<Held>,
+}
+
+impl Exit {
+    fn plain(status: CurveStatus) -> Exit {
+        Exit {
+            status,
+            limit: None,
+        }
+    }
+}
+
+/// The limit of `l` that `q` went past: the nearer one (over whole turns for a periodic joint).
+fn passed_limit(l: &freeswing_model::Limits, q: f64, periodic: bool) -> f64 {
+    let gap = |v: f64| {
+        if periodic {
+            freeswing_model::wrap_angle(q - v).abs()
+        } else {
+            (q - v).abs()
+        }
+    };
+    if gap(l.lower) <= gap(l.upper) {
+        l.lower
+    } else {
+        l.upper
+    }
+}
+
 /// Where the configuration at the current workspace leaves the domain of its family, and how:
 /// an actuated joint not held outside its limits, the failed joint of a free rest on or past a
 /// stop, a stop rest that gravity pulls off its stop. `None` inside.
-fn outside(sys: &System<'_>) -> Option<CurveStatus> {
+fn outside(sys: &System<'_>) -> Option<Exit> {
     let failure = sys.ws.failure();
     let q = sys.ws.q();
     let k = failure.joint().get();
     let family = &sys.family;
     for (i, joint) in failure.chain().joints().iter().enumerate() {
-        if i == k || family.limits.iter().any(|h| h.joint == i) {
+        if i == k || family.held().any(|h| h.joint == i) {
             continue;
         }
         if let Some(l) = failure.limits(JointIndex::new(i))
             && l.representative(q[i], joint.is_periodic(), false).is_none()
         {
-            return Some(CurveStatus::JointLimit);
+            return Some(Exit {
+                status: CurveStatus::JointLimit,
+                limit: Some(Held {
+                    joint: i,
+                    value: passed_limit(l, q[i], joint.is_periodic()),
+                }),
+            });
         }
     }
     let periodic = failure.chain().joints()[k].is_periodic();
@@ -382,12 +429,12 @@ fn outside(sys: &System<'_>) -> Option<CurveStatus> {
             if let Some(l) = failure.stops()
                 && l.representative(q[k], periodic, true).is_none()
             {
-                return Some(CurveStatus::Stop);
+                return Some(Exit::plain(CurveStatus::Stop));
             }
         }
         rest => {
             if family.level.is_none() && !failure.torque_holds(rest, sys.ws.tau()) {
-                return Some(CurveStatus::Release);
+                return Some(Exit::plain(CurveStatus::Release));
             }
         }
     }
@@ -407,7 +454,7 @@ fn follow(
     t0: &DVector<f64>,
     opts: &TraceOptions,
     reach: f64,
-) -> Result<(Vec<DVector<f64>>, CurveStatus), TraceError> {
+) -> Result<(Vec<DVector<f64>>, Exit), TraceError> {
     let n = sys.dof();
     let chain = sys.chain();
     let start_q: Vec<f64> = x0.rows(0, n).iter().copied().collect();
@@ -465,7 +512,7 @@ fn follow(
         };
         let Some((xn, tn, tip_new, iterations, _chord)) = accepted else {
             if jumped {
-                return Ok((out, CurveStatus::Lost));
+                return Ok((out, Exit::plain(CurveStatus::Lost)));
             }
             h /= 2.0;
             if h < h_min {
@@ -477,12 +524,12 @@ fn follow(
         jumped = false;
         let qn: Vec<f64> = xn.rows(0, n).iter().copied().collect();
         sys.set(&xn)?;
-        if let Some(status) = outside(sys) {
+        if let Some(exit) = outside(sys) {
             // End on the limit itself, not a step before it.
             if let Some(last) = refine_end(sys, &x, &t, h, opts, reach_scale)? {
                 out.push(last);
             }
-            return Ok((out, status));
+            return Ok((out, exit));
         }
         travelled += h;
         // Closed: back within one step of the start after having gone somewhere.
@@ -492,13 +539,13 @@ fn follow(
         tip = tip_new;
         out.push(x.clone());
         if travelled > 4.0 * opts.max_step && back < 1.5 * h.max(opts.max_step / 4.0) {
-            return Ok((out, CurveStatus::Closed));
+            return Ok((out, Exit::plain(CurveStatus::Closed)));
         }
         if iterations <= 2 {
             h = (h * 1.5).min(opts.max_step);
         }
     }
-    Ok((out, CurveStatus::BudgetSpent))
+    Ok((out, Exit::plain(CurveStatus::BudgetSpent)))
 }
 
 /// The last point inside the family's domain between `x` (inside) and the step `h` along `t`
@@ -776,36 +823,35 @@ fn follow_start(
     let Some(t0) = unit_tangent(&c.df) else {
         return Ok(Some(None));
     };
-    let (fwd, status) = follow(sys, &c.x, &t0, opts, reach)?;
-    let (mut xs, ends) = if status == CurveStatus::Closed {
+    let (fwd, exit) = follow(sys, &c.x, &t0, opts, reach)?;
+    let (mut xs, exits) = if exit.status == CurveStatus::Closed {
         let mut xs = vec![c.x.clone()];
         xs.extend(fwd);
-        (xs, [status, status])
+        (xs, [exit, exit])
     } else {
-        let (back, status_back) = follow(sys, &c.x, &(-&t0), opts, reach)?;
+        let (back, exit_back) = follow(sys, &c.x, &(-&t0), opts, reach)?;
         let mut xs: Vec<DVector<f64>> = back.into_iter().rev().collect();
         xs.push(c.x.clone());
         xs.extend(fwd);
-        (xs, [status_back, status])
+        (xs, [exit_back, exit])
     };
+    let ends = exits.map(|e| e.status);
     let points = xs
         .drain(..)
         .map(|x| point(sys, &x))
         .collect::<Result<Vec<_>, _>>()?;
     let family = &sys.family;
+    let at_limit = |h: &Held| AtLimit {
+        joint: JointIndex::new(h.joint),
+        value: h.value,
+    };
     Ok(Some(Some(Curve {
         kind: family.kind,
         rest: family.rest,
         level: family.level,
         torque: family.level.map(|l| failure.torque_at(l)),
-        at_limits: family
-            .limits
-            .iter()
-            .map(|h| AtLimit {
-                joint: JointIndex::new(h.joint),
-                value: h.value,
-            })
-            .collect(),
+        at_limits: family.limits.iter().map(at_limit).collect(),
+        end_limits: exits.map(|e| e.limit.as_ref().map(at_limit)),
         // The worse of the two ends describes the curve.
         status: ends[0].max(ends[1]),
         ends,
@@ -813,6 +859,127 @@ fn follow_start(
         found_by: FoundBy::one(seed),
         points,
     })))
+}
+
+/// Rounds of joining curve ends at joint limits after the first.
+const MAX_JOIN_ROUNDS: usize = 4;
+/// The most families a trace follows (the joining rounds stop there).
+const MAX_FAMILIES: usize = 512;
+
+/// One family's work in a round: random starts, seeds (configurations near its curves), and
+/// the curves it already has (a seed on one of them only counts for it).
+struct Job {
+    family: Family,
+    random: usize,
+    seeds: Vec<(Vec<f64>, Seed)>,
+    known: Vec<Curve>,
+}
+
+/// Two families with the same kind, rest, level and held limits.
+fn same_family(a: &Family, b: &Family) -> bool {
+    a.kind == b.kind && a.rest == b.rest && a.level == b.level && a.limits == b.limits
+}
+
+/// Runs a job: returns the family, all its curves, where the new ones start, and how many
+/// starts converged.
+fn run_job(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    job: Job,
+    opts: &TraceOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Result<(Family, Vec<Curve>, usize, usize), TraceError> {
+    let Job {
+        family,
+        random,
+        seeds,
+        known,
+    } = job;
+    // Each family draws the same starts, so that its curves do not depend on the others.
+    let mut rng = Rng::new(opts.seed);
+    let mut sys = System::new(failure, family, plane);
+    let mut starts = Vec::with_capacity(random + seeds.len());
+    for _ in 0..random {
+        starts.push((random_start(&mut sys, &mut rng)?, Seed::Random));
+    }
+    for (q, seed) in &seeds {
+        starts.push((aimed_start(&mut sys, q)?, *seed));
+    }
+    let mut curves = known;
+    let new_from = curves.len();
+    let mut converged = 0;
+    for (x0, seed) in starts {
+        tick();
+        if let Some(curve) = follow_start(&mut sys, &x0, seed, &mut curves, opts)? {
+            converged += 1;
+            curves.extend(curve);
+        }
+    }
+    Ok((sys.family, curves, new_from, converged))
+}
+
+/// The kind of curve that continues a curve of `kind` past a joint limit (the same boundary
+/// with that joint held too); `None` for release curves, whose continuation is not traced.
+fn held_kind(kind: CurveKind) -> Option<CurveKind> {
+    match kind {
+        CurveKind::Fold | CurveKind::JointLimit => Some(CurveKind::JointLimit),
+        CurveKind::Stop | CurveKind::StopLimit => Some(CurveKind::StopLimit),
+        CurveKind::Stability => Some(CurveKind::Stability),
+        CurveKind::Neutral => Some(CurveKind::Neutral),
+        CurveKind::Release => None,
+    }
+}
+
+/// The jobs that continue the `fresh` curves (indices into `traced`) past their ends at joint
+/// limits: per family with that joint held too, the end configurations as seeds. Families
+/// whose set is no curve (too many joints held) are skipped: the end is a corner.
+fn joining_jobs(
+    failure: &Failure<'_>,
+    kinds: &[CurveKind],
+    traced: &mut [(Family, Vec<Curve>)],
+    fresh: &[(usize, usize)],
+) -> Vec<Job> {
+    let mut jobs: Vec<Job> = Vec::new();
+    for &(f, c) in fresh {
+        let (family, curves) = &traced[f];
+        let curve = &curves[c];
+        let Some(kind) = held_kind(family.kind).filter(|k| kinds.contains(k)) else {
+            continue;
+        };
+        let ends = [curve.points.first(), curve.points.last()];
+        for (end, limit) in ends.into_iter().zip(curve.end_limits) {
+            let (Some(end), Some(limit)) = (end, limit) else {
+                continue;
+            };
+            let mut limits = family.limits.clone();
+            limits.push(Held {
+                joint: limit.joint.get(),
+                value: limit.value,
+            });
+            limits.sort_by_key(|h| h.joint);
+            let Some(next) = Family::new(failure, kind, family.level, family.rest, limits) else {
+                continue;
+            };
+            let mut q = end.q.clone();
+            q[limit.joint.get()] = limit.value;
+            match jobs.iter_mut().find(|j| same_family(&j.family, &next)) {
+                Some(job) => job.seeds.push((q, Seed::End)),
+                None => jobs.push(Job {
+                    family: next,
+                    random: 0,
+                    seeds: vec![(q, Seed::End)],
+                    known: Vec::new(),
+                }),
+            }
+        }
+    }
+    // Families already traced keep their curves: a seed on one of them only counts there.
+    for job in &mut jobs {
+        if let Some((_, curves)) = traced.iter_mut().find(|(f, _)| same_family(f, &job.family)) {
+            job.known = std::mem::take(curves);
+        }
+    }
+    jobs
 }
 
 /// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
@@ -871,53 +1038,67 @@ pub fn trace_with_progress(
     let mut families = listed;
     let more = aimed_families(failure, &opts.kinds, &families, &aimed);
     families.extend(more);
-    // Random starts for the listed families; the families only extremes found get only those.
-    let jobs: Vec<(Family, usize, Vec<&Extreme>)> = families
+    // Round 0: random starts for the listed families, extremes for the families they lie on
+    // (the families only extremes found get only those). Later rounds: from every curve end at
+    // a joint limit, the family with that joint held too, so that curves meeting there join.
+    let mut traced: Vec<(Family, Vec<Curve>)> = Vec::new();
+    let mut jobs: Vec<Job> = families
         .into_iter()
         .enumerate()
-        .map(|(i, f)| {
+        .map(|(i, family)| {
             let seeds = aimed
                 .iter()
-                .filter(|e| lies_on(&f, e, failure.joint()))
+                .filter(|e| lies_on(&family, e, failure.joint()))
+                .map(|e| (e.q.clone(), Seed::Extreme))
                 .collect();
-            (f, if i < random { opts.starts } else { 0 }, seeds)
+            Job {
+                family,
+                random: if i < random { opts.starts } else { 0 },
+                seeds,
+                known: Vec::new(),
+            }
         })
         .collect();
-    let total: usize = jobs.iter().map(|(_, r, s)| r + s.len()).sum();
     let tried = AtomicUsize::new(0);
-    // Families are independent: traced in parallel, gathered in order (the result does not
-    // depend on the number of threads).
-    let per_family = jobs
-        .into_par_iter()
-        .map(|(family, random_starts, seeds)| {
-            // Each family draws the same starts, so that its curves do not depend on the others.
-            let mut rng = Rng::new(opts.seed);
-            let mut sys = System::new(failure, family, plane);
-            let mut starts = Vec::with_capacity(random_starts + seeds.len());
-            for _ in 0..random_starts {
-                starts.push((random_start(&mut sys, &mut rng)?, Seed::Random));
-            }
-            for e in seeds {
-                starts.push((aimed_start(&mut sys, &e.q)?, Seed::Extreme));
-            }
-            let mut curves: Vec<Curve> = Vec::new();
-            let mut converged = 0;
-            for (x0, seed) in starts {
-                progress(tried.fetch_add(1, Ordering::Relaxed), total);
-                if let Some(curve) = follow_start(&mut sys, &x0, seed, &mut curves, opts)? {
-                    converged += 1;
-                    curves.extend(curve);
-                }
-            }
-            Ok((curves, converged))
-        })
-        .collect::<Result<Vec<_>, TraceError>>()?;
-    let mut curves = Vec::new();
+    let mut total = 0;
     let mut converged = 0;
-    for (c, n) in per_family {
-        curves.extend(c);
-        converged += n;
+    for round in 0..=MAX_JOIN_ROUNDS {
+        if jobs.is_empty() {
+            break;
+        }
+        total += jobs.iter().map(|j| j.random + j.seeds.len()).sum::<usize>();
+        let total_now = total;
+        // Families are independent: traced in parallel, gathered in order (the result does not
+        // depend on the number of threads).
+        let done = jobs
+            .into_par_iter()
+            .map(|job| {
+                run_job(failure, plane, job, opts, &|| {
+                    progress(tried.fetch_add(1, Ordering::Relaxed), total_now)
+                })
+            })
+            .collect::<Result<Vec<_>, TraceError>>()?;
+        let mut fresh: Vec<(usize, usize)> = Vec::new();
+        for (family, curves, new_from, n) in done {
+            converged += n;
+            let at = match traced.iter().position(|(f, _)| same_family(f, &family)) {
+                Some(at) => {
+                    traced[at].1 = curves;
+                    at
+                }
+                None => {
+                    traced.push((family, curves));
+                    traced.len() - 1
+                }
+            };
+            fresh.extend((new_from..traced[at].1.len()).map(|c| (at, c)));
+        }
+        if round == MAX_JOIN_ROUNDS || traced.len() >= MAX_FAMILIES {
+            break;
+        }
+        jobs = joining_jobs(failure, &opts.kinds, &mut traced, &fresh);
     }
+    let curves: Vec<Curve> = traced.into_iter().flat_map(|(_, c)| c).collect();
     let tried = tried.into_inner();
     progress(total, total);
     Ok(Trace {

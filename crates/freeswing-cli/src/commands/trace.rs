@@ -50,6 +50,8 @@ struct CurveOut<'a> {
     status: &'static str,
     /// How each end ended.
     ends: [&'static str; 2],
+    /// At each end where an actuated joint reached a limit: that joint and limit (else null).
+    end_limits: [Option<LimitOut>; 2],
     starts: usize,
     /// How many random starts and how many aimed ones (extremes) converged onto it.
     found_by: FoundByOut,
@@ -60,6 +62,7 @@ struct CurveOut<'a> {
 struct FoundByOut {
     random: usize,
     extremes: usize,
+    ends: usize,
 }
 
 #[derive(Serialize)]
@@ -158,10 +161,12 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
                 closed: c.closed(),
                 status: c.status.as_str(),
                 ends: c.ends.map(|e| e.as_str()),
+                end_limits: c.end_limits.map(|l| l.as_ref().map(limit_out)),
                 starts: c.starts,
                 found_by: FoundByOut {
                     random: c.found_by.random,
                     extremes: c.found_by.extremes,
+                    ends: c.found_by.ends,
                 },
                 points: c
                     .points
@@ -207,12 +212,13 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             };
             let _ = writeln!(
                 s,
-                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts ({} aimed)",
+                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts ({} aimed, {} from curve ends)",
                 i + 1,
                 c.kind.as_str(),
                 c.points.len(),
                 c.starts,
-                c.found_by.extremes
+                c.found_by.extremes,
+                c.found_by.ends
             );
         }
         s
