@@ -27,7 +27,7 @@
 use crate::error::TraceError;
 use crate::plane::Plane;
 use freeswing_gravity::FailureWorkspace;
-use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, Level, RestKind};
+use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, JointKind, Level, RestKind, Vec3};
 use nalgebra::{DMatrix, DVector};
 
 /// Which kind of curve.
@@ -140,7 +140,22 @@ pub(crate) struct Family {
     /// limits (0 where it can be): they move nothing, so their value is a free parameter of the
     /// curve, and left free they would make the curve equations singular everywhere.
     pub(crate) inert: Vec<Held>,
+    /// Neutral families: how the failed axis tilts away from gravity.
+    pub(crate) tilt: Option<Tilt>,
     pub(crate) condition: Condition,
+}
+
+/// How the failed axis `z_K` can tilt away from gravity, which decides the equations of the
+/// neutral set `{z_K parallel to g}`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Tilt {
+    /// Two joints before `K` tilt it independently: both components of `z_K` across gravity
+    /// vanish (two equations).
+    Both,
+    /// Only joint `t` tilts it (the joints before `K` other than `t` have axes along gravity at
+    /// every configuration, as a floor-mounted arm's first joint), within the plane of `g`
+    /// orthogonal to `z_t`: one equation, `g . (z_K x z_t) = 0`.
+    Along(usize),
 }
 
 impl Family {
@@ -184,11 +199,17 @@ impl Family {
             })
             .collect();
         let held = limits.len() + usize::from(stop.is_some()) + inert.len();
-        if kind == CurveKind::Neutral && !neutral_set_exists(failure, level, rest) {
-            return None;
-        }
-        let equations =
-            usize::from(level.is_some()) + if kind == CurveKind::Neutral { 2 } else { 0 };
+        let tilt = if kind == CurveKind::Neutral {
+            Some(neutral_tilt(failure, level, rest)?)
+        } else {
+            None
+        };
+        let equations = usize::from(level.is_some())
+            + match tilt {
+                Some(Tilt::Both) => 2,
+                Some(Tilt::Along(_)) => 1,
+                None => 0,
+            };
         let set_dimension = n.checked_sub(held + equations)?;
         let condition = if kind == CurveKind::Neutral {
             // Only where the neutral rests reach an area of the slice (a redundant arm); for
@@ -227,6 +248,7 @@ impl Family {
             limits,
             stop,
             inert,
+            tilt,
             condition,
         })
     }
@@ -257,10 +279,10 @@ impl Family {
 
     /// The two rows of the axis across gravity (neutral families).
     fn axis_rows(&self) -> usize {
-        if self.kind == CurveKind::Neutral {
-            2
-        } else {
-            0
+        match self.tilt {
+            Some(Tilt::Both) => 2,
+            Some(Tilt::Along(_)) => 1,
+            None => 0,
         }
     }
 }
@@ -384,30 +406,59 @@ impl<'c> System<'c> {
         let (axes, kinds) = (kin.axes(), kin.kinds());
         let k = self.ws.failure().joint().get();
         let n = self.dof();
-        let zk = axes[k];
-        let turns = |i: usize| i < k && kinds[i] == freeswing_model::JointKind::Revolute;
-        let across = across_gravity(self.chain().gravity());
-        for (term, e) in self.across.iter_mut().zip(across) {
-            term.value = e.dot(&zk);
-            for i in 0..n {
-                term.gradient[i] = if turns(i) {
-                    e.dot(&axes[i].cross(&zk))
+        let revolute = |i: usize| kinds[i] == JointKind::Revolute;
+        // d z_a / d q_i and d^2 z_a / d q_i d q_j for the axis of joint `a`.
+        let d1 = |a: usize, i: usize| {
+            if i < a && revolute(i) {
+                axes[i].cross(&axes[a])
+            } else {
+                Vec3::zeros()
+            }
+        };
+        let d2 = |a: usize, i: usize, j: usize| {
+            if i < a && j < a && revolute(i) && revolute(j) {
+                let dzi = if j < i {
+                    axes[j].cross(&axes[i])
                 } else {
-                    0.0
+                    Vec3::zeros()
                 };
-                for j in 0..n {
-                    term.hessian[(i, j)] = if turns(i) && turns(j) {
-                        let dzi = if j < i {
-                            axes[j].cross(&axes[i])
-                        } else {
-                            freeswing_model::Vec3::zeros()
-                        };
-                        e.dot(&(dzi.cross(&zk) + axes[i].cross(&axes[j].cross(&zk))))
-                    } else {
-                        0.0
-                    };
+                dzi.cross(&axes[a]) + axes[i].cross(&axes[j].cross(&axes[a]))
+            } else {
+                Vec3::zeros()
+            }
+        };
+        let g = self.chain().gravity().normalize();
+        match self.family.tilt {
+            Some(Tilt::Both) => {
+                let across = across_gravity(self.chain().gravity());
+                for (term, e) in self.across.iter_mut().zip(across) {
+                    term.value = e.dot(&axes[k]);
+                    for i in 0..n {
+                        term.gradient[i] = e.dot(&d1(k, i));
+                        for j in 0..n {
+                            term.hessian[(i, j)] = e.dot(&d2(k, i, j));
+                        }
+                    }
                 }
             }
+            Some(Tilt::Along(t)) => {
+                // a = g . (z_K x z_t)
+                let term = &mut self.across[0];
+                term.value = g.dot(&axes[k].cross(&axes[t]));
+                for i in 0..n {
+                    term.gradient[i] =
+                        g.dot(&(d1(k, i).cross(&axes[t]) + axes[k].cross(&d1(t, i))));
+                    for j in 0..n {
+                        term.hessian[(i, j)] = g.dot(
+                            &(d2(k, i, j).cross(&axes[t])
+                                + d1(k, i).cross(&d1(t, j))
+                                + d1(k, j).cross(&d1(t, i))
+                                + axes[k].cross(&d2(t, i, j))),
+                        );
+                    }
+                }
+            }
+            None => {}
         }
     }
 
@@ -467,7 +518,7 @@ impl<'c> System<'c> {
         }
         if self.family.axis_rows() > 0 {
             self.axis_terms();
-            for term in &self.across {
+            for term in self.across.iter().take(self.family.axis_rows()) {
                 f[r] = term.value;
                 for j in 0..n {
                     df[(r, j)] = term.gradient[j];
@@ -623,17 +674,62 @@ fn across_gravity(g: &freeswing_model::Vec3) -> [freeswing_model::Vec3; 2] {
     [e1, down.cross(&e1)]
 }
 
-/// Whether the neutral set (the failed axis along gravity, every configuration of the joints
-/// after it a rest) is a family's set: a free-swinging revolute joint without a spring, free
-/// rests, gravity non-zero.
-fn neutral_set_exists(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> bool {
-    let joint = &failure.chain().joints()[failure.joint().get()];
-    level.is_none()
+/// How the failed axis tilts away from gravity, when the neutral set (the failed axis along
+/// gravity, every configuration of the joints after it a rest) is a family's set: a
+/// free-swinging revolute joint without a spring, free rests, gravity non-zero, and a joint
+/// before it that tilts its axis. Decided from the structure at three irregular
+/// configurations; `None` also when a single tilting joint does not keep the axis in a plane
+/// through gravity (then the set is not traced).
+fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> Option<Tilt> {
+    let chain = failure.chain();
+    let k = failure.joint().get();
+    let joint = &chain.joints()[k];
+    let g = chain.gravity();
+    let applies = level.is_none()
         && rest == RestKind::Free
         && !failure.is_partial()
-        && joint.kind() == freeswing_model::JointKind::Revolute
+        && joint.kind() == JointKind::Revolute
         && joint.spring().is_none_or(|s| s.stiffness == 0.0)
-        && failure.chain().gravity().norm() > 0.0
+        && g.norm() > 0.0;
+    if !applies {
+        return None;
+    }
+    let g = g.normalize();
+    let tol = 1e-9;
+    let n = chain.dof();
+    let mut kin = freeswing_model::Kinematics::new(chain);
+    let mut tilting = vec![false; k];
+    let mut configurations = Vec::new();
+    for pass in 0..3 {
+        let q: Vec<f64> = (0..n)
+            .map(|i| (0.3 + 1.7 * i as f64 * (pass + 1) as f64).sin() * 2.5)
+            .collect();
+        kin.update(&q).ok()?;
+        for (i, t) in tilting.iter_mut().enumerate() {
+            if chain.joints()[i].kind() == JointKind::Revolute
+                && kin.axes()[i].cross(&g).norm() > tol
+            {
+                *t = true;
+            }
+        }
+        configurations.push(q);
+    }
+    let tilting: Vec<usize> = (0..k).filter(|&i| tilting[i]).collect();
+    match tilting.as_slice() {
+        [] => None,
+        &[t] => {
+            // One tilting joint: the axis must stay orthogonal to it, and it across gravity.
+            for q in &configurations {
+                kin.update(q).ok()?;
+                let (zt, zk) = (kin.axes()[t], kin.axes()[k]);
+                if zt.dot(&zk).abs() > tol || zt.dot(&g).abs() > tol {
+                    return None;
+                }
+            }
+            Some(Tilt::Along(t))
+        }
+        _ => Some(Tilt::Both),
+    }
 }
 
 /// The null vector of a `(d - 1) x d` matrix by signed minors (the generalised cross product; for

@@ -467,6 +467,7 @@ fn follow(
     let mut tip = tip_at(sys, x0)?;
     let mut travelled = 0.0;
     let mut jumped = false;
+    let mut slow = 0;
     for _ in 0..opts.max_steps {
         let mut pred = &x + &t * h;
         // Near a branch point (where a fold meets the healthy arm's own singularity, for
@@ -543,6 +544,17 @@ fn follow(
         }
         if iterations <= 2 {
             h = (h * 1.5).min(opts.max_step);
+        }
+        // Stalled: a long run of tiny steps means the curve runs into a set where its
+        // equations are degenerate (where J itself loses rank along a whole set, say, as when
+        // two roll axes line up); it counts as lost there rather than spending the budget.
+        if h < STALL_STEP * opts.max_step {
+            slow += 1;
+            if slow > STALL_STEPS {
+                return Ok((out, Exit::plain(CurveStatus::Lost)));
+            }
+        } else {
+            slow = 0;
         }
     }
     Ok((out, Exit::plain(CurveStatus::BudgetSpent)))
@@ -861,6 +873,12 @@ fn follow_start(
     })))
 }
 
+/// A step below this fraction of the largest step is slow ...
+const STALL_STEP: f64 = 2e-2;
+/// ... and a curve that makes more slow steps in a row than this has stalled.
+const STALL_STEPS: usize = 400;
+/// Families with a joint held at a limit get this share of the random starts.
+const LIMIT_START_SHARE: usize = 4;
 /// Rounds of joining curve ends at joint limits after the first.
 const MAX_JOIN_ROUNDS: usize = 4;
 /// The most families a trace follows (the joining rounds stop there).
@@ -1051,9 +1069,18 @@ pub fn trace_with_progress(
                 .filter(|e| lies_on(&family, e, failure.joint()))
                 .map(|e| (e.q.clone(), Seed::Extreme))
                 .collect();
+            let random = if i >= random {
+                0
+            } else if family.limits.is_empty() {
+                opts.starts
+            } else {
+                // Curves with a joint at a limit are mostly reached from the ends of the curves
+                // they meet and from extremes; random starts find the closed ones.
+                opts.starts.div_ceil(LIMIT_START_SHARE)
+            };
             Job {
                 family,
-                random: if i < random { opts.starts } else { 0 },
+                random,
                 seeds,
                 known: Vec::new(),
             }

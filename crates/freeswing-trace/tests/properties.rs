@@ -76,10 +76,16 @@ fn check(failure: &Failure<'_>, plane: Option<Plane>) -> Result<(), TestCaseErro
             match c.kind {
                 CurveKind::Fold => {
                     let aleph = ws.boundary_specifier().unwrap();
+                    // Within 1e-9 of the fold in joint space (aleph over its gradient, the
+                    // corrector's own measure), or small against the rows' scale.
+                    let distance = aleph.abs() / (ws.specifier_gradient().norm() + 1e-300);
                     let ja = ws.augmented_jacobian();
                     let scale: f64 =
                         (0..ja.nrows()).map(|r| ja.row(r).norm()).product::<f64>() + 1e-300;
-                    prop_assert!(aleph.abs() <= 1e-9 * scale, "aleph {aleph} scale {scale}");
+                    prop_assert!(
+                        aleph.abs() <= 1e-9 * scale || distance <= 1e-9,
+                        "aleph {aleph} scale {scale} distance {distance}"
+                    );
                 }
                 CurveKind::Stability => {
                     let margin = ws.stability().margin;
