@@ -25,6 +25,7 @@ pub(crate) fn load(arg: &ArmArg) -> Result<LoadedArm, CliError> {
             .as_ref()
             .map(|g| parse_gravity(&g.0))
             .transpose()?,
+        freeze_mimic: arg.freeze_mimic,
     };
     Ok(freeswing::load(&arg.arm, &opts)?)
 }

@@ -47,6 +47,11 @@ pub(crate) struct ArmArg {
     /// at that value; repeatable. Default 0, clamped into the joint's limits.
     #[arg(long = "branch-q", value_name = "NAME=VALUE", value_parser = parse_branch)]
     pub(crate) branch_q: Vec<Branch>,
+    /// URDF arms: accept a mimic joint off the chain that follows a joint on the chain (a PR2
+    /// gripper's), frozen at its value with its master at 0. Refused by default: frozen, its
+    /// links do not follow their master.
+    #[arg(long)]
+    pub(crate) freeze_mimic: bool,
     /// Physical gravity in the base frame, x,y,z in m/s^2 (default: the arm file's; [0,0,-9.81]
     /// for URDF arms).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]

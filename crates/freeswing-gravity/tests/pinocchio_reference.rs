@@ -67,6 +67,7 @@ fn check_robot(key: &str, tip: Option<&str>) {
                 tip: tip.map(String::from),
                 branch_q,
                 gravity: None,
+                freeze_mimic: false,
             },
         )
         .unwrap();

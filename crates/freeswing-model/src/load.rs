@@ -19,11 +19,14 @@ pub struct LoadOptions {
     /// Physical gravity in the base frame, replacing the arm's own (arm files carry one, URDF
     /// arms default to `[0, 0, -9.81]`).
     pub gravity: Option<Vec3>,
+    /// URDF arms: accept mimic joints off the chain that follow a joint on it, frozen
+    /// ([`UrdfOptions::freeze_mimic`]).
+    pub freeze_mimic: bool,
 }
 
 impl LoadOptions {
     fn has_urdf_options(&self) -> bool {
-        self.tip.is_some() || !self.branch_q.is_empty()
+        self.tip.is_some() || !self.branch_q.is_empty() || self.freeze_mimic
     }
 }
 
@@ -194,6 +197,7 @@ pub fn load(source: &str, opts: &LoadOptions) -> Result<LoadedArm, LoadError> {
                 tip: opts.tip.clone(),
                 branch_q: opts.branch_q.clone(),
                 gravity: opts.gravity,
+                freeze_mimic: opts.freeze_mimic,
             };
             return Ok(load_urdf_file(path, &urdf)?.into());
         }

@@ -104,6 +104,7 @@ fn branch_values_move_the_lumped_mass() {
             tip: Some("panda_hand".into()),
             branch_q: vec![("panda_finger_joint1".into(), 0.04)],
             gravity: None,
+            freeze_mimic: false,
         },
     )
     .unwrap();
@@ -123,6 +124,7 @@ fn branch_values_move_the_lumped_mass() {
             tip: Some("panda_hand".into()),
             branch_q: vec![("panda_finger_joint1".into(), 1.0)],
             gravity: None,
+            freeze_mimic: false,
         },
     )
     .unwrap();
@@ -199,6 +201,7 @@ fn tip_choice_errors() {
             tip: Some("panda_hand".into()),
             branch_q: vec![("panda_joint3".into(), 0.1)],
             gravity: None,
+            freeze_mimic: false,
         },
     )
     .unwrap_err();
@@ -212,6 +215,7 @@ fn tip_choice_errors() {
             tip: Some("panda_hand".into()),
             branch_q: vec![("nope".into(), 0.1)],
             gravity: None,
+            freeze_mimic: false,
         },
     )
     .unwrap_err();
@@ -413,4 +417,58 @@ fn appearance_never_makes_a_file_unloadable() {
     let bad = text.replace("lower=\"-1\"", "lower=\"x\"");
     let e = parse_urdf(&bad, "skin", &UrdfOptions::default()).unwrap_err();
     assert!(e.to_string().contains("skin:11:"), "{e}");
+}
+
+/// A two-joint arm whose gripper finger (off the chain, at the end of link 1) mimics joint 1,
+/// as a PR2 gripper's fingers follow its gripper joint.
+const MIMIC_OF_CHAIN: &str = r#"<robot name="mimic">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><origin xyz="0.5 0 0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><origin xyz="0.5 0 0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="finger"><inertial><mass value="0.2"/><origin xyz="0.1 0 0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="finger_joint" type="revolute"><parent link="l1"/><child link="finger"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <mimic joint="j1" multiplier="0.5" offset="0.25"/></joint>
+</robot>"#;
+
+#[test]
+fn a_mimic_of_a_chain_joint_is_refused_unless_frozen() {
+    let opts = tip("l2");
+    let e = parse_urdf(MIMIC_OF_CHAIN, "mimic.urdf", &opts).unwrap_err();
+    match *e.problem {
+        UrdfProblem::MimicOfChainJoint {
+            ref joint,
+            ref master,
+            line,
+        } => {
+            assert_eq!(
+                (joint.as_str(), master.as_str(), line),
+                ("finger_joint", "j1", 8)
+            );
+        }
+        ref other => panic!("{other:?}"),
+    }
+    let msg = e.to_string();
+    assert!(
+        msg.contains("--freeze-mimic") && msg.contains("finger_joint"),
+        "{msg}"
+    );
+    // Frozen on request: the finger sits at its value with j1 at 0 (offset 0.25), with a warning.
+    let frozen = UrdfOptions {
+        freeze_mimic: true,
+        ..tip("l2")
+    };
+    let arm = parse_urdf(MIMIC_OF_CHAIN, "mimic.urdf", &frozen).unwrap();
+    assert_eq!(arm.chain.dof(), 2);
+    assert!(arm.warnings.iter().any(|w| matches!(w,
+        UrdfWarning::MimicOfChainJoint { joint, master } if joint == "finger_joint" && master == "j1")));
+    // An explicit value is a choice too.
+    let given = UrdfOptions {
+        branch_q: vec![("finger_joint".into(), 0.1)],
+        ..tip("l2")
+    };
+    assert!(parse_urdf(MIMIC_OF_CHAIN, "mimic.urdf", &given).is_ok());
+    // The finger's mass is lumped into link 1: the total mass counts it.
+    assert!((arm.chain.total_mass() - 2.2).abs() < 1e-12);
 }

@@ -7,8 +7,9 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum UrdfWarning {
-    /// A mimic joint off the chain follows a joint on the chain; it is lumped at its zero-master
-    /// value, not coupled.
+    /// A mimic joint off the chain follows a joint on the chain; asked to freeze it
+    /// ([`super::UrdfOptions::freeze_mimic`]), it is lumped at its value with the master at 0,
+    /// not coupled.
     MimicOfChainJoint {
         /// The mimic joint.
         joint: String,
@@ -262,6 +263,19 @@ pub enum UrdfProblem {
     SeveralLeaves {
         /// The leaf links.
         leaves: Vec<String>,
+    },
+    /// A mimic joint off the chain follows a joint on it: its links would move with the
+    /// master, which the rigid-link model cannot represent.
+    #[error(
+        "line {line}: joint `{joint}` mimics `{master}`, which is on the chain, so its links move with `{master}`; the chain's rigid links cannot follow that. Freeze it at the value it has with `{master}` at 0 (--freeze-mimic, UrdfOptions::freeze_mimic), give it a value (--branch-q {joint}=VALUE), or end the chain before it (--tip)"
+    )]
+    MimicOfChainJoint {
+        /// The mimic joint.
+        joint: String,
+        /// Its master on the chain.
+        master: String,
+        /// The mimic joint's line.
+        line: usize,
     },
     /// A joint on the analysed chain cannot be part of a serial chain.
     #[error(

@@ -31,6 +31,10 @@ pub struct UrdfOptions {
     pub branch_q: Vec<(String, f64)>,
     /// Physical gravity in the root frame; by default `[0, 0, -9.81]`.
     pub gravity: Option<Vec3>,
+    /// Accept a mimic joint off the chain whose master is on the chain, frozen at its value
+    /// with the master at 0 (with a warning). By default such a file is refused
+    /// ([`UrdfProblem::MimicOfChainJoint`]): the frozen links would not follow their master.
+    pub freeze_mimic: bool,
 }
 
 /// A chain built from a URDF file.

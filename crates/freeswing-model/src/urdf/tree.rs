@@ -367,6 +367,27 @@ pub(crate) fn build(
         }
         given.insert(name.as_str(), *value);
     }
+    // A mimic joint off the chain whose master is on it would move its links with the master:
+    // the rigid-link model cannot say that, so it is refused unless the caller accepts it frozen
+    // (or gives its value).
+    if !opts.freeze_mimic {
+        for (ji, info) in outline.joints.iter().enumerate() {
+            let Some(m) = &info.mimic else { continue };
+            let master_on_chain = name_to_joint
+                .get(m.joint.as_str())
+                .is_some_and(|&mj| on_path[mj]);
+            if !on_path[ji] && master_on_chain && !given.contains_key(info.name.as_str()) {
+                return Err(UrdfError::new(
+                    origin,
+                    UrdfProblem::MimicOfChainJoint {
+                        joint: info.name.clone(),
+                        master: m.joint.clone(),
+                        line: info.pos.0,
+                    },
+                ));
+            }
+        }
+    }
     let mut branch_values = Vec::new();
     let mut branch_value = |ji: usize, warnings: &mut Vec<UrdfWarning>| -> f64 {
         let info = &outline.joints[ji];
