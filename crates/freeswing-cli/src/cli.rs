@@ -285,6 +285,7 @@ pub(crate) struct RegionsArgs {
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub(crate) seed: u64,
     /// Stability-change curves bound regions too (then stable counts are constant per region).
+    /// Always so for a redundant arm, whose regions say whether a stable rest reaches them.
     #[arg(long)]
     pub(crate) with_stability: bool,
     /// Merge neighbouring regions with equal counts.

@@ -211,6 +211,20 @@ impl<'c> Failure<'c> {
     pub fn task(&self) -> JacobianRows {
         self.chain.task_rows()
     }
+
+    /// How redundant the arm is after the failure: the dimension of the set of free rests
+    /// reaching a generic point, the joints that move something ([`Chain::is_inert`]) less the
+    /// task rows less the torque equation (0 for the paper's arms, 1 for a UR arm with its
+    /// tool on the last axis, 3 for a 7-joint arm). Where it is positive, rests come in families
+    /// and the answer at a point is whether it is reachable, not a count.
+    pub fn redundancy(&self) -> usize {
+        let effective = self
+            .chain
+            .joint_indices()
+            .filter(|&j| !self.chain.is_inert(j))
+            .count();
+        effective.saturating_sub(self.task().count() + 1)
+    }
     /// The levels whose rests bound the post-failure workspace: `[Free]` for a free-swinging
     /// joint, `[Upper, Lower]` for a partial failure.
     #[inline]

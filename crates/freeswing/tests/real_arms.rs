@@ -130,3 +130,104 @@ fn panda_elbow_failure_boundary_is_complete() {
     assert!(checked >= 32, "only {checked} extremes converged");
     assert!(stable >= 16, "only {stable} stable extremes");
 }
+
+/// The area a closed polygon encloses (shoelace formula).
+fn enclosed(b: &[[f64; 2]]) -> f64 {
+    let twice: f64 = (0..b.len())
+        .map(|k| {
+            let (a, c) = (b[k], b[(k + 1) % b.len()]);
+            a[0] * c[1] - c[0] * a[1]
+        })
+        .sum();
+    twice.abs() / 2.0
+}
+
+/// Whether `p` lies inside the closed polygon `b` (even-odd rule).
+fn inside(b: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let mut inside = false;
+    for k in 0..b.len() {
+        let (a, c) = (b[k], b[(k + 1) % b.len()]);
+        if (a[1] > p[1]) != (c[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (c[1] - a[1]) * (c[0] - a[0]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+#[test]
+fn ur10_regions_are_labelled_as_independent_solves_find() {
+    use freeswing::regions::Reach;
+    use freeswing::regions::arrangement::point_segment_distance;
+    use freeswing::trace::CurveKind;
+    use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
+    let arm = load("ur10/ur10_robot.urdf", "tool0");
+    let failure = Failure::from_number(&arm, 3).unwrap();
+    assert_eq!(failure.redundancy(), 1);
+    let plane: Plane = "z=0.3".parse().unwrap();
+    let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
+    kinds.extend([CurveKind::Stability, CurveKind::Neutral]);
+    let opts = RegionsOptions {
+        trace: TraceOptions::default(),
+        classify: RegionOptions {
+            kinds,
+            ..RegionOptions::default()
+        },
+    };
+    let (_, r) = freeswing::regions_of(&failure, Some(plane), &opts, &|_, _, _| {}).unwrap();
+    assert!(r.regions.iter().any(|g| g.reach == Reach::Stable));
+    assert!(r.regions.iter().any(|g| g.reach == Reach::UnstableOnly));
+    let solver = PointSolver::new(
+        &failure,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 300,
+            seed: 99,
+            ..SolveOptions::default()
+        },
+    );
+    let clearance = |p: [f64; 2], b: &[[f64; 2]]| {
+        (0..b.len())
+            .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut checked = 0;
+    let mut disagreements = Vec::new();
+    for i in 0..18 {
+        for j in 0..18 {
+            let c = [
+                -0.8 + 1.6 * (i as f64 + 0.37) / 18.0,
+                -0.8 + 1.6 * (j as f64 + 0.61) / 18.0,
+            ];
+            // The innermost region holding the point (regions nest: the one whose outer
+            // boundary encloses the least), kept 0.01 m from every boundary.
+            let holder = r
+                .regions
+                .iter()
+                .filter(|g| inside(&g.boundary, c))
+                .min_by(|a, b| enclosed(&a.boundary).total_cmp(&enclosed(&b.boundary)));
+            if r.regions.iter().any(|g| clearance(c, &g.boundary) < 0.01) {
+                continue;
+            }
+            let expected = holder.map_or(Reach::NoneFound, |g| g.reach);
+            let p = plane.lift(c);
+            let found = solver.solve(&[p.x, p.y, p.z]).unwrap().reach();
+            checked += 1;
+            if found != expected {
+                let label = holder.map_or("-", |g| g.label.as_str());
+                disagreements.push(format!(
+                    "{c:?}: region {label} says {expected:?}, a solve {found:?}"
+                ));
+            }
+        }
+    }
+    assert!(checked > 150, "{checked} points");
+    assert!(
+        disagreements.is_empty(),
+        "{} of {checked}:\n{}",
+        disagreements.len(),
+        disagreements.join("\n")
+    );
+}

@@ -67,8 +67,13 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
     let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
-    if args.with_stability {
+    if args.with_stability || failure.redundancy() > 0 {
+        // For a redundant arm the regions say whether a stable rest reaches them: where the
+        // stable rests end (stability and neutral curves) bounds regions too.
         kinds.push(CurveKind::Stability);
+    }
+    if failure.redundancy() > 0 {
+        kinds.push(CurveKind::Neutral);
     }
     let opts = RegionsOptions {
         trace: TraceOptions {
