@@ -523,6 +523,9 @@ pub fn classify_with_progress(
     let numeric = SolveOptions {
         starts: opts.starts,
         seed: opts.seed,
+        // A redundant arm's regions say whether a stable rest reaches them: the first one
+        // found answers that.
+        until_stable: failure.redundancy() > 0,
         ..SolveOptions::default()
     };
     numeric.validate()?;

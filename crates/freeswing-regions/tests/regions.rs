@@ -180,6 +180,7 @@ fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm()
             starts: 40,
             seed: 7,
             max_iterations: 40,
+            ..SolveOptions::default()
         },
     );
     // Points on a coarse grid, kept where they lie inside one region (or none) and 0.02 m from

@@ -24,6 +24,10 @@ pub struct SolveOptions {
     pub seed: u64,
     /// Most iterations per start.
     pub max_iterations: usize,
+    /// Stop at the first stable rest found: enough to answer whether a point is reachable with
+    /// a stable rest when the rests form families (the solutions are then not all there is; for
+    /// isolated rests leave it off).
+    pub until_stable: bool,
 }
 
 /// The most random starts per torque level the solver accepts.
@@ -59,6 +63,7 @@ impl Default for SolveOptions {
             starts: 200,
             seed: 1,
             max_iterations: 100,
+            until_stable: false,
         }
     }
 }
@@ -386,6 +391,9 @@ pub fn solve_zero_torque(
     for &level in failure.levels() {
         let mut newton = Newton::new(failure, Equations::Rest(level));
         for _ in 0..opts.starts {
+            if opts.until_stable && found.has_stable() {
+                break;
+            }
             tried += 1;
             let q = random_configuration(failure, &mut rng);
             if let Some(q) = newton.converge(point, q, opts.max_iterations)? {
@@ -399,6 +407,9 @@ pub fn solve_zero_torque(
         };
         let mut newton = Newton::new(failure, Equations::Stopped);
         for _ in 0..opts.starts {
+            if opts.until_stable && found.has_stable() {
+                break;
+            }
             tried += 1;
             let mut q = random_configuration(failure, &mut rng);
             q[k] = stop;
@@ -442,6 +453,12 @@ struct Found<'a, 'c> {
 }
 
 impl Found<'_, '_> {
+    fn has_stable(&self) -> bool {
+        self.solutions
+            .iter()
+            .any(|s| s.stability == Stability::Stable)
+    }
+
     /// Adds the converged configuration `q` of a rest of kind `rest`: placed within the limits
     /// (or dropped), checked for the torque condition of a stop (or dropped), merged with an
     /// equal one found before.
