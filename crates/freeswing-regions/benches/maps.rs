@@ -66,6 +66,36 @@ fn bench(c: &mut Criterion) {
             black_box(r.regions.len())
         })
     });
+    // A redundant real arm: UR10, elbow failed, slice z = 0.3, its regions bounded by the
+    // stability and neutral curves too (as the CLI does for redundant arms).
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/urdf/ur10/ur10_robot.urdf"
+    );
+    let opts = freeswing_model::LoadOptions {
+        tip: Some("tool0".into()),
+        ..Default::default()
+    };
+    let ur10 = freeswing_model::load(path, &opts).unwrap().chain;
+    let elbow = Failure::from_number(&ur10, 3).unwrap();
+    let z03 = Some(freeswing_trace::Plane::new(freeswing_model::Vec3::z(), 0.3).unwrap());
+    let mut kinds = freeswing_trace::CurveKind::COUNT_BOUNDARIES.to_vec();
+    kinds.extend([
+        freeswing_trace::CurveKind::Stability,
+        freeswing_trace::CurveKind::Neutral,
+    ]);
+    let region_opts = freeswing_regions::RegionOptions {
+        kinds,
+        ..Default::default()
+    };
+    group.bench_function("ur10_joint_3_trace_and_regions", |b| {
+        b.iter(|| {
+            let t = freeswing_trace::trace(&elbow, z03, &freeswing_trace::TraceOptions::default())
+                .unwrap();
+            let r = freeswing_regions::classify(&elbow, &t, &region_opts).unwrap();
+            black_box(r.regions.len())
+        })
+    });
     group.finish();
 }
 
