@@ -111,10 +111,12 @@ pub struct Region {
     pub sample: [f64; 3],
     /// The sample point in slice coordinates.
     pub sample_2d: [f64; 2],
-    /// Whether the evidence agrees on the count of all solutions.
+    /// Whether the evidence agrees on the count of all solutions (for a family: on
+    /// reachability, with the stability and neutral curves among the region boundaries).
     pub certain: bool,
-    /// Whether it agrees on the stable count too (it may not when a stability-change curve, not
-    /// one of the region boundaries by default, crosses the region).
+    /// Whether the stable count is known for the whole region: the evidence agrees on it and
+    /// stability-change curves bound regions (by default they do not, and one may cross the
+    /// region; for a family, as `certain`).
     pub stable_certain: bool,
     /// The evidence.
     pub evidence: Evidence,
@@ -170,18 +172,88 @@ fn label(i: usize) -> String {
 }
 
 /// The traced curves of the bounding kinds, as polylines in slice coordinates.
-fn project(trace: &Trace, kinds: &[CurveKind], slice: &Slice) -> Vec<(Vec<P2>, bool)> {
-    trace
+/// Lost curve ends closer than this fraction of the reach meet (half the tracer's default tip
+/// chord: closer than the tracer resolves).
+const LOST_JOIN: f64 = 5e-3;
+
+fn project(trace: &Trace, kinds: &[CurveKind], slice: &Slice, join: f64) -> Vec<(Vec<P2>, bool)> {
+    let curves: Vec<&freeswing_trace::Curve> = trace
         .curves
         .iter()
         .filter(|c| kinds.contains(&c.kind))
+        .collect();
+    let mut lines: Vec<(Vec<P2>, bool)> = curves
+        .iter()
         .map(|c| {
             (
                 c.points.iter().map(|p| slice.in_slice(&p.tip)).collect(),
                 c.closed(),
             )
         })
-        .collect()
+        .collect();
+    join_lost_ends(&curves, &mut lines, join);
+    lines
+}
+
+/// Curves that end `lost` stop a little short of the special point where they meet (a branch
+/// point, where `J` itself is singular, where the failed axis turns parallel to gravity), so
+/// their faces would not close. Lost ends within `join` of one another (single linkage) are
+/// taken to meet: each is extended to their centroid, the estimate of the special point. A lost
+/// end with no other nearby is left as it is.
+fn join_lost_ends(curves: &[&freeswing_trace::Curve], lines: &mut [(Vec<P2>, bool)], join: f64) {
+    use freeswing_trace::CurveStatus;
+    // (line, which end: 0 first, 1 last)
+    let ends: Vec<(usize, usize)> = curves
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !lines[*i].0.is_empty())
+        .flat_map(|(i, c)| {
+            (0..2)
+                .filter(move |&e| c.ends[e] == CurveStatus::Lost)
+                .map(move |e| (i, e))
+        })
+        .collect();
+    let at = |lines: &[(Vec<P2>, bool)], (i, e): (usize, usize)| -> P2 {
+        let l = &lines[i].0;
+        if e == 0 { l[0] } else { l[l.len() - 1] }
+    };
+    let mut cluster: Vec<usize> = (0..ends.len()).collect();
+    let root = |cluster: &mut Vec<usize>, mut x: usize| {
+        while cluster[x] != x {
+            cluster[x] = cluster[cluster[x]];
+            x = cluster[x];
+        }
+        x
+    };
+    for a in 0..ends.len() {
+        for b in a + 1..ends.len() {
+            let (pa, pb) = (at(lines, ends[a]), at(lines, ends[b]));
+            if (pa[0] - pb[0]).hypot(pa[1] - pb[1]) <= join {
+                let (ra, rb) = (root(&mut cluster, a), root(&mut cluster, b));
+                cluster[ra] = rb;
+            }
+        }
+    }
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    for a in 0..ends.len() {
+        let r = root(&mut cluster, a);
+        groups.entry(r).or_default().push(a);
+    }
+    for members in groups.values().filter(|m| m.len() >= 2) {
+        let n = members.len() as f64;
+        let centre = members.iter().fold([0.0, 0.0], |acc, &a| {
+            let p = at(lines, ends[a]);
+            [acc[0] + p[0] / n, acc[1] + p[1] / n]
+        });
+        for &a in members {
+            let (i, e) = ends[a];
+            if e == 0 {
+                lines[i].0.insert(0, centre);
+            } else {
+                lines[i].0.push(centre);
+            }
+        }
+    }
 }
 
 /// The faces of the arrangement with slivers dropped and their neighbours joined across them.
@@ -357,6 +429,8 @@ fn confirm(
     let failure = solver.failure();
     let mut ws = FailureWorkspace::new(failure);
     let mut regions = Vec::with_capacity(fs.len());
+    let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
+    let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
     for (i, f) in fs.iter().enumerate() {
         done(i);
         let p = slice.lifted(f.sample);
@@ -409,11 +483,19 @@ fn confirm(
             .or(sols.first())
             .map(|s| s.0.clone());
         // For a family the counts are samples: the evidence is whether both samples agree on
-        // reachability.
+        // reachability, and the answer is one for the whole region only when the curves where
+        // the stable rests end (stability, neutral) bound regions. A stable count is one for the
+        // whole region only when stability curves bound regions: two samples agreeing do not
+        // show that none crosses it.
         let certain = if family_dimension > 0 {
-            reach_from(at_second.0, at_second.1) == reach
+            reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
         } else {
             at_second.0 == all && (method == Method::Polynomial || at_sample.0 + continued == all)
+        };
+        let stable_certain = if family_dimension > 0 {
+            certain
+        } else {
+            at_second.1 == stable && stability_bounds
         };
         regions.push(Region {
             label: String::new(),
@@ -428,7 +510,7 @@ fn confirm(
             sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
             sample_2d: f.sample,
             certain,
-            stable_certain: at_second.1 == stable,
+            stable_certain,
             evidence: Evidence {
                 method,
                 at_sample,
@@ -534,7 +616,7 @@ pub fn classify_with_progress(
         task: failure.task(),
     };
     let reach = failure.chain().reach().unwrap_or(1.0);
-    let polylines = project(trace, &opts.kinds, &slice);
+    let polylines = project(trace, &opts.kinds, &slice, LOST_JOIN * reach);
     let fs = faces_without_slivers(&polylines, 2e-4 * reach)?;
     let solver = PointSolver::new(failure, MethodChoice::Automatic, numeric);
     if fs.len() > opts.max_regions {

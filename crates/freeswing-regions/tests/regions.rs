@@ -241,3 +241,57 @@ fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm()
     }
     assert!(checked > 50, "{checked} points checked");
 }
+
+#[test]
+fn curves_lost_at_special_points_still_close_their_faces() {
+    // paper-spatial with joint 4 failed, z = 1: half of the fold curves end lost near the
+    // special points (+-1, 0, 1), their ends a few millimetres apart. Joined there, the
+    // six-solution crescent at (1.7373, -0.0386) is its own region (6 rests, 4 stable, as a
+    // 2000-start solve finds) instead of merging with its four-solution neighbour.
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    assert!(
+        t.curves
+            .iter()
+            .any(|c| c.ends.contains(&freeswing_trace::CurveStatus::Lost))
+    );
+    let p = [1.7373, -0.0386];
+    let holder = |r: &freeswing_regions::Regions| {
+        r.regions
+            .iter()
+            .filter(|g| inside(&g.boundary, p))
+            .min_by(|a, b| enclosed(&a.boundary).total_cmp(&enclosed(&b.boundary)))
+            .cloned()
+            .unwrap()
+    };
+    // Bounded by the curves where counts change: six rests; stability curves cross the region,
+    // so its stable count is not certain.
+    let g = holder(&classify(&failure, &t, &RegionOptions::default()).unwrap());
+    assert_eq!(g.all, 6, "region {}", g.label);
+    assert!(
+        g.stable == 4 || !g.stable_certain,
+        "region {}: {g:?}",
+        g.label
+    );
+    // Bounded by the stability curves too: six rests, four stable.
+    let with_stability = RegionOptions {
+        kinds: freeswing_trace::CurveKind::ALL.to_vec(),
+        ..RegionOptions::default()
+    };
+    let g = holder(&classify(&failure, &t, &with_stability).unwrap());
+    assert_eq!((g.all, g.stable), (6, 4), "region {}", g.label);
+    assert!(g.certain && g.stable_certain);
+}
+
+/// The area a closed polygon encloses (shoelace formula).
+fn enclosed(b: &[[f64; 2]]) -> f64 {
+    let twice: f64 = (0..b.len())
+        .map(|k| {
+            let (a, c) = (b[k], b[(k + 1) % b.len()]);
+            a[0] * c[1] - c[0] * a[1]
+        })
+        .sum();
+    twice.abs() / 2.0
+}
