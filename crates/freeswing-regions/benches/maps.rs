@@ -80,10 +80,7 @@ fn bench(c: &mut Criterion) {
     let elbow = Failure::from_number(&ur10, 3).unwrap();
     let z03 = Some(freeswing_trace::Plane::new(freeswing_model::Vec3::z(), 0.3).unwrap());
     let mut kinds = freeswing_trace::CurveKind::COUNT_BOUNDARIES.to_vec();
-    kinds.extend([
-        freeswing_trace::CurveKind::Stability,
-        freeswing_trace::CurveKind::Neutral,
-    ]);
+    kinds.push(freeswing_trace::CurveKind::Stability);
     let region_opts = freeswing_regions::RegionOptions {
         kinds,
         ..Default::default()

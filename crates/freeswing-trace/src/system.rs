@@ -69,13 +69,15 @@ impl CurveKind {
         CurveKind::Neutral,
     ];
     /// The kinds across which the number of rests can change: all but [`CurveKind::Stability`]
-    /// (across which only the number of stable ones changes).
-    pub const COUNT_BOUNDARIES: [CurveKind; 5] = [
+    /// (across which only the number of stable ones changes). Across a neutral curve the rests
+    /// go from finitely many to a continuum (the failed axis along gravity).
+    pub const COUNT_BOUNDARIES: [CurveKind; 6] = [
         CurveKind::Fold,
         CurveKind::JointLimit,
         CurveKind::Stop,
         CurveKind::StopLimit,
         CurveKind::Release,
+        CurveKind::Neutral,
     ];
 
     /// `"fold"`, `"stability"`, `"joint_limit"`, `"stop"`, `"stop_limit"`, `"release"` or

@@ -168,7 +168,7 @@ fn ur10_regions_are_labelled_as_independent_solves_find() {
     assert_eq!(failure.redundancy(), 1);
     let plane: Plane = "z=0.3".parse().unwrap();
     let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
-    kinds.extend([CurveKind::Stability, CurveKind::Neutral]);
+    kinds.push(CurveKind::Stability);
     let opts = RegionsOptions {
         trace: TraceOptions::default(),
         classify: RegionOptions {

@@ -72,9 +72,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         // stable rests end (stability and neutral curves) bounds regions too.
         kinds.push(CurveKind::Stability);
     }
-    if failure.redundancy() > 0 {
-        kinds.push(CurveKind::Neutral);
-    }
+
     let opts = RegionsOptions {
         trace: TraceOptions {
             starts: args.trace_starts,
