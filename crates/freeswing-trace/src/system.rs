@@ -18,7 +18,7 @@
 //!   `tau_K` is at its level, gradient from the Hessian of `tau_K`; for a redundant arm, whose
 //!   set of rests with a zero margin is wider than a curve, the boundary of the stable rests is
 //!   where that set folds: the extended system with `A = [J; grad tau_K; grad margin]`, whose
-//!   derivatives need the third derivatives of `tau_K`, taken by central differences of the
+//!   derivatives need the third derivatives of `tau_K`, taken by forward differences of the
 //!   analytic Hessian (they only steer Newton's method and the tangent; every residual is exact).
 //!
 //! Held joints are equations `q_j - limit = 0` (their columns drop out of the fold condition).
@@ -464,26 +464,25 @@ impl<'c> System<'c> {
         }
     }
 
-    /// `d/dq_j` of row `K` of the Hessian of `tau_K` (the margin's gradient), by central
-    /// differences of the analytic Hessian, into `third[j]`; the workspace is left at `q`.
+    /// `d/dq_j` of row `K` of the Hessian of `tau_K` (the margin's gradient), by forward
+    /// differences of the analytic Hessian, into `third[j]`; the workspace is left at `q`. They
+    /// only steer Newton's method and the tangent (every residual is exact), so one-sided
+    /// differences (relative error about 1e-7) serve, at half the cost of central ones.
     fn margin_gradient_derivatives(&mut self) -> Result<(), TraceError> {
         let n = self.dof();
         let k = self.ws.failure().joint().get();
         let q = self.q.clone();
-        let step = 1e-6;
+        let step = 1e-7;
         self.third.resize(n, DVector::zeros(n));
+        self.ws.tau_hessian_into(&mut self.hess);
+        let here = self.hess.row(k).transpose();
+        let mut moved = q.clone();
         for j in 0..n {
-            let mut plus = q.clone();
-            plus[j] += step;
-            self.ws.update(&plus)?;
+            moved[j] = q[j] + step;
+            self.ws.update(&moved)?;
             self.ws.tau_hessian_into(&mut self.hess);
-            let up = self.hess.row(k).transpose();
-            let mut minus = q.clone();
-            minus[j] -= step;
-            self.ws.update(&minus)?;
-            self.ws.tau_hessian_into(&mut self.hess);
-            let down = self.hess.row(k).transpose();
-            self.third[j] = (up - down) / (2.0 * step);
+            self.third[j] = (self.hess.row(k).transpose() - &here) / step;
+            moved[j] = q[j];
         }
         self.ws.update(&q)?;
         Ok(())

@@ -320,6 +320,24 @@ fn correct(
     Ok(None)
 }
 
+/// The unit tangent nearest the previous one `prev`: `prev` projected onto the null space of
+/// `DF` (one solve with the Gram matrix, where the signed minors of [`null_vector`] take `d`
+/// determinants), falling back to the minors when the projection is short (the tangent turned
+/// by more than about 85 degrees, which the step control then rejects anyway).
+fn tangent_near(df: &DMatrix<f64>, prev: &DVector<f64>) -> Option<DVector<f64>> {
+    let projected = (df * df.transpose())
+        .lu()
+        .solve(&(df * prev))
+        .map(|y| prev - df.transpose() * y);
+    match projected {
+        Some(v) if v.norm() > 0.1 && v.norm().is_finite() => {
+            let n = v.norm();
+            Some(v / n)
+        }
+        _ => unit_tangent(df).map(|t| if t.dot(prev) < 0.0 { -t } else { t }),
+    }
+}
+
 fn unit_tangent(df: &DMatrix<f64>) -> Option<DVector<f64>> {
     let t = null_vector(df);
     let n = t.norm();
@@ -492,7 +510,7 @@ fn follow(
             Some(c) if c.iterations <= max_iter => {
                 let tip_new = tip_at(sys, &c.x)?;
                 let chord = (tip_new - tip).norm();
-                match unit_tangent(&c.df) {
+                match tangent_near(&c.df, &t) {
                     Some(mut tn)
                         if chord <= opts.max_tip_step * reach * if jumped { 4.0 } else { 1.0 } =>
                     {
