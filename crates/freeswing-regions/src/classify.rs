@@ -22,7 +22,9 @@ use freeswing_trace::{
     CurveKind, Plane, ProgressFn, Segment, SolveOptions, Trace, continue_solution,
     continue_stop_rest,
 };
+use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Choices for the classification.
 #[derive(Clone, Debug, PartialEq)]
@@ -370,12 +372,14 @@ fn count_at_samples(
     fs: &[Face],
     slice: &Slice,
     seed: u64,
-    done: &dyn Fn(usize),
+    done: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<(Found, usize)>, RegionsError> {
-    fs.iter()
+    // Faces are independent (each its own seed): in parallel, gathered in order.
+    let count = AtomicUsize::new(0);
+    fs.par_iter()
         .enumerate()
         .map(|(i, f)| {
-            done(i);
+            done(count.fetch_add(1, Ordering::Relaxed));
             solutions_at(solver, &slice.lifted(f.sample), seed.wrapping_add(i as u64))
         })
         .collect()
@@ -424,109 +428,117 @@ fn confirm(
     first: &[(Found, usize)],
     slice: &Slice,
     opts: &RegionOptions,
-    done: &dyn Fn(usize),
+    done: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Region>, RegionsError> {
     let failure = solver.failure();
-    let mut ws = FailureWorkspace::new(failure);
-    let mut regions = Vec::with_capacity(fs.len());
     let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
     let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
-    for (i, f) in fs.iter().enumerate() {
-        done(i);
-        let p = slice.lifted(f.sample);
-        let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
-        let (mut sols, family_dimension) = first[i].clone();
-        let at_sample = (sols.len(), stable_in(&sols));
-        let mut continued = 0;
-        let at_second = match solver.planar() {
-            Some(pa) => {
-                let c = pa.count([s2[0], s2[1]])?;
-                (c.all, c.stable)
-            }
-            // A family's answer is reachability, which the starts at two samples give;
-            // continuing every sample of the neighbours' families would only add samples.
-            None if family_dimension > 0 => {
-                let (at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
-                (at2.len(), stable_in(&at2))
-            }
-            None => {
-                for &nb in &f.neighbours {
-                    let from = slice.lifted(fs[nb].sample);
-                    let segment = Segment {
-                        from: &from,
-                        to: &p,
-                        steps: 50,
-                    };
-                    continued +=
-                        continue_into(failure, &mut ws, &first[nb].0, &segment, &mut sols)?;
-                }
-                let (mut at2, _) =
-                    solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
-                let segment = Segment {
-                    from: &p,
-                    to: &s2,
-                    steps: 50,
+    let count = AtomicUsize::new(0);
+    // Faces are independent (each its own seeds; continuation reads the neighbours' first
+    // solutions only): in parallel, one workspace per worker, gathered in order.
+    fs.par_iter()
+        .enumerate()
+        .map_init(
+            || FailureWorkspace::new(failure),
+            |ws, (i, f)| -> Result<Region, RegionsError> {
+                done(count.fetch_add(1, Ordering::Relaxed));
+                let p = slice.lifted(f.sample);
+                let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
+                let (mut sols, family_dimension) = first[i].clone();
+                let at_sample = (sols.len(), stable_in(&sols));
+                let mut continued = 0;
+                let at_second = match solver.planar() {
+                    Some(pa) => {
+                        let c = pa.count([s2[0], s2[1]])?;
+                        (c.all, c.stable)
+                    }
+                    // A family's answer is reachability, which the starts at two samples give;
+                    // continuing every sample of the neighbours' families would only add samples.
+                    None if family_dimension > 0 => {
+                        let (at2, _) =
+                            solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+                        (at2.len(), stable_in(&at2))
+                    }
+                    None => {
+                        for &nb in &f.neighbours {
+                            let from = slice.lifted(fs[nb].sample);
+                            let segment = Segment {
+                                from: &from,
+                                to: &p,
+                                steps: 50,
+                            };
+                            continued +=
+                                continue_into(failure, ws, &first[nb].0, &segment, &mut sols)?;
+                        }
+                        let (mut at2, _) =
+                            solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+                        let segment = Segment {
+                            from: &p,
+                            to: &s2,
+                            steps: 50,
+                        };
+                        continue_into(failure, ws, &sols, &segment, &mut at2)?;
+                        (at2.len(), stable_in(&at2))
+                    }
                 };
-                continue_into(failure, &mut ws, &sols, &segment, &mut at2)?;
-                (at2.len(), stable_in(&at2))
-            }
-        };
-        let method = solver.method();
-        let all = sols.len();
-        let stable = stable_in(&sols);
-        let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
-        let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
-        let reach = reach_of(&sols);
-        let witness = sols
-            .iter()
-            .find(|s| s.1 == Stability::Stable)
-            .or(sols.first())
-            .map(|s| s.0.clone());
-        // For a family the counts are samples: the evidence is whether both samples agree on
-        // reachability, and the answer is one for the whole region only when the curves where
-        // the stable rests end (stability, neutral) bound regions. A stable count is one for the
-        // whole region only when stability curves bound regions: two samples agreeing do not
-        // show that none crosses it.
-        let certain = if family_dimension > 0 {
-            reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
-        } else {
-            at_second.0 == all && (method == Method::Polynomial || at_sample.0 + continued == all)
-        };
-        let stable_certain = if family_dimension > 0 {
-            certain
-        } else {
-            at_second.1 == stable && stability_bounds
-        };
-        regions.push(Region {
-            label: String::new(),
-            all,
-            stable,
-            neutral,
-            on_stop,
-            family_dimension,
-            reach,
-            witness,
-            area: f.area,
-            sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
-            sample_2d: f.sample,
-            certain,
-            stable_certain,
-            evidence: Evidence {
-                method,
-                at_sample,
-                at_second_sample: at_second,
-                continued,
-                starts: if method == Method::Numeric {
-                    opts.starts
+                let method = solver.method();
+                let all = sols.len();
+                let stable = stable_in(&sols);
+                let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
+                let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
+                let reach = reach_of(&sols);
+                let witness = sols
+                    .iter()
+                    .find(|s| s.1 == Stability::Stable)
+                    .or(sols.first())
+                    .map(|s| s.0.clone());
+                // For a family the counts are samples: the evidence is whether both samples agree on
+                // reachability, and the answer is one for the whole region only when the curves where
+                // the stable rests end (stability, neutral) bound regions. A stable count is one for the
+                // whole region only when stability curves bound regions: two samples agreeing do not
+                // show that none crosses it.
+                let certain = if family_dimension > 0 {
+                    reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
                 } else {
-                    0
-                },
+                    at_second.0 == all
+                        && (method == Method::Polynomial || at_sample.0 + continued == all)
+                };
+                let stable_certain = if family_dimension > 0 {
+                    certain
+                } else {
+                    at_second.1 == stable && stability_bounds
+                };
+                Ok(Region {
+                    label: String::new(),
+                    all,
+                    stable,
+                    neutral,
+                    on_stop,
+                    family_dimension,
+                    reach,
+                    witness,
+                    area: f.area,
+                    sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
+                    sample_2d: f.sample,
+                    certain,
+                    stable_certain,
+                    evidence: Evidence {
+                        method,
+                        at_sample,
+                        at_second_sample: at_second,
+                        continued,
+                        starts: if method == Method::Numeric {
+                            opts.starts
+                        } else {
+                            0
+                        },
+                    },
+                    neighbours: f.neighbours.clone(),
+                    boundary: f.boundary.clone(),
+                })
             },
-            neighbours: f.neighbours.clone(),
-            boundary: f.boundary.clone(),
-        });
-    }
-    Ok(regions)
+        )
+        .collect()
 }
 
 /// The regions relabelled in reading order (rows of a twentieth of the reach, top first, then
