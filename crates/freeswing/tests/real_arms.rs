@@ -1,9 +1,10 @@
-//! Real arms traced completely: for UR3, UR10 and the Panda (fixtures/urdf, licences in
-//! SOURCES.md) in a slice, every extreme of the tip over the rests in the slice that an
-//! independent search finds (a different seed from the one that aimed the trace's starts) lies
+//! Real arms traced completely, and their regions, on UR3, UR10 and the Panda (fixtures/urdf,
+//! licences in SOURCES.md). In a slice, every extreme of the tip over the rests in the slice that
+//! an independent search finds (a different seed from the one that aimed the trace's starts) lies
 //! within 1e-3 x reach of a traced curve, for the stable rests and for all of them. Extremes with
 //! the failed joint on a stop are left out: there a free rest meets a stop rest, and the set of
-//! rests goes on past it (such points bound nothing).
+//! rests goes on past it (such points bound nothing). The UR arms' regions say what independent
+//! solves find at grid points clear of their boundaries.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing::trace::{Extreme, ExtremeOptions, extremes};
@@ -159,14 +160,28 @@ fn inside(b: &[[f64; 2]], p: [f64; 2]) -> bool {
 
 #[test]
 fn ur10_regions_are_labelled_as_independent_solves_find() {
+    let arm = load("ur10/ur10_robot.urdf", "tool0");
+    regions_agree_with_independent_solves(&arm, 3, "z=0.3", 0.8);
+}
+
+#[test]
+fn ur3_regions_are_labelled_as_independent_solves_find() {
+    let arm = load("ur3/ur3_robot.urdf", "tool0");
+    regions_agree_with_independent_solves(&arm, 3, "z=0.2", 0.5);
+}
+
+/// The regions of `joint`'s failure in `plane` (bounded by the stability curves too, as the CLI
+/// does for a redundant arm) against independent 300-start solves on an 18 x 18 grid over
+/// `[-half, half]^2`: at every point 0.01 m clear of every boundary the innermost region's
+/// reachability (or, outside every region, none found) is what the solve finds.
+fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str, half: f64) {
     use freeswing::regions::Reach;
     use freeswing::regions::arrangement::point_segment_distance;
     use freeswing::trace::CurveKind;
     use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
-    let arm = load("ur10/ur10_robot.urdf", "tool0");
-    let failure = Failure::from_number(&arm, 3).unwrap();
+    let failure = Failure::from_number(arm, joint).unwrap();
     assert_eq!(failure.redundancy(), 1);
-    let plane: Plane = "z=0.3".parse().unwrap();
+    let plane: Plane = plane.parse().unwrap();
     let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
     kinds.push(CurveKind::Stability);
     let opts = RegionsOptions {
@@ -198,8 +213,8 @@ fn ur10_regions_are_labelled_as_independent_solves_find() {
     for i in 0..18 {
         for j in 0..18 {
             let c = [
-                -0.8 + 1.6 * (i as f64 + 0.37) / 18.0,
-                -0.8 + 1.6 * (j as f64 + 0.61) / 18.0,
+                half * (2.0 * (i as f64 + 0.37) / 18.0 - 1.0),
+                half * (2.0 * (j as f64 + 0.61) / 18.0 - 1.0),
             ];
             // The innermost region holding the point (regions nest: the one whose outer
             // boundary encloses the least), kept 0.01 m from every boundary.
