@@ -229,3 +229,51 @@ fn numeric_solve_for_arms_the_polynomial_cannot_take() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn trace_json_says_how_each_curve_was_found() {
+    let arm = fixture("urdf/ur10/ur10_robot.urdf");
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "trace",
+            arm.as_str(),
+            "--tip",
+            "tool0",
+            "--failed-joint",
+            "3",
+            "--plane",
+            "z=0.3",
+            "--json",
+            "-",
+        ];
+        args.extend_from_slice(extra);
+        let out = freeswing(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let aimed = json(&[]);
+    let curves = aimed["curves"].as_array().unwrap();
+    assert!(!curves.is_empty());
+    let mut from_extremes = 0;
+    for c in curves {
+        let f = &c["found_by"];
+        let sum: u64 = ["random", "extremes", "ends"]
+            .iter()
+            .map(|k| f[k].as_u64().unwrap())
+            .sum();
+        assert_eq!(sum, c["starts"].as_u64().unwrap(), "{f}");
+        from_extremes += f["extremes"].as_u64().unwrap();
+        assert!(c["at_limits"].is_array());
+        assert_eq!(c["end_limits"].as_array().unwrap().len(), 2);
+    }
+    assert!(from_extremes > 0, "no curve found from an extreme");
+    // --aimed 0: random starts only.
+    let random = json(&["--aimed", "0"]);
+    for c in random["curves"].as_array().unwrap() {
+        assert_eq!(c["found_by"]["extremes"], 0);
+    }
+}
