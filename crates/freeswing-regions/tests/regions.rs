@@ -4,7 +4,7 @@
 
 use freeswing_model::{Failure, Vec3, embedded};
 use freeswing_polyroot::PlanarFailure;
-use freeswing_regions::arrangement::inside;
+use freeswing_regions::arrangement::{inside, signed_area};
 use freeswing_regions::{Grid, Method, RegionOptions, classify, solution_map};
 use freeswing_trace::{Plane, TraceOptions, trace};
 
@@ -262,7 +262,11 @@ fn curves_lost_at_special_points_still_close_their_faces() {
         r.regions
             .iter()
             .filter(|g| inside(&g.boundary, p))
-            .min_by(|a, b| enclosed(&a.boundary).total_cmp(&enclosed(&b.boundary)))
+            .min_by(|a, b| {
+                signed_area(&a.boundary)
+                    .abs()
+                    .total_cmp(&signed_area(&b.boundary).abs())
+            })
             .cloned()
             .unwrap()
     };
@@ -283,15 +287,4 @@ fn curves_lost_at_special_points_still_close_their_faces() {
     let g = holder(&classify(&failure, &t, &with_stability).unwrap());
     assert_eq!((g.all, g.stable), (6, 4), "region {}", g.label);
     assert!(g.certain && g.stable_certain);
-}
-
-/// The area a closed polygon encloses (shoelace formula).
-fn enclosed(b: &[[f64; 2]]) -> f64 {
-    let twice: f64 = (0..b.len())
-        .map(|k| {
-            let (a, c) = (b[k], b[(k + 1) % b.len()]);
-            a[0] * c[1] - c[0] * a[1]
-        })
-        .sum();
-    twice.abs() / 2.0
 }

@@ -619,22 +619,8 @@ fn refine_end(
 }
 
 fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
-    let n = sys.dof();
-    let mut q = random_configuration(sys.ws.failure(), rng);
-    for h in sys.family.held() {
-        q[h.joint] = h.value;
-    }
-    let mut x = DVector::zeros(sys.dim());
-    for i in 0..n {
-        x[i] = q[i];
-    }
-    if sys.extended() {
-        let l = sys.initial_lambda(&q)?;
-        for i in 0..l.len() {
-            x[n + i] = l[i];
-        }
-    }
-    Ok(x)
+    let q = random_configuration(sys.ws.failure(), rng);
+    start_at(sys, &q)
 }
 
 /// The families of curves of `failure` for the kinds asked for: per torque level the folds,
@@ -797,9 +783,9 @@ fn extreme_kind(e: &Extreme) -> CurveKind {
     }
 }
 
-/// A start at the configuration `q` of an extreme: the family's held joints set, and for the
-/// extended system the null vector of the restricted Jacobian there.
-fn aimed_start(sys: &mut System<'_>, q: &[f64]) -> Result<DVector<f64>, TraceError> {
+/// A start at the configuration `q` (random, an extreme, a curve end): the family's held joints
+/// set, and for the extended system the null vector of the restricted Jacobian there.
+fn start_at(sys: &mut System<'_>, q: &[f64]) -> Result<DVector<f64>, TraceError> {
     let n = sys.dof();
     let mut q = q.to_vec();
     for h in sys.family.held() {
@@ -939,7 +925,7 @@ fn run_job(
         starts.push((random_start(&mut sys, &mut rng)?, Seed::Random));
     }
     for (q, seed) in &seeds {
-        starts.push((aimed_start(&mut sys, q)?, *seed));
+        starts.push((start_at(&mut sys, q)?, *seed));
     }
     let mut curves = known;
     let new_from = curves.len();

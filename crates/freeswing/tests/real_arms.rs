@@ -132,32 +132,6 @@ fn panda_elbow_failure_boundary_is_complete() {
     assert!(stable >= 16, "only {stable} stable extremes");
 }
 
-/// The area a closed polygon encloses (shoelace formula).
-fn enclosed(b: &[[f64; 2]]) -> f64 {
-    let twice: f64 = (0..b.len())
-        .map(|k| {
-            let (a, c) = (b[k], b[(k + 1) % b.len()]);
-            a[0] * c[1] - c[0] * a[1]
-        })
-        .sum();
-    twice.abs() / 2.0
-}
-
-/// Whether `p` lies inside the closed polygon `b` (even-odd rule).
-fn inside(b: &[[f64; 2]], p: [f64; 2]) -> bool {
-    let mut inside = false;
-    for k in 0..b.len() {
-        let (a, c) = (b[k], b[(k + 1) % b.len()]);
-        if (a[1] > p[1]) != (c[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (c[1] - a[1]) * (c[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
 #[test]
 fn ur10_regions_are_labelled_as_independent_solves_find() {
     let arm = load("ur10/ur10_robot.urdf", "tool0");
@@ -176,7 +150,7 @@ fn ur3_regions_are_labelled_as_independent_solves_find() {
 /// reachability (or, outside every region, none found) is what the solve finds.
 fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str, half: f64) {
     use freeswing::regions::Reach;
-    use freeswing::regions::arrangement::point_segment_distance;
+    use freeswing::regions::arrangement::{inside, point_segment_distance, signed_area};
     use freeswing::trace::CurveKind;
     use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
     let failure = Failure::from_number(arm, joint).unwrap();
@@ -222,7 +196,11 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
                 .regions
                 .iter()
                 .filter(|g| inside(&g.boundary, c))
-                .min_by(|a, b| enclosed(&a.boundary).total_cmp(&enclosed(&b.boundary)));
+                .min_by(|a, b| {
+                    signed_area(&a.boundary)
+                        .abs()
+                        .total_cmp(&signed_area(&b.boundary).abs())
+                });
             if r.regions.iter().any(|g| clearance(c, &g.boundary) < 0.01) {
                 continue;
             }
