@@ -4,6 +4,7 @@
 //! its area and a sample point far from its edges.
 
 use crate::error::RegionsError;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// A point in the plane.
@@ -333,30 +334,67 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     let bounded: Vec<usize> = (0..cycles.len())
         .filter(|&c| areas[c] > tol * tol)
         .collect();
+    // Each clockwise cycle's host: the smallest bounded face that contains one of its vertices
+    // and does not share it. Faces are tried smallest first, each after a bounding-box test, so
+    // the first that holds the probe is the host.
+    let mut by_area = bounded.clone();
+    by_area.sort_by(|&x, &y| areas[x].total_cmp(&areas[y]));
+    let boxes: HashMap<usize, [f64; 4]> = bounded
+        .iter()
+        .map(|&f| {
+            let mut b = [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for p in &polys[f] {
+                b = [
+                    b[0].min(p[0]),
+                    b[1].max(p[0]),
+                    b[2].min(p[1]),
+                    b[3].max(p[1]),
+                ];
+            }
+            (f, b)
+        })
+        .collect();
+    let vertices: HashMap<usize, std::collections::HashSet<usize>> = bounded
+        .iter()
+        .map(|&f| (f, cycles[f].iter().map(|&h| he_from(h)).collect()))
+        .collect();
+    let hosts: Vec<(usize, usize)> = (0..cycles.len())
+        .into_par_iter()
+        .filter(|&c| areas[c] < 0.0)
+        .filter_map(|c| {
+            // A vertex of the component is inside the face that contains the component unless
+            // it lies on that face's boundary, which does not happen for disjoint components.
+            let probe = polys[c][0];
+            let vertex = he_from(cycles[c][0]);
+            by_area
+                .iter()
+                .copied()
+                .find(|f| {
+                    let b = boxes[f];
+                    probe[0] >= b[0]
+                        && probe[0] <= b[1]
+                        && probe[1] >= b[2]
+                        && probe[1] <= b[3]
+                        && !vertices[f].contains(&vertex)
+                        && inside(&polys[*f], probe)
+                })
+                .map(|f| (f, c))
+        })
+        .collect();
     let mut holes: HashMap<usize, Vec<usize>> = HashMap::new();
-    for c in (0..cycles.len()).filter(|&c| areas[c] < 0.0) {
-        let probe = polys[c][0];
-        // A point just off the component, on the side away from it, would be better; a vertex of
-        // the component is inside the face that contains the component unless it lies on that
-        // face's boundary, which does not happen for disjoint components.
-        let host = bounded
-            .iter()
-            .copied()
-            .filter(|&f| {
-                !cycles[f]
-                    .iter()
-                    .any(|&h| he_from(h) == he_from(cycles[c][0]))
-            })
-            .filter(|&f| inside(&polys[f], probe))
-            .min_by(|&x, &y| areas[x].total_cmp(&areas[y]));
-        if let Some(f) = host {
-            holes.entry(f).or_default().push(c);
-        }
+    for (f, c) in hosts {
+        holes.entry(f).or_default().push(c);
     }
     let index_of: HashMap<usize, usize> =
         bounded.iter().enumerate().map(|(i, &c)| (c, i)).collect();
+    // Each face's sample point is a search of its own: in parallel, gathered in order.
     Ok(bounded
-        .iter()
+        .par_iter()
         .map(|&c| {
             let hole_ids = holes.get(&c).cloned().unwrap_or_default();
             let hole_polys: Vec<Vec<P2>> = hole_ids.iter().map(|&h| polys[h].clone()).collect();

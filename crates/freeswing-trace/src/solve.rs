@@ -30,6 +30,13 @@ pub struct SolveOptions {
     pub until_stable: bool,
 }
 
+/// A step that keeps more than this fraction of the residual barely lowers it ...
+const CREEP_RATIO: f64 = 0.999;
+/// ... when the residual is above this (scaled: metres over the reach, torque over its scale) ...
+const CREEP_FLOOR: f64 = 1e-6;
+/// ... and this many such steps in a row end the start.
+const CREEP_STEPS: usize = 8;
+
 /// The most random starts per torque level the solver accepts.
 pub const MAX_SOLVE_STARTS: usize = 100_000;
 /// The most Levenberg-Marquardt iterations per start the solver accepts.
@@ -201,6 +208,9 @@ impl<'c> Newton<'c> {
         self.ws.update(&q)?;
         let mut r = self.residual(point);
         let mut mu = 1e-3;
+        // Accepted steps in a row that barely lower the residual: a start stuck at a non-zero
+        // minimum (a point out of its reach) stops there rather than creeping to the budget.
+        let mut creeping = 0;
         for _ in 0..max_iterations {
             if r.amax() <= 1e-13 {
                 return Ok(Some(q));
@@ -241,9 +251,17 @@ impl<'c> Newton<'c> {
             self.ws.update(&trial)?;
             let rt = self.residual(point);
             if rt.norm() < r.norm() {
+                if rt.norm() > CREEP_RATIO * r.norm() && rt.norm() > CREEP_FLOOR {
+                    creeping += 1;
+                } else {
+                    creeping = 0;
+                }
                 q = trial;
                 r = rt;
                 mu = (mu * 0.3).max(1e-15);
+                if creeping >= CREEP_STEPS {
+                    break;
+                }
             } else {
                 self.ws.update(&q)?;
                 mu *= 10.0;
