@@ -195,6 +195,26 @@ fn sizes_are_bounded_and_zero_is_refused() {
     ] {
         refused(&within(20, args), "starts");
     }
+    for args in [
+        &[
+            "trace",
+            "paper-planar",
+            "--failed-joint",
+            "2",
+            "--aimed",
+            "1000000",
+        ][..],
+        &[
+            "regions",
+            "paper-planar",
+            "--failed-joint",
+            "2",
+            "--aimed",
+            "1000000",
+        ],
+    ] {
+        refused(&within(20, args), "extreme directions");
+    }
     refused(
         &within(
             10,
