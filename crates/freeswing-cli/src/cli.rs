@@ -299,7 +299,7 @@ pub(crate) struct RegionsArgs {
     pub(crate) json: Option<std::path::PathBuf>,
     /// The most regions to count (each costs two solves); more is refused as a sign of wandering
     /// curves.
-    #[arg(long, value_name = "N", default_value_t = 500)]
+    #[arg(long, value_name = "N", default_value_t = 2000)]
     pub(crate) max_regions: usize,
     /// No progress bar.
     #[arg(long)]

@@ -51,7 +51,7 @@ impl Default for RegionOptions {
             starts: 200,
             seed: 1,
             merge_equal: false,
-            max_regions: 500,
+            max_regions: 2000,
         }
     }
 }
