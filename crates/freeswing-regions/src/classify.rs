@@ -44,6 +44,30 @@ pub struct RegionOptions {
     pub max_regions: usize,
 }
 
+impl RegionOptions {
+    /// The defaults for `failure`: the curves across which its answer changes bound regions.
+    /// For an arm that is not redundant those are [`CurveKind::COUNT_BOUNDARIES`]; for a
+    /// redundant one ([`Failure::redundancy`]), whose regions say whether a stable rest reaches
+    /// them, the stability curves too, so that each region's answer can be `certain`.
+    ///
+    /// ```
+    /// use freeswing_model::{Failure, embedded};
+    /// use freeswing_regions::RegionOptions;
+    /// use freeswing_trace::CurveKind;
+    /// let arm = embedded::load("paper-spatial")?;
+    /// let opts = RegionOptions::for_failure(&Failure::from_number(&arm, 1)?);
+    /// assert!(!opts.kinds.contains(&CurveKind::Stability));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn for_failure(failure: &Failure<'_>) -> RegionOptions {
+        let mut opts = RegionOptions::default();
+        if failure.redundancy() > 0 {
+            opts.kinds.push(CurveKind::Stability);
+        }
+        opts
+    }
+}
+
 impl Default for RegionOptions {
     fn default() -> Self {
         RegionOptions {

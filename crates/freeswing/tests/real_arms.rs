@@ -156,15 +156,11 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
     let failure = Failure::from_number(arm, joint).unwrap();
     assert_eq!(failure.redundancy(), 1);
     let plane: Plane = plane.parse().unwrap();
-    let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
-    kinds.push(CurveKind::Stability);
     let opts = RegionsOptions {
         trace: TraceOptions::default(),
-        classify: RegionOptions {
-            kinds,
-            ..RegionOptions::default()
-        },
+        classify: RegionOptions::for_failure(&failure),
     };
+    assert!(opts.classify.kinds.contains(&CurveKind::Stability));
     let (_, r) = freeswing::regions_of(&failure, Some(plane), &opts, &|_, _, _| {}).unwrap();
     assert!(r.regions.iter().any(|g| g.reach == Reach::Stable));
     assert!(r.regions.iter().any(|g| g.reach == Reach::UnstableOnly));

@@ -66,10 +66,10 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let k = failure.joint();
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
-    let mut kinds = CurveKind::COUNT_BOUNDARIES.to_vec();
-    if args.with_stability || failure.redundancy() > 0 {
-        // For a redundant arm the regions say whether a stable rest reaches them: where the
-        // stable rests end (stability and neutral curves) bounds regions too.
+    // For a redundant arm the regions say whether a stable rest reaches them, so the stability
+    // curves bound regions too (RegionOptions::for_failure).
+    let mut kinds = RegionOptions::for_failure(&failure).kinds;
+    if args.with_stability && !kinds.contains(&CurveKind::Stability) {
         kinds.push(CurveKind::Stability);
     }
 
