@@ -339,7 +339,8 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     // the first that holds the probe is the host.
     let mut by_area = bounded.clone();
     by_area.sort_by(|&x, &y| areas[x].total_cmp(&areas[y]));
-    let boxes: HashMap<usize, [f64; 4]> = bounded
+    // Per face in that order: its bounding box and its vertices.
+    let boxes: Vec<[f64; 4]> = by_area
         .iter()
         .map(|&f| {
             let mut b = [
@@ -356,12 +357,12 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
                     b[3].max(p[1]),
                 ];
             }
-            (f, b)
+            b
         })
         .collect();
-    let vertices: HashMap<usize, std::collections::HashSet<usize>> = bounded
+    let vertices: Vec<std::collections::HashSet<usize>> = by_area
         .iter()
-        .map(|&f| (f, cycles[f].iter().map(|&h| he_from(h)).collect()))
+        .map(|&f| cycles[f].iter().map(|&h| he_from(h)).collect())
         .collect();
     let hosts: Vec<(usize, usize)> = (0..cycles.len())
         .into_par_iter()
@@ -371,19 +372,17 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             // it lies on that face's boundary, which does not happen for disjoint components.
             let probe = polys[c][0];
             let vertex = he_from(cycles[c][0]);
-            by_area
-                .iter()
-                .copied()
-                .find(|f| {
-                    let b = boxes[f];
+            (0..by_area.len())
+                .find(|&i| {
+                    let b = &boxes[i];
                     probe[0] >= b[0]
                         && probe[0] <= b[1]
                         && probe[1] >= b[2]
                         && probe[1] <= b[3]
-                        && !vertices[f].contains(&vertex)
-                        && inside(&polys[*f], probe)
+                        && !vertices[i].contains(&vertex)
+                        && inside(&polys[by_area[i]], probe)
                 })
-                .map(|f| (f, c))
+                .map(|i| (by_area[i], c))
         })
         .collect();
     let mut holes: HashMap<usize, Vec<usize>> = HashMap::new();
