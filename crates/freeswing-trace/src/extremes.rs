@@ -18,6 +18,7 @@
 //! [`ExtremeOptions::max_iterations`] per run.
 
 use crate::error::TraceError;
+use crate::newton;
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
@@ -180,13 +181,7 @@ impl<'c> Runner<'c> {
         let mut row = 1;
         if let Some(plane) = self.plane {
             let kin = self.ws.gravity().kinematics();
-            kin.jacobian_into(JacobianRows::Position, &mut self.jac);
-            let v = plane.normal();
-            r[row] = v.dot(kin.tip()) - plane.offset();
-            for j in 0..n {
-                c[(row, j)] =
-                    v.x * self.jac[(0, j)] + v.y * self.jac[(1, j)] + v.z * self.jac[(2, j)];
-            }
+            r[row] = plane.equation_into(kin, &mut self.jac, |j, g| c[(row, j)] = g);
             row += 1;
         }
         if active.margin {
@@ -210,35 +205,16 @@ impl<'c> Runner<'c> {
         for _ in 0..30 {
             self.set(&x)?;
             let (r, c) = self.rows(active);
-            let worst = (0..r.len())
-                .map(|i| {
-                    let g = c.row(i).norm();
-                    if r[i] == 0.0 {
-                        0.0
-                    } else if g > 0.0 {
-                        r[i].abs() / g
-                    } else {
-                        f64::INFINITY
-                    }
-                })
-                .fold(0.0, f64::max);
+            let worst = newton::distance(&r, &c);
             if worst <= RESTORED {
                 return Ok(Some(x));
             }
             if !worst.is_finite() {
                 return Ok(None);
             }
-            let Some(y) = (&c * c.transpose()).lu().solve(&r) else {
+            let Some(step) = newton::min_norm_step(&r, &c, 0.3) else {
                 return Ok(None);
             };
-            let mut step = -(c.transpose() * y);
-            let norm = step.norm();
-            if !norm.is_finite() {
-                return Ok(None);
-            }
-            if norm > 0.3 {
-                step *= 0.3 / norm;
-            }
             for (xi, s) in x.iter_mut().zip(step.iter()) {
                 *xi += s;
             }

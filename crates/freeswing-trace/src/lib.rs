@@ -22,6 +22,7 @@
 
 mod error;
 mod extremes;
+mod newton;
 mod plane;
 mod rng;
 mod solve;

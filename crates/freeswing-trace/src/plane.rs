@@ -51,6 +51,23 @@ impl Plane {
     pub fn offset(&self) -> f64 {
         self.offset
     }
+    /// The slice equation (eq. 48) at `kin`'s configuration: its residual `v . f(q) - c` and its
+    /// gradient `v^T J` written into `gradient` (one entry per joint); `jac` is scratch for the
+    /// position Jacobian.
+    pub(crate) fn equation_into(
+        &self,
+        kin: &freeswing_model::Kinematics<'_>,
+        jac: &mut nalgebra::DMatrix<f64>,
+        mut gradient: impl FnMut(usize, f64),
+    ) -> f64 {
+        kin.jacobian_into(freeswing_model::JacobianRows::Position, jac);
+        let v = self.normal;
+        for j in 0..jac.ncols() {
+            gradient(j, v.x * jac[(0, j)] + v.y * jac[(1, j)] + v.z * jac[(2, j)]);
+        }
+        v.dot(kin.tip()) - self.offset
+    }
+
     /// `[nx, ny, nz, c]`.
     pub fn to_array(&self) -> [f64; 4] {
         [self.normal.x, self.normal.y, self.normal.z, self.offset]

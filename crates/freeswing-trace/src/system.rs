@@ -300,6 +300,9 @@ pub(crate) struct System<'c> {
     grad: DVector<f64>,
     /// Derivatives of the margin's gradient (stability boundary of a redundant arm).
     third: Vec<DVector<f64>>,
+    /// A second workspace and Hessian for the differences that give `third`, so that the main
+    /// workspace stays at the configuration being evaluated (stability boundary only).
+    probe: Option<(FailureWorkspace<'c>, DMatrix<f64>)>,
     /// The failed axis across gravity (neutral families): values, gradients, Hessians.
     across: [AxisTerm; 2],
     a: DMatrix<f64>,
@@ -320,6 +323,7 @@ impl<'c> System<'c> {
             hess: DMatrix::zeros(n, n),
             grad: DVector::zeros(n),
             third: Vec::new(),
+            probe: None,
             across: [AxisTerm::new(n), AxisTerm::new(n)],
             q: vec![0.0; n],
         }
@@ -366,15 +370,12 @@ impl<'c> System<'c> {
     }
 
     /// Fills `A = [J; grad tau_K]` (or `J`; with the margin's gradient, row `K` of the Hessian
-    /// left in `hess`, for the stability boundary) at the current configuration; the torque
-    /// gradient must be in `grad`.
+    /// in `hess`, for the stability boundary; with the axis rows for a neutral family) at the
+    /// current configuration; the torque gradient must be in `grad`.
+    ///
+    /// `hess` must hold the Hessian of `tau_K` when the family has a margin row, and the axis
+    /// terms must be current when it has axis rows (each computed once per evaluation).
     fn fill_a(&mut self) {
-        if self.family.has_margin_row() {
-            self.ws.tau_hessian_into(&mut self.hess);
-        }
-        if self.family.axis_rows() > 0 {
-            self.axis_terms();
-        }
         let k = self.ws.failure().joint().get();
         let task = self.task();
         let m = task.count();
@@ -465,26 +466,31 @@ impl<'c> System<'c> {
     }
 
     /// `d/dq_j` of row `K` of the Hessian of `tau_K` (the margin's gradient), by forward
-    /// differences of the analytic Hessian, into `third[j]`; the workspace is left at `q`. They
+    /// differences of the analytic Hessian (in `hess` at the current configuration) taken in a
+    /// second workspace, into `third[j]`. They
     /// only steer Newton's method and the tangent (every residual is exact), so one-sided
     /// differences (relative error about 1e-7) serve, at half the cost of central ones.
     fn margin_gradient_derivatives(&mut self) -> Result<(), TraceError> {
         let n = self.dof();
         let k = self.ws.failure().joint().get();
-        let q = self.q.clone();
         let step = 1e-7;
         self.third.resize(n, DVector::zeros(n));
-        self.ws.tau_hessian_into(&mut self.hess);
-        let here = self.hess.row(k).transpose();
-        let mut moved = q.clone();
+        let (probe, probe_hess) = self.probe.get_or_insert_with(|| {
+            (
+                FailureWorkspace::new(self.ws.failure()),
+                DMatrix::zeros(n, n),
+            )
+        });
+        let mut moved = self.q.clone();
         for j in 0..n {
-            moved[j] = q[j] + step;
-            self.ws.update(&moved)?;
-            self.ws.tau_hessian_into(&mut self.hess);
-            self.third[j] = (self.hess.row(k).transpose() - &here) / step;
-            moved[j] = q[j];
+            moved[j] = self.q[j] + step;
+            probe.update(&moved)?;
+            probe.tau_hessian_into(probe_hess);
+            for i in 0..n {
+                self.third[j][i] = (probe_hess[(k, i)] - self.hess[(k, i)]) / step;
+            }
+            moved[j] = self.q[j];
         }
-        self.ws.update(&q)?;
         Ok(())
     }
 
@@ -551,9 +557,14 @@ impl<'c> System<'c> {
                 let lambda = x.rows(n, ra).into_owned();
                 let margin_row = self.family.has_margin_row();
                 let axis_rows = self.family.axis_rows();
+                let torque_row = self.family.level.is_some();
+                // The Hessian of tau_K, once: the margin row, its differences and the torque
+                // row's derivatives all read it.
+                if margin_row || torque_row {
+                    self.ws.tau_hessian_into(&mut self.hess);
+                }
                 if margin_row {
                     self.margin_gradient_derivatives()?;
-                    self.ws.tau_hessian_into(&mut self.hess);
                     f[r] = self.grad[k];
                     for j in 0..n {
                         df[(r, j)] = self.hess[(k, j)];
@@ -561,10 +572,6 @@ impl<'c> System<'c> {
                     r += 1;
                 }
                 self.fill_a();
-                let torque_row = self.family.level.is_some();
-                if torque_row {
-                    self.ws.tau_hessian_into(&mut self.hess);
-                }
                 self.ws
                     .gravity()
                     .kinematics()
@@ -606,14 +613,7 @@ impl<'c> System<'c> {
         }
         if let Some(plane) = self.plane {
             let kin = self.ws.gravity().kinematics();
-            kin.jacobian_into(JacobianRows::Position, &mut self.jac);
-            let normal = plane.normal();
-            f[r] = normal.dot(kin.tip()) - plane.offset();
-            for j in 0..n {
-                df[(r, j)] = normal.x * self.jac[(0, j)]
-                    + normal.y * self.jac[(1, j)]
-                    + normal.z * self.jac[(2, j)];
-            }
+            f[r] = plane.equation_into(kin, &mut self.jac, |j, g| df[(r, j)] = g);
             r += 1;
         }
         debug_assert_eq!(r, rows, "{:?}", self.family);
@@ -625,6 +625,12 @@ impl<'c> System<'c> {
     pub(crate) fn initial_lambda(&mut self, q: &[f64]) -> Result<DVector<f64>, TraceError> {
         self.ws.update(q)?;
         self.ws.tau_gradient_into(&mut self.grad);
+        if self.family.has_margin_row() {
+            self.ws.tau_hessian_into(&mut self.hess);
+        }
+        if self.family.axis_rows() > 0 {
+            self.axis_terms();
+        }
         self.fill_a();
         let free: Vec<usize> = (0..self.dof())
             .filter(|&i| !self.family.is_held(i))

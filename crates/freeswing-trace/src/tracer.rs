@@ -6,6 +6,7 @@
 
 use crate::error::TraceError;
 use crate::extremes::{Extreme, ExtremeOptions, extremes};
+use crate::newton;
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
@@ -281,18 +282,7 @@ fn correct(
     let mut x = x0.clone();
     for it in 0..=max_iter {
         let (f, df) = sys.eval(&x)?;
-        let mut worst: f64 = 0.0;
-        for i in 0..f.len() {
-            let g = df.row(i).norm();
-            let d = if g > 0.0 {
-                f[i].abs() / g
-            } else if f[i] == 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            };
-            worst = worst.max(d);
-        }
+        let worst = newton::distance(&f, &df);
         if worst <= CONVERGED {
             return Ok(Some(Corrected {
                 x,
@@ -303,18 +293,9 @@ fn correct(
         if it == max_iter || !worst.is_finite() {
             return Ok(None);
         }
-        let gram = &df * df.transpose();
-        let Some(y) = gram.lu().solve(&f) else {
+        let Some(step) = newton::min_norm_step(&f, &df, max_move) else {
             return Ok(None);
         };
-        let mut step = -(df.transpose() * y);
-        let norm = step.norm();
-        if !norm.is_finite() {
-            return Ok(None);
-        }
-        if norm > max_move {
-            step *= max_move / norm;
-        }
         x += step;
     }
     Ok(None)
