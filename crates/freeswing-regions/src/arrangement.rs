@@ -163,15 +163,20 @@ pub fn faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Regio
 pub const MAX_SEGMENTS: usize = 2_000_000;
 /// The most segment pairs an arrangement tests for crossings.
 pub const MAX_PAIR_TESTS: usize = 100_000_000;
+/// The most grid entries the search for coinciding curves makes.
+const MAX_COVER_ENTRIES: usize = 20_000_000;
 
 fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, RegionsError> {
     // Segments.
     // Points within the snapping distance of the previous one would be snapped together anyway:
     // dropping them first keeps the work proportional to the geometry, not to how densely a
     // tracer sampled it.
+    let thin: Vec<(Vec<P2>, bool)> = polylines
+        .iter()
+        .map(|(pts, closed)| (thinned(pts, tol), *closed))
+        .collect();
     let mut segs: Vec<(P2, P2)> = Vec::new();
-    for (pts, closed) in polylines {
-        let pts = thinned(pts, tol);
+    for (pts, closed) in uncovered(&thin, tol) {
         let n = pts.len();
         if n < 2 {
             continue;
@@ -255,6 +260,7 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     for (k, (a, b)) in segs.iter().enumerate() {
         let ps = &mut params[k];
         ps.sort_by(f64::total_cmp);
+        ps.dedup();
         let mut prev: Option<usize> = None;
         for &t in ps.iter() {
             let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
@@ -402,8 +408,7 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             for &h in &hole_ids {
                 all_edges.extend(&cycles[h]);
             }
-            let (sample, clearance) =
-                sample_point(&polys[c], &hole_polys, &all_edges, &pts, &he_from, &he_to);
+            let (sample, clearance) = sample_point(&polys[c], &hole_polys);
             let mut neighbours: Vec<usize> = all_edges
                 .iter()
                 .filter_map(|&h| index_of.get(&face_of[h ^ 1]).copied())
@@ -421,6 +426,83 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             }
         })
         .collect())
+}
+
+/// The polylines less those that lie within `tol` of longer ones kept before them (every vertex
+/// and every segment's midpoint): a curve traced twice, or two curves that coincide in the plane
+/// (a singular set whose members differ only in a joint that does not move the tip), would add
+/// nothing to the arrangement but a touching point for every pair of their vertices, work that
+/// grows with the square of how many coincide.
+fn uncovered(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<&(Vec<P2>, bool)> {
+    let length = |(pts, _): &(Vec<P2>, bool)| pts.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>();
+    let mut order: Vec<usize> = (0..polylines.len()).collect();
+    let lengths: Vec<f64> = polylines.iter().map(length).collect();
+    order.sort_by(|&a, &b| lengths[b].total_cmp(&lengths[a]));
+    // Kept segments, each entered in the cells of points along it at half a cell's spacing:
+    // a segment within `tol` of a point then has one of those points in the 3 x 3 cells
+    // around the point's cell. Cells are at least a 1024th of the extent, so that a long
+    // segment is entered in a few thousand cells at most.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in polylines.iter().flat_map(|(pts, _)| pts) {
+        for d in 0..2 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0);
+    let cell = (4.0 * tol).max(extent / 1024.0);
+    // The grid's entries are about twice the total length in cells: past a bound (far past any
+    // traced slice) the curves go to the arrangement as they are, which has bounds of its own.
+    if 2.0 * lengths.iter().sum::<f64>() / cell > MAX_COVER_ENTRIES as f64 {
+        return polylines.iter().collect();
+    }
+    let key = |p: P2| ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<(P2, P2)>> = HashMap::new();
+    let near = |grid: &HashMap<(i64, i64), Vec<(P2, P2)>>, p: P2| {
+        let (kx, ky) = key(p);
+        (-1..=1).any(|dx| {
+            (-1..=1).any(|dy| {
+                grid.get(&(kx + dx, ky + dy)).is_some_and(|segs| {
+                    segs.iter()
+                        .any(|&(a, b)| point_segment_distance_squared(p, a, b) <= tol * tol)
+                })
+            })
+        })
+    };
+    let mut keep = vec![false; polylines.len()];
+    for &i in &order {
+        let (pts, closed) = &polylines[i];
+        let n = pts.len();
+        let segments: Vec<(P2, P2)> = (0..n.saturating_sub(1))
+            .map(|k| (pts[k], pts[k + 1]))
+            .chain((*closed && n > 2).then(|| (pts[n - 1], pts[0])))
+            .collect();
+        let covered = !grid.is_empty()
+            && pts.iter().all(|&p| near(&grid, p))
+            && segments
+                .iter()
+                .all(|&(a, b)| near(&grid, [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]));
+        if covered {
+            continue;
+        }
+        keep[i] = true;
+        for (a, b) in segments {
+            let steps = (2.0 * dist(a, b) / cell).ceil().max(1.0) as usize;
+            let mut last = None;
+            for k in 0..=steps {
+                let t = k as f64 / steps as f64;
+                let c = key([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+                if last != Some(c) {
+                    grid.entry(c).or_default().push((a, b));
+                    last = Some(c);
+                }
+            }
+        }
+    }
+    (0..polylines.len())
+        .filter(|&i| keep[i])
+        .map(|i| &polylines[i])
+        .collect()
 }
 
 /// Records where segments `i` and `j` cross or touch, as parameters along each.
@@ -486,29 +568,157 @@ fn thinned(pts: &[P2], tol: f64) -> Vec<P2> {
     out
 }
 
-/// The point of a face farthest from its edges, by a coarse grid search and one refinement.
-fn sample_point(
-    outer: &[P2],
-    holes: &[Vec<P2>],
-    edges: &[usize],
-    pts: &[P2],
-    from: &dyn Fn(usize) -> usize,
-    to: &dyn Fn(usize) -> usize,
-) -> (P2, f64) {
-    let inside_face = |p: P2| inside(outer, p) && !holes.iter().any(|h| inside(h, p));
-    // The squared clearance of `p` when it exceeds `beat`, else `None` (a candidate stops being
-    // measured as soon as one edge is closer than the best found so far).
-    let clearance_above = |p: P2, beat: f64| {
-        let mut min = f64::INFINITY;
-        for &h in edges {
-            let d = point_segment_distance_squared(p, pts[from(h)], pts[to(h)]);
-            if d <= beat {
-                return None;
+/// The segments of a face's rings bucketed in a uniform grid over its bounding box, so that the
+/// clearance of a point (its distance to the nearest segment) looks at the cells around it, ring
+/// by ring, instead of at every segment.
+struct SegmentGrid {
+    lo: P2,
+    cell: P2,
+    n: usize,
+    /// Cell `c`'s segments are `ids[start[c]..start[c + 1]]` (cells row by row).
+    start: Vec<usize>,
+    ids: Vec<usize>,
+    segs: Vec<(P2, P2)>,
+}
+
+impl SegmentGrid {
+    fn new(segs: Vec<(P2, P2)>, lo: P2, hi: P2, n: usize) -> Self {
+        let cell = [
+            ((hi[0] - lo[0]) / n as f64).max(f64::MIN_POSITIVE),
+            ((hi[1] - lo[1]) / n as f64).max(f64::MIN_POSITIVE),
+        ];
+        let mut grid = SegmentGrid {
+            lo,
+            cell,
+            n,
+            start: vec![0; n * n + 1],
+            ids: Vec::new(),
+            segs,
+        };
+        // Two passes: count each cell's segments, then place them.
+        for pass in 0..2 {
+            let mut fill = grid.start.clone();
+            for (k, &(a, b)) in grid.segs.iter().enumerate() {
+                let (i0, j0) = grid.cell_of([a[0].min(b[0]), a[1].min(b[1])]);
+                let (i1, j1) = grid.cell_of([a[0].max(b[0]), a[1].max(b[1])]);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        let c = j * n + i;
+                        if pass == 0 {
+                            grid.start[c + 1] += 1;
+                        } else {
+                            grid.ids[fill[c]] = k;
+                            fill[c] += 1;
+                        }
+                    }
+                }
             }
-            min = min.min(d);
+            if pass == 0 {
+                for c in 0..n * n {
+                    grid.start[c + 1] += grid.start[c];
+                }
+                grid.ids = vec![0; grid.start[n * n]];
+            }
+        }
+        grid
+    }
+
+    fn cell_of(&self, p: P2) -> (usize, usize) {
+        let at = |d: usize| {
+            let x = ((p[d] - self.lo[d]) / self.cell[d]).floor();
+            // NaN and negatives go to cell 0, beyond the box to the last cell.
+            if x >= 0.0 {
+                (x as usize).min(self.n - 1)
+            } else {
+                0
+            }
+        };
+        (at(0), at(1))
+    }
+
+    /// The squared clearance of `p` (inside the box) when it exceeds `beat`, else `None`: a
+    /// candidate stops being measured as soon as one segment is closer than the best so far.
+    fn clearance_above(&self, p: P2, beat: f64) -> Option<f64> {
+        let (ci, cj) = self.cell_of(p);
+        let step = self.cell[0].min(self.cell[1]);
+        let n = self.n as isize;
+        let mut min = f64::INFINITY;
+        for r in 0..=n {
+            // Every segment first met in ring r is at least (r - 1) cells away.
+            if r >= 2 {
+                let bound = (r - 1) as f64 * step;
+                if bound * bound > min {
+                    break;
+                }
+            }
+            let (ci, cj) = (ci as isize, cj as isize);
+            let mut visit = |i: isize, j: isize| -> bool {
+                if i < 0 || j < 0 || i >= n || j >= n {
+                    return true;
+                }
+                let c = j as usize * self.n + i as usize;
+                for &k in &self.ids[self.start[c]..self.start[c + 1]] {
+                    let (a, b) = self.segs[k];
+                    let d = point_segment_distance_squared(p, a, b);
+                    if d <= beat {
+                        return false;
+                    }
+                    min = min.min(d);
+                }
+                true
+            };
+            // Ring r: the cells at Chebyshev distance r from p's, its two rows whole and the
+            // two end cells of the rows between.
+            for j in [cj - r, cj + r]
+                .into_iter()
+                .take(if r == 0 { 1 } else { 2 })
+            {
+                for i in ci - r..=ci + r {
+                    if !visit(i, j) {
+                        return None;
+                    }
+                }
+            }
+            for j in cj - r + 1..cj + r {
+                if !visit(ci - r, j) || !visit(ci + r, j) {
+                    return None;
+                }
+            }
         }
         Some(min)
-    };
+    }
+}
+
+/// The abscissae where a ring's edges cross the horizontal line at height `y`, sorted: a point
+/// `(x, y)` is inside the ring (even-odd rule, exactly as [`inside`] decides) when an odd number
+/// of them exceed `x`.
+fn crossings(poly: &[P2], y: f64, out: &mut Vec<f64>) {
+    out.clear();
+    let n = poly.len();
+    if n < 3 {
+        return;
+    }
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a[1] > y) != (b[1] > y) {
+            out.push(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+        }
+        j = i;
+    }
+    out.sort_by(f64::total_cmp);
+}
+
+/// Whether an odd number of the sorted `xs` exceed `x`.
+fn odd_above(xs: &[f64], x: f64) -> bool {
+    let above = xs.len() - xs.partition_point(|&v| v <= x);
+    above % 2 == 1
+}
+
+/// The point of a face farthest from its edges, by a coarse grid search and one refinement:
+/// candidates row by row, each row's inside test from the rings' crossings of it, each
+/// candidate's clearance from the segment grid.
+fn sample_point(outer: &[P2], holes: &[Vec<P2>]) -> (P2, f64) {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for p in outer {
         for d in 0..2 {
@@ -516,19 +726,56 @@ fn sample_point(
             hi[d] = hi[d].max(p[d]);
         }
     }
+    let rings: Vec<&[P2]> = std::iter::once(outer)
+        .chain(holes.iter().map(|h| h.as_slice()))
+        .collect();
+    let ring_y: Vec<(f64, f64)> = rings
+        .iter()
+        .map(|r| {
+            r.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                    (a.min(p[1]), b.max(p[1]))
+                })
+        })
+        .collect();
+    let mut segs = Vec::new();
+    for r in &rings {
+        for i in 0..r.len() {
+            segs.push((r[i], r[(i + 1) % r.len()]));
+        }
+    }
+    let grid = SegmentGrid::new(segs, lo, hi, 48);
     // (point, squared clearance); -1 until a point inside is found.
     let mut best = (outer[0], -1.0);
+    // Candidates column by column (the order decides ties: the first best is kept).
     let search = |lo: P2, hi: P2, n: usize, best: &mut (P2, f64)| {
+        let ys: Vec<f64> = (0..n)
+            .map(|j| lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / n as f64)
+            .collect();
+        // Per row, per ring: its crossings of the row.
+        let rows: Vec<Vec<Vec<f64>>> = ys
+            .iter()
+            .map(|&y| {
+                rings
+                    .iter()
+                    .zip(&ring_y)
+                    .map(|(ring, &(y0, y1))| {
+                        let mut xs = Vec::new();
+                        if y0 <= y && y <= y1 {
+                            crossings(ring, y, &mut xs);
+                        }
+                        xs
+                    })
+                    .collect()
+            })
+            .collect();
         for i in 0..n {
-            for j in 0..n {
-                let p = [
-                    lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / n as f64,
-                    lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / n as f64,
-                ];
-                if let Some(c) = clearance_above(p, best.1)
-                    && inside_face(p)
-                {
-                    *best = (p, c);
+            let x = lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / n as f64;
+            for (j, &y) in ys.iter().enumerate() {
+                let xs = &rows[j];
+                let in_face = odd_above(&xs[0], x) && !xs[1..].iter().any(|h| odd_above(h, x));
+                if in_face && let Some(c) = grid.clearance_above([x, y], best.1) {
+                    *best = ([x, y], c);
                 }
             }
         }
@@ -611,6 +858,90 @@ mod tests {
         let cut = vec![[-1.0, 0.0], [1.0, 0.0]];
         let f = faces(&[(square([0.0, 0.0], 1.0), true), (cut, false)], 1e-9).unwrap();
         assert_eq!(f.len(), 2);
+    }
+
+    /// A closed circle of `n` points.
+    fn circle(c: P2, r: f64, n: usize, phase: f64) -> Vec<P2> {
+        (0..n)
+            .map(|i| {
+                let a = phase + i as f64 * std::f64::consts::TAU / n as f64;
+                [c[0] + r * a.cos(), c[1] + r * a.sin()]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn curves_that_coincide_in_the_plane_add_nothing() {
+        let tol = 1e-4;
+        let base = vec![
+            (circle([0.0, 0.0], 1.0, 400, 0.0), true),
+            (circle([0.8, 0.0], 0.5, 300, 0.1), true),
+        ];
+        // The first circle again, sampled elsewhere and off by far less than the tolerance, and
+        // an arc of the second: both lie within the tolerance of curves already there.
+        let mut more = base.clone();
+        more.push((circle([0.0, 0.0], 1.0 + 1e-7, 411, 0.013), true));
+        more.push((circle([0.8, 0.0], 0.5, 300, 0.1)[40..120].to_vec(), false));
+        // Longer than the curve it follows: it is the one kept, and the same faces follow.
+        more.insert(0, (circle([0.0, 0.0], 1.0 - 2e-6, 2000, 0.3), true));
+        let (a, b) = (faces(&base, tol).unwrap(), faces(&more, tol).unwrap());
+        assert_eq!(a.len(), 3, "{a:?}");
+        assert_eq!(b.len(), a.len());
+        let areas = |f: &[Face]| {
+            let mut v: Vec<f64> = f.iter().map(|x| x.area).collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        for (x, y) in areas(&a).iter().zip(areas(&b)) {
+            assert!(
+                (x - y).abs() < 1e-4,
+                "{:?} against {:?}",
+                areas(&a),
+                areas(&b)
+            );
+        }
+        // Only the copies are dropped: a circle crossing the others is kept.
+        let thin: Vec<(Vec<P2>, bool)> = more.iter().map(|(p, c)| (thinned(p, tol), *c)).collect();
+        assert_eq!(uncovered(&thin, tol).len(), 2);
+        let mut crossing = thin.clone();
+        crossing.push((circle([0.0, 0.9], 0.3, 200, 0.0), true));
+        assert_eq!(uncovered(&crossing, tol).len(), 3);
+    }
+
+    #[test]
+    fn the_segment_grid_finds_the_nearest_segment() {
+        // Against every segment measured, for points in and around a box of random segments.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let segs: Vec<(P2, P2)> = (0..300)
+            .map(|_| {
+                let a = [uniform() * 2.0, uniform()];
+                let len = if uniform() < 0.1 { 1.5 } else { 0.02 };
+                (
+                    a,
+                    [
+                        a[0] + len * (uniform() - 0.5),
+                        a[1] + len * (uniform() - 0.5),
+                    ],
+                )
+            })
+            .collect();
+        let grid = SegmentGrid::new(segs.clone(), [0.0, 0.0], [2.0, 1.0], 48);
+        for _ in 0..2000 {
+            let p = [uniform() * 2.0, uniform()];
+            let brute = segs
+                .iter()
+                .map(|&(a, b)| point_segment_distance_squared(p, a, b))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(grid.clearance_above(p, -1.0), Some(brute), "at {p:?}");
+            assert_eq!(grid.clearance_above(p, brute), None);
+            assert_eq!(grid.clearance_above(p, brute * 0.99), Some(brute));
+        }
     }
 
     #[test]

@@ -1,9 +1,9 @@
-//! Real arms traced completely, and their regions, on UR3, UR10 and the Panda (fixtures/urdf,
+//! Real arms traced completely, and their regions, on UR3, UR10, the Panda and the iiwa (fixtures/urdf,
 //! licences in SOURCES.md). In a slice, every extreme of the tip over the rests in the slice that
 //! an independent search finds (a different seed from the one that aimed the trace's starts) lies
 //! within 1e-3 x reach of a traced curve, for the stable rests and for all of them. Extremes with
 //! the failed joint on a stop are left out: there a free rest meets a stop rest, and the set of
-//! rests goes on past it (such points bound nothing). The UR arms' regions say what independent
+//! rests goes on past it (such points bound nothing). Every arm's regions say what independent
 //! solves find at grid points clear of their boundaries.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -144,6 +144,18 @@ fn ur3_regions_are_labelled_as_independent_solves_find() {
     regions_agree_with_independent_solves(&arm, 3, "z=0.2", 0.5);
 }
 
+#[test]
+fn panda_regions_are_labelled_as_independent_solves_find() {
+    let arm = load("franka_panda/panda.urdf", "panda_hand_tcp");
+    regions_agree_with_independent_solves(&arm, 4, "z=0.5", 0.9);
+}
+
+#[test]
+fn iiwa_regions_are_labelled_as_independent_solves_find() {
+    let arm = load("kuka_iiwa/model.urdf", "lbr_iiwa_link_7");
+    regions_agree_with_independent_solves(&arm, 4, "z=0.5", 0.9);
+}
+
 /// The regions of `joint`'s failure in `plane` (bounded by the stability curves too, as the CLI
 /// does for a redundant arm) against independent 300-start solves on an 18 x 18 grid over
 /// `[-half, half]^2`: at every point 0.01 m clear of every boundary the innermost region's
@@ -154,7 +166,7 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
     use freeswing::trace::CurveKind;
     use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
     let failure = Failure::from_number(arm, joint).unwrap();
-    assert_eq!(failure.redundancy(), 1);
+    assert!(failure.redundancy() > 0);
     let plane: Plane = plane.parse().unwrap();
     let opts = RegionsOptions {
         trace: TraceOptions::default(),
