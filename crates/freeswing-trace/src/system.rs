@@ -154,9 +154,10 @@ pub(crate) enum Tilt {
     /// Two joints before `K` tilt it independently: both components of `z_K` across gravity
     /// vanish (two equations).
     Both,
-    /// Only joint `t` tilts it (the joints before `K` other than `t` have axes along gravity at
-    /// every configuration, as a floor-mounted arm's first joint), within the plane of `g`
-    /// orthogonal to `z_t`: one equation, `g . (z_K x z_t) = 0`.
+    /// Joint `t` tilts it, alone or with joints whose axes stay parallel to its own (the joints
+    /// before `K` other than those have axes along gravity at every configuration, as a
+    /// floor-mounted arm's first joint), within the plane of `g` orthogonal to `z_t`: one
+    /// equation, `g . (z_K x z_t) = 0`.
     Along(usize),
 }
 
@@ -685,7 +686,7 @@ fn across_gravity(g: &freeswing_model::Vec3) -> [freeswing_model::Vec3; 2] {
 /// gravity, every configuration of the joints after it a rest) is a family's set: a
 /// free-swinging revolute joint without a spring, free rests, gravity non-zero, and a joint
 /// before it that tilts its axis. Decided from the structure at three irregular
-/// configurations; `None` also when a single tilting joint does not keep the axis in a plane
+/// configurations; `None` also when tilting joints with parallel axes do not keep the axis in a plane
 /// through gravity (then the set is not traced).
 fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> Option<Tilt> {
     let chain = failure.chain();
@@ -722,21 +723,30 @@ fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> 
         configurations.push(q);
     }
     let tilting: Vec<usize> = (0..k).filter(|&i| tilting[i]).collect();
-    match tilting.as_slice() {
-        [] => None,
-        &[t] => {
-            // One tilting joint: the axis must stay orthogonal to it, and it across gravity.
-            for q in &configurations {
-                kin.update(q).ok()?;
-                let (zt, zk) = (kin.axes()[t], kin.axes()[k]);
-                if zt.dot(&zk).abs() > tol || zt.dot(&g).abs() > tol {
-                    return None;
-                }
-            }
-            Some(Tilt::Along(t))
-        }
-        _ => Some(Tilt::Both),
+    let Some(&t) = tilting.first() else {
+        return None;
+    };
+    // Tilting joints whose axes stay parallel (a UR arm's shoulder lift, elbow and wrist 1 tilt
+    // its wrist 2 about one direction) tilt the axis about that direction only: one equation.
+    let mut parallel = true;
+    for q in &configurations {
+        kin.update(q).ok()?;
+        parallel &= tilting
+            .iter()
+            .all(|&i| kin.axes()[i].cross(&kin.axes()[t]).norm() <= tol);
     }
+    if !parallel {
+        return Some(Tilt::Both);
+    }
+    // The axis must stay orthogonal to that direction, and the direction across gravity.
+    for q in &configurations {
+        kin.update(q).ok()?;
+        let (zt, zk) = (kin.axes()[t], kin.axes()[k]);
+        if zt.dot(&zk).abs() > tol || zt.dot(&g).abs() > tol {
+            return None;
+        }
+    }
+    Some(Tilt::Along(t))
 }
 
 /// The null vector of a `(d - 1) x d` matrix by signed minors (the generalised cross product; for

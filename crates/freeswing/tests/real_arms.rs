@@ -54,9 +54,13 @@ fn traced_boundary_holds_every_extreme(chain: &Chain, joint: usize, plane: &str)
     let failure = Failure::from_number(chain, joint).unwrap();
     let plane: Plane = plane.parse().unwrap();
     let t = freeswing::trace::trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    // The independent search: another seed, and the defaults of this test's writing (not
+    // whatever the tracer's defaults become).
     let check = ExtremeOptions {
+        directions: 16,
+        starts: 3,
         seed: 7,
-        ..ExtremeOptions::default()
+        max_iterations: 1000,
     };
     let found = extremes(&failure, Some(plane), &check).unwrap();
     let reach = chain.reach().unwrap();
@@ -120,6 +124,23 @@ fn ur3_elbow_failure_boundary_is_complete() {
     let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.2");
     assert!(checked >= 16, "only {checked} extremes converged");
     assert!(stable > 0, "no stable extremes");
+}
+
+#[test]
+fn ur5_wrist_failure_boundary_is_complete() {
+    // Wrist 2's axis is tilted by three joints whose axes stay parallel: its neutral set (the
+    // axis vertical) is one equation, and its curves close.
+    let arm = load("ur5/ur5_robot.urdf", "tool0");
+    let (checked, _) = traced_boundary_holds_every_extreme(&arm, 5, "z=0.5");
+    assert!(checked >= 16, "only {checked} extremes converged");
+}
+
+#[test]
+fn iiwa_elbow_failure_boundary_is_complete() {
+    let arm = load("kuka_iiwa/model.urdf", "lbr_iiwa_link_7");
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.5");
+    assert!(checked >= 32, "only {checked} extremes converged");
+    assert!(stable >= 8, "only {stable} stable extremes");
 }
 
 #[test]
