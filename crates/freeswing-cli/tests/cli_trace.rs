@@ -256,6 +256,11 @@ fn trace_json_says_how_each_curve_was_found() {
         serde_json::from_slice(&out.stdout).unwrap()
     };
     let aimed = json(&[]);
+    // tool0 lies on wrist 3's axis, as do the wrist masses: the tracer holds it, and says so.
+    assert_eq!(
+        aimed["held_joints"],
+        serde_json::json!([{"joint": 6, "why": "inert"}])
+    );
     let curves = aimed["curves"].as_array().unwrap();
     assert!(!curves.is_empty());
     let mut from_extremes = 0;

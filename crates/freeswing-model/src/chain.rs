@@ -42,6 +42,9 @@ pub struct Chain {
     inert: Vec<bool>,
     /// Derived once: which joints leave the tip in place ([`Chain::keeps_tip`]).
     keeps_tip: Vec<bool>,
+    /// Derived once: per joint, the first moments of the masses after it about its axis
+    /// ([`Chain::swung_moment`], [`Chain::lever_moment`]).
+    moments: Vec<(f64, f64)>,
 }
 
 /// The canonical form every chain is brought into, part of the API for layers that evaluate a
@@ -258,10 +261,11 @@ impl Chain {
             task: JacobianRows::Position,
             inert: Vec::new(),
             keeps_tip: Vec::new(),
+            moments: Vec::new(),
         };
         chain.reach = chain.compute_reach();
         chain.task = chain.compute_task();
-        (chain.inert, chain.keeps_tip) = chain.compute_inert();
+        (chain.inert, chain.keeps_tip, chain.moments) = chain.compute_inert();
         Ok(chain)
     }
 
@@ -501,6 +505,24 @@ impl Chain {
         self.keeps_tip.get(j.get()).copied().unwrap_or(false)
     }
 
+    /// The net first moment (kg m) of the masses after joint `j` off its axis: the length of
+    /// `sum m_i (c_i - its projection on the axis)`, the largest at three configurations. Joint
+    /// `j`'s own motion turns this vector about the axis, so it changes any gravity torque of a
+    /// joint before it by at most `2 |g|` times this. Zero for an inert joint (and for prismatic
+    /// joints and out-of-range indices, which turn nothing).
+    #[inline]
+    pub fn swung_moment(&self, j: JointIndex) -> f64 {
+        self.moments.get(j.get()).map_or(0.0, |m| m.0)
+    }
+
+    /// The sum over the masses after joint `j` of `m_i` times their distance from its axis (kg
+    /// m), the largest at three configurations: `|g|` times this bounds the gravity torque on the
+    /// joint, its scale.
+    #[inline]
+    pub fn lever_moment(&self, j: JointIndex) -> f64 {
+        self.moments.get(j.get()).map_or(0.0, |m| m.1)
+    }
+
     /// The inert joints ([`Chain::is_inert`]), base first.
     pub fn inert_joints(&self) -> Vec<JointIndex> {
         self.joint_indices().filter(|&j| self.is_inert(j)).collect()
@@ -510,19 +532,21 @@ impl Chain {
     /// relative to the length scale: whether a point lies on an axis can depend on the joints
     /// after it, so one configuration is not enough; three irregular ones leave no room for a
     /// coincidence short of a structural property.
-    fn compute_inert(&self) -> (Vec<bool>, Vec<bool>) {
+    #[allow(clippy::type_complexity)]
+    fn compute_inert(&self) -> (Vec<bool>, Vec<bool>, Vec<(f64, f64)>) {
         let n = self.dof();
         let tol = 1e-12 * self.length_scale();
         let mut k = crate::Kinematics::new(self);
         let mut inert = vec![true; n];
         let mut keeps_tip = vec![true; n];
+        let mut moments = vec![(0.0f64, 0.0f64); n];
         for pass in 0..3 {
             if pass > 0 {
                 let q: Vec<f64> = (0..n)
                     .map(|i| (0.7 + 1.3 * i as f64 * pass as f64).sin() * 2.0)
                     .collect();
                 if k.update(&q).is_err() {
-                    return (vec![false; n], vec![false; n]);
+                    return (vec![false; n], vec![false; n], vec![(0.0, 0.0); n]);
                 }
             }
             for j in 0..n {
@@ -533,6 +557,15 @@ impl Chain {
                 }
                 let (axis, origin) = (k.axes()[j], k.joint_origins()[j]);
                 let off_axis = |p: &Vec3| axis.cross(&(p - origin)).norm() > tol;
+                let (mut net, mut lever) = (Vec3::zeros(), 0.0);
+                for i in j..n {
+                    let m = self.joints[i].link.mass;
+                    let across = axis.cross(&(k.coms()[i] - origin));
+                    net += across * m;
+                    lever += m * across.norm();
+                }
+                moments[j].0 = moments[j].0.max(net.norm());
+                moments[j].1 = moments[j].1.max(lever);
                 let moved_mass = (j..n)
                     .filter(|&i| self.joints[i].link.mass > 0.0)
                     .any(|i| off_axis(&k.coms()[i]));
@@ -545,7 +578,12 @@ impl Chain {
                 }
             }
         }
-        (inert, keeps_tip)
+        for j in 0..n {
+            if inert[j] {
+                moments[j].0 = 0.0;
+            }
+        }
+        (inert, keeps_tip, moments)
     }
 
     fn compute_task(&self) -> JacobianRows {

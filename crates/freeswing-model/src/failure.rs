@@ -29,6 +29,9 @@ use crate::error::ModelError;
 use crate::{Chain, JacobianRows, JointIndex, Limits};
 use std::fmt;
 
+/// The largest share of the failed joint's torque scale that turning a joint may change for the
+/// joint to count as negligible ([`Failure::is_negligible`]).
+pub const NEGLIGIBLE_SHARE: f64 = 2e-3;
 /// Whether a failure's analysis uses the chain's joint limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum LimitPolicy {
@@ -225,6 +228,32 @@ impl<'c> Failure<'c> {
             .count();
         effective.saturating_sub(self.task().count() + 1)
     }
+    /// Whether joint `j` hardly matters to this failure: a joint after the failed one, not
+    /// inert, that keeps the tip in place ([`Chain::keeps_tip`]) and swings so little mass off
+    /// its axis that turning it changes `tau_K` by at most [`NEGLIGIBLE_SHARE`] of `tau_K`'s
+    /// scale: `2 swung_moment(j) <= NEGLIGIBLE_SHARE lever_moment(K)` ([`Chain::swung_moment`],
+    /// [`Chain::lever_moment`]). A Kinova Jaco's last joint, whose tip lies on its axis and
+    /// whose two fingers nearly balance, changes `tau_5` by 0.1 % of its scale. Every answer
+    /// keeps such a joint free (its rests still form a family through it); the tracer holds it
+    /// at 0, which moves the traced boundaries by about that share of the arm's size, because
+    /// the curves through it are so ill-conditioned that they are otherwise lost.
+    pub fn is_negligible(&self, j: JointIndex) -> bool {
+        let k = self.joint;
+        j.get() > k.get()
+            && j.get() < self.chain.dof()
+            && !self.chain.is_inert(j)
+            && self.chain.keeps_tip(j)
+            && 2.0 * self.chain.swung_moment(j) <= NEGLIGIBLE_SHARE * self.chain.lever_moment(k)
+    }
+
+    /// The joints of [`Failure::is_negligible`], base first.
+    pub fn negligible_joints(&self) -> Vec<JointIndex> {
+        self.chain
+            .joint_indices()
+            .filter(|&j| self.is_negligible(j))
+            .collect()
+    }
+
     /// The levels whose rests bound the post-failure workspace: `[Free]` for a free-swinging
     /// joint, `[Upper, Lower]` for a partial failure.
     #[inline]

@@ -57,7 +57,7 @@ pub use arm_file::{
 pub use chain::{CanonicalForm, Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};
-pub use failure::{Failure, Level, LimitPolicy, RestKind};
+pub use failure::{Failure, Level, LimitPolicy, NEGLIGIBLE_SHARE, RestKind};
 pub use index::JointIndex;
 pub use joint::{
     Joint, JointKind, JointSpec, LIMIT_SLACK, Limits, LinkInertia, Spring, wrap_angle,

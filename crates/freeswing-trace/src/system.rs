@@ -181,11 +181,12 @@ impl Family {
             }),
         };
         let k = failure.joint().get();
-        if limits
-            .iter()
-            .any(|h| failure.chain().is_inert(JointIndex::new(h.joint)))
-        {
-            // Holding an inert joint at a limit changes nothing: no curve of its own.
+        if limits.iter().any(|h| {
+            let j = JointIndex::new(h.joint);
+            failure.chain().is_inert(j) || failure.is_negligible(j)
+        }) {
+            // Holding an inert (or negligible, held anyway) joint at a limit changes nothing:
+            // no curve of its own.
             return None;
         }
         // On the neutral set nothing after the failed joint matters but the tip: there the
@@ -195,7 +196,11 @@ impl Family {
         let inert: Vec<Held> = chain
             .joint_indices()
             .filter(|j| j.get() != k && !limits.iter().any(|h| h.joint == j.get()))
-            .filter(|&j| chain.is_inert(j) || (neutral && j.get() > k && chain.keeps_tip(j)))
+            .filter(|&j| {
+                chain.is_inert(j)
+                    || failure.is_negligible(j)
+                    || (neutral && j.get() > k && chain.keeps_tip(j))
+            })
             .map(|j| Held {
                 joint: j.get(),
                 value: failure.limits(j).map_or(0.0, |l| l.clamp(0.0)),
@@ -723,9 +728,7 @@ fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> 
         configurations.push(q);
     }
     let tilting: Vec<usize> = (0..k).filter(|&i| tilting[i]).collect();
-    let Some(&t) = tilting.first() else {
-        return None;
-    };
+    let &t = tilting.first()?;
     // Tilting joints whose axes stay parallel (a UR arm's shoulder lift, elbow and wrist 1 tilt
     // its wrist 2 about one direction) tilt the axis about that direction only: one equation.
     let mut parallel = true;

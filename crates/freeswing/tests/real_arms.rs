@@ -1,10 +1,11 @@
-//! Real arms traced completely, and their regions, on UR3, UR10, the Panda and the iiwa (fixtures/urdf,
-//! licences in SOURCES.md). In a slice, every extreme of the tip over the rests in the slice that
-//! an independent search finds (a different seed from the one that aimed the trace's starts) lies
-//! within 1e-3 x reach of a traced curve, for the stable rests and for all of them. Extremes with
-//! the failed joint on a stop are left out: there a free rest meets a stop rest, and the set of
-//! rests goes on past it (such points bound nothing). Every arm's regions say what independent
-//! solves find at grid points clear of their boundaries.
+//! Real arms traced completely, and their regions, on UR3, UR5, UR10, the Panda, the iiwa and
+//! the Kinova Jaco (fixtures/urdf, licences in SOURCES.md). In a slice, every extreme of the tip
+//! over the rests in the slice that an independent search finds (a different seed from the one
+//! that aimed the trace's starts) lies within 1e-3 x reach of a traced curve, for the stable rests
+//! and for all of them. Extremes with the failed joint on a stop are left out: there a free rest
+//! meets a stop rest, and the set of rests goes on past it (such points bound nothing). Every
+//! arm's regions say what independent solves find at grid points clear of their boundaries, and
+//! hold every rest a brute-force sampler (no solver, no tracer) finds near the slice.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing::trace::{Extreme, ExtremeOptions, extremes};
@@ -144,6 +145,16 @@ fn iiwa_elbow_failure_boundary_is_complete() {
 }
 
 #[test]
+fn kinova_wrist_failure_boundary_is_complete() {
+    // The outer boundary is the nearly straight arm's fold (19 of 68 extremes lay off the trace
+    // before the negligible last joint was held).
+    let arm = load("kinova/kinova.urdf", "j2s6s200_end_effector");
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 5, "x=0.3");
+    assert!(checked >= 32, "only {checked} extremes converged");
+    assert!(stable >= 8, "only {stable} stable extremes");
+}
+
+#[test]
 fn panda_elbow_failure_boundary_is_complete() {
     let arm = load("franka_panda/panda.urdf", "panda_hand_tcp");
     // The outer boundary of the stable rests at z = 0.5 is a stability boundary (the margin
@@ -172,6 +183,25 @@ fn panda_regions_are_labelled_as_independent_solves_find() {
 }
 
 #[test]
+fn kinova_regions_are_labelled_as_independent_solves_find() {
+    // Joint 6 keeps the tip on its axis and its fingers nearly balance: it changes tau_5 by
+    // 0.1 % of its scale, and the tracer holds it (the curves through it are lost otherwise:
+    // 580 of 794 sampled rests then lay outside every region).
+    let arm = load("kinova/kinova.urdf", "j2s6s200_end_effector");
+    let failure = Failure::from_number(&arm, 5).unwrap();
+    assert!(arm.inert_joints().is_empty());
+    assert_eq!(
+        failure
+            .negligible_joints()
+            .iter()
+            .map(|j| j.number())
+            .collect::<Vec<_>>(),
+        vec![6]
+    );
+    regions_agree_with_independent_solves(&arm, 5, "x=0.3", 0.9);
+}
+
+#[test]
 fn iiwa_regions_are_labelled_as_independent_solves_find() {
     let arm = load("kuka_iiwa/model.urdf", "lbr_iiwa_link_7");
     regions_agree_with_independent_solves(&arm, 4, "z=0.5", 0.9);
@@ -197,6 +227,18 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
     let (_, r) = freeswing::regions_of(&failure, Some(plane), &opts, &|_, _, _| {}).unwrap();
     assert!(r.regions.iter().any(|g| g.reach == Reach::Stable));
     assert!(r.regions.iter().any(|g| g.reach == Reach::UnstableOnly));
+    let (sampled, stable, outside) =
+        sampled_rests_lie_in_their_regions(&failure, plane, &r, 60_000);
+    assert!(
+        sampled > 200 && stable > 50,
+        "only {sampled} sampled rests near the slice ({stable} stable)"
+    );
+    assert!(
+        outside.is_empty(),
+        "{} of {sampled} sampled rests are where no region says they are:\n{}",
+        outside.len(),
+        outside.join("\n")
+    );
     let solver = PointSolver::new(
         &failure,
         MethodChoice::Numeric,
@@ -252,4 +294,128 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
         disagreements.len(),
         disagreements.join("\n")
     );
+}
+
+/// A brute-force second method, independent of every solver and of the tracer: configurations
+/// drawn uniformly within the limits for the actuated joints, the failed joint at every root of
+/// `tau_K` over its range (a scan of 48 values, each sign change bisected) and on each stop that
+/// holds; the rests whose tip lies within 5 mm of the slice are projected into it. Each one more
+/// than 15 mm from every region boundary must lie in a region that says it is reachable, and a
+/// stable one in a region that says so with a stable rest. Returns the rests checked, of them
+/// stable, and the disagreements.
+fn sampled_rests_lie_in_their_regions(
+    failure: &Failure<'_>,
+    plane: Plane,
+    r: &freeswing::regions::Regions,
+    samples: usize,
+) -> (usize, usize, Vec<String>) {
+    use freeswing::regions::Reach;
+    use freeswing::regions::arrangement::{inside, point_segment_distance, signed_area};
+    use freeswing::{FailureWorkspace, Stability};
+    let chain = failure.chain();
+    let k = failure.joint().get();
+    let range = |j: usize| {
+        failure
+            .limits(freeswing::JointIndex::new(j))
+            .map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| {
+                (l.lower, l.upper)
+            })
+    };
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut ws = FailureWorkspace::new(failure);
+    let mut rests: Vec<([f64; 2], bool)> = Vec::new();
+    let mut near_slice = |ws: &mut FailureWorkspace<'_>, q: &[f64], stable: bool| {
+        ws.update(q).unwrap();
+        let tip = *ws.gravity().kinematics().tip();
+        if (plane.normal().dot(&tip) - plane.offset()).abs() < 5e-3 {
+            rests.push((plane.project(&tip), stable));
+        }
+    };
+    let (lo, hi) = range(k);
+    let grid = 48;
+    for _ in 0..samples {
+        let mut q: Vec<f64> = (0..chain.dof())
+            .map(|j| {
+                let (a, b) = range(j);
+                a + (b - a) * uniform()
+            })
+            .collect();
+        let tau_at = |ws: &mut FailureWorkspace<'_>, q: &mut Vec<f64>, v: f64| {
+            q[k] = v;
+            ws.update(q).unwrap();
+            ws.tau()
+        };
+        let mut prev = (lo, tau_at(&mut ws, &mut q, lo));
+        for i in 1..=grid {
+            let v = lo + (hi - lo) * i as f64 / grid as f64;
+            let t = tau_at(&mut ws, &mut q, v);
+            if prev.1.signum() != t.signum() {
+                let (mut a, mut fa, mut b) = (prev.0, prev.1, v);
+                for _ in 0..40 {
+                    let m = 0.5 * (a + b);
+                    let fm = tau_at(&mut ws, &mut q, m);
+                    if fm.signum() == fa.signum() {
+                        (a, fa) = (m, fm);
+                    } else {
+                        b = m;
+                    }
+                }
+                q[k] = 0.5 * (a + b);
+                ws.update(&q).unwrap();
+                let stable = ws.stability().stability == Stability::Stable;
+                near_slice(&mut ws, &q.clone(), stable);
+            }
+            prev = (v, t);
+        }
+        for &rest in failure.rests().iter().filter(|r| r.is_stop()) {
+            let v = failure.stop_value(rest).unwrap();
+            let t = tau_at(&mut ws, &mut q, v);
+            if failure.torque_holds(rest, t) {
+                near_slice(&mut ws, &q.clone(), true);
+            }
+        }
+    }
+    let clearance = |p: [f64; 2], b: &[[f64; 2]]| {
+        (0..b.len())
+            .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut checked = 0;
+    let mut stable_checked = 0;
+    let mut outside = Vec::new();
+    for (c, stable) in rests {
+        if r.regions.iter().any(|g| clearance(c, &g.boundary) < 0.015) {
+            continue;
+        }
+        checked += 1;
+        stable_checked += usize::from(stable);
+        let holder = r
+            .regions
+            .iter()
+            .filter(|g| inside(&g.boundary, c))
+            .min_by(|a, b| {
+                signed_area(&a.boundary)
+                    .abs()
+                    .total_cmp(&signed_area(&b.boundary).abs())
+            });
+        let reach = holder.map_or(Reach::NoneFound, |g| g.reach);
+        let fits = matches!(
+            (stable, reach),
+            (true, Reach::Stable) | (false, Reach::Stable | Reach::UnstableOnly)
+        );
+        if !fits {
+            let label = holder.map_or("-", |g| g.label.as_str());
+            let kind = if stable { "stable" } else { "unstable" };
+            outside.push(format!(
+                "a {kind} rest at {c:?} lies in region {label} ({reach:?})"
+            ));
+        }
+    }
+    (checked, stable_checked, outside)
 }

@@ -153,6 +153,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             r.regions.len(),
             seconds
         );
+        s.push_str(&super::trace::held_note(&failure));
         if r.regions.iter().any(|g| g.family_dimension > 0) {
             let _ = writeln!(
                 s,

@@ -65,11 +65,65 @@ struct FoundByOut {
     ends: usize,
 }
 
+/// A joint the tracer holds: `"inert"` (it moves neither the tip nor any mass) or
+/// `"negligible"` (it keeps the tip and changes the failed joint's torque by at most
+/// `freeswing::model::NEGLIGIBLE_SHARE` of its scale).
+#[derive(Serialize)]
+pub(crate) struct HeldOut {
+    joint: usize,
+    why: &'static str,
+}
+
+/// The joints the tracer holds for `failure`, base first.
+pub(crate) fn held_joints(failure: &freeswing::Failure<'_>) -> Vec<HeldOut> {
+    let chain = failure.chain();
+    chain
+        .joint_indices()
+        .filter_map(|j| {
+            let why = if chain.is_inert(j) {
+                "inert"
+            } else if failure.is_negligible(j) {
+                "negligible"
+            } else {
+                return None;
+            };
+            Some(HeldOut {
+                joint: j.number(),
+                why,
+            })
+        })
+        .collect()
+}
+
+/// The human note on the joints held for tracing ([`held_joints`]), empty without any.
+pub(crate) fn held_note(failure: &freeswing::Failure<'_>) -> String {
+    let mut s = String::new();
+    for h in held_joints(failure) {
+        let _ = writeln!(
+            s,
+            "  joint {} held while tracing: {}",
+            h.joint,
+            if h.why == "inert" {
+                "it moves neither the tip nor any mass".to_string()
+            } else {
+                format!(
+                    "it keeps the tip in place and changes tau_{} by at most {} % of its scale \
+                     (the boundaries move by about that share)",
+                    failure.joint().number(),
+                    freeswing::model::NEGLIGIBLE_SHARE * 100.0
+                )
+            }
+        );
+    }
+    s
+}
+
 #[derive(Serialize)]
 struct TraceOut<'a> {
     arm: &'a str,
     failed_joint: usize,
     plane: Option<[f64; 4]>,
+    held_joints: Vec<HeldOut>,
     starts: usize,
     seed: u64,
     starts_converged: usize,
@@ -146,6 +200,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         arm: chain.name(),
         failed_joint: k.number(),
         plane: plane.map(|p| p.to_array()),
+        held_joints: held_joints(&failure),
         starts: args.starts,
         seed: args.seed,
         starts_converged: converged,
@@ -192,6 +247,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             converged,
             seconds
         );
+        s.push_str(&held_note(&failure));
         for (i, c) in curves.iter().enumerate() {
             let mut what: Vec<String> = Vec::new();
             if let Some(a) = c.torque {
