@@ -96,6 +96,22 @@ fn traced_boundary_holds_every_extreme(chain: &Chain, joint: usize, plane: &str)
     (counted.len(), stable)
 }
 
+/// [`traced_boundary_holds_every_extreme`] for the arm in `file` with `tip`, with at least
+/// `least` extremes converged, `least_stable` of them over the stable rests only.
+fn boundary_holds_every_extreme(
+    file: &str,
+    tip: &str,
+    joint: usize,
+    plane: &str,
+    least: usize,
+    least_stable: usize,
+) {
+    let arm = load(file, tip);
+    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, joint, plane);
+    assert!(checked >= least, "only {checked} extremes converged");
+    assert!(stable >= least_stable, "only {stable} stable extremes");
+}
+
 #[test]
 fn ur10_shoulder_failure_boundary_is_complete() {
     let arm = load("ur10/ur10_robot.urdf", "tool0");
@@ -107,61 +123,57 @@ fn ur10_shoulder_failure_boundary_is_complete() {
             .collect::<Vec<_>>(),
         vec![6]
     );
-    let (checked, _) = traced_boundary_holds_every_extreme(&arm, 2, "z=0.5");
-    assert!(checked >= 16, "only {checked} extremes converged");
+    boundary_holds_every_extreme("ur10/ur10_robot.urdf", "tool0", 2, "z=0.5", 16, 0);
 }
 
 #[test]
 fn ur10_elbow_failure_boundary_is_complete() {
-    let arm = load("ur10/ur10_robot.urdf", "tool0");
-    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.3");
-    assert!(checked >= 16, "only {checked} extremes converged");
-    assert!(stable > 0, "no stable extremes");
+    boundary_holds_every_extreme("ur10/ur10_robot.urdf", "tool0", 3, "z=0.3", 16, 1);
 }
 
 #[test]
 fn ur3_elbow_failure_boundary_is_complete() {
-    let arm = load("ur3/ur3_robot.urdf", "tool0");
-    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.2");
-    assert!(checked >= 16, "only {checked} extremes converged");
-    assert!(stable > 0, "no stable extremes");
+    boundary_holds_every_extreme("ur3/ur3_robot.urdf", "tool0", 3, "z=0.2", 16, 1);
 }
 
 #[test]
 fn ur5_wrist_failure_boundary_is_complete() {
     // Wrist 2's axis is tilted by three joints whose axes stay parallel: its neutral set (the
     // axis vertical) is one equation, and its curves close.
-    let arm = load("ur5/ur5_robot.urdf", "tool0");
-    let (checked, _) = traced_boundary_holds_every_extreme(&arm, 5, "z=0.5");
-    assert!(checked >= 16, "only {checked} extremes converged");
+    boundary_holds_every_extreme("ur5/ur5_robot.urdf", "tool0", 5, "z=0.5", 16, 0);
 }
 
 #[test]
 fn iiwa_elbow_failure_boundary_is_complete() {
-    let arm = load("kuka_iiwa/model.urdf", "lbr_iiwa_link_7");
-    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 3, "z=0.5");
-    assert!(checked >= 32, "only {checked} extremes converged");
-    assert!(stable >= 8, "only {stable} stable extremes");
+    boundary_holds_every_extreme("kuka_iiwa/model.urdf", "lbr_iiwa_link_7", 3, "z=0.5", 32, 8);
 }
 
 #[test]
 fn kinova_wrist_failure_boundary_is_complete() {
     // The outer boundary is the nearly straight arm's fold (19 of 68 extremes lay off the trace
     // before the negligible last joint was held).
-    let arm = load("kinova/kinova.urdf", "j2s6s200_end_effector");
-    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 5, "x=0.3");
-    assert!(checked >= 32, "only {checked} extremes converged");
-    assert!(stable >= 8, "only {stable} stable extremes");
+    boundary_holds_every_extreme(
+        "kinova/kinova.urdf",
+        "j2s6s200_end_effector",
+        5,
+        "x=0.3",
+        32,
+        8,
+    );
 }
 
 #[test]
 fn panda_elbow_failure_boundary_is_complete() {
-    let arm = load("franka_panda/panda.urdf", "panda_hand_tcp");
     // The outer boundary of the stable rests at z = 0.5 is a stability boundary (the margin
     // reaches zero while J has full rank), at r = 0.8747 m.
-    let (checked, stable) = traced_boundary_holds_every_extreme(&arm, 4, "z=0.5");
-    assert!(checked >= 32, "only {checked} extremes converged");
-    assert!(stable >= 16, "only {stable} stable extremes");
+    boundary_holds_every_extreme(
+        "franka_panda/panda.urdf",
+        "panda_hand_tcp",
+        4,
+        "z=0.5",
+        32,
+        16,
+    );
 }
 
 #[test]
