@@ -137,8 +137,20 @@ fn panda_traced_in_a_plane_through_its_base() {
             ws.update(&p.q).unwrap();
             assert!(ws.tau().abs() < 1e-9 * scale);
             assert!(p.tip[1].abs() < 1e-9);
-            let sigma = ws.boundary_specifier().unwrap();
-            assert!(sigma < 1e-8 * scale, "sigma_min {sigma}");
+            // A fold of the joints the tracer moves: joint 7 keeps the tip on its axis and
+            // changes tau_2 by less than 0.2 % of its scale, so it is held (negligible); over
+            // every joint the fold condition holds to about that share.
+            let free = free_columns(&failure);
+            let sigma = restricted_sigma_min(&ws, &free);
+            assert!(
+                sigma < 1e-8 * scale,
+                "sigma_min {sigma} over joints {free:?}"
+            );
+            let whole = ws.boundary_specifier().unwrap();
+            assert!(
+                whole < freeswing_model::NEGLIGIBLE_SHARE * scale,
+                "sigma_min {whole}"
+            );
             assert!(
                 arm.joints()
                     .iter()
@@ -147,4 +159,31 @@ fn panda_traced_in_a_plane_through_its_base() {
             );
         }
     }
+}
+
+/// The joints the tracer moves for `failure`: neither inert nor negligible.
+fn free_columns(failure: &Failure<'_>) -> Vec<usize> {
+    let chain = failure.chain();
+    chain
+        .joint_indices()
+        .filter(|&j| !chain.is_inert(j) && !failure.is_negligible(j))
+        .map(|j| j.get())
+        .collect()
+}
+
+/// The smallest singular value of `[J; grad tau_K]` (position rows) over the columns `free`.
+fn restricted_sigma_min(ws: &FailureWorkspace<'_>, free: &[usize]) -> f64 {
+    use freeswing_model::JacobianRows;
+    use freeswing_model::nalgebra::{DMatrix, DVector};
+    let j = ws.gravity().kinematics().jacobian(JacobianRows::Position);
+    let mut grad = DVector::zeros(j.ncols());
+    ws.tau_gradient_into(&mut grad);
+    let m = DMatrix::from_fn(4, free.len(), |r, c| {
+        if r < 3 {
+            j[(r, free[c])]
+        } else {
+            grad[free[c]]
+        }
+    });
+    m.singular_values().min()
 }
