@@ -472,3 +472,63 @@ fn a_mimic_of_a_chain_joint_is_refused_unless_frozen() {
     // The finger's mass is lumped into link 1: the total mass counts it.
     assert!((arm.chain.total_mass() - 2.2).abs() < 1e-12);
 }
+
+/// A shoulder and an elbow about y, then a roll about the forearm's x axis with the tip on it;
+/// the hand's centre of mass `off` metres off the roll axis.
+fn roll_wrist_arm(off: f64) -> freeswing_model::Chain {
+    let text = format!(
+        r#"<robot name="roll">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0.15 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="fore"><inertial><origin xyz="0.125 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="hand"><inertial><origin xyz="0.05 {off} 0"/><mass value="0.1"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial></link>
+  <link name="tip"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="roll" type="revolute"><parent link="fore"/><child link="hand"/>
+    <origin xyz="0.25 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="hand"/><child link="tip"/>
+    <origin xyz="0.1 0 0"/></joint>
+</robot>"#
+    );
+    parse_urdf(&text, "roll.urdf", &tip("tip")).unwrap().chain
+}
+
+#[test]
+fn a_nearly_balanced_roll_joint_is_negligible_for_the_joints_before_it() {
+    use freeswing_model::{Failure, JointIndex};
+    let roll = JointIndex::new(2);
+    // On the axis: inert, nothing swung.
+    let arm = roll_wrist_arm(0.0);
+    assert!(arm.is_inert(roll) && arm.keeps_tip(roll));
+    assert_eq!(arm.swung_moment(roll), 0.0);
+    // 0.1 mm off: the swung moment is m d, the elbow's lever about 1 kg x 0.125 m plus the
+    // hand's 0.1 kg x 0.3 m (the arm's joints are parallel, so every configuration has them).
+    let arm = roll_wrist_arm(1e-4);
+    assert!(!arm.is_inert(roll) && arm.keeps_tip(roll));
+    assert!((arm.swung_moment(roll) - 0.1 * 1e-4).abs() < 1e-12);
+    let lever = arm.lever_moment(JointIndex::new(1));
+    assert!((lever - (0.125 + 0.1 * 0.3)).abs() < 1e-9, "{lever}");
+    let elbow = Failure::from_number(&arm, 2).unwrap();
+    assert_eq!(elbow.negligible_joints(), vec![roll]);
+    // A joint is negligible only for joints before it.
+    assert!(
+        Failure::from_number(&arm, 3)
+            .unwrap()
+            .negligible_joints()
+            .is_empty()
+    );
+    // 5 cm off: 0.005 kg m swung against 0.155 kg m: not negligible.
+    let arm = roll_wrist_arm(0.05);
+    assert!(
+        Failure::from_number(&arm, 2)
+            .unwrap()
+            .negligible_joints()
+            .is_empty()
+    );
+}
