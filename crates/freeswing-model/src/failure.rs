@@ -228,6 +228,19 @@ impl<'c> Failure<'c> {
             .count();
         effective.saturating_sub(self.task().count() + 1)
     }
+    /// Whether gravity puts no torque on the failed joint in any configuration: a revolute joint
+    /// without a spring whose outboard masses all lie on its axis (`Chain::lever_moment` zero to
+    /// rounding, as the wrist 2 of the UR URDFs, whose wrist masses sit on its axis). Then every
+    /// configuration is a neutral rest: nothing is stable, nothing bounds the
+    /// post-failure workspace but the healthy arm's own reach, and there is nothing to trace.
+    pub fn bears_no_torque(&self) -> bool {
+        let joint = &self.chain.joints()[self.joint.get()];
+        let unsprung = joint.spring().is_none_or(|s| s.stiffness == 0.0);
+        let scale = self.chain.total_mass() * self.chain.length_scale();
+        let balanced = self.chain.lever_moment(self.joint) <= 1e-12 * scale;
+        joint.kind() == crate::JointKind::Revolute && unsprung && balanced
+    }
+
     /// Whether joint `j` hardly matters to this failure: a joint after the failed one, not
     /// inert, that keeps the tip in place ([`Chain::keeps_tip`]) and swings so little mass off
     /// its axis that turning it changes `tau_K` by at most [`NEGLIGIBLE_SHARE`] of `tau_K`'s

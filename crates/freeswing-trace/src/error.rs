@@ -40,6 +40,16 @@ pub enum TraceError {
         /// The offset given.
         offset: f64,
     },
+    /// Gravity puts no torque on the failed joint in any configuration
+    /// (`Failure::bears_no_torque`): every configuration is a neutral rest, and no curve of the
+    /// failure bounds anything.
+    #[error(
+        "joint {joint} bears no gravity torque in any configuration (the masses after it lie on its axis): every configuration is a neutral rest, nothing is stable, and the post-failure workspace is the healthy arm's; there is no boundary to trace"
+    )]
+    NoTorque {
+        /// The failed joint, numbered from 1.
+        joint: usize,
+    },
     /// A spatial arm's boundary is a surface: it is traced in a slice plane.
     #[error("a spatial arm's boundary is a surface: give a slice plane (eq. 48)")]
     SliceRequired,

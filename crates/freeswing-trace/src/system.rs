@@ -765,3 +765,44 @@ pub(crate) fn null_vector(df: &DMatrix<f64>) -> DVector<f64> {
     }
     t
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use freeswing_model::{LoadOptions, load};
+
+    #[test]
+    fn parallel_tilting_joints_tilt_the_axis_about_one_direction() {
+        // UR5: shoulder lift, elbow and wrist 1 (axes parallel) tilt wrist 2's axis: one
+        // equation, about the first of them. The Panda's joint 4 is tilted by joints 2 and 3,
+        // whose axes are not parallel: two.
+        let ur5 = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/urdf/ur5/ur5_robot.urdf"
+        );
+        let opts = LoadOptions {
+            tip: Some("tool0".into()),
+            ..Default::default()
+        };
+        let arm = load(ur5, &opts).unwrap().chain;
+        let failure = Failure::from_number(&arm, 5).unwrap();
+        assert_eq!(
+            neutral_tilt(&failure, None, RestKind::Free),
+            Some(Tilt::Along(1))
+        );
+        let panda = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/urdf/franka_panda/panda.urdf"
+        );
+        let opts = LoadOptions {
+            tip: Some("panda_hand_tcp".into()),
+            ..Default::default()
+        };
+        let arm = load(panda, &opts).unwrap().chain;
+        let failure = Failure::from_number(&arm, 4).unwrap();
+        assert_eq!(
+            neutral_tilt(&failure, None, RestKind::Free),
+            Some(Tilt::Both)
+        );
+    }
+}

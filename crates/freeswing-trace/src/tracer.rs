@@ -1032,6 +1032,11 @@ pub fn trace_with_progress(
             sliced,
         });
     }
+    if failure.bears_no_torque() {
+        return Err(TraceError::NoTorque {
+            joint: failure.joint().number(),
+        });
+    }
     let aimed = match &opts.extremes {
         Some(e) => extremes(failure, plane, e)?,
         None => Vec::new(),

@@ -137,10 +137,25 @@ fn ur3_elbow_failure_boundary_is_complete() {
 }
 
 #[test]
-fn ur5_wrist_failure_boundary_is_complete() {
-    // Wrist 2's axis is tilted by three joints whose axes stay parallel: its neutral set (the
-    // axis vertical) is one equation, and its curves close.
-    boundary_holds_every_extreme("ur5/ur5_robot.urdf", "tool0", 5, "z=0.5", 16, 0);
+fn ur5_wrist_2_failure_bears_no_torque_and_says_so() {
+    // The UR URDFs put the wrist masses on wrist 2's axis: gravity puts no torque on it in any
+    // configuration, every configuration is a neutral rest, and there is nothing to trace (the
+    // fold equations hold everywhere: traced, 36 "fold" curves of 36,000 points each wandered
+    // all over the slice and spent their budgets, 17 s).
+    let arm = load("ur5/ur5_robot.urdf", "tool0");
+    let failure = Failure::from_number(&arm, 5).unwrap();
+    assert!(failure.bears_no_torque());
+    let e = freeswing::trace::trace(&failure, "x=0.3".parse().ok(), &TraceOptions::default())
+        .unwrap_err();
+    assert!(
+        matches!(e, freeswing::trace::TraceError::NoTorque { joint: 5 }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("joint 5 bears no gravity torque"));
+    // Every other joint of the arm bears torque.
+    for k in [1, 2, 3, 4] {
+        assert!(!Failure::from_number(&arm, k).unwrap().bears_no_torque());
+    }
 }
 
 #[test]
