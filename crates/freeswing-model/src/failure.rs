@@ -241,7 +241,9 @@ impl<'c> Failure<'c> {
         joint.kind() == crate::JointKind::Revolute && unsprung && balanced
     }
 
-    /// Whether joint `j` hardly matters to this failure: a joint after the failed one, not
+    /// Whether joint `j` hardly matters to this failure: a joint after the failed one, without
+    /// limits in force (a joint that can rest at a limit has its largest effect there: holding
+    /// the Panda's joint 7 at 0 moved a corner of its joint-2 failure's slice by 6.9 mm), not
     /// inert, that keeps the tip in place ([`Chain::keeps_tip`]) and swings so little mass off
     /// its axis that turning it changes `tau_K` by at most [`NEGLIGIBLE_SHARE`] of `tau_K`'s
     /// scale: `2 swung_moment(j) <= NEGLIGIBLE_SHARE lever_moment(K)` ([`Chain::swung_moment`],
@@ -254,6 +256,7 @@ impl<'c> Failure<'c> {
         let k = self.joint;
         j.get() > k.get()
             && j.get() < self.chain.dof()
+            && self.limits(j).is_none()
             && !self.chain.is_inert(j)
             && self.chain.keeps_tip(j)
             && 2.0 * self.chain.swung_moment(j) <= NEGLIGIBLE_SHARE * self.chain.lever_moment(k)

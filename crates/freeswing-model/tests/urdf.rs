@@ -474,8 +474,16 @@ fn a_mimic_of_a_chain_joint_is_refused_unless_frozen() {
 }
 
 /// A shoulder and an elbow about y, then a roll about the forearm's x axis with the tip on it;
-/// the hand's centre of mass `off` metres off the roll axis.
-fn roll_wrist_arm(off: f64) -> freeswing_model::Chain {
+/// the hand's centre of mass `off` metres off the roll axis; the roll continuous, or limited to
+/// +-3 rad.
+fn roll_wrist_arm(off: f64, limited: bool) -> freeswing_model::Chain {
+    let roll = if limited {
+        r#"type="revolute"><parent link="fore"/><child link="hand"/>
+    <origin xyz="0.25 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/>"#
+    } else {
+        r#"type="continuous"><parent link="fore"/><child link="hand"/>
+    <origin xyz="0.25 0 0"/><axis xyz="1 0 0"/>"#
+    };
     let text = format!(
         r#"<robot name="roll">
   <link name="base"/>
@@ -490,8 +498,7 @@ fn roll_wrist_arm(off: f64) -> freeswing_model::Chain {
     <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
   <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>
     <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="roll" type="revolute"><parent link="fore"/><child link="hand"/>
-    <origin xyz="0.25 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="roll" {roll}</joint>
   <joint name="tool" type="fixed"><parent link="hand"/><child link="tip"/>
     <origin xyz="0.1 0 0"/></joint>
 </robot>"#
@@ -504,12 +511,12 @@ fn a_nearly_balanced_roll_joint_is_negligible_for_the_joints_before_it() {
     use freeswing_model::{Failure, JointIndex};
     let roll = JointIndex::new(2);
     // On the axis: inert, nothing swung.
-    let arm = roll_wrist_arm(0.0);
+    let arm = roll_wrist_arm(0.0, false);
     assert!(arm.is_inert(roll) && arm.keeps_tip(roll));
     assert_eq!(arm.swung_moment(roll), 0.0);
     // 0.1 mm off: the swung moment is m d, the elbow's lever about 1 kg x 0.125 m plus the
     // hand's 0.1 kg x 0.3 m (the arm's joints are parallel, so every configuration has them).
-    let arm = roll_wrist_arm(1e-4);
+    let arm = roll_wrist_arm(1e-4, false);
     assert!(!arm.is_inert(roll) && arm.keeps_tip(roll));
     assert!((arm.swung_moment(roll) - 0.1 * 1e-4).abs() < 1e-12);
     let lever = arm.lever_moment(JointIndex::new(1));
@@ -524,7 +531,7 @@ fn a_nearly_balanced_roll_joint_is_negligible_for_the_joints_before_it() {
             .is_empty()
     );
     // 5 cm off: 0.005 kg m swung against 0.155 kg m: not negligible.
-    let arm = roll_wrist_arm(0.05);
+    let arm = roll_wrist_arm(0.05, false);
     assert!(
         Failure::from_number(&arm, 2)
             .unwrap()

@@ -933,19 +933,79 @@ fn held_kind(kind: CurveKind) -> Option<CurveKind> {
     }
 }
 
+/// The joint whose turning maps the slice's rests onto rests in the slice: the first joint, when
+/// it is revolute, not the failed one, and its axis (fixed in the base) lies along gravity and
+/// along the slice's normal. Turning it changes no gravity torque, no stability and no other
+/// joint's limit, and turns the tip about that axis within the slice, so that the curves holding
+/// it at one limit are the curves holding it at the other, turned.
+fn turning_joint(failure: &Failure<'_>, plane: Option<Plane>) -> Option<usize> {
+    let chain = failure.chain();
+    let plane = plane?;
+    let first = chain.joints().first()?;
+    if failure.joint().get() == 0
+        || first.kind() != freeswing_model::JointKind::Revolute
+        || failure.limits(JointIndex::new(0)).is_none()
+    {
+        return None;
+    }
+    let mut kin = freeswing_model::Kinematics::new(chain);
+    kin.update(&vec![0.0; chain.dof()]).ok()?;
+    let axis = kin.axes()[0];
+    let g = chain.gravity();
+    let along = |v: &freeswing_model::Vec3| axis.cross(v).norm() <= 1e-12 * v.norm();
+    (g.norm() > 0.0 && along(g) && along(&plane.normal())).then_some(0)
+}
+
 /// The jobs that continue the `fresh` curves (indices into `traced`) past their ends at joint
 /// limits: per family with that joint held too, the end configurations as seeds. Families
-/// whose set is no curve (too many joints held) are skipped: the end is a corner.
+/// whose set is no curve (too many joints held) are skipped: the end is a corner. With a
+/// turning joint ([`turning_joint`]) held at one limit, a curve also seeds its turned twin, the
+/// family with that joint at the other limit.
 fn joining_jobs(
     failure: &Failure<'_>,
     kinds: &[CurveKind],
     traced: &mut [(Family, Vec<Curve>)],
     fresh: &[(usize, usize)],
+    turning: Option<usize>,
 ) -> Vec<Job> {
     let mut jobs: Vec<Job> = Vec::new();
+    let add = |jobs: &mut Vec<Job>, next: Family, q: Vec<f64>| match jobs
+        .iter_mut()
+        .find(|j| same_family(&j.family, &next))
+    {
+        Some(job) => job.seeds.push((q, Seed::End)),
+        None => jobs.push(Job {
+            family: next,
+            random: 0,
+            seeds: vec![(q, Seed::End)],
+            known: Vec::new(),
+        }),
+    };
     for &(f, c) in fresh {
         let (family, curves) = &traced[f];
         let curve = &curves[c];
+        if let (Some(t), Some(first)) = (turning, curve.points.first())
+            && let Some(h) = family.limits.iter().find(|h| h.joint == t)
+            && let Some(l) = failure.limits(JointIndex::new(t))
+        {
+            let other = if (h.value - l.lower).abs() <= (h.value - l.upper).abs() {
+                l.upper
+            } else {
+                l.lower
+            };
+            let mut limits = family.limits.clone();
+            for x in &mut limits {
+                if x.joint == t {
+                    x.value = other;
+                }
+            }
+            if let Some(twin) = Family::new(failure, family.kind, family.level, family.rest, limits)
+            {
+                let mut q = first.q.clone();
+                q[t] = other;
+                add(&mut jobs, twin, q);
+            }
+        }
         let Some(kind) = held_kind(family.kind).filter(|k| kinds.contains(k)) else {
             continue;
         };
@@ -965,15 +1025,7 @@ fn joining_jobs(
             };
             let mut q = end.q.clone();
             q[limit.joint.get()] = limit.value;
-            match jobs.iter_mut().find(|j| same_family(&j.family, &next)) {
-                Some(job) => job.seeds.push((q, Seed::End)),
-                None => jobs.push(Job {
-                    family: next,
-                    random: 0,
-                    seeds: vec![(q, Seed::End)],
-                    known: Vec::new(),
-                }),
-            }
+            add(&mut jobs, next, q);
         }
     }
     // Families already traced keep their curves: a seed on one of them only counts there.
@@ -1042,6 +1094,7 @@ pub fn trace_with_progress(
         None => Vec::new(),
     };
     let listed = families(failure, &opts.kinds);
+    let turning = turning_joint(failure, plane);
     let random = listed.len();
     let mut families = listed;
     let more = aimed_families(failure, &opts.kinds, &families, &aimed);
@@ -1113,7 +1166,7 @@ pub fn trace_with_progress(
         if round == MAX_JOIN_ROUNDS || traced.len() >= MAX_FAMILIES {
             break;
         }
-        jobs = joining_jobs(failure, &opts.kinds, &mut traced, &fresh);
+        jobs = joining_jobs(failure, &opts.kinds, &mut traced, &fresh, turning);
     }
     let curves: Vec<Curve> = traced.into_iter().flat_map(|(_, c)| c).collect();
     let tried = tried.into_inner();

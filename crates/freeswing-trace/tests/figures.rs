@@ -137,9 +137,9 @@ fn panda_traced_in_a_plane_through_its_base() {
             ws.update(&p.q).unwrap();
             assert!(ws.tau().abs() < 1e-9 * scale);
             assert!(p.tip[1].abs() < 1e-9);
-            // A fold of the joints the tracer moves: joint 7 keeps the tip on its axis and
-            // changes tau_2 by less than 0.2 % of its scale, so it is held (negligible); over
-            // every joint the fold condition holds to about that share.
+            // A fold of the joints the tracer moves (all but negligible ones, none here: the
+            // Panda's joint 7 keeps the tip on its axis and changes tau_2 by 0.13 % of its
+            // scale, but it has limits); over every joint within the negligible share.
             let free = free_columns(&failure);
             let sigma = restricted_sigma_min(&ws, &free);
             assert!(

@@ -164,6 +164,13 @@ fn iiwa_elbow_failure_boundary_is_complete() {
 }
 
 #[test]
+fn iiwa_shoulder_failure_boundary_is_complete() {
+    // One extreme holds joint 1 at its upper limit; the trace finds the curves holding it at the
+    // lower one, and turns them (joint 1's axis is along gravity and the slice's normal).
+    boundary_holds_every_extreme("kuka_iiwa/model.urdf", "lbr_iiwa_link_7", 2, "z=0.5", 32, 0);
+}
+
+#[test]
 fn kinova_wrist_failure_boundary_is_complete() {
     // The outer boundary is the nearly straight arm's fold (19 of 68 extremes lay off the trace
     // before the negligible last joint was held).
