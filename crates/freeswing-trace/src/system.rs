@@ -771,34 +771,28 @@ mod tests {
     use super::*;
     use freeswing_model::{LoadOptions, load};
 
+    /// A fixture arm (`fixtures/urdf/<file>`) with its chain ending at `tip`.
+    fn fixture(file: &str, tip: &str) -> freeswing_model::Chain {
+        let path = format!("{}/../../fixtures/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+        let opts = LoadOptions {
+            tip: Some(tip.into()),
+            ..Default::default()
+        };
+        load(&path, &opts).unwrap().chain
+    }
+
     #[test]
     fn parallel_tilting_joints_tilt_the_axis_about_one_direction() {
         // UR5: shoulder lift, elbow and wrist 1 (axes parallel) tilt wrist 2's axis: one
         // equation, about the first of them. The Panda's joint 4 is tilted by joints 2 and 3,
         // whose axes are not parallel: two.
-        let ur5 = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/urdf/ur5/ur5_robot.urdf"
-        );
-        let opts = LoadOptions {
-            tip: Some("tool0".into()),
-            ..Default::default()
-        };
-        let arm = load(ur5, &opts).unwrap().chain;
+        let arm = fixture("ur5/ur5_robot.urdf", "tool0");
         let failure = Failure::from_number(&arm, 5).unwrap();
         assert_eq!(
             neutral_tilt(&failure, None, RestKind::Free),
             Some(Tilt::Along(1))
         );
-        let panda = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/urdf/franka_panda/panda.urdf"
-        );
-        let opts = LoadOptions {
-            tip: Some("panda_hand_tcp".into()),
-            ..Default::default()
-        };
-        let arm = load(panda, &opts).unwrap().chain;
+        let arm = fixture("franka_panda/panda.urdf", "panda_hand_tcp");
         let failure = Failure::from_number(&arm, 4).unwrap();
         assert_eq!(
             neutral_tilt(&failure, None, RestKind::Free),
