@@ -556,20 +556,19 @@ impl Chain {
                     continue;
                 }
                 let (axis, origin) = (k.axes()[j], k.joint_origins()[j]);
-                let off_axis = |p: &Vec3| axis.cross(&(p - origin)).norm() > tol;
-                let (mut net, mut lever) = (Vec3::zeros(), 0.0);
+                // Each mass after the joint: its offset across the axis, which decides both
+                // whether the joint moves it and the moments it swings.
+                let (mut net, mut lever, mut moved_mass) = (Vec3::zeros(), 0.0, false);
                 for i in j..n {
                     let m = self.joints[i].link.mass;
                     let across = axis.cross(&(k.coms()[i] - origin));
                     net += across * m;
                     lever += m * across.norm();
+                    moved_mass |= m > 0.0 && across.norm() > tol;
                 }
                 moments[j].0 = moments[j].0.max(net.norm());
                 moments[j].1 = moments[j].1.max(lever);
-                let moved_mass = (j..n)
-                    .filter(|&i| self.joints[i].link.mass > 0.0)
-                    .any(|i| off_axis(&k.coms()[i]));
-                if off_axis(k.tip()) {
+                if axis.cross(&(k.tip() - origin)).norm() > tol {
                     keeps_tip[j] = false;
                     inert[j] = false;
                 }

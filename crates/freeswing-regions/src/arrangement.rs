@@ -67,23 +67,30 @@ pub fn signed_area(poly: &[P2]) -> f64 {
 
 /// Whether `p` is inside the closed polygon (even-odd rule); never for fewer than three vertices.
 pub fn inside(poly: &[P2], p: P2) -> bool {
-    let n = poly.len();
-    if n < 3 {
-        return false;
-    }
-    let mut c = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                c = !c;
-            }
+    ring_crossings(poly, p[1]).filter(|&x| p[0] < x).count() % 2 == 1
+}
+
+/// The abscissae where the edges of the closed polygon `poly` cross the horizontal line at
+/// height `y` (an edge counts when its ends lie on either side, the lower end included): none
+/// for fewer than three vertices.
+fn ring_crossings(poly: &[P2], y: f64) -> impl Iterator<Item = f64> + '_ {
+    let n = if poly.len() < 3 { 0 } else { poly.len() };
+    (0..n).filter_map(move |i| {
+        let (a, b) = (poly[i], poly[(i + n - 1) % n]);
+        ((a[1] > y) != (b[1] > y)).then(|| a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
+    })
+}
+
+/// The smallest box `(lo, hi)` holding the points (infinite bounds, lo above hi, for none).
+fn bounds<'a>(points: impl IntoIterator<Item = &'a P2>) -> (P2, P2) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for d in 0..2 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
         }
-        j = i;
     }
-    c
+    (lo, hi)
 }
 
 /// Vertices merged within `tol` through a hash grid.
@@ -198,15 +205,7 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     // Intersections: parameters along each segment, found through a uniform grid of buckets
     // about as many as there are segments.
     let mut params: Vec<Vec<f64>> = vec![vec![0.0, 1.0]; segs.len()];
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for (a, b) in &segs {
-        for p in [a, b] {
-            for d in 0..2 {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
-            }
-        }
-    }
+    let (lo, hi) = bounds(segs.iter().flat_map(|(a, b)| [a, b]));
     let per_side = (segs.len() as f64).sqrt().ceil().max(1.0);
     let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / per_side)
         .max(tol * 4.0)
@@ -349,21 +348,8 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     let boxes: Vec<[f64; 4]> = by_area
         .iter()
         .map(|&f| {
-            let mut b = [
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            ];
-            for p in &polys[f] {
-                b = [
-                    b[0].min(p[0]),
-                    b[1].max(p[0]),
-                    b[2].min(p[1]),
-                    b[3].max(p[1]),
-                ];
-            }
-            b
+            let (lo, hi) = bounds(&polys[f]);
+            [lo[0], hi[0], lo[1], hi[1]]
         })
         .collect();
     let vertices: Vec<std::collections::HashSet<usize>> = by_area
@@ -442,13 +428,7 @@ fn uncovered(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<&(Vec<P2>, bool)> {
     // a segment within `tol` of a point then has one of those points in the 3 x 3 cells
     // around the point's cell. Cells are at least a 1024th of the extent, so that a long
     // segment is entered in a few thousand cells at most.
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in polylines.iter().flat_map(|(pts, _)| pts) {
-        for d in 0..2 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
+    let (lo, hi) = bounds(polylines.iter().flat_map(|(pts, _)| pts));
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0);
     let cell = (4.0 * tol).max(extent / 1024.0);
     // The grid's entries are about twice the total length in cells: past a bound (far past any
@@ -692,21 +672,10 @@ impl SegmentGrid {
 /// The abscissae where a ring's edges cross the horizontal line at height `y`, sorted: a point
 /// `(x, y)` is inside the ring (even-odd rule, exactly as [`inside`] decides) when an odd number
 /// of them exceed `x`.
-fn crossings(poly: &[P2], y: f64, out: &mut Vec<f64>) {
-    out.clear();
-    let n = poly.len();
-    if n < 3 {
-        return;
-    }
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[j]);
-        if (a[1] > y) != (b[1] > y) {
-            out.push(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
-        }
-        j = i;
-    }
-    out.sort_by(f64::total_cmp);
+fn crossings(poly: &[P2], y: f64) -> Vec<f64> {
+    let mut xs: Vec<f64> = ring_crossings(poly, y).collect();
+    xs.sort_by(f64::total_cmp);
+    xs
 }
 
 /// Whether an odd number of the sorted `xs` exceed `x`.
@@ -719,23 +688,15 @@ fn odd_above(xs: &[f64], x: f64) -> bool {
 /// candidates row by row, each row's inside test from the rings' crossings of it, each
 /// candidate's clearance from the segment grid.
 fn sample_point(outer: &[P2], holes: &[Vec<P2>]) -> (P2, f64) {
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in outer {
-        for d in 0..2 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
+    let (lo, hi) = bounds(outer);
     let rings: Vec<&[P2]> = std::iter::once(outer)
         .chain(holes.iter().map(|h| h.as_slice()))
         .collect();
     let ring_y: Vec<(f64, f64)> = rings
         .iter()
         .map(|r| {
-            r.iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                    (a.min(p[1]), b.max(p[1]))
-                })
+            let (lo, hi) = bounds(*r);
+            (lo[1], hi[1])
         })
         .collect();
     let mut segs = Vec::new();
@@ -760,11 +721,11 @@ fn sample_point(outer: &[P2], holes: &[Vec<P2>]) -> (P2, f64) {
                     .iter()
                     .zip(&ring_y)
                     .map(|(ring, &(y0, y1))| {
-                        let mut xs = Vec::new();
                         if y0 <= y && y <= y1 {
-                            crossings(ring, y, &mut xs);
+                            crossings(ring, y)
+                        } else {
+                            Vec::new()
                         }
-                        xs
                     })
                     .collect()
             })

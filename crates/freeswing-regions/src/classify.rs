@@ -13,7 +13,7 @@
 //! The steps: [`project`] the curves, [`faces_without_slivers`], [`count_at_samples`],
 //! [`confirm`] each count, [`merge`] equal neighbours on request, and [`in_reading_order`].
 
-use crate::arrangement::{Face, P2, faces, inside, point_segment_distance};
+use crate::arrangement::{Face, P2, faces, inside, point_segment_distance, signed_area};
 use crate::error::RegionsError;
 use crate::solver::{Method, MethodChoice, PointSolver, Reach};
 use freeswing_gravity::{FailureWorkspace, Stability};
@@ -160,6 +160,47 @@ pub struct Regions {
     /// Pairs of neighbouring regions with equal counts (their common curves are not
     /// multiplicity boundaries, like the paper's f/i and k/m).
     pub equal_neighbours: Vec<(String, String)>,
+}
+
+impl Regions {
+    /// The innermost region holding the slice point `p` (regions nest: of those whose outer
+    /// boundary encloses `p`, the one enclosing the least area), or `None` outside every region.
+    ///
+    /// ```
+    /// use freeswing_model::{Failure, embedded};
+    /// use freeswing_regions::{RegionOptions, classify};
+    /// use freeswing_trace::{TraceOptions, trace};
+    /// let arm = embedded::load("paper-planar")?;
+    /// let failure = Failure::from_number(&arm, 2)?;
+    /// let t = trace(&failure, None, &TraceOptions::default())?;
+    /// let r = classify(&failure, &t, &RegionOptions::default())?;
+    /// let g = r.holding(r.regions[0].sample_2d).unwrap();
+    /// assert!(g.area <= r.regions[0].area);
+    /// assert!(r.holding([100.0, 100.0]).is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn holding(&self, p: [f64; 2]) -> Option<&Region> {
+        self.regions
+            .iter()
+            .filter(|g| inside(&g.boundary, p))
+            .min_by(|a, b| {
+                signed_area(&a.boundary)
+                    .abs()
+                    .total_cmp(&signed_area(&b.boundary).abs())
+            })
+    }
+
+    /// The distance from the slice point `p` to the nearest region boundary (outer boundaries;
+    /// infinite without regions).
+    pub fn clearance(&self, p: [f64; 2]) -> f64 {
+        self.regions
+            .iter()
+            .flat_map(|g| {
+                let b = &g.boundary;
+                (0..b.len()).map(move |k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// The map between slice coordinates and task-space points.
@@ -455,114 +496,132 @@ fn confirm(
     done: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Region>, RegionsError> {
     let failure = solver.failure();
-    let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
-    let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
     let count = AtomicUsize::new(0);
+    let faces = Faces { fs, first, slice };
     // Faces are independent (each its own seeds; continuation reads the neighbours' first
     // solutions only): in parallel, one workspace per worker, gathered in order.
-    fs.par_iter()
-        .enumerate()
+    (0..fs.len())
+        .into_par_iter()
         .map_init(
             || FailureWorkspace::new(failure),
-            |ws, (i, f)| -> Result<Region, RegionsError> {
+            |ws, i| {
                 done(count.fetch_add(1, Ordering::Relaxed));
-                let p = slice.lifted(f.sample);
-                let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
-                let (mut sols, family_dimension) = first[i].clone();
-                let at_sample = (sols.len(), stable_in(&sols));
-                let mut continued = 0;
-                let at_second = match solver.planar() {
-                    Some(pa) => {
-                        let c = pa.count([s2[0], s2[1]])?;
-                        (c.all, c.stable)
-                    }
-                    // A family's answer is reachability, which the starts at two samples give;
-                    // continuing every sample of the neighbours' families would only add samples.
-                    None if family_dimension > 0 => {
-                        let (at2, _) =
-                            solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
-                        (at2.len(), stable_in(&at2))
-                    }
-                    None => {
-                        for &nb in &f.neighbours {
-                            let from = slice.lifted(fs[nb].sample);
-                            let segment = Segment {
-                                from: &from,
-                                to: &p,
-                                steps: 50,
-                            };
-                            continued +=
-                                continue_into(failure, ws, &first[nb].0, &segment, &mut sols)?;
-                        }
-                        let (mut at2, _) =
-                            solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
-                        let segment = Segment {
-                            from: &p,
-                            to: &s2,
-                            steps: 50,
-                        };
-                        continue_into(failure, ws, &sols, &segment, &mut at2)?;
-                        (at2.len(), stable_in(&at2))
-                    }
-                };
-                let method = solver.method();
-                let all = sols.len();
-                let stable = stable_in(&sols);
-                let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
-                let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
-                let reach = reach_of(&sols);
-                let witness = sols
-                    .iter()
-                    .find(|s| s.1 == Stability::Stable)
-                    .or(sols.first())
-                    .map(|s| s.0.clone());
-                // For a family the counts are samples: the evidence is whether both samples agree on
-                // reachability, and the answer is one for the whole region only when the curves where
-                // the stable rests end (stability, neutral) bound regions. A stable count is one for the
-                // whole region only when stability curves bound regions: two samples agreeing do not
-                // show that none crosses it.
-                let certain = if family_dimension > 0 {
-                    reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
-                } else {
-                    at_second.0 == all
-                        && (method == Method::Polynomial || at_sample.0 + continued == all)
-                };
-                let stable_certain = if family_dimension > 0 {
-                    certain
-                } else {
-                    at_second.1 == stable && stability_bounds
-                };
-                Ok(Region {
-                    label: String::new(),
-                    all,
-                    stable,
-                    neutral,
-                    on_stop,
-                    family_dimension,
-                    reach,
-                    witness,
-                    area: f.area,
-                    sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
-                    sample_2d: f.sample,
-                    certain,
-                    stable_certain,
-                    evidence: Evidence {
-                        method,
-                        at_sample,
-                        at_second_sample: at_second,
-                        continued,
-                        starts: if method == Method::Numeric {
-                            opts.starts
-                        } else {
-                            0
-                        },
-                    },
-                    neighbours: f.neighbours.clone(),
-                    boundary: f.boundary.clone(),
-                })
+                confirm_face(solver, &faces, i, opts, ws)
             },
         )
         .collect()
+}
+
+/// The faces with their first solutions, in slice coordinates: what a face's confirmation reads.
+struct Faces<'a> {
+    fs: &'a [Face],
+    first: &'a [(Found, usize)],
+    slice: &'a Slice,
+}
+
+/// [`confirm`] for face `i`.
+fn confirm_face(
+    solver: &PointSolver<'_>,
+    faces: &Faces<'_>,
+    i: usize,
+    opts: &RegionOptions,
+    ws: &mut FailureWorkspace<'_>,
+) -> Result<Region, RegionsError> {
+    let Faces { fs, first, slice } = *faces;
+    let f = &fs[i];
+    let failure = solver.failure();
+    let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
+    let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
+    let p = slice.lifted(f.sample);
+    let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
+    let (mut sols, family_dimension) = first[i].clone();
+    let at_sample = (sols.len(), stable_in(&sols));
+    let mut continued = 0;
+    let at_second = match solver.planar() {
+        Some(pa) => {
+            let c = pa.count([s2[0], s2[1]])?;
+            (c.all, c.stable)
+        }
+        // A family's answer is reachability, which the starts at two samples give;
+        // continuing every sample of the neighbours' families would only add samples.
+        None if family_dimension > 0 => {
+            let (at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+            (at2.len(), stable_in(&at2))
+        }
+        None => {
+            for &nb in &f.neighbours {
+                let from = slice.lifted(fs[nb].sample);
+                let segment = Segment {
+                    from: &from,
+                    to: &p,
+                    steps: 50,
+                };
+                continued += continue_into(failure, ws, &first[nb].0, &segment, &mut sols)?;
+            }
+            let (mut at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+            let segment = Segment {
+                from: &p,
+                to: &s2,
+                steps: 50,
+            };
+            continue_into(failure, ws, &sols, &segment, &mut at2)?;
+            (at2.len(), stable_in(&at2))
+        }
+    };
+    let method = solver.method();
+    let all = sols.len();
+    let stable = stable_in(&sols);
+    let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
+    let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
+    let reach = reach_of(&sols);
+    let witness = sols
+        .iter()
+        .find(|s| s.1 == Stability::Stable)
+        .or(sols.first())
+        .map(|s| s.0.clone());
+    // For a family the counts are samples: the evidence is whether both samples agree on
+    // reachability, and the answer is one for the whole region only when the curves where
+    // the stable rests end (stability, neutral) bound regions. A stable count is one for the
+    // whole region only when stability curves bound regions: two samples agreeing do not
+    // show that none crosses it.
+    let certain = if family_dimension > 0 {
+        reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
+    } else {
+        at_second.0 == all && (method == Method::Polynomial || at_sample.0 + continued == all)
+    };
+    let stable_certain = if family_dimension > 0 {
+        certain
+    } else {
+        at_second.1 == stable && stability_bounds
+    };
+    Ok(Region {
+        label: String::new(),
+        all,
+        stable,
+        neutral,
+        on_stop,
+        family_dimension,
+        reach,
+        witness,
+        area: f.area,
+        sample: [p[0], p[1], p.get(2).copied().unwrap_or(0.0)],
+        sample_2d: f.sample,
+        certain,
+        stable_certain,
+        evidence: Evidence {
+            method,
+            at_sample,
+            at_second_sample: at_second,
+            continued,
+            starts: if method == Method::Numeric {
+                opts.starts
+            } else {
+                0
+            },
+        },
+        neighbours: f.neighbours.clone(),
+        boundary: f.boundary.clone(),
+    })
 }
 
 /// The regions relabelled in reading order (rows of a twentieth of the reach, top first, then

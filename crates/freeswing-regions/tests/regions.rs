@@ -4,7 +4,7 @@
 
 use freeswing_model::{Failure, Vec3, embedded};
 use freeswing_polyroot::PlanarFailure;
-use freeswing_regions::arrangement::{inside, signed_area};
+use freeswing_regions::arrangement::inside;
 use freeswing_regions::{Grid, Method, RegionOptions, classify, solution_map};
 use freeswing_trace::{Plane, TraceOptions, trace};
 
@@ -199,16 +199,7 @@ fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm()
                 .collect();
             if holders.is_empty() {
                 // Outside every region: unreachable, far from every boundary.
-                let clear = r
-                    .regions
-                    .iter()
-                    .flat_map(|g| {
-                        let b = &g.boundary;
-                        (0..b.len())
-                            .map(move |k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                if clear > 0.02 && (i + j) % 7 == 0 {
+                if r.clearance(p) > 0.02 && (i + j) % 7 == 0 {
                     assert_eq!(
                         outside.solve(&p).unwrap().reach(),
                         Reach::NoneFound,
@@ -258,18 +249,7 @@ fn curves_lost_at_special_points_still_close_their_faces() {
             .any(|c| c.ends.contains(&freeswing_trace::CurveStatus::Lost))
     );
     let p = [1.7373, -0.0386];
-    let holder = |r: &freeswing_regions::Regions| {
-        r.regions
-            .iter()
-            .filter(|g| inside(&g.boundary, p))
-            .min_by(|a, b| {
-                signed_area(&a.boundary)
-                    .abs()
-                    .total_cmp(&signed_area(&b.boundary).abs())
-            })
-            .cloned()
-            .unwrap()
-    };
+    let holder = |r: &freeswing_regions::Regions| r.holding(p).cloned().unwrap();
     // Bounded by the curves where counts change: six rests; stability curves cross the region,
     // so its stable count is not certain.
     let g = holder(&classify(&failure, &t, &RegionOptions::default()).unwrap());

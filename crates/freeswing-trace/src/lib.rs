@@ -43,7 +43,7 @@ pub use solve::{
     MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,
     Segment, SolveOptions, continue_solution, continue_stop_rest, solve_zero_torque,
 };
-pub use system::CurveKind;
+pub use system::{CurveKind, HeldReason, held_reason};
 pub use tracer::{
     AtLimit, Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn, Trace,
     TraceOptions, TracePoint, trace, trace_with_progress,

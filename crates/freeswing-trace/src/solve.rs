@@ -250,8 +250,9 @@ impl<'c> Newton<'c> {
             }
             self.ws.update(&trial)?;
             let rt = self.residual(point);
-            if rt.norm() < r.norm() {
-                if rt.norm() > CREEP_RATIO * r.norm() && rt.norm() > CREEP_FLOOR {
+            let (now, before) = (rt.norm(), r.norm());
+            if now < before {
+                if now > CREEP_RATIO * before && now > CREEP_FLOOR {
                     creeping += 1;
                 } else {
                     creeping = 0;

@@ -161,6 +161,57 @@ pub(crate) enum Tilt {
     Along(usize),
 }
 
+impl Tilt {
+    /// The equations of the neutral set: two, or one.
+    fn equations(self) -> usize {
+        match self {
+            Tilt::Both => 2,
+            Tilt::Along(_) => 1,
+        }
+    }
+}
+
+/// Why the tracer holds a joint that the failure leaves actuated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeldReason {
+    /// It moves neither the tip nor any mass ([`freeswing_model::Chain::is_inert`]).
+    Inert,
+    /// It keeps the tip in place and hardly changes the failed joint's torque
+    /// ([`Failure::is_negligible`]).
+    Negligible,
+}
+
+impl HeldReason {
+    /// `"inert"` or `"negligible"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            HeldReason::Inert => "inert",
+            HeldReason::Negligible => "negligible",
+        }
+    }
+}
+
+/// Why the tracer holds joint `j` of `failure` at 0 (within its limits) on every curve, or
+/// `None` when it does not (solves and regions keep every joint free).
+///
+/// ```
+/// use freeswing_model::{Failure, JointIndex, embedded};
+/// use freeswing_trace::held_reason;
+/// let arm = embedded::load("paper-spatial")?;
+/// let failure = Failure::from_number(&arm, 1)?;
+/// assert!(arm.joint_indices().all(|j| held_reason(&failure, j).is_none()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn held_reason(failure: &Failure<'_>, j: JointIndex) -> Option<HeldReason> {
+    if failure.chain().is_inert(j) {
+        Some(HeldReason::Inert)
+    } else if failure.is_negligible(j) {
+        Some(HeldReason::Negligible)
+    } else {
+        None
+    }
+}
+
 impl Family {
     /// The family of `kind` with these held joints, or `None` when its set is not a curve in the
     /// task (fewer free joints than that needs).
@@ -181,10 +232,10 @@ impl Family {
             }),
         };
         let k = failure.joint().get();
-        if limits.iter().any(|h| {
-            let j = JointIndex::new(h.joint);
-            failure.chain().is_inert(j) || failure.is_negligible(j)
-        }) {
+        if limits
+            .iter()
+            .any(|h| held_reason(failure, JointIndex::new(h.joint)).is_some())
+        {
             // Holding an inert (or negligible, held anyway) joint at a limit changes nothing:
             // no curve of its own.
             return None;
@@ -197,9 +248,7 @@ impl Family {
             .joint_indices()
             .filter(|j| j.get() != k && !limits.iter().any(|h| h.joint == j.get()))
             .filter(|&j| {
-                chain.is_inert(j)
-                    || failure.is_negligible(j)
-                    || (neutral && j.get() > k && chain.keeps_tip(j))
+                held_reason(failure, j).is_some() || (neutral && j.get() > k && chain.keeps_tip(j))
             })
             .map(|j| Held {
                 joint: j.get(),
@@ -212,12 +261,7 @@ impl Family {
         } else {
             None
         };
-        let equations = usize::from(level.is_some())
-            + match tilt {
-                Some(Tilt::Both) => 2,
-                Some(Tilt::Along(_)) => 1,
-                None => 0,
-            };
+        let equations = usize::from(level.is_some()) + tilt.map_or(0, Tilt::equations);
         let set_dimension = n.checked_sub(held + equations)?;
         let condition = if kind == CurveKind::Neutral {
             // Only where the neutral rests reach an area of the slice (a redundant arm); for
@@ -287,11 +331,7 @@ impl Family {
 
     /// The two rows of the axis across gravity (neutral families).
     fn axis_rows(&self) -> usize {
-        match self.tilt {
-            Some(Tilt::Both) => 2,
-            Some(Tilt::Along(_)) => 1,
-            None => 0,
-        }
+        self.tilt.map_or(0, Tilt::equations)
     }
 }
 
@@ -691,8 +731,8 @@ fn across_gravity(g: &freeswing_model::Vec3) -> [freeswing_model::Vec3; 2] {
 /// gravity, every configuration of the joints after it a rest) is a family's set: a
 /// free-swinging revolute joint without a spring, free rests, gravity non-zero, and a joint
 /// before it that tilts its axis. Decided from the structure at three irregular
-/// configurations; `None` also when tilting joints with parallel axes do not keep the axis in a plane
-/// through gravity (then the set is not traced).
+/// configurations; `None` also when tilting joints with parallel axes do not keep the axis in a
+/// plane through gravity (then the set is not traced).
 fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> Option<Tilt> {
     let chain = failure.chain();
     let k = failure.joint().get();
@@ -730,26 +770,22 @@ fn neutral_tilt(failure: &Failure<'_>, level: Option<Level>, rest: RestKind) -> 
     let tilting: Vec<usize> = (0..k).filter(|&i| tilting[i]).collect();
     let &t = tilting.first()?;
     // Tilting joints whose axes stay parallel (a UR arm's shoulder lift, elbow and wrist 1 tilt
-    // its wrist 2 about one direction) tilt the axis about that direction only: one equation.
-    let mut parallel = true;
-    for q in &configurations {
-        kin.update(q).ok()?;
-        parallel &= tilting
-            .iter()
-            .all(|&i| kin.axes()[i].cross(&kin.axes()[t]).norm() <= tol);
-    }
-    if !parallel {
-        return Some(Tilt::Both);
-    }
-    // The axis must stay orthogonal to that direction, and the direction across gravity.
+    // its wrist 2 about one direction) tilt the axis about that direction only: one equation,
+    // when the axis stays orthogonal to that direction and the direction across gravity.
+    let (mut parallel, mut in_plane) = (true, true);
     for q in &configurations {
         kin.update(q).ok()?;
         let (zt, zk) = (kin.axes()[t], kin.axes()[k]);
-        if zt.dot(&zk).abs() > tol || zt.dot(&g).abs() > tol {
-            return None;
-        }
+        parallel &= tilting
+            .iter()
+            .all(|&i| kin.axes()[i].cross(&zt).norm() <= tol);
+        in_plane &= zt.dot(&zk).abs() <= tol && zt.dot(&g).abs() <= tol;
     }
-    Some(Tilt::Along(t))
+    match (parallel, in_plane) {
+        (false, _) => Some(Tilt::Both),
+        (true, true) => Some(Tilt::Along(t)),
+        (true, false) => None,
+    }
 }
 
 /// The null vector of a `(d - 1) x d` matrix by signed minors (the generalised cross product; for

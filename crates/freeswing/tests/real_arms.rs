@@ -145,6 +145,22 @@ fn ur5_wrist_2_failure_bears_no_torque_and_says_so() {
     let arm = load("ur5/ur5_robot.urdf", "tool0");
     let failure = Failure::from_number(&arm, 5).unwrap();
     assert!(failure.bears_no_torque());
+    // Independently: the gravity torque on wrist 2 vanishes to rounding at irregular
+    // configurations, while wrist 1's does not.
+    let mut ws = freeswing::FailureWorkspace::new(&failure);
+    let wrist_1 = Failure::from_number(&arm, 4).unwrap();
+    let mut ws1 = freeswing::FailureWorkspace::new(&wrist_1);
+    let mut largest_1: f64 = 0.0;
+    for s in 0..50 {
+        let q: Vec<f64> = (0..6)
+            .map(|i| (0.37 + 1.91 * (s * 6 + i) as f64).sin() * 3.0)
+            .collect();
+        ws.update(&q).unwrap();
+        assert!(ws.tau().abs() < 1e-12, "tau_5 {} at {q:?}", ws.tau());
+        ws1.update(&q).unwrap();
+        largest_1 = largest_1.max(ws1.tau().abs());
+    }
+    assert!(largest_1 > 0.1, "tau_4 at most {largest_1}");
     let e = freeswing::trace::trace(&failure, "x=0.3".parse().ok(), &TraceOptions::default())
         .unwrap_err();
     assert!(
@@ -247,7 +263,6 @@ fn iiwa_regions_are_labelled_as_independent_solves_find() {
 /// reachability (or, outside every region, none found) is what the solve finds.
 fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str, half: f64) {
     use freeswing::regions::Reach;
-    use freeswing::regions::arrangement::{inside, point_segment_distance, signed_area};
     use freeswing::trace::CurveKind;
     use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
     let failure = Failure::from_number(arm, joint).unwrap();
@@ -282,11 +297,6 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
             ..SolveOptions::default()
         },
     );
-    let clearance = |p: [f64; 2], b: &[[f64; 2]]| {
-        (0..b.len())
-            .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
-            .fold(f64::INFINITY, f64::min)
-    };
     let mut checked = 0;
     let mut disagreements = Vec::new();
     for i in 0..18 {
@@ -295,18 +305,9 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
                 half * (2.0 * (i as f64 + 0.37) / 18.0 - 1.0),
                 half * (2.0 * (j as f64 + 0.61) / 18.0 - 1.0),
             ];
-            // The innermost region holding the point (regions nest: the one whose outer
-            // boundary encloses the least), kept 0.01 m from every boundary.
-            let holder = r
-                .regions
-                .iter()
-                .filter(|g| inside(&g.boundary, c))
-                .min_by(|a, b| {
-                    signed_area(&a.boundary)
-                        .abs()
-                        .total_cmp(&signed_area(&b.boundary).abs())
-                });
-            if r.regions.iter().any(|g| clearance(c, &g.boundary) < 0.01) {
+            // The innermost region holding the point, kept 0.01 m from every boundary.
+            let holder = r.holding(c);
+            if r.clearance(c) < 0.01 {
                 continue;
             }
             let expected = holder.map_or(Reach::NoneFound, |g| g.reach);
@@ -344,7 +345,6 @@ fn sampled_rests_lie_in_their_regions(
     samples: usize,
 ) -> (usize, usize, Vec<String>) {
     use freeswing::regions::Reach;
-    use freeswing::regions::arrangement::{inside, point_segment_distance, signed_area};
     use freeswing::{FailureWorkspace, Stability};
     let chain = failure.chain();
     let k = failure.joint().get();
@@ -415,29 +415,16 @@ fn sampled_rests_lie_in_their_regions(
             }
         }
     }
-    let clearance = |p: [f64; 2], b: &[[f64; 2]]| {
-        (0..b.len())
-            .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
-            .fold(f64::INFINITY, f64::min)
-    };
     let mut checked = 0;
     let mut stable_checked = 0;
     let mut outside = Vec::new();
     for (c, stable) in rests {
-        if r.regions.iter().any(|g| clearance(c, &g.boundary) < 0.015) {
+        if r.clearance(c) < 0.015 {
             continue;
         }
         checked += 1;
         stable_checked += usize::from(stable);
-        let holder = r
-            .regions
-            .iter()
-            .filter(|g| inside(&g.boundary, c))
-            .min_by(|a, b| {
-                signed_area(&a.boundary)
-                    .abs()
-                    .total_cmp(&signed_area(&b.boundary).abs())
-            });
+        let holder = r.holding(c);
         let reach = holder.map_or(Reach::NoneFound, |g| g.reach);
         let fits = matches!(
             (stable, reach),

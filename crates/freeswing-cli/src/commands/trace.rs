@@ -8,7 +8,9 @@ use crate::progress::Progress;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::trace::{AtLimit, Curve, ExtremeOptions, trace_with_progress};
+use freeswing::trace::{
+    AtLimit, Curve, ExtremeOptions, HeldReason, held_reason, trace_with_progress,
+};
 use freeswing::{Grid, Plane, TraceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -65,9 +67,7 @@ struct FoundByOut {
     ends: usize,
 }
 
-/// A joint the tracer holds: `"inert"` (it moves neither the tip nor any mass) or
-/// `"negligible"` (it keeps the tip and changes the failed joint's torque by at most
-/// `freeswing::model::NEGLIGIBLE_SHARE` of its scale).
+/// A joint the tracer holds, and why ([`HeldReason`]: `"inert"` or `"negligible"`).
 #[derive(Serialize)]
 pub(crate) struct HeldOut {
     joint: usize,
@@ -75,45 +75,28 @@ pub(crate) struct HeldOut {
 }
 
 /// The joints the tracer holds for `failure`, base first.
-pub(crate) fn held_joints(failure: &freeswing::Failure<'_>) -> Vec<HeldOut> {
-    let chain = failure.chain();
-    chain
+fn held_joints(failure: &freeswing::Failure<'_>) -> Vec<(usize, HeldReason)> {
+    failure
+        .chain()
         .joint_indices()
-        .filter_map(|j| {
-            let why = if chain.is_inert(j) {
-                "inert"
-            } else if failure.is_negligible(j) {
-                "negligible"
-            } else {
-                return None;
-            };
-            Some(HeldOut {
-                joint: j.number(),
-                why,
-            })
-        })
+        .filter_map(|j| held_reason(failure, j).map(|why| (j.number(), why)))
         .collect()
 }
 
-/// The human note on the joints held for tracing ([`held_joints`]), empty without any.
+/// The human note on the joints held for tracing ([`held_reason`]), empty without any.
 pub(crate) fn held_note(failure: &freeswing::Failure<'_>) -> String {
     let mut s = String::new();
-    for h in held_joints(failure) {
-        let _ = writeln!(
-            s,
-            "  joint {} held while tracing: {}",
-            h.joint,
-            if h.why == "inert" {
-                "it moves neither the tip nor any mass".to_string()
-            } else {
-                format!(
-                    "it keeps the tip in place and changes tau_{} by at most {} % of its scale \
-                     (the boundaries move by about that share)",
-                    failure.joint().number(),
-                    freeswing::model::NEGLIGIBLE_SHARE * 100.0
-                )
-            }
-        );
+    for (joint, why) in held_joints(failure) {
+        let what = match why {
+            HeldReason::Inert => "it moves neither the tip nor any mass".to_string(),
+            HeldReason::Negligible => format!(
+                "it keeps the tip in place and changes tau_{} by at most {} % of its scale \
+                 (the boundaries move by about that share)",
+                failure.joint().number(),
+                freeswing::model::NEGLIGIBLE_SHARE * 100.0
+            ),
+        };
+        let _ = writeln!(s, "  joint {joint} held while tracing: {what}");
     }
     s
 }
@@ -200,7 +183,13 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         arm: chain.name(),
         failed_joint: k.number(),
         plane: plane.map(|p| p.to_array()),
-        held_joints: held_joints(&failure),
+        held_joints: held_joints(&failure)
+            .into_iter()
+            .map(|(joint, why)| HeldOut {
+                joint,
+                why: why.as_str(),
+            })
+            .collect(),
         starts: args.starts,
         seed: args.seed,
         starts_converged: converged,
