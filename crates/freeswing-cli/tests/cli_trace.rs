@@ -266,7 +266,7 @@ fn trace_json_says_how_each_curve_was_found() {
     let mut from_extremes = 0;
     for c in curves {
         let f = &c["found_by"];
-        let sum: u64 = ["random", "extremes", "ends"]
+        let sum: u64 = ["random", "extremes", "ends", "releases"]
             .iter()
             .map(|k| f[k].as_u64().unwrap())
             .sum();

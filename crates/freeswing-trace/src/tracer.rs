@@ -10,7 +10,7 @@ use crate::newton;
 use crate::plane::Plane;
 use crate::rng::Rng;
 use crate::starts::random_configuration;
-use crate::system::{CurveKind, Family, Held, System, null_vector};
+use crate::system::{CurveKind, Family, Held, ReleaseMeasures, System, null_vector};
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, JointIndex, Level, RestKind};
 use nalgebra::{DMatrix, DVector};
@@ -129,6 +129,9 @@ pub struct FoundBy {
     pub extremes: usize,
     /// Ends of other curves at a joint limit ([`Curve::end_limits`]) that converged onto it.
     pub ends: usize,
+    /// Points of curves with one more joint held where that joint's limit releases (the
+    /// boundary leaves the limit there and continues on this curve) that converged onto it.
+    pub releases: usize,
 }
 
 /// Where a start came from.
@@ -137,6 +140,7 @@ enum Seed {
     Random,
     Extreme,
     End,
+    Release,
 }
 
 impl FoundBy {
@@ -151,6 +155,7 @@ impl FoundBy {
             Seed::Random => self.random += 1,
             Seed::Extreme => self.extremes += 1,
             Seed::End => self.ends += 1,
+            Seed::Release => self.releases += 1,
         }
     }
 }
@@ -865,7 +870,7 @@ const STALL_STEPS: usize = 400;
 /// Families with a joint held at a limit get this share of the random starts.
 const LIMIT_START_SHARE: usize = 4;
 /// Rounds of joining curve ends at joint limits after the first.
-const MAX_JOIN_ROUNDS: usize = 4;
+const MAX_JOIN_ROUNDS: usize = 8;
 /// The most families a trace follows (the joining rounds stop there).
 const MAX_FAMILIES: usize = 512;
 
@@ -933,6 +938,111 @@ fn held_kind(kind: CurveKind) -> Option<CurveKind> {
     }
 }
 
+/// The kind of curve a curve of `kind` continues on where one of its held limits releases
+/// (the same boundary with that joint free again; `none_left`: no limit stays held); `None`
+/// for release curves.
+fn released_kind(kind: CurveKind, none_left: bool) -> Option<CurveKind> {
+    match (kind, none_left) {
+        (CurveKind::Fold | CurveKind::JointLimit, true) => Some(CurveKind::Fold),
+        (CurveKind::Fold | CurveKind::JointLimit, false) => Some(CurveKind::JointLimit),
+        (CurveKind::Stop | CurveKind::StopLimit, true) => Some(CurveKind::Stop),
+        (CurveKind::Stop | CurveKind::StopLimit, false) => Some(CurveKind::StopLimit),
+        (CurveKind::Stability, _) => Some(CurveKind::Stability),
+        (CurveKind::Neutral, _) => Some(CurveKind::Neutral),
+        (CurveKind::Release, _) => None,
+    }
+}
+
+/// Whether the restricted Jacobian of `family` loses rank twice at `q` (its left null vector is
+/// not defined there: [`System::release_measures`] reads nothing).
+fn double_null(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    family: &Family,
+    q: &[f64],
+) -> Result<bool, TraceError> {
+    let mut sys = System::new(failure, family.clone(), plane);
+    Ok(sys.release_measures(q, None)?.is_none() && sys.has_null_vector())
+}
+
+/// The most release points read per held limit of one curve.
+const MAX_RELEASES_PER_LIMIT: usize = 8;
+/// Releases are read on curves with more limits held than this, so that the released family
+/// holds at least two: the families holding fewer draw random starts of their own, and
+/// releasing into them mostly finds inner curves, traced at length for nothing.
+const RELEASED_LEAST_HELD: usize = 2;
+
+/// Starts for the curves that leave `curve` (of `family`) where one of its held limits
+/// releases ([`System::release_measures`] changes sign between two neighbouring points): per
+/// such point the family with that limit released and the point nearer the change. The
+/// boundary runs along the curve up to such a point and continues there on the released
+/// family's curve, which ends at this curve (at the limit); the joining rounds follow a curve
+/// from its end at a limit onto the curve with the joint held, and these starts follow the
+/// boundary the other way, so that a face whose boundary turns at corners both ways closes
+/// from either side. Read only on folds and joint-limit curves of free rests holding more than
+/// [`RELEASED_LEAST_HELD`] limits, and kept only where [`System::may_bound`] says the boundary
+/// can run through the point.
+fn release_seeds(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    kinds: &[CurveKind],
+    family: &Family,
+    curve: &Curve,
+) -> Result<Vec<(Family, Vec<f64>)>, TraceError> {
+    if family.limits.len() <= RELEASED_LEAST_HELD
+        || !matches!(family.kind, CurveKind::Fold | CurveKind::JointLimit)
+        || family.rest != RestKind::Free
+    {
+        return Ok(Vec::new());
+    }
+    let released: Vec<Option<Family>> = (0..family.limits.len())
+        .map(|i| {
+            let mut limits = family.limits.clone();
+            limits.remove(i);
+            let kind = released_kind(family.kind, limits.is_empty())?;
+            if !kinds.contains(&kind) {
+                return None;
+            }
+            Family::new(failure, kind, family.level, family.rest, limits)
+        })
+        .collect();
+    if released.iter().all(Option::is_none) {
+        return Ok(Vec::new());
+    }
+    let mut sys = System::new(failure, family.clone(), plane);
+    let mut out = Vec::new();
+    let mut candidates = Vec::new();
+    let mut found = vec![0; family.limits.len()];
+    let mut prev: Option<(DVector<f64>, Vec<f64>, &TracePoint)> = None;
+    for p in &curve.points {
+        let here = sys.release_measures(&p.q, prev.as_ref().map(|(l, _, _)| l))?;
+        let Some(ReleaseMeasures { lambda, measures }) = here else {
+            prev = None;
+            continue;
+        };
+        if let Some((_, before, q)) = &prev {
+            for (i, (a, b)) in before.iter().zip(&measures).enumerate() {
+                if released[i].is_none() || a * b >= 0.0 || found[i] >= MAX_RELEASES_PER_LIMIT {
+                    continue;
+                }
+                let nearer = if a.abs() < b.abs() { &q.q } else { &p.q };
+                candidates.push((i, nearer.clone()));
+                found[i] += 1;
+            }
+        }
+        prev = Some((lambda, measures, p));
+    }
+    // Only where the boundary can run: from a point inside the reach no boundary continues.
+    for (i, q) in candidates {
+        if sys.may_bound(&q, Some(i))? == Some(true)
+            && let Some(next) = &released[i]
+        {
+            out.push((next.clone(), q));
+        }
+    }
+    Ok(out)
+}
+
 /// The joint whose turning maps the slice's rests onto rests in the slice: the first joint, when
 /// it is revolute, not the failed one, and its axis (fixed in the base) lies along gravity and
 /// along the slice's normal. Turning it changes no gravity torque, no stability and no other
@@ -963,24 +1073,39 @@ fn turning_joint(failure: &Failure<'_>, plane: Option<Plane>) -> Option<usize> {
 /// family with that joint at the other limit.
 fn joining_jobs(
     failure: &Failure<'_>,
+    plane: Option<Plane>,
     kinds: &[CurveKind],
     traced: &mut [(Family, Vec<Curve>)],
     fresh: &[(usize, usize)],
     turning: Option<usize>,
-) -> Vec<Job> {
+) -> Result<Vec<Job>, TraceError> {
+    // Redundant arms only: there the regions are labelled by reachability, whose boundary these
+    // follow; for the others every curve counts, and each is found from its own seeds.
+    let redundant = failure.redundancy() > 0;
+    let releases = if redundant {
+        fresh
+            .par_iter()
+            .map(|&(f, c)| release_seeds(failure, plane, kinds, &traced[f].0, &traced[f].1[c]))
+            .collect::<Result<Vec<_>, TraceError>>()?
+    } else {
+        Vec::new()
+    };
     let mut jobs: Vec<Job> = Vec::new();
-    let add = |jobs: &mut Vec<Job>, next: Family, q: Vec<f64>| match jobs
+    let add = |jobs: &mut Vec<Job>, next: Family, q: Vec<f64>, seed: Seed| match jobs
         .iter_mut()
         .find(|j| same_family(&j.family, &next))
     {
-        Some(job) => job.seeds.push((q, Seed::End)),
+        Some(job) => job.seeds.push((q, seed)),
         None => jobs.push(Job {
             family: next,
             random: 0,
-            seeds: vec![(q, Seed::End)],
+            seeds: vec![(q, seed)],
             known: Vec::new(),
         }),
     };
+    for (family, q) in releases.into_iter().flatten() {
+        add(&mut jobs, family, q, Seed::Release);
+    }
     for &(f, c) in fresh {
         let (family, curves) = &traced[f];
         let curve = &curves[c];
@@ -1003,7 +1128,7 @@ fn joining_jobs(
             {
                 let mut q = first.q.clone();
                 q[t] = other;
-                add(&mut jobs, twin, q);
+                add(&mut jobs, twin, q, Seed::End);
             }
         }
         let Some(kind) = held_kind(family.kind).filter(|k| kinds.contains(k)) else {
@@ -1020,12 +1145,35 @@ fn joining_jobs(
                 value: limit.value,
             });
             limits.sort_by_key(|h| h.joint);
-            let Some(next) = Family::new(failure, kind, family.level, family.rest, limits) else {
-                continue;
-            };
             let mut q = end.q.clone();
             q[limit.joint.get()] = limit.value;
-            add(&mut jobs, next, q);
+            let next = Family::new(failure, kind, family.level, family.rest, limits.clone());
+            let corner = match next {
+                Some(next) => {
+                    let double = redundant && double_null(failure, plane, &next, &q)?;
+                    add(&mut jobs, next, q.clone(), Seed::End);
+                    double
+                }
+                None => redundant,
+            };
+            if !corner {
+                continue;
+            }
+            // A corner: the boundary turns here onto a curve where one of the joints held
+            // before leaves its limit (the family with that one released and the new one held).
+            // So it must where the set with the new joint held too is no curve; and where it is
+            // one but its restricted Jacobian loses rank twice here, the releases along it
+            // cannot be read here (its null vector is not defined), and curves of several
+            // families end here together.
+            for h in &family.limits {
+                let swapped: Vec<Held> = limits.iter().filter(|x| x != &h).copied().collect();
+                let Some(kind) = released_kind(kind, false).filter(|k| kinds.contains(k)) else {
+                    continue;
+                };
+                if let Some(next) = Family::new(failure, kind, family.level, family.rest, swapped) {
+                    add(&mut jobs, next, q.clone(), Seed::End);
+                }
+            }
         }
     }
     // Families already traced keep their curves: a seed on one of them only counts there.
@@ -1034,7 +1182,7 @@ fn joining_jobs(
             job.known = std::mem::take(curves);
         }
     }
-    jobs
+    Ok(jobs)
 }
 
 /// Traces the boundary curves of `failure` (in the slice `plane` for a spatial arm; none for a
@@ -1166,7 +1314,7 @@ pub fn trace_with_progress(
         if round == MAX_JOIN_ROUNDS || traced.len() >= MAX_FAMILIES {
             break;
         }
-        jobs = joining_jobs(failure, &opts.kinds, &mut traced, &fresh, turning);
+        jobs = joining_jobs(failure, plane, &opts.kinds, &mut traced, &fresh, turning)?;
     }
     let curves: Vec<Curve> = traced.into_iter().flat_map(|(_, c)| c).collect();
     let tried = tried.into_inner();

@@ -180,6 +180,36 @@ fn iiwa_elbow_failure_boundary_is_complete() {
 }
 
 #[test]
+fn iiwa_elbow_failure_boundary_is_complete_at_its_corners() {
+    // Low slice: an extreme holds joints 1, 3 and 6 at limits; with joint 7 held (negligible)
+    // the set with joint 5 at its limit too is no curve, and the boundary turns there onto the
+    // curve with joint 5 released and 6 held (traced only since corners are turned).
+    boundary_holds_every_extreme(
+        "kuka_iiwa/model.urdf",
+        "lbr_iiwa_link_7",
+        4,
+        "z=0.2",
+        40,
+        20,
+    );
+}
+
+#[test]
+fn panda_upper_arm_failure_boundary_is_complete_at_its_corners() {
+    // Joint 3 failed, low slice: an extreme holds joints 1, 2, 4 and 6 at limits, on a curve
+    // reached only where a curve holding more limits releases one (traced only since releases
+    // are read).
+    boundary_holds_every_extreme(
+        "franka_panda/panda.urdf",
+        "panda_hand_tcp",
+        3,
+        "z=0.2",
+        30,
+        10,
+    );
+}
+
+#[test]
 fn iiwa_shoulder_failure_boundary_is_complete() {
     // One extreme holds joint 1 at its upper limit; the trace finds the curves holding it at the
     // lower one, and turns them (joint 1's axis is along gravity and the slice's normal).
@@ -299,11 +329,11 @@ fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str,
     );
     let mut checked = 0;
     let mut disagreements = Vec::new();
-    for i in 0..18 {
-        for j in 0..18 {
+    for i in 0..20 {
+        for j in 0..20 {
             let c = [
-                half * (2.0 * (i as f64 + 0.37) / 18.0 - 1.0),
-                half * (2.0 * (j as f64 + 0.61) / 18.0 - 1.0),
+                half * (2.0 * (i as f64 + 0.37) / 20.0 - 1.0),
+                half * (2.0 * (j as f64 + 0.61) / 20.0 - 1.0),
             ];
             // The innermost region holding the point, kept 0.01 m from every boundary.
             let holder = r.holding(c);

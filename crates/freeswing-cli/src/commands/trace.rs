@@ -55,7 +55,7 @@ struct CurveOut<'a> {
     /// At each end where an actuated joint reached a limit: that joint and limit (else null).
     end_limits: [Option<LimitOut>; 2],
     starts: usize,
-    /// How many random starts and how many aimed ones (extremes) converged onto it.
+    /// How many starts of each origin converged onto it.
     found_by: FoundByOut,
     points: Vec<PointOut<'a>>,
 }
@@ -65,6 +65,7 @@ struct FoundByOut {
     random: usize,
     extremes: usize,
     ends: usize,
+    releases: usize,
 }
 
 /// A joint the tracer holds, and why ([`HeldReason`]: `"inert"` or `"negligible"`).
@@ -211,6 +212,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
                     random: c.found_by.random,
                     extremes: c.found_by.extremes,
                     ends: c.found_by.ends,
+                    releases: c.found_by.releases,
                 },
                 points: c
                     .points
@@ -257,13 +259,14 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             };
             let _ = writeln!(
                 s,
-                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts ({} aimed, {} from curve ends)",
+                "  {:>2}. {:<11} {what}: {ends}, {} points ({stable} changing the stable count), found by {} starts ({} aimed, {} from curve ends, {} from releases)",
                 i + 1,
                 c.kind.as_str(),
                 c.points.len(),
                 c.starts,
                 c.found_by.extremes,
-                c.found_by.ends
+                c.found_by.ends,
+                c.found_by.releases
             );
         }
         s
