@@ -869,8 +869,9 @@ const STALL_STEP: f64 = 2e-2;
 const STALL_STEPS: usize = 400;
 /// Families with a joint held at a limit get this share of the random starts.
 const LIMIT_START_SHARE: usize = 4;
-/// Rounds of joining curve ends at joint limits after the first.
-const MAX_JOIN_ROUNDS: usize = 8;
+/// Rounds of joining curve ends at joint limits (and of corners and releases) after the first:
+/// five reach every corner of the sweep in docs/boundaries.md that eight reach.
+const MAX_JOIN_ROUNDS: usize = 5;
 /// The most families a trace follows (the joining rounds stop there).
 const MAX_FAMILIES: usize = 512;
 
