@@ -149,6 +149,15 @@ enum Equations {
     Stopped,
 }
 
+/// `a^-1 b` for a symmetric `a` that should be positive definite: Cholesky, or LU where
+/// rounding made it fail; `None` when `a` is singular.
+fn spd_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
+    match a.clone().cholesky() {
+        Some(c) => Some(c.solve(b)),
+        None => a.lu().solve(b),
+    }
+}
+
 /// The Newton iteration of one failure for one kind of rest, with its scales and scratch.
 struct Newton<'c> {
     ws: FailureWorkspace<'c>,
@@ -235,9 +244,18 @@ impl<'c> Newton<'c> {
                     j[(m, c)] = self.grad[c] / self.torque_scale;
                 }
             }
-            // Levenberg-Marquardt in the form that suits both shapes: (J^T J + mu I) d = -J^T r.
-            let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
-            let Some(step) = a.lu().solve(&(-(j.transpose() * &r))) else {
+            // Levenberg-Marquardt: (J^T J + mu I) d = -J^T r, solved in the smaller of its two
+            // equal forms (d = -J^T (J J^T + mu I)^-1 r when J has fewer rows than columns, as
+            // for a redundant arm), by Cholesky (the matrix is symmetric positive definite for
+            // mu > 0) with LU when rounding spoils that.
+            let step = if j.nrows() < n {
+                let a = &j * j.transpose() + DMatrix::identity(j.nrows(), j.nrows()) * mu;
+                spd_solve(a, &r).map(|y| -(j.transpose() * y))
+            } else {
+                let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
+                spd_solve(a, &(j.transpose() * &r)).map(|y| -y)
+            };
+            let Some(step) = step else {
                 break;
             };
             let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
