@@ -388,6 +388,27 @@ impl Chain {
             .sqrt()
     }
 
+    /// Whether [`Chain::configuration_distance`] between `a` and `b` is below `radius`, summing
+    /// only until it is not (the tracer asks this of every point of every traced curve).
+    pub fn within_distance(&self, a: &[f64], b: &[f64], radius: f64) -> bool {
+        if a.len() != self.dof() || b.len() != self.dof() {
+            return false;
+        }
+        let limit = radius * radius;
+        let mut sum = 0.0;
+        for ((x, y), j) in a.iter().zip(b).zip(&self.joints) {
+            let mut d = x - y;
+            if j.is_periodic() && d.abs() > std::f64::consts::PI {
+                d = crate::wrap_angle(d);
+            }
+            sum += d * d;
+            if sum >= limit {
+                return false;
+            }
+        }
+        sum < limit
+    }
+
     /// Whether two configurations of this chain agree joint by joint to within `tol` (periodic
     /// joints modulo 2 pi); `false` when either has another length.
     pub fn same_configuration(&self, a: &[f64], b: &[f64], tol: f64) -> bool {

@@ -40,6 +40,21 @@ fn close(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<(), TestCaseErr
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
+    /// `within_distance` (summing until past the radius, wrapping only beyond pi) answers as
+    /// `configuration_distance` does, near the radius too.
+    #[test]
+    fn within_distance_agrees_with_configuration_distance(
+        (chain, q) in arb_chain_and_configuration(),
+        shift in proptest::collection::vec(-8.0..8.0f64, 1..8),
+        radius in 0.0..12.0f64,
+    ) {
+        let other: Vec<f64> = q.iter().enumerate().map(|(i, x)| x + shift[i % shift.len()]).collect();
+        let d = chain.configuration_distance(&q, &other);
+        prop_assert_eq!(chain.within_distance(&q, &other, radius), d < radius);
+        prop_assert_eq!(chain.within_distance(&q, &other, d * (1.0 + 1e-12) + 1e-300), true);
+        prop_assert!(!chain.within_distance(&q, &other[1..], 1e9));
+    }
+
     #[test]
     fn jacobian_matches_differences_of_forward_kinematics((chain, q) in arb_chain_and_configuration()) {
         let mut k = Kinematics::new(&chain);

@@ -723,6 +723,38 @@ impl<'c> System<'c> {
         q: &[f64],
         except: Option<usize>,
     ) -> Result<Option<bool>, TraceError> {
+        Ok(self.sides(q, except)?.map(|s| s.max || s.min))
+    }
+
+    /// Whether moving the held limit `i` (an index into `Family::limits`) off its limit at `q`
+    /// moves the tip out of the reach, to first order, on a side where the point can bound
+    /// otherwise ([`System::may_bound`] leaving `i` out): then the curve is not the boundary
+    /// there, and the boundary lies beyond it, on rests with that joint released. `None` where
+    /// `may_bound` reads nothing.
+    pub(crate) fn release_moves_out(
+        &mut self,
+        q: &[f64],
+        i: usize,
+    ) -> Result<Option<bool>, TraceError> {
+        let Some(sides) = self.sides(q, Some(i))? else {
+            return Ok(None);
+        };
+        let Some(h) = self.family.limits.get(i) else {
+            return Ok(None);
+        };
+        let column = self.a.column(h.joint);
+        let norm = column.norm();
+        if norm == 0.0 {
+            return Ok(Some(false));
+        }
+        let o = sides.lambda.dot(&column) / norm * limit_side(self.ws.failure(), h);
+        Ok(Some(
+            (sides.max && o < -RELEASE_SIGN_TOLERANCE) || (sides.min && o > RELEASE_SIGN_TOLERANCE),
+        ))
+    }
+
+    /// The sides of [`System::may_bound`], with the left null vector they are read along.
+    fn sides(&mut self, q: &[f64], except: Option<usize>) -> Result<Option<Sides>, TraceError> {
         if !matches!(self.family.kind, CurveKind::Fold | CurveKind::JointLimit)
             || self.family.rest != RestKind::Free
             || self.family.level.is_none()
@@ -801,7 +833,7 @@ impl<'c> System<'c> {
                 min = false;
             }
         }
-        Ok(Some(max || min))
+        Ok(Some(Sides { max, min, lambda }))
     }
 
     /// Whether the family's condition gives its points a left null vector of `A_F` (the
@@ -856,6 +888,16 @@ impl<'c> System<'c> {
             .collect();
         Ok(Some(ReleaseMeasures { lambda, measures }))
     }
+}
+
+/// Which sides of a point the reach may lie on ([`System::may_bound`]).
+struct Sides {
+    /// Along `+lambda_p`: the point is a local maximum of the tip's extent along it.
+    max: bool,
+    /// Along `-lambda_p`.
+    min: bool,
+    /// The left null vector of `A_F` at the point.
+    lambda: DVector<f64>,
 }
 
 /// The release measures at a point of a curve ([`System::release_measures`]).

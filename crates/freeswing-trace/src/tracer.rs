@@ -130,7 +130,9 @@ pub struct FoundBy {
     /// Ends of other curves at a joint limit ([`Curve::end_limits`]) that converged onto it.
     pub ends: usize,
     /// Points of curves with one more joint held where that joint's limit releases (the
-    /// boundary leaves the limit there and continues on this curve) that converged onto it.
+    /// boundary leaves the limit there and continues on this curve; for a joint that keeps the
+    /// tip in place, such a point with the joint turned to where `tau_K` stops changing with
+    /// it) that converged onto it.
     pub releases: usize,
 }
 
@@ -816,7 +818,7 @@ fn follow_start(
     if let Some(cv) = known.iter_mut().find(|cv| {
         cv.points
             .iter()
-            .any(|p| chain.configuration_distance(&p.q, &q0) < 2.0 * opts.max_step)
+            .any(|p| chain.within_distance(&p.q, &q0, 2.0 * opts.max_step))
     }) {
         cv.starts += 1;
         cv.found_by.add(seed);
@@ -1044,6 +1046,119 @@ fn release_seeds(
     Ok(out)
 }
 
+/// Seeds where a curve holding a joint `j` at a limit, a joint that keeps the tip in place
+/// ([`freeswing_model::Chain::keeps_tip`]) but swings mass, gives way to the fold of the family
+/// with `j` released. With the others held where the curve has them, `tau_K` is
+/// `c0 + c1 cos q_j + c2 sin q_j` in `q_j` (turning about `j`'s axis turns the masses after it,
+/// and the torque is linear in their positions); `j`'s column of `A_F` is `(0, d tau_K / d q_j)`,
+/// so the released family's restricted Jacobian is singular wherever `d tau_K / d q_j = 0`:
+/// at `q_j = atan2(c2, c1)` and half a turn on. Those rests are the edge of the sheet the curves
+/// holding `j` at each of its values sweep (the Panda's joint 7, whose hand hangs a little off
+/// its axis, puts the edge 1.45 mm beyond the curves at its limits: a release that no sign
+/// change along them shows). The seed is a point of the curve (the middle, else a quarter
+/// from either end) where moving `j` off its limit moves the tip out of a reach the point can
+/// otherwise bound ([`System::release_moves_out`]), with `q_j` at the first root met moving
+/// from the limit into the range (if within it); the tracer's corrector brings `tau_K` back to
+/// zero.
+fn envelope_seeds(
+    failure: &Failure<'_>,
+    plane: Option<Plane>,
+    kinds: &[CurveKind],
+    family: &Family,
+    curve: &Curve,
+) -> Result<Vec<(Family, Vec<f64>)>, TraceError> {
+    let chain = failure.chain();
+    if family.limits.len() <= RELEASED_LEAST_HELD
+        || !matches!(family.kind, CurveKind::Fold | CurveKind::JointLimit)
+        || family.rest != RestKind::Free
+    {
+        return Ok(Vec::new());
+    }
+    let mut ws = freeswing_gravity::FailureWorkspace::new(failure);
+    let mut sys = System::new(failure, family.clone(), plane);
+    let mut out = Vec::new();
+    for (i, h) in family.limits.iter().enumerate() {
+        let j = JointIndex::new(h.joint);
+        if !chain.keeps_tip(j) || chain.is_inert(j) || chain.swung_moment(j) <= 0.0 {
+            continue;
+        }
+        // From a point where the curve may bound but for `j`'s own multiplier, and moving `j`
+        // off its limit moves the tip out: where it lies inside the reach for another reason,
+        // so does the edge a hair's breadth from it, and where `j` pulls against its limit the
+        // edge outside (if any) starts from the curve at `j`'s other limit.
+        let n = curve.points.len();
+        let mut mid = None;
+        for p in [n / 2, n / 4, 3 * n / 4]
+            .iter()
+            .filter_map(|&k| curve.points.get(k))
+        {
+            if sys.release_moves_out(&p.q, i)? == Some(true) {
+                mid = Some(p);
+                break;
+            }
+        }
+        let Some(mid) = mid else {
+            continue;
+        };
+        let Some(range) = failure.limits(j) else {
+            continue;
+        };
+        let mut limits = family.limits.clone();
+        limits.remove(i);
+        let Some(kind) = released_kind(family.kind, limits.is_empty()) else {
+            continue;
+        };
+        if !kinds.contains(&kind) {
+            continue;
+        }
+        let Some(released) = Family::new(failure, kind, family.level, family.rest, limits) else {
+            continue;
+        };
+        let Some(root) = first_torque_turn(&mut ws, &mid.q, h, range)? else {
+            continue;
+        };
+        let mut seed = mid.q.clone();
+        seed[h.joint] = root;
+        out.push((released, seed));
+    }
+    Ok(out)
+}
+
+/// The first value met, moving joint `h.joint` from its limit `h.value` into `range` with the
+/// other joints where `q` has them, at which `d tau_K / d q_j` vanishes; `None` when none lies
+/// strictly within the range or `tau_K` does not depend on `q_j`. For a revolute joint `tau_K`
+/// is `c0 + c1 cos q_j + c2 sin q_j` (turning about its axis turns what lies beyond it, and the
+/// torque is linear in the rotation), so three values give it, and its turning points are
+/// `atan2(c2, c1)` and half a turn on; between the limit and the first of them `tau_K` is
+/// monotonic in `q_j`.
+fn first_torque_turn(
+    ws: &mut freeswing_gravity::FailureWorkspace<'_>,
+    q: &[f64],
+    h: &Held,
+    range: &freeswing_model::Limits,
+) -> Result<Option<f64>, TraceError> {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let mut x = q.to_vec();
+    let mut tau_at = |v: f64| -> Result<f64, TraceError> {
+        x[h.joint] = v;
+        ws.update(&x)?;
+        Ok(ws.tau())
+    };
+    let (t0, t1, t2) = (tau_at(0.0)?, tau_at(FRAC_PI_2)?, tau_at(PI)?);
+    let (c1, c2) = ((t0 - t2) / 2.0, t1 - (t0 + t2) / 2.0);
+    if c1.hypot(c2) <= 1e-12 * (t0.abs() + t1.abs() + t2.abs()) {
+        return Ok(None);
+    }
+    let phase = c2.atan2(c1);
+    let from_upper = (h.value - range.upper).abs() <= (h.value - range.lower).abs();
+    let root = if from_upper {
+        h.value - (h.value - phase).rem_euclid(PI)
+    } else {
+        h.value + (phase - h.value).rem_euclid(PI)
+    };
+    Ok((root > range.lower && root < range.upper).then_some(root))
+}
+
 /// The joint whose turning maps the slice's rests onto rests in the slice: the first joint, when
 /// it is revolute, not the failed one, and its axis (fixed in the base) lies along gravity and
 /// along the slice's normal. Turning it changes no gravity torque, no stability and no other
@@ -1086,7 +1201,12 @@ fn joining_jobs(
     let releases = if redundant {
         fresh
             .par_iter()
-            .map(|&(f, c)| release_seeds(failure, plane, kinds, &traced[f].0, &traced[f].1[c]))
+            .map(|&(f, c)| {
+                let (family, curve) = (&traced[f].0, &traced[f].1[c]);
+                let mut seeds = release_seeds(failure, plane, kinds, family, curve)?;
+                seeds.extend(envelope_seeds(failure, plane, kinds, family, curve)?);
+                Ok(seeds)
+            })
             .collect::<Result<Vec<_>, TraceError>>()?
     } else {
         Vec::new()
@@ -1328,4 +1448,63 @@ pub fn trace_with_progress(
         starts_tried: tried,
         starts_converged: converged,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `first_torque_turn` on the Panda's joint 7 (its hand a little off its axis, the tip on
+    /// it) for a joint-4 failure, at random configurations from either limit: the analytic
+    /// gradient of `tau_K` vanishes at the value found, and `tau_K` is monotonic from the limit
+    /// to it (sampled, no three-value formula).
+    #[test]
+    fn the_first_torque_turn_is_where_the_gradient_vanishes() {
+        let path = format!(
+            "{}/../../fixtures/urdf/franka_panda/panda.urdf",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let opts = freeswing_model::LoadOptions {
+            tip: Some("panda_hand_tcp".into()),
+            ..Default::default()
+        };
+        let chain = freeswing_model::load(&path, &opts).unwrap().chain;
+        let failure = Failure::from_number(&chain, 4).unwrap();
+        let j = JointIndex::new(6);
+        assert!(chain.keeps_tip(j) && !chain.is_inert(j));
+        let range = failure.limits(j).unwrap();
+        let mut ws = freeswing_gravity::FailureWorkspace::new(&failure);
+        let mut grad = DVector::zeros(chain.dof());
+        let mut rng = Rng::new(3);
+        let (mut found, mut none) = (0, 0);
+        for _ in 0..200 {
+            let q = random_configuration(&failure, &mut rng);
+            for value in [range.lower, range.upper] {
+                let h = Held { joint: 6, value };
+                let Some(root) = first_torque_turn(&mut ws, &q, &h, range).unwrap() else {
+                    none += 1;
+                    continue;
+                };
+                found += 1;
+                let mut x = q.clone();
+                x[6] = root;
+                ws.update(&x).unwrap();
+                ws.tau_gradient_into(&mut grad);
+                let scale = 2.0 * chain.swung_moment(j) * chain.gravity().norm();
+                assert!(grad[6].abs() <= 1e-9 * scale, "{} at {root}", grad[6]);
+                let taus: Vec<f64> = (0..=32)
+                    .map(|k| {
+                        x[6] = value + (root - value) * f64::from(k) / 32.0;
+                        ws.update(&x).unwrap();
+                        ws.tau()
+                    })
+                    .collect();
+                let rising = taus.windows(2).all(|w| w[1] >= w[0] - 1e-12);
+                let falling = taus.windows(2).all(|w| w[1] <= w[0] + 1e-12);
+                assert!(rising || falling, "{taus:?}");
+            }
+        }
+        // Joint 7 turns through all but 28 degrees: from nearly every limit a turn lies within.
+        assert!(found >= 300, "{found} found, {none} none");
+    }
 }

@@ -245,6 +245,22 @@ fn panda_elbow_failure_boundary_is_complete() {
 }
 
 #[test]
+fn panda_elbow_failure_boundary_is_complete_at_its_wrist_edge() {
+    // Vertical slice: an extreme holds joints 1, 3 and 6 at limits with joint 7 (the tip on its
+    // axis, the hand a little off it) inside its range, where d tau_4 / d q_7 = 0: the edge of
+    // the sheet swept by the curves holding joint 7 at each value, 1.45 mm beyond those at its
+    // limits (traced only since those curves seed that edge).
+    boundary_holds_every_extreme(
+        "franka_panda/panda.urdf",
+        "panda_hand_tcp",
+        4,
+        "x=0.3",
+        50,
+        25,
+    );
+}
+
+#[test]
 fn ur10_regions_are_labelled_as_independent_solves_find() {
     let arm = load("ur10/ur10_robot.urdf", "tool0");
     regions_agree_with_independent_solves(&arm, 3, "z=0.3", 0.8);
