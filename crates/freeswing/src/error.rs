@@ -33,6 +33,9 @@ pub enum Error {
     /// Writing a picture.
     #[error(transparent)]
     Picture(#[from] PictureError),
+    /// The voxel workspace.
+    #[error(transparent)]
+    Workspace(#[from] freeswing_workspace::WorkspaceError),
 }
 
 impl From<ArmFileError> for Error {

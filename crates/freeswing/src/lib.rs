@@ -31,6 +31,7 @@ pub use freeswing_model as model;
 pub use freeswing_polyroot as polyroot;
 pub use freeswing_regions as regions;
 pub use freeswing_trace as trace;
+pub use freeswing_workspace as workspace;
 
 /// The linear-algebra crate whose types the API returns, re-exported so that callers use the
 /// matching version.
@@ -51,3 +52,4 @@ pub use freeswing_regions::{
     Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
 };
 pub use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions};
+pub use freeswing_workspace::{Label, LabelGrid, Workspace, WorkspaceOptions};

@@ -1,0 +1,84 @@
+//! A Halton sequence with a random shift (Cranley-Patterson rotation): low-discrepancy points
+//! in the unit cube, the same for a given seed and dimension.
+
+/// Points `u in [0, 1)^d`: coordinate `a` of point `i` is the radical inverse of `i` in the
+/// `a`-th prime base, shifted by a seed-drawn offset modulo 1.
+#[derive(Clone, Debug)]
+pub(crate) struct Halton {
+    bases: Vec<u64>,
+    shift: Vec<f64>,
+}
+
+impl Halton {
+    /// The sequence in `d` dimensions for `seed`.
+    pub(crate) fn new(d: usize, seed: u64) -> Halton {
+        let mut bases = Vec::with_capacity(d);
+        let mut candidate = 2u64;
+        while bases.len() < d {
+            if bases.iter().all(|p| !candidate.is_multiple_of(*p)) {
+                bases.push(candidate);
+            }
+            candidate += 1;
+        }
+        // splitmix64 for the shifts.
+        let mut state = seed ^ 0x9e37_79b9_7f4a_7c15;
+        let shift = (0..d)
+            .map(|_| {
+                state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+                let mut z = state;
+                z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+                z ^= z >> 31;
+                (z >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .collect();
+        Halton { bases, shift }
+    }
+
+    /// Point `i` into `out` (of length `d`).
+    pub(crate) fn point(&self, i: u64, out: &mut [f64]) {
+        for ((o, &b), s) in out.iter_mut().zip(&self.bases).zip(&self.shift) {
+            let mut f = 1.0;
+            let mut r = 0.0;
+            let mut n = i + 1;
+            let inv = 1.0 / b as f64;
+            while n > 0 {
+                f *= inv;
+                r += f * (n % b) as f64;
+                n /= b;
+            }
+            let v = r + s;
+            *o = if v >= 1.0 { v - 1.0 } else { v };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_fill_the_cube_evenly() {
+        // Star-discrepancy-like check: the share of points in [0, 1/2)^3 is close to 1/8.
+        let h = Halton::new(3, 5);
+        let mut p = [0.0; 3];
+        let n = 4096;
+        let mut inside = 0;
+        for i in 0..n {
+            h.point(i, &mut p);
+            assert!(p.iter().all(|&v| (0.0..1.0).contains(&v)));
+            if p.iter().all(|&v| v < 0.5) {
+                inside += 1;
+            }
+        }
+        let share = f64::from(inside) / n as f64;
+        assert!((share - 0.125).abs() < 0.01, "{share}");
+        // Deterministic for a seed, different for another.
+        let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+        Halton::new(3, 5).point(17, &mut a);
+        Halton::new(3, 5).point(17, &mut b);
+        assert_eq!(a, b);
+        Halton::new(3, 6).point(17, &mut b);
+        assert_ne!(a, b);
+    }
+}

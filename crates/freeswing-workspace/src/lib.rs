@@ -1,0 +1,293 @@
+//! The post-failure workspace of a serial arm as a volume: after joint `K` fails and swings
+//! freely, which cells of a voxel grid over the arm's reach hold the tip of a *stable* rest,
+//! which only of unstable ones, and which of none, against the healthy arm's workspace on the
+//! same grid. The paper (English & Maciejewski, "Robotic Workspaces after a Free-Swinging
+//! Failure") answers this slice by slice; here it is asked of the whole workspace.
+//!
+//! # Method
+//!
+//! 1. **Sample the rest set directly.** The actuated joints are drawn from a shifted Halton
+//!    sequence over their limits (a full turn for a revolute joint without limits). For each
+//!    draw, the failed joint's free rests are every root of `tau_K` over its range: for a
+//!    revolute joint without a spring `tau_K = c0 + c1 cos q_K + c2 sin q_K` exactly (turning
+//!    it turns what lies beyond about a fixed axis), so three torques give both roots, polished
+//!    by Newton; otherwise a scan of 64 values with each sign change bisected. A root counts
+//!    strictly between the joint's stops; a stop rest counts where gravity pushes the joint
+//!    into the stop (the rest model of `docs/limits.md`). Free rests are labelled by their
+//!    stability (eq. 24; a neutral rest, with no restoring torque, is not stable); stop rests
+//!    are stable. Each rest's tip labels its cell; a better label replaces a worse one.
+//! 2. **Refine.** A cell next to a better-labelled one gets a targeted solve from that cell's
+//!    witness rest: minimum-norm Newton on `tip = centre, tau_K = 0` (the failed joint held on
+//!    its stop for a stop rest), actuated joints clamped into their limits, the result
+//!    labelled as a sampled rest is. Passes repeat while they label cells.
+//! 3. **Rounds** of both repeat until the stable measure and the reachable measure each change by
+//!    less than the tolerance (0.5 % by default) between rounds; every round is reported.
+//!
+//! The healthy arm's workspace is filled the same way, with every joint sampled and solves on the
+//! tip alone. Planar arms give areas on a one-layer grid in their plane.
+//!
+//! Deterministic for a seed: samples are drawn in fixed chunks and merged in order, so the
+//! threads (rayon) change nothing.
+
+mod error;
+mod fill;
+mod grid;
+mod halton;
+mod label;
+mod rests;
+
+pub use error::WorkspaceError;
+pub use fill::Round;
+pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
+pub use label::Label;
+
+use fill::{FillPlan, boundary_error, fill};
+use freeswing_model::{Chain, Failure};
+use rests::{Healthy, Rests, ranges};
+
+/// The most samples per round a run accepts.
+pub const MAX_SAMPLES_PER_ROUND: usize = 100_000_000;
+/// The most rounds a run accepts.
+pub const MAX_ROUNDS: usize = 1_000;
+
+/// How to compute a workspace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkspaceOptions {
+    /// The cell edge in metres; `None`: the reach over 40 (over 100 for a planar arm).
+    pub resolution: Option<f64>,
+    /// The box to cover; `None`: the cube of half-width the reach about the base, padded.
+    pub bounds: Option<Bounds>,
+    /// Samples per round; `None`: 8 per cell of the grid, at least 20,000.
+    pub samples_per_round: Option<usize>,
+    /// The most rounds.
+    pub max_rounds: usize,
+    /// Rounds stop when both measures change by less than this share.
+    pub tolerance: f64,
+    /// Seed of the sample sequence's shift.
+    pub seed: u64,
+    /// Whether to run the targeted solves (off: samples only).
+    pub refine: bool,
+}
+
+impl Default for WorkspaceOptions {
+    fn default() -> Self {
+        WorkspaceOptions {
+            resolution: None,
+            bounds: None,
+            samples_per_round: None,
+            max_rounds: 12,
+            tolerance: 0.005,
+            seed: 1,
+            refine: true,
+        }
+    }
+}
+
+/// A labelled grid with its measures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelGrid {
+    /// The grid.
+    pub grid: VoxelGrid,
+    /// One byte per cell ([`Label`] as `u8`), x fastest, then y, then z: the best rest whose
+    /// tip lies anywhere in the cell.
+    pub labels: Vec<u8>,
+    /// The same for each cell's centre: the cell's own label where every face neighbour is as
+    /// good, else that of a targeted solve at the centre (what the measures count).
+    pub centres: Vec<u8>,
+    /// Per round, the work and the measures after it.
+    pub rounds: Vec<Round>,
+    /// Whether the last round changed both measures by less than the tolerance.
+    pub converged: bool,
+}
+
+impl LabelGrid {
+    /// The label of a cell.
+    pub fn label(&self, cell: usize) -> Label {
+        Label::from_byte(self.labels.get(cell).copied().unwrap_or(0))
+    }
+    /// How many cells carry `label`.
+    pub fn count(&self, label: Label) -> usize {
+        self.labels.iter().filter(|&&b| b == label as u8).count()
+    }
+    /// The measure (m^3, or m^2 for a planar grid) of the cells carrying `label`.
+    pub fn measure(&self, label: Label) -> f64 {
+        self.count(label) as f64 * self.grid.cell_measure()
+    }
+    /// The measure of the cells carrying `at_least` or better: every cell some rest's tip lies
+    /// in, so the boundary cells, which the set covers only in part, count whole.
+    pub fn covered(&self, at_least: Label) -> f64 {
+        self.labels.iter().filter(|&&b| b >= at_least as u8).count() as f64
+            * self.grid.cell_measure()
+    }
+    /// The estimated measure of the set labelled `at_least` or better: the measure of the cells
+    /// whose centre it holds ([`LabelGrid::centres`]), as a map of cell centres counts. Give it
+    /// with [`LabelGrid::error`].
+    pub fn estimate(&self, at_least: Label) -> f64 {
+        self.centres
+            .iter()
+            .filter(|&&b| b >= at_least as u8)
+            .count() as f64
+            * self.grid.cell_measure()
+    }
+    /// The error estimate of [`LabelGrid::estimate`]: half the measure of the boundary cells
+    /// (those of `at_least` or better sharing a face with a worse one), the most by which
+    /// counting centres can err where the boundary crosses each such cell once.
+    pub fn error(&self, at_least: Label) -> f64 {
+        boundary_error(&self.grid, &self.labels, at_least)
+    }
+}
+
+/// The post-failure workspace and the healthy one on the same grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Workspace {
+    /// The failed joint, numbered from 1.
+    pub failed_joint: usize,
+    /// Post-failure labels: stable, only unstable, unreachable.
+    pub failed: LabelGrid,
+    /// The healthy arm's (all joints actuated, within limits): [`Label::Stable`] for reached.
+    pub healthy: LabelGrid,
+}
+
+impl Workspace {
+    /// The stably reachable share of the healthy workspace, of the estimates (0 when the healthy
+    /// one is empty).
+    pub fn retained(&self) -> f64 {
+        let h = self.healthy.estimate(Label::Stable);
+        if h > 0.0 {
+            self.failed.estimate(Label::Stable) / h
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The grid `opts` describe for `chain`.
+pub fn grid_for(chain: &Chain, opts: &WorkspaceOptions) -> Result<VoxelGrid, WorkspaceError> {
+    let planar = chain.is_planar();
+    let reach = chain.reach().ok_or(WorkspaceError::Option {
+        field: "arm",
+        problem: "it has a prismatic joint without limits: no reach to cover".into(),
+    })?;
+    let step = opts
+        .resolution
+        .unwrap_or(reach.max(1e-6) / if planar { 100.0 } else { 40.0 });
+    match opts.bounds {
+        Some(b) => VoxelGrid::new(b, step, planar),
+        None => VoxelGrid::around(reach, step, planar),
+    }
+}
+
+fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan, WorkspaceError> {
+    let samples = opts
+        .samples_per_round
+        .unwrap_or_else(|| (8 * grid.len()).max(20_000));
+    if samples == 0 || samples > MAX_SAMPLES_PER_ROUND {
+        return Err(WorkspaceError::Option {
+            field: "samples",
+            problem: format!("{samples} per round: between 1 and {MAX_SAMPLES_PER_ROUND}"),
+        });
+    }
+    if opts.max_rounds == 0 || opts.max_rounds > MAX_ROUNDS {
+        return Err(WorkspaceError::Option {
+            field: "rounds",
+            problem: format!("{}: between 1 and {MAX_ROUNDS}", opts.max_rounds),
+        });
+    }
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0 && opts.tolerance < 1.0) {
+        return Err(WorkspaceError::Option {
+            field: "tolerance",
+            problem: format!("{}: a share between 0 and 1", opts.tolerance),
+        });
+    }
+    Ok(FillPlan {
+        samples_per_round: samples,
+        max_rounds: opts.max_rounds,
+        tolerance: opts.tolerance,
+        seed: opts.seed,
+        refine: opts.refine,
+    })
+}
+
+/// The post-failure workspace of `failure` and the healthy arm's on the grid of `opts`.
+/// `progress(done, total)` counts rounds of both fills.
+///
+/// ```
+/// use freeswing_model::{Failure, LoadOptions, load};
+/// use freeswing_workspace::{Label, WorkspaceOptions, workspace};
+///
+/// let arm = load("paper-planar", &LoadOptions::default()).unwrap().chain;
+/// let failure = Failure::from_number(&arm, 2).unwrap();
+/// let opts = WorkspaceOptions { resolution: Some(0.1), ..Default::default() };
+/// let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
+/// assert!(w.failed.estimate(Label::Stable) > 0.0);
+/// assert!(w.retained() < 1.0);
+/// ```
+pub fn workspace(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Workspace, WorkspaceError> {
+    let rounds = opts.max_rounds;
+    let failed = failed_workspace(failure, opts, &|d, _| progress(d, 2 * rounds))?;
+    let healthy = healthy_workspace(failure, opts, &|d, _| progress(rounds + d, 2 * rounds))?;
+    Ok(Workspace {
+        failed_joint: failure.joint().get() + 1,
+        failed,
+        healthy,
+    })
+}
+
+/// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.
+pub fn failed_workspace(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<LabelGrid, WorkspaceError> {
+    if failure.is_partial() {
+        return Err(WorkspaceError::PartialFailure {
+            bound: failure.torque_bound(),
+        });
+    }
+    let grid = grid_for(failure.chain(), opts)?;
+    let plan = plan(opts, &grid)?;
+    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+    let filled = fill(&Rests { failure, ranges }, &grid, &plan, progress)?;
+    Ok(LabelGrid {
+        grid,
+        labels: filled.labels,
+        centres: filled.centres,
+        rounds: filled.rounds,
+        converged: filled.converged,
+    })
+}
+
+/// The healthy arm's workspace on the same grid ([`workspace`]'s `healthy`): every joint
+/// actuated within the limits `failure` keeps in force ([`Label::Stable`] for a reached cell).
+/// `progress(round, rounds)`.
+pub fn healthy_workspace(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<LabelGrid, WorkspaceError> {
+    let chain = failure.chain();
+    let grid = grid_for(chain, opts)?;
+    let plan = plan(opts, &grid)?;
+    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+    let filled = fill(
+        &Healthy {
+            chain,
+            failure,
+            ranges,
+        },
+        &grid,
+        &plan,
+        progress,
+    )?;
+    Ok(LabelGrid {
+        grid,
+        labels: filled.labels,
+        centres: filled.centres,
+        rounds: filled.rounds,
+        converged: filled.converged,
+    })
+}

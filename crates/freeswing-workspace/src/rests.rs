@@ -1,0 +1,455 @@
+//! The rests of the failed joint for given actuated joints, the healthy arm's configurations,
+//! and the targeted solves that reach one cell's centre.
+
+use crate::label::Label;
+use freeswing_gravity::{FailureWorkspace, Stability};
+use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, Kinematics, RestKind};
+use nalgebra::{DMatrix, DVector};
+
+/// Values scanned over the failed joint's range when its torque is not a sinusoid (a spring, a
+/// prismatic joint): each sign change between neighbours is bisected.
+const SCAN: usize = 64;
+/// Bisection steps per bracketed root.
+const BISECTIONS: usize = 60;
+/// Newton iterations of a targeted solve.
+const SOLVE_ITERATIONS: usize = 40;
+
+/// One rest (or, for the healthy arm, one configuration): its label and joint values.
+#[derive(Clone, Debug)]
+pub(crate) struct Found {
+    pub(crate) label: Label,
+    pub(crate) tip: [f64; 3],
+    pub(crate) q: Vec<f64>,
+}
+
+/// What samples and solves: the post-failure rests or the healthy arm's configurations.
+pub(crate) trait Source: Sync {
+    /// Dimensions of the sample cube.
+    fn dims(&self) -> usize;
+    /// A per-thread worker.
+    fn worker(&self) -> Box<dyn Worker + '_>;
+}
+
+/// A per-thread sampler and solver.
+pub(crate) trait Worker {
+    /// Every rest whose sampled joints are `u` (in the unit cube), into `out`.
+    fn sample(
+        &mut self,
+        u: &[f64],
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError>;
+    /// A rest with its tip at `target`, from the rest `from`, labelled; `None` when the solve
+    /// does not converge within the limits.
+    fn solve(&mut self, target: &[f64; 3], from: &[f64]) -> Option<Found>;
+}
+
+/// A joint's sampling range: its limits in force, else a full turn for a revolute joint.
+fn range(failure: &Failure<'_>, j: usize) -> Option<(f64, f64)> {
+    match failure.limits(JointIndex::new(j)) {
+        Some(l) => Some((l.lower, l.upper)),
+        None => (failure.chain().joints()[j].kind() == freeswing_model::JointKind::Revolute)
+            .then_some((-std::f64::consts::PI, std::f64::consts::PI)),
+    }
+}
+
+/// Every joint's range, or the first (zero-based) joint that has none.
+pub(crate) fn ranges(failure: &Failure<'_>) -> Result<Vec<(f64, f64)>, usize> {
+    (0..failure.chain().dof())
+        .map(|j| range(failure, j).ok_or(j))
+        .collect()
+}
+
+fn tip_of(kin: &Kinematics<'_>) -> [f64; 3] {
+    let t = kin.tip();
+    [t.x, t.y, t.z]
+}
+
+/// The failed arm: actuated joints sampled, the failed joint at every rest.
+pub(crate) struct Rests<'a, 'c> {
+    pub(crate) failure: &'a Failure<'c>,
+    pub(crate) ranges: Vec<(f64, f64)>,
+}
+
+impl Source for Rests<'_, '_> {
+    fn dims(&self) -> usize {
+        self.ranges.len() - 1
+    }
+    fn worker(&self) -> Box<dyn Worker + '_> {
+        let chain = self.failure.chain();
+        let n = chain.dof();
+        Box::new(RestWorker {
+            failure: self.failure,
+            ranges: &self.ranges,
+            ws: FailureWorkspace::new(self.failure),
+            q: vec![0.0; n],
+            grad: DVector::zeros(n),
+            jac: DMatrix::zeros(chain.task_rows().count(), n),
+            scale: torque_scale(self.failure),
+        })
+    }
+}
+
+/// `|g|` times the lever moment of the failed joint (at least a tiny positive number): the
+/// torque that counts as large.
+fn torque_scale(failure: &Failure<'_>) -> f64 {
+    let chain = failure.chain();
+    (chain.gravity().norm() * chain.lever_moment(failure.joint())).max(1e-300)
+}
+
+struct RestWorker<'a, 'c> {
+    failure: &'a Failure<'c>,
+    ranges: &'a [(f64, f64)],
+    ws: FailureWorkspace<'c>,
+    q: Vec<f64>,
+    grad: DVector<f64>,
+    jac: DMatrix<f64>,
+    scale: f64,
+}
+
+impl RestWorker<'_, '_> {
+    fn k(&self) -> usize {
+        self.failure.joint().get()
+    }
+
+    fn tau_at(&mut self, v: f64) -> Result<f64, freeswing_model::ModelError> {
+        let k = self.k();
+        self.q[k] = v;
+        self.ws.update(&self.q)?;
+        Ok(self.ws.tau())
+    }
+
+    /// The rest at the current `q` with the failed joint at `v`, if it is one: within the limits
+    /// for `rest`, its torque holding it, labelled by its stability (stop rests are stable).
+    fn accept(
+        &mut self,
+        v: f64,
+        rest: RestKind,
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError> {
+        let tau = self.tau_at(v)?;
+        let holds = match rest {
+            RestKind::Free => tau.abs() <= 1e-9 * self.scale,
+            _ => self.failure.torque_holds(rest, tau),
+        };
+        if !holds {
+            return Ok(());
+        }
+        let mut q = self.q.clone();
+        if !self.failure.place(&mut q, rest) {
+            return Ok(());
+        }
+        let label = match rest {
+            RestKind::Free => match self.ws.stability().stability {
+                Stability::Stable => Label::Stable,
+                Stability::Unstable | Stability::Neutral => Label::Unstable,
+            },
+            _ => Label::Stable,
+        };
+        out.push(Found {
+            label,
+            tip: tip_of(self.ws.gravity().kinematics()),
+            q,
+        });
+        Ok(())
+    }
+
+    /// The free rests over the failed joint's range at the current actuated joints.
+    fn free_rests(&mut self, out: &mut Vec<Found>) -> Result<(), freeswing_model::ModelError> {
+        let k = self.k();
+        let (lo, hi) = self.ranges[k];
+        let revolute_free = self.failure.chain().joints()[k].is_periodic();
+        if revolute_free {
+            // tau_K = c0 + c1 cos q_K + c2 sin q_K: turning the joint turns everything after it
+            // about its fixed axis, and the torque is linear in the rotation.
+            use std::f64::consts::{FRAC_PI_2, PI};
+            let (t0, t1, t2) = (self.tau_at(0.0)?, self.tau_at(FRAC_PI_2)?, self.tau_at(PI)?);
+            let c0 = (t0 + t2) / 2.0;
+            let (c1, c2) = ((t0 - t2) / 2.0, t1 - c0);
+            let a = c1.hypot(c2);
+            if a <= 1e-12 * self.scale {
+                // No torque for any value (an axis along gravity): a neutral rest everywhere.
+                if c0.abs() <= 1e-9 * self.scale {
+                    for i in 0..8 {
+                        let v = lo + (hi - lo) * (f64::from(i) + 0.5) / 8.0;
+                        self.accept(v, RestKind::Free, out)?;
+                    }
+                }
+                return Ok(());
+            }
+            if c0.abs() > a {
+                return Ok(());
+            }
+            let phase = c2.atan2(c1);
+            let half = (-c0 / a).acos();
+            for root in [phase + half, phase - half] {
+                let mut v = root;
+                // Two Newton steps on the exact torque polish the three-value formula.
+                for _ in 0..2 {
+                    let t = self.tau_at(v)?;
+                    self.ws.tau_gradient_into(&mut self.grad);
+                    if self.grad[k] != 0.0 {
+                        v -= t / self.grad[k];
+                    }
+                }
+                // Into the range, a turn at a time.
+                let turn = 2.0 * PI;
+                let lifted = lo + (v - lo).rem_euclid(turn);
+                if lifted < hi {
+                    self.accept(lifted, RestKind::Free, out)?;
+                }
+            }
+            return Ok(());
+        }
+        let mut prev = (lo, self.tau_at(lo)?);
+        for i in 1..=SCAN {
+            let v = lo + (hi - lo) * i as f64 / SCAN as f64;
+            let t = self.tau_at(v)?;
+            if prev.1 == 0.0 {
+                self.accept(prev.0, RestKind::Free, out)?;
+            } else if prev.1 * t < 0.0 {
+                let (mut a, mut b, ta) = (prev.0, v, prev.1);
+                for _ in 0..BISECTIONS {
+                    let m = 0.5 * (a + b);
+                    let tm = self.tau_at(m)?;
+                    if (tm < 0.0) == (ta < 0.0) {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                self.accept(0.5 * (a + b), RestKind::Free, out)?;
+            }
+            prev = (v, t);
+        }
+        Ok(())
+    }
+}
+
+impl Worker for RestWorker<'_, '_> {
+    fn sample(
+        &mut self,
+        u: &[f64],
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError> {
+        let k = self.k();
+        let mut c = 0;
+        for j in 0..self.q.len() {
+            if j == k {
+                continue;
+            }
+            let (lo, hi) = self.ranges[j];
+            self.q[j] = lo + (hi - lo) * u[c];
+            c += 1;
+        }
+        self.free_rests(out)?;
+        for rest in [RestKind::LowerStop, RestKind::UpperStop] {
+            if let Some(v) = self.failure.stop_value(rest) {
+                self.accept(v, rest, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn solve(&mut self, target: &[f64; 3], from: &[f64]) -> Option<Found> {
+        let k = self.k();
+        let rest = self.failure.stop_at(from).unwrap_or(RestKind::Free);
+        let chain = self.failure.chain();
+        let task = chain.task_rows();
+        let m = task.count();
+        let n = chain.dof();
+        let reach = chain.reach().unwrap_or(1.0).max(1e-9);
+        let free: Vec<usize> = (0..n)
+            .filter(|&j| rest == RestKind::Free || j != k)
+            .collect();
+        let rows = if rest == RestKind::Free { m + 1 } else { m };
+        self.q.copy_from_slice(from);
+        for _ in 0..SOLVE_ITERATIONS {
+            self.ws.update(&self.q).ok()?;
+            let kin = self.ws.gravity().kinematics();
+            let tip = tip_of(kin);
+            kin.jacobian_into(task, &mut self.jac);
+            let mut f = DVector::zeros(rows);
+            for r in 0..m {
+                f[r] = tip[r] - target[r];
+            }
+            let tau = self.ws.tau();
+            if rest == RestKind::Free {
+                f[m] = tau / self.scale * reach;
+            }
+            let err = (0..m).map(|r| f[r].abs()).fold(0.0, f64::max);
+            if err <= 1e-10 * reach && (rest != RestKind::Free || tau.abs() <= 1e-9 * self.scale) {
+                let mut found = Vec::with_capacity(1);
+                self.accept(self.q[k], rest, &mut found).ok()?;
+                return found
+                    .pop()
+                    .filter(|fd| (0..m).all(|r| (fd.tip[r] - target[r]).abs() <= 1e-9 * reach));
+            }
+            self.ws.tau_gradient_into(&mut self.grad);
+            let a = DMatrix::from_fn(rows, free.len(), |r, c| {
+                if r < m {
+                    self.jac[(r, free[c])]
+                } else {
+                    self.grad[free[c]] / self.scale * reach
+                }
+            });
+            let gram = &a * a.transpose() + DMatrix::identity(rows, rows) * 1e-12;
+            let y = gram.cholesky()?.solve(&f);
+            let mut step = -(a.transpose() * y);
+            let norm = step.norm();
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm > 0.5 {
+                step *= 0.5 / norm;
+            }
+            for (c, &j) in free.iter().enumerate() {
+                let (lo, hi) = self.ranges[j];
+                let v = self.q[j] + step[c];
+                self.q[j] = if self.failure.limits(JointIndex::new(j)).is_some() {
+                    v.clamp(lo, hi)
+                } else {
+                    v
+                };
+            }
+        }
+        None
+    }
+}
+
+/// The healthy arm: every joint sampled within its limits, each configuration reaching its tip.
+pub(crate) struct Healthy<'a, 'c> {
+    pub(crate) chain: &'c Chain,
+    pub(crate) failure: &'a Failure<'c>,
+    pub(crate) ranges: Vec<(f64, f64)>,
+}
+
+impl Source for Healthy<'_, '_> {
+    fn dims(&self) -> usize {
+        self.ranges.len()
+    }
+    fn worker(&self) -> Box<dyn Worker + '_> {
+        let n = self.chain.dof();
+        Box::new(HealthyWorker {
+            source: self,
+            kin: Kinematics::new(self.chain),
+            q: vec![0.0; n],
+            jac: DMatrix::zeros(self.chain.task_rows().count(), n),
+        })
+    }
+}
+
+struct HealthyWorker<'s, 'a, 'c> {
+    source: &'s Healthy<'a, 'c>,
+    kin: Kinematics<'c>,
+    q: Vec<f64>,
+    jac: DMatrix<f64>,
+}
+
+impl Worker for HealthyWorker<'_, '_, '_> {
+    fn sample(
+        &mut self,
+        u: &[f64],
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError> {
+        for (j, (lo, hi)) in self.source.ranges.iter().enumerate() {
+            self.q[j] = lo + (hi - lo) * u[j];
+        }
+        self.kin.update(&self.q)?;
+        out.push(Found {
+            label: Label::Stable,
+            tip: tip_of(&self.kin),
+            q: self.q.clone(),
+        });
+        Ok(())
+    }
+
+    fn solve(&mut self, target: &[f64; 3], from: &[f64]) -> Option<Found> {
+        let task: JacobianRows = self.source.chain.task_rows();
+        let m = task.count();
+        let reach = self.source.chain.reach().unwrap_or(1.0).max(1e-9);
+        self.q.copy_from_slice(from);
+        for _ in 0..SOLVE_ITERATIONS {
+            self.kin.update(&self.q).ok()?;
+            let tip = tip_of(&self.kin);
+            let f = DVector::from_fn(m, |r, _| tip[r] - target[r]);
+            if f.amax() <= 1e-10 * reach {
+                return Some(Found {
+                    label: Label::Stable,
+                    tip,
+                    q: self.q.clone(),
+                });
+            }
+            self.kin.jacobian_into(task, &mut self.jac);
+            let gram = &self.jac * self.jac.transpose() + DMatrix::identity(m, m) * 1e-12;
+            let y = gram.cholesky()?.solve(&f);
+            let mut step = -(self.jac.transpose() * y);
+            let norm = step.norm();
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm > 0.5 {
+                step *= 0.5 / norm;
+            }
+            for j in 0..self.q.len() {
+                let (lo, hi) = self.source.ranges[j];
+                let v = self.q[j] + step[j];
+                self.q[j] = if self.source.failure.limits(JointIndex::new(j)).is_some() {
+                    v.clamp(lo, hi)
+                } else {
+                    v
+                };
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use freeswing_model::{LoadOptions, load};
+
+    /// A targeted solve from a sampled rest reaches a point a little away from its tip, and the
+    /// result is a rest (zero torque) with its tip there.
+    #[test]
+    fn targeted_solves_reach_nearby_points() {
+        for (name, joint) in [
+            ("paper-planar", 2),
+            ("paper-spatial", 2),
+            ("paper-spatial", 4),
+        ] {
+            let arm = load(name, &LoadOptions::default()).unwrap().chain;
+            let failure = Failure::from_number(&arm, joint).unwrap();
+            let source = Rests {
+                failure: &failure,
+                ranges: ranges(&failure).unwrap(),
+            };
+            let mut w = source.worker();
+            let h = crate::halton::Halton::new(source.dims(), 3);
+            let mut u = vec![0.0; source.dims()];
+            let (mut tried, mut reached) = (0, 0);
+            for i in 0..200 {
+                h.point(i, &mut u);
+                let mut out = Vec::new();
+                w.sample(&u, &mut out).unwrap();
+                for f in out {
+                    let mut target = f.tip;
+                    target[0] += 0.01;
+                    target[1] -= 0.01;
+                    tried += 1;
+                    if let Some(g) = w.solve(&target, &f.q) {
+                        reached += 1;
+                        for r in 0..arm.task_rows().count() {
+                            assert!((g.tip[r] - target[r]).abs() < 1e-8);
+                        }
+                    }
+                }
+            }
+            eprintln!("{name} joint {joint}: {reached} of {tried}");
+            assert!(
+                reached * 10 >= tried * 8,
+                "{name} {joint}: {reached} of {tried}"
+            );
+        }
+    }
+}

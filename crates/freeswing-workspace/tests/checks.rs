@@ -1,0 +1,149 @@
+//! The workspace against second methods: the paper's planar arm against the polynomial map's
+//! stable cells, a healthy spatial arm against its closed-form shell, and determinism.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use freeswing_model::{Chain, Failure, LoadOptions, load};
+use freeswing_polyroot::PlanarFailure;
+use freeswing_regions::{Grid, solution_map};
+use freeswing_workspace::{Bounds, Label, WorkspaceOptions, workspace};
+
+fn embedded(name: &str) -> Chain {
+    load(name, &LoadOptions::default()).unwrap().chain
+}
+
+/// The paper's planar arm, joints 1-3: the stable area of `workspace` (its estimate: the cells a
+/// stable rest reaches, less half the boundary cells) within 1 % of the area of the polynomial
+/// map's cells with a stable solution at their centre, on the same cells.
+#[test]
+fn planar_stable_area_matches_the_polynomial_map() {
+    let arm = embedded("paper-planar");
+    let reach = arm.reach().unwrap();
+    let n = 400;
+    let r = reach * 1.02;
+    let step = 2.0 * r / n as f64;
+    for joint in 1..=3 {
+        let failure = Failure::from_number(&arm, joint).unwrap();
+        let map = solution_map(
+            &PlanarFailure::new(&failure).unwrap(),
+            Grid::new(n, [-r, r, -r, r]).unwrap(),
+            &|_, _| {},
+        )
+        .unwrap();
+        let map_cells: usize = map
+            .stable
+            .iter()
+            .map(|row| row.iter().filter(|&&c| c > 0).count())
+            .sum();
+        let map_area = map_cells as f64 * step * step;
+        let opts = WorkspaceOptions {
+            resolution: Some(step),
+            bounds: Some(Bounds {
+                min: [-r, -r, 0.0],
+                max: [r, r, 0.0],
+            }),
+            ..Default::default()
+        };
+        let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
+        assert_eq!(w.failed.grid.dims(), [n, n, 1]);
+        let area = w.failed.estimate(Label::Stable);
+        let rel = (area - map_area).abs() / map_area;
+        eprintln!(
+            "joint {joint}: workspace {area:.4} m^2 (+- {:.4}), map {map_area:.4} m^2, {:.3} %, rounds {:?}",
+            w.failed.error(Label::Stable),
+            100.0 * rel,
+            w.failed.rounds
+        );
+        assert!(w.failed.converged);
+        assert!(rel < 0.01, "joint {joint}: {area} vs {map_area}");
+    }
+}
+
+/// A healthy two-link spatial arm (yaw and pitch at the shoulder, an elbow; links 1.0 and
+/// 0.6 m, no limits): its workspace is the shell between radii 0.4 and 1.6 m, of volume
+/// 4/3 pi (1.6^3 - 0.4^3). Within 1 %.
+#[test]
+fn healthy_two_link_arm_fills_its_shell() {
+    let text = r#"
+name = "shell"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+tip = [0.0, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.0, alpha = "pi/2", d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [0.0, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [-0.5, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.6, alpha = 0.0, d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [-0.3, 0.0, 0.0]
+"#;
+    let arm = freeswing_model::parse_arm(text, "shell.toml")
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 3).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.04),
+        samples_per_round: Some(400_000),
+        ..Default::default()
+    };
+    let h = freeswing_workspace::healthy_workspace(&failure, &opts, &|_, _| {}).unwrap();
+    let exact = 4.0 / 3.0 * std::f64::consts::PI * (1.6f64.powi(3) - 0.4f64.powi(3));
+    let v = h.estimate(Label::Stable);
+    let rel = (v - exact).abs() / exact;
+    eprintln!(
+        "shell: {v:.4} m^3 +- {:.4}, exact {exact:.4}, {:.3} %, rounds {:?}",
+        h.error(Label::Stable),
+        100.0 * rel,
+        h.rounds
+    );
+    assert!(h.converged);
+    assert!(rel < 0.01, "{v} vs {exact}");
+    assert!(
+        (v - exact).abs() <= h.error(Label::Stable),
+        "the error bound holds the truth"
+    );
+}
+
+/// The same labels on one thread as on two (chunks merge in order), and the same again.
+#[test]
+fn labels_do_not_depend_on_the_threads() {
+    let arm = embedded("paper-spatial");
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.25),
+        samples_per_round: Some(30_000),
+        max_rounds: 3,
+        ..Default::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| workspace(&failure, &opts, &|_, _| {}).unwrap())
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one, two);
+    assert!(one.failed.count(Label::Stable) > 0 && one.failed.count(Label::Unstable) > 0);
+    // Another seed draws other samples (and may label a few cells otherwise).
+    let other = workspace(
+        &failure,
+        &WorkspaceOptions {
+            seed: 9,
+            ..opts.clone()
+        },
+        &|_, _| {},
+    );
+    assert_ne!(other.unwrap().failed.rounds, one.failed.rounds);
+}
