@@ -32,6 +32,9 @@ pub(crate) enum Command {
     Trace(TraceArgs),
     /// The regions between the traced curves, labelled with their solution counts (Figure 9).
     Regions(RegionsArgs),
+    /// The post-failure workspace as a volume: which voxels a stable rest reaches, which only
+    /// unstable rests, which none, against the healthy arm's workspace.
+    Workspace(WorkspaceArgs),
 }
 
 /// The arm to work on.
@@ -186,6 +189,41 @@ pub(crate) struct MapArgs {
     /// Write the counts as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct WorkspaceArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The free-swinging joint, numbered from 1 at the base.
+    #[arg(long, value_name = "K")]
+    pub(crate) failed_joint: usize,
+    /// The voxel edge in metres (default: the reach over 40; over 100 for a planar arm).
+    #[arg(long, value_name = "M")]
+    pub(crate) resolution: Option<f64>,
+    /// The box to cover, xmin,xmax,ymin,ymax[,zmin,zmax] in metres (default: the cube around the
+    /// base holding the reach).
+    #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX[,ZMIN,ZMAX]", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) bounds: Option<Values>,
+    /// Samples per round (default: 4 per voxel of the ball the box holds, at least 20,000).
+    #[arg(long, value_name = "N")]
+    pub(crate) samples: Option<usize>,
+    /// The most rounds of samples and targeted solves.
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    pub(crate) rounds: usize,
+    /// Seed of the sample sequence.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Write the result as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
+    /// Write the post-failure label grid as a NumPy .npy array (uint8, shape (nz, ny, nx), or
+    /// (ny, nx) for a planar arm; 0 unreachable, 1 only unstable, 2 stable).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) npy: Option<std::path::PathBuf>,
     /// No progress bar.
     #[arg(long)]
     pub(crate) quiet: bool,

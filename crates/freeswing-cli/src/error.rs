@@ -49,6 +49,7 @@ from_library!(
     freeswing::trace::TraceError,
     freeswing::regions::RegionsError,
     freeswing::regions::GridError,
+    freeswing::workspace::WorkspaceError,
     PictureError
 );
 

@@ -83,6 +83,7 @@ pub(crate) struct Outputs {
     picture: Option<PathBuf>,
     json: Option<PathBuf>,
     staged: Vec<(PathBuf, Vec<u8>)>,
+    seen: Vec<PathBuf>,
 }
 
 impl Outputs {
@@ -113,7 +114,28 @@ impl Outputs {
             picture: picture.map(Path::to_path_buf),
             json: json_file.map(Path::to_path_buf),
             staged: Vec::new(),
+            seen,
         })
+    }
+
+    /// Checks one more output file (`--npy`) as [`Outputs::check`] checks its own: distinct
+    /// from the others, in a folder that takes a new file.
+    pub(crate) fn also(&mut self, path: &Path) -> Result<(), CliError> {
+        let key = normalised(path)?;
+        if self.seen.contains(&key) {
+            return Err(CliError::Usage(format!(
+                "{}: two outputs would be written to the same file",
+                path.display()
+            )));
+        }
+        writable_folder(path)?;
+        self.seen.push(key);
+        Ok(())
+    }
+
+    /// Queues `bytes` for `path` (checked with [`Outputs::also`]).
+    pub(crate) fn stage(&mut self, path: &Path, bytes: Vec<u8>) {
+        self.staged.push((path.to_path_buf(), bytes));
     }
 
     /// Queues the picture `scene` makes, when one was asked for.
@@ -290,6 +312,7 @@ mod tests {
                 (good.clone(), b"one".to_vec()),
                 (bad.clone(), b"two".to_vec()),
             ],
+            seen: Vec::new(),
         };
         // The second folder disappears after the check: the commit fails and leaves nothing.
         std::fs::remove_dir_all(&gone).unwrap();

@@ -11,6 +11,8 @@ use rayon::prelude::*;
 /// Samples per parallel chunk (results merge in chunk order, so the outcome does not depend on
 /// the threads).
 const CHUNK: usize = 2048;
+/// Chunks per batch: their rests are merged before the next batch is drawn.
+const BATCH: usize = 64;
 /// Passes of targeted solves per round (each grows the reached set by up to one cell).
 pub(crate) const MAX_PASSES: usize = 64;
 
@@ -94,32 +96,47 @@ pub(crate) fn fill(
     let mut converged = false;
     for round in 0..plan.max_rounds {
         progress(round, plan.max_rounds);
-        // Samples: this round's stretch of the sequence, in chunks.
+        // Samples: this round's stretch of the sequence, in chunks, a batch of chunks at a
+        // time (so that memory holds one batch's rests, not the round's).
         let start = (round * plan.samples_per_round) as u64;
-        let chunks: Vec<(u64, u64)> = (0..plan.samples_per_round.div_ceil(CHUNK))
-            .map(|c| {
-                let a = start + (c * CHUNK) as u64;
-                let b = (a + CHUNK as u64).min(start + plan.samples_per_round as u64);
-                (a, b)
-            })
+        let end = start + plan.samples_per_round as u64;
+        let chunks: Vec<(u64, u64)> = (start..end)
+            .step_by(CHUNK)
+            .map(|a| (a, (a + CHUNK as u64).min(end)))
             .collect();
-        let found: Vec<Result<Vec<Found>, WorkspaceError>> = chunks
-            .par_iter()
-            .map(|&(a, b)| {
-                let mut worker = source.worker();
-                let mut u = vec![0.0; source.dims()];
-                let mut out = Vec::new();
-                for i in a..b {
-                    halton.point(i, &mut u);
-                    worker.sample(&u, &mut out)?;
-                }
-                Ok(out)
-            })
-            .collect();
-        for chunk in found {
-            for f in chunk? {
-                if let Some(cell) = grid.cell_of(&f.tip) {
-                    state.offer(cell, f);
+        for batch in chunks.chunks(BATCH) {
+            let found: Vec<Result<Vec<Found>, WorkspaceError>> = batch
+                .par_iter()
+                .map(|&(a, b)| {
+                    let mut worker = source.worker();
+                    let mut out = Vec::new();
+                    let mut best: Vec<Found> = Vec::new();
+                    let mut failed = None;
+                    halton.for_range(a, b, |u| {
+                        if failed.is_some() {
+                            return;
+                        }
+                        out.clear();
+                        if let Err(e) = worker.sample(u, &mut out) {
+                            failed = Some(e);
+                            return;
+                        }
+                        best.extend(out.drain(..).filter(|f| {
+                            grid.cell_of(&f.tip)
+                                .is_some_and(|c| (f.label as u8) > state.labels[c])
+                        }));
+                    });
+                    match failed {
+                        Some(e) => Err(e.into()),
+                        None => Ok(best),
+                    }
+                })
+                .collect();
+            for chunk in found {
+                for f in chunk? {
+                    if let Some(cell) = grid.cell_of(&f.tip) {
+                        state.offer(cell, f);
+                    }
                 }
             }
         }
@@ -162,10 +179,14 @@ pub(crate) fn fill(
 fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State) -> (u64, u64) {
     let mut tried_at = vec![0u8; grid.len()];
     let (mut tried, mut improved) = (0u64, 0u64);
+    let mut nb = Vec::new();
+    // The first pass looks at every cell; later ones at the neighbours of the cells the pass
+    // before improved.
+    let mut candidates: Vec<usize> = (0..grid.len()).collect();
+    let mut marked = vec![false; grid.len()];
     for _ in 0..MAX_PASSES {
         let mut jobs: Vec<(usize, usize)> = Vec::new();
-        let mut nb = Vec::new();
-        for cell in 0..grid.len() {
+        for &cell in &candidates {
             let own = state.labels[cell];
             if own == Label::Stable as u8 {
                 continue;
@@ -206,19 +227,29 @@ fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State) -> (u64, u64
                     .collect()
             })
             .collect();
-        let mut any = false;
+        let mut next = Vec::new();
         for (cell, f) in results.into_iter().flatten() {
             if let Some(f) = f
                 && grid.cell_of(&f.tip) == Some(cell)
                 && state.offer(cell, f)
             {
                 improved += 1;
-                any = true;
+                grid.neighbours(cell, &mut nb);
+                for &m in &nb {
+                    if !marked[m] {
+                        marked[m] = true;
+                        next.push(m);
+                    }
+                }
             }
         }
-        if !any {
+        for &m in &next {
+            marked[m] = false;
+        }
+        if next.is_empty() {
             break;
         }
+        candidates = next;
     }
     (tried, improved)
 }

@@ -57,7 +57,8 @@ pub struct WorkspaceOptions {
     pub resolution: Option<f64>,
     /// The box to cover; `None`: the cube of half-width the reach about the base, padded.
     pub bounds: Option<Bounds>,
-    /// Samples per round; `None`: 8 per cell of the grid, at least 20,000.
+    /// Samples per round; `None`: 4 per cell of the ball (disc) inscribed in the box (where the
+    /// reach lies), at least 20,000.
     pub samples_per_round: Option<usize>,
     /// The most rounds.
     pub max_rounds: usize,
@@ -178,9 +179,15 @@ pub fn grid_for(chain: &Chain, opts: &WorkspaceOptions) -> Result<VoxelGrid, Wor
 }
 
 fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan, WorkspaceError> {
+    // Four per cell of the ball (disc) the box holds: the reach's share of the box.
+    let share = if grid.is_planar() {
+        std::f64::consts::FRAC_PI_4
+    } else {
+        std::f64::consts::PI / 6.0
+    };
     let samples = opts
         .samples_per_round
-        .unwrap_or_else(|| (8 * grid.len()).max(20_000));
+        .unwrap_or_else(|| ((4.0 * share * grid.len() as f64) as usize).max(20_000));
     if samples == 0 || samples > MAX_SAMPLES_PER_ROUND {
         return Err(WorkspaceError::Option {
             field: "samples",

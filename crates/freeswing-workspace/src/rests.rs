@@ -2,7 +2,7 @@
 //! and the targeted solves that reach one cell's centre.
 
 use crate::label::Label;
-use freeswing_gravity::{FailureWorkspace, Stability};
+use freeswing_gravity::{FailureWorkspace, GravityTorques, Stability};
 use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, Kinematics, RestKind};
 use nalgebra::{DMatrix, DVector};
 
@@ -81,6 +81,8 @@ impl Source for Rests<'_, '_> {
             failure: self.failure,
             ranges: &self.ranges,
             ws: FailureWorkspace::new(self.failure),
+            torques: GravityTorques::new(chain),
+            kin: Kinematics::new(chain),
             q: vec![0.0; n],
             grad: DVector::zeros(n),
             jac: DMatrix::zeros(chain.task_rows().count(), n),
@@ -100,6 +102,9 @@ struct RestWorker<'a, 'c> {
     failure: &'a Failure<'c>,
     ranges: &'a [(f64, f64)],
     ws: FailureWorkspace<'c>,
+    /// Gravity torques alone (no derivatives), for the sampling's many torque evaluations.
+    torques: GravityTorques<'c>,
+    kin: Kinematics<'c>,
     q: Vec<f64>,
     grad: DVector<f64>,
     jac: DMatrix<f64>,
@@ -111,19 +116,26 @@ impl RestWorker<'_, '_> {
         self.failure.joint().get()
     }
 
+    /// `tau_K` with the failed joint at `v` and the others where `q` has them: the gravity
+    /// torque and the joint's spring, without derivatives.
     fn tau_at(&mut self, v: f64) -> Result<f64, freeswing_model::ModelError> {
         let k = self.k();
         self.q[k] = v;
-        self.ws.update(&self.q)?;
-        Ok(self.ws.tau())
+        let g = self.torques.torques(&self.q)?[k];
+        let spring = self.failure.chain().joints()[k]
+            .spring()
+            .map_or(0.0, |s| s.stiffness * (v - s.rest));
+        Ok(g + spring)
     }
 
     /// The rest at the current `q` with the failed joint at `v`, if it is one: within the limits
-    /// for `rest`, its torque holding it, labelled by its stability (stop rests are stable).
+    /// for `rest`, its torque holding it, labelled `label`, or by its stability when `None`
+    /// (stop rests are stable).
     fn accept(
         &mut self,
         v: f64,
         rest: RestKind,
+        label: Option<Label>,
         out: &mut Vec<Found>,
     ) -> Result<(), freeswing_model::ModelError> {
         let tau = self.tau_at(v)?;
@@ -138,16 +150,21 @@ impl RestWorker<'_, '_> {
         if !self.failure.place(&mut q, rest) {
             return Ok(());
         }
-        let label = match rest {
-            RestKind::Free => match self.ws.stability().stability {
-                Stability::Stable => Label::Stable,
-                Stability::Unstable | Stability::Neutral => Label::Unstable,
-            },
+        let label = match (rest, label) {
+            (RestKind::Free, Some(l)) => l,
+            (RestKind::Free, None) => {
+                self.ws.update(&q)?;
+                match self.ws.stability().stability {
+                    Stability::Stable => Label::Stable,
+                    Stability::Unstable | Stability::Neutral => Label::Unstable,
+                }
+            }
             _ => Label::Stable,
         };
+        self.kin.update(&q)?;
         out.push(Found {
             label,
-            tip: tip_of(self.ws.gravity().kinematics()),
+            tip: tip_of(&self.kin),
             q,
         });
         Ok(())
@@ -157,21 +174,22 @@ impl RestWorker<'_, '_> {
     fn free_rests(&mut self, out: &mut Vec<Found>) -> Result<(), freeswing_model::ModelError> {
         let k = self.k();
         let (lo, hi) = self.ranges[k];
-        let revolute_free = self.failure.chain().joints()[k].is_periodic();
-        if revolute_free {
+        if self.failure.chain().joints()[k].is_periodic() {
             // tau_K = c0 + c1 cos q_K + c2 sin q_K: turning the joint turns everything after it
-            // about its fixed axis, and the torque is linear in the rotation.
+            // about its fixed axis, and the torque is linear in the rotation. Its derivative,
+            // the stability margin (eq. 24), is -c1 sin q_K + c2 cos q_K.
             use std::f64::consts::{FRAC_PI_2, PI};
             let (t0, t1, t2) = (self.tau_at(0.0)?, self.tau_at(FRAC_PI_2)?, self.tau_at(PI)?);
             let c0 = (t0 + t2) / 2.0;
             let (c1, c2) = ((t0 - t2) / 2.0, t1 - c0);
             let a = c1.hypot(c2);
-            if a <= 1e-12 * self.scale {
+            let tiny = 1e-9 * self.scale;
+            if a <= 1e-3 * tiny {
                 // No torque for any value (an axis along gravity): a neutral rest everywhere.
-                if c0.abs() <= 1e-9 * self.scale {
+                if c0.abs() <= tiny {
                     for i in 0..8 {
                         let v = lo + (hi - lo) * (f64::from(i) + 0.5) / 8.0;
-                        self.accept(v, RestKind::Free, out)?;
+                        self.accept(v, RestKind::Free, Some(Label::Unstable), out)?;
                     }
                 }
                 return Ok(());
@@ -182,20 +200,15 @@ impl RestWorker<'_, '_> {
             let phase = c2.atan2(c1);
             let half = (-c0 / a).acos();
             for root in [phase + half, phase - half] {
-                let mut v = root;
-                // Two Newton steps on the exact torque polish the three-value formula.
-                for _ in 0..2 {
-                    let t = self.tau_at(v)?;
-                    self.ws.tau_gradient_into(&mut self.grad);
-                    if self.grad[k] != 0.0 {
-                        v -= t / self.grad[k];
-                    }
-                }
-                // Into the range, a turn at a time.
-                let turn = 2.0 * PI;
-                let lifted = lo + (v - lo).rem_euclid(turn);
+                let lifted = lo + (root - lo).rem_euclid(2.0 * PI);
                 if lifted < hi {
-                    self.accept(lifted, RestKind::Free, out)?;
+                    let margin = -c1 * lifted.sin() + c2 * lifted.cos();
+                    let label = if margin > tiny {
+                        Label::Stable
+                    } else {
+                        Label::Unstable
+                    };
+                    self.accept(lifted, RestKind::Free, Some(label), out)?;
                 }
             }
             return Ok(());
@@ -205,7 +218,7 @@ impl RestWorker<'_, '_> {
             let v = lo + (hi - lo) * i as f64 / SCAN as f64;
             let t = self.tau_at(v)?;
             if prev.1 == 0.0 {
-                self.accept(prev.0, RestKind::Free, out)?;
+                self.accept(prev.0, RestKind::Free, None, out)?;
             } else if prev.1 * t < 0.0 {
                 let (mut a, mut b, ta) = (prev.0, v, prev.1);
                 for _ in 0..BISECTIONS {
@@ -217,7 +230,7 @@ impl RestWorker<'_, '_> {
                         b = m;
                     }
                 }
-                self.accept(0.5 * (a + b), RestKind::Free, out)?;
+                self.accept(0.5 * (a + b), RestKind::Free, None, out)?;
             }
             prev = (v, t);
         }
@@ -244,7 +257,7 @@ impl Worker for RestWorker<'_, '_> {
         self.free_rests(out)?;
         for rest in [RestKind::LowerStop, RestKind::UpperStop] {
             if let Some(v) = self.failure.stop_value(rest) {
-                self.accept(v, rest, out)?;
+                self.accept(v, rest, None, out)?;
             }
         }
         Ok(())
@@ -279,7 +292,7 @@ impl Worker for RestWorker<'_, '_> {
             let err = (0..m).map(|r| f[r].abs()).fold(0.0, f64::max);
             if err <= 1e-10 * reach && (rest != RestKind::Free || tau.abs() <= 1e-9 * self.scale) {
                 let mut found = Vec::with_capacity(1);
-                self.accept(self.q[k], rest, &mut found).ok()?;
+                self.accept(self.q[k], rest, None, &mut found).ok()?;
                 return found
                     .pop()
                     .filter(|fd| (0..m).all(|r| (fd.tip[r] - target[r]).abs() <= 1e-9 * reach));

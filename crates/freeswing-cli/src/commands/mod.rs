@@ -7,6 +7,7 @@ mod regions;
 mod solve;
 mod torque;
 mod trace;
+mod workspace;
 
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
@@ -20,6 +21,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Draw(a) => draw::run(&a),
         Command::Trace(a) => trace::run(&a),
         Command::Regions(a) => regions::run(&a),
+        Command::Workspace(a) => workspace::run(&a),
     }
 }
 

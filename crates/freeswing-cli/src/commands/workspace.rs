@@ -1,0 +1,299 @@
+//! `freeswing workspace ARM --failed-joint K`: the post-failure workspace as a voxel volume,
+//! against the healthy arm's, as a table, JSON and a NumPy label grid.
+
+use crate::arm;
+use crate::cli::WorkspaceArgs;
+use crate::error::CliError;
+use crate::output::{Outputs, finish, number};
+use crate::progress::Progress;
+use freeswing::WorkspaceOptions;
+use freeswing::workspace::{Bounds, Label, LabelGrid, Round, VoxelGrid, workspace};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct GridOut {
+    origin: [f64; 3],
+    resolution: f64,
+    dims: [usize; 3],
+    planar: bool,
+    cells: &'static str,
+}
+
+#[derive(Serialize)]
+struct MeasureOut {
+    estimate: f64,
+    error: f64,
+    covered: f64,
+    cells: usize,
+}
+
+#[derive(Serialize)]
+struct RoundOut {
+    samples: u64,
+    solves: u64,
+    solved: u64,
+    stable: f64,
+    unstable: f64,
+}
+
+#[derive(Serialize)]
+struct FillOut {
+    converged: bool,
+    rounds: Vec<RoundOut>,
+    /// Run-length encoding of the label grid, cells x fastest: `[label, run]` pairs.
+    labels_rle: Vec<[u64; 2]>,
+}
+
+#[derive(Serialize)]
+struct WorkspaceOut<'a> {
+    arm: &'a str,
+    failed_joint: usize,
+    unit: &'static str,
+    grid: GridOut,
+    healthy: MeasureOut,
+    stable: MeasureOut,
+    reachable: MeasureOut,
+    unstable_only: f64,
+    retained: f64,
+    failed_fill: FillOut,
+    healthy_fill: FillOut,
+    seconds: f64,
+}
+
+fn measure(g: &LabelGrid, at_least: Label) -> MeasureOut {
+    MeasureOut {
+        estimate: g.estimate(at_least),
+        error: g.error(at_least),
+        covered: g.covered(at_least),
+        cells: g.labels.iter().filter(|&&b| b >= at_least as u8).count(),
+    }
+}
+
+/// `[label, run]` pairs of `labels` in order.
+fn run_lengths(labels: &[u8]) -> Vec<[u64; 2]> {
+    let mut out: Vec<[u64; 2]> = Vec::new();
+    for &b in labels {
+        match out.last_mut() {
+            Some(last) if last[0] == u64::from(b) => last[1] += 1,
+            _ => out.push([u64::from(b), 1]),
+        }
+    }
+    out
+}
+
+fn fill_out(g: &LabelGrid) -> FillOut {
+    FillOut {
+        converged: g.converged,
+        rounds: g
+            .rounds
+            .iter()
+            .map(|r: &Round| RoundOut {
+                samples: r.samples,
+                solves: r.solves,
+                solved: r.solved,
+                stable: r.stable,
+                unstable: r.unstable,
+            })
+            .collect(),
+        labels_rle: run_lengths(&g.labels),
+    }
+}
+
+/// The label grid as a NumPy `.npy` file (format 1.0): `uint8`, C order, shape `(nz, ny, nx)`
+/// or `(ny, nx)` for a planar grid (x varies fastest, as the labels are stored).
+pub(crate) fn npy(grid: &VoxelGrid, labels: &[u8]) -> Vec<u8> {
+    let [nx, ny, nz] = grid.dims();
+    let shape = if grid.is_planar() {
+        format!("({ny}, {nx})")
+    } else {
+        format!("({nz}, {ny}, {nx})")
+    };
+    let mut header = format!("{{'descr': '|u1', 'fortran_order': False, 'shape': {shape}, }}");
+    // Magic (6) + version (2) + length (2) + header + newline: a multiple of 64.
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + labels.len());
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    let len = u16::try_from(header.len()).unwrap_or(u16::MAX);
+    out.extend_from_slice(&len.to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out.extend_from_slice(labels);
+    out
+}
+
+fn bounds(values: &[f64], planar: bool) -> Result<Bounds, CliError> {
+    match (values, planar) {
+        ([a, b, c, d], true) => Ok(Bounds {
+            min: [*a, *c, 0.0],
+            max: [*b, *d, 0.0],
+        }),
+        ([a, b, c, d, e, f], false) => Ok(Bounds {
+            min: [*a, *c, *e],
+            max: [*b, *d, *f],
+        }),
+        _ => Err(CliError::Usage(format!(
+            "--bounds takes xmin,xmax,ymin,ymax{}; got {} numbers",
+            if planar {
+                " for a planar arm"
+            } else {
+                ",zmin,zmax"
+            },
+            values.len()
+        ))),
+    }
+}
+
+fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
+    let mut s = String::new();
+    let g = &w.failed.grid;
+    let [nx, ny, nz] = g.dims();
+    let size = if g.is_planar() {
+        format!("{nx} x {ny}")
+    } else {
+        format!("{nx} x {ny} x {nz}")
+    };
+    let _ = writeln!(
+        s,
+        "{}: joint {} failed, {} m cells ({size}), {:.1} s",
+        out.arm,
+        out.failed_joint,
+        number(g.step(), 4),
+        out.seconds
+    );
+    let unit = out.unit;
+    let h = out.healthy.estimate;
+    let share = |v: f64| {
+        if h > 0.0 {
+            format!("{:5.1} %", 100.0 * v / h)
+        } else {
+            "    -".into()
+        }
+    };
+    let _ = writeln!(
+        s,
+        "                          {unit:>10}         +-   of healthy"
+    );
+    for (name, m) in [
+        ("healthy arm", &out.healthy),
+        ("stably reachable", &out.stable),
+        ("reachable at all", &out.reachable),
+    ] {
+        let _ = writeln!(
+            s,
+            "  {name:<22} {:>10} {:>10}   {}",
+            number(m.estimate, 4),
+            number(m.error, 4),
+            share(m.estimate)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  {:<22} {:>10} {:>10}   {}",
+        "reachable only unstably",
+        number(out.unstable_only, 4),
+        "",
+        share(out.unstable_only)
+    );
+    for (name, fill) in [("failed", &out.failed_fill), ("healthy", &out.healthy_fill)] {
+        let _ = writeln!(
+            s,
+            "  {name} arm: {} rounds, {}",
+            fill.rounds.len(),
+            if fill.converged {
+                "converged (the last changed each measure by < 0.5 %)"
+            } else {
+                "NOT converged: raise --rounds or --samples"
+            }
+        );
+        for (i, r) in fill.rounds.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "    {:>2}: {:>10} samples, {:>8} solves ({} labelled): stable {} {unit}, only unstable {} {unit}",
+                i + 1,
+                r.samples,
+                r.solves,
+                r.solved,
+                number(r.stable, 4),
+                number(r.unstable, 4)
+            );
+        }
+    }
+    s
+}
+
+pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
+    let mut outputs = Outputs::check(None, args.json.as_deref())?;
+    if let Some(p) = &args.npy {
+        outputs.also(p)?;
+    }
+    let arm = arm::load(&args.arm)?;
+    let chain = &arm.chain;
+    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
+    let planar = chain.is_planar();
+    let opts = WorkspaceOptions {
+        resolution: args.resolution,
+        bounds: args
+            .bounds
+            .as_ref()
+            .map(|v| bounds(&v.0, planar))
+            .transpose()?,
+        samples_per_round: args.samples,
+        max_rounds: args.rounds,
+        seed: args.seed,
+        ..WorkspaceOptions::default()
+    };
+    let progress = Progress::new(args.quiet);
+    let start = Instant::now();
+    let w = workspace(&failure, &opts, &|d, t| progress.set("volume", d, t))?;
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(p) = &args.npy {
+        outputs.stage(p, npy(&w.failed.grid, &w.failed.labels));
+    }
+    let g = &w.failed.grid;
+    let stable = measure(&w.failed, Label::Stable);
+    let reachable = measure(&w.failed, Label::Unstable);
+    let out = WorkspaceOut {
+        arm: chain.name(),
+        failed_joint: w.failed_joint,
+        unit: if planar { "m^2" } else { "m^3" },
+        grid: GridOut {
+            origin: g.origin(),
+            resolution: g.step(),
+            dims: g.dims(),
+            planar,
+            cells: "x fastest, then y, then z; each cell from origin + index * resolution",
+        },
+        healthy: measure(&w.healthy, Label::Stable),
+        unstable_only: reachable.estimate - stable.estimate,
+        stable,
+        reachable,
+        retained: w.retained(),
+        failed_fill: fill_out(&w.failed),
+        healthy_fill: fill_out(&w.healthy),
+        seconds,
+    };
+    finish(outputs, args.json.as_deref(), &out, || summary(&out, &w))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn npy_headers_are_aligned_and_run_lengths_add_up() {
+        let g = VoxelGrid::around(1.0, 0.5, false).unwrap_or_else(|e| panic!("{e}"));
+        let labels = vec![0u8; g.len()];
+        let bytes = npy(&g, &labels);
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        let len = usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+        assert_eq!((10 + len) % 64, 0);
+        assert_eq!(bytes.len(), 10 + len + g.len());
+        let rle = run_lengths(&[0, 0, 2, 2, 2, 1, 0]);
+        assert_eq!(rle, vec![[0, 2], [2, 3], [1, 1], [0, 1]]);
+    }
+}

@@ -1,0 +1,106 @@
+//! `freeswing workspace` end to end: the JSON contract, the NumPy file, bad input.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+use common::*;
+
+#[test]
+fn workspace_json_and_npy_agree() {
+    let npy = tmp("workspace", "labels.npy");
+    let npy_arg = npy.display().to_string();
+    let v = json_of(&[
+        "workspace",
+        "paper-spatial",
+        "--failed-joint",
+        "4",
+        "--resolution",
+        "0.3",
+        "--json",
+        "-",
+        "--npy",
+        &npy_arg,
+    ]);
+    assert_eq!(v["schema"], "freeswing/2");
+    assert_eq!(v["failed_joint"], 4);
+    assert_eq!(v["unit"], "m^3");
+    let dims: Vec<u64> = v["grid"]["dims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d.as_u64().unwrap())
+        .collect();
+    let cells: u64 = dims.iter().product();
+    // The run lengths cover the grid, and their stable cells are the JSON's count.
+    let rle = v["failed_fill"]["labels_rle"].as_array().unwrap();
+    let total: u64 = rle.iter().map(|p| p[1].as_u64().unwrap()).sum();
+    assert_eq!(total, cells);
+    let stable_cells: u64 = rle
+        .iter()
+        .filter(|p| p[0] == 2)
+        .map(|p| p[1].as_u64().unwrap())
+        .sum();
+    assert_eq!(stable_cells, v["stable"]["cells"].as_u64().unwrap());
+    let (stable, reach, healthy) = (
+        v["stable"]["estimate"].as_f64().unwrap(),
+        v["reachable"]["estimate"].as_f64().unwrap(),
+        v["healthy"]["estimate"].as_f64().unwrap(),
+    );
+    assert!(0.0 < stable && stable <= reach && reach <= healthy * 1.05);
+    assert!((v["retained"].as_f64().unwrap() - stable / healthy).abs() < 1e-12);
+    assert!(v["failed_fill"]["rounds"].as_array().unwrap().len() >= 2);
+    // The .npy: header, then one byte per cell in the same order as the run lengths.
+    let bytes = std::fs::read(&npy).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let len = usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    assert!(
+        header.contains(&format!("'shape': ({}, {}, {})", dims[2], dims[1], dims[0])),
+        "{header}"
+    );
+    let data = &bytes[10 + len..];
+    assert_eq!(data.len() as u64, cells);
+    let mut at = 0usize;
+    for p in rle {
+        let (label, run) = (
+            p[0].as_u64().unwrap() as u8,
+            p[1].as_u64().unwrap() as usize,
+        );
+        assert!(data[at..at + run].iter().all(|&b| b == label));
+        at += run;
+    }
+}
+
+#[test]
+fn workspace_table_names_the_measures() {
+    let out = freeswing(&[
+        "workspace",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--resolution",
+        "0.1",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in ["m^2", "healthy arm", "stably reachable", "converged"] {
+        assert!(text.contains(needle), "{needle}: {text}");
+    }
+}
+
+#[test]
+fn bad_workspace_input_exits_2_with_a_message() {
+    for (args, needle) in [
+        (vec!["--resolution", "0"], "resolution"),
+        (vec!["--resolution", "1e-5"], "cells"),
+        (vec!["--bounds", "0,1,0,1"], "--bounds"),
+        (vec!["--rounds", "0"], "rounds"),
+        (vec!["--samples", "0"], "samples"),
+    ] {
+        let mut all = vec!["workspace", "paper-spatial", "--failed-joint", "4"];
+        all.extend(args.iter().copied());
+        let out = freeswing(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{all:?}: {err}");
+    }
+}
