@@ -35,6 +35,12 @@ pub(crate) enum Command {
     /// The post-failure workspace as a volume: which voxels a stable rest reaches, which only
     /// unstable rests, which none, against the healthy arm's workspace.
     Workspace(WorkspaceArgs),
+    /// The failure-tolerance report: for every joint in turn, the stable post-failure volume, its
+    /// share of the healthy volume, the volume reachable only unstably, and the worst joint.
+    /// The command to run first on an arm of your own.
+    Report(ReportArgs),
+    /// Merge the part files of `report --shard I/N` into the report the unsharded run writes.
+    Merge(MergeArgs),
 }
 
 /// The arm to work on.
@@ -201,22 +207,12 @@ pub(crate) struct WorkspaceArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
-    /// The voxel edge in metres (default: the reach over 40; over 100 for a planar arm).
-    #[arg(long, value_name = "M")]
-    pub(crate) resolution: Option<f64>,
+    #[command(flatten)]
+    pub(crate) volume: VolumeArgs,
     /// The box to cover, xmin,xmax,ymin,ymax[,zmin,zmax] in metres (default: the cube around the
     /// base holding the reach).
     #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX[,ZMIN,ZMAX]", allow_hyphen_values = true, value_parser = parse_values)]
     pub(crate) bounds: Option<Values>,
-    /// Samples per round (default: 4 per voxel of the ball the box holds, at least 20,000).
-    #[arg(long, value_name = "N")]
-    pub(crate) samples: Option<usize>,
-    /// The most rounds of samples and targeted solves.
-    #[arg(long, value_name = "N", default_value_t = 12)]
-    pub(crate) rounds: usize,
-    /// Seed of the sample sequence.
-    #[arg(long, value_name = "S", default_value_t = 1)]
-    pub(crate) seed: u64,
     /// Write the result as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
@@ -227,6 +223,58 @@ pub(crate) struct WorkspaceArgs {
     /// No progress bar.
     #[arg(long)]
     pub(crate) quiet: bool,
+}
+
+/// The grid and sampling options `workspace` and `report` share.
+#[derive(Debug, Args)]
+pub(crate) struct VolumeArgs {
+    /// The voxel edge in metres (default: the reach over 40; over 100 for a planar arm).
+    #[arg(long, value_name = "M")]
+    pub(crate) resolution: Option<f64>,
+    /// Samples per round (default: 4 per voxel of the ball the box holds, at least 20,000).
+    #[arg(long, value_name = "N")]
+    pub(crate) samples: Option<usize>,
+    /// The most rounds of samples and targeted solves.
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    pub(crate) rounds: usize,
+    /// Seed of the sample sequence.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ReportArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    #[command(flatten)]
+    pub(crate) volume: VolumeArgs,
+    /// Compute part I of N (joints j with (j - 1) mod N = I - 1; the healthy arm in part 1) and
+    /// write it with --json FILE, for `freeswing merge`.
+    #[arg(long, value_name = "I/N")]
+    pub(crate) shard: Option<String>,
+    /// Write the report (or, with --shard, the part) as JSON (docs/json.md) to FILE; on stdout
+    /// without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
+    /// Write report.md and report.json into the folder DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out: Option<std::path::PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct MergeArgs {
+    /// The part files `report --shard I/N --json FILE` wrote, every part of one N once.
+    #[arg(value_name = "PARTS", required = true)]
+    pub(crate) parts: Vec<std::path::PathBuf>,
+    /// Write the merged report as JSON to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
+    /// Write report.md and report.json into the folder DIR.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out: Option<std::path::PathBuf>,
 }
 
 /// The view of `draw`.

@@ -17,6 +17,15 @@ struct Document<'a, T: Serialize> {
     body: &'a T,
 }
 
+/// `value` as the JSON document a `--json FILE` holds (the schema tag first).
+pub(crate) fn document<T: Serialize>(value: &T) -> Result<Vec<u8>, CliError> {
+    let doc = Document {
+        schema: SCHEMA,
+        body: value,
+    };
+    Ok(serde_json::to_vec(&doc).map_err(std::io::Error::from)?)
+}
+
 /// Writes `value` as pretty JSON and a newline to stdout.
 fn print_json<T: Serialize>(value: &T) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
@@ -153,11 +162,7 @@ impl Outputs {
     /// Queues the JSON document, when a file was asked for.
     pub(crate) fn json<T: Serialize>(&mut self, value: &T) -> Result<(), CliError> {
         if let Some(p) = &self.json {
-            let doc = Document {
-                schema: SCHEMA,
-                body: value,
-            };
-            let bytes = serde_json::to_vec(&doc).map_err(std::io::Error::from)?;
+            let bytes = document(value)?;
             self.staged.push((p.clone(), bytes));
         }
         Ok(())

@@ -34,12 +34,17 @@ mod fill;
 mod grid;
 mod halton;
 mod label;
+mod report;
 mod rests;
 
 pub use error::WorkspaceError;
 pub use fill::Round;
 pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
+pub use report::{
+    Fill, HealthySummary, JointSummary, MAX_SHARDS, Measure, Report, ReportPart, Shard, merge,
+    report, report_part,
+};
 
 use fill::{FillPlan, boundary_error, fill};
 use freeswing_model::{Chain, Failure};

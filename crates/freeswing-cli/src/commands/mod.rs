@@ -4,10 +4,11 @@ mod draw;
 mod info;
 mod map;
 mod regions;
+mod report;
 mod solve;
 mod torque;
 mod trace;
-mod workspace;
+pub(crate) mod workspace;
 
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
@@ -22,6 +23,8 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Trace(a) => trace::run(&a),
         Command::Regions(a) => regions::run(&a),
         Command::Workspace(a) => workspace::run(&a),
+        Command::Report(a) => report::run(&a),
+        Command::Merge(a) => report::merge(&a),
     }
 }
 

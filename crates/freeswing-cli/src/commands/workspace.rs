@@ -2,7 +2,7 @@
 //! against the healthy arm's, as a table, JSON and a NumPy label grid.
 
 use crate::arm;
-use crate::cli::WorkspaceArgs;
+use crate::cli::{VolumeArgs, WorkspaceArgs};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
@@ -12,13 +12,36 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
 
+/// The options `--resolution`, `--samples`, `--rounds` and `--seed` give.
+pub(crate) fn options(v: &VolumeArgs) -> WorkspaceOptions {
+    WorkspaceOptions {
+        resolution: v.resolution,
+        samples_per_round: v.samples,
+        max_rounds: v.rounds,
+        seed: v.seed,
+        ..WorkspaceOptions::default()
+    }
+}
+
 #[derive(Serialize)]
-struct GridOut {
+pub(crate) struct GridOut {
     origin: [f64; 3],
     resolution: f64,
     dims: [usize; 3],
     planar: bool,
     cells: &'static str,
+}
+
+impl GridOut {
+    pub(crate) fn of(g: &VoxelGrid) -> GridOut {
+        GridOut {
+            origin: g.origin(),
+            resolution: g.step(),
+            dims: g.dims(),
+            planar: g.is_planar(),
+            cells: "x fastest, then y, then z; each cell from origin + index * resolution",
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -235,16 +258,12 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
     let planar = chain.is_planar();
     let opts = WorkspaceOptions {
-        resolution: args.resolution,
         bounds: args
             .bounds
             .as_ref()
             .map(|v| bounds(&v.0, planar))
             .transpose()?,
-        samples_per_round: args.samples,
-        max_rounds: args.rounds,
-        seed: args.seed,
-        ..WorkspaceOptions::default()
+        ..options(&args.volume)
     };
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
@@ -261,13 +280,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
         arm: chain.name(),
         failed_joint: w.failed_joint,
         unit: if planar { "m^2" } else { "m^3" },
-        grid: GridOut {
-            origin: g.origin(),
-            resolution: g.step(),
-            dims: g.dims(),
-            planar,
-            cells: "x fastest, then y, then z; each cell from origin + index * resolution",
-        },
+        grid: GridOut::of(g),
         healthy: measure(&w.healthy, Label::Stable),
         unstable_only: reachable.estimate - stable.estimate,
         stable,

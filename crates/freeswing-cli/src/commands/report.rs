@@ -1,0 +1,495 @@
+//! `freeswing report ARM`: the failure-tolerance report (every joint's failure, against the
+//! healthy workspace), its shards (`--shard I/N`) and `freeswing merge`, which joins the shards'
+//! part files into exactly the report the unsharded run writes.
+
+use crate::arm;
+use crate::cli::{MergeArgs, ReportArgs};
+use crate::commands::workspace::{GridOut, options};
+use crate::error::CliError;
+use crate::output::{Outputs, finish, number};
+use crate::progress::Progress;
+use freeswing::model::LimitPolicy;
+use freeswing::workspace::{
+    Fill, HealthySummary, JointSummary, Measure, Report, ReportPart, Round, Shard, grid_for,
+    merge as merge_parts, report_part,
+};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// What every part of one report must share: the arm, the grid, the options.
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct Setup {
+    arm: String,
+    dof: usize,
+    /// FNV-1a of the chain's full description: parts of different arms of one name differ.
+    fingerprint: String,
+    unit: String,
+    grid: serde_json::Value,
+    resolution: Option<f64>,
+    samples: Option<usize>,
+    rounds: usize,
+    seed: u64,
+    ignore_limits: bool,
+}
+
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct MeasureOut {
+    estimate: f64,
+    error: f64,
+    covered: f64,
+    cells: usize,
+}
+
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct RoundOut {
+    samples: u64,
+    solves: u64,
+    solved: u64,
+    stable: f64,
+    unstable: f64,
+}
+
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct FillOut {
+    converged: bool,
+    rounds: Vec<RoundOut>,
+}
+
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct HealthyOut {
+    measure: MeasureOut,
+    fill: FillOut,
+}
+
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct JointOut {
+    joint: usize,
+    stable: MeasureOut,
+    reachable: MeasureOut,
+    fill: FillOut,
+}
+
+/// A part file (the schema tag is written by the document, read back here).
+#[derive(Serialize, Deserialize, Debug)]
+struct PartOut {
+    #[serde(skip_serializing)]
+    schema: String,
+    part: [usize; 2],
+    setup: Setup,
+    healthy: Option<HealthyOut>,
+    joints: Vec<JointOut>,
+}
+
+/// One joint's line of the report as written.
+#[derive(Serialize)]
+struct LineOut<'a> {
+    joint: usize,
+    stable: &'a MeasureOut,
+    reachable: &'a MeasureOut,
+    unstable_only: f64,
+    retained: f64,
+    fill: &'a FillOut,
+}
+
+#[derive(Serialize)]
+struct ReportOut<'a> {
+    #[serde(flatten)]
+    setup: &'a Setup,
+    healthy: &'a HealthyOut,
+    joints: Vec<LineOut<'a>>,
+    worst_joint: Option<usize>,
+}
+
+fn measure_out(m: &Measure) -> MeasureOut {
+    MeasureOut {
+        estimate: m.estimate,
+        error: m.error,
+        covered: m.covered,
+        cells: m.cells,
+    }
+}
+fn measure_in(m: &MeasureOut) -> Measure {
+    Measure {
+        estimate: m.estimate,
+        error: m.error,
+        covered: m.covered,
+        cells: m.cells,
+    }
+}
+fn fill_out(f: &Fill) -> FillOut {
+    FillOut {
+        converged: f.converged,
+        rounds: f
+            .rounds
+            .iter()
+            .map(|r| RoundOut {
+                samples: r.samples,
+                solves: r.solves,
+                solved: r.solved,
+                stable: r.stable,
+                unstable: r.unstable,
+            })
+            .collect(),
+    }
+}
+fn fill_in(f: &FillOut) -> Fill {
+    Fill {
+        converged: f.converged,
+        rounds: f
+            .rounds
+            .iter()
+            .map(|r| Round {
+                samples: r.samples,
+                solves: r.solves,
+                solved: r.solved,
+                stable: r.stable,
+                unstable: r.unstable,
+            })
+            .collect(),
+    }
+}
+fn joint_out(j: &JointSummary) -> JointOut {
+    JointOut {
+        joint: j.joint,
+        stable: measure_out(&j.stable),
+        reachable: measure_out(&j.reachable),
+        fill: fill_out(&j.fill),
+    }
+}
+fn joint_in(j: &JointOut) -> JointSummary {
+    JointSummary {
+        joint: j.joint,
+        stable: measure_in(&j.stable),
+        reachable: measure_in(&j.reachable),
+        fill: fill_in(&j.fill),
+    }
+}
+
+/// FNV-1a (64 bits) of `text`, in hex.
+fn fingerprint(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+fn parse_shard(s: &str) -> Result<Shard, CliError> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| CliError::Usage(format!("--shard {s:?}: give I/N, as 2/4")))?;
+    let parse = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .map_err(|_| CliError::Usage(format!("--shard {s:?}: {t:?} is not a count")))
+    };
+    Ok(Shard::new(parse(i)?, parse(n)?)?)
+}
+
+fn report_json<'a>(
+    setup: &'a Setup,
+    report: &Report,
+    healthy: &'a HealthyOut,
+    lines: &'a [JointOut],
+) -> ReportOut<'a> {
+    let h = healthy.measure.estimate;
+    ReportOut {
+        setup,
+        healthy,
+        joints: lines
+            .iter()
+            .map(|j| LineOut {
+                joint: j.joint,
+                stable: &j.stable,
+                reachable: &j.reachable,
+                unstable_only: j.reachable.estimate - j.stable.estimate,
+                retained: if h > 0.0 { j.stable.estimate / h } else { 0.0 },
+                fill: &j.fill,
+            })
+            .collect(),
+        worst_joint: report.worst().map(|j| j.joint),
+    }
+}
+
+fn table(out: &ReportOut<'_>) -> String {
+    let mut s = String::new();
+    let unit = &out.setup.unit;
+    let _ = writeln!(
+        s,
+        "{}: failure tolerance, {} m cells, healthy workspace {} +- {} {unit}",
+        out.setup.arm,
+        number(grid_step(out.setup), 4),
+        number(out.healthy.measure.estimate, 4),
+        number(out.healthy.measure.error, 4)
+    );
+    let _ = writeln!(
+        s,
+        "  joint   stable ({unit})        +-   retained   only unstably ({unit})   converged"
+    );
+    for j in &out.joints {
+        let _ = writeln!(
+            s,
+            "  {:>5} {:>14} {:>9}   {:>6.1} %   {:>20}   {}",
+            j.joint,
+            number(j.stable.estimate, 4),
+            number(j.stable.error, 4),
+            100.0 * j.retained,
+            number(j.unstable_only, 4),
+            if j.fill.converged { "yes" } else { "NO" }
+        );
+    }
+    if let Some(w) = out.worst_joint {
+        let _ = writeln!(
+            s,
+            "  worst: joint {w} (the least stably reachable after it fails)"
+        );
+    }
+    s
+}
+
+fn grid_step(setup: &Setup) -> f64 {
+    setup.grid["resolution"].as_f64().unwrap_or(f64::NAN)
+}
+
+fn markdown(out: &ReportOut<'_>) -> String {
+    let mut s = String::new();
+    let unit = &out.setup.unit;
+    let _ = writeln!(s, "# Failure tolerance of {}\n", out.setup.arm);
+    let _ = writeln!(
+        s,
+        "Each joint in turn swings freely under gravity (the others actuated within their \
+         limits{}); voxels of {} m over the reach. Healthy workspace: {} +- {} {unit}.\n",
+        if out.setup.ignore_limits {
+            ", limits ignored"
+        } else {
+            ""
+        },
+        number(grid_step(out.setup), 4),
+        number(out.healthy.measure.estimate, 4),
+        number(out.healthy.measure.error, 4)
+    );
+    let _ = writeln!(
+        s,
+        "| joint | stably reachable ({unit}) | +- | retained | reachable only unstably ({unit}) | converged |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for j in &out.joints {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.1} % | {} | {} |",
+            j.joint,
+            number(j.stable.estimate, 4),
+            number(j.stable.error, 4),
+            100.0 * j.retained,
+            number(j.unstable_only, 4),
+            if j.fill.converged { "yes" } else { "no" }
+        );
+    }
+    if let Some(w) = out.worst_joint {
+        let _ = writeln!(s, "\nWorst: joint {w}.");
+    }
+    let _ = writeln!(
+        s,
+        "\nMade by `freeswing report` (seed {}); the numbers and their rounds are in report.json.",
+        out.setup.seed
+    );
+    s
+}
+
+/// Writes the report's JSON (to `--json`) and, with `--out DIR`, report.md and report.json.
+fn write_report(
+    setup: &Setup,
+    parts: Vec<ReportPart>,
+    json: Option<&Path>,
+    dir: Option<&Path>,
+    seconds: Option<f64>,
+) -> Result<(), CliError> {
+    let report = merge_parts(parts)?;
+    let healthy = HealthyOut {
+        measure: measure_out(&report.healthy.measure),
+        fill: fill_out(&report.healthy.fill),
+    };
+    let lines: Vec<JointOut> = report.joints.iter().map(joint_out).collect();
+    let out = report_json(setup, &report, &healthy, &lines);
+    let mut outputs = Outputs::check(None, json)?;
+    if let Some(d) = dir {
+        std::fs::create_dir_all(d).map_err(|error| CliError::WriteFile {
+            path: d.display().to_string(),
+            error,
+        })?;
+        let md = d.join("report.md");
+        let js = d.join("report.json");
+        outputs.also(&md)?;
+        outputs.also(&js)?;
+        outputs.stage(&md, markdown(&out).into_bytes());
+        outputs.stage(&js, crate::output::document(&out)?);
+    }
+    finish(outputs, json, &out, || {
+        let mut t = table(&out);
+        if let Some(sec) = seconds {
+            let _ = writeln!(t, "  {sec:.1} s");
+        }
+        t
+    })
+}
+
+pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some() && (args.json.is_none() || args.out.is_some()) {
+        return Err(CliError::Usage(
+            "--shard writes a part file: give --json FILE (and no --out); join the parts with \
+             `freeswing merge PARTS... --out DIR`"
+                .into(),
+        ));
+    }
+    let arm = arm::load(&args.arm)?;
+    let chain = &arm.chain;
+    let policy = if args.arm.ignore_limits {
+        LimitPolicy::Ignore
+    } else {
+        LimitPolicy::Respect
+    };
+    let opts = options(&args.volume);
+    let grid = grid_for(chain, &opts)?;
+    let setup = Setup {
+        arm: chain.name().to_string(),
+        dof: chain.dof(),
+        fingerprint: fingerprint(&format!("{chain:?}")),
+        unit: if chain.is_planar() { "m^2" } else { "m^3" }.into(),
+        grid: serde_json::to_value(GridOut::of(&grid)).map_err(std::io::Error::from)?,
+        resolution: args.volume.resolution,
+        samples: args.volume.samples,
+        rounds: args.volume.rounds,
+        seed: args.volume.seed,
+        ignore_limits: args.arm.ignore_limits,
+    };
+    let progress = Progress::new(args.quiet);
+    let start = Instant::now();
+    let part = report_part(
+        chain,
+        policy,
+        shard.unwrap_or_else(Shard::whole),
+        &opts,
+        &|d, t| progress.set("report", d, t),
+    )?;
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    match shard {
+        Some(sh) => {
+            let file = PartOut {
+                schema: crate::output::SCHEMA.into(),
+                part: [sh.index(), sh.count()],
+                setup,
+                healthy: part.healthy.as_ref().map(|h| HealthyOut {
+                    measure: measure_out(&h.measure),
+                    fill: fill_out(&h.fill),
+                }),
+                joints: part.joints.iter().map(joint_out).collect(),
+            };
+            let outputs = Outputs::check(None, args.json.as_deref())?;
+            finish(outputs, args.json.as_deref(), &file, || {
+                format!(
+                    "{}: part {} of {} (joints {:?}{}), {seconds:.1} s\n",
+                    file.setup.arm,
+                    sh.index(),
+                    sh.count(),
+                    file.joints.iter().map(|j| j.joint).collect::<Vec<_>>(),
+                    if file.healthy.is_some() {
+                        " and the healthy arm"
+                    } else {
+                        ""
+                    }
+                )
+            })
+        }
+        None => write_report(
+            &setup,
+            vec![part],
+            args.json.as_deref(),
+            args.out.as_deref(),
+            Some(seconds),
+        ),
+    }
+}
+
+/// The most bytes of a part file read.
+const MAX_PART_BYTES: u64 = 64 << 20;
+
+pub(crate) fn merge(args: &MergeArgs) -> Result<(), CliError> {
+    let mut setup: Option<Setup> = None;
+    let mut parts = Vec::new();
+    for path in &args.parts {
+        let shown = path.display().to_string();
+        let size = std::fs::metadata(path)
+            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?
+            .len();
+        if size > MAX_PART_BYTES {
+            return Err(CliError::Usage(format!(
+                "{shown}: {size} bytes, more than a part file holds ({MAX_PART_BYTES})"
+            )));
+        }
+        let text =
+            std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+        let part: PartOut = serde_json::from_str(&text).map_err(|e| {
+            CliError::Usage(format!(
+                "{shown}: not a part file of `report --shard` ({e})"
+            ))
+        })?;
+        if part.schema != crate::output::SCHEMA {
+            return Err(CliError::Usage(format!(
+                "{shown}: schema {:?}, this tool reads {:?}",
+                part.schema,
+                crate::output::SCHEMA
+            )));
+        }
+        match &setup {
+            None => setup = Some(part.setup.clone()),
+            Some(s) if *s != part.setup => {
+                return Err(CliError::Usage(format!(
+                    "{shown}: another arm or other options than {} (arm {:?} {} vs {:?} {})",
+                    args.parts[0].display(),
+                    part.setup.arm,
+                    part.setup.fingerprint,
+                    s.arm,
+                    s.fingerprint
+                )));
+            }
+            Some(_) => {}
+        }
+        let shard = Shard::new(part.part[0], part.part[1])
+            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+        let expected = shard.joints(part.setup.dof);
+        let got: Vec<usize> = part.joints.iter().map(|j| j.joint).collect();
+        if got != expected || part.healthy.is_some() != (shard.index() == 1) {
+            return Err(CliError::Usage(format!(
+                "{shown}: part {}/{} should hold joints {expected:?}{}; it holds {got:?}",
+                shard.index(),
+                shard.count(),
+                if shard.index() == 1 {
+                    " and the healthy arm"
+                } else {
+                    ""
+                }
+            )));
+        }
+        parts.push(ReportPart {
+            shard,
+            healthy: part.healthy.as_ref().map(|h| HealthySummary {
+                measure: measure_in(&h.measure),
+                fill: fill_in(&h.fill),
+            }),
+            joints: part.joints.iter().map(joint_in).collect(),
+        });
+    }
+    let setup = setup.ok_or_else(|| CliError::Usage("no part files given".into()))?;
+    write_report(
+        &setup,
+        parts,
+        args.json.as_deref(),
+        args.out.as_deref(),
+        None,
+    )
+}

@@ -1,0 +1,264 @@
+//! The failure-tolerance report of an arm: for every joint in turn, what its failure leaves of
+//! the healthy workspace; and its shards, parts of that work that merge into the same report.
+
+use crate::label::Label;
+use crate::{
+    LabelGrid, Round, WorkspaceError, WorkspaceOptions, failed_workspace, healthy_workspace,
+};
+use freeswing_model::{Chain, Failure, LimitPolicy};
+
+/// A measure with its error ([`LabelGrid::estimate`], [`LabelGrid::error`]) and the covered
+/// measure and cell count behind it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measure {
+    /// The estimate (cells whose centre the set holds).
+    pub estimate: f64,
+    /// Half the measure of the boundary cells.
+    pub error: f64,
+    /// Every cell some rest's tip lies in.
+    pub covered: f64,
+    /// How many of those.
+    pub cells: usize,
+}
+
+impl Measure {
+    /// The measure of the cells of `grid` labelled `at_least` or better.
+    pub fn of(grid: &LabelGrid, at_least: Label) -> Measure {
+        Measure {
+            estimate: grid.estimate(at_least),
+            error: grid.error(at_least),
+            covered: grid.covered(at_least),
+            cells: grid.labels.iter().filter(|&&b| b >= at_least as u8).count(),
+        }
+    }
+}
+
+/// How a grid was filled: the rounds and whether they settled.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fill {
+    /// Whether the last round changed both measures by less than the tolerance.
+    pub converged: bool,
+    /// The rounds.
+    pub rounds: Vec<Round>,
+}
+
+impl Fill {
+    fn of(grid: &LabelGrid) -> Fill {
+        Fill {
+            converged: grid.converged,
+            rounds: grid.rounds.clone(),
+        }
+    }
+}
+
+/// The healthy arm's line of a report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HealthySummary {
+    /// Its workspace's measure.
+    pub measure: Measure,
+    /// How it was filled.
+    pub fill: Fill,
+}
+
+/// One joint's line of a report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSummary {
+    /// The failed joint, numbered from 1.
+    pub joint: usize,
+    /// Reachable with a stable rest.
+    pub stable: Measure,
+    /// Reachable with any rest.
+    pub reachable: Measure,
+    /// How its grid was filled.
+    pub fill: Fill,
+}
+
+/// The failure-tolerance report: the healthy workspace and each joint's failure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The healthy arm.
+    pub healthy: HealthySummary,
+    /// Per joint, base first.
+    pub joints: Vec<JointSummary>,
+}
+
+impl Report {
+    /// The share of the healthy workspace joint `j`'s failure leaves stably reachable.
+    pub fn retained(&self, j: &JointSummary) -> f64 {
+        let h = self.healthy.measure.estimate;
+        if h > 0.0 { j.stable.estimate / h } else { 0.0 }
+    }
+    /// The joint whose failure leaves the least stably reachable (the first of equals).
+    pub fn worst(&self) -> Option<&JointSummary> {
+        self.joints
+            .iter()
+            .fold(None, |worst: Option<&JointSummary>, j| match worst {
+                Some(w) if w.stable.estimate <= j.stable.estimate => Some(w),
+                _ => Some(j),
+            })
+    }
+}
+
+/// Part `index` (from 1) of `count` of a report's work: the joints `j` with
+/// `(j - 1) mod count = index - 1`, and the healthy workspace in part 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+/// The most shards a report is cut into.
+pub const MAX_SHARDS: usize = 4096;
+
+impl Shard {
+    /// Shard `index` of `count` (`1 <= index <= count <= MAX_SHARDS`).
+    pub fn new(index: usize, count: usize) -> Result<Shard, WorkspaceError> {
+        if count == 0 || count > MAX_SHARDS || index == 0 || index > count {
+            return Err(WorkspaceError::Option {
+                field: "shard",
+                problem: format!("{index}/{count}: I/N with 1 <= I <= N <= {MAX_SHARDS}"),
+            });
+        }
+        Ok(Shard { index, count })
+    }
+    /// The whole work as one part.
+    pub fn whole() -> Shard {
+        Shard { index: 1, count: 1 }
+    }
+    /// The part's number, from 1.
+    pub fn index(self) -> usize {
+        self.index
+    }
+    /// How many parts.
+    pub fn count(self) -> usize {
+        self.count
+    }
+    /// The joints (from 1) of a `dof`-joint arm this part computes.
+    pub fn joints(self, dof: usize) -> Vec<usize> {
+        (1..=dof)
+            .filter(|j| (j - 1) % self.count == self.index - 1)
+            .collect()
+    }
+}
+
+/// One shard's share of a report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportPart {
+    /// Which part.
+    pub shard: Shard,
+    /// The healthy arm (part 1 only).
+    pub healthy: Option<HealthySummary>,
+    /// Its joints' lines.
+    pub joints: Vec<JointSummary>,
+}
+
+/// Computes part `shard` of the report of `chain` (limits by `policy`) on the grid of `opts`.
+/// Each joint's line is computed the same way in whichever part it falls, so that [`merge`]
+/// gives the whole report exactly. `progress(done, total)` counts fills.
+pub fn report_part(
+    chain: &Chain,
+    policy: LimitPolicy,
+    shard: Shard,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<ReportPart, WorkspaceError> {
+    let joints = shard.joints(chain.dof());
+    let with_healthy = shard.index == 1;
+    let total = joints.len() + usize::from(with_healthy);
+    let mut done = 0;
+    let failure_of = |j: usize| -> Result<Failure<'_>, WorkspaceError> {
+        Ok(Failure::with_policy(chain, chain.joint_number(j)?, policy)?)
+    };
+    let healthy = if with_healthy {
+        let failure = failure_of(1)?;
+        let g = healthy_workspace(&failure, opts, &|_, _| {})?;
+        done += 1;
+        progress(done, total);
+        Some(HealthySummary {
+            measure: Measure::of(&g, Label::Stable),
+            fill: Fill::of(&g),
+        })
+    } else {
+        None
+    };
+    let mut lines = Vec::with_capacity(joints.len());
+    for j in joints {
+        let failure = failure_of(j)?;
+        let g = failed_workspace(&failure, opts, &|_, _| {})?;
+        lines.push(JointSummary {
+            joint: j,
+            stable: Measure::of(&g, Label::Stable),
+            reachable: Measure::of(&g, Label::Unstable),
+            fill: Fill::of(&g),
+        });
+        done += 1;
+        progress(done, total);
+    }
+    Ok(ReportPart {
+        shard,
+        healthy,
+        joints: lines,
+    })
+}
+
+/// The report the parts make together: every shard of one count exactly once, the healthy
+/// line from part 1, the joints in order. Errors name what is missing or repeated.
+pub fn merge(mut parts: Vec<ReportPart>) -> Result<Report, WorkspaceError> {
+    let bad = |problem: String| WorkspaceError::Option {
+        field: "parts",
+        problem,
+    };
+    let count = parts
+        .first()
+        .map(|p| p.shard.count)
+        .ok_or_else(|| bad("no parts given".into()))?;
+    parts.sort_by_key(|p| p.shard.index);
+    for (i, p) in parts.iter().enumerate() {
+        if p.shard.count != count {
+            return Err(bad(format!(
+                "part {}/{} beside parts of {count}",
+                p.shard.index, p.shard.count
+            )));
+        }
+        if p.shard.index != i + 1 {
+            return Err(bad(format!(
+                "part {} of {count} is {}",
+                i + 1,
+                if p.shard.index == i {
+                    "repeated"
+                } else {
+                    "missing"
+                }
+            )));
+        }
+    }
+    if parts.len() != count {
+        return Err(bad(format!("{} of {count} parts given", parts.len())));
+    }
+    let healthy = parts[0]
+        .healthy
+        .clone()
+        .ok_or_else(|| bad("part 1 has no healthy workspace".into()))?;
+    let mut joints: Vec<JointSummary> = parts.into_iter().flat_map(|p| p.joints).collect();
+    joints.sort_by_key(|j| j.joint);
+    if joints.windows(2).any(|w| w[0].joint == w[1].joint) {
+        return Err(bad("a joint appears in two parts".into()));
+    }
+    Ok(Report { healthy, joints })
+}
+
+/// The whole report at once: [`report_part`] of [`Shard::whole`], merged.
+pub fn report(
+    chain: &Chain,
+    policy: LimitPolicy,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Report, WorkspaceError> {
+    merge(vec![report_part(
+        chain,
+        policy,
+        Shard::whole(),
+        opts,
+        progress,
+    )?])
+}
