@@ -216,6 +216,14 @@ pub(crate) struct WorkspaceArgs {
     /// Write the result as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
+    /// Write a picture (.svg or .png): sections through --at and a top view of column heights,
+    /// the failed arm beside the healthy one (for a planar arm, the two areas).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<std::path::PathBuf>,
+    /// The point the picture's sections pass through, x,y,z in metres (default: the centroid of
+    /// the stably reachable cells).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) at: Option<Values>,
     /// Write the post-failure label grid as a NumPy .npy array (uint8, shape (nz, ny, nx), or
     /// (ny, nx) for a planar arm; 0 unreachable, 1 only unstable, 2 stable).
     #[arg(long, value_name = "FILE")]
@@ -256,7 +264,8 @@ pub(crate) struct ReportArgs {
     /// without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
-    /// Write report.md and report.json into the folder DIR (created if missing).
+    /// Write report.md, report.json and bars.svg (the retained shares) into the folder DIR
+    /// (created if missing).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: Option<std::path::PathBuf>,
     /// No progress bar.
@@ -272,7 +281,7 @@ pub(crate) struct MergeArgs {
     /// Write the merged report as JSON to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
-    /// Write report.md and report.json into the folder DIR.
+    /// Write report.md, report.json and bars.svg into the folder DIR.
     #[arg(long, value_name = "DIR")]
     pub(crate) out: Option<std::path::PathBuf>,
 }

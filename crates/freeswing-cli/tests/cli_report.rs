@@ -62,6 +62,8 @@ fn four_shards_merge_into_the_unsharded_report() {
     assert_eq!(std::fs::read(dir.join("report.json")).unwrap(), a);
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| 4 |") && md.contains("Worst: joint"), "{md}");
+    let bars = std::fs::read_to_string(dir.join("bars.svg")).unwrap();
+    assert!(bars.contains("(worst)"), "{bars}");
     let v: serde_json::Value = serde_json::from_slice(&a).unwrap();
     assert_eq!(v["joints"].as_array().unwrap().len(), 4);
     let worst = v["worst_joint"].as_u64().unwrap();

@@ -71,7 +71,27 @@ fn workspace_json_and_npy_agree() {
 }
 
 #[test]
-fn workspace_table_names_the_measures() {
+fn workspace_table_names_the_measures_and_pictures_are_written() {
+    let png = tmp("workspace", "sections.png");
+    let svg = tmp("workspace", "sections.svg");
+    let out = freeswing(&[
+        "workspace",
+        "paper-spatial",
+        "--failed-joint",
+        "4",
+        "--resolution",
+        "0.4",
+        "--out",
+        png.to_str().unwrap(),
+        "--at",
+        "0,0.5,0",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
     let out = freeswing(&[
         "workspace",
         "paper-planar",
@@ -79,8 +99,16 @@ fn workspace_table_names_the_measures() {
         "2",
         "--resolution",
         "0.1",
+        "--out",
+        svg.to_str().unwrap(),
     ]);
     assert!(out.status.success());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") && text.contains("after the failure"),
+        "{}",
+        &text[..200]
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     for needle in ["m^2", "healthy arm", "stably reachable", "converged"] {
         assert!(text.contains(needle), "{needle}: {text}");

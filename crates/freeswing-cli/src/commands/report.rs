@@ -322,10 +322,14 @@ fn write_report(
         })?;
         let md = d.join("report.md");
         let js = d.join("report.json");
+        let bars = d.join("bars.svg");
         outputs.also(&md)?;
         outputs.also(&js)?;
+        outputs.also(&bars)?;
         outputs.stage(&md, markdown(&out).into_bytes());
         outputs.stage(&js, crate::output::document(&out)?);
+        let scene = freeswing::picture::volume::report_scene(&report, &setup.arm);
+        outputs.stage(&bars, scene.encode(&bars)?);
     }
     finish(outputs, json, &out, || {
         let mut t = table(&out);

@@ -7,6 +7,7 @@ use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::WorkspaceOptions;
+use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{Bounds, Label, LabelGrid, Round, VoxelGrid, workspace};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -122,6 +123,27 @@ fn fill_out(g: &LabelGrid) -> FillOut {
             .collect(),
         labels_rle: run_lengths(&g.labels),
     }
+}
+
+/// The centre of the stably reachable cells (of the reached ones when none is stable).
+fn centroid(g: &LabelGrid) -> Option<[f64; 3]> {
+    for at_least in [Label::Stable, Label::Unstable] {
+        let mut sum = [0.0; 3];
+        let mut n = 0usize;
+        for (cell, &b) in g.labels.iter().enumerate() {
+            if b >= at_least as u8 {
+                let c = g.grid.centre(cell);
+                for a in 0..3 {
+                    sum[a] += c[a];
+                }
+                n += 1;
+            }
+        }
+        if n > 0 {
+            return Some(sum.map(|v| v / n as f64));
+        }
+    }
+    None
 }
 
 /// The label grid as a NumPy `.npy` file (format 1.0): `uint8`, C order, shape `(nz, ny, nx)`
@@ -249,7 +271,17 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
 }
 
 pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
-    let mut outputs = Outputs::check(None, args.json.as_deref())?;
+    let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
+    let at = match args.at.as_ref().map(|v| v.0.as_slice()) {
+        None => None,
+        Some([x, y, z]) => Some([*x, *y, *z]),
+        Some(other) => {
+            return Err(CliError::Usage(format!(
+                "--at takes x,y,z; got {} numbers",
+                other.len()
+            )));
+        }
+    };
     if let Some(p) = &args.npy {
         outputs.also(p)?;
     }
@@ -273,6 +305,16 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     if let Some(p) = &args.npy {
         outputs.stage(p, npy(&w.failed.grid, &w.failed.labels));
     }
+    outputs.picture(|| {
+        let at = at.unwrap_or_else(|| centroid(&w.failed).unwrap_or([0.0; 3]));
+        let title = format!(
+            "{}: joint {} failed, {} m voxels",
+            chain.name(),
+            w.failed_joint,
+            number(w.failed.grid.step(), 3)
+        );
+        Ok(workspace_scene(&w.failed, &w.healthy, at, &title))
+    })?;
     let g = &w.failed.grid;
     let stable = measure(&w.failed, Label::Stable);
     let reachable = measure(&w.failed, Label::Unstable);

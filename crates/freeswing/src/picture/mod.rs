@@ -3,6 +3,7 @@
 
 pub mod plots;
 mod raster;
+pub mod volume;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
