@@ -147,3 +147,44 @@ fn labels_do_not_depend_on_the_threads() {
     );
     assert_ne!(other.unwrap().failed.rounds, one.failed.rounds);
 }
+
+/// Shards cover every joint once, and merged parts (in any order) are the whole report.
+#[test]
+fn merged_shards_are_the_whole_report() {
+    use freeswing_model::LimitPolicy;
+    use freeswing_workspace::{Shard, merge, report, report_part};
+    for dof in 1..=9 {
+        for n in 1..=5 {
+            let mut all: Vec<usize> = (1..=n)
+                .flat_map(|i| Shard::new(i, n).unwrap().joints(dof))
+                .collect();
+            all.sort_unstable();
+            assert_eq!(all, (1..=dof).collect::<Vec<_>>());
+        }
+    }
+    let arm = embedded("paper-spatial");
+    let opts = WorkspaceOptions {
+        resolution: Some(0.5),
+        ..Default::default()
+    };
+    let whole = report(&arm, LimitPolicy::Respect, &opts, &|_, _| {}).unwrap();
+    let mut parts: Vec<_> = (1..=3)
+        .map(|i| {
+            report_part(
+                &arm,
+                LimitPolicy::Respect,
+                Shard::new(i, 3).unwrap(),
+                &opts,
+                &|_, _| {},
+            )
+            .unwrap()
+        })
+        .collect();
+    parts.reverse();
+    assert_eq!(merge(parts.clone()).unwrap(), whole);
+    assert_eq!(whole.joints.len(), 4);
+    assert!(whole.worst().is_some());
+    parts.pop();
+    assert!(merge(parts).is_err());
+    assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
+}
