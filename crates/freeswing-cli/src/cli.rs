@@ -225,7 +225,7 @@ pub(crate) struct WorkspaceArgs {
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]
     pub(crate) at: Option<Values>,
     /// Write the post-failure label grid as a NumPy .npy array (uint8, shape (nz, ny, nx), or
-    /// (ny, nx) for a planar arm; 0 unreachable, 1 only unstable, 2 stable).
+    /// (ny, nx) for a planar arm; 0 unreachable, 1 only unstable, 2 at best neutral, 3 stable).
     #[arg(long, value_name = "FILE")]
     pub(crate) npy: Option<std::path::PathBuf>,
     /// No progress bar.

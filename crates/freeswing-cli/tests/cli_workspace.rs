@@ -36,7 +36,7 @@ fn workspace_json_and_npy_agree() {
     assert_eq!(total, cells);
     let stable_cells: u64 = rle
         .iter()
-        .filter(|p| p[0] == 2)
+        .filter(|p| p[0] == 3)
         .map(|p| p[1].as_u64().unwrap())
         .sum();
     assert_eq!(stable_cells, v["stable"]["cells"].as_u64().unwrap());

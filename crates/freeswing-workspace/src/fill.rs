@@ -37,6 +37,8 @@ pub struct Round {
     pub solved: u64,
     /// Measure (m^3, or m^2 for a planar arm) of the stable cells after the round.
     pub stable: f64,
+    /// Measure of the cells reached with a neutral rest at best.
+    pub neutral: f64,
     /// Measure of the cells reached only unstably.
     pub unstable: f64,
 }
@@ -151,11 +153,13 @@ pub(crate) fn fill(
             solves,
             solved,
             stable: state.measure(grid, Label::Stable),
+            neutral: state.measure(grid, Label::Neutral),
             unstable: state.measure(grid, Label::Unstable),
         };
         let settled = rounds.last().is_some_and(|p: &Round| {
             let change = |a: f64, b: f64| (a - b).abs() <= plan.tolerance * a.max(b);
-            change(p.stable, r.stable) && change(p.stable + p.unstable, r.stable + r.unstable)
+            let reached = |x: &Round| x.stable + x.neutral + x.unstable;
+            change(p.stable, r.stable) && change(reached(p), reached(&r))
         });
         rounds.push(r);
         if settled {

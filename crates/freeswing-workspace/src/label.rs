@@ -6,17 +6,22 @@
 pub enum Label {
     /// No rest found with its tip in the cell.
     Unreachable = 0,
-    /// Only rests that are unstable (or neutral: no restoring torque) reach it.
+    /// Only unstable rests reach it (the failed joint falls away from them).
     Unstable = 1,
+    /// A neutral rest reaches it, no stable one: gravity puts no restoring torque on the failed
+    /// joint there to first order (its axis along gravity, or its outboard masses on the axis),
+    /// so it stays where it is left but nothing brings it back (design.md: not stable).
+    Neutral = 2,
     /// A stable rest reaches it (a stop rest counts as stable). For the healthy arm: reached.
-    Stable = 2,
+    Stable = 3,
 }
 
 impl Label {
-    /// The label of byte `b` of a label grid (0, 1, 2; anything else is unreachable).
+    /// The label of byte `b` of a label grid (0, 1, 2, 3; anything else is unreachable).
     pub fn from_byte(b: u8) -> Label {
         match b {
-            2 => Label::Stable,
+            3 => Label::Stable,
+            2 => Label::Neutral,
             1 => Label::Unstable,
             _ => Label::Unreachable,
         }
@@ -27,6 +32,7 @@ impl Label {
         match self {
             Label::Unreachable => "unreachable",
             Label::Unstable => "unstable_only",
+            Label::Neutral => "neutral",
             Label::Stable => "stable",
         }
     }

@@ -14,7 +14,8 @@
 //!    by Newton; otherwise a scan of 64 values with each sign change bisected. A root counts
 //!    strictly between the joint's stops; a stop rest counts where gravity pushes the joint
 //!    into the stop (the rest model of `docs/limits.md`). Free rests are labelled by their
-//!    stability (eq. 24; a neutral rest, with no restoring torque, is not stable); stop rests
+//!    stability (eq. 24; a neutral rest, with no restoring torque, is labelled neutral, not
+//!    stable: an axis along gravity makes every rest of a joint neutral); stop rests
 //!    are stable. Each rest's tip labels its cell; a better label replaces a worse one.
 //! 2. **Refine.** A cell next to a better-labelled one gets a targeted solve from that cell's
 //!    witness rest: minimum-norm Newton on `tip = centre, tau_K = 0` (the failed joint held on

@@ -67,6 +67,8 @@ pub struct JointSummary {
     pub joint: usize,
     /// Reachable with a stable rest.
     pub stable: Measure,
+    /// Reachable with a stable or a neutral rest (one gravity does not move the joint from).
+    pub held: Measure,
     /// Reachable with any rest.
     pub reachable: Measure,
     /// How its grid was filled.
@@ -188,6 +190,7 @@ pub fn report_part(
         lines.push(JointSummary {
             joint: j,
             stable: Measure::of(&g, Label::Stable),
+            held: Measure::of(&g, Label::Neutral),
             reachable: Measure::of(&g, Label::Unstable),
             fill: Fill::of(&g),
         });

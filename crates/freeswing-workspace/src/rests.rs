@@ -156,7 +156,8 @@ impl RestWorker<'_, '_> {
                 self.ws.update(&q)?;
                 match self.ws.stability().stability {
                     Stability::Stable => Label::Stable,
-                    Stability::Unstable | Stability::Neutral => Label::Unstable,
+                    Stability::Neutral => Label::Neutral,
+                    Stability::Unstable => Label::Unstable,
                 }
             }
             _ => Label::Stable,
@@ -189,7 +190,7 @@ impl RestWorker<'_, '_> {
                 if c0.abs() <= tiny {
                     for i in 0..8 {
                         let v = lo + (hi - lo) * (f64::from(i) + 0.5) / 8.0;
-                        self.accept(v, RestKind::Free, Some(Label::Unstable), out)?;
+                        self.accept(v, RestKind::Free, Some(Label::Neutral), out)?;
                     }
                 }
                 return Ok(());
@@ -205,8 +206,10 @@ impl RestWorker<'_, '_> {
                     let margin = -c1 * lifted.sin() + c2 * lifted.cos();
                     let label = if margin > tiny {
                         Label::Stable
-                    } else {
+                    } else if margin < -tiny {
                         Label::Unstable
+                    } else {
+                        Label::Neutral
                     };
                     self.accept(lifted, RestKind::Free, Some(label), out)?;
                 }

@@ -58,12 +58,7 @@ fn planar_stable_area_matches_the_polynomial_map() {
     }
 }
 
-/// A healthy two-link spatial arm (yaw and pitch at the shoulder, an elbow; links 1.0 and
-/// 0.6 m, no limits): its workspace is the shell between radii 0.4 and 1.6 m, of volume
-/// 4/3 pi (1.6^3 - 0.4^3). Within 1 %.
-#[test]
-fn healthy_two_link_arm_fills_its_shell() {
-    let text = r#"
+const SHELL: &str = r#"
 name = "shell"
 convention = "standard"
 gravity = [0.0, 0.0, -9.81]
@@ -87,7 +82,13 @@ dh = { a = 0.6, alpha = 0.0, d = 0.0, theta = 0.0 }
 mass = 1.0
 com = [-0.3, 0.0, 0.0]
 "#;
-    let arm = freeswing_model::parse_arm(text, "shell.toml")
+
+/// A healthy two-link spatial arm (yaw and pitch at the shoulder, an elbow; links 1.0 and
+/// 0.6 m, no limits): its workspace is the shell between radii 0.4 and 1.6 m, of volume
+/// 4/3 pi (1.6^3 - 0.4^3). Within 1 %.
+#[test]
+fn healthy_two_link_arm_fills_its_shell() {
+    let arm = freeswing_model::parse_arm(SHELL, "shell.toml")
         .unwrap()
         .chain;
     let failure = Failure::from_number(&arm, 3).unwrap();
@@ -187,4 +188,30 @@ fn merged_shards_are_the_whole_report() {
     parts.pop();
     assert!(merge(parts).is_err());
     assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
+}
+
+/// The shell arm's base joint turns about gravity: it bears no torque anywhere, so every rest of
+/// its failure is neutral (none stable), and the neutral volume is the healthy shell.
+#[test]
+fn an_axis_along_gravity_leaves_only_neutral_rests() {
+    let arm = freeswing_model::parse_arm(SHELL, "shell.toml")
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.1),
+        samples_per_round: Some(100_000),
+        ..Default::default()
+    };
+    let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
+    assert_eq!(w.failed.count(Label::Stable), 0);
+    assert_eq!(w.failed.count(Label::Unstable), 0);
+    let (neutral, healthy) = (
+        w.failed.estimate(Label::Neutral),
+        w.healthy.estimate(Label::Stable),
+    );
+    assert!(
+        (neutral - healthy).abs() < 0.01 * healthy,
+        "{neutral} vs {healthy}"
+    );
 }

@@ -48,6 +48,7 @@ struct RoundOut {
     solves: u64,
     solved: u64,
     stable: f64,
+    neutral: f64,
     unstable: f64,
 }
 
@@ -67,6 +68,7 @@ struct HealthyOut {
 struct JointOut {
     joint: usize,
     stable: MeasureOut,
+    held: MeasureOut,
     reachable: MeasureOut,
     fill: FillOut,
 }
@@ -87,7 +89,9 @@ struct PartOut {
 struct LineOut<'a> {
     joint: usize,
     stable: &'a MeasureOut,
+    held: &'a MeasureOut,
     reachable: &'a MeasureOut,
+    neutral_only: f64,
     unstable_only: f64,
     retained: f64,
     fill: &'a FillOut,
@@ -129,6 +133,7 @@ fn fill_out(f: &Fill) -> FillOut {
                 solves: r.solves,
                 solved: r.solved,
                 stable: r.stable,
+                neutral: r.neutral,
                 unstable: r.unstable,
             })
             .collect(),
@@ -145,6 +150,7 @@ fn fill_in(f: &FillOut) -> Fill {
                 solves: r.solves,
                 solved: r.solved,
                 stable: r.stable,
+                neutral: r.neutral,
                 unstable: r.unstable,
             })
             .collect(),
@@ -154,6 +160,7 @@ fn joint_out(j: &JointSummary) -> JointOut {
     JointOut {
         joint: j.joint,
         stable: measure_out(&j.stable),
+        held: measure_out(&j.held),
         reachable: measure_out(&j.reachable),
         fill: fill_out(&j.fill),
     }
@@ -162,6 +169,7 @@ fn joint_in(j: &JointOut) -> JointSummary {
     JointSummary {
         joint: j.joint,
         stable: measure_in(&j.stable),
+        held: measure_in(&j.held),
         reachable: measure_in(&j.reachable),
         fill: fill_in(&j.fill),
     }
@@ -204,8 +212,10 @@ fn report_json<'a>(
             .map(|j| LineOut {
                 joint: j.joint,
                 stable: &j.stable,
+                held: &j.held,
                 reachable: &j.reachable,
-                unstable_only: j.reachable.estimate - j.stable.estimate,
+                neutral_only: j.held.estimate - j.stable.estimate,
+                unstable_only: j.reachable.estimate - j.held.estimate,
                 retained: if h > 0.0 { j.stable.estimate / h } else { 0.0 },
                 fill: &j.fill,
             })
@@ -227,18 +237,30 @@ fn table(out: &ReportOut<'_>) -> String {
     );
     let _ = writeln!(
         s,
-        "  joint   stable ({unit})        +-   retained   only unstably ({unit})   converged"
+        "  joint   stable ({unit})        +-   retained   neutral at best   only unstably   converged"
     );
     for j in &out.joints {
         let _ = writeln!(
             s,
-            "  {:>5} {:>14} {:>9}   {:>6.1} %   {:>20}   {}",
+            "  {:>5} {:>14} {:>9}   {:>6.1} %   {:>15}   {:>13}   {}",
             j.joint,
             number(j.stable.estimate, 4),
             number(j.stable.error, 4),
             100.0 * j.retained,
+            number(j.neutral_only, 4),
             number(j.unstable_only, 4),
             if j.fill.converged { "yes" } else { "NO" }
+        );
+    }
+    if out
+        .joints
+        .iter()
+        .any(|j| j.neutral_only > j.stable.estimate)
+    {
+        let _ = writeln!(
+            s,
+            "  (neutral: gravity leaves the failed joint where it is, with no restoring torque, as \
+             when its axis lies along gravity; the paper counts such rests as not stable)"
         );
     }
     if let Some(w) = out.worst_joint {
@@ -273,17 +295,18 @@ fn markdown(out: &ReportOut<'_>) -> String {
     );
     let _ = writeln!(
         s,
-        "| joint | stably reachable ({unit}) | +- | retained | reachable only unstably ({unit}) | converged |"
+        "| joint | stably reachable ({unit}) | +- | retained | at best neutrally ({unit}) | only unstably ({unit}) | converged |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for j in &out.joints {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.1} % | {} | {} |",
+            "| {} | {} | {} | {:.1} % | {} | {} | {} |",
             j.joint,
             number(j.stable.estimate, 4),
             number(j.stable.error, 4),
             100.0 * j.retained,
+            number(j.neutral_only, 4),
             number(j.unstable_only, 4),
             if j.fill.converged { "yes" } else { "no" }
         );
@@ -291,6 +314,12 @@ fn markdown(out: &ReportOut<'_>) -> String {
     if let Some(w) = out.worst_joint {
         let _ = writeln!(s, "\nWorst: joint {w}.");
     }
+    let _ = writeln!(
+        s,
+        "\nA neutral rest has no restoring torque (the failed joint's axis along gravity, or its \
+         outboard masses on the axis): gravity leaves the joint where it is, but nothing brings it \
+         back; the paper does not count it as stable."
+    );
     let _ = writeln!(
         s,
         "\nMade by `freeswing report` (seed {}); the numbers and their rounds are in report.json.",

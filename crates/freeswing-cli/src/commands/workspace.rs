@@ -59,6 +59,7 @@ struct RoundOut {
     solves: u64,
     solved: u64,
     stable: f64,
+    neutral: f64,
     unstable: f64,
 }
 
@@ -78,7 +79,9 @@ struct WorkspaceOut<'a> {
     grid: GridOut,
     healthy: MeasureOut,
     stable: MeasureOut,
+    held: MeasureOut,
     reachable: MeasureOut,
+    neutral_only: f64,
     unstable_only: f64,
     retained: f64,
     failed_fill: FillOut,
@@ -118,6 +121,7 @@ fn fill_out(g: &LabelGrid) -> FillOut {
                 solves: r.solves,
                 solved: r.solved,
                 stable: r.stable,
+                neutral: r.neutral,
                 unstable: r.unstable,
             })
             .collect(),
@@ -235,14 +239,18 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
             share(m.estimate)
         );
     }
-    let _ = writeln!(
-        s,
-        "  {:<22} {:>10} {:>10}   {}",
-        "reachable only unstably",
-        number(out.unstable_only, 4),
-        "",
-        share(out.unstable_only)
-    );
+    for (name, v) in [
+        ("at best with a neutral rest", out.neutral_only),
+        ("reachable only unstably", out.unstable_only),
+    ] {
+        let _ = writeln!(
+            s,
+            "  {name:<22} {:>10} {:>10}   {}",
+            number(v, 4),
+            "",
+            share(v)
+        );
+    }
     for (name, fill) in [("failed", &out.failed_fill), ("healthy", &out.healthy_fill)] {
         let _ = writeln!(
             s,
@@ -257,12 +265,13 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
         for (i, r) in fill.rounds.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "    {:>2}: {:>10} samples, {:>8} solves ({} labelled): stable {} {unit}, only unstable {} {unit}",
+                "    {:>2}: {:>10} samples, {:>8} solves ({} labelled): stable {} {unit}, neutral {} {unit}, only unstable {} {unit}",
                 i + 1,
                 r.samples,
                 r.solves,
                 r.solved,
                 number(r.stable, 4),
+                number(r.neutral, 4),
                 number(r.unstable, 4)
             );
         }
@@ -317,6 +326,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     })?;
     let g = &w.failed.grid;
     let stable = measure(&w.failed, Label::Stable);
+    let held = measure(&w.failed, Label::Neutral);
     let reachable = measure(&w.failed, Label::Unstable);
     let out = WorkspaceOut {
         arm: chain.name(),
@@ -324,8 +334,10 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
         unit: if planar { "m^2" } else { "m^3" },
         grid: GridOut::of(g),
         healthy: measure(&w.healthy, Label::Stable),
-        unstable_only: reachable.estimate - stable.estimate,
+        neutral_only: held.estimate - stable.estimate,
+        unstable_only: reachable.estimate - held.estimate,
         stable,
+        held,
         reachable,
         retained: w.retained(),
         failed_fill: fill_out(&w.failed),

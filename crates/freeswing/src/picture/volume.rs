@@ -6,6 +6,8 @@ use freeswing_workspace::{Label, LabelGrid, Report};
 
 /// Cells a stable rest reaches.
 pub const STABLE: Rgb = Rgb(60, 120, 190);
+/// Cells a neutral rest reaches, no stable one.
+pub const NEUTRAL: Rgb = Rgb(120, 195, 170);
 /// Cells only unstable rests reach.
 pub const UNSTABLE: Rgb = Rgb(245, 170, 80);
 /// Cells the healthy arm reaches.
@@ -202,6 +204,7 @@ pub fn workspace_scene(
     ));
     let failed_colour = |b: u8| match Label::from_byte(b) {
         Label::Stable => Some(STABLE),
+        Label::Neutral => Some(NEUTRAL),
         Label::Unstable => Some(UNSTABLE),
         Label::Unreachable => None,
     };
@@ -310,7 +313,8 @@ pub fn workspace_scene(
     let mut x = GAP;
     for (rgb, text) in [
         (STABLE, "reachable with a stable rest"),
-        (UNSTABLE, "reachable only with unstable rests"),
+        (NEUTRAL, "at best with a neutral rest"),
+        (UNSTABLE, "only with unstable rests"),
         (HEALTHY, "reached by the healthy arm"),
     ] {
         scene
@@ -323,7 +327,7 @@ pub fn workspace_scene(
             Rgb::BLACK,
             Anchor::Start,
         ));
-        x += 260.0;
+        x += 250.0;
     }
     scene
 }
@@ -373,14 +377,17 @@ pub fn report_scene(report: &Report, arm: &str) -> Scene {
             }
         };
         let s = share(j.stable.estimate);
-        let r = share(j.reachable.estimate);
-        scene.items.push(Item::Rect(
-            x,
-            base - scale * r,
-            bar,
-            scale * (r - s),
-            UNSTABLE,
-        ));
+        let n = share(j.held.estimate).max(s);
+        let r = share(j.reachable.estimate).max(n);
+        for (top, bottom, rgb) in [(r, n, UNSTABLE), (n, s, NEUTRAL)] {
+            scene.items.push(Item::Rect(
+                x,
+                base - scale * top,
+                bar,
+                scale * (top - bottom),
+                rgb,
+            ));
+        }
         scene
             .items
             .push(Item::Rect(x, base - scale * s, bar, scale * s, STABLE));
@@ -417,10 +424,20 @@ pub fn report_scene(report: &Report, arm: &str) -> Scene {
     ));
     scene
         .items
-        .push(Item::Rect(left + 100.0, y - 11.0, 14.0, 14.0, UNSTABLE));
+        .push(Item::Rect(left + 80.0, y - 11.0, 14.0, 14.0, NEUTRAL));
     scene.items.push(Item::Text(
-        (left + 120.0, y),
-        "only unstably (share of the healthy volume)".into(),
+        (left + 100.0, y),
+        "neutral".into(),
+        12.0,
+        Rgb::BLACK,
+        Anchor::Start,
+    ));
+    scene
+        .items
+        .push(Item::Rect(left + 170.0, y - 11.0, 14.0, 14.0, UNSTABLE));
+    scene.items.push(Item::Text(
+        (left + 190.0, y),
+        "only unstably (shares of the healthy volume)".into(),
         12.0,
         Rgb::BLACK,
         Anchor::Start,
