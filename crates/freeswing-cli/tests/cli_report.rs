@@ -72,10 +72,10 @@ fn four_shards_merge_into_the_unsharded_report() {
         .unwrap()
         .iter()
         .min_by(|x, y| {
-            x["stable"]["estimate"]
+            x["held"]["estimate"]
                 .as_f64()
                 .unwrap()
-                .total_cmp(&y["stable"]["estimate"].as_f64().unwrap())
+                .total_cmp(&y["held"]["estimate"].as_f64().unwrap())
         })
         .unwrap()["joint"]
         .as_u64()

@@ -90,12 +90,16 @@ impl Report {
         let h = self.healthy.measure.estimate;
         if h > 0.0 { j.stable.estimate / h } else { 0.0 }
     }
-    /// The joint whose failure leaves the least stably reachable (the first of equals).
+    /// The joint whose failure leaves the least reachable with a rest gravity does not move the
+    /// joint from, stable or neutral (the first of equals). Neutral rests count here: a joint
+    /// whose axis lies along gravity (a floor-mounted arm's base joint) bears no torque and
+    /// stays where it is left; it has no stable rest, but its failure is not the one that makes
+    /// the arm fall.
     pub fn worst(&self) -> Option<&JointSummary> {
         self.joints
             .iter()
             .fold(None, |worst: Option<&JointSummary>, j| match worst {
-                Some(w) if w.stable.estimate <= j.stable.estimate => Some(w),
+                Some(w) if w.held.estimate <= j.held.estimate => Some(w),
                 _ => Some(j),
             })
     }

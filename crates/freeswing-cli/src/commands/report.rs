@@ -266,7 +266,7 @@ fn table(out: &ReportOut<'_>) -> String {
     if let Some(w) = out.worst_joint {
         let _ = writeln!(
             s,
-            "  worst: joint {w} (the least stably reachable after it fails)"
+            "  worst: joint {w} (its failure leaves the least reachable with a stable or neutral rest)"
         );
     }
     s
@@ -312,7 +312,10 @@ fn markdown(out: &ReportOut<'_>) -> String {
         );
     }
     if let Some(w) = out.worst_joint {
-        let _ = writeln!(s, "\nWorst: joint {w}.");
+        let _ = writeln!(
+            s,
+            "\nWorst: joint {w} (its failure leaves the least reachable with a stable or neutral rest)."
+        );
     }
     let _ = writeln!(
         s,
