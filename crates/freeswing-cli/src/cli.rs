@@ -209,6 +209,10 @@ pub(crate) struct WorkspaceArgs {
     pub(crate) failed_joint: usize,
     #[command(flatten)]
     pub(crate) volume: VolumeArgs,
+    /// Partial failure: the joint still holds |tau| <= T (N m or N); a rest is any value in
+    /// that band, held (stable) inside it.
+    #[arg(long, value_name = "T")]
+    pub(crate) torque_bound: Option<f64>,
     /// The box to cover, xmin,xmax,ymin,ymax[,zmin,zmax] in metres (default: the cube around the
     /// base holding the reach).
     #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX[,ZMIN,ZMAX]", allow_hyphen_values = true, value_parser = parse_values)]

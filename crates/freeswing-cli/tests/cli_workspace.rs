@@ -132,3 +132,22 @@ fn bad_workspace_input_exits_2_with_a_message() {
         assert!(err.contains(needle), "{all:?}: {err}");
     }
 }
+
+#[test]
+fn a_torque_bound_enlarges_the_stable_area() {
+    let area = |extra: &[&str]| {
+        let mut args = vec![
+            "workspace",
+            "paper-planar",
+            "--failed-joint",
+            "2",
+            "--resolution",
+            "0.1",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json_of(&args)["stable"]["estimate"].as_f64().unwrap()
+    };
+    let (free, held) = (area(&[]), area(&["--torque-bound", "2"]));
+    assert!(held > free * 1.2, "{held} vs {free}");
+}

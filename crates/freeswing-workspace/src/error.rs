@@ -34,14 +34,6 @@ pub enum WorkspaceError {
         /// The joint, numbered from 1.
         joint: usize,
     },
-    /// Partial failures (a torque bound) are not handled yet.
-    #[error(
-        "the workspace of a partial failure (torque bound {bound} N m) is not computed yet: only free-swinging failures"
-    )]
-    PartialFailure {
-        /// The bound.
-        bound: f64,
-    },
     /// The model refused a configuration (not finite, wrong length).
     #[error(transparent)]
     Model(#[from] ModelError),

@@ -17,6 +17,10 @@
 //!    stability (eq. 24; a neutral rest, with no restoring torque, is labelled neutral, not
 //!    stable: an axis along gravity makes every rest of a joint neutral); stop rests
 //!    are stable. Each rest's tip labels its cell; a better label replaces a worse one.
+//!    For a partial failure (the joint still holds `|tau_K| <= T`) a rest is any value in the
+//!    torque band: the roots, and the values of a 16-point scan of the range inside the band;
+//!    inside the band the remaining torque holds the joint against a push, so those rests count
+//!    as stable.
 //! 2. **Refine.** A cell next to a better-labelled one gets a targeted solve from that cell's
 //!    witness rest: minimum-norm Newton on `tip = centre, tau_K = 0` (the failed joint held on
 //!    its stop for a stop rest), actuated joints clamped into their limits, the result
@@ -256,11 +260,6 @@ pub fn failed_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
-    if failure.is_partial() {
-        return Err(WorkspaceError::PartialFailure {
-            bound: failure.torque_bound(),
-        });
-    }
     let grid = grid_for(failure.chain(), opts)?;
     let plan = plan(opts, &grid)?;
     let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;

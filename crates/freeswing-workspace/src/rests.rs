@@ -9,6 +9,9 @@ use nalgebra::{DMatrix, DVector};
 /// Values scanned over the failed joint's range when its torque is not a sinusoid (a spring, a
 /// prismatic joint): each sign change between neighbours is bisected.
 const SCAN: usize = 64;
+/// Values scanned over the failed joint's range for rests inside a partial failure's torque
+/// band.
+const BAND_SCAN: usize = 16;
 /// Bisection steps per bracketed root.
 const BISECTIONS: usize = 60;
 /// Newton iterations of a targeted solve.
@@ -139,7 +142,9 @@ impl RestWorker<'_, '_> {
         out: &mut Vec<Found>,
     ) -> Result<(), freeswing_model::ModelError> {
         let tau = self.tau_at(v)?;
+        let partial = self.failure.is_partial();
         let holds = match rest {
+            RestKind::Free if partial => self.failure.torque_holds(rest, tau),
             RestKind::Free => tau.abs() <= 1e-9 * self.scale,
             _ => self.failure.torque_holds(rest, tau),
         };
@@ -151,6 +156,15 @@ impl RestWorker<'_, '_> {
             return Ok(());
         }
         let label = match (rest, label) {
+            // Within the torque band the joint's remaining torque holds it against a push
+            // (at the band's edge it cannot: there it is the stop-like rest of the level).
+            (RestKind::Free, _) if partial => {
+                if tau.abs() < self.failure.torque_bound() {
+                    Label::Stable
+                } else {
+                    Label::Unstable
+                }
+            }
             (RestKind::Free, Some(l)) => l,
             (RestKind::Free, None) => {
                 self.ws.update(&q)?;
@@ -171,8 +185,26 @@ impl RestWorker<'_, '_> {
         Ok(())
     }
 
-    /// The free rests over the failed joint's range at the current actuated joints.
+    /// The free rests over the failed joint's range at the current actuated joints: every root
+    /// of `tau_K`, and for a partial failure (`|tau_K| <= T` holds the joint) also every value
+    /// of a scan over the range inside the band (the roots make sure a narrow band is met).
     fn free_rests(&mut self, out: &mut Vec<Found>) -> Result<(), freeswing_model::ModelError> {
+        self.zero_torque_rests(out)?;
+        if self.failure.is_partial() {
+            let (lo, hi) = self.ranges[self.k()];
+            for i in 0..BAND_SCAN {
+                let v = lo + (hi - lo) * (i as f64 + 0.5) / BAND_SCAN as f64;
+                self.accept(v, RestKind::Free, None, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The roots of `tau_K` over the failed joint's range at the current actuated joints.
+    fn zero_torque_rests(
+        &mut self,
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError> {
         let k = self.k();
         let (lo, hi) = self.ranges[k];
         if self.failure.chain().joints()[k].is_periodic() {
@@ -277,7 +309,10 @@ impl Worker for RestWorker<'_, '_> {
         let free: Vec<usize> = (0..n)
             .filter(|&j| rest == RestKind::Free || j != k)
             .collect();
-        let rows = if rest == RestKind::Free { m + 1 } else { m };
+        // A free rest of a free-swinging joint needs tau_K = 0; in a partial failure's band the
+        // torque only has to stay within the bound, checked at the end.
+        let torque_row = rest == RestKind::Free && !self.failure.is_partial();
+        let rows = if torque_row { m + 1 } else { m };
         self.q.copy_from_slice(from);
         for _ in 0..SOLVE_ITERATIONS {
             self.ws.update(&self.q).ok()?;
@@ -289,11 +324,11 @@ impl Worker for RestWorker<'_, '_> {
                 f[r] = tip[r] - target[r];
             }
             let tau = self.ws.tau();
-            if rest == RestKind::Free {
+            if torque_row {
                 f[m] = tau / self.scale * reach;
             }
             let err = (0..m).map(|r| f[r].abs()).fold(0.0, f64::max);
-            if err <= 1e-10 * reach && (rest != RestKind::Free || tau.abs() <= 1e-9 * self.scale) {
+            if err <= 1e-10 * reach && (!torque_row || tau.abs() <= 1e-9 * self.scale) {
                 let mut found = Vec::with_capacity(1);
                 self.accept(self.q[k], rest, None, &mut found).ok()?;
                 return found

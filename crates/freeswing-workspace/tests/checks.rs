@@ -215,3 +215,32 @@ fn an_axis_along_gravity_leaves_only_neutral_rests() {
         "{neutral} vs {healthy}"
     );
 }
+
+/// A partial failure (the joint keeps |tau| <= T): with T above every torque the joint could
+/// need, the failed arm holds every configuration and its stable area is the healthy arm's;
+/// with a small T it holds at least what the free-swinging joint rests stably at.
+#[test]
+fn a_torque_bound_holds_the_band() {
+    let arm = embedded("paper-planar");
+    let free = Failure::from_number(&arm, 2).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.05),
+        ..Default::default()
+    };
+    let swinging = workspace(&free, &opts, &|_, _| {}).unwrap();
+    let strong = free.with_torque_bound(1e6).unwrap();
+    let held = workspace(&strong, &opts, &|_, _| {}).unwrap();
+    let (h, all) = (
+        held.failed.estimate(Label::Stable),
+        held.healthy.estimate(Label::Stable),
+    );
+    assert!((h - all).abs() < 0.01 * all, "{h} vs {all}");
+    let weak = free.with_torque_bound(2.0).unwrap();
+    let some = workspace(&weak, &opts, &|_, _| {}).unwrap();
+    let (s0, s1) = (
+        swinging.failed.estimate(Label::Stable),
+        some.failed.estimate(Label::Stable),
+    );
+    eprintln!("stable: free-swinging {s0:.3}, T = 2: {s1:.3}, T = 1e6: {h:.3}, healthy {all:.3}");
+    assert!(s1 > s0 && s1 < all, "{s0} {s1} {all}");
+}

@@ -224,7 +224,7 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
     };
     let _ = writeln!(
         s,
-        "                          {unit:>10}         +-   of healthy"
+        "                          {unit:>16}         +-   of healthy"
     );
     for (name, m) in [
         ("healthy arm", &out.healthy),
@@ -233,7 +233,7 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
     ] {
         let _ = writeln!(
             s,
-            "  {name:<22} {:>10} {:>10}   {}",
+            "  {name:<28} {:>10} {:>10}   {}",
             number(m.estimate, 4),
             number(m.error, 4),
             share(m.estimate)
@@ -245,7 +245,7 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
     ] {
         let _ = writeln!(
             s,
-            "  {name:<22} {:>10} {:>10}   {}",
+            "  {name:<28} {:>10} {:>10}   {}",
             number(v, 4),
             "",
             share(v)
@@ -296,7 +296,10 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     }
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
+    let mut failure = arm::failure(chain, &args.arm, args.failed_joint)?;
+    if let Some(t) = args.torque_bound {
+        failure = failure.with_torque_bound(t)?;
+    }
     let planar = chain.is_planar();
     let opts = WorkspaceOptions {
         bounds: args
