@@ -975,6 +975,31 @@ const MAX_RELEASES_PER_LIMIT: usize = 8;
 /// releasing into them mostly finds inner curves, traced at length for nothing.
 const RELEASED_LEAST_HELD: usize = 2;
 
+/// The family of `family` with its held limit `i` released, when it is one of `kinds` and a
+/// curve.
+fn released_family(
+    failure: &Failure<'_>,
+    kinds: &[CurveKind],
+    family: &Family,
+    i: usize,
+) -> Option<Family> {
+    let mut limits = family.limits.clone();
+    limits.remove(i);
+    let kind = released_kind(family.kind, limits.is_empty())?;
+    if !kinds.contains(&kind) {
+        return None;
+    }
+    Family::new(failure, kind, family.level, family.rest, limits)
+}
+
+/// Whether releases are read on the curves of `family`: folds and joint-limit curves of free
+/// rests holding more than [`RELEASED_LEAST_HELD`] limits.
+fn releases_read(family: &Family) -> bool {
+    family.limits.len() > RELEASED_LEAST_HELD
+        && matches!(family.kind, CurveKind::Fold | CurveKind::JointLimit)
+        && family.rest == RestKind::Free
+}
+
 /// Starts for the curves that leave `curve` (of `family`) where one of its held limits
 /// releases ([`System::release_measures`] changes sign between two neighbouring points): per
 /// such point the family with that limit released and the point nearer the change. The
@@ -992,22 +1017,11 @@ fn release_seeds(
     family: &Family,
     curve: &Curve,
 ) -> Result<Vec<(Family, Vec<f64>)>, TraceError> {
-    if family.limits.len() <= RELEASED_LEAST_HELD
-        || !matches!(family.kind, CurveKind::Fold | CurveKind::JointLimit)
-        || family.rest != RestKind::Free
-    {
+    if !releases_read(family) {
         return Ok(Vec::new());
     }
     let released: Vec<Option<Family>> = (0..family.limits.len())
-        .map(|i| {
-            let mut limits = family.limits.clone();
-            limits.remove(i);
-            let kind = released_kind(family.kind, limits.is_empty())?;
-            if !kinds.contains(&kind) {
-                return None;
-            }
-            Family::new(failure, kind, family.level, family.rest, limits)
-        })
+        .map(|i| released_family(failure, kinds, family, i))
         .collect();
     if released.iter().all(Option::is_none) {
         return Ok(Vec::new());
@@ -1068,10 +1082,7 @@ fn envelope_seeds(
     curve: &Curve,
 ) -> Result<Vec<(Family, Vec<f64>)>, TraceError> {
     let chain = failure.chain();
-    if family.limits.len() <= RELEASED_LEAST_HELD
-        || !matches!(family.kind, CurveKind::Fold | CurveKind::JointLimit)
-        || family.rest != RestKind::Free
-    {
+    if !releases_read(family) {
         return Ok(Vec::new());
     }
     let mut ws = freeswing_gravity::FailureWorkspace::new(failure);
@@ -1103,15 +1114,7 @@ fn envelope_seeds(
         let Some(range) = failure.limits(j) else {
             continue;
         };
-        let mut limits = family.limits.clone();
-        limits.remove(i);
-        let Some(kind) = released_kind(family.kind, limits.is_empty()) else {
-            continue;
-        };
-        if !kinds.contains(&kind) {
-            continue;
-        }
-        let Some(released) = Family::new(failure, kind, family.level, family.rest, limits) else {
+        let Some(released) = released_family(failure, kinds, family, i) else {
             continue;
         };
         let Some(root) = first_torque_turn(&mut ws, &mid.q, h, range)? else {

@@ -254,22 +254,34 @@ pub fn workspace(
     })
 }
 
-/// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.
-pub fn failed_workspace(
-    failure: &Failure<'_>,
+/// Fills the grid of `opts` for `failure` from the source `make` builds from the joint ranges.
+fn filled<'f, 'c>(
+    failure: &'f Failure<'c>,
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
+    make: impl FnOnce(Vec<(f64, f64)>) -> Box<dyn rests::Source + 'f>,
 ) -> Result<LabelGrid, WorkspaceError> {
     let grid = grid_for(failure.chain(), opts)?;
     let plan = plan(opts, &grid)?;
     let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let filled = fill(&Rests { failure, ranges }, &grid, &plan, progress)?;
+    let filled = fill(make(ranges).as_ref(), &grid, &plan, progress)?;
     Ok(LabelGrid {
         grid,
         labels: filled.labels,
         centres: filled.centres,
         rounds: filled.rounds,
         converged: filled.converged,
+    })
+}
+
+/// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.
+pub fn failed_workspace(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<LabelGrid, WorkspaceError> {
+    filled(failure, opts, progress, |ranges| {
+        Box::new(Rests { failure, ranges })
     })
 }
 
@@ -281,25 +293,11 @@ pub fn healthy_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
-    let chain = failure.chain();
-    let grid = grid_for(chain, opts)?;
-    let plan = plan(opts, &grid)?;
-    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let filled = fill(
-        &Healthy {
-            chain,
+    filled(failure, opts, progress, |ranges| {
+        Box::new(Healthy {
+            chain: failure.chain(),
             failure,
             ranges,
-        },
-        &grid,
-        &plan,
-        progress,
-    )?;
-    Ok(LabelGrid {
-        grid,
-        labels: filled.labels,
-        centres: filled.centres,
-        rounds: filled.rounds,
-        converged: filled.converged,
+        })
     })
 }

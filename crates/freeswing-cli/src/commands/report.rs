@@ -4,14 +4,14 @@
 
 use crate::arm;
 use crate::cli::{MergeArgs, ReportArgs};
-use crate::commands::workspace::{GridOut, options};
+use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, options};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::model::LimitPolicy;
 use freeswing::workspace::{
-    Fill, HealthySummary, JointSummary, Measure, Report, ReportPart, Round, Shard, grid_for,
-    merge as merge_parts, report_part,
+    Fill, HealthySummary, JointSummary, Report, ReportPart, Shard, grid_for, merge as merge_parts,
+    report_part,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -32,24 +32,6 @@ struct Setup {
     rounds: usize,
     seed: u64,
     ignore_limits: bool,
-}
-
-#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
-struct MeasureOut {
-    estimate: f64,
-    error: f64,
-    covered: f64,
-    cells: usize,
-}
-
-#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
-struct RoundOut {
-    samples: u64,
-    solves: u64,
-    solved: u64,
-    stable: f64,
-    neutral: f64,
-    unstable: f64,
 }
 
 #[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
@@ -106,71 +88,33 @@ struct ReportOut<'a> {
     worst_joint: Option<usize>,
 }
 
-fn measure_out(m: &Measure) -> MeasureOut {
-    MeasureOut {
-        estimate: m.estimate,
-        error: m.error,
-        covered: m.covered,
-        cells: m.cells,
-    }
-}
-fn measure_in(m: &MeasureOut) -> Measure {
-    Measure {
-        estimate: m.estimate,
-        error: m.error,
-        covered: m.covered,
-        cells: m.cells,
-    }
-}
 fn fill_out(f: &Fill) -> FillOut {
     FillOut {
         converged: f.converged,
-        rounds: f
-            .rounds
-            .iter()
-            .map(|r| RoundOut {
-                samples: r.samples,
-                solves: r.solves,
-                solved: r.solved,
-                stable: r.stable,
-                neutral: r.neutral,
-                unstable: r.unstable,
-            })
-            .collect(),
+        rounds: f.rounds.iter().map(RoundOut::of).collect(),
     }
 }
 fn fill_in(f: &FillOut) -> Fill {
     Fill {
         converged: f.converged,
-        rounds: f
-            .rounds
-            .iter()
-            .map(|r| Round {
-                samples: r.samples,
-                solves: r.solves,
-                solved: r.solved,
-                stable: r.stable,
-                neutral: r.neutral,
-                unstable: r.unstable,
-            })
-            .collect(),
+        rounds: f.rounds.iter().map(RoundOut::to_round).collect(),
     }
 }
 fn joint_out(j: &JointSummary) -> JointOut {
     JointOut {
         joint: j.joint,
-        stable: measure_out(&j.stable),
-        held: measure_out(&j.held),
-        reachable: measure_out(&j.reachable),
+        stable: MeasureOut::of(&j.stable),
+        held: MeasureOut::of(&j.held),
+        reachable: MeasureOut::of(&j.reachable),
         fill: fill_out(&j.fill),
     }
 }
 fn joint_in(j: &JointOut) -> JointSummary {
     JointSummary {
         joint: j.joint,
-        stable: measure_in(&j.stable),
-        held: measure_in(&j.held),
-        reachable: measure_in(&j.reachable),
+        stable: j.stable.to_measure(),
+        held: j.held.to_measure(),
+        reachable: j.reachable.to_measure(),
         fill: fill_in(&j.fill),
     }
 }
@@ -203,7 +147,7 @@ fn report_json<'a>(
     healthy: &'a HealthyOut,
     lines: &'a [JointOut],
 ) -> ReportOut<'a> {
-    let h = healthy.measure.estimate;
+    let h = healthy.measure.estimate();
     ReportOut {
         setup,
         healthy,
@@ -214,9 +158,13 @@ fn report_json<'a>(
                 stable: &j.stable,
                 held: &j.held,
                 reachable: &j.reachable,
-                neutral_only: j.held.estimate - j.stable.estimate,
-                unstable_only: j.reachable.estimate - j.held.estimate,
-                retained: if h > 0.0 { j.stable.estimate / h } else { 0.0 },
+                neutral_only: j.held.estimate() - j.stable.estimate(),
+                unstable_only: j.reachable.estimate() - j.held.estimate(),
+                retained: if h > 0.0 {
+                    j.stable.estimate() / h
+                } else {
+                    0.0
+                },
                 fill: &j.fill,
             })
             .collect(),
@@ -232,8 +180,8 @@ fn table(out: &ReportOut<'_>) -> String {
         "{}: failure tolerance, {} m cells, healthy workspace {} +- {} {unit}",
         out.setup.arm,
         number(grid_step(out.setup), 4),
-        number(out.healthy.measure.estimate, 4),
-        number(out.healthy.measure.error, 4)
+        number(out.healthy.measure.estimate(), 4),
+        number(out.healthy.measure.error(), 4)
     );
     let _ = writeln!(
         s,
@@ -244,8 +192,8 @@ fn table(out: &ReportOut<'_>) -> String {
             s,
             "  {:>5} {:>14} {:>9}   {:>6.1} %   {:>15}   {:>13}   {}",
             j.joint,
-            number(j.stable.estimate, 4),
-            number(j.stable.error, 4),
+            number(j.stable.estimate(), 4),
+            number(j.stable.error(), 4),
             100.0 * j.retained,
             number(j.neutral_only, 4),
             number(j.unstable_only, 4),
@@ -255,7 +203,7 @@ fn table(out: &ReportOut<'_>) -> String {
     if out
         .joints
         .iter()
-        .any(|j| j.neutral_only > j.stable.estimate)
+        .any(|j| j.neutral_only > j.stable.estimate())
     {
         let _ = writeln!(
             s,
@@ -290,8 +238,8 @@ fn markdown(out: &ReportOut<'_>) -> String {
             ""
         },
         number(grid_step(out.setup), 4),
-        number(out.healthy.measure.estimate, 4),
-        number(out.healthy.measure.error, 4)
+        number(out.healthy.measure.estimate(), 4),
+        number(out.healthy.measure.error(), 4)
     );
     let _ = writeln!(
         s,
@@ -303,8 +251,8 @@ fn markdown(out: &ReportOut<'_>) -> String {
             s,
             "| {} | {} | {} | {:.1} % | {} | {} | {} |",
             j.joint,
-            number(j.stable.estimate, 4),
-            number(j.stable.error, 4),
+            number(j.stable.estimate(), 4),
+            number(j.stable.error(), 4),
             100.0 * j.retained,
             number(j.neutral_only, 4),
             number(j.unstable_only, 4),
@@ -341,7 +289,7 @@ fn write_report(
 ) -> Result<(), CliError> {
     let report = merge_parts(parts)?;
     let healthy = HealthyOut {
-        measure: measure_out(&report.healthy.measure),
+        measure: MeasureOut::of(&report.healthy.measure),
         fill: fill_out(&report.healthy.fill),
     };
     let lines: Vec<JointOut> = report.joints.iter().map(joint_out).collect();
@@ -420,7 +368,7 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
                 part: [sh.index(), sh.count()],
                 setup,
                 healthy: part.healthy.as_ref().map(|h| HealthyOut {
-                    measure: measure_out(&h.measure),
+                    measure: MeasureOut::of(&h.measure),
                     fill: fill_out(&h.fill),
                 }),
                 joints: part.joints.iter().map(joint_out).collect(),
@@ -514,7 +462,7 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), CliError> {
         parts.push(ReportPart {
             shard,
             healthy: part.healthy.as_ref().map(|h| HealthySummary {
-                measure: measure_in(&h.measure),
+                measure: h.measure.to_measure(),
                 fill: fill_in(&h.fill),
             }),
             joints: part.joints.iter().map(joint_in).collect(),

@@ -8,8 +8,8 @@ use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::WorkspaceOptions;
 use freeswing::picture::volume::workspace_scene;
-use freeswing::workspace::{Bounds, Label, LabelGrid, Round, VoxelGrid, workspace};
-use serde::Serialize;
+use freeswing::workspace::{Bounds, Label, LabelGrid, Measure, Round, VoxelGrid, workspace};
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -45,22 +45,72 @@ impl GridOut {
     }
 }
 
-#[derive(Serialize)]
-struct MeasureOut {
+/// A measure as JSON ([`freeswing::workspace::Measure`]); `report` and `merge` read it back.
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+pub(crate) struct MeasureOut {
     estimate: f64,
     error: f64,
     covered: f64,
     cells: usize,
 }
 
-#[derive(Serialize)]
-struct RoundOut {
+impl MeasureOut {
+    pub(crate) fn of(m: &Measure) -> MeasureOut {
+        MeasureOut {
+            estimate: m.estimate,
+            error: m.error,
+            covered: m.covered,
+            cells: m.cells,
+        }
+    }
+    pub(crate) fn to_measure(&self) -> Measure {
+        Measure {
+            estimate: self.estimate,
+            error: self.error,
+            covered: self.covered,
+            cells: self.cells,
+        }
+    }
+    pub(crate) fn estimate(&self) -> f64 {
+        self.estimate
+    }
+    pub(crate) fn error(&self) -> f64 {
+        self.error
+    }
+}
+
+/// A round as JSON ([`Round`]).
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+pub(crate) struct RoundOut {
     samples: u64,
     solves: u64,
     solved: u64,
     stable: f64,
     neutral: f64,
     unstable: f64,
+}
+
+impl RoundOut {
+    pub(crate) fn of(r: &Round) -> RoundOut {
+        RoundOut {
+            samples: r.samples,
+            solves: r.solves,
+            solved: r.solved,
+            stable: r.stable,
+            neutral: r.neutral,
+            unstable: r.unstable,
+        }
+    }
+    pub(crate) fn to_round(&self) -> Round {
+        Round {
+            samples: self.samples,
+            solves: self.solves,
+            solved: self.solved,
+            stable: self.stable,
+            neutral: self.neutral,
+            unstable: self.unstable,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -90,12 +140,7 @@ struct WorkspaceOut<'a> {
 }
 
 fn measure(g: &LabelGrid, at_least: Label) -> MeasureOut {
-    MeasureOut {
-        estimate: g.estimate(at_least),
-        error: g.error(at_least),
-        covered: g.covered(at_least),
-        cells: g.labels.iter().filter(|&&b| b >= at_least as u8).count(),
-    }
+    MeasureOut::of(&Measure::of(g, at_least))
 }
 
 /// `[label, run]` pairs of `labels` in order.
@@ -113,18 +158,7 @@ fn run_lengths(labels: &[u8]) -> Vec<[u64; 2]> {
 fn fill_out(g: &LabelGrid) -> FillOut {
     FillOut {
         converged: g.converged,
-        rounds: g
-            .rounds
-            .iter()
-            .map(|r: &Round| RoundOut {
-                samples: r.samples,
-                solves: r.solves,
-                solved: r.solved,
-                stable: r.stable,
-                neutral: r.neutral,
-                unstable: r.unstable,
-            })
-            .collect(),
+        rounds: g.rounds.iter().map(RoundOut::of).collect(),
         labels_rle: run_lengths(&g.labels),
     }
 }
