@@ -268,8 +268,8 @@ pub(crate) struct ReportArgs {
     /// without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
-    /// Write report.md, report.json and bars.svg (the retained shares) into the folder DIR
-    /// (created if missing).
+    /// Write report.md, report.json, bars.svg (the retained shares) and joint-J.png (each
+    /// joint's sections beside the healthy arm's) into the folder DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: Option<std::path::PathBuf>,
     /// No progress bar.
@@ -285,7 +285,8 @@ pub(crate) struct MergeArgs {
     /// Write the merged report as JSON to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
-    /// Write report.md, report.json and bars.svg into the folder DIR.
+    /// Write report.md, report.json and bars.svg into the folder DIR (the parts keep no grids:
+    /// the per-joint pictures come from an unsharded `report --out`).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: Option<std::path::PathBuf>,
 }

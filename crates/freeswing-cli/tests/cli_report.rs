@@ -62,6 +62,10 @@ fn four_shards_merge_into_the_unsharded_report() {
     assert_eq!(std::fs::read(dir.join("report.json")).unwrap(), a);
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| 4 |") && md.contains("Worst: joint"), "{md}");
+    for j in 1..=4 {
+        let png = std::fs::read(dir.join(format!("joint-{j}.png"))).unwrap();
+        assert_eq!(&png[..4], b"\x89PNG", "joint-{j}.png");
+    }
     let bars = std::fs::read_to_string(dir.join("bars.svg")).unwrap();
     assert!(bars.contains("(worst)"), "{bars}");
     let v: serde_json::Value = serde_json::from_slice(&a).unwrap();

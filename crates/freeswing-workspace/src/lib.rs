@@ -48,7 +48,7 @@ pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
 pub use report::{
     Fill, HealthySummary, JointSummary, MAX_SHARDS, Measure, Report, ReportPart, Shard, merge,
-    report, report_part,
+    report, report_part, report_part_with,
 };
 
 use fill::{FillPlan, boundary_error, fill};

@@ -168,6 +168,20 @@ pub fn report_part(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<ReportPart, WorkspaceError> {
+    report_part_with(chain, policy, shard, opts, progress, &mut |_, _| {})
+}
+
+/// [`report_part`], handing each label grid to `grids` as it is made: `(None, healthy)` first
+/// (part 1), then `(Some(joint), failed)` per joint, for pictures of each (the report itself
+/// keeps only the measures).
+pub fn report_part_with(
+    chain: &Chain,
+    policy: LimitPolicy,
+    shard: Shard,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    grids: &mut dyn FnMut(Option<usize>, &LabelGrid),
+) -> Result<ReportPart, WorkspaceError> {
     let joints = shard.joints(chain.dof());
     let with_healthy = shard.index == 1;
     let total = joints.len() + usize::from(with_healthy);
@@ -178,6 +192,7 @@ pub fn report_part(
     let healthy = if with_healthy {
         let failure = failure_of(1)?;
         let g = healthy_workspace(&failure, opts, &|_, _| {})?;
+        grids(None, &g);
         done += 1;
         progress(done, total);
         Some(HealthySummary {
@@ -191,6 +206,7 @@ pub fn report_part(
     for j in joints {
         let failure = failure_of(j)?;
         let g = failed_workspace(&failure, opts, &|_, _| {})?;
+        grids(Some(j), &g);
         lines.push(JointSummary {
             joint: j,
             stable: Measure::of(&g, Label::Stable),

@@ -4,14 +4,15 @@
 
 use crate::arm;
 use crate::cli::{MergeArgs, ReportArgs};
-use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, options};
+use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, centroid, options};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::model::LimitPolicy;
+use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
-    Fill, HealthySummary, JointSummary, Report, ReportPart, Shard, grid_for, merge as merge_parts,
-    report_part,
+    Fill, HealthySummary, JointSummary, LabelGrid, Report, ReportPart, Shard, grid_for,
+    merge as merge_parts, report_part_with,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -286,6 +287,7 @@ fn write_report(
     json: Option<&Path>,
     dir: Option<&Path>,
     seconds: Option<f64>,
+    pictures: Vec<(std::path::PathBuf, Vec<u8>)>,
 ) -> Result<(), CliError> {
     let report = merge_parts(parts)?;
     let healthy = HealthyOut {
@@ -310,6 +312,10 @@ fn write_report(
         outputs.stage(&js, crate::output::document(&out)?);
         let scene = freeswing::picture::volume::report_scene(&report, &setup.arm);
         outputs.stage(&bars, scene.encode(&bars)?);
+        for (path, bytes) in pictures {
+            outputs.also(&path)?;
+            outputs.stage(&path, bytes);
+        }
     }
     finish(outputs, json, &out, || {
         let mut t = table(&out);
@@ -352,13 +358,39 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
     };
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
-    let part = report_part(
+    // With --out (and no shard), each joint's sections beside the healthy arm's, as
+    // DIR/joint-J.png: the grids are drawn as they are made, not kept.
+    let mut healthy_grid: Option<LabelGrid> = None;
+    let mut pictures: Vec<(std::path::PathBuf, Vec<u8>)> = Vec::new();
+    let mut picture_error: Option<CliError> = None;
+    let part = report_part_with(
         chain,
         policy,
         shard.unwrap_or_else(Shard::whole),
         &opts,
         &|d, t| progress.set("report", d, t),
+        &mut |joint, grid| {
+            let Some(dir) = args.out.as_deref() else {
+                return;
+            };
+            match (joint, &healthy_grid) {
+                (None, _) => healthy_grid = Some(grid.clone()),
+                (Some(j), Some(h)) => {
+                    let path = dir.join(format!("joint-{j}.png"));
+                    let title = format!("{}: joint {j} failed", chain.name());
+                    let at = centroid(grid).unwrap_or([0.0; 3]);
+                    match workspace_scene(grid, h, at, &title).encode(&path) {
+                        Ok(bytes) => pictures.push((path, bytes)),
+                        Err(e) => picture_error = Some(e.into()),
+                    }
+                }
+                (Some(_), None) => {}
+            }
+        },
     )?;
+    if let Some(e) = picture_error {
+        return Err(e);
+    }
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     match shard {
@@ -395,6 +427,7 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
             args.json.as_deref(),
             args.out.as_deref(),
             Some(seconds),
+            pictures,
         ),
     }
 }
@@ -475,5 +508,6 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), CliError> {
         args.json.as_deref(),
         args.out.as_deref(),
         None,
+        Vec::new(),
     )
 }

@@ -164,7 +164,7 @@ fn fill_out(g: &LabelGrid) -> FillOut {
 }
 
 /// The centre of the stably reachable cells (of the reached ones when none is stable).
-fn centroid(g: &LabelGrid) -> Option<[f64; 3]> {
+pub(crate) fn centroid(g: &LabelGrid) -> Option<[f64; 3]> {
     for at_least in [Label::Stable, Label::Unstable] {
         let mut sum = [0.0; 3];
         let mut n = 0usize;
