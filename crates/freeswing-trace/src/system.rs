@@ -742,15 +742,21 @@ impl<'c> System<'c> {
         let Some(h) = self.family.limits.get(i) else {
             return Ok(None);
         };
-        let column = self.a.column(h.joint);
-        let norm = column.norm();
-        if norm == 0.0 {
+        let Some(m) = self.multiplier(&sides.lambda, h) else {
             return Ok(Some(false));
-        }
-        let o = sides.lambda.dot(&column) / norm * limit_side(self.ws.failure(), h);
+        };
+        let o = m * limit_side(self.ws.failure(), h);
         Ok(Some(
             (sides.max && o < -RELEASE_SIGN_TOLERANCE) || (sides.min && o > RELEASE_SIGN_TOLERANCE),
         ))
+    }
+
+    /// The multiplier of the held limit `h` along `lambda`: `lambda . a_i / |a_i|` with `a_i`
+    /// its column of `A` (filled for the point last read); `None` for a zero column.
+    fn multiplier(&self, lambda: &DVector<f64>, h: &Held) -> Option<f64> {
+        let column = self.a.column(h.joint);
+        let norm = column.norm();
+        (norm > 0.0).then(|| lambda.dot(&column) / norm)
     }
 
     /// The sides of [`System::may_bound`], with the left null vector they are read along.
@@ -820,12 +826,10 @@ impl<'c> System<'c> {
             if Some(k) == except {
                 continue;
             }
-            let column = self.a.column(hld.joint);
-            let norm = column.norm();
-            if norm == 0.0 {
+            let Some(m) = self.multiplier(&lambda, hld) else {
                 continue;
-            }
-            let o = lambda.dot(&column) / norm * limit_side(failure, hld);
+            };
+            let o = m * limit_side(failure, hld);
             if o < -RELEASE_SIGN_TOLERANCE {
                 max = false;
             }
@@ -876,15 +880,7 @@ impl<'c> System<'c> {
             .family
             .limits
             .iter()
-            .map(|h| {
-                let column = self.a.column(h.joint);
-                let norm = column.norm();
-                if norm > 0.0 {
-                    lambda.dot(&column) / norm
-                } else {
-                    0.0
-                }
-            })
+            .map(|h| self.multiplier(&lambda, h).unwrap_or(0.0))
             .collect();
         Ok(Some(ReleaseMeasures { lambda, measures }))
     }

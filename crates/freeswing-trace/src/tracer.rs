@@ -1082,17 +1082,27 @@ fn envelope_seeds(
     curve: &Curve,
 ) -> Result<Vec<(Family, Vec<f64>)>, TraceError> {
     let chain = failure.chain();
-    if !releases_read(family) {
+    let swung = |h: &Held| {
+        let j = JointIndex::new(h.joint);
+        chain.keeps_tip(j) && !chain.is_inert(j) && chain.swung_moment(j) > 0.0
+    };
+    // Most curves hold no such joint: nothing is built for them.
+    if !releases_read(family) || !family.limits.iter().any(swung) {
         return Ok(Vec::new());
     }
     let mut ws = freeswing_gravity::FailureWorkspace::new(failure);
     let mut sys = System::new(failure, family.clone(), plane);
     let mut out = Vec::new();
     for (i, h) in family.limits.iter().enumerate() {
-        let j = JointIndex::new(h.joint);
-        if !chain.keeps_tip(j) || chain.is_inert(j) || chain.swung_moment(j) <= 0.0 {
+        if !swung(h) {
             continue;
         }
+        let Some(range) = failure.limits(JointIndex::new(h.joint)) else {
+            continue;
+        };
+        let Some(released) = released_family(failure, kinds, family, i) else {
+            continue;
+        };
         // From a point where the curve may bound but for `j`'s own multiplier, and moving `j`
         // off its limit moves the tip out: where it lies inside the reach for another reason,
         // so does the edge a hair's breadth from it, and where `j` pulls against its limit the
@@ -1109,12 +1119,6 @@ fn envelope_seeds(
             }
         }
         let Some(mid) = mid else {
-            continue;
-        };
-        let Some(range) = failure.limits(j) else {
-            continue;
-        };
-        let Some(released) = released_family(failure, kinds, family, i) else {
             continue;
         };
         let Some(root) = first_torque_turn(&mut ws, &mid.q, h, range)? else {

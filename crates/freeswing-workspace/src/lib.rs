@@ -294,10 +294,6 @@ pub fn healthy_workspace(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
     filled(failure, opts, progress, |ranges| {
-        Box::new(Healthy {
-            chain: failure.chain(),
-            failure,
-            ranges,
-        })
+        Box::new(Healthy { failure, ranges })
     })
 }

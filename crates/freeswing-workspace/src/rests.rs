@@ -3,7 +3,7 @@
 
 use crate::label::Label;
 use freeswing_gravity::{FailureWorkspace, GravityTorques, Stability};
-use freeswing_model::{Chain, Failure, JacobianRows, JointIndex, Kinematics, RestKind};
+use freeswing_model::{Failure, JacobianRows, JointIndex, Kinematics, RestKind};
 use nalgebra::{DMatrix, DVector};
 
 /// Values scanned over the failed joint's range when its torque is not a sinusoid (a spring, a
@@ -65,6 +65,44 @@ pub(crate) fn ranges(failure: &Failure<'_>) -> Result<Vec<(f64, f64)>, usize> {
 fn tip_of(kin: &Kinematics<'_>) -> [f64; 3] {
     let t = kin.tip();
     [t.x, t.y, t.z]
+}
+
+/// Most a targeted solve moves the joints per step (radians or metres, the step's norm).
+const MAX_MOVE: f64 = 0.5;
+
+/// The minimum-norm Newton step `-A^T (A A^T)^-1 f` (lightly regularised), shortened to
+/// [`MAX_MOVE`]; `None` when the Gram matrix is singular or the step not finite.
+fn min_norm_step(a: &DMatrix<f64>, f: &DVector<f64>) -> Option<DVector<f64>> {
+    let rows = a.nrows();
+    let gram = a * a.transpose() + DMatrix::identity(rows, rows) * 1e-12;
+    let mut step = -(a.transpose() * gram.cholesky()?.solve(f));
+    let norm = step.norm();
+    if !norm.is_finite() {
+        return None;
+    }
+    if norm > MAX_MOVE {
+        step *= MAX_MOVE / norm;
+    }
+    Some(step)
+}
+
+/// Moves the joints `free` of `q` by `step` (one entry each), each clamped into its limits in
+/// force.
+fn clamped_move(
+    failure: &Failure<'_>,
+    ranges: &[(f64, f64)],
+    q: &mut [f64],
+    free: &[usize],
+    step: &DVector<f64>,
+) {
+    for (c, &j) in free.iter().enumerate() {
+        let v = q[j] + step[c];
+        q[j] = if failure.limits(JointIndex::new(j)).is_some() {
+            v.clamp(ranges[j].0, ranges[j].1)
+        } else {
+            v
+        };
+    }
 }
 
 /// The failed arm: actuated joints sampled, the failed joint at every rest.
@@ -343,25 +381,8 @@ impl Worker for RestWorker<'_, '_> {
                     self.grad[free[c]] / self.scale * reach
                 }
             });
-            let gram = &a * a.transpose() + DMatrix::identity(rows, rows) * 1e-12;
-            let y = gram.cholesky()?.solve(&f);
-            let mut step = -(a.transpose() * y);
-            let norm = step.norm();
-            if !norm.is_finite() {
-                return None;
-            }
-            if norm > 0.5 {
-                step *= 0.5 / norm;
-            }
-            for (c, &j) in free.iter().enumerate() {
-                let (lo, hi) = self.ranges[j];
-                let v = self.q[j] + step[c];
-                self.q[j] = if self.failure.limits(JointIndex::new(j)).is_some() {
-                    v.clamp(lo, hi)
-                } else {
-                    v
-                };
-            }
+            let step = min_norm_step(&a, &f)?;
+            clamped_move(self.failure, self.ranges, &mut self.q, &free, &step);
         }
         None
     }
@@ -369,7 +390,6 @@ impl Worker for RestWorker<'_, '_> {
 
 /// The healthy arm: every joint sampled within its limits, each configuration reaching its tip.
 pub(crate) struct Healthy<'a, 'c> {
-    pub(crate) chain: &'c Chain,
     pub(crate) failure: &'a Failure<'c>,
     pub(crate) ranges: Vec<(f64, f64)>,
 }
@@ -379,12 +399,13 @@ impl Source for Healthy<'_, '_> {
         self.ranges.len()
     }
     fn worker(&self) -> Box<dyn Worker + '_> {
-        let n = self.chain.dof();
+        let chain = self.failure.chain();
+        let n = chain.dof();
         Box::new(HealthyWorker {
             source: self,
-            kin: Kinematics::new(self.chain),
+            kin: Kinematics::new(chain),
             q: vec![0.0; n],
-            jac: DMatrix::zeros(self.chain.task_rows().count(), n),
+            jac: DMatrix::zeros(chain.task_rows().count(), n),
         })
     }
 }
@@ -415,9 +436,10 @@ impl Worker for HealthyWorker<'_, '_, '_> {
     }
 
     fn solve(&mut self, target: &[f64; 3], from: &[f64]) -> Option<Found> {
-        let task: JacobianRows = self.source.chain.task_rows();
+        let chain = self.source.failure.chain();
+        let task: JacobianRows = chain.task_rows();
         let m = task.count();
-        let reach = self.source.chain.reach().unwrap_or(1.0).max(1e-9);
+        let reach = chain.reach().unwrap_or(1.0).max(1e-9);
         self.q.copy_from_slice(from);
         for _ in 0..SOLVE_ITERATIONS {
             self.kin.update(&self.q).ok()?;
@@ -431,25 +453,15 @@ impl Worker for HealthyWorker<'_, '_, '_> {
                 });
             }
             self.kin.jacobian_into(task, &mut self.jac);
-            let gram = &self.jac * self.jac.transpose() + DMatrix::identity(m, m) * 1e-12;
-            let y = gram.cholesky()?.solve(&f);
-            let mut step = -(self.jac.transpose() * y);
-            let norm = step.norm();
-            if !norm.is_finite() {
-                return None;
-            }
-            if norm > 0.5 {
-                step *= 0.5 / norm;
-            }
-            for j in 0..self.q.len() {
-                let (lo, hi) = self.source.ranges[j];
-                let v = self.q[j] + step[j];
-                self.q[j] = if self.source.failure.limits(JointIndex::new(j)).is_some() {
-                    v.clamp(lo, hi)
-                } else {
-                    v
-                };
-            }
+            let step = min_norm_step(&self.jac, &f)?;
+            let all: Vec<usize> = (0..self.q.len()).collect();
+            clamped_move(
+                self.source.failure,
+                &self.source.ranges,
+                &mut self.q,
+                &all,
+                &step,
+            );
         }
         None
     }
@@ -476,6 +488,7 @@ mod tests {
                 ranges: ranges(&failure).unwrap(),
             };
             let mut w = source.worker();
+            let mut check = FailureWorkspace::new(&failure);
             let h = crate::halton::Halton::new(source.dims(), 3);
             let mut u = vec![0.0; source.dims()];
             let (mut tried, mut reached) = (0, 0);
@@ -493,6 +506,9 @@ mod tests {
                         for r in 0..arm.task_rows().count() {
                             assert!((g.tip[r] - target[r]).abs() < 1e-8);
                         }
+                        // A rest: zero torque by the full workspace (not the sampler's torques).
+                        check.update(&g.q).unwrap();
+                        assert!(check.tau().abs() < 1e-8 * torque_scale(&failure));
                     }
                 }
             }
