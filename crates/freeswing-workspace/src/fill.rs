@@ -6,6 +6,7 @@ use crate::grid::VoxelGrid;
 use crate::halton::Halton;
 use crate::label::Label;
 use crate::rests::{Found, Source, Worker};
+use crate::shard::Shard;
 use rayon::prelude::*;
 
 /// Samples per parallel chunk (results merge in chunk order, so the outcome does not depend on
@@ -59,8 +60,8 @@ struct State {
 }
 
 impl State {
-    fn offer(&mut self, cell: usize, found: Found) -> bool {
-        let label = found.label as u8;
+    fn offer(&mut self, cell: usize, label: Label, q: Vec<f64>) -> bool {
+        let label = label as u8;
         if label <= self.labels[cell] {
             return false;
         }
@@ -68,9 +69,9 @@ impl State {
         let w = self.witness[cell];
         if w == u32::MAX {
             self.witness[cell] = u32::try_from(self.witnesses.len()).unwrap_or(u32::MAX - 1);
-            self.witnesses.push(found.q);
+            self.witnesses.push(q);
         } else {
-            self.witnesses[w as usize] = found.q;
+            self.witnesses[w as usize] = q;
         }
         true
     }
@@ -78,6 +79,81 @@ impl State {
     fn measure(&self, grid: &VoxelGrid, label: Label) -> f64 {
         self.labels.iter().filter(|&&b| b == label as u8).count() as f64 * grid.cell_measure()
     }
+}
+
+/// A rest a sample put in a cell, named by where it comes from: the sample's index in the
+/// sequence and the rest's place among that sample's rests. The records of a shard of a fill
+/// ([`crate::WorkspacePart`]) are these; the witness itself is drawn again from them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Record {
+    /// The cell (index into the grid, x fastest).
+    pub cell: usize,
+    /// The rest's label.
+    pub label: Label,
+    /// The sample's index in the sequence (from 0, over all rounds).
+    pub sample: u64,
+    /// The rest's place among the sample's rests (from 0).
+    pub rest: u32,
+}
+
+/// The samples of round `round`: `(start, end)` index ranges of CHUNK samples, numbered by
+/// their place in the round (what a shard picks from).
+fn round_chunks(plan: &FillPlan, round: usize) -> Vec<(u64, u64)> {
+    let start = (round * plan.samples_per_round) as u64;
+    let end = start + plan.samples_per_round as u64;
+    (start..end)
+        .step_by(CHUNK)
+        .map(|a| (a, (a + CHUNK as u64).min(end)))
+        .collect()
+}
+
+/// Every rest of the samples of `chunks` whose cell's `floor` label it betters, per chunk in
+/// sample order, each with its sample index and its place among that sample's rests.
+fn sample_chunks(
+    source: &dyn Source,
+    grid: &VoxelGrid,
+    halton: &Halton,
+    chunks: &[(u64, u64)],
+    floor: &[u8],
+) -> Result<Vec<Vec<(Record, Found)>>, WorkspaceError> {
+    chunks
+        .par_iter()
+        .map(|&(a, b)| {
+            let mut worker = source.worker();
+            let mut out = Vec::new();
+            let mut best = Vec::new();
+            let mut failed = None;
+            let mut sample = a;
+            halton.for_range(a, b, |u| {
+                if failed.is_some() {
+                    return;
+                }
+                out.clear();
+                if let Err(e) = worker.sample(u, &mut out) {
+                    failed = Some(e);
+                    return;
+                }
+                for (rest, f) in out.drain(..).enumerate() {
+                    if let Some(cell) = grid.cell_of(&f.tip)
+                        && (f.label as u8) > floor[cell]
+                    {
+                        let record = Record {
+                            cell,
+                            label: f.label,
+                            sample,
+                            rest: u32::try_from(rest).unwrap_or(u32::MAX),
+                        };
+                        best.push((record, f));
+                    }
+                }
+                sample += 1;
+            });
+            match failed {
+                Some(e) => Err(e.into()),
+                None => Ok(best),
+            }
+        })
+        .collect()
 }
 
 /// Fills `grid` from `source`: see the crate docs for the method. `progress(round, rounds)`.
@@ -88,6 +164,187 @@ pub(crate) fn fill(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Filled, WorkspaceError> {
     let halton = Halton::new(source.dims(), plan.seed);
+    rounds(source, grid, plan, progress, &mut |round, state| {
+        // This round's stretch of the sequence, in chunks, a batch of chunks at a time (so
+        // that memory holds one batch's rests, not the round's).
+        for batch in round_chunks(plan, round).chunks(BATCH) {
+            for chunk in sample_chunks(source, grid, &halton, batch, &state.labels)? {
+                for (r, f) in chunk {
+                    state.offer(r.cell, f.label, f.q);
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The records of part `shard` of a fill: per round, for every cell its samples (the chunks
+/// `c` of the round with `c mod N = I - 1`) put a better rest in than in the rounds before, the
+/// best of the round (highest label, then earliest sample and rest). Every round of the plan is
+/// sampled: where the fill stops depends on all parts together.
+pub(crate) fn fill_part(
+    source: &dyn Source,
+    grid: &VoxelGrid,
+    plan: &FillPlan,
+    shard: Shard,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<Vec<Record>>, WorkspaceError> {
+    let halton = Halton::new(source.dims(), plan.seed);
+    let mut floor = vec![0u8; grid.len()];
+    let mut slot = vec![u32::MAX; grid.len()];
+    let mut out = Vec::with_capacity(plan.max_rounds);
+    for round in 0..plan.max_rounds {
+        progress(round, plan.max_rounds);
+        let mine: Vec<(u64, u64)> = round_chunks(plan, round)
+            .into_iter()
+            .enumerate()
+            .filter(|(c, _)| shard.owns(*c))
+            .map(|(_, r)| r)
+            .collect();
+        let mut records: Vec<Record> = Vec::new();
+        for batch in mine.chunks(BATCH) {
+            for chunk in sample_chunks(source, grid, &halton, batch, &floor)? {
+                for (record, _) in chunk {
+                    let cell = record.cell;
+                    if (record.label as u8) <= floor[cell] {
+                        continue;
+                    }
+                    floor[cell] = record.label as u8;
+                    match slot[cell] {
+                        u32::MAX => {
+                            slot[cell] = u32::try_from(records.len()).unwrap_or(u32::MAX - 1);
+                            records.push(record);
+                        }
+                        s => records[s as usize] = record,
+                    }
+                }
+            }
+        }
+        for r in &records {
+            slot[r.cell] = u32::MAX;
+        }
+        records.sort_by_key(|r| r.cell);
+        out.push(records);
+    }
+    progress(plan.max_rounds, plan.max_rounds);
+    Ok(out)
+}
+
+/// Fills `grid` from the records of every part of a sharded fill (`parts[p][round]`, as
+/// [`fill_part`] made them): each round takes, per cell, the best record of all parts, draws its
+/// rest again from the sample it names, and goes on as [`fill`] does (targeted solves, measures,
+/// the stopping rule), so that the result is [`fill`]'s exactly. A record that does not name a
+/// rest of its sample in its cell with its label is an error: the parts come from another arm,
+/// options or version.
+pub(crate) fn fill_from_parts(
+    source: &dyn Source,
+    grid: &VoxelGrid,
+    plan: &FillPlan,
+    parts: &[(Shard, &[Vec<Record>])],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Filled, WorkspaceError> {
+    let halton = Halton::new(source.dims(), plan.seed);
+    for (shard, rounds) in parts {
+        if rounds.len() != plan.max_rounds {
+            return Err(part_error(
+                *shard,
+                format!(
+                    "{} rounds, the options give {}",
+                    rounds.len(),
+                    plan.max_rounds
+                ),
+            ));
+        }
+    }
+    rounds(source, grid, plan, progress, &mut |round, state| {
+        let chunks = round_chunks(plan, round);
+        let mut all: Vec<Record> = Vec::new();
+        for (shard, rounds) in parts {
+            for r in &rounds[round] {
+                let chunk = r
+                    .sample
+                    .checked_sub(chunks[0].0)
+                    .map(|i| (i / CHUNK as u64) as usize)
+                    .filter(|&c| c < chunks.len() && r.sample < chunks[c].1);
+                if r.cell >= grid.len() || chunk.is_none_or(|c| !shard.owns(c)) {
+                    return Err(part_error(
+                        *shard,
+                        format!(
+                            "round {}: a record (cell {}, sample {}) outside its grid or its share                              of the round's samples",
+                            round + 1,
+                            r.cell,
+                            r.sample
+                        ),
+                    ));
+                }
+                all.push(*r);
+            }
+        }
+        // Per cell, the best: highest label, then earliest sample and rest.
+        all.sort_by_key(|r| (r.cell, std::cmp::Reverse(r.label as u8), r.sample, r.rest));
+        all.dedup_by_key(|r| r.cell);
+        all.retain(|r| (r.label as u8) > state.labels[r.cell]);
+        let drawn: Vec<Vec<Found>> = all
+            .par_chunks(256)
+            .map(|chunk| {
+                let mut worker = source.worker();
+                let mut out = Vec::new();
+                chunk
+                    .iter()
+                    .map(|r| {
+                        let mut failed = None;
+                        halton.for_range(r.sample, r.sample + 1, |u| {
+                            out.clear();
+                            failed = worker.sample(u, &mut out).err();
+                        });
+                        if let Some(e) = failed {
+                            return Err(e.into());
+                        }
+                        match out.get(r.rest as usize) {
+                            Some(f)
+                                if f.label == r.label && grid.cell_of(&f.tip) == Some(r.cell) =>
+                            {
+                                Ok(f.clone())
+                            }
+                            _ => Err(WorkspaceError::Option {
+                                field: "parts",
+                                problem: format!(
+                                    "sample {} has no {} rest {} in cell {}: the parts come from \
+                                     another arm, other options or another version",
+                                    r.sample,
+                                    r.label.as_str(),
+                                    r.rest,
+                                    r.cell
+                                ),
+                            }),
+                        }
+                    })
+                    .collect::<Result<Vec<Found>, WorkspaceError>>()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (r, f) in all.iter().zip(drawn.into_iter().flatten()) {
+            state.offer(r.cell, f.label, f.q);
+        }
+        Ok(())
+    })
+}
+
+fn part_error(shard: Shard, problem: String) -> WorkspaceError {
+    WorkspaceError::Option {
+        field: "parts",
+        problem: format!("part {}/{}: {problem}", shard.index(), shard.count()),
+    }
+}
+
+/// The rounds of a fill, each `sample(round, state)` followed by the targeted solves, until the
+/// measures settle; then the centre labels.
+fn rounds(
+    source: &dyn Source,
+    grid: &VoxelGrid,
+    plan: &FillPlan,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    sample: &mut dyn FnMut(usize, &mut State) -> Result<(), WorkspaceError>,
+) -> Result<Filled, WorkspaceError> {
     let mut state = State {
         labels: vec![0; grid.len()],
         witness: vec![u32::MAX; grid.len()],
@@ -98,50 +355,7 @@ pub(crate) fn fill(
     let mut converged = false;
     for round in 0..plan.max_rounds {
         progress(round, plan.max_rounds);
-        // Samples: this round's stretch of the sequence, in chunks, a batch of chunks at a
-        // time (so that memory holds one batch's rests, not the round's).
-        let start = (round * plan.samples_per_round) as u64;
-        let end = start + plan.samples_per_round as u64;
-        let chunks: Vec<(u64, u64)> = (start..end)
-            .step_by(CHUNK)
-            .map(|a| (a, (a + CHUNK as u64).min(end)))
-            .collect();
-        for batch in chunks.chunks(BATCH) {
-            let found: Vec<Result<Vec<Found>, WorkspaceError>> = batch
-                .par_iter()
-                .map(|&(a, b)| {
-                    let mut worker = source.worker();
-                    let mut out = Vec::new();
-                    let mut best: Vec<Found> = Vec::new();
-                    let mut failed = None;
-                    halton.for_range(a, b, |u| {
-                        if failed.is_some() {
-                            return;
-                        }
-                        out.clear();
-                        if let Err(e) = worker.sample(u, &mut out) {
-                            failed = Some(e);
-                            return;
-                        }
-                        best.extend(out.drain(..).filter(|f| {
-                            grid.cell_of(&f.tip)
-                                .is_some_and(|c| (f.label as u8) > state.labels[c])
-                        }));
-                    });
-                    match failed {
-                        Some(e) => Err(e.into()),
-                        None => Ok(best),
-                    }
-                })
-                .collect();
-            for chunk in found {
-                for f in chunk? {
-                    if let Some(cell) = grid.cell_of(&f.tip) {
-                        state.offer(cell, f);
-                    }
-                }
-            }
-        }
+        sample(round, &mut state)?;
         samples += plan.samples_per_round as u64;
         if plan.refine {
             let (tried, better) = refine(source, grid, &mut state);
@@ -235,7 +449,7 @@ fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State) -> (u64, u64
         for (cell, f) in results.into_iter().flatten() {
             if let Some(f) = f
                 && grid.cell_of(&f.tip) == Some(cell)
-                && state.offer(cell, f)
+                && state.offer(cell, f.label, f.q)
             {
                 improved += 1;
                 grid.neighbours(cell, &mut nb);

@@ -32,7 +32,9 @@
 //! tip alone. Planar arms give areas on a one-layer grid in their plane.
 //!
 //! Deterministic for a seed: samples are drawn in fixed chunks and merged in order, so the
-//! threads (rayon) change nothing.
+//! threads (rayon) change nothing. The chunks also cut one workspace's work into parts for
+//! separate processes ([`workspace_part`], [`merge_workspace`]: the same workspace exactly), and a
+//! report cuts by joint ([`report_part`], [`merge`]).
 
 mod error;
 mod fill;
@@ -41,17 +43,19 @@ mod halton;
 mod label;
 mod report;
 mod rests;
+mod shard;
 
 pub use error::WorkspaceError;
-pub use fill::Round;
+pub use fill::{Record, Round};
 pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
 pub use report::{
-    Fill, HealthySummary, JointSummary, MAX_SHARDS, Measure, Report, ReportPart, Shard, merge,
-    report, report_part, report_part_with,
+    Fill, HealthySummary, JointSummary, Measure, Report, ReportPart, merge, report, report_part,
+    report_part_with,
 };
+pub use shard::{MAX_SHARDS, Shard, WorkspacePart, merge_workspace, workspace_part};
 
-use fill::{FillPlan, boundary_error, fill};
+use fill::{FillPlan, Filled, boundary_error, fill};
 use freeswing_model::{Chain, Failure};
 use rests::{Healthy, Rests, ranges};
 
@@ -112,6 +116,15 @@ pub struct LabelGrid {
 }
 
 impl LabelGrid {
+    fn of(grid: VoxelGrid, filled: Filled) -> LabelGrid {
+        LabelGrid {
+            grid,
+            labels: filled.labels,
+            centres: filled.centres,
+            rounds: filled.rounds,
+            converged: filled.converged,
+        }
+    }
     /// The label of a cell.
     pub fn label(&self, cell: usize) -> Label {
         Label::from_byte(self.labels.get(cell).copied().unwrap_or(0))
@@ -188,7 +201,7 @@ pub fn grid_for(chain: &Chain, opts: &WorkspaceOptions) -> Result<VoxelGrid, Wor
     }
 }
 
-fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan, WorkspaceError> {
+pub(crate) fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan, WorkspaceError> {
     // Four per cell of the ball (disc) the box holds: the reach's share of the box.
     let share = if grid.is_planar() {
         std::f64::consts::FRAC_PI_4
@@ -265,13 +278,7 @@ fn filled<'f, 'c>(
     let plan = plan(opts, &grid)?;
     let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
     let filled = fill(make(ranges).as_ref(), &grid, &plan, progress)?;
-    Ok(LabelGrid {
-        grid,
-        labels: filled.labels,
-        centres: filled.centres,
-        rounds: filled.rounds,
-        converged: filled.converged,
-    })
+    Ok(LabelGrid::of(grid, filled))
 }
 
 /// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.

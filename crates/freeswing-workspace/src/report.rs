@@ -2,6 +2,7 @@
 //! the healthy workspace; and its shards, parts of that work that merge into the same report.
 
 use crate::label::Label;
+use crate::shard::{Shard, check_parts};
 use crate::{
     LabelGrid, Round, WorkspaceError, WorkspaceOptions, failed_workspace, healthy_workspace,
 };
@@ -105,48 +106,6 @@ impl Report {
     }
 }
 
-/// Part `index` (from 1) of `count` of a report's work: the joints `j` with
-/// `(j - 1) mod count = index - 1`, and the healthy workspace in part 1.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    index: usize,
-    count: usize,
-}
-
-/// The most shards a report is cut into.
-pub const MAX_SHARDS: usize = 4096;
-
-impl Shard {
-    /// Shard `index` of `count` (`1 <= index <= count <= MAX_SHARDS`).
-    pub fn new(index: usize, count: usize) -> Result<Shard, WorkspaceError> {
-        if count == 0 || count > MAX_SHARDS || index == 0 || index > count {
-            return Err(WorkspaceError::Option {
-                field: "shard",
-                problem: format!("{index}/{count}: I/N with 1 <= I <= N <= {MAX_SHARDS}"),
-            });
-        }
-        Ok(Shard { index, count })
-    }
-    /// The whole work as one part.
-    pub fn whole() -> Shard {
-        Shard { index: 1, count: 1 }
-    }
-    /// The part's number, from 1.
-    pub fn index(self) -> usize {
-        self.index
-    }
-    /// How many parts.
-    pub fn count(self) -> usize {
-        self.count
-    }
-    /// The joints (from 1) of a `dof`-joint arm this part computes.
-    pub fn joints(self, dof: usize) -> Vec<usize> {
-        (1..=dof)
-            .filter(|j| (j - 1) % self.count == self.index - 1)
-            .collect()
-    }
-}
-
 /// One shard's share of a report.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReportPart {
@@ -183,7 +142,7 @@ pub fn report_part_with(
     grids: &mut dyn FnMut(Option<usize>, &LabelGrid),
 ) -> Result<ReportPart, WorkspaceError> {
     let joints = shard.joints(chain.dof());
-    let with_healthy = shard.index == 1;
+    let with_healthy = shard.index() == 1;
     let total = joints.len() + usize::from(with_healthy);
     let mut done = 0;
     let failure_of = |j: usize| -> Result<Failure<'_>, WorkspaceError> {
@@ -231,33 +190,8 @@ pub fn merge(mut parts: Vec<ReportPart>) -> Result<Report, WorkspaceError> {
         field: "parts",
         problem,
     };
-    let count = parts
-        .first()
-        .map(|p| p.shard.count)
-        .ok_or_else(|| bad("no parts given".into()))?;
-    parts.sort_by_key(|p| p.shard.index);
-    for (i, p) in parts.iter().enumerate() {
-        if p.shard.count != count {
-            return Err(bad(format!(
-                "part {}/{} beside parts of {count}",
-                p.shard.index, p.shard.count
-            )));
-        }
-        if p.shard.index != i + 1 {
-            return Err(bad(format!(
-                "part {} of {count} is {}",
-                i + 1,
-                if p.shard.index == i {
-                    "repeated"
-                } else {
-                    "missing"
-                }
-            )));
-        }
-    }
-    if parts.len() != count {
-        return Err(bad(format!("{} of {count} parts given", parts.len())));
-    }
+    parts.sort_by_key(|p| p.shard.index());
+    check_parts(&parts.iter().map(|p| p.shard).collect::<Vec<_>>())?;
     let healthy = parts[0]
         .healthy
         .clone()

@@ -190,6 +190,71 @@ fn merged_shards_are_the_whole_report() {
     assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
 }
 
+/// A workspace cut into parts and merged is the unsharded workspace exactly (labels, centres,
+/// every round's numbers), for any count and order of parts, on a spatial arm, a planar arm with
+/// stops, a spring arm and a partial failure; broken part sets are refused with a reason.
+#[test]
+fn merged_workspace_parts_are_the_whole_workspace() {
+    use freeswing_workspace::{Shard, merge_workspace, workspace_part};
+    let cases: Vec<(&str, usize, Option<f64>, f64)> = vec![
+        ("paper-spatial", 4, None, 0.25),
+        ("paper-planar-limited", 2, None, 0.05),
+        ("paper-planar-spring", 1, None, 0.05),
+        ("paper-spatial", 2, Some(3.0), 0.3),
+    ];
+    for (name, joint, bound, step) in cases {
+        let arm = embedded(name);
+        let mut failure = Failure::from_number(&arm, joint).unwrap();
+        if let Some(t) = bound {
+            failure = failure.with_torque_bound(t).unwrap();
+        }
+        let opts = WorkspaceOptions {
+            resolution: Some(step),
+            samples_per_round: Some(15_000),
+            max_rounds: 4,
+            ..Default::default()
+        };
+        let whole = workspace(&failure, &opts, &|_, _| {}).unwrap();
+        assert!(whole.failed.count(Label::Stable) > 0, "{name}");
+        for n in [1, 3, 4] {
+            let mut parts: Vec<_> = (1..=n)
+                .map(|i| workspace_part(&failure, &opts, Shard::new(i, n).unwrap(), &|_, _| {}))
+                .collect::<Result<_, _>>()
+                .unwrap();
+            parts.reverse();
+            let merged = merge_workspace(&failure, &opts, parts, &|_, _| {}).unwrap();
+            assert_eq!(merged, whole, "{name} joint {joint}, {n} parts");
+        }
+    }
+    // Broken sets: a part missing, a part of another joint, a record naming no such rest.
+    let arm = embedded("paper-spatial");
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.3),
+        samples_per_round: Some(10_000),
+        max_rounds: 2,
+        ..Default::default()
+    };
+    let parts: Vec<_> = (1..=2)
+        .map(|i| workspace_part(&failure, &opts, Shard::new(i, 2).unwrap(), &|_, _| {}).unwrap())
+        .collect();
+    let err = |parts: Vec<_>| {
+        merge_workspace(&failure, &opts, parts, &|_, _| {})
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(err(parts[..1].to_vec()).contains("1 of 2 parts"));
+    let other = Failure::from_number(&arm, 3).unwrap();
+    let e = merge_workspace(&other, &opts, parts.clone(), &|_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("joint 4"), "{e}");
+    let mut bad = parts.clone();
+    bad[1].failed[0][0].rest += 7;
+    assert!(err(bad).contains("has no"));
+    let mut bad = parts;
+    bad[0].failed[1][0].sample = 0; // chunk 0 of round 1 belongs to part 1, not round 2
+    assert!(err(bad).contains("share"));
+}
+
 /// The shell arm's base joint turns about gravity: it bears no torque anywhere, so every rest of
 /// its failure is neutral (none stable), and the neutral volume is the healthy shell.
 #[test]

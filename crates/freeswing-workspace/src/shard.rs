@@ -1,0 +1,188 @@
+//! Shards: parts of a report's or a workspace's work that separate processes (or machines)
+//! compute, and that merge into exactly the unsharded result.
+//!
+//! A report shards by joint ([`Shard::joints`]). One workspace shards by samples: each round's
+//! samples come in chunks of a fixed size, and part `I` of `N` draws the chunks `c` with
+//! `c mod N = I - 1` of every round ([`workspace_part`]). A part cannot know where the rounds
+//! stop (that depends on every part), so it samples all the rounds the options allow, and
+//! keeps, per round and cell, only which sample put the best rest there ([`Record`]); the merge
+//! ([`merge_workspace`]) replays the rounds: per cell the best record of all parts, its rest
+//! drawn again from that one sample, then the targeted solves and the stopping rule of the
+//! unsharded fill. Sampling is most of a fill's time (about nine tenths on the Panda), so the
+//! parts carry the weight and the merge, which needs the arm, is the short step.
+
+use crate::fill::{Record, fill_from_parts, fill_part};
+use crate::rests::{Healthy, Rests, Source, ranges};
+use crate::{LabelGrid, Workspace, WorkspaceError, WorkspaceOptions, grid_for, plan};
+use freeswing_model::Failure;
+
+/// Part `index` (from 1) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+/// The most shards a report or a workspace is cut into.
+pub const MAX_SHARDS: usize = 4096;
+
+impl Shard {
+    /// Shard `index` of `count` (`1 <= index <= count <= MAX_SHARDS`).
+    pub fn new(index: usize, count: usize) -> Result<Shard, WorkspaceError> {
+        if count == 0 || count > MAX_SHARDS || index == 0 || index > count {
+            return Err(WorkspaceError::Option {
+                field: "shard",
+                problem: format!("{index}/{count}: I/N with 1 <= I <= N <= {MAX_SHARDS}"),
+            });
+        }
+        Ok(Shard { index, count })
+    }
+    /// The whole work as one part.
+    pub fn whole() -> Shard {
+        Shard { index: 1, count: 1 }
+    }
+    /// The part's number, from 1.
+    pub fn index(self) -> usize {
+        self.index
+    }
+    /// How many parts.
+    pub fn count(self) -> usize {
+        self.count
+    }
+    /// The joints (from 1) of a `dof`-joint arm this part of a report computes: those `j` with
+    /// `(j - 1) mod count = index - 1` (and part 1 the healthy arm too).
+    pub fn joints(self, dof: usize) -> Vec<usize> {
+        (1..=dof)
+            .filter(|j| (j - 1) % self.count == self.index - 1)
+            .collect()
+    }
+    /// Whether this part of a workspace draws chunk `c` (from 0) of a round's samples.
+    pub fn owns(self, chunk: usize) -> bool {
+        chunk % self.count == self.index - 1
+    }
+}
+
+/// Checks that `shards` (sorted by index) are every part of one count, each once.
+pub(crate) fn check_parts(shards: &[Shard]) -> Result<(), WorkspaceError> {
+    let bad = |problem: String| WorkspaceError::Option {
+        field: "parts",
+        problem,
+    };
+    let count = shards
+        .first()
+        .map(|p| p.count)
+        .ok_or_else(|| bad("no parts given".into()))?;
+    for (i, p) in shards.iter().enumerate() {
+        if p.count != count {
+            return Err(bad(format!(
+                "part {}/{} beside parts of {count}",
+                p.index, p.count
+            )));
+        }
+        if p.index != i + 1 {
+            return Err(bad(format!(
+                "part {} of {count} is {}",
+                i + 1,
+                if p.index == i { "repeated" } else { "missing" }
+            )));
+        }
+    }
+    if shards.len() != count {
+        return Err(bad(format!("{} of {count} parts given", shards.len())));
+    }
+    Ok(())
+}
+
+/// One part of a workspace's work: per fill and round, the records of the samples it drew
+/// (sorted by cell; see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkspacePart {
+    /// Which part.
+    pub shard: Shard,
+    /// The failed joint, numbered from 1.
+    pub failed_joint: usize,
+    /// The post-failure fill's records, per round.
+    pub failed: Vec<Vec<Record>>,
+    /// The healthy fill's records, per round.
+    pub healthy: Vec<Vec<Record>>,
+}
+
+/// Computes part `shard` of [`crate::workspace`]'s work for `failure` on the grid of `opts`:
+/// every round's share of the samples of both fills. `progress(done, total)` counts rounds.
+pub fn workspace_part(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    shard: Shard,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<WorkspacePart, WorkspaceError> {
+    let grid = grid_for(failure.chain(), opts)?;
+    let plan = plan(opts, &grid)?;
+    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+    let r = plan.max_rounds;
+    let rests = Rests {
+        failure,
+        ranges: ranges.clone(),
+    };
+    let failed = fill_part(&rests, &grid, &plan, shard, &|d, _| progress(d, 2 * r))?;
+    let healthy = Healthy { failure, ranges };
+    let healthy = fill_part(&healthy, &grid, &plan, shard, &|d, _| {
+        progress(r + d, 2 * r)
+    })?;
+    Ok(WorkspacePart {
+        shard,
+        failed_joint: failure.joint().get() + 1,
+        failed,
+        healthy,
+    })
+}
+
+/// The workspace the parts make together: exactly what [`crate::workspace`] computes for the
+/// same `failure` and `opts` (every part of one count once, computed with them). Errors name a
+/// missing or repeated part, a part of another joint, and a record that does not name a rest of
+/// this arm's (parts from another arm, options or version). `progress(done, total)` counts
+/// rounds.
+pub fn merge_workspace(
+    failure: &Failure<'_>,
+    opts: &WorkspaceOptions,
+    mut parts: Vec<WorkspacePart>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Workspace, WorkspaceError> {
+    parts.sort_by_key(|p| p.shard.index());
+    check_parts(&parts.iter().map(|p| p.shard).collect::<Vec<_>>())?;
+    let joint = failure.joint().get() + 1;
+    if let Some(p) = parts.iter().find(|p| p.failed_joint != joint) {
+        return Err(WorkspaceError::Option {
+            field: "parts",
+            problem: format!(
+                "part {}/{} is of joint {}'s failure, not joint {joint}'s",
+                p.shard.index(),
+                p.shard.count(),
+                p.failed_joint
+            ),
+        });
+    }
+    let grid = grid_for(failure.chain(), opts)?;
+    let plan = plan(opts, &grid)?;
+    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+    let r = plan.max_rounds;
+    let merged = |source: &dyn Source,
+                  of: fn(&WorkspacePart) -> &[Vec<Record>],
+                  progress: &(dyn Fn(usize, usize) + Sync)|
+     -> Result<LabelGrid, WorkspaceError> {
+        let records: Vec<_> = parts.iter().map(|p| (p.shard, of(p))).collect();
+        let filled = fill_from_parts(source, &grid, &plan, &records, progress)?;
+        Ok(LabelGrid::of(grid.clone(), filled))
+    };
+    let rests = Rests {
+        failure,
+        ranges: ranges.clone(),
+    };
+    let failed = merged(&rests, |p| &p.failed, &|d, _| progress(d, 2 * r))?;
+    let healthy = Healthy { failure, ranges };
+    let healthy = merged(&healthy, |p| &p.healthy, &|d, _| progress(r + d, 2 * r))?;
+    Ok(Workspace {
+        failed_joint: joint,
+        failed,
+        healthy,
+    })
+}
