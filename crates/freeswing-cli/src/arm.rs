@@ -4,30 +4,81 @@ use crate::cli::ArmArg;
 use crate::error::CliError;
 use freeswing::model::LimitPolicy;
 use freeswing::{Chain, Failure, LoadOptions, LoadedArm, Vec3};
+use serde::{Deserialize, Serialize};
 
-fn parse_gravity(v: &[f64]) -> Result<Vec3, CliError> {
-    match v {
-        [x, y, z] => Ok(Vec3::new(*x, *y, *z)),
-        _ => Err(CliError::Usage(format!(
-            "--gravity takes three numbers x,y,z; got {}",
-            v.len()
-        ))),
+/// The arm as the command line named it: where it comes from and the options it was loaded
+/// with. A workspace part file holds it, so that `freeswing merge` loads the same arm again.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub(crate) struct ArmSpec {
+    /// The ARM argument: a TOML or URDF file, or an embedded arm's name.
+    pub(crate) source: String,
+    pub(crate) tip: Option<String>,
+    pub(crate) branch_q: Vec<(String, f64)>,
+    pub(crate) gravity: Option<[f64; 3]>,
+    pub(crate) freeze_mimic: bool,
+    pub(crate) ignore_limits: bool,
+}
+
+impl ArmSpec {
+    /// The spec `arg` gives.
+    pub(crate) fn of(arg: &ArmArg) -> Result<ArmSpec, CliError> {
+        let gravity = match arg.gravity.as_ref().map(|g| g.0.as_slice()) {
+            None => None,
+            Some([x, y, z]) => Some([*x, *y, *z]),
+            Some(other) => {
+                return Err(CliError::Usage(format!(
+                    "--gravity takes three numbers x,y,z; got {}",
+                    other.len()
+                )));
+            }
+        };
+        Ok(ArmSpec {
+            source: arg.arm.clone(),
+            tip: arg.tip.clone(),
+            branch_q: arg.branch_q.iter().map(|b| (b.0.clone(), b.1)).collect(),
+            gravity,
+            freeze_mimic: arg.freeze_mimic,
+            ignore_limits: arg.ignore_limits,
+        })
+    }
+
+    /// Loads the arm ([`freeswing::load`]: a URDF or TOML file, else an embedded arm).
+    pub(crate) fn load(&self) -> Result<LoadedArm, CliError> {
+        let opts = LoadOptions {
+            tip: self.tip.clone(),
+            branch_q: self.branch_q.clone(),
+            gravity: self.gravity.map(|[x, y, z]| Vec3::new(x, y, z)),
+            freeze_mimic: self.freeze_mimic,
+        };
+        Ok(freeswing::load(&self.source, &opts)?)
+    }
+
+    /// How limits are treated (`--ignore-limits`).
+    pub(crate) fn policy(&self) -> LimitPolicy {
+        if self.ignore_limits {
+            LimitPolicy::Ignore
+        } else {
+            LimitPolicy::Respect
+        }
+    }
+
+    /// The failure of joint `number` (one-based) of `chain` under [`ArmSpec::policy`].
+    pub(crate) fn failure<'c>(
+        &self,
+        chain: &'c Chain,
+        number: usize,
+    ) -> Result<Failure<'c>, CliError> {
+        Ok(Failure::with_policy(
+            chain,
+            chain.joint_number(number)?,
+            self.policy(),
+        )?)
     }
 }
 
-/// Loads the arm named by `arg` ([`freeswing::load`]: a URDF or TOML file, else an embedded arm).
+/// Loads the arm named by `arg`.
 pub(crate) fn load(arg: &ArmArg) -> Result<LoadedArm, CliError> {
-    let opts = LoadOptions {
-        tip: arg.tip.clone(),
-        branch_q: arg.branch_q.iter().map(|b| (b.0.clone(), b.1)).collect(),
-        gravity: arg
-            .gravity
-            .as_ref()
-            .map(|g| parse_gravity(&g.0))
-            .transpose()?,
-        freeze_mimic: arg.freeze_mimic,
-    };
-    Ok(freeswing::load(&arg.arm, &opts)?)
+    ArmSpec::of(arg)?.load()
 }
 
 /// The failure of joint `number` (one-based) of `chain`, with limits respected unless
@@ -37,14 +88,16 @@ pub(crate) fn failure<'c>(
     arg: &ArmArg,
     number: usize,
 ) -> Result<Failure<'c>, CliError> {
-    let policy = if arg.ignore_limits {
-        LimitPolicy::Ignore
-    } else {
-        LimitPolicy::Respect
-    };
-    Ok(Failure::with_policy(
-        chain,
-        chain.joint_number(number)?,
-        policy,
-    )?)
+    ArmSpec::of(arg)?.failure(chain, number)
+}
+
+/// FNV-1a (64 bits) of the chain's full description, in hex: part files of different arms of
+/// one name differ.
+pub(crate) fn fingerprint(chain: &Chain) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in format!("{chain:?}").bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }

@@ -39,7 +39,8 @@ pub(crate) enum Command {
     /// share of the healthy volume, the volume reachable only unstably, and the worst joint.
     /// The command to run first on an arm of your own.
     Report(ReportArgs),
-    /// Merge the part files of `report --shard I/N` into the report the unsharded run writes.
+    /// Merge the part files of `report --shard I/N` or `workspace --shard I/N` into the result
+    /// the unsharded run writes.
     Merge(MergeArgs),
 }
 
@@ -209,6 +210,10 @@ pub(crate) struct WorkspaceArgs {
     pub(crate) failed_joint: usize,
     #[command(flatten)]
     pub(crate) volume: VolumeArgs,
+    /// Compute part I of N of the work (the chunks c of each round's samples with c mod N =
+    /// I - 1, every round up to --rounds) and write it with --json FILE, for `freeswing merge`.
+    #[arg(long, value_name = "I/N")]
+    pub(crate) shard: Option<String>,
     /// Partial failure: the joint still holds |tau| <= T (N m or N); a rest is any value in
     /// that band, held (stable) inside it.
     #[arg(long, value_name = "T")]
@@ -279,16 +284,32 @@ pub(crate) struct ReportArgs {
 
 #[derive(Debug, Args)]
 pub(crate) struct MergeArgs {
-    /// The part files `report --shard I/N --json FILE` wrote, every part of one N once.
+    /// The part files `report --shard I/N --json FILE` or `workspace --shard I/N --json FILE`
+    /// wrote, every part of one N once.
     #[arg(value_name = "PARTS", required = true)]
     pub(crate) parts: Vec<std::path::PathBuf>,
-    /// Write the merged report as JSON to FILE; on stdout without FILE or with "-".
+    /// Write the merged result as JSON to FILE; on stdout without FILE or with "-".
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
-    /// Write report.md, report.json and bars.svg into the folder DIR (the parts keep no grids:
-    /// the per-joint pictures come from an unsharded `report --out`).
-    #[arg(long, value_name = "DIR")]
+    /// Report parts: write report.md, report.json and bars.svg into the folder DIR (the parts
+    /// keep no grids: the per-joint pictures come from an unsharded `report --out`). Workspace
+    /// parts: write the picture `workspace --out FILE` writes (.svg or .png).
+    #[arg(long, value_name = "DIR|FILE")]
     pub(crate) out: Option<std::path::PathBuf>,
+    /// Workspace parts: write the label grid as `workspace --npy FILE` does.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) npy: Option<std::path::PathBuf>,
+    /// Workspace parts: the point the picture's sections pass through, x,y,z in metres.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_values)]
+    pub(crate) at: Option<Values>,
+    /// Workspace parts: load the arm from ARM instead of the file or name the parts recorded
+    /// (its other options come from the parts; it must be the same arm, by fingerprint). The
+    /// merge loads the arm to run the targeted solves.
+    #[arg(long, value_name = "ARM")]
+    pub(crate) arm: Option<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }
 
 /// The view of `draw`.

@@ -3,6 +3,7 @@
 mod draw;
 mod info;
 mod map;
+mod parts;
 mod regions;
 mod report;
 mod solve;
@@ -24,7 +25,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Regions(a) => regions::run(&a),
         Command::Workspace(a) => workspace::run(&a),
         Command::Report(a) => report::run(&a),
-        Command::Merge(a) => report::merge(&a),
+        Command::Merge(a) => parts::merge(&a),
     }
 }
 

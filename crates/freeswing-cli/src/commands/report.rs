@@ -4,6 +4,7 @@
 
 use crate::arm;
 use crate::cli::{MergeArgs, ReportArgs};
+use crate::commands::parts::{PartText, parse_shard};
 use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, centroid, options};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
@@ -118,28 +119,6 @@ fn joint_in(j: &JointOut) -> JointSummary {
         reachable: j.reachable.to_measure(),
         fill: fill_in(&j.fill),
     }
-}
-
-/// FNV-1a (64 bits) of `text`, in hex.
-fn fingerprint(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
-fn parse_shard(s: &str) -> Result<Shard, CliError> {
-    let (i, n) = s
-        .split_once('/')
-        .ok_or_else(|| CliError::Usage(format!("--shard {s:?}: give I/N, as 2/4")))?;
-    let parse = |t: &str| {
-        t.trim()
-            .parse::<usize>()
-            .map_err(|_| CliError::Usage(format!("--shard {s:?}: {t:?} is not a count")))
-    };
-    Ok(Shard::new(parse(i)?, parse(n)?)?)
 }
 
 fn report_json<'a>(
@@ -347,7 +326,7 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
     let setup = Setup {
         arm: chain.name().to_string(),
         dof: chain.dof(),
-        fingerprint: fingerprint(&format!("{chain:?}")),
+        fingerprint: arm::fingerprint(chain),
         unit: if chain.is_planar() { "m^2" } else { "m^3" }.into(),
         grid: serde_json::to_value(GridOut::of(&grid)).map_err(std::io::Error::from)?,
         resolution: args.volume.resolution,
@@ -432,24 +411,11 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
     }
 }
 
-/// The most bytes of a part file read.
-const MAX_PART_BYTES: u64 = 64 << 20;
-
-pub(crate) fn merge(args: &MergeArgs) -> Result<(), CliError> {
+/// Merges the texts of report part files (`freeswing merge`).
+pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliError> {
     let mut setup: Option<Setup> = None;
     let mut parts = Vec::new();
-    for path in &args.parts {
-        let shown = path.display().to_string();
-        let size = std::fs::metadata(path)
-            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?
-            .len();
-        if size > MAX_PART_BYTES {
-            return Err(CliError::Usage(format!(
-                "{shown}: {size} bytes, more than a part file holds ({MAX_PART_BYTES})"
-            )));
-        }
-        let text =
-            std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+    for PartText { shown, text } in texts {
         let part: PartOut = serde_json::from_str(&text).map_err(|e| {
             CliError::Usage(format!(
                 "{shown}: not a part file of `report --shard` ({e})"

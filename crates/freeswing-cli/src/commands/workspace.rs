@@ -1,16 +1,21 @@
 //! `freeswing workspace ARM --failed-joint K`: the post-failure workspace as a voxel volume,
 //! against the healthy arm's, as a table, JSON and a NumPy label grid.
 
-use crate::arm;
-use crate::cli::{VolumeArgs, WorkspaceArgs};
+use crate::arm::{self, ArmSpec};
+use crate::cli::{MergeArgs, Values, VolumeArgs, WorkspaceArgs};
+use crate::commands::parts::{PartText, WORKSPACE_PART, parse_shard};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
-use freeswing::WorkspaceOptions;
 use freeswing::picture::volume::workspace_scene;
-use freeswing::workspace::{Bounds, Label, LabelGrid, Measure, Round, VoxelGrid, workspace};
+use freeswing::workspace::{
+    Bounds, Label, LabelGrid, Measure, Record, Round, Shard, VoxelGrid, WorkspacePart, grid_for,
+    merge_workspace, workspace, workspace_part,
+};
+use freeswing::{Chain, Failure, WorkspaceOptions};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
+use std::path::Path;
 use std::time::Instant;
 
 /// The options `--resolution`, `--samples`, `--rounds` and `--seed` give.
@@ -24,13 +29,13 @@ pub(crate) fn options(v: &VolumeArgs) -> WorkspaceOptions {
     }
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug, Default)]
 pub(crate) struct GridOut {
     origin: [f64; 3],
     resolution: f64,
     dims: [usize; 3],
     planar: bool,
-    cells: &'static str,
+    cells: String,
 }
 
 impl GridOut {
@@ -40,7 +45,7 @@ impl GridOut {
             resolution: g.step(),
             dims: g.dims(),
             planar: g.is_planar(),
-            cells: "x fastest, then y, then z; each cell from origin + index * resolution",
+            cells: "x fastest, then y, then z; each cell from origin + index * resolution".into(),
         }
     }
 }
@@ -313,42 +318,161 @@ fn summary(out: &WorkspaceOut<'_>, w: &freeswing::Workspace) -> String {
     s
 }
 
-pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
-    let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
-    let at = match args.at.as_ref().map(|v| v.0.as_slice()) {
-        None => None,
-        Some([x, y, z]) => Some([*x, *y, *z]),
-        Some(other) => {
+/// What every part of one workspace shares, and what `merge` needs to compute the same
+/// workspace again: the arm as it was named and loaded, its fingerprint, the options.
+#[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
+struct Setup {
+    arm: ArmSpec,
+    name: String,
+    fingerprint: String,
+    failed_joint: usize,
+    torque_bound: Option<f64>,
+    bounds: Option<Vec<f64>>,
+    resolution: Option<f64>,
+    samples: Option<usize>,
+    rounds: usize,
+    seed: u64,
+    grid: GridOut,
+}
+
+impl Setup {
+    fn of(args: &WorkspaceArgs, spec: ArmSpec, chain: &Chain) -> Result<Setup, CliError> {
+        let mut setup = Setup {
+            arm: spec,
+            name: chain.name().to_string(),
+            fingerprint: arm::fingerprint(chain),
+            failed_joint: args.failed_joint,
+            torque_bound: args.torque_bound,
+            bounds: args.bounds.as_ref().map(|v| v.0.clone()),
+            resolution: args.volume.resolution,
+            samples: args.volume.samples,
+            rounds: args.volume.rounds,
+            seed: args.volume.seed,
+            grid: GridOut::default(),
+        };
+        let (_, opts) = setup.problem(chain)?;
+        setup.grid = GridOut::of(&grid_for(chain, &opts)?);
+        Ok(setup)
+    }
+
+    /// The failure and the options of this setup, for `chain`.
+    fn problem<'c>(&self, chain: &'c Chain) -> Result<(Failure<'c>, WorkspaceOptions), CliError> {
+        let mut failure = self.arm.failure(chain, self.failed_joint)?;
+        if let Some(t) = self.torque_bound {
+            failure = failure.with_torque_bound(t)?;
+        }
+        let opts = WorkspaceOptions {
+            resolution: self.resolution,
+            samples_per_round: self.samples,
+            max_rounds: self.rounds,
+            seed: self.seed,
+            bounds: self
+                .bounds
+                .as_deref()
+                .map(|v| bounds(v, chain.is_planar()))
+                .transpose()?,
+            ..WorkspaceOptions::default()
+        };
+        Ok((failure, opts))
+    }
+}
+
+/// One round's records as columns ([`Record`]): the cells, their labels, the samples and the
+/// rests' places among each sample's rests.
+#[derive(Serialize, Deserialize, Debug)]
+struct RecordsOut {
+    cells: Vec<usize>,
+    labels: Vec<u8>,
+    samples: Vec<u64>,
+    rests: Vec<u32>,
+}
+
+impl RecordsOut {
+    fn of(records: &[Record]) -> RecordsOut {
+        RecordsOut {
+            cells: records.iter().map(|r| r.cell).collect(),
+            labels: records.iter().map(|r| r.label as u8).collect(),
+            samples: records.iter().map(|r| r.sample).collect(),
+            rests: records.iter().map(|r| r.rest).collect(),
+        }
+    }
+    fn to_records(&self, shown: &str) -> Result<Vec<Record>, CliError> {
+        let n = self.cells.len();
+        if self.labels.len() != n || self.samples.len() != n || self.rests.len() != n {
             return Err(CliError::Usage(format!(
-                "--at takes x,y,z; got {} numbers",
-                other.len()
+                "{shown}: a round's cells, labels, samples and rests differ in length"
             )));
         }
-    };
-    if let Some(p) = &args.npy {
-        outputs.also(p)?;
+        (0..n)
+            .map(|i| {
+                let label = Label::from_byte(self.labels[i]);
+                if label == Label::Unreachable || label as u8 != self.labels[i] {
+                    return Err(CliError::Usage(format!(
+                        "{shown}: label {} is not 1, 2 or 3",
+                        self.labels[i]
+                    )));
+                }
+                Ok(Record {
+                    cell: self.cells[i],
+                    label,
+                    sample: self.samples[i],
+                    rest: self.rests[i],
+                })
+            })
+            .collect()
     }
-    let arm = arm::load(&args.arm)?;
-    let chain = &arm.chain;
-    let mut failure = arm::failure(chain, &args.arm, args.failed_joint)?;
-    if let Some(t) = args.torque_bound {
-        failure = failure.with_torque_bound(t)?;
+}
+
+/// A workspace part file.
+#[derive(Serialize, Deserialize, Debug)]
+struct PartOut {
+    #[serde(skip_serializing)]
+    schema: String,
+    kind: String,
+    part: [usize; 2],
+    setup: Setup,
+    failed: Vec<RecordsOut>,
+    healthy: Vec<RecordsOut>,
+}
+
+/// Where a workspace's results go: `--json`, `--out`, `--npy`, `--at`.
+struct Targets<'a> {
+    json: Option<&'a Path>,
+    out: Option<&'a Path>,
+    npy: Option<&'a Path>,
+    at: Option<&'a Values>,
+}
+
+impl Targets<'_> {
+    /// The files checked before any work is done, and the section point.
+    fn check(&self) -> Result<(Outputs, Option<[f64; 3]>), CliError> {
+        let mut outputs = Outputs::check(self.out, self.json)?;
+        let at = match self.at.map(|v| v.0.as_slice()) {
+            None => None,
+            Some([x, y, z]) => Some([*x, *y, *z]),
+            Some(other) => {
+                return Err(CliError::Usage(format!(
+                    "--at takes x,y,z; got {} numbers",
+                    other.len()
+                )));
+            }
+        };
+        if let Some(p) = self.npy {
+            outputs.also(p)?;
+        }
+        Ok((outputs, at))
     }
-    let planar = chain.is_planar();
-    let opts = WorkspaceOptions {
-        bounds: args
-            .bounds
-            .as_ref()
-            .map(|v| bounds(&v.0, planar))
-            .transpose()?,
-        ..options(&args.volume)
-    };
-    let progress = Progress::new(args.quiet);
-    let start = Instant::now();
-    let w = workspace(&failure, &opts, &|d, t| progress.set("volume", d, t))?;
-    progress.finish();
-    let seconds = start.elapsed().as_secs_f64();
-    if let Some(p) = &args.npy {
+}
+
+/// Writes a computed (or merged) workspace: the label grid, the picture, the JSON or the table.
+fn write(
+    targets: &Targets<'_>,
+    (mut outputs, at): (Outputs, Option<[f64; 3]>),
+    chain: &Chain,
+    w: &freeswing::Workspace,
+    seconds: f64,
+) -> Result<(), CliError> {
+    if let Some(p) = targets.npy {
         outputs.stage(p, npy(&w.failed.grid, &w.failed.labels));
     }
     outputs.picture(|| {
@@ -368,7 +492,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     let out = WorkspaceOut {
         arm: chain.name(),
         failed_joint: w.failed_joint,
-        unit: if planar { "m^2" } else { "m^3" },
+        unit: if chain.is_planar() { "m^2" } else { "m^3" },
         grid: GridOut::of(g),
         healthy: measure(&w.healthy, Label::Stable),
         neutral_only: held.estimate - stable.estimate,
@@ -381,7 +505,148 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
         healthy_fill: fill_out(&w.healthy),
         seconds,
     };
-    finish(outputs, args.json.as_deref(), &out, || summary(&out, &w))
+    finish(outputs, targets.json, &out, || summary(&out, w))
+}
+
+pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some()
+        && (args.json.as_deref().is_none_or(|p| p.as_os_str() == "-")
+            || args.out.is_some()
+            || args.npy.is_some()
+            || args.at.is_some())
+    {
+        return Err(CliError::Usage(
+            "--shard writes a part file: give --json FILE (and no --out, --npy or --at); join \
+             the parts with `freeswing merge PARTS... --json FILE` (and --out, --npy there)"
+                .into(),
+        ));
+    }
+    let targets = Targets {
+        json: args.json.as_deref(),
+        out: args.out.as_deref(),
+        npy: args.npy.as_deref(),
+        at: args.at.as_ref(),
+    };
+    let checked = targets.check()?;
+    let spec = ArmSpec::of(&args.arm)?;
+    let arm = spec.load()?;
+    let chain = &arm.chain;
+    let setup = Setup::of(args, spec, chain)?;
+    let (failure, opts) = setup.problem(chain)?;
+    let progress = Progress::new(args.quiet);
+    let start = Instant::now();
+    let tick = |d, t| progress.set("volume", d, t);
+    let Some(sh) = shard else {
+        let w = workspace(&failure, &opts, &tick)?;
+        progress.finish();
+        return write(&targets, checked, chain, &w, start.elapsed().as_secs_f64());
+    };
+    let part = workspace_part(&failure, &opts, sh, &tick)?;
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    let file = PartOut {
+        schema: crate::output::SCHEMA.into(),
+        kind: WORKSPACE_PART.into(),
+        part: [sh.index(), sh.count()],
+        setup,
+        failed: part.failed.iter().map(|r| RecordsOut::of(r)).collect(),
+        healthy: part.healthy.iter().map(|r| RecordsOut::of(r)).collect(),
+    };
+    let records: usize = file
+        .failed
+        .iter()
+        .chain(&file.healthy)
+        .map(|r| r.cells.len())
+        .sum();
+    finish(checked.0, args.json.as_deref(), &file, || {
+        format!(
+            "{}: joint {} failed, part {} of {} ({} rounds of samples, {records} records), \
+             {seconds:.1} s\n",
+            file.setup.name,
+            file.setup.failed_joint,
+            sh.index(),
+            sh.count(),
+            file.setup.rounds
+        )
+    })
+}
+
+/// Merges the texts of workspace part files (`freeswing merge`) into the workspace the
+/// unsharded run computes, and writes it as that run does.
+pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliError> {
+    let targets = Targets {
+        json: args.json.as_deref(),
+        out: args.out.as_deref(),
+        npy: args.npy.as_deref(),
+        at: args.at.as_ref(),
+    };
+    let checked = targets.check()?;
+    let mut setup: Option<(String, Setup)> = None;
+    let mut parts = Vec::with_capacity(texts.len());
+    for PartText { shown, text } in texts {
+        let part: PartOut = serde_json::from_str(&text).map_err(|e| {
+            CliError::Usage(format!(
+                "{shown}: not a part file of `workspace --shard` ({e})"
+            ))
+        })?;
+        if part.schema != crate::output::SCHEMA {
+            return Err(CliError::Usage(format!(
+                "{shown}: schema {:?}, this tool reads {:?}",
+                part.schema,
+                crate::output::SCHEMA
+            )));
+        }
+        match &setup {
+            None => setup = Some((shown.clone(), part.setup.clone())),
+            Some((first, s)) if *s != part.setup => {
+                return Err(CliError::Usage(format!(
+                    "{shown}: another arm or other options than {first} (arm {:?} {}, joint {} \
+                     vs {:?} {}, joint {})",
+                    part.setup.name,
+                    part.setup.fingerprint,
+                    part.setup.failed_joint,
+                    s.name,
+                    s.fingerprint,
+                    s.failed_joint
+                )));
+            }
+            Some(_) => {}
+        }
+        let records = |rounds: &[RecordsOut]| -> Result<Vec<Vec<Record>>, CliError> {
+            rounds.iter().map(|r| r.to_records(&shown)).collect()
+        };
+        parts.push(WorkspacePart {
+            shard: Shard::new(part.part[0], part.part[1])
+                .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?,
+            failed_joint: part.setup.failed_joint,
+            failed: records(&part.failed)?,
+            healthy: records(&part.healthy)?,
+        });
+    }
+    let (_, setup) = setup.ok_or_else(|| CliError::Usage("no part files given".into()))?;
+    let mut spec = setup.arm.clone();
+    if let Some(a) = &args.arm {
+        spec.source.clone_from(a);
+    }
+    let arm = spec.load()?;
+    let chain = &arm.chain;
+    let print = arm::fingerprint(chain);
+    if print != setup.fingerprint {
+        return Err(CliError::Usage(format!(
+            "{}: loads as another arm than the parts were computed for (fingerprint {print}, \
+             the parts' {}): give the same file with --arm",
+            spec.source, setup.fingerprint
+        )));
+    }
+    let (failure, opts) = setup.problem(chain)?;
+    let progress = Progress::new(args.quiet);
+    let start = Instant::now();
+    let w = merge_workspace(&failure, &opts, parts, &|d, t| {
+        progress.set("merge", d, t);
+    })?;
+    progress.finish();
+    write(&targets, checked, chain, &w, start.elapsed().as_secs_f64())
 }
 
 #[cfg(test)]
