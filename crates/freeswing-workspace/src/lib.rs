@@ -10,8 +10,9 @@
 //!    sequence over their limits (a full turn for a revolute joint without limits). For each
 //!    draw, the failed joint's free rests are every root of `tau_K` over its range: for a
 //!    revolute joint without a spring `tau_K = c0 + c1 cos q_K + c2 sin q_K` exactly (turning
-//!    it turns what lies beyond about a fixed axis), so three torques give both roots, polished
-//!    by Newton; otherwise a scan of 64 values with each sign change bisected. A root counts
+//!    it turns what lies beyond about a fixed axis), so three torques give both roots in closed
+//!    form, the torque on each stop, and one forward kinematics every rest's tip (the tip turned
+//!    about the joint's axis); otherwise a scan of 64 values with each sign change bisected. A root counts
 //!    strictly between the joint's stops; a stop rest counts where gravity pushes the joint
 //!    into the stop (the rest model of `docs/limits.md`). Free rests are labelled by their
 //!    stability (eq. 24; a neutral rest, with no restoring torque, is labelled neutral, not

@@ -226,8 +226,9 @@ impl RestWorker<'_, '_> {
     /// The free rests over the failed joint's range at the current actuated joints: every root
     /// of `tau_K`, and for a partial failure (`|tau_K| <= T` holds the joint) also every value
     /// of a scan over the range inside the band (the roots make sure a narrow band is met).
-    fn free_rests(&mut self, out: &mut Vec<Found>) -> Result<(), freeswing_model::ModelError> {
-        self.zero_torque_rests(out)?;
+    /// Returns whether the stop rests were found too ([`RestWorker::turned_rests`]).
+    fn free_rests(&mut self, out: &mut Vec<Found>) -> Result<bool, freeswing_model::ModelError> {
+        let stops_done = self.zero_torque_rests(out)?;
         if self.failure.is_partial() {
             let (lo, hi) = self.ranges[self.k()];
             for i in 0..BAND_SCAN {
@@ -235,14 +236,15 @@ impl RestWorker<'_, '_> {
                 self.accept(v, RestKind::Free, None, out)?;
             }
         }
-        Ok(())
+        Ok(stops_done)
     }
 
-    /// The roots of `tau_K` over the failed joint's range at the current actuated joints.
+    /// The roots of `tau_K` over the failed joint's range at the current actuated joints (and,
+    /// for a full failure of a joint without a spring, the stop rests: the return value).
     fn zero_torque_rests(
         &mut self,
         out: &mut Vec<Found>,
-    ) -> Result<(), freeswing_model::ModelError> {
+    ) -> Result<bool, freeswing_model::ModelError> {
         let k = self.k();
         let (lo, hi) = self.ranges[k];
         if self.failure.chain().joints()[k].is_periodic() {
@@ -263,28 +265,35 @@ impl RestWorker<'_, '_> {
                         self.accept(v, RestKind::Free, Some(Label::Neutral), out)?;
                     }
                 }
-                return Ok(());
+                return Ok(false);
             }
-            if c0.abs() > a {
-                return Ok(());
-            }
-            let phase = c2.atan2(c1);
-            let half = (-c0 / a).acos();
-            for root in [phase + half, phase - half] {
-                let lifted = lo + (root - lo).rem_euclid(2.0 * PI);
-                if lifted < hi {
-                    let margin = -c1 * lifted.sin() + c2 * lifted.cos();
-                    let label = if margin > tiny {
-                        Label::Stable
-                    } else if margin < -tiny {
-                        Label::Unstable
-                    } else {
-                        Label::Neutral
-                    };
-                    self.accept(lifted, RestKind::Free, Some(label), out)?;
+            let mut rests: Vec<(f64, RestKind, Label)> = Vec::with_capacity(4);
+            if c0.abs() <= a {
+                let phase = c2.atan2(c1);
+                let half = (-c0 / a).acos();
+                for root in [phase + half, phase - half] {
+                    let lifted = lo + (root - lo).rem_euclid(2.0 * PI);
+                    if lifted < hi {
+                        let margin = -c1 * lifted.sin() + c2 * lifted.cos();
+                        let label = if margin > tiny {
+                            Label::Stable
+                        } else if margin < -tiny {
+                            Label::Unstable
+                        } else {
+                            Label::Neutral
+                        };
+                        rests.push((lifted, RestKind::Free, label));
+                    }
                 }
             }
-            return Ok(());
+            if self.failure.is_partial() {
+                for (v, rest, label) in rests {
+                    self.accept(v, rest, Some(label), out)?;
+                }
+                return Ok(false);
+            }
+            self.turned_rests([c0, c1, c2], rests, out)?;
+            return Ok(true);
         }
         let mut prev = (lo, self.tau_at(lo)?);
         for i in 1..=SCAN {
@@ -307,6 +316,56 @@ impl RestWorker<'_, '_> {
             }
             prev = (v, t);
         }
+        Ok(false)
+    }
+
+    /// The rests of a full failure of a joint without a spring from its torque sinusoid
+    /// `c = [c0, c1, c2]` at the current actuated joints: the roots `free` (labelled by the
+    /// sinusoid's derivative) and the stops gravity pushes the joint into (the torque there from
+    /// the sinusoid too). The tips come from one forward kinematics with the joint at 0: the tip
+    /// at `q_K = v` is the tip at 0 turned by `v` about the joint's axis (Rodrigues' formula).
+    fn turned_rests(
+        &mut self,
+        [c0, c1, c2]: [f64; 3],
+        mut rests: Vec<(f64, RestKind, Label)>,
+        out: &mut Vec<Found>,
+    ) -> Result<(), freeswing_model::ModelError> {
+        for rest in [RestKind::LowerStop, RestKind::UpperStop] {
+            if let Some(v) = self.failure.stop_value(rest) {
+                let tau = c0 + c1 * v.cos() + c2 * v.sin();
+                if self.failure.torque_holds(rest, tau) {
+                    rests.push((v, rest, Label::Stable));
+                }
+            }
+        }
+        if rests.is_empty() {
+            return Ok(());
+        }
+        let k = self.k();
+        self.q[k] = 0.0;
+        self.kin.update(&self.q)?;
+        let joint = JointIndex::new(k);
+        let (Some(&axis), Some(&origin)) = (self.kin.axis(joint), self.kin.joint_origin(joint))
+        else {
+            return Ok(());
+        };
+        let arm = self.kin.tip() - origin;
+        let along = axis * axis.dot(&arm);
+        let across = axis.cross(&arm);
+        for (v, rest, label) in rests {
+            let mut q = self.q.clone();
+            q[k] = v;
+            if !self.failure.place(&mut q, rest) {
+                continue;
+            }
+            let (s, c) = q[k].sin_cos();
+            let tip = origin + along + (arm - along) * c + across * s;
+            out.push(Found {
+                label,
+                tip: [tip.x, tip.y, tip.z],
+                q,
+            });
+        }
         Ok(())
     }
 }
@@ -327,10 +386,11 @@ impl Worker for RestWorker<'_, '_> {
             self.q[j] = lo + (hi - lo) * u[c];
             c += 1;
         }
-        self.free_rests(out)?;
-        for rest in [RestKind::LowerStop, RestKind::UpperStop] {
-            if let Some(v) = self.failure.stop_value(rest) {
-                self.accept(v, rest, None, out)?;
+        if !self.free_rests(out)? {
+            for rest in [RestKind::LowerStop, RestKind::UpperStop] {
+                if let Some(v) = self.failure.stop_value(rest) {
+                    self.accept(v, rest, None, out)?;
+                }
             }
         }
         Ok(())
@@ -517,6 +577,86 @@ mod tests {
                 reached * 10 >= tried * 8,
                 "{name} {joint}: {reached} of {tried}"
             );
+        }
+    }
+
+    /// Every sampled rest is one, checked by independent means: its tip is the forward
+    /// kinematics' (the sampler turns one tip about the joint's axis), a free rest has zero
+    /// torque by the full workspace with the stability its label says, a stop rest sits on its
+    /// stop with gravity pushing into it; on arms with and without stops, springs and limits.
+    #[test]
+    fn sampled_rests_are_rests() {
+        let panda = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/urdf/franka_panda/panda.urdf"
+        );
+        let cases: Vec<(&str, Option<&str>, usize)> = vec![
+            ("paper-spatial", None, 2),
+            ("paper-spatial", None, 4),
+            ("paper-planar-limited", None, 2),
+            ("paper-planar-spring", None, 1),
+            (panda, Some("panda_hand_tcp"), 2),
+            (panda, Some("panda_hand_tcp"), 4),
+            (panda, Some("panda_hand_tcp"), 6),
+        ];
+        for (name, tip, joint) in cases {
+            let opts = LoadOptions {
+                tip: tip.map(str::to_string),
+                ..LoadOptions::default()
+            };
+            let arm = load(name, &opts).unwrap().chain;
+            let failure = Failure::from_number(&arm, joint).unwrap();
+            let source = Rests {
+                failure: &failure,
+                ranges: ranges(&failure).unwrap(),
+            };
+            let mut w = source.worker();
+            let mut kin = Kinematics::new(&arm);
+            let mut check = FailureWorkspace::new(&failure);
+            let h = crate::halton::Halton::new(source.dims(), 11);
+            let mut u = vec![0.0; source.dims()];
+            let scale = torque_scale(&failure);
+            let reach = arm.reach().unwrap();
+            let mut counts = [0usize; 4];
+            let mut on_stops = 0;
+            for i in 0..400 {
+                h.point(i, &mut u);
+                let mut out = Vec::new();
+                w.sample(&u, &mut out).unwrap();
+                for f in out {
+                    kin.update(&f.q).unwrap();
+                    let t = kin.tip();
+                    for (a, b) in f.tip.iter().zip([t.x, t.y, t.z]) {
+                        assert!(
+                            (a - b).abs() < 1e-12 * reach,
+                            "{name} {joint}: tip {a} vs {b}"
+                        );
+                    }
+                    check.update(&f.q).unwrap();
+                    counts[f.label as usize] += 1;
+                    match failure.stop_at(&f.q) {
+                        Some(rest) => {
+                            on_stops += 1;
+                            assert_eq!(f.label, Label::Stable);
+                            assert!(failure.torque_holds(rest, check.tau()), "{name} {joint}");
+                        }
+                        None => {
+                            assert!(check.tau().abs() < 1e-9 * scale, "{name} {joint}");
+                            let expected = match check.stability().stability {
+                                Stability::Stable => Label::Stable,
+                                Stability::Neutral => Label::Neutral,
+                                Stability::Unstable => Label::Unstable,
+                            };
+                            assert_eq!(f.label, expected, "{name} {joint} at {:?}", f.q);
+                        }
+                    }
+                }
+            }
+            eprintln!("{name} joint {joint}: labels {counts:?}, {on_stops} on stops");
+            assert!(counts[Label::Stable as usize] > 0, "{name} {joint}");
+            if failure.stops().is_some() {
+                assert!(on_stops > 0, "{name} {joint}: no stop rest");
+            }
         }
     }
 }
