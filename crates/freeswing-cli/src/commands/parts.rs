@@ -35,10 +35,22 @@ pub(crate) struct PartText {
     pub(crate) text: String,
 }
 
+/// What every part file starts with: its schema, and (workspace parts) its kind.
 #[derive(Deserialize)]
 struct Kind {
     #[serde(default)]
+    schema: Option<String>,
+    #[serde(default)]
     kind: Option<String>,
+}
+
+impl PartText {
+    /// The part as `T`; `what` names the command that writes such parts, for the error.
+    pub(crate) fn parse<T: serde::de::DeserializeOwned>(&self, what: &str) -> Result<T, CliError> {
+        serde_json::from_str(&self.text).map_err(|e| {
+            CliError::Usage(format!("{}: not a part file of `{what}` ({e})", self.shown))
+        })
+    }
 }
 
 fn read(path: &std::path::Path) -> Result<(PartText, bool), CliError> {
@@ -58,6 +70,13 @@ fn read(path: &std::path::Path) -> Result<(PartText, bool), CliError> {
             "{shown}: not a part file of `report --shard` or `workspace --shard` ({e})"
         ))
     })?;
+    if kind.schema.as_deref() != Some(crate::output::SCHEMA) {
+        return Err(CliError::Usage(format!(
+            "{shown}: schema {:?}, this tool reads {:?}",
+            kind.schema,
+            crate::output::SCHEMA
+        )));
+    }
     let is_workspace = kind.kind.as_deref() == Some(WORKSPACE_PART);
     if !is_workspace && size > MAX_REPORT_PART_BYTES {
         return Err(CliError::Usage(format!(

@@ -60,8 +60,6 @@ struct JointOut {
 /// A part file (the schema tag is written by the document, read back here).
 #[derive(Serialize, Deserialize, Debug)]
 struct PartOut {
-    #[serde(skip_serializing)]
-    schema: String,
     part: [usize; 2],
     setup: Setup,
     healthy: Option<HealthyOut>,
@@ -375,7 +373,6 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
     match shard {
         Some(sh) => {
             let file = PartOut {
-                schema: crate::output::SCHEMA.into(),
                 part: [sh.index(), sh.count()],
                 setup,
                 healthy: part.healthy.as_ref().map(|h| HealthyOut {
@@ -415,19 +412,9 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
 pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliError> {
     let mut setup: Option<Setup> = None;
     let mut parts = Vec::new();
-    for PartText { shown, text } in texts {
-        let part: PartOut = serde_json::from_str(&text).map_err(|e| {
-            CliError::Usage(format!(
-                "{shown}: not a part file of `report --shard` ({e})"
-            ))
-        })?;
-        if part.schema != crate::output::SCHEMA {
-            return Err(CliError::Usage(format!(
-                "{shown}: schema {:?}, this tool reads {:?}",
-                part.schema,
-                crate::output::SCHEMA
-            )));
-        }
+    for t in texts {
+        let part: PartOut = t.parse("report --shard")?;
+        let shown = t.shown;
         match &setup {
             None => setup = Some(part.setup.clone()),
             Some(s) if *s != part.setup => {

@@ -426,8 +426,6 @@ impl RecordsOut {
 /// A workspace part file.
 #[derive(Serialize, Deserialize, Debug)]
 struct PartOut {
-    #[serde(skip_serializing)]
-    schema: String,
     kind: String,
     part: [usize; 2],
     setup: Setup,
@@ -546,7 +544,6 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let file = PartOut {
-        schema: crate::output::SCHEMA.into(),
         kind: WORKSPACE_PART.into(),
         part: [sh.index(), sh.count()],
         setup,
@@ -584,19 +581,9 @@ pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliErr
     let checked = targets.check()?;
     let mut setup: Option<(String, Setup)> = None;
     let mut parts = Vec::with_capacity(texts.len());
-    for PartText { shown, text } in texts {
-        let part: PartOut = serde_json::from_str(&text).map_err(|e| {
-            CliError::Usage(format!(
-                "{shown}: not a part file of `workspace --shard` ({e})"
-            ))
-        })?;
-        if part.schema != crate::output::SCHEMA {
-            return Err(CliError::Usage(format!(
-                "{shown}: schema {:?}, this tool reads {:?}",
-                part.schema,
-                crate::output::SCHEMA
-            )));
-        }
+    for t in texts {
+        let part: PartOut = t.parse("workspace --shard")?;
+        let shown = t.shown;
         match &setup {
             None => setup = Some((shown.clone(), part.setup.clone())),
             Some((first, s)) if *s != part.setup => {
