@@ -188,7 +188,7 @@ pub(crate) struct MapArgs {
     #[arg(long)]
     pub(crate) numeric: bool,
     /// Random starts of the numeric solver per cell, per torque level and per stop.
-    #[arg(long, value_name = "N", default_value_t = 32)]
+    #[arg(long, value_name = "N", default_value_t = freeswing::MAP_STARTS)]
     pub(crate) starts: usize,
     /// Seed of the numeric solver's starts (each cell adds its index).
     #[arg(long, value_name = "S", default_value_t = 1)]

@@ -5,8 +5,8 @@ use crate::error::Error;
 use freeswing_model::Failure;
 use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{
-    Grid, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
-    classify_with_progress, solution_map,
+    Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
+    classify_with_progress, numeric_map, solution_map,
 };
 use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions, trace_with_progress};
 
@@ -76,6 +76,83 @@ pub fn map(
         None => default_map_grid(failure, opts.cells)?,
     };
     Ok(solution_map(&planar, grid, progress)?)
+}
+
+/// Numeric starts per cell (per torque level and per stop) of a map by the numeric solver: fewer
+/// than a single solve's default, since neighbouring cells check one another by eye.
+pub const MAP_STARTS: usize = 32;
+
+/// The solution-count map of `failure` over `grid` by the method `choice` picks: for
+/// [`MethodChoice::Automatic`] the paper's polynomial where it applies ([`map`]), else the
+/// numeric solver from `numeric`'s seeded starts at every cell centre (its counts are what the
+/// starts find). Either way a map is of a planar arm in its plane and not redundant; other arms
+/// are refused (trace a slice and count regions). Returns the map and the method that ran.
+///
+/// ```
+/// use freeswing::{Failure, Grid, MethodChoice, count_map, load};
+/// let arm = load("paper-planar-spring", &Default::default())?;
+/// let failure = Failure::from_number(&arm.chain, 2)?;
+/// let grid = Grid::new(8, [-3.0, 3.0, -3.0, 3.0])?;
+/// let (map, method) =
+///     count_map(&failure, grid, MethodChoice::Automatic, &Default::default(), &|_, _| {})?;
+/// assert_eq!(map.stable.len(), 8);
+/// assert_eq!(method.as_str(), "numeric"); // a spring on the failed joint: no polynomial
+/// # Ok::<(), freeswing::Error>(())
+/// ```
+pub fn count_map(
+    failure: &Failure<'_>,
+    grid: Grid,
+    choice: MethodChoice,
+    numeric: &SolveOptions,
+    progress: &ProgressFn<'_>,
+) -> Result<(SolutionMap, Method), Error> {
+    if choice == MethodChoice::Automatic
+        && let Ok(planar) = PlanarFailure::new(failure)
+    {
+        return Ok((solution_map(&planar, grid, progress)?, Method::Polynomial));
+    }
+    numeric.validate()?;
+    let solver = PointSolver::new(failure, MethodChoice::Numeric, numeric.clone());
+    Ok((numeric_map(&solver, grid, progress)?, Method::Numeric))
+}
+
+/// The gravity torques of many configurations at once: `qs` holds configurations of
+/// `chain.dof()` values one after another (a row-major `(N, dof)` array), the result the torques
+/// in the same layout (eqs. 22-23, [`freeswing_gravity::GravityTorques`]). Rows are shared among
+/// threads (rayon), each with its own evaluator. Errors for a length that is not a whole number
+/// of rows and for a row that is not a configuration (a value not finite).
+///
+/// ```
+/// let arm = freeswing::load("paper-planar", &Default::default())?;
+/// let g = freeswing::gravity_rows(&arm.chain, &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0])?;
+/// assert_eq!(g.len(), 6);
+/// assert!((g[2] - 9.81 * 0.5).abs() < 1e-12);
+/// # Ok::<(), freeswing::Error>(())
+/// ```
+pub fn gravity_rows(chain: &freeswing_model::Chain, qs: &[f64]) -> Result<Vec<f64>, Error> {
+    use rayon::prelude::*;
+    let n = chain.dof();
+    if n == 0 || !qs.len().is_multiple_of(n) {
+        // The last row is short.
+        return Err(freeswing_model::ModelError::JointCount {
+            expected: n,
+            got: qs.len() % n.max(1),
+        }
+        .into());
+    }
+    let mut out = vec![0.0; qs.len()];
+    // Rows per task: enough to amortise the evaluator, few enough to share among threads.
+    const ROWS: usize = 4096;
+    out.par_chunks_mut(ROWS * n)
+        .zip(qs.par_chunks(ROWS * n))
+        .try_for_each(|(o, q)| -> Result<(), Error> {
+            let mut eval = freeswing_gravity::GravityTorques::new(chain);
+            for (orow, qrow) in o.chunks_exact_mut(n).zip(q.chunks_exact(n)) {
+                orow.copy_from_slice(eval.torques(qrow)?);
+            }
+            Ok(())
+        })?;
+    Ok(out)
 }
 
 /// Choices for [`regions_of`]: the trace's and the classifier's.

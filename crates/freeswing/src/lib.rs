@@ -38,8 +38,8 @@ pub use freeswing_workspace as workspace;
 pub use freeswing_model::nalgebra;
 
 pub use analysis::{
-    Annulus, MapOptions, RegionsOptions, Stage, default_map_grid, healthy_annulus, map, regions_of,
-    solve_at,
+    Annulus, MAP_STARTS, MapOptions, RegionsOptions, Stage, count_map, default_map_grid,
+    gravity_rows, healthy_annulus, map, regions_of, solve_at,
 };
 pub use error::Error;
 pub use files::{temporary_sibling, write_whole};

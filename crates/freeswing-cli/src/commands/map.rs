@@ -8,9 +8,8 @@ use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::polyroot::PlanarFailure;
-use freeswing::regions::{numeric_map, solution_map};
 use freeswing::{
-    Grid, MethodChoice, PointSolver, SolutionMap, SolveOptions, default_map_grid, healthy_annulus,
+    Grid, MethodChoice, SolutionMap, SolveOptions, count_map, default_map_grid, healthy_annulus,
 };
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -146,19 +145,18 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
     let report = |done, total| progress.set("map", done, total);
-    let (map, method) = match &planar {
-        Some(p) => (solution_map(p, grid, &report)?, "polyroot"),
-        None => {
-            let opts = SolveOptions {
-                starts: args.starts,
-                seed: args.seed,
-                ..SolveOptions::default()
-            };
-            opts.validate()?;
-            let solver = PointSolver::new(&failure, MethodChoice::Numeric, opts);
-            (numeric_map(&solver, grid, &report)?, "numeric")
-        }
+    let opts = SolveOptions {
+        starts: args.starts,
+        seed: args.seed,
+        ..SolveOptions::default()
     };
+    let choice = if planar.is_some() {
+        MethodChoice::Automatic
+    } else {
+        MethodChoice::Numeric
+    };
+    let (map, method) = count_map(&failure, grid, choice, &opts, &report)?;
+    let method = method.as_str();
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     outputs.picture(|| {

@@ -1,0 +1,62 @@
+"""Type stubs of freeswing (the extension module ``freeswing._freeswing``)."""
+
+from os import PathLike
+from typing import Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+
+def load(
+    source: Union[str, PathLike[str]],
+    tip: Optional[str] = None,
+    branch_q: Optional[Mapping[str, float]] = None,
+    gravity: Optional[Sequence[float]] = None,
+    freeze_mimic: bool = False,
+) -> Arm:
+    """Loads an arm: a TOML or URDF arm file, or an embedded arm's name (``embedded_arms()``).
+
+    ``tip``: URDF arms, the link at the chain's tip; ``branch_q``: values of movable joints off
+    the chain (fingers), lumped rigidly; ``gravity``: physical gravity in the base frame, m/s^2.
+    Raises ``ValueError`` naming the file, field and problem.
+    """
+
+def embedded_arms() -> list[str]:
+    """The names of the arms built into the library."""
+
+class Arm:
+    """A serial arm loaded by ``load``."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def joint_names(self) -> list[Optional[str]]: ...
+    @property
+    def limits(self) -> list[Optional[Tuple[float, float]]]: ...
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def reach(self) -> Optional[float]: ...
+    def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
+        """Gravity torques g(q), shape (dof,), or (N, dof) for an (N, dof) batch."""
+    def gravity_gradient(self, q: ArrayLike) -> npt.NDArray[np.float64]:
+        """dg_i/dq_j, shape (dof, dof), or (N, dof, dof) for a batch."""
+    def torque_hessian(self, q: ArrayLike, failed_joint: int) -> npt.NDArray[np.float64]:
+        """d^2 tau_K / dq_i dq_j of joint ``failed_joint`` (from 1), (dof, dof) or (N, dof, dof)."""
+    def map(
+        self,
+        failed_joint: int,
+        grid: int = 160,
+        extent: Optional[Tuple[float, float, float, float]] = None,
+        counts: Literal["stable", "all"] = "stable",
+        numeric: bool = False,
+        starts: Optional[int] = None,
+        seed: Optional[int] = None,
+        ignore_limits: bool = False,
+    ) -> npt.NDArray[np.uint8]:
+        """Solution counts per cell centre, shape (grid, grid), rows from the bottom."""

@@ -1,0 +1,288 @@
+//! `freeswing.Arm`: a loaded arm, its description, its gravity torques and their derivatives,
+//! and the analyses of one joint's failure.
+
+use super::convert::{Rows, rows};
+use super::detach::{self, Stop};
+use super::to_py;
+use freeswing::model::LimitPolicy;
+use freeswing::{Chain, Failure, Grid, LoadedArm, MethodChoice, SolveOptions};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::sync::Arc;
+
+/// A serial arm loaded by `freeswing.load`.
+#[pyclass(frozen, module = "freeswing")]
+pub(crate) struct Arm {
+    arm: Arc<LoadedArm>,
+}
+
+impl Arm {
+    pub(crate) fn new(arm: LoadedArm) -> Arm {
+        Arm { arm: Arc::new(arm) }
+    }
+    fn chain(&self) -> &Chain {
+        &self.arm.chain
+    }
+}
+
+/// The failure of joint `number` (from 1) of `chain`, limits respected unless `ignore_limits`.
+fn failure(
+    chain: &Chain,
+    number: usize,
+    ignore_limits: bool,
+) -> Result<Failure<'_>, freeswing::Error> {
+    let policy = if ignore_limits {
+        LimitPolicy::Ignore
+    } else {
+        LimitPolicy::Respect
+    };
+    Ok(Failure::with_policy(
+        chain,
+        chain.joint_number(number)?,
+        policy,
+    )?)
+}
+
+/// Per configuration of `rows`, `each(workspace)` after the workspace took it: `width` values.
+fn per_row(
+    chain: &Chain,
+    q: &Rows,
+    width: usize,
+    mut each: impl FnMut(&freeswing::GravityWorkspace<'_>, &mut [f64]) -> Result<(), freeswing::Error>,
+) -> Result<Vec<f64>, freeswing::Error> {
+    let n = chain.dof();
+    let mut ws = freeswing::GravityWorkspace::new(chain);
+    let mut out = vec![0.0; q.values.len() / n * width];
+    for (row, o) in q.values.chunks_exact(n).zip(out.chunks_exact_mut(width)) {
+        ws.update(row)?;
+        each(&ws, o)?;
+    }
+    Ok(out)
+}
+
+/// A `dof x dof` matrix into `out`, row-major.
+fn matrix_into(m: &freeswing::nalgebra::DMatrix<f64>, out: &mut [f64]) {
+    let n = m.nrows();
+    for i in 0..n {
+        for j in 0..m.ncols() {
+            out[i * n + j] = m[(i, j)];
+        }
+    }
+}
+
+#[pymethods]
+impl Arm {
+    /// The chain's name (the arm file's `name`, the URDF's robot name).
+    #[getter]
+    fn name(&self) -> String {
+        self.chain().name().to_string()
+    }
+
+    /// The number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.chain().dof()
+    }
+
+    /// The joints' names, base first (`None` for a joint without one).
+    #[getter]
+    fn joint_names(&self) -> Vec<Option<String>> {
+        self.chain()
+            .joints()
+            .iter()
+            .map(|j| j.name().map(str::to_string))
+            .collect()
+    }
+
+    /// Each joint's limits `(lower, upper)` (rad or m), or `None`.
+    #[getter]
+    fn limits(&self) -> Vec<Option<(f64, f64)>> {
+        self.chain()
+            .joints()
+            .iter()
+            .map(|j| j.limits().map(|l| (l.lower, l.upper)))
+            .collect()
+    }
+
+    /// The mass of every link, kg.
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.chain().total_mass()
+    }
+
+    /// An upper bound on the base-to-tip distance (m), `None` when a prismatic joint has no
+    /// limits.
+    #[getter]
+    fn reach(&self) -> Option<f64> {
+        self.chain().reach()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<freeswing.Arm {:?}: {} joints, {:.3} kg>",
+            self.chain().name(),
+            self.chain().dof(),
+            self.chain().total_mass()
+        )
+    }
+
+    /// The gravity torques `g(q)` (eqs. 22-23): what the actuators supply to hold the arm still,
+    /// N m (revolute) or N (prismatic). `q`: `(dof,)`, or an `(N, dof)` batch for an `(N, dof)`
+    /// result computed on every core without the GIL.
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.chain().dof();
+        let q = rows(&q, n)?;
+        match q.batch {
+            None => {
+                let mut eval = freeswing::gravity::GravityTorques::new(self.chain());
+                let g = eval.torques(&q.values).map_err(|e| to_py(e.into()))?;
+                Ok(g.to_vec().into_pyarray(py).into_any())
+            }
+            Some(rows) => {
+                let chain = self.chain();
+                let g = py
+                    .detach(|| freeswing::gravity_rows(chain, &q.values))
+                    .map_err(to_py)?;
+                let a = Array2::from_shape_vec((rows, n), g)
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+                Ok(a.into_pyarray(py).into_any())
+            }
+        }
+    }
+
+    /// The gravity gradient `G[i, j] = d g_i / d q_j` (eqs. 27-37), `(dof, dof)`; for an
+    /// `(N, dof)` batch `(N, dof, dof)`.
+    fn gravity_gradient<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.chain().dof();
+        let q = rows(&q, n)?;
+        let chain = self.chain();
+        let out = py
+            .detach(|| {
+                per_row(chain, &q, n * n, |ws, o| {
+                    matrix_into(&ws.g_gradient(), o);
+                    Ok(())
+                })
+            })
+            .map_err(to_py)?;
+        square(py, out, n, q.batch)
+    }
+
+    /// The Hessian of the failed joint's torque, `H[i, j] = d^2 tau_K / dq_i dq_j`
+    /// (eqs. 38-45; a spring adds no curvature), `(dof, dof)`; for an `(N, dof)` batch
+    /// `(N, dof, dof)`. `failed_joint` is numbered from 1.
+    fn torque_hessian<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        failed_joint: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let chain = self.chain();
+        let n = chain.dof();
+        let k = chain
+            .joint_number(failed_joint)
+            .map_err(|e| to_py(e.into()))?;
+        let q = rows(&q, n)?;
+        let out = py
+            .detach(|| {
+                let mut h = freeswing::nalgebra::DMatrix::zeros(n, n);
+                per_row(chain, &q, n * n, |ws, o| {
+                    ws.tau_hessian_into(k, &mut h)?;
+                    matrix_into(&h, o);
+                    Ok(())
+                })
+            })
+            .map_err(to_py)?;
+        square(py, out, n, q.batch)
+    }
+
+    /// The solution-count map of joint `failed_joint`'s failure (Figures 2-3): a `(grid, grid)`
+    /// `uint8` array of the number of `counts="stable"` (or `"all"`) rests reaching each cell
+    /// centre, rows from the bottom (`y` up) as in `freeswing map --json`'s `stable_counts`.
+    /// `extent` is `(xmin, xmax, ymin, ymax)` (default: the square holding the reach). The
+    /// paper's polynomial where it applies, else (or with `numeric=True`) the numeric solver
+    /// from `starts` seeded starts per cell (default `freeswing::MAP_STARTS`, 32, as the command
+    /// line's). Planar arms only; releases the GIL, Ctrl-C stops it.
+    #[pyo3(signature = (failed_joint, grid=160, extent=None, counts="stable", numeric=false, starts=None, seed=None, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn map<'py>(
+        &self,
+        py: Python<'py>,
+        failed_joint: usize,
+        grid: usize,
+        extent: Option<[f64; 4]>,
+        counts: &str,
+        numeric: bool,
+        starts: Option<usize>,
+        seed: Option<u64>,
+        ignore_limits: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let stable = match counts {
+            "stable" => true,
+            "all" => false,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "counts={other:?}: \"stable\" or \"all\""
+                )));
+            }
+        };
+        let arm = Arc::clone(&self.arm);
+        let defaults = SolveOptions::default();
+        let opts = SolveOptions {
+            starts: starts.unwrap_or(freeswing::MAP_STARTS),
+            seed: seed.unwrap_or(defaults.seed),
+            ..defaults
+        };
+        let map = detach::run(py, move |stop: &Stop| {
+            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
+            let grid = match extent {
+                Some(e) => Grid::new(grid, e).map_err(|e| to_py(e.into()))?,
+                None => freeswing::default_map_grid(&failure, grid).map_err(to_py)?,
+            };
+            let choice = if numeric {
+                MethodChoice::Numeric
+            } else {
+                MethodChoice::Automatic
+            };
+            let (map, _) =
+                freeswing::count_map(&failure, grid, choice, &opts, &|_, _| stop.check())
+                    .map_err(to_py)?;
+            Ok(map)
+        })?;
+        let rows = if stable { &map.stable } else { &map.all };
+        let n = rows.len();
+        let flat: Vec<u8> = rows.iter().flatten().copied().collect();
+        let a = Array2::from_shape_vec((n, flat.len() / n.max(1)), flat)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py).into_any())
+    }
+}
+
+/// `dof x dof` matrices as `(dof, dof)` or `(N, dof, dof)`.
+fn square(
+    py: Python<'_>,
+    values: Vec<f64>,
+    n: usize,
+    batch: Option<usize>,
+) -> PyResult<Bound<'_, PyAny>> {
+    let bad = |e: numpy::ndarray::ShapeError| PyValueError::new_err(e.to_string());
+    Ok(match batch {
+        None => Array2::from_shape_vec((n, n), values)
+            .map_err(bad)?
+            .into_pyarray(py)
+            .into_any(),
+        Some(rows) => Array3::from_shape_vec((rows, n, n), values)
+            .map_err(bad)?
+            .into_pyarray(py)
+            .into_any(),
+    })
+}

@@ -1,0 +1,60 @@
+//! The `freeswing._freeswing` extension module: [`arm::Arm`], `load`, and the error and
+//! threading conventions every call follows.
+
+mod arm;
+mod convert;
+mod detach;
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+/// A library error as a Python exception: bad input (a file, a field, a joint, a value) is a
+/// `ValueError` with the library's message; writing a picture is a `RuntimeError`.
+pub(crate) fn to_py(e: freeswing::Error) -> PyErr {
+    match e {
+        freeswing::Error::Picture(_) => PyRuntimeError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// Loads an arm: `source` is a path to a TOML or URDF arm file, or the name of an embedded arm
+/// (`freeswing.embedded_arms()`); `tip`, `branch_q` and `gravity` as the command line's
+/// `--tip`, `--branch-q NAME=VALUE` and `--gravity x,y,z`.
+#[pyfunction]
+#[pyo3(signature = (source, tip=None, branch_q=None, gravity=None, freeze_mimic=false))]
+fn load(
+    py: Python<'_>,
+    source: std::path::PathBuf,
+    tip: Option<String>,
+    branch_q: Option<std::collections::BTreeMap<String, f64>>,
+    gravity: Option<[f64; 3]>,
+    freeze_mimic: bool,
+) -> PyResult<arm::Arm> {
+    let source = source.to_string_lossy().into_owned();
+    let opts = freeswing::LoadOptions {
+        tip,
+        branch_q: branch_q.unwrap_or_default().into_iter().collect(),
+        gravity: gravity.map(|[x, y, z]| freeswing::Vec3::new(x, y, z)),
+        freeze_mimic,
+    };
+    let loaded = py
+        .detach(|| freeswing::load(&source, &opts))
+        .map_err(|e| to_py(e.into()))?;
+    Ok(arm::Arm::new(loaded))
+}
+
+/// The names of the arms built into the library, for `load`.
+#[pyfunction]
+fn embedded_arms() -> Vec<&'static str> {
+    freeswing::model::embedded::names().collect()
+}
+
+#[pymodule]
+#[pyo3(name = "_freeswing")]
+fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<arm::Arm>()?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(embedded_arms, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
