@@ -12,6 +12,6 @@ objects, and bad input raises ``ValueError`` with the library's message.
 3
 """
 
-from ._freeswing import Arm, __version__, embedded_arms, load
+from ._freeswing import Arm, __version__, embedded_arms, load, merge_report
 
-__all__ = ["Arm", "__version__", "embedded_arms", "load"]
+__all__ = ["Arm", "__version__", "embedded_arms", "load", "merge_report"]

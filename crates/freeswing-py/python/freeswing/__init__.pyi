@@ -27,6 +27,11 @@ def load(
 def embedded_arms() -> list[str]:
     """The names of the arms built into the library."""
 
+def merge_report(parts: Sequence[dict]) -> dict:
+    """The report every part of one count makes together (``Arm.report_part``'s dicts, any
+    order): exactly ``Arm.report``'s result. ``ValueError`` for a missing or repeated part and
+    for parts of other arms or options."""
+
 class Arm:
     """A serial arm loaded by ``load``."""
 
@@ -60,3 +65,36 @@ class Arm:
         ignore_limits: bool = False,
     ) -> npt.NDArray[np.uint8]:
         """Solution counts per cell centre, shape (grid, grid), rows from the bottom."""
+    def workspace(
+        self,
+        failed_joint: int,
+        resolution: Optional[float] = None,
+        bounds: Optional[Tuple[Tuple[float, float], Tuple[float, float], Tuple[float, float]]] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+        torque_bound: Optional[float] = None,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """The post-failure voxel workspace and the healthy one: ``freeswing workspace --json``'s
+        keys, each fill's ``labels`` a uint8 array (nz, ny, nx), or (ny, nx) for a planar arm."""
+    def report(
+        self,
+        resolution: Optional[float] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """The failure-tolerance report: ``freeswing report --json``'s keys (no fingerprint)."""
+    def report_part(
+        self,
+        index: int,
+        count: int,
+        resolution: Optional[float] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """Part ``index`` of ``count`` of the report, as plain data for ``merge_report``."""

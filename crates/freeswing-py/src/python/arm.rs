@@ -4,12 +4,15 @@
 use super::convert::{Rows, rows};
 use super::detach::{self, Stop};
 use super::to_py;
+use super::volume;
 use freeswing::model::LimitPolicy;
-use freeswing::{Chain, Failure, Grid, LoadedArm, MethodChoice, SolveOptions};
+use freeswing::workspace::{Bounds, Label, Measure, Shard};
+use freeswing::{Chain, Failure, Grid, LoadedArm, MethodChoice, SolveOptions, WorkspaceOptions};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::sync::Arc;
 
 /// A serial arm loaded by `freeswing.load`.
@@ -205,6 +208,150 @@ impl Arm {
         square(py, out, n, q.batch)
     }
 
+    /// The post-failure workspace of joint `failed_joint` as a voxel volume, and the healthy
+    /// arm's on the same grid: a dict with the keys of `freeswing workspace --json`
+    /// (docs/json.md), each fill's label grid as `labels`, a `uint8` array of shape
+    /// `(nz, ny, nx)` (`(ny, nx)` for a planar arm), in place of `labels_rle`. `resolution`: the
+    /// cell edge (m); `bounds`: `((xmin, xmax), (ymin, ymax), (zmin, zmax))`; `torque_bound`: a
+    /// partial failure. Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (failed_joint, resolution=None, bounds=None, samples=None, rounds=12, seed=1, torque_bound=None, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn workspace<'py>(
+        &self,
+        py: Python<'py>,
+        failed_joint: usize,
+        resolution: Option<f64>,
+        bounds: Option<[(f64, f64); 3]>,
+        samples: Option<usize>,
+        rounds: usize,
+        seed: u64,
+        torque_bound: Option<f64>,
+        ignore_limits: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let opts = WorkspaceOptions {
+            resolution,
+            bounds: bounds.map(|b| Bounds {
+                min: b.map(|r| r.0),
+                max: b.map(|r| r.1),
+            }),
+            samples_per_round: samples,
+            max_rounds: rounds,
+            seed,
+            ..WorkspaceOptions::default()
+        };
+        let arm = Arc::clone(&self.arm);
+        let start = std::time::Instant::now();
+        let w = detach::run(py, move |stop: &Stop| {
+            let mut failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
+            if let Some(t) = torque_bound {
+                failure = failure.with_torque_bound(t).map_err(|e| to_py(e.into()))?;
+            }
+            freeswing::workspace::workspace(&failure, &opts, &|_, _| stop.check())
+                .map_err(|e| to_py(e.into()))
+        })?;
+        let seconds = start.elapsed().as_secs_f64();
+        let chain = self.chain();
+        let d = PyDict::new(py);
+        d.set_item("arm", chain.name())?;
+        d.set_item("failed_joint", w.failed_joint)?;
+        d.set_item("unit", if chain.is_planar() { "m^2" } else { "m^3" })?;
+        d.set_item("grid", volume::grid_dict(py, &w.failed.grid)?)?;
+        let healthy = Measure::of(&w.healthy, Label::Stable);
+        let [s, h, r] = [Label::Stable, Label::Neutral, Label::Unstable]
+            .map(|l| Measure::of(&w.failed, l).estimate);
+        let [stable, held, reachable] = volume::measures(&w.failed);
+        d.set_item("healthy", volume::MeasureOut::of(&healthy))?;
+        d.set_item("stable", stable)?;
+        d.set_item("held", held)?;
+        d.set_item("reachable", reachable)?;
+        d.set_item("neutral_only", h - s)?;
+        d.set_item("unstable_only", r - h)?;
+        d.set_item("retained", w.retained())?;
+        d.set_item("failed_fill", volume::fill_dict(py, &w.failed)?)?;
+        d.set_item("healthy_fill", volume::fill_dict(py, &w.healthy)?)?;
+        d.set_item("seconds", seconds)?;
+        Ok(d)
+    }
+
+    /// The failure-tolerance report: every joint's failure in turn against the healthy
+    /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md; no
+    /// `fingerprint`). Options as for `workspace`. Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (resolution=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
+    fn report<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: Option<f64>,
+        samples: Option<usize>,
+        rounds: usize,
+        seed: u64,
+        ignore_limits: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let part = self.report_part(py, 1, 1, resolution, samples, rounds, seed, ignore_limits)?;
+        merge_report(py, vec![part])
+    }
+
+    /// Part `index` (from 1) of `count` of the report's work (the joints `j` with
+    /// `(j - 1) mod count = index - 1`, the healthy arm in part 1), as a dict of plain data
+    /// (it pickles, so a Dask worker can hand it back); `freeswing.merge_report(parts)` joins
+    /// every part of one count into exactly `report`'s result.
+    #[pyo3(signature = (index, count, resolution=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn report_part(
+        &self,
+        py: Python<'_>,
+        index: usize,
+        count: usize,
+        resolution: Option<f64>,
+        samples: Option<usize>,
+        rounds: usize,
+        seed: u64,
+        ignore_limits: bool,
+    ) -> PyResult<volume::PartOut> {
+        let shard = Shard::new(index, count).map_err(|e| to_py(e.into()))?;
+        let opts = WorkspaceOptions {
+            resolution,
+            samples_per_round: samples,
+            max_rounds: rounds,
+            seed,
+            ..WorkspaceOptions::default()
+        };
+        let chain = self.chain();
+        let grid = freeswing::workspace::grid_for(chain, &opts).map_err(|e| to_py(e.into()))?;
+        let head = PyDict::new(py);
+        head.set_item("arm", chain.name())?;
+        head.set_item("dof", chain.dof())?;
+        head.set_item("unit", if chain.is_planar() { "m^2" } else { "m^3" })?;
+        head.set_item("grid", volume::grid_dict(py, &grid)?)?;
+        head.set_item("resolution", resolution)?;
+        head.set_item("samples", samples)?;
+        head.set_item("rounds", rounds)?;
+        head.set_item("seed", seed)?;
+        head.set_item("ignore_limits", ignore_limits)?;
+        let setup = {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::hash::DefaultHasher::new();
+            format!("{chain:?}").hash(&mut h);
+            format!(
+                "{} {:016x} resolution={resolution:?} samples={samples:?} rounds={rounds} seed={seed} ignore_limits={ignore_limits}",
+                chain.name(),
+                h.finish()
+            )
+        };
+        let policy = if ignore_limits {
+            LimitPolicy::Ignore
+        } else {
+            LimitPolicy::Respect
+        };
+        let arm = Arc::clone(&self.arm);
+        let part = detach::run(py, move |stop: &Stop| {
+            freeswing::workspace::report_part(&arm.chain, policy, shard, &opts, &|_, _| {
+                stop.check()
+            })
+            .map_err(|e| to_py(e.into()))
+        })?;
+        Ok(volume::PartOut::of(&part, setup, head.unbind()))
+    }
+
     /// The solution-count map of joint `failed_joint`'s failure (Figures 2-3): a `(grid, grid)`
     /// `uint8` array of the number of `counts="stable"` (or `"all"`) rests reaching each cell
     /// centre, rows from the bottom (`y` up) as in `freeswing map --json`'s `stable_counts`.
@@ -285,4 +432,17 @@ fn square(
             .into_pyarray(py)
             .into_any(),
     })
+}
+
+/// The report every part of one count makes together (`Arm.report_part`'s dicts, in any
+/// order): exactly what `Arm.report` returns for the same options. Raises `ValueError` for a
+/// missing or repeated part and for parts of other arms or options.
+#[pyfunction]
+pub(crate) fn merge_report<'py>(
+    py: Python<'py>,
+    parts: Vec<volume::PartOut>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (parts, head) = volume::parts_from(py, parts)?;
+    let report = freeswing::workspace::merge(parts).map_err(|e| to_py(e.into()))?;
+    volume::report_dict(py, head, &report)
 }

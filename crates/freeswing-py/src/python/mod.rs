@@ -4,6 +4,7 @@
 mod arm;
 mod convert;
 mod detach;
+mod volume;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -55,6 +56,7 @@ fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::Arm>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(embedded_arms, m)?)?;
+    m.add_function(wrap_pyfunction!(arm::merge_report, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
