@@ -79,6 +79,25 @@ pub struct LoadedArm {
     pub warnings: Vec<UrdfWarning>,
 }
 
+impl LoadedArm {
+    /// Everything the user should know about this arm, in words: how the file became a chain
+    /// ([`LoadedArm::warnings`]), each body without mass, and gravity of zero (no torque on any
+    /// joint anywhere).
+    pub fn notes(&self) -> Vec<String> {
+        let chain = &self.chain;
+        let mut notes: Vec<String> = self.warnings.iter().map(|w| w.to_string()).collect();
+        for (j, joint) in chain.joint_indices().zip(chain.joints()) {
+            if joint.link().is_massless() {
+                notes.push(format!("the body moved by {j} has no mass"));
+            }
+        }
+        if chain.gravity().norm() == 0.0 {
+            notes.push("gravity is zero: every configuration has zero gravity torque".into());
+        }
+        notes
+    }
+}
+
 impl From<ArmFile> for LoadedArm {
     fn from(f: ArmFile) -> Self {
         Self {

@@ -23,3 +23,19 @@ def test_properties_match_the_command_line():
     assert arm.total_mass == info["total_mass"]
     assert arm.reach == info["reach"]
     assert freeswing.__version__
+
+
+def test_info_is_the_command_lines():
+    import json
+
+    for source, tip in [
+        ("paper-planar-spring", None),
+        ("paper-spatial", None),
+        (str(FIXTURES / "urdf" / "franka_panda" / "panda.urdf"), "panda_hand_tcp"),
+        (str(FIXTURES / "arms" / "planar-four.toml"), None),
+    ]:
+        arm = freeswing.load(source, tip=tip)
+        args = ["info", source] + (["--tip", tip] if tip else [])
+        doc = cli_json(*args)
+        doc.pop("schema")
+        assert json.loads(json.dumps(arm.info())) == doc, source

@@ -177,9 +177,17 @@ impl PointSolutions {
     }
     /// The number of stable solutions, folds counted twice.
     pub fn stable_count(&self) -> usize {
+        self.count_of(Stability::Stable)
+    }
+    /// The number of neutral solutions (no restoring torque to first order), folds counted
+    /// twice.
+    pub fn neutral_count(&self) -> usize {
+        self.count_of(Stability::Neutral)
+    }
+    fn count_of(&self, stability: Stability) -> usize {
         self.rests
             .iter()
-            .filter(|r| r.stability == Stability::Stable)
+            .filter(|r| r.stability == stability)
             .map(|r| r.multiplicity)
             .sum()
     }

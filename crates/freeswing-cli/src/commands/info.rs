@@ -63,14 +63,10 @@ struct JointInfo {
 
 fn collect(file: &LoadedArm) -> Info {
     let chain = &file.chain;
-    let mut warnings: Vec<String> = file.warnings.iter().map(|w| w.to_string()).collect();
     let joints = chain
         .joint_indices()
         .zip(chain.joints())
         .map(|(j, joint)| {
-            if joint.link().is_massless() {
-                warnings.push(format!("the body moved by {j} has no mass"));
-            }
             let (r, p, y) = joint.origin().rotation.euler_angles();
             JointInfo {
                 number: j.number(),
@@ -97,9 +93,6 @@ fn collect(file: &LoadedArm) -> Info {
             }
         })
         .collect();
-    if chain.gravity().norm() == 0.0 {
-        warnings.push("gravity is zero: every configuration has zero gravity torque".into());
-    }
     Info {
         name: chain.name().into(),
         origin: file.origin.clone(),
@@ -118,7 +111,7 @@ fn collect(file: &LoadedArm) -> Info {
         total_mass: chain.total_mass(),
         reach: chain.reach(),
         joints,
-        warnings,
+        warnings: file.notes(),
     }
 }
 

@@ -126,14 +126,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         reachable: found.reach().as_str(),
         infinite: found.infinite,
         n_stable: count(found.stable_count()),
-        n_neutral: count(
-            found
-                .rests
-                .iter()
-                .filter(|r| r.stability == Stability::Neutral)
-                .map(|r| r.multiplicity)
-                .sum(),
-        ),
+        n_neutral: count(found.neutral_count()),
         n_all: count(found.count()),
         n_on_stop: count(found.on_stop_count()),
         solutions: shown.into_iter().map(out).collect(),

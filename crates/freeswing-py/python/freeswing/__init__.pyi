@@ -47,6 +47,19 @@ class Arm:
     def total_mass(self) -> float: ...
     @property
     def reach(self) -> Optional[float]: ...
+    def info(self) -> dict:
+        """The arm's description: ``freeswing info --json``'s keys."""
+    def solve(
+        self,
+        failed_joint: int,
+        point: Sequence[float],
+        numeric: bool = False,
+        starts: Optional[int] = None,
+        seed: Optional[int] = None,
+        witnesses: int = 5,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """Every rest reaching ``point`` (x, y or x, y, z): ``freeswing solve --json``'s keys."""
     def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
         """Gravity torques g(q), shape (dof,), or (N, dof) for an (N, dof) batch."""
     def gravity_gradient(self, q: ArrayLike) -> npt.NDArray[np.float64]:

@@ -4,7 +4,7 @@
 use super::convert::{Rows, rows};
 use super::detach::{self, Stop};
 use super::to_py;
-use super::volume;
+use super::{info, solve, volume};
 use freeswing::model::LimitPolicy;
 use freeswing::workspace::{Bounds, Label, Measure, Shard};
 use freeswing::{Chain, Failure, Grid, LoadedArm, MethodChoice, SolveOptions, WorkspaceOptions};
@@ -122,6 +122,13 @@ impl Arm {
         self.chain().reach()
     }
 
+    /// The arm's description: a dict with the keys of `freeswing info --json` (docs/json.md):
+    /// its source, gravity, tip, total mass and reach, each joint's geometry, mass, spring and
+    /// limits, and what the user should know (`warnings`).
+    fn info(&self) -> info::InfoOut {
+        info::InfoOut::of(&self.arm)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<freeswing.Arm {:?}: {} joints, {:.3} kg>",
@@ -206,6 +213,53 @@ impl Arm {
             })
             .map_err(to_py)?;
         square(py, out, n, q.batch)
+    }
+
+    /// Every rest of joint `failed_joint`'s failure with the tip at `point` (x, y for a planar
+    /// arm; x, y, z for a spatial one): a dict with the keys of `freeswing solve --json`
+    /// (docs/json.md). The paper's polynomial where it applies (every solution, certified), else
+    /// (or with `numeric=True`) the numeric solver from `starts` seeded starts; when the rests
+    /// form a family (a redundant arm) the counts are `None` and `solutions` holds up to
+    /// `witnesses` of them, stable first.
+    #[pyo3(signature = (failed_joint, point, numeric=false, starts=None, seed=None, witnesses=5, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &self,
+        py: Python<'_>,
+        failed_joint: usize,
+        point: Vec<f64>,
+        numeric: bool,
+        starts: Option<usize>,
+        seed: Option<u64>,
+        witnesses: usize,
+        ignore_limits: bool,
+    ) -> PyResult<solve::SolveOut> {
+        let defaults = SolveOptions::default();
+        let opts = SolveOptions {
+            starts: starts.unwrap_or(defaults.starts),
+            seed: seed.unwrap_or(defaults.seed),
+            ..defaults
+        };
+        let choice = if numeric {
+            MethodChoice::Numeric
+        } else {
+            MethodChoice::Automatic
+        };
+        let arm = Arc::clone(&self.arm);
+        detach::run(py, move |_: &Stop| {
+            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
+            let rows = failure.task().count();
+            if point.len() != rows {
+                return Err(PyValueError::new_err(format!(
+                    "point has {} coordinates; this arm's tip takes {rows} ({})",
+                    point.len(),
+                    if rows == 2 { "x, y" } else { "x, y, z" }
+                )));
+            }
+            opts.validate().map_err(|e| to_py(e.into()))?;
+            let found = freeswing::solve_at(&failure, &point, choice, &opts).map_err(to_py)?;
+            Ok(solve::SolveOut::of(&failure, point, &found, witnesses))
+        })
     }
 
     /// The post-failure workspace of joint `failed_joint` as a voxel volume, and the healthy

@@ -4,6 +4,8 @@
 mod arm;
 mod convert;
 mod detach;
+mod info;
+mod solve;
 mod volume;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
