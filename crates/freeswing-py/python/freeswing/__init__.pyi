@@ -78,6 +78,32 @@ class Arm:
         ignore_limits: bool = False,
     ) -> npt.NDArray[np.uint8]:
         """Solution counts per cell centre, shape (grid, grid), rows from the bottom."""
+    def trace(
+        self,
+        failed_joint: int,
+        plane: Union[str, Tuple[float, float, float, float], None] = None,
+        starts: int = 64,
+        aimed: int = 16,
+        seed: int = 1,
+        torque_bound: Optional[float] = None,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """Boundary curves by continuation (in the slice ``plane`` of a spatial arm):
+        ``freeswing trace --json``'s keys."""
+    def regions(
+        self,
+        failed_joint: int,
+        plane: Union[str, Tuple[float, float, float, float], None] = None,
+        trace_starts: int = 64,
+        aimed: int = 16,
+        starts: int = 200,
+        seed: int = 1,
+        with_stability: bool = False,
+        merge_equal: bool = False,
+        max_regions: int = 2000,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """The regions between the curves with their counts: ``freeswing regions --json``'s keys."""
     def workspace(
         self,
         failed_joint: int,

@@ -4,10 +4,15 @@
 use super::convert::{Rows, rows};
 use super::detach::{self, Stop};
 use super::to_py;
-use super::{info, solve, volume};
+use super::{info, regions, solve, trace, volume};
 use freeswing::model::LimitPolicy;
+use freeswing::regions::RegionOptions;
+use freeswing::trace::{CurveKind, ExtremeOptions};
 use freeswing::workspace::{Bounds, Label, Measure, Shard};
-use freeswing::{Chain, Failure, Grid, LoadedArm, MethodChoice, SolveOptions, WorkspaceOptions};
+use freeswing::{
+    Chain, Failure, Grid, LoadedArm, MethodChoice, Plane, RegionsOptions, SolveOptions,
+    TraceOptions, WorkspaceOptions,
+};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
 use pyo3::exceptions::PyValueError;
@@ -262,6 +267,101 @@ impl Arm {
         })
     }
 
+    /// The boundary curves of joint `failed_joint`'s post-failure workspace by continuation
+    /// (Figures 5-9), in the slice `plane` for a spatial arm (`"z=1"`, `"x=0.3"`, or
+    /// `(nx, ny, nz, c)` for `n . p = c`): a dict with the keys of `freeswing trace --json`
+    /// (docs/json.md). `starts` random starts per kind of curve, `aimed` in-plane directions of
+    /// starts aimed at the boundary (0: none), `torque_bound` for a partial failure. Releases
+    /// the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (failed_joint, plane=None, starts=64, aimed=16, seed=1, torque_bound=None, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn trace(
+        &self,
+        py: Python<'_>,
+        failed_joint: usize,
+        plane: Option<PlaneArg>,
+        starts: usize,
+        aimed: usize,
+        seed: u64,
+        torque_bound: Option<f64>,
+        ignore_limits: bool,
+    ) -> PyResult<trace::TraceOut> {
+        let plane = plane.map(PlaneArg::into_plane).transpose()?;
+        let opts = trace_options(starts, aimed, seed);
+        let arm = Arc::clone(&self.arm);
+        detach::run(py, move |stop: &Stop| {
+            let mut failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
+            if let Some(t) = torque_bound {
+                failure = failure.with_torque_bound(t).map_err(|e| to_py(e.into()))?;
+            }
+            let plane = Plane::check_for(&failure, plane).map_err(|e| to_py(e.into()))?;
+            let start = std::time::Instant::now();
+            let t =
+                freeswing::trace::trace_with_progress(&failure, plane, &opts, &|_, _| stop.check())
+                    .map_err(|e| to_py(e.into()))?;
+            Ok(trace::TraceOut::of(
+                &failure,
+                &t,
+                starts,
+                seed,
+                start.elapsed().as_secs_f64(),
+            ))
+        })
+    }
+
+    /// The regions between the boundary curves with their solution counts (Figure 9), in the
+    /// slice `plane` for a spatial arm: a dict with the keys of `freeswing regions --json`
+    /// (docs/json.md). `trace_starts` and `aimed` as `trace`'s `starts` and `aimed`, `starts`
+    /// numeric starts per sample point; `with_stability`: stability-change curves bound regions
+    /// too (always so for a redundant arm); `merge_equal`: merge neighbours with equal counts.
+    /// Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (failed_joint, plane=None, trace_starts=64, aimed=16, starts=200, seed=1, with_stability=false, merge_equal=false, max_regions=2000, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn regions(
+        &self,
+        py: Python<'_>,
+        failed_joint: usize,
+        plane: Option<PlaneArg>,
+        trace_starts: usize,
+        aimed: usize,
+        starts: usize,
+        seed: u64,
+        with_stability: bool,
+        merge_equal: bool,
+        max_regions: usize,
+        ignore_limits: bool,
+    ) -> PyResult<regions::RegionsOut> {
+        let plane = plane.map(PlaneArg::into_plane).transpose()?;
+        let arm = Arc::clone(&self.arm);
+        detach::run(py, move |stop: &Stop| {
+            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
+            let plane = Plane::check_for(&failure, plane).map_err(|e| to_py(e.into()))?;
+            let mut classify = RegionOptions::for_failure(&failure);
+            if with_stability && !classify.kinds.contains(&CurveKind::Stability) {
+                classify.kinds.push(CurveKind::Stability);
+            }
+            let opts = RegionsOptions {
+                trace: trace_options(trace_starts, aimed, seed),
+                classify: RegionOptions {
+                    starts,
+                    seed,
+                    merge_equal,
+                    max_regions,
+                    ..classify
+                },
+            };
+            let start = std::time::Instant::now();
+            let (_, r) = freeswing::regions_of(&failure, plane, &opts, &|_, _, _| stop.check())
+                .map_err(to_py)?;
+            Ok(regions::RegionsOut::of(
+                &failure,
+                plane,
+                &r,
+                start.elapsed().as_secs_f64(),
+            ))
+        })
+    }
+
     /// The post-failure workspace of joint `failed_joint` as a voxel volume, and the healthy
     /// arm's on the same grid: a dict with the keys of `freeswing workspace --json`
     /// (docs/json.md), each fill's label grid as `labels`, a `uint8` array of shape
@@ -499,4 +599,38 @@ pub(crate) fn merge_report<'py>(
     let (parts, head) = volume::parts_from(py, parts)?;
     let report = freeswing::workspace::merge(parts).map_err(|e| to_py(e.into()))?;
     volume::report_dict(py, head, &report)
+}
+
+/// A slice plane as Python gives it: `"z=1"` (or `x=`, `y=`, or `"nx,ny,nz,c"`), or a tuple
+/// `(nx, ny, nz, c)` for `n . p = c`.
+#[derive(FromPyObject)]
+pub(crate) enum PlaneArg {
+    Text(String),
+    Numbers([f64; 4]),
+}
+
+impl PlaneArg {
+    fn into_plane(self) -> PyResult<Plane> {
+        match self {
+            PlaneArg::Text(s) => s.parse::<Plane>().map_err(|e| to_py(e.into())),
+            PlaneArg::Numbers([x, y, z, c]) => {
+                Plane::new(freeswing::Vec3::new(x, y, z), c).map_err(|e| to_py(e.into()))
+            }
+        }
+    }
+}
+
+/// The tracer's options: `starts` random starts of `seed`, starts aimed in `aimed` directions
+/// (none for 0), the rest the library's defaults (as `freeswing trace` takes them).
+fn trace_options(starts: usize, aimed: usize, seed: u64) -> TraceOptions {
+    TraceOptions {
+        starts,
+        seed,
+        extremes: (aimed > 0).then(|| ExtremeOptions {
+            directions: aimed,
+            seed,
+            ..ExtremeOptions::default()
+        }),
+        ..TraceOptions::default()
+    }
 }

@@ -5,7 +5,9 @@ mod arm;
 mod convert;
 mod detach;
 mod info;
+mod regions;
 mod solve;
+mod trace;
 mod volume;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
