@@ -68,7 +68,12 @@ def test_ctrl_c_stops_a_long_map():
     with pytest.raises(KeyboardInterrupt):
         arm.map(2, grid=240)  # about ten seconds of numeric solves
     assert time.perf_counter() - start < 3
-    # The arm is usable again at once (the rest of the interrupted map runs on its own pool).
+    # The interrupted map stops: no CPU spent once the rows under way are done.
+    time.sleep(0.5)
+    cpu = time.process_time()
+    time.sleep(1.0)
+    assert time.process_time() - cpu < 0.3
+    # The arm is usable again at once.
     quick = time.perf_counter()
     assert arm.map(2, grid=8).shape == (8, 8)
     assert time.perf_counter() - quick < 3

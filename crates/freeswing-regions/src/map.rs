@@ -67,6 +67,9 @@ pub fn solution_map(
     let rows: Vec<Result<Row, PlanarError>> = (0..grid.n())
         .into_par_iter()
         .map(|j| {
+            // Reported before each row too, so that a caller stopping the work (by unwinding
+            // from `progress`) stops it before the next row, not after every row has run.
+            progress(done.load(Ordering::Relaxed), grid.n());
             let y = grid.y(j);
             let mut stable = Vec::with_capacity(grid.n());
             let mut all = Vec::with_capacity(grid.n());
@@ -132,6 +135,7 @@ pub fn numeric_map(
     let rows: Vec<Result<CountRow, RegionsError>> = (0..n)
         .into_par_iter()
         .map(|j| {
+            progress(done.load(Ordering::Relaxed), n);
             let y = grid.y(j);
             let mut stable = Vec::with_capacity(n);
             let mut all = Vec::with_capacity(n);

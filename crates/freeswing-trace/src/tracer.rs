@@ -17,7 +17,10 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Reports work done: called with (steps done, steps in all), possibly from several threads.
+/// Reports work done: called with (steps done, steps in all), possibly from several threads,
+/// after each step and, where steps run in parallel, before each as well. A caller that must
+/// stop the work early (the Python bindings, on Ctrl-C) may unwind from it: the computation
+/// holds no shared state an unwinding leaves broken, and it ends once the steps under way end.
 pub type ProgressFn<'a> = dyn Fn(usize, usize) + Sync + 'a;
 
 /// How a traced curve ended.

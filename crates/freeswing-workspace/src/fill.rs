@@ -156,7 +156,9 @@ fn sample_chunks(
         .collect()
 }
 
-/// Fills `grid` from `source`: see the crate docs for the method. `progress(round, rounds)`.
+/// Fills `grid` from `source`: see the crate docs for the method. `progress(round, rounds)`,
+/// at each round's start and end and before each batch of samples and pass of solves: a caller
+/// may unwind from it to stop the fill, which holds no state an unwinding leaves broken.
 pub(crate) fn fill(
     source: &dyn Source,
     grid: &VoxelGrid,
@@ -168,6 +170,7 @@ pub(crate) fn fill(
         // This round's stretch of the sequence, in chunks, a batch of chunks at a time (so
         // that memory holds one batch's rests, not the round's).
         for batch in round_chunks(plan, round).chunks(BATCH) {
+            progress(round, plan.max_rounds);
             for chunk in sample_chunks(source, grid, &halton, batch, &state.labels)? {
                 for (r, f) in chunk {
                     state.offer(r.cell, f.label, f.q);
@@ -203,6 +206,7 @@ pub(crate) fn fill_part(
             .collect();
         let mut records: Vec<Record> = Vec::new();
         for batch in mine.chunks(BATCH) {
+            progress(round, plan.max_rounds);
             for chunk in sample_chunks(source, grid, &halton, batch, &floor)? {
                 for (record, _) in chunk {
                     let cell = record.cell;
@@ -358,7 +362,9 @@ fn rounds(
         sample(round, &mut state)?;
         samples += plan.samples_per_round as u64;
         if plan.refine {
-            let (tried, better) = refine(source, grid, &mut state);
+            let (tried, better) = refine(source, grid, &mut state, &|| {
+                progress(round, plan.max_rounds)
+            });
             solves += tried;
             solved += better;
         }
@@ -394,7 +400,7 @@ fn rounds(
 /// Targeted solves in passes: every cell with a better-labelled face neighbour is solved for
 /// from that neighbour's witness (the first in neighbour order with the best label), once per
 /// pass and neighbour label; a pass ends when none improves. Returns (tried, improved).
-fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State) -> (u64, u64) {
+fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State, tick: &dyn Fn()) -> (u64, u64) {
     let mut tried_at = vec![0u8; grid.len()];
     let (mut tried, mut improved) = (0u64, 0u64);
     let mut nb = Vec::new();
@@ -403,6 +409,7 @@ fn refine(source: &dyn Source, grid: &VoxelGrid, state: &mut State) -> (u64, u64
     let mut candidates: Vec<usize> = (0..grid.len()).collect();
     let mut marked = vec![false; grid.len()];
     for _ in 0..MAX_PASSES {
+        tick();
         let mut jobs: Vec<(usize, usize)> = Vec::new();
         for &cell in &candidates {
             let own = state.labels[cell];

@@ -150,7 +150,8 @@ pub fn report_part_with(
     };
     let healthy = if with_healthy {
         let failure = failure_of(1)?;
-        let g = healthy_workspace(&failure, opts, &|_, _| {})?;
+        // The fills report too (with the fills done so far), so that a caller can stop one.
+        let g = healthy_workspace(&failure, opts, &|_, _| progress(done, total))?;
         grids(None, &g);
         done += 1;
         progress(done, total);
@@ -164,7 +165,7 @@ pub fn report_part_with(
     let mut lines = Vec::with_capacity(joints.len());
     for j in joints {
         let failure = failure_of(j)?;
-        let g = failed_workspace(&failure, opts, &|_, _| {})?;
+        let g = failed_workspace(&failure, opts, &|_, _| progress(done, total))?;
         grids(Some(j), &g);
         lines.push(JointSummary {
             joint: j,

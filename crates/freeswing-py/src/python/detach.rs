@@ -1,11 +1,11 @@
 //! Long computations: run without the GIL on a worker thread, while the calling thread waits
 //! detached from the interpreter and looks for Ctrl-C (and other signals) between waits.
 //!
-//! The library's parallel loops cannot be cancelled from outside: after Ctrl-C the call returns
-//! at once with `KeyboardInterrupt`, and the interrupted computation stops at its next progress
-//! report that can end it (for a map, after the rows already started; a workspace round in
-//! progress finishes its batch). It runs on a thread pool of its own, so that later calls do
-//! not queue behind what is left of it.
+//! After Ctrl-C the call returns at once with `KeyboardInterrupt`, and the interrupted
+//! computation ends at its next progress report ([`Stop::check`] unwinds from it, as the
+//! library's `ProgressFn` allows): a map after the rows under way, a workspace after the batch
+//! of samples or the pass of solves under way, a trace after the starts under way. It runs on a
+//! thread pool of its own, so that a later call never queues behind what is left of it.
 
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
