@@ -22,6 +22,7 @@
 //! ```
 
 mod analysis;
+pub mod documents;
 mod error;
 mod files;
 pub mod picture;

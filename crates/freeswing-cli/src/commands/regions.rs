@@ -7,56 +7,14 @@ use crate::cli::RegionsArgs;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
+use freeswing::documents::RegionsDoc;
 use freeswing::picture::plots::regions_scene;
 use freeswing::regions::Reach;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::{Curve, CurveKind};
 use freeswing::{Plane, RegionsOptions, TraceOptions, regions_of};
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
-
-#[derive(Serialize)]
-struct EvidenceOut {
-    method: &'static str,
-    at_sample: (usize, usize),
-    at_second_sample: (usize, usize),
-    continued: usize,
-    starts: usize,
-}
-
-#[derive(Serialize)]
-struct RegionOut<'a> {
-    label: &'a str,
-    /// Counts at the sample; null when the rests form a family.
-    all: Option<usize>,
-    stable: Option<usize>,
-    neutral: Option<usize>,
-    /// Rests on a stop of the failed joint (counted in `all` and `stable`).
-    on_stop: Option<usize>,
-    /// The rests at the sample form a family of this dimension (0: isolated).
-    family_dimension: usize,
-    /// `"stable"`, `"unstable_only"` or `"none_found"`.
-    reachable: &'static str,
-    /// A configuration reaching the sample, stable when there is one.
-    witness: Option<&'a [f64]>,
-    area: f64,
-    sample: [f64; 3],
-    certain: bool,
-    stable_certain: bool,
-    neighbours: Vec<&'a str>,
-    evidence: EvidenceOut,
-}
-
-#[derive(Serialize)]
-struct RegionsOut<'a> {
-    arm: &'a str,
-    failed_joint: usize,
-    plane: Option<[f64; 4]>,
-    seconds: f64,
-    regions: Vec<RegionOut<'a>>,
-    equal_neighbours: &'a [(String, String)],
-}
 
 pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
@@ -103,46 +61,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
             .collect();
         Ok(regions_scene(chain, &r, &curves, plane, &title))
     })?;
-    let out = RegionsOut {
-        arm: chain.name(),
-        failed_joint: k.number(),
-        plane: plane.map(|p| p.to_array()),
-        seconds,
-        regions: r
-            .regions
-            .iter()
-            .map(|g| {
-                let count = |v: usize| (g.family_dimension == 0).then_some(v);
-                RegionOut {
-                    label: &g.label,
-                    all: count(g.all),
-                    stable: count(g.stable),
-                    neutral: count(g.neutral),
-                    on_stop: count(g.on_stop),
-                    family_dimension: g.family_dimension,
-                    reachable: g.reach.as_str(),
-                    witness: g.witness.as_deref(),
-                    area: g.area,
-                    sample: g.sample,
-                    certain: g.certain,
-                    stable_certain: g.stable_certain,
-                    neighbours: g
-                        .neighbours
-                        .iter()
-                        .map(|&n| r.regions[n].label.as_str())
-                        .collect(),
-                    evidence: EvidenceOut {
-                        method: g.evidence.method.as_str(),
-                        at_sample: g.evidence.at_sample,
-                        at_second_sample: g.evidence.at_second_sample,
-                        continued: g.evidence.continued,
-                        starts: g.evidence.starts,
-                    },
-                }
-            })
-            .collect(),
-        equal_neighbours: &r.equal_neighbours,
-    };
+    let out = RegionsDoc::of(&failure, plane, &r, seconds);
     finish(outputs, args.json.as_deref(), &out, || {
         let mut s = String::new();
         let _ = writeln!(

@@ -4,79 +4,12 @@ use crate::arm;
 use crate::cli::SolveArgs;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
-use freeswing::model::LimitPolicy;
-use freeswing::regions::Rest;
-use freeswing::{Method, MethodChoice, PointSolver, SolveOptions, Stability};
-use serde::Serialize;
+use freeswing::documents::SolveDoc;
+use freeswing::{MethodChoice, PointSolver, SolveOptions};
 use std::fmt::Write as _;
 
-#[derive(Serialize)]
-struct SolutionOut {
-    q: Vec<f64>,
-    psi: Option<[f64; 3]>,
-    /// `"free"`, `"lower_stop"` or `"upper_stop"`.
-    rest: &'static str,
-    /// The torque an actuator would need on the failed joint (pressing it into a stop).
-    torque: f64,
-    stable: bool,
-    /// `"stable"`, `"unstable"` or `"neutral"`.
-    stability: &'static str,
-    margin: f64,
-    residual: f64,
-    within_limits: bool,
-    multiplicity: usize,
-}
-
-#[derive(Serialize)]
-struct Solve {
-    arm: String,
-    failed_joint: usize,
-    point: Vec<f64>,
-    method: &'static str,
-    /// Numeric method: random starts tried and converged.
-    starts: Option<usize>,
-    converged: Option<usize>,
-    /// Numeric method: converged starts dropped (outside the limits, or on a stop gravity pulls
-    /// away from).
-    dropped: Option<usize>,
-    /// Whether joint limits and stops count (`--ignore-limits` turns them off).
-    limits: bool,
-    /// Numeric method on a redundant arm: more joints than the task needs.
-    redundant: Option<bool>,
-    /// The rests found form a family (a continuum): `solutions` are witnesses, not a count.
-    family: bool,
-    /// The family's largest dimension (0 when the rests are isolated).
-    family_dimension: usize,
-    /// `"stable"`, `"unstable_only"` or `"none_found"`: whether the point is reachable with a
-    /// stable rest.
-    reachable: &'static str,
-    infinite: bool,
-    /// Counts: null for a family.
-    n_stable: Option<usize>,
-    n_neutral: Option<usize>,
-    n_all: Option<usize>,
-    /// Of them, rests on a stop of the failed joint.
-    n_on_stop: Option<usize>,
-    solutions: Vec<SolutionOut>,
-}
-
-/// Witnesses shown for a family.
+/// Witnesses shown of a family of rests.
 const WITNESSES: usize = 5;
-
-fn out(r: &Rest) -> SolutionOut {
-    SolutionOut {
-        q: r.q.clone(),
-        psi: r.psi,
-        rest: r.rest.as_str(),
-        torque: r.torque,
-        stable: r.stability == Stability::Stable,
-        stability: r.stability.as_str(),
-        margin: r.margin,
-        residual: r.residual,
-        within_limits: r.within_limits,
-        multiplicity: r.multiplicity,
-    }
-}
 
 pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
     let outputs = Outputs::check(None, args.json.as_deref())?;
@@ -103,38 +36,11 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         )));
     }
     let found = solver.solve(&args.at.0)?;
-    let numeric = found.method == Method::Numeric;
-    let family = found.is_family();
-    let count = |v: usize| (!family).then_some(v);
-    let shown: Vec<&Rest> = if family {
-        found.witnesses(chain, WITNESSES)
-    } else {
-        found.rests.iter().collect()
-    };
-    let result = Solve {
-        arm: chain.name().into(),
-        failed_joint: failure.joint().number(),
-        point: args.at.0.clone(),
-        method: found.method.as_str(),
-        starts: found.starts.map(|s| s.0),
-        converged: found.starts.map(|s| s.1),
-        dropped: found.dropped,
-        limits: failure.limit_policy() == LimitPolicy::Respect && failure.has_limits(),
-        redundant: numeric.then_some(found.redundant),
-        family,
-        family_dimension: found.family_dimension,
-        reachable: found.reach().as_str(),
-        infinite: found.infinite,
-        n_stable: count(found.stable_count()),
-        n_neutral: count(found.neutral_count()),
-        n_all: count(found.count()),
-        n_on_stop: count(found.on_stop_count()),
-        solutions: shown.into_iter().map(out).collect(),
-    };
+    let result = SolveDoc::of(&failure, args.at.0.clone(), &found, WITNESSES);
     finish(outputs, args.json.as_deref(), &result, || text(&result))
 }
 
-fn text(result: &Solve) -> String {
+fn text(result: &SolveDoc) -> String {
     let mut t = String::new();
     let at: Vec<String> = result.point.iter().map(|v| v.to_string()).collect();
     let method = match result.method {

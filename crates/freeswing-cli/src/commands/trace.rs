@@ -5,89 +5,23 @@ use crate::cli::TraceArgs;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
+use freeswing::documents::TraceDoc;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::trace::{
-    AtLimit, Curve, ExtremeOptions, HeldReason, held_reason, trace_with_progress,
-};
+use freeswing::trace::{Curve, ExtremeOptions, HeldReason, held_reason, trace_with_progress};
 use freeswing::{Grid, Plane, TraceOptions};
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
-
-#[derive(Serialize)]
-struct PointOut<'a> {
-    q: &'a [f64],
-    tip: [f64; 3],
-    stable: bool,
-}
-
-#[derive(Serialize)]
-struct LimitOut {
-    joint: usize,
-    value: f64,
-}
-
-fn limit_out(l: &AtLimit) -> LimitOut {
-    LimitOut {
-        joint: l.joint.number(),
-        value: l.value,
-    }
-}
-
-#[derive(Serialize)]
-struct CurveOut<'a> {
-    kind: &'static str,
-    /// `"free"`, `"lower_stop"` or `"upper_stop"`: how the failed joint rests along the curve.
-    rest: &'static str,
-    /// The torque level of the curve's torque equation; null for stop and stop-limit curves.
-    alpha: Option<f64>,
-    /// The first of `at_limits` (kept for readers of freeswing/2 before `at_limits`).
-    at_limit: Option<LimitOut>,
-    /// The actuated joints held at a limit (joint-limit and stop-limit curves, and curves found
-    /// from an extreme with several joints at limits).
-    at_limits: Vec<LimitOut>,
-    closed: bool,
-    status: &'static str,
-    /// How each end ended.
-    ends: [&'static str; 2],
-    /// At each end where an actuated joint reached a limit: that joint and limit (else null).
-    end_limits: [Option<LimitOut>; 2],
-    starts: usize,
-    /// How many starts of each origin converged onto it.
-    found_by: FoundByOut,
-    points: Vec<PointOut<'a>>,
-}
-
-#[derive(Serialize)]
-struct FoundByOut {
-    random: usize,
-    extremes: usize,
-    ends: usize,
-    releases: usize,
-}
-
-/// A joint the tracer holds, and why ([`HeldReason`]: `"inert"` or `"negligible"`).
-#[derive(Serialize)]
-pub(crate) struct HeldOut {
-    joint: usize,
-    why: &'static str,
-}
-
-/// The joints the tracer holds for `failure`, base first.
-fn held_joints(failure: &freeswing::Failure<'_>) -> Vec<(usize, HeldReason)> {
-    failure
-        .chain()
-        .joint_indices()
-        .filter_map(|j| held_reason(failure, j).map(|why| (j.number(), why)))
-        .collect()
-}
 
 /// The human note on the joints held for tracing ([`held_reason`]), empty without any.
 pub(crate) fn held_note(failure: &freeswing::Failure<'_>) -> String {
     let mut s = String::new();
-    for (joint, why) in held_joints(failure) {
+    let held = failure
+        .chain()
+        .joint_indices()
+        .filter_map(|j| held_reason(failure, j).map(|why| (j.number(), why)));
+    for (joint, why) in held {
         let what = match why {
             HeldReason::Inert => "it moves neither the tip nor any mass".to_string(),
             HeldReason::Negligible => format!(
@@ -100,19 +34,6 @@ pub(crate) fn held_note(failure: &freeswing::Failure<'_>) -> String {
         let _ = writeln!(s, "  joint {joint} held while tracing: {what}");
     }
     s
-}
-
-#[derive(Serialize)]
-struct TraceOut<'a> {
-    arm: &'a str,
-    failed_joint: usize,
-    plane: Option<[f64; 4]>,
-    held_joints: Vec<HeldOut>,
-    starts: usize,
-    seed: u64,
-    starts_converged: usize,
-    seconds: f64,
-    curves: Vec<CurveOut<'a>>,
 }
 
 /// The `--aimed N` argument: the extremes searched in `N` directions, none for 0.
@@ -180,52 +101,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         let refs: Vec<&Curve> = curves.iter().collect();
         Ok(trace_scene(chain, &refs, plane, map.as_ref(), &title))
     })?;
-    let out = TraceOut {
-        arm: chain.name(),
-        failed_joint: k.number(),
-        plane: plane.map(|p| p.to_array()),
-        held_joints: held_joints(&failure)
-            .into_iter()
-            .map(|(joint, why)| HeldOut {
-                joint,
-                why: why.as_str(),
-            })
-            .collect(),
-        starts: args.starts,
-        seed: args.seed,
-        starts_converged: converged,
-        seconds,
-        curves: curves
-            .iter()
-            .map(|c| CurveOut {
-                kind: c.kind.as_str(),
-                rest: c.rest.as_str(),
-                alpha: c.torque,
-                at_limit: c.at_limits.first().map(limit_out),
-                at_limits: c.at_limits.iter().map(limit_out).collect(),
-                closed: c.closed(),
-                status: c.status.as_str(),
-                ends: c.ends.map(|e| e.as_str()),
-                end_limits: c.end_limits.map(|l| l.as_ref().map(limit_out)),
-                starts: c.starts,
-                found_by: FoundByOut {
-                    random: c.found_by.random,
-                    extremes: c.found_by.extremes,
-                    ends: c.found_by.ends,
-                    releases: c.found_by.releases,
-                },
-                points: c
-                    .points
-                    .iter()
-                    .map(|p| PointOut {
-                        q: &p.q,
-                        tip: p.tip,
-                        stable: p.stable,
-                    })
-                    .collect(),
-            })
-            .collect(),
-    };
+    let out = TraceDoc::of(&failure, &t, args.starts, args.seed, seconds);
     finish(outputs, args.json.as_deref(), &out, || {
         let mut s = String::new();
         let _ = writeln!(

@@ -4,7 +4,8 @@
 use super::convert::{Rows, rows};
 use super::detach::{self, Stop};
 use super::to_py;
-use super::{info, regions, solve, trace, volume};
+use super::{document, volume};
+use freeswing::documents::{InfoDoc, RegionsDoc, SolveDoc, TraceDoc};
 use freeswing::model::LimitPolicy;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::{CurveKind, ExtremeOptions};
@@ -130,8 +131,8 @@ impl Arm {
     /// The arm's description: a dict with the keys of `freeswing info --json` (docs/json.md):
     /// its source, gravity, tip, total mass and reach, each joint's geometry, mass, spring and
     /// limits, and what the user should know (`warnings`).
-    fn info(&self) -> info::InfoOut {
-        info::InfoOut::of(&self.arm)
+    fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        document(py, &InfoDoc::of(&self.arm))
     }
 
     fn __repr__(&self) -> String {
@@ -228,9 +229,9 @@ impl Arm {
     /// `witnesses` of them, stable first.
     #[pyo3(signature = (failed_joint, point, numeric=false, starts=None, seed=None, witnesses=5, ignore_limits=false))]
     #[allow(clippy::too_many_arguments)]
-    fn solve(
+    fn solve<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         failed_joint: usize,
         point: Vec<f64>,
         numeric: bool,
@@ -238,7 +239,7 @@ impl Arm {
         seed: Option<u64>,
         witnesses: usize,
         ignore_limits: bool,
-    ) -> PyResult<solve::SolveOut> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let defaults = SolveOptions::default();
         let opts = SolveOptions {
             starts: starts.unwrap_or(defaults.starts),
@@ -251,7 +252,7 @@ impl Arm {
             MethodChoice::Automatic
         };
         let arm = Arc::clone(&self.arm);
-        detach::run(py, move |_: &Stop| {
+        let doc = detach::run(py, move |_: &Stop| {
             let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
             let rows = failure.task().count();
             if point.len() != rows {
@@ -263,8 +264,9 @@ impl Arm {
             }
             opts.validate().map_err(|e| to_py(e.into()))?;
             let found = freeswing::solve_at(&failure, &point, choice, &opts).map_err(to_py)?;
-            Ok(solve::SolveOut::of(&failure, point, &found, witnesses))
-        })
+            Ok(SolveDoc::of(&failure, point, &found, witnesses))
+        })?;
+        document(py, &doc)
     }
 
     /// The boundary curves of joint `failed_joint`'s post-failure workspace by continuation
@@ -275,9 +277,9 @@ impl Arm {
     /// the GIL; Ctrl-C stops it.
     #[pyo3(signature = (failed_joint, plane=None, starts=64, aimed=16, seed=1, torque_bound=None, ignore_limits=false))]
     #[allow(clippy::too_many_arguments)]
-    fn trace(
+    fn trace<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         failed_joint: usize,
         plane: Option<PlaneArg>,
         starts: usize,
@@ -285,11 +287,11 @@ impl Arm {
         seed: u64,
         torque_bound: Option<f64>,
         ignore_limits: bool,
-    ) -> PyResult<trace::TraceOut> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let plane = plane.map(PlaneArg::into_plane).transpose()?;
         let opts = trace_options(starts, aimed, seed);
         let arm = Arc::clone(&self.arm);
-        detach::run(py, move |stop: &Stop| {
+        let doc = detach::run(py, move |stop: &Stop| {
             let mut failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
             if let Some(t) = torque_bound {
                 failure = failure.with_torque_bound(t).map_err(|e| to_py(e.into()))?;
@@ -299,14 +301,15 @@ impl Arm {
             let t =
                 freeswing::trace::trace_with_progress(&failure, plane, &opts, &|_, _| stop.check())
                     .map_err(|e| to_py(e.into()))?;
-            Ok(trace::TraceOut::of(
+            Ok(TraceDoc::of(
                 &failure,
                 &t,
                 starts,
                 seed,
                 start.elapsed().as_secs_f64(),
             ))
-        })
+        })?;
+        document(py, &doc)
     }
 
     /// The regions between the boundary curves with their solution counts (Figure 9), in the
@@ -317,9 +320,9 @@ impl Arm {
     /// Releases the GIL; Ctrl-C stops it.
     #[pyo3(signature = (failed_joint, plane=None, trace_starts=64, aimed=16, starts=200, seed=1, with_stability=false, merge_equal=false, max_regions=2000, ignore_limits=false))]
     #[allow(clippy::too_many_arguments)]
-    fn regions(
+    fn regions<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         failed_joint: usize,
         plane: Option<PlaneArg>,
         trace_starts: usize,
@@ -330,10 +333,10 @@ impl Arm {
         merge_equal: bool,
         max_regions: usize,
         ignore_limits: bool,
-    ) -> PyResult<regions::RegionsOut> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let plane = plane.map(PlaneArg::into_plane).transpose()?;
         let arm = Arc::clone(&self.arm);
-        detach::run(py, move |stop: &Stop| {
+        let doc = detach::run(py, move |stop: &Stop| {
             let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
             let plane = Plane::check_for(&failure, plane).map_err(|e| to_py(e.into()))?;
             let mut classify = RegionOptions::for_failure(&failure);
@@ -353,13 +356,14 @@ impl Arm {
             let start = std::time::Instant::now();
             let (_, r) = freeswing::regions_of(&failure, plane, &opts, &|_, _, _| stop.check())
                 .map_err(to_py)?;
-            Ok(regions::RegionsOut::of(
+            Ok(RegionsDoc::of(
                 &failure,
                 plane,
                 &r,
                 start.elapsed().as_secs_f64(),
             ))
-        })
+        })?;
+        document(py, &doc)
     }
 
     /// The post-failure workspace of joint `failed_joint` as a voxel volume, and the healthy

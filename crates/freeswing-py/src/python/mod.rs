@@ -4,10 +4,6 @@
 mod arm;
 mod convert;
 mod detach;
-mod info;
-mod regions;
-mod solve;
-mod trace;
 mod volume;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -20,6 +16,16 @@ pub(crate) fn to_py(e: freeswing::Error) -> PyErr {
         freeswing::Error::Picture(_) => PyRuntimeError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
     }
+}
+
+/// A result document of the library (`freeswing::documents`) as the Python objects its JSON
+/// reads as: the same keys and values as the command line's `--json` (docs/json.md).
+pub(crate) fn document<'py>(
+    py: Python<'py>,
+    doc: &impl serde::Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(doc).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// Loads an arm: `source` is a path to a TOML or URDF arm file, or the name of an embedded arm
