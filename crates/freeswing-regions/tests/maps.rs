@@ -40,12 +40,17 @@ fn maps_are_deterministic_and_match_the_point_solver() {
             assert_eq!(a.all[j][i] as usize, c.all);
         }
     }
-    let rows = std::sync::atomic::AtomicUsize::new(0);
-    solution_map(&planar, grid, &|_, _| {
-        rows.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    // Progress comes before and after every row (ProgressFn's contract), and reaches (37, 37).
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let (calls, most) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    solution_map(&planar, grid, &|done, total| {
+        assert_eq!(total, 37);
+        calls.fetch_add(1, Ordering::Relaxed);
+        most.fetch_max(done, Ordering::Relaxed);
     })
     .unwrap();
-    assert_eq!(rows.into_inner(), 37);
+    assert_eq!(calls.into_inner(), 2 * 37);
+    assert_eq!(most.into_inner(), 37);
 }
 
 #[test]
