@@ -274,7 +274,8 @@ pub(crate) fn fill_from_parts(
                     return Err(part_error(
                         *shard,
                         format!(
-                            "round {}: a record (cell {}, sample {}) outside its grid or its share                              of the round's samples",
+                            "round {}: a record (cell {}, sample {}) outside its grid or its share of the \
+                             round's samples",
                             round + 1,
                             r.cell,
                             r.sample

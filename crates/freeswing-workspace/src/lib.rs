@@ -268,18 +268,35 @@ pub fn workspace(
     })
 }
 
-/// Fills the grid of `opts` for `failure` from the source `make` builds from the joint ranges.
-fn filled<'f, 'c>(
-    failure: &'f Failure<'c>,
-    opts: &WorkspaceOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-    make: impl FnOnce(Vec<(f64, f64)>) -> Box<dyn rests::Source + 'f>,
-) -> Result<LabelGrid, WorkspaceError> {
-    let grid = grid_for(failure.chain(), opts)?;
-    let plan = plan(opts, &grid)?;
-    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let filled = fill(make(ranges).as_ref(), &grid, &plan, progress)?;
-    Ok(LabelGrid::of(grid, filled))
+/// What every fill of `failure` on the grid of `opts` starts from: the grid, the plan, and the
+/// two sources (the failure's rests, the healthy arm's configurations).
+pub(crate) struct Setup<'f, 'c> {
+    pub(crate) grid: VoxelGrid,
+    pub(crate) plan: FillPlan,
+    pub(crate) rests: Rests<'f, 'c>,
+    pub(crate) healthy: Healthy<'f, 'c>,
+}
+
+impl<'f, 'c> Setup<'f, 'c> {
+    /// The setup of `failure` and `opts`, checked.
+    pub(crate) fn new(
+        failure: &'f Failure<'c>,
+        opts: &WorkspaceOptions,
+    ) -> Result<Setup<'f, 'c>, WorkspaceError> {
+        let grid = grid_for(failure.chain(), opts)?;
+        let plan = plan(opts, &grid)?;
+        let ranges =
+            ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+        Ok(Setup {
+            grid,
+            plan,
+            rests: Rests {
+                failure,
+                ranges: ranges.clone(),
+            },
+            healthy: Healthy { failure, ranges },
+        })
+    }
 }
 
 /// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.
@@ -288,9 +305,9 @@ pub fn failed_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
-    filled(failure, opts, progress, |ranges| {
-        Box::new(Rests { failure, ranges })
-    })
+    let s = Setup::new(failure, opts)?;
+    let filled = fill(&s.rests, &s.grid, &s.plan, progress)?;
+    Ok(LabelGrid::of(s.grid, filled))
 }
 
 /// The healthy arm's workspace on the same grid ([`workspace`]'s `healthy`): every joint
@@ -301,7 +318,7 @@ pub fn healthy_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
-    filled(failure, opts, progress, |ranges| {
-        Box::new(Healthy { failure, ranges })
-    })
+    let s = Setup::new(failure, opts)?;
+    let filled = fill(&s.healthy, &s.grid, &s.plan, progress)?;
+    Ok(LabelGrid::of(s.grid, filled))
 }

@@ -501,6 +501,7 @@ impl Worker for HealthyWorker<'_, '_, '_> {
         let m = task.count();
         let reach = chain.reach().unwrap_or(1.0).max(1e-9);
         self.q.copy_from_slice(from);
+        let all: Vec<usize> = (0..self.q.len()).collect();
         for _ in 0..SOLVE_ITERATIONS {
             self.kin.update(&self.q).ok()?;
             let tip = tip_of(&self.kin);
@@ -514,7 +515,6 @@ impl Worker for HealthyWorker<'_, '_, '_> {
             }
             self.kin.jacobian_into(task, &mut self.jac);
             let step = min_norm_step(&self.jac, &f)?;
-            let all: Vec<usize> = (0..self.q.len()).collect();
             clamped_move(
                 self.source.failure,
                 &self.source.ranges,

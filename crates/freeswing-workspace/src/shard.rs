@@ -12,8 +12,8 @@
 //! parts carry the weight and the merge, which needs the arm, is the short step.
 
 use crate::fill::{Record, fill_from_parts, fill_part};
-use crate::rests::{Healthy, Rests, Source, ranges};
-use crate::{LabelGrid, Workspace, WorkspaceError, WorkspaceOptions, grid_for, plan};
+use crate::rests::Source;
+use crate::{LabelGrid, Setup, Workspace, WorkspaceError, WorkspaceOptions};
 use freeswing_model::Failure;
 
 /// Part `index` (from 1) of `count`.
@@ -115,17 +115,12 @@ pub fn workspace_part(
     shard: Shard,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<WorkspacePart, WorkspaceError> {
-    let grid = grid_for(failure.chain(), opts)?;
-    let plan = plan(opts, &grid)?;
-    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let r = plan.max_rounds;
-    let rests = Rests {
-        failure,
-        ranges: ranges.clone(),
-    };
-    let failed = fill_part(&rests, &grid, &plan, shard, &|d, _| progress(d, 2 * r))?;
-    let healthy = Healthy { failure, ranges };
-    let healthy = fill_part(&healthy, &grid, &plan, shard, &|d, _| {
+    let s = Setup::new(failure, opts)?;
+    let r = s.plan.max_rounds;
+    let failed = fill_part(&s.rests, &s.grid, &s.plan, shard, &|d, _| {
+        progress(d, 2 * r)
+    })?;
+    let healthy = fill_part(&s.healthy, &s.grid, &s.plan, shard, &|d, _| {
         progress(r + d, 2 * r)
     })?;
     Ok(WorkspacePart {
@@ -161,25 +156,18 @@ pub fn merge_workspace(
             ),
         });
     }
-    let grid = grid_for(failure.chain(), opts)?;
-    let plan = plan(opts, &grid)?;
-    let ranges = ranges(failure).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let r = plan.max_rounds;
+    let s = Setup::new(failure, opts)?;
+    let r = s.plan.max_rounds;
     let merged = |source: &dyn Source,
                   of: fn(&WorkspacePart) -> &[Vec<Record>],
                   progress: &(dyn Fn(usize, usize) + Sync)|
      -> Result<LabelGrid, WorkspaceError> {
         let records: Vec<_> = parts.iter().map(|p| (p.shard, of(p))).collect();
-        let filled = fill_from_parts(source, &grid, &plan, &records, progress)?;
-        Ok(LabelGrid::of(grid.clone(), filled))
+        let filled = fill_from_parts(source, &s.grid, &s.plan, &records, progress)?;
+        Ok(LabelGrid::of(s.grid.clone(), filled))
     };
-    let rests = Rests {
-        failure,
-        ranges: ranges.clone(),
-    };
-    let failed = merged(&rests, |p| &p.failed, &|d, _| progress(d, 2 * r))?;
-    let healthy = Healthy { failure, ranges };
-    let healthy = merged(&healthy, |p| &p.healthy, &|d, _| progress(r + d, 2 * r))?;
+    let failed = merged(&s.rests, |p| &p.failed, &|d, _| progress(d, 2 * r))?;
+    let healthy = merged(&s.healthy, |p| &p.healthy, &|d, _| progress(r + d, 2 * r))?;
     Ok(Workspace {
         failed_joint: joint,
         failed,
