@@ -17,9 +17,11 @@
 //! lives in the tests (`tests/support/sweep.rs`), with the gravity crate as a test dependency
 //! only.
 
+pub mod homotopy;
 mod planar;
 mod poly;
 mod roots;
+mod zero_torque;
 
 pub use planar::{Counts, PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 pub use poly::{DegreeOverflow, MAX_DEGREE, Poly};
@@ -27,3 +29,4 @@ pub use roots::{
     DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
     real_roots_with_tolerance,
 };
+pub use zero_torque::{ZeroTorqueError, ZeroTorqueSystem};

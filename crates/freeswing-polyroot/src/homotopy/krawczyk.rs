@@ -1,0 +1,203 @@
+//! Certification by the interval Krawczyk test (Krawczyk 1969; Moore, Kearfott & Cloud,
+//! *Introduction to Interval Analysis*, 2009, Section 8.2), in rectangular complex interval
+//! arithmetic: for a box `X` around `x~` and `Y ~ J(x~)^-1`, if
+//! `K(X) = x~ - Y F(x~) + (I - Y J(X)) (X - x~)` lies in the interior of `X`, then `X` holds
+//! exactly one solution of `F = 0`, and it is nonsingular. For a real system, a box symmetric
+//! about the reals then holds a real solution (its conjugate is a solution in the same box), and
+//! a box whose imaginary parts miss zero in some coordinate holds a non-real one.
+
+use super::interval::{CInterval, Interval};
+use super::linear::Lu;
+use super::scalar::C64;
+use super::system::{PolySystem, evaluate_affine};
+use super::track::norm;
+
+/// Whether a certified solution is real.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Nature {
+    /// Real: the box is symmetric about the reals.
+    Real,
+    /// Not real: the box misses the reals.
+    NonReal,
+}
+
+/// A box proved to hold exactly one solution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Certificate {
+    /// The box's centre: the refined solution (imaginary parts exactly zero for a real one).
+    pub center: Vec<C64>,
+    /// The box's relative half-width: coordinate `i`'s real and imaginary parts lie within
+    /// `radius (1 + |center_i|)` of the centre's.
+    pub radius: f64,
+    /// Real or not.
+    pub nature: Nature,
+}
+
+impl Certificate {
+    /// Whether two boxes share a point (then they may hold the same solution).
+    pub fn meets(&self, other: &Certificate) -> bool {
+        self.center.iter().zip(&other.center).all(|(a, b)| {
+            let r = self.radius * (1.0 + a.norm()) + other.radius * (1.0 + b.norm());
+            (a.re - b.re).abs() <= r && (a.im - b.im).abs() <= r
+        })
+    }
+    /// The real parts of the centre.
+    pub fn real_parts(&self) -> Vec<f64> {
+        self.center.iter().map(|v| v.re).collect()
+    }
+}
+
+/// Refines `x` by Newton on `F(.; a) = 0` and certifies it: `None` when no box around it
+/// passes the test (a singular or near-singular solution, or not a solution).
+pub fn certify<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Certificate> {
+    let n = system.size();
+    let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.0)).collect();
+    let mut x = x.to_vec();
+    newton(system, &ac, &mut x, 4)?;
+    let scale = 1.0 + norm(&x);
+    let nearly_real = x.iter().all(|v| v.im.abs() <= 1e-7 * scale);
+    if nearly_real {
+        let mut r: Vec<C64> = x.iter().map(|v| C64::new(v.re, 0.0)).collect();
+        if newton(system, &ac, &mut r, 3).is_some() {
+            // Real arithmetic on a real system keeps the imaginary parts exactly zero.
+            for v in r.iter_mut() {
+                v.im = 0.0;
+            }
+            if let Some(radius) = krawczyk(system, a, &r) {
+                return Some(Certificate {
+                    center: r,
+                    radius,
+                    nature: Nature::Real,
+                });
+            }
+        }
+    }
+    let radius = krawczyk(system, a, &x)?;
+    let misses_reals = x.iter().any(|v| v.im.abs() > radius * (1.0 + v.norm()));
+    let _ = n;
+    misses_reals.then_some(Certificate {
+        center: x,
+        radius,
+        nature: Nature::NonReal,
+    })
+}
+
+/// Newton's method in complex floats; `Some(())` when it settles to rounding.
+fn newton<S: PolySystem>(system: &S, a: &[C64], x: &mut [C64], iterations: usize) -> Option<()> {
+    let n = system.size();
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    let mut j = vec![C64::new(0.0, 0.0); n * n];
+    let mut s = vec![C64::new(0.0, 0.0); n];
+    let mut lu = Lu::new(n);
+    let mut last = f64::INFINITY;
+    for _ in 0..iterations {
+        evaluate_affine(system, x, a, &mut f, Some(&mut j));
+        if !lu.factor(&j) {
+            return None;
+        }
+        for v in f.iter_mut() {
+            *v = -*v;
+        }
+        lu.solve(&mut f, &mut s);
+        let d = norm(&f);
+        if !d.is_finite() {
+            return None;
+        }
+        for (xi, di) in x.iter_mut().zip(&f) {
+            *xi += *di;
+        }
+        last = d;
+        if d <= 1e-15 * (1.0 + norm(x)) {
+            break;
+        }
+    }
+    (last <= 1e-6 * (1.0 + norm(x))).then_some(())
+}
+
+/// The smallest tried relative radius `r` for which the box of half-widths `r (1 + |x_i|)`
+/// around `x` passes the Krawczyk test.
+fn krawczyk<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<f64> {
+    let n = system.size();
+    let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.0)).collect();
+    let ai: Vec<CInterval> = a
+        .iter()
+        .map(|v| CInterval::new(Interval::point(*v), Interval::point(0.0)))
+        .collect();
+    // Y = J(x)^-1 in floats.
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    let mut j = vec![C64::new(0.0, 0.0); n * n];
+    evaluate_affine(system, x, &ac, &mut f, Some(&mut j));
+    let mut lu = Lu::new(n);
+    if !lu.factor(&j) {
+        return None;
+    }
+    let mut y = vec![C64::new(0.0, 0.0); n * n];
+    let mut col = vec![C64::new(0.0, 0.0); n];
+    let mut s = vec![C64::new(0.0, 0.0); n];
+    for c in 0..n {
+        col.fill(C64::new(0.0, 0.0));
+        col[c] = C64::new(1.0, 0.0);
+        lu.solve(&mut col, &mut s);
+        for r in 0..n {
+            y[r * n + c] = col[r];
+        }
+    }
+    let point = |v: C64| CInterval::new(Interval::point(v.re), Interval::point(v.im));
+    let yi: Vec<CInterval> = y.iter().map(|v| point(*v)).collect();
+    // F(x) enclosed.
+    let xi: Vec<CInterval> = x.iter().map(|v| point(*v)).collect();
+    let mut fi = vec![CInterval::real_zero(); n];
+    evaluate_affine(system, &xi, &ai, &mut fi, None);
+    let yf: Vec<CInterval> = (0..n)
+        .map(|r| (0..n).fold(CInterval::real_zero(), |acc, c| acc + yi[r * n + c] * fi[c]))
+        .collect();
+    // Box half-widths relative to each coordinate's size, so that a solution far out (large
+    // cos and sin of a complex angle) gets a box of its own shape.
+    let weight: Vec<f64> = x.iter().map(|v| 1.0 + v.norm()).collect();
+    let rel_step = yf
+        .iter()
+        .zip(&weight)
+        .fold(0.0f64, |m, (v, w)| m.max(v.re.mag().max(v.im.mag()) / w));
+    let mut r = (4.0 * rel_step).max(1e-14);
+    let mut jx = vec![CInterval::real_zero(); n * n];
+    let mut fx = vec![CInterval::real_zero(); n];
+    for _ in 0..8 {
+        let boxed: Vec<CInterval> = x
+            .iter()
+            .zip(&weight)
+            .map(|(v, w)| {
+                CInterval::new(Interval::around(v.re, r * w), Interval::around(v.im, r * w))
+            })
+            .collect();
+        evaluate_affine(system, &boxed, &ai, &mut fx, Some(&mut jx));
+        let mut inside = true;
+        for row in 0..n {
+            // (I - Y J(X)) (X - x).
+            let mut acc = CInterval::real_zero();
+            for c in 0..n {
+                let mut m = (0..n).fold(CInterval::real_zero(), |s, k| {
+                    s + yi[row * n + k] * jx[k * n + c]
+                });
+                m = -m;
+                if row == c {
+                    m = m + CInterval::real_one();
+                }
+                let rc = r * weight[c];
+                acc = acc + m * CInterval::new(Interval::new(-rc, rc), Interval::new(-rc, rc));
+            }
+            let k = point(x[row]) - yf[row] + acc;
+            if !k.strictly_inside(boxed[row]) {
+                inside = false;
+                break;
+            }
+        }
+        if inside {
+            return Some(r);
+        }
+        r *= 8.0;
+        if r > 1e-3 {
+            break;
+        }
+    }
+    None
+}

@@ -1,0 +1,495 @@
+//! All isolated complex solutions of a square polynomial system with parameters, by homotopy
+//! continuation (the method of Bertini and HomotopyContinuation.jl; Sommese & Wampler, *The
+//! Numerical Solution of Systems of Polynomials*, 2005):
+//!
+//! 1. [`GenericSolutions::new`]: at random complex parameters `a0`, the linear-product start
+//!    system of the system's multi-homogeneous [`Structure`] is deformed into `F(x; a0)` along
+//!    `H = (1 - t) gamma G(x) + t F(x; a0)` with a random complex `gamma` (the gamma trick: no
+//!    path meets a singularity before `t = 1`, with probability one). Paths are tracked in
+//!    multi-projective space on a random chart, so that those going to infinity end too; the set
+//!    is then checked by monodromy loops.
+//! 2. [`solve_at`]: for parameters `a1`, the parameter homotopy `F(x; a0 + t (a1 - a0))` carries
+//!    the generic solutions to all isolated solutions at `a1` (Morgan & Sommese's
+//!    coefficient-parameter theorem), one path per generic solution.
+//! 3. [`certify`]: each endpoint is certified by the interval Krawczyk test, in rectangular
+//!    complex interval arithmetic over the very system tracked: a box holding exactly one true
+//!    solution, which is real when the box is symmetric about the reals, and not real when the box
+//!    misses them.
+//!
+//! Paths that end at singular solutions are estimated by the Cauchy endgame
+//! ([`PathEnd::Singular`]); they cannot be certified, so a set with one is not complete.
+
+mod interval;
+mod krawczyk;
+mod linear;
+mod rng;
+mod scalar;
+mod start;
+mod system;
+mod track;
+
+pub use interval::{CInterval, Interval};
+pub use krawczyk::{Certificate, Nature, certify};
+pub use scalar::{C64, Scalar};
+pub use system::{MAX_VARIABLES, PolySystem, Structure, StructureError, evaluate_affine};
+pub use track::{Path, PathEnd, TrackOptions};
+
+use rayon::prelude::*;
+use rng::Rng;
+use start::{Chart, StartSystem};
+use track::{Homotopy, Tracker, norm};
+
+/// Clean loops (no new solution, no failed path) the monodromy check of a generic solution
+/// set needs ...
+const MONODROMY_LOOPS: usize = 2;
+/// ... within this many loops.
+const MONODROMY_ATTEMPTS: usize = 8;
+
+/// The most start paths a generic solve tracks.
+pub const MAX_START_PATHS: u64 = 100_000;
+
+/// Why a homotopy solve could not be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum HomotopyError {
+    /// The start system would have too many paths.
+    #[error("the start system has {paths} paths, more than the {MAX_START_PATHS} allowed")]
+    TooManyPaths {
+        /// The Bezout number.
+        paths: u64,
+    },
+    /// Parameters of the wrong length.
+    #[error("{got} parameters given; the system has {expected}")]
+    Parameters {
+        /// The system's count.
+        expected: usize,
+        /// The count given.
+        got: usize,
+    },
+    /// The system is larger than the solver's buffers.
+    #[error("{0} variables: the solver takes at most {MAX_VARIABLES}")]
+    Size(usize),
+}
+
+/// The solutions of one generic instance `F(x; a0) = 0`, the start of every parameter
+/// homotopy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenericSolutions {
+    parameters: Vec<C64>,
+    chart: Chart,
+    /// Projective points `(x, h)` on the chart.
+    solutions: Vec<Vec<C64>>,
+    start_paths: usize,
+    failed: usize,
+    agreed: bool,
+}
+
+impl GenericSolutions {
+    /// Solves a generic instance of `system` (random complex parameters from `seed`) from the
+    /// linear-product start system (its paths in parallel), then checks the set by monodromy:
+    /// carried around random loops in parameter space it must map onto itself.
+    pub fn new<S: PolySystem>(
+        system: &S,
+        seed: u64,
+        opts: &TrackOptions,
+    ) -> Result<GenericSolutions, HomotopyError> {
+        let n = system.size();
+        if n > MAX_VARIABLES {
+            return Err(HomotopyError::Size(n));
+        }
+        let paths = system.structure().bezout();
+        if paths > MAX_START_PATHS {
+            return Err(HomotopyError::TooManyPaths { paths });
+        }
+        let mut rng = Rng::new(seed);
+        let parameters: Vec<C64> = (0..system.parameter_count())
+            .map(|_| rng.complex())
+            .collect();
+        let chart = Chart::new(system.structure(), &mut rng);
+        let groups = system.structure().groups().len();
+        let start = StartSystem::new(system.structure(), &mut rng);
+        let gamma = rng.unit_complex();
+        let starts = start.solutions(n, &chart);
+        let paths_ended: Vec<Path> = starts
+            .par_iter()
+            .map_init(
+                || {
+                    (
+                        StartHomotopy::new(system, &start, &chart, gamma, &parameters),
+                        Tracker::new(n + groups, *opts),
+                    )
+                },
+                |(hom, tracker), y0| {
+                    let mut path = tracker.track(hom, y0);
+                    path.end = classify(system, &path);
+                    path
+                },
+            )
+            .collect();
+        let mut failed = 0;
+        let mut solutions: Vec<Vec<C64>> = Vec::new();
+        for path in paths_ended {
+            match path.end {
+                PathEnd::Regular => {
+                    if !solutions.iter().any(|y| same_point(y, &path.x)) {
+                        solutions.push(path.x);
+                    }
+                }
+                PathEnd::AtInfinity => {}
+                PathEnd::Singular { .. } | PathEnd::Failed => failed += 1,
+            }
+        }
+        // Monodromy check: carried around loops in parameter space, the solutions must map onto
+        // themselves. A solution outside the set means the set was incomplete (it is added, and
+        // the count of clean loops starts again); a loop on which a path fails proves nothing
+        // and is replaced by another.
+        let mut clean = 0;
+        for _ in 0..MONODROMY_ATTEMPTS {
+            if clean == MONODROMY_LOOPS || solutions.is_empty() {
+                break;
+            }
+            let via: Vec<Vec<C64>> = (0..2)
+                .map(|_| parameters.iter().map(|_| rng.complex()).collect())
+                .collect();
+            let mut points = solutions.clone();
+            let mut lost = false;
+            for (from, to) in [
+                (&parameters, &via[0]),
+                (&via[0], &via[1]),
+                (&via[1], &parameters),
+            ] {
+                let ends = track_parameters(system, &chart, from, to, &points, opts);
+                lost |= ends.iter().any(|p| p.end != PathEnd::Regular);
+                points = ends.into_iter().map(|p| p.x).collect();
+            }
+            if lost {
+                continue;
+            }
+            let mut new = false;
+            for y in points {
+                if !solutions.iter().any(|x| same_point(x, &y)) {
+                    new = true;
+                    solutions.push(y);
+                }
+            }
+            clean = if new { 0 } else { clean + 1 };
+        }
+        let agreed = clean == MONODROMY_LOOPS;
+        Ok(GenericSolutions {
+            parameters,
+            chart,
+            solutions,
+            start_paths: paths as usize,
+            failed,
+            agreed,
+        })
+    }
+    /// The generic complex parameters `a0`.
+    pub fn parameters(&self) -> &[C64] {
+        &self.parameters
+    }
+    /// The number of distinct regular (finite, nonsingular) solutions at `a0`: the paths of
+    /// every parameter homotopy.
+    pub fn count(&self) -> usize {
+        self.solutions.len()
+    }
+    /// Paths per start system (the multi-homogeneous Bezout number).
+    pub fn start_paths(&self) -> usize {
+        self.start_paths
+    }
+    /// Start paths that failed or ended singular.
+    pub fn failed(&self) -> usize {
+        self.failed
+    }
+    /// Whether no start path failed or ended singular and two monodromy loops in a row mapped
+    /// the set onto itself (an empty set never passes): the evidence that the generic solution
+    /// set is complete.
+    pub fn is_complete(&self) -> bool {
+        self.agreed && self.failed == 0
+    }
+}
+
+/// Whether two solutions are the same (relative tolerance `1e-7`).
+fn same_point(a: &[C64], b: &[C64]) -> bool {
+    let scale = 1.0 + norm(a).max(norm(b));
+    a.iter().zip(b).all(|(x, y)| (x - y).norm() <= 1e-7 * scale)
+}
+
+/// The smallest homogenising coordinate of `y` relative to the largest coordinate of its group.
+fn finiteness<S: PolySystem>(system: &S, y: &[C64]) -> f64 {
+    let n = system.size();
+    system
+        .structure()
+        .groups()
+        .iter()
+        .enumerate()
+        .map(|(g, vars)| {
+            let big = vars
+                .iter()
+                .fold(y[n + g].norm(), |m, &v| m.max(y[v].norm()));
+            y[n + g].norm() / big.max(f64::MIN_POSITIVE)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// How a tracked path ended, in the system's own terms: a regular or singular end whose
+/// homogenising coordinates vanish (relative to the point) is at infinity, as is a failed path
+/// that was heading there.
+fn classify<S: PolySystem>(system: &S, path: &Path) -> PathEnd {
+    let ratio = finiteness(system, &path.x);
+    match path.end {
+        PathEnd::Regular if ratio < 1e-8 => PathEnd::AtInfinity,
+        // A path that ends singular or fails this far out (coordinates a hundred times the
+        // homogenising one) is creeping to infinity. A real solution is never there: revolute
+        // pairs are at most one and displacements at most the reach, in units of the length
+        // scale, so its ratio on the chart is about one; a generic solution lost this way would be
+        // found again by the monodromy loops.
+        PathEnd::Singular { .. } | PathEnd::Failed if ratio < 1e-2 => PathEnd::AtInfinity,
+        end => end,
+    }
+}
+
+/// The affine point `x = x / h` of a projective one.
+fn affine<S: PolySystem>(system: &S, y: &[C64]) -> Vec<C64> {
+    let n = system.size();
+    let mut x = y[..n].to_vec();
+    for (g, vars) in system.structure().groups().iter().enumerate() {
+        for &v in vars {
+            x[v] = y[v] / y[n + g];
+        }
+    }
+    x
+}
+
+/// `H = (1 - t) gamma G(x, h) + t F(x, h; a0)` with the chart equations.
+struct StartHomotopy<'a, S> {
+    system: &'a S,
+    start: &'a StartSystem,
+    chart: &'a Chart,
+    gamma: C64,
+    parameters: &'a [C64],
+    g: Vec<C64>,
+    gx: Vec<C64>,
+}
+
+impl<'a, S: PolySystem> StartHomotopy<'a, S> {
+    fn new(
+        system: &'a S,
+        start: &'a StartSystem,
+        chart: &'a Chart,
+        gamma: C64,
+        parameters: &'a [C64],
+    ) -> Self {
+        let w = system.size() + system.structure().groups().len();
+        StartHomotopy {
+            system,
+            start,
+            chart,
+            gamma,
+            parameters,
+            g: vec![C64::new(0.0, 0.0); w],
+            gx: vec![C64::new(0.0, 0.0); w * w],
+        }
+    }
+}
+
+impl<S: PolySystem> Homotopy for StartHomotopy<'_, S> {
+    fn eval(&mut self, y: &[C64], t: C64, h: &mut [C64], hx: &mut [C64], ht: &mut [C64]) {
+        let n = self.system.size();
+        let w = y.len();
+        let (x, hh) = y.split_at(n);
+        self.start.evaluate(y, n, &mut self.g, &mut self.gx);
+        self.system.evaluate(x, hh, self.parameters, h, Some(hx));
+        let s = (C64::new(1.0, 0.0) - t) * self.gamma;
+        for i in 0..n {
+            let gg = self.gamma * self.g[i];
+            ht[i] = h[i] - gg;
+            h[i] = s * self.g[i] + t * h[i];
+        }
+        for (f, g) in hx.iter_mut().zip(&self.gx).take(n * w) {
+            *f = s * g + t * *f;
+        }
+        self.chart
+            .evaluate(self.system.structure().groups(), y, n, h, hx);
+        ht[n..w].fill(C64::new(0.0, 0.0));
+    }
+    fn finiteness(&self, y: &[C64]) -> f64 {
+        finiteness(self.system, y)
+    }
+}
+
+/// `H = F(x, h; a0 + t (a1 - a0))` with the chart equations.
+struct ParameterHomotopy<'a, S> {
+    system: &'a S,
+    chart: &'a Chart,
+    from: &'a [C64],
+    direction: Vec<C64>,
+    at: Vec<C64>,
+}
+
+impl<S: PolySystem> Homotopy for ParameterHomotopy<'_, S> {
+    fn eval(&mut self, y: &[C64], t: C64, h: &mut [C64], hx: &mut [C64], ht: &mut [C64]) {
+        let n = self.system.size();
+        let w = y.len();
+        let (x, hh) = y.split_at(n);
+        for ((a, f), d) in self.at.iter_mut().zip(self.from).zip(&self.direction) {
+            *a = f + t * d;
+        }
+        self.system.evaluate(x, hh, &self.at, h, Some(hx));
+        self.system
+            .parameter_derivative(x, hh, &self.at, &self.direction, ht);
+        self.chart
+            .evaluate(self.system.structure().groups(), y, n, h, hx);
+        ht[n..w].fill(C64::new(0.0, 0.0));
+    }
+    fn finiteness(&self, y: &[C64]) -> f64 {
+        finiteness(self.system, y)
+    }
+}
+
+/// One endpoint at the target parameters, with its certificate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Endpoint {
+    /// The path (in projective coordinates on the solver's chart), with its end classified.
+    pub path: Path,
+    /// The endpoint in the system's own variables (meaningless at infinity).
+    pub x: Vec<C64>,
+    /// The Krawczyk certificate of a regular endpoint, when the test succeeded.
+    pub certificate: Option<Certificate>,
+    /// A finite endpoint without a certificate that is not real all the same: a variable is
+    /// more than [`BEYOND_REAL`] times its bound at real solutions ([`PolySystem::real_bound`];
+    /// from the converged estimate, not a box).
+    pub beyond_reals: bool,
+}
+
+/// How far beyond its real bound a variable of an uncertified endpoint must be for the endpoint
+/// to count as not real.
+pub const BEYOND_REAL: f64 = 1.5;
+
+/// All isolated solutions at one set of parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solutions {
+    /// One endpoint per generic solution.
+    pub endpoints: Vec<Endpoint>,
+    /// Whether the real solutions are complete and certified: the generic set was complete, no
+    /// path failed, every finite end was certified or lies beyond the reals, and the certified
+    /// boxes are pairwise disjoint (distinct solutions).
+    pub complete: bool,
+}
+
+impl Solutions {
+    /// The certified real solutions (box centres, refined).
+    pub fn real(&self) -> impl Iterator<Item = &Certificate> {
+        self.endpoints
+            .iter()
+            .filter_map(|e| e.certificate.as_ref())
+            .filter(|c| c.nature == Nature::Real)
+    }
+    /// Endpoints that are finite but not certified (singular, or the test failed), with
+    /// [`PathEnd::Failed`] paths: what makes a set incomplete.
+    pub fn uncertain(&self) -> impl Iterator<Item = &Endpoint> {
+        self.endpoints.iter().filter(|e| {
+            e.certificate.is_none() && !e.beyond_reals && !matches!(e.path.end, PathEnd::AtInfinity)
+        })
+    }
+}
+
+/// Tracks `starts` (projective points on `chart`) from parameters `from` to `to` along the
+/// straight segment, each end classified.
+fn track_parameters<S: PolySystem>(
+    system: &S,
+    chart: &Chart,
+    from: &[C64],
+    to: &[C64],
+    starts: &[Vec<C64>],
+    opts: &TrackOptions,
+) -> Vec<Path> {
+    let n = system.size();
+    let groups = system.structure().groups().len();
+    let mut hom = ParameterHomotopy {
+        system,
+        chart,
+        from,
+        direction: to.iter().zip(from).map(|(t, a)| t - a).collect(),
+        at: vec![C64::new(0.0, 0.0); from.len()],
+    };
+    let mut tracker = Tracker::new(n + groups, *opts);
+    starts
+        .iter()
+        .map(|y0| {
+            let mut path = tracker.track(&mut hom, y0);
+            path.end = classify(system, &path);
+            path
+        })
+        .collect()
+}
+
+/// Every isolated solution of `F(x; a1) = 0` (real parameters), by the parameter homotopy from
+/// `generic`, each regular one certified.
+pub fn solve_at<S: PolySystem>(
+    system: &S,
+    generic: &GenericSolutions,
+    target: &[f64],
+    opts: &TrackOptions,
+) -> Result<Solutions, HomotopyError> {
+    let p = system.parameter_count();
+    if target.len() != p {
+        return Err(HomotopyError::Parameters {
+            expected: p,
+            got: target.len(),
+        });
+    }
+    let to: Vec<C64> = target.iter().map(|t| C64::new(*t, 0.0)).collect();
+    let paths = track_parameters(
+        system,
+        &generic.chart,
+        &generic.parameters,
+        &to,
+        &generic.solutions,
+        opts,
+    );
+    let endpoints: Vec<Endpoint> = paths
+        .into_iter()
+        .map(|path| {
+            let x = affine(system, &path.x);
+            let certificate = match path.end {
+                PathEnd::Regular => certify(system, target, &x),
+                _ => None,
+            };
+            let beyond_reals = certificate.is_none()
+                && matches!(path.end, PathEnd::Regular | PathEnd::Singular { .. })
+                && x.iter().enumerate().any(|(v, xv)| {
+                    system
+                        .real_bound(v)
+                        .is_some_and(|b| xv.norm() > BEYOND_REAL * b)
+                });
+            Endpoint {
+                path,
+                x,
+                certificate,
+                beyond_reals,
+            }
+        })
+        .collect();
+    let mut complete = generic.is_complete()
+        && endpoints.iter().all(|e| match e.path.end {
+            PathEnd::Regular => e.certificate.is_some() || e.beyond_reals,
+            PathEnd::Singular { .. } => e.beyond_reals,
+            PathEnd::AtInfinity => true,
+            PathEnd::Failed => false,
+        });
+    let boxes: Vec<&Certificate> = endpoints
+        .iter()
+        .filter_map(|e| e.certificate.as_ref())
+        .collect();
+    for i in 0..boxes.len() {
+        for j in 0..i {
+            if boxes[i].meets(boxes[j]) {
+                complete = false;
+            }
+        }
+    }
+    Ok(Solutions {
+        endpoints,
+        complete,
+    })
+}

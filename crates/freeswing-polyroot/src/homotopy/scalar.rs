@@ -1,0 +1,60 @@
+//! The arithmetic a polynomial system is evaluated in: complex numbers for path tracking,
+//! rectangular complex intervals for certification. One evaluation routine, generic over
+//! [`Scalar`], serves both, so the system certified is the system tracked.
+
+use super::interval::{CInterval, Interval};
+use nalgebra::Complex;
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// Complex numbers in double precision.
+pub type C64 = Complex<f64>;
+
+/// A commutative ring with the real constants embedded: all a polynomial needs.
+pub trait Scalar:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// The real constant `v` (an interval type encloses it exactly).
+    fn real(v: f64) -> Self;
+    /// `0`.
+    fn zero() -> Self {
+        Self::real(0.0)
+    }
+    /// `1`.
+    fn one() -> Self {
+        Self::real(1.0)
+    }
+    /// `v * self` for a real constant.
+    fn scale(self, v: f64) -> Self {
+        Self::real(v) * self
+    }
+}
+
+impl Scalar for C64 {
+    #[inline]
+    fn real(v: f64) -> Self {
+        Complex::new(v, 0.0)
+    }
+    #[inline]
+    fn scale(self, v: f64) -> Self {
+        Complex::new(self.re * v, self.im * v)
+    }
+}
+
+impl Scalar for Interval {
+    #[inline]
+    fn real(v: f64) -> Self {
+        Interval::point(v)
+    }
+}
+
+impl Scalar for CInterval {
+    #[inline]
+    fn real(v: f64) -> Self {
+        CInterval::new(Interval::point(v), Interval::point(0.0))
+    }
+    #[inline]
+    fn scale(self, v: f64) -> Self {
+        let s = Interval::point(v);
+        CInterval::new(self.re * s, self.im * s)
+    }
+}

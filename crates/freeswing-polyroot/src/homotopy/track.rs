@@ -1,0 +1,400 @@
+//! The path tracker: an adaptive fourth-order Runge-Kutta predictor on the Davidenko equation
+//! `H_x dx/dt = -H_t`, a Newton corrector at the new `t`, step halving on failure and doubling
+//! after runs of success; and the Cauchy endgame for paths that end at a singular solution.
+
+use super::linear::Lu;
+use super::scalar::C64;
+use std::f64::consts::TAU;
+
+/// A homotopy `H(x, t)` from a start system at `t = 0` to a target at `t = 1`.
+pub(crate) trait Homotopy {
+    /// `H`, `dH/dx` (row-major) and `dH/dt` at `(x, t)`; `t` may be complex (the endgame
+    /// loops around `t = 1`).
+    fn eval(&mut self, x: &[C64], t: C64, h: &mut [C64], hx: &mut [C64], ht: &mut [C64]);
+    /// How near `x` is to infinity: the smallest homogenising coordinate relative to its
+    /// group (zero at infinity).
+    fn finiteness(&self, x: &[C64]) -> f64;
+}
+
+/// Bounds and tolerances of path tracking.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackOptions {
+    /// The most predictor-corrector steps on one path (the endgame included).
+    pub max_steps: usize,
+    /// The largest step in `t`.
+    pub max_step: f64,
+    /// A step below this ends the path as failed.
+    pub min_step: f64,
+    /// Newton's relative tolerance at each step.
+    pub tolerance: f64,
+    /// A path whose largest coordinate exceeds this goes to infinity (the system's variables
+    /// are scaled so that real solutions are of size about one).
+    pub divergence: f64,
+    /// Where the endgame begins: `t = 1 - endgame`.
+    pub endgame: f64,
+}
+
+impl Default for TrackOptions {
+    fn default() -> Self {
+        TrackOptions {
+            max_steps: 20_000,
+            max_step: 0.05,
+            min_step: 1e-13,
+            tolerance: 1e-10,
+            divergence: 1e8,
+            endgame: 0.02,
+        }
+    }
+}
+
+/// How a path ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathEnd {
+    /// At a nonsingular solution of the target (Newton at `t = 1` converges quadratically).
+    Regular,
+    /// At a singular solution, estimated by the Cauchy endgame; `winding` paths meet there in
+    /// one cycle.
+    Singular {
+        /// The winding number of the cycle of paths.
+        winding: usize,
+    },
+    /// The path left every bound (no finite solution at its end).
+    AtInfinity,
+    /// Tracking failed (step below the minimum, the step limit reached, or the endgame did not
+    /// settle): a solution may be missed.
+    Failed,
+}
+
+/// One tracked path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    /// How it ended.
+    pub end: PathEnd,
+    /// The endpoint (or the last point reached).
+    pub x: Vec<C64>,
+    /// Steps taken.
+    pub steps: usize,
+}
+
+pub(crate) fn norm(x: &[C64]) -> f64 {
+    x.iter()
+        .fold(0.0f64, |m, v| m.max(v.re.abs().max(v.im.abs())))
+}
+
+/// Buffers of one tracker, reused from path to path (no allocation per step).
+pub(crate) struct Tracker {
+    n: usize,
+    lu: Lu,
+    h: Vec<C64>,
+    hx: Vec<C64>,
+    ht: Vec<C64>,
+    k: [Vec<C64>; 4],
+    y: Vec<C64>,
+    scratch: Vec<C64>,
+    steps: usize,
+    opts: TrackOptions,
+}
+
+enum Step {
+    Done,
+    Diverged,
+    Failed,
+}
+
+impl Tracker {
+    pub(crate) fn new(n: usize, opts: TrackOptions) -> Tracker {
+        let z = || vec![C64::new(0.0, 0.0); n];
+        Tracker {
+            n,
+            lu: Lu::new(n),
+            h: z(),
+            hx: vec![C64::new(0.0, 0.0); n * n],
+            ht: z(),
+            k: [z(), z(), z(), z()],
+            y: z(),
+            scratch: z(),
+            steps: 0,
+            opts,
+        }
+    }
+
+    /// `dx/dtau` along the segment `t = t0 + tau dt` into `self.k[slot]`.
+    fn velocity<H: Homotopy>(
+        &mut self,
+        hom: &mut H,
+        x: &[C64],
+        t: C64,
+        dt: C64,
+        slot: usize,
+    ) -> bool {
+        hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
+        if !self.lu.factor(&self.hx) {
+            return false;
+        }
+        let out = &mut self.k[slot];
+        for i in 0..self.n {
+            out[i] = -self.ht[i] * dt;
+        }
+        self.lu.solve(out, &mut self.scratch);
+        out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
+    }
+
+    /// Newton at fixed `t` from `x` (in place): converged within three iterations.
+    fn correct<H: Homotopy>(
+        &mut self,
+        hom: &mut H,
+        x: &mut [C64],
+        t: C64,
+        iterations: usize,
+    ) -> bool {
+        for it in 0..iterations {
+            hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
+            if !self.lu.factor(&self.hx) {
+                return false;
+            }
+            for v in self.h.iter_mut() {
+                *v = -*v;
+            }
+            self.lu.solve(&mut self.h, &mut self.scratch);
+            let scale = 1.0 + norm(x);
+            let dx = norm(&self.h);
+            if !dx.is_finite() || (it == 0 && dx > 1e-2 * scale) {
+                return false;
+            }
+            for (xi, d) in x.iter_mut().zip(&self.h) {
+                *xi += *d;
+            }
+            if dx <= self.opts.tolerance * scale {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Tracks `x` (in place) along the straight segment from `t0` to `t1`.
+    fn segment<H: Homotopy>(&mut self, hom: &mut H, x: &mut [C64], t0: C64, t1: C64) -> Step {
+        let n = self.n;
+        let dt = t1 - t0;
+        let length = dt.norm();
+        let (mut tau, mut h) = (0.0f64, (self.opts.max_step / length).min(1.0));
+        let mut run = 0;
+        while tau < 1.0 {
+            if self.steps >= self.opts.max_steps {
+                return Step::Failed;
+            }
+            self.steps += 1;
+            h = h.min(1.0 - tau);
+            let t = t0 + dt * tau;
+            let ok = self.rk4(hom, x, t, dt, h);
+            let mut accepted = false;
+            if ok {
+                let tn = if tau + h >= 1.0 {
+                    t1
+                } else {
+                    t0 + dt * (tau + h)
+                };
+                let mut y = std::mem::take(&mut self.y);
+                accepted = self.correct(hom, &mut y, tn, 3);
+                if accepted {
+                    x.copy_from_slice(&y[..n]);
+                }
+                self.y = y;
+            }
+            if accepted {
+                tau += h;
+                run += 1;
+                if run >= 3 {
+                    h = (2.0 * h).min(self.opts.max_step / length);
+                    run = 0;
+                }
+                if norm(x) > self.opts.divergence {
+                    return Step::Diverged;
+                }
+            } else {
+                h *= 0.5;
+                run = 0;
+                if h * length < self.opts.min_step {
+                    return if norm(x) > self.opts.divergence.sqrt() {
+                        Step::Diverged
+                    } else {
+                        Step::Failed
+                    };
+                }
+            }
+        }
+        Step::Done
+    }
+
+    /// The RK4 prediction from `x` at `t` by `h` (fraction of the segment `dt`), into `self.y`.
+    fn rk4<H: Homotopy>(&mut self, hom: &mut H, x: &[C64], t: C64, dt: C64, h: f64) -> bool {
+        let n = self.n;
+        let mut y = std::mem::take(&mut self.y);
+        let half = C64::new(0.5 * h, 0.0);
+        let ok = (|| {
+            if !self.velocity(hom, x, t, dt, 0) {
+                return false;
+            }
+            for i in 0..n {
+                y[i] = x[i] + self.k[0][i] * half;
+            }
+            if !self.velocity(hom, &y, t + dt * (0.5 * h), dt, 1) {
+                return false;
+            }
+            for i in 0..n {
+                y[i] = x[i] + self.k[1][i] * half;
+            }
+            if !self.velocity(hom, &y, t + dt * (0.5 * h), dt, 2) {
+                return false;
+            }
+            for i in 0..n {
+                y[i] = x[i] + self.k[2][i] * h;
+            }
+            if !self.velocity(hom, &y, t + dt * h, dt, 3) {
+                return false;
+            }
+            for i in 0..n {
+                y[i] = x[i]
+                    + (self.k[0][i] + self.k[1][i] * 2.0 + self.k[2][i] * 2.0 + self.k[3][i])
+                        * (h / 6.0);
+            }
+            true
+        })();
+        self.y = y;
+        ok
+    }
+
+    /// Tracks one path from `x0` at `t = 0` to its end at `t = 1`.
+    pub(crate) fn track<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
+        self.steps = 0;
+        let mut x = x0.to_vec();
+        let one = C64::new(1.0, 0.0);
+        let s0 = self.opts.endgame;
+        let end = (|| {
+            match self.segment(hom, &mut x, C64::new(0.0, 0.0), C64::new(1.0 - s0, 0.0)) {
+                Step::Done => {}
+                Step::Diverged | Step::Failed => return PathEnd::Failed,
+            }
+            // First the direct way: a regular endpoint needs no endgame (not tried for a path
+            // already heading to infinity, nor for long: a singular end takes the endgame).
+            if hom.finiteness(&x) > 1e-2 {
+                let mut direct = x.clone();
+                let (mark, budget) = (self.steps, self.opts.max_steps);
+                self.opts.max_steps = (mark + 200).min(budget);
+                let done = matches!(
+                    self.segment(hom, &mut direct, C64::new(1.0 - s0, 0.0), one),
+                    Step::Done
+                );
+                self.opts.max_steps = budget;
+                if done && self.regular_at(hom, &mut direct, one) {
+                    x = direct;
+                    return PathEnd::Regular;
+                }
+            }
+            self.cauchy(hom, &mut x, s0)
+        })();
+        Path {
+            end,
+            x,
+            steps: self.steps,
+        }
+    }
+
+    /// Whether `x` is a nonsingular solution at `t` (Newton refines it in place, and the
+    /// Jacobian's pivots stay within a ratio of `1e8`, relative to the point's scale).
+    fn regular_at<H: Homotopy>(&mut self, hom: &mut H, x: &mut [C64], t: C64) -> bool {
+        self.correct(hom, x, t, 4) && {
+            hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
+            // A point far out on the chart (small homogenising coordinates) has a Jacobian
+            // scaled by them: the bound on the pivot ratio grows with that scale.
+            let f = hom.finiteness(x).clamp(1e-6, 1.0);
+            self.lu.factor(&self.hx) && self.lu.pivot_ratio() < 1e8 / (f * f)
+        }
+    }
+
+    /// The endgame from `x` at `t = 1 - s`: at radii shrinking by four, a path whose
+    /// homogenising coordinate falls with the radius (`h ~ s^v`, `v > 0`) goes to infinity;
+    /// otherwise a loop around `t = 1` (the Cauchy endgame) averages `x` over the loop (the
+    /// trapezoid rule), and estimates at two radii agreeing end the path.
+    fn cauchy<H: Homotopy>(&mut self, hom: &mut H, x: &mut Vec<C64>, mut s: f64) -> PathEnd {
+        const CHORDS: usize = 16;
+        const MOST_WINDING: usize = 8;
+        const RADII: usize = 12;
+        let n = self.n;
+        let mut previous: Option<Vec<C64>> = None;
+        let mut ratios: Vec<f64> = vec![hom.finiteness(x)];
+        for _ in 0..RADII {
+            // Closer to t = 1 first, watching the homogenising coordinates.
+            let next = s / 4.0;
+            match self.segment(hom, x, C64::new(1.0 - s, 0.0), C64::new(1.0 - next, 0.0)) {
+                Step::Done => {}
+                Step::Diverged | Step::Failed => return PathEnd::Failed,
+            }
+            s = next;
+            let r = hom.finiteness(x);
+            ratios.push(r);
+            let k = ratios.len();
+            let falling = r < 0.9 * ratios[k - 2];
+            if r < 1e-10 || (k >= 3 && r < 1e-3 && falling && ratios[k - 2] < 0.9 * ratios[k - 3]) {
+                return PathEnd::AtInfinity;
+            }
+            if falling {
+                // Heading for infinity, perhaps: no loop until that is settled.
+                previous = None;
+                continue;
+            }
+            let start = x.clone();
+            let mut sum = vec![C64::new(0.0, 0.0); n];
+            let mut winding = 0;
+            let mut closed = false;
+            let mut vertex = 0usize;
+            let mut y = x.clone();
+            while winding < MOST_WINDING {
+                for (a, v) in sum.iter_mut().zip(y.iter()) {
+                    *a += *v;
+                }
+                let at = |j: usize| {
+                    let th = TAU * j as f64 / CHORDS as f64;
+                    C64::new(1.0 - s * th.cos(), -s * th.sin())
+                };
+                match self.segment(hom, &mut y, at(vertex), at(vertex + 1)) {
+                    Step::Done => {}
+                    Step::Diverged | Step::Failed => return PathEnd::Failed,
+                }
+                vertex += 1;
+                if vertex.is_multiple_of(CHORDS) {
+                    winding += 1;
+                    let d: Vec<C64> = y.iter().zip(&start).map(|(a, b)| a - b).collect();
+                    if norm(&d) <= 1e-6 * (1.0 + norm(&start)) {
+                        closed = true;
+                        break;
+                    }
+                }
+            }
+            if !closed {
+                // Too many paths in one cycle to loop here: closer to t = 1.
+                previous = None;
+                continue;
+            }
+            let count = (winding * CHORDS) as f64;
+            let estimate: Vec<C64> = sum.iter().map(|v| v / count).collect();
+            if let Some(p) = &previous {
+                let d: Vec<C64> = estimate.iter().zip(p).map(|(a, b)| a - b).collect();
+                if norm(&d) <= 1e-8 * (1.0 + norm(&estimate)) {
+                    let mut refined = estimate.clone();
+                    if winding == 1 && self.regular_at(hom, &mut refined, C64::new(1.0, 0.0)) {
+                        *x = refined;
+                        return PathEnd::Regular;
+                    }
+                    // A singular estimate far out (a small homogenising coordinate) may be a
+                    // path creeping to infinity: that is settled closer to t = 1.
+                    if hom.finiteness(&estimate) > 1e-2 {
+                        *x = estimate;
+                        return PathEnd::Singular { winding };
+                    }
+                }
+            }
+            previous = Some(estimate);
+        }
+        PathEnd::Failed
+    }
+}

@@ -1,0 +1,545 @@
+//! The zero-torque system of an arm in polynomial form, for the homotopy solver: each revolute
+//! joint `j` becomes a pair `(c_j, s_j)` with `c_j^2 + s_j^2 = 1`, each prismatic joint its
+//! (scaled) displacement, and the equations are the tip rows `f(q) = p` and the failed joint's
+//! rest condition `tau_K(q) = level` (eq. 4 with eq. 24's torque; `tau_K` is the torque an
+//! actuator would supply against gravity). In the canonical form `B_i = B_{i-1} F_i Z(q_i)` every
+//! one of them is multilinear: of degree at most one in each joint's variables.
+//!
+//! A spring on the failed joint adds `k (q_K - q_0)`, which is not polynomial in `(c_K, s_K)`:
+//! such failures are refused ([`ZeroTorqueError::Spring`]), and the numeric solver answers
+//! them. On a stop the failed joint is held at the stop's value and the system is the tip rows
+//! alone in the other joints.
+
+use crate::homotopy::{PolySystem, Scalar, Structure, StructureError};
+use freeswing_model::{Failure, JointKind};
+
+/// Why an arm's rest set has no polynomial system here.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ZeroTorqueError {
+    /// More or fewer joints than task rows plus one (a redundant arm's rests form families; too
+    /// few joints make the system overdetermined).
+    #[error("the arm has {dof} joints for {rows} task rows: the rest equations are square only with {} joints", rows + 1)]
+    NotSquare {
+        /// Joints.
+        dof: usize,
+        /// Task rows.
+        rows: usize,
+    },
+    /// A spring on the failed joint makes `tau_K` transcendental in the joint angle.
+    #[error("joint {joint} has a spring: its torque is not polynomial in cos and sin of the angle")]
+    Spring {
+        /// The failed joint (1-based).
+        joint: usize,
+    },
+    /// The system's structure is malformed (a bug: the groups are built to partition the
+    /// variables, one equation per variable).
+    #[error(transparent)]
+    Structure(#[from] StructureError),
+    /// More variables than the solver takes.
+    #[error("{0} polynomial variables: the homotopy solver takes at most {max}", max = crate::homotopy::MAX_VARIABLES)]
+    TooLarge(usize),
+}
+
+/// A rigid transform with a weight: `(R, t, w)` acts on homogeneous points `(v, u)` as
+/// `(R v + t u, w u)`. Joint motions have `w = 1`; their derivatives `w = 0`.
+#[derive(Clone, Copy, Debug)]
+struct Aff<T> {
+    r: [[T; 3]; 3],
+    t: [T; 3],
+    w: T,
+}
+
+impl<T: Scalar> Aff<T> {
+    fn from_f64(r: &[[f64; 3]; 3], t: &[f64; 3]) -> Self {
+        Aff {
+            r: r.map(|row| row.map(T::real)),
+            t: t.map(T::real),
+            w: T::one(),
+        }
+    }
+    fn identity() -> Self {
+        let (o, z) = (T::one(), T::zero());
+        Aff {
+            r: [[o, z, z], [z, o, z], [z, z, o]],
+            t: [z; 3],
+            w: o,
+        }
+    }
+    /// Applied to the homogeneous point `(v, u)`.
+    fn apply(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
+        let mut o = [T::zero(); 3];
+        for i in 0..3 {
+            o[i] = self.r[i][0] * v[0] + self.r[i][1] * v[1] + self.r[i][2] * v[2] + self.t[i] * u;
+        }
+        (o, self.w * u)
+    }
+    /// `R^T v`.
+    fn rotate_back(&self, v: &[T; 3]) -> [T; 3] {
+        let mut o = [T::zero(); 3];
+        for (i, oi) in o.iter_mut().enumerate() {
+            *oi = self.r[0][i] * v[0] + self.r[1][i] * v[1] + self.r[2][i] * v[2];
+        }
+        o
+    }
+}
+
+/// One joint's place in the system.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Role {
+    /// Variables `(c, s)` at this index, in this group.
+    Revolute(usize, usize),
+    /// The scaled displacement `u = d / L` at this index, in this group.
+    Prismatic(usize, usize),
+    /// Held at a value (the failed joint on a stop): `(cos, sin)` or `(L u)`.
+    HeldRevolute(f64, f64),
+    HeldPrismatic(f64),
+}
+
+/// The rest equations of one failure in polynomial form.
+///
+/// Variables are scaled so that real solutions are of size about one (revolute `c, s` in
+/// `[-1, 1]`, prismatic `u = d / L` with `L` the chain's length scale), equations so that their
+/// terms are too (tip rows over `L`, the torque over its bound `|g|` times the failed joint's
+/// lever moment). The parameters are the point over `L` and, for a free rest, the torque level
+/// over that bound ([`ZeroTorqueSystem::parameters`]).
+#[derive(Clone, Debug)]
+pub struct ZeroTorqueSystem {
+    /// Fixed transforms `F_i` as rotation rows and translation.
+    fixed: Vec<([[f64; 3]; 3], [f64; 3])>,
+    roles: Vec<Role>,
+    coms: Vec<[f64; 3]>,
+    masses: Vec<f64>,
+    tip: [f64; 3],
+    gravity: [f64; 3],
+    rows: usize,
+    /// The failed joint, and whether the torque equation is in (free rest) or not (stop).
+    k: usize,
+    free: bool,
+    length: f64,
+    torque_scale: f64,
+    size: usize,
+    structure: Structure,
+}
+
+impl ZeroTorqueSystem {
+    /// The free rests of `failure`: the tip rows and `tau_K = level`.
+    pub fn free(failure: &Failure<'_>) -> Result<ZeroTorqueSystem, ZeroTorqueError> {
+        Self::build(failure, None)
+    }
+    /// The rests with the failed joint held at `stop` (a stop's value): the tip rows alone.
+    pub fn held(failure: &Failure<'_>, stop: f64) -> Result<ZeroTorqueSystem, ZeroTorqueError> {
+        Self::build(failure, Some(stop))
+    }
+
+    fn build(
+        failure: &Failure<'_>,
+        stop: Option<f64>,
+    ) -> Result<ZeroTorqueSystem, ZeroTorqueError> {
+        let chain = failure.chain();
+        let (n, rows) = (chain.dof(), failure.task().count());
+        if n != rows + 1 {
+            return Err(ZeroTorqueError::NotSquare { dof: n, rows });
+        }
+        let k = failure.joint().get();
+        if stop.is_none()
+            && chain.joints()[k]
+                .spring()
+                .is_some_and(|s| s.stiffness > 0.0)
+        {
+            return Err(ZeroTorqueError::Spring { joint: k + 1 });
+        }
+        let canonical = chain.canonical();
+        let length = chain.length_scale();
+        let mut roles = Vec::with_capacity(n);
+        let mut next = 0;
+        let mut groups = Vec::new();
+        let mut circles = Vec::new();
+        for (j, kind) in canonical.kinds().iter().enumerate() {
+            let role = match (stop, j == k, kind) {
+                (Some(v), true, JointKind::Revolute) => Role::HeldRevolute(v.cos(), v.sin()),
+                (Some(v), true, JointKind::Prismatic) => Role::HeldPrismatic(v),
+                (_, _, JointKind::Revolute) => {
+                    groups.push(vec![next, next + 1]);
+                    circles.push(groups.len() - 1);
+                    next += 2;
+                    Role::Revolute(next - 2, groups.len() - 1)
+                }
+                (_, _, JointKind::Prismatic) => {
+                    groups.push(vec![next]);
+                    next += 1;
+                    Role::Prismatic(next - 1, groups.len() - 1)
+                }
+            };
+            roles.push(role);
+        }
+        let size = next;
+        if size > crate::homotopy::MAX_VARIABLES {
+            return Err(ZeroTorqueError::TooLarge(size));
+        }
+        // Equations: the circles, then the tip rows, then the torque for a free rest.
+        let mut degrees = Vec::with_capacity(size);
+        for &g in &circles {
+            let mut d = vec![0; groups.len()];
+            d[g] = 2;
+            degrees.push(d);
+        }
+        while degrees.len() < size {
+            degrees.push(vec![1; groups.len()]);
+        }
+        let structure = Structure::new(groups, degrees)?;
+        let fixed = canonical
+            .fixed()
+            .iter()
+            .map(|f| {
+                let m = f.rotation.matrix();
+                let t = f.translation.vector;
+                (
+                    [
+                        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+                        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+                        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+                    ],
+                    [t.x, t.y, t.z],
+                )
+            })
+            .collect();
+        let g = chain.gravity();
+        // The torque's own scale, so that real levels are parameters of size at most one (the
+        // generic complex parameters are drawn there): |g| times the lever moment bounds a
+        // revolute joint's gravity torque, |g| times the outboard mass a prismatic one's force.
+        let own = match canonical.kinds()[k] {
+            JointKind::Revolute => g.norm() * chain.lever_moment(failure.joint()),
+            JointKind::Prismatic => g.norm() * canonical.composite_masses()[k],
+        };
+        let torque_scale = if own > 0.0 {
+            own
+        } else {
+            (g.norm() * chain.total_mass() * length).max(f64::MIN_POSITIVE)
+        };
+        Ok(ZeroTorqueSystem {
+            fixed,
+            roles,
+            coms: canonical.coms().iter().map(|c| [c.x, c.y, c.z]).collect(),
+            masses: canonical.masses().to_vec(),
+            tip: [canonical.tip().x, canonical.tip().y, canonical.tip().z],
+            gravity: [g.x, g.y, g.z],
+            rows,
+            k,
+            free: stop.is_none(),
+            length,
+            torque_scale,
+            size,
+            structure,
+        })
+    }
+
+    /// The system's parameters for the tip at `point` (task coordinates) and, for a free rest,
+    /// the torque `level` (ignored on a stop).
+    pub fn parameters(&self, point: &[f64], level: f64) -> Vec<f64> {
+        let mut a: Vec<f64> = point.iter().map(|v| v / self.length).collect();
+        if self.free {
+            a.push(level / self.torque_scale);
+        }
+        a
+    }
+
+    /// The joint values of a real solution `x` (angles by `atan2(s, c)`, in `(-pi, pi]`).
+    pub fn configuration(&self, x: &[f64]) -> Vec<f64> {
+        self.roles
+            .iter()
+            .map(|r| match *r {
+                Role::Revolute(i, _) => x[i + 1].atan2(x[i]),
+                Role::Prismatic(i, _) => x[i] * self.length,
+                Role::HeldRevolute(c, s) => s.atan2(c),
+                Role::HeldPrismatic(v) => v,
+            })
+            .collect()
+    }
+
+    /// The variables of configuration `q` (the inverse of [`ZeroTorqueSystem::configuration`]).
+    pub fn variables(&self, q: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.size];
+        for (r, v) in self.roles.iter().zip(q) {
+            match *r {
+                Role::Revolute(i, _) => {
+                    x[i] = v.cos();
+                    x[i + 1] = v.sin();
+                }
+                Role::Prismatic(i, _) => x[i] = v / self.length,
+                _ => {}
+            }
+        }
+        x
+    }
+
+    /// Whether the failed joint's torque equation is in (a free rest) or not (held on a stop).
+    pub fn is_free(&self) -> bool {
+        self.free
+    }
+
+    /// Joint `j`'s homogenised motion `Z(q_j)`, or its derivative by `var` when `var` is one of
+    /// the joint's variables or its group's `h`.
+    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T], var: Option<Var>) -> Aff<T> {
+        let (o, z) = (T::one(), T::zero());
+        match self.roles[j] {
+            Role::Revolute(i, g) => {
+                let (c, s, w) = (x[i], x[i + 1], h[g]);
+                match var {
+                    Some(Var::X(v)) if v == i => Aff {
+                        r: [[o, z, z], [z, o, z], [z, z, z]],
+                        t: [z; 3],
+                        w: z,
+                    },
+                    Some(Var::X(v)) if v == i + 1 => Aff {
+                        r: [[z, -o, z], [o, z, z], [z, z, z]],
+                        t: [z; 3],
+                        w: z,
+                    },
+                    Some(Var::H(v)) if v == g => Aff {
+                        r: [[z, z, z], [z, z, z], [z, z, o]],
+                        t: [z; 3],
+                        w: o,
+                    },
+                    _ => Aff {
+                        r: [[c, -s, z], [s, c, z], [z, z, w]],
+                        t: [z; 3],
+                        w,
+                    },
+                }
+            }
+            Role::Prismatic(i, g) => match var {
+                Some(Var::X(v)) if v == i => Aff {
+                    r: [[z; 3]; 3],
+                    t: [z, z, T::real(self.length)],
+                    w: z,
+                },
+                Some(Var::H(v)) if v == g => Aff::identity(),
+                _ => {
+                    let w = h[g];
+                    Aff {
+                        r: [[w, z, z], [z, w, z], [z, z, w]],
+                        t: [z, z, x[i].scale(self.length)],
+                        w,
+                    }
+                }
+            },
+            Role::HeldRevolute(c, s) => {
+                Aff::from_f64(&[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], &[0.0; 3])
+            }
+            Role::HeldPrismatic(v) => Aff::from_f64(
+                &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                &[0.0, 0.0, v],
+            ),
+        }
+    }
+
+    /// Joint `j`'s homogenising factor `h_g` (1 for a held joint), or its derivative by `var`.
+    fn weight<T: Scalar>(&self, j: usize, h: &[T], var: Option<Var>) -> T {
+        match self.roles[j] {
+            Role::Revolute(i, g) | Role::Prismatic(i, g) => match var {
+                Some(Var::H(v)) if v == g => T::one(),
+                Some(Var::X(v))
+                    if v == i || (v == i + 1 && matches!(self.roles[j], Role::Revolute(..))) =>
+                {
+                    T::zero()
+                }
+                _ => h[g],
+            },
+            _ => T::one(),
+        }
+    }
+
+    /// The joint whose variable (or homogenising variable) `var` is.
+    fn joint_of(&self, var: Var) -> Option<usize> {
+        self.roles.iter().position(|r| match (*r, var) {
+            (Role::Revolute(i, _), Var::X(v)) => v == i || v == i + 1,
+            (Role::Prismatic(i, _), Var::X(v)) => v == i,
+            (Role::Revolute(_, g) | Role::Prismatic(_, g), Var::H(v)) => v == g,
+            _ => false,
+        })
+    }
+
+    fn fixed_t<T: Scalar>(&self, j: usize) -> Aff<T> {
+        Aff::from_f64(&self.fixed[j].0, &self.fixed[j].1)
+    }
+
+    /// The homogenised tip (over `L`) and torque (over `g M L`, when free), or their
+    /// derivatives by `var`: every term is a product with at most one factor holding `var`'s
+    /// joint, so the derivative replaces that factor by its own.
+    fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T], var: Option<Var>) -> ([T; 3], T) {
+        let n = self.roles.len();
+        let d = match var {
+            None => None,
+            Some(v) => match self.joint_of(v) {
+                Some(j) => Some(j),
+                // No joint's variable: nothing here depends on it.
+                None => return ([T::zero(); 3], T::zero()),
+            },
+        };
+        let pick = |j: usize| if d == Some(j) { var } else { None };
+        let mo = |j: usize| self.motion(j, x, h, pick(j));
+        let wt = |j: usize| self.weight(j, h, pick(j));
+        // Tip: F_1 Z_1 ... F_n Z_n (tip, 1).
+        let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
+        for j in (0..n).rev() {
+            chainv = mo(j).apply(&chainv.0, chainv.1);
+            chainv = self.fixed_t::<T>(j).apply(&chainv.0, chainv.1);
+        }
+        let inv_l = 1.0 / self.length;
+        let tip = chainv.0.map(|v| v.scale(inv_l));
+        if !self.free {
+            return (tip, T::zero());
+        }
+        let k = self.k;
+        // Gravity in the frame after F_K: R(F_1 Z_1 ... F_K)^T g.
+        let mut g: [T; 3] = self.gravity.map(T::real);
+        for j in 0..=k {
+            g = self.fixed_t::<T>(j).rotate_back(&g);
+            if j < k {
+                g = mo(j).rotate_back(&g);
+            }
+        }
+        let z = T::zero();
+        let inv_t = 1.0 / self.torque_scale;
+        let torque = match self.roles[k] {
+            Role::Revolute(..) | Role::HeldRevolute(..) => {
+                // First moment of links K..n about joint K's origin, in the frame after F_K:
+                // Q_n = (m_n c_n, m_n), Q_j = (m_j c_j, m_j) P_j + F_{j+1} Z_{j+1} Q_{j+1} with
+                // P_j = h_{j+1} ... h_n homogenising the constant, then Z_K.
+                let mut q: ([T; 3], T) = ([z; 3], z);
+                let mut p = T::one();
+                for j in (k..n).rev() {
+                    if j + 1 < n {
+                        q = mo(j + 1).apply(&q.0, q.1);
+                        q = self.fixed_t::<T>(j + 1).apply(&q.0, q.1);
+                        p = p * wt(j + 1);
+                    }
+                    let m = self.masses[j];
+                    for i in 0..3 {
+                        q.0[i] = q.0[i] + p.scale(m * self.coms[j][i]);
+                    }
+                    q.1 = q.1 + p.scale(m);
+                }
+                let mu = mo(k).apply(&q.0, q.1).0;
+                // tau = -e_z . (mu x g): the torque an actuator supplies against gravity.
+                -(mu[0] * g[1] - mu[1] * g[0])
+            }
+            Role::Prismatic(..) | Role::HeldPrismatic(_) => {
+                let m: f64 = self.masses[k..].iter().sum();
+                let p = (k..n).fold(T::one(), |p, j| p * wt(j));
+                -(g[2] * p).scale(m)
+            }
+        };
+        (tip, torque.scale(inv_t))
+    }
+
+    /// `h_1 ... h_G`, or its derivative by `h_g`.
+    fn all_weights<T: Scalar>(h: &[T], by: Option<usize>) -> T {
+        h.iter()
+            .enumerate()
+            .fold(T::one(), |p, (g, v)| if by == Some(g) { p } else { p * *v })
+    }
+}
+
+/// A variable of the homogenised system: an original one, or a group's `h`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Var {
+    X(usize),
+    H(usize),
+}
+
+impl PolySystem for ZeroTorqueSystem {
+    fn size(&self) -> usize {
+        self.size
+    }
+    fn parameter_count(&self) -> usize {
+        self.rows + usize::from(self.free)
+    }
+    fn structure(&self) -> &Structure {
+        &self.structure
+    }
+    fn evaluate<T: Scalar>(&self, x: &[T], h: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
+        let n = self.size;
+        let groups = self.structure.groups().len();
+        let w = n + groups;
+        let circles = self.circles();
+        let nc = circles.len();
+        for (e, &(i, g)) in circles.iter().enumerate() {
+            f[e] = x[i] * x[i] + x[i + 1] * x[i + 1] - h[g] * h[g];
+        }
+        let (tip, torque) = self.tip_and_torque(x, h, None);
+        let hall = Self::all_weights(h, None);
+        for r in 0..self.rows {
+            f[nc + r] = tip[r] - a[r] * hall;
+        }
+        if self.free {
+            f[nc + self.rows] = torque - a[self.rows] * hall;
+        }
+        if let Some(jac) = jac {
+            for v in jac.iter_mut().take(n * w) {
+                *v = T::zero();
+            }
+            for (e, &(i, g)) in circles.iter().enumerate() {
+                jac[e * w + i] = x[i].scale(2.0);
+                jac[e * w + i + 1] = x[i + 1].scale(2.0);
+                jac[e * w + n + g] = h[g].scale(-2.0);
+            }
+            let equations = self.rows + usize::from(self.free);
+            for col in 0..w {
+                let var = if col < n {
+                    Var::X(col)
+                } else {
+                    Var::H(col - n)
+                };
+                let (dt, dq) = self.tip_and_torque(x, h, Some(var));
+                let dh = match var {
+                    Var::H(g) => Some(Self::all_weights(h, Some(g))),
+                    Var::X(_) => None,
+                };
+                for r in 0..equations {
+                    let mut v = if r < self.rows { dt[r] } else { dq };
+                    if let Some(dh) = dh {
+                        v = v - a[r] * dh;
+                    }
+                    jac[(nc + r) * w + col] = v;
+                }
+            }
+        }
+    }
+    fn real_bound(&self, v: usize) -> Option<f64> {
+        self.roles.iter().find_map(|r| match *r {
+            Role::Revolute(i, _) if v == i || v == i + 1 => Some(1.0),
+            _ => None,
+        })
+    }
+    fn parameter_derivative<T: Scalar>(
+        &self,
+        _x: &[T],
+        h: &[T],
+        _a: &[T],
+        da: &[T],
+        out: &mut [T],
+    ) {
+        let nc = self.size - self.rows - usize::from(self.free);
+        for v in out.iter_mut().take(nc) {
+            *v = T::zero();
+        }
+        let hall = Self::all_weights(h, None);
+        for (r, d) in da.iter().enumerate() {
+            out[nc + r] = -(*d * hall);
+        }
+    }
+}
+
+impl ZeroTorqueSystem {
+    /// The revolute joints' `(c index, group)`, in equation order.
+    fn circles(&self) -> Vec<(usize, usize)> {
+        self.roles
+            .iter()
+            .filter_map(|r| match *r {
+                Role::Revolute(i, g) => Some((i, g)),
+                _ => None,
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,318 @@
+//! The homotopy solver and the zero-torque system in polynomial form: the system against the
+//! arm's kinematics and gravity layer (values, derivatives by finite differences, Euler's
+//! identity for the homogenisation), the solver against the paper's polynomial method on random
+//! planar arms, and certified solutions on random spatial arms (true solutions, distinct, the
+//! configuration the point was made from among them).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use freeswing_gravity::GravityWorkspace;
+use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
+use freeswing_model::{
+    Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Kinematics, Vec3, embedded,
+};
+use freeswing_polyroot::homotopy::{
+    C64, GenericSolutions, Nature, PolySystem, Solutions, TrackOptions, evaluate_affine, solve_at,
+};
+use freeswing_polyroot::{
+    PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
+};
+use proptest::prelude::*;
+
+fn c(v: &[f64]) -> Vec<C64> {
+    v.iter().map(|x| C64::new(*x, 0.0)).collect()
+}
+
+/// The tip (task rows) and `tau_K` of `chain` at `q`.
+fn tip_and_torque(chain: &Chain, k: JointIndex, q: &[f64], rows: usize) -> (Vec<f64>, f64) {
+    let mut ws = GravityWorkspace::new(chain);
+    ws.update(q).unwrap();
+    let tip = *ws.kinematics().tip();
+    let spring = chain.joints()[k.get()]
+        .spring()
+        .map_or(0.0, |s| s.stiffness * (q[k.get()] - s.rest));
+    (
+        tip.iter().take(rows).copied().collect(),
+        ws.g()[k.get()] + spring,
+    )
+}
+
+/// The system vanishes at a configuration with the parameters it gives, its Jacobian matches
+/// central differences, and the homogenisation satisfies Euler's identity
+/// `sum_{v in g} x_v dF/dx_v + h_g dF/dh_g = d_eg F` at a random complex point.
+fn check_system(sys: &ZeroTorqueSystem, point: &[f64], level: f64, q: &[f64]) {
+    let a = sys.parameters(point, level);
+    let x = sys.variables(q);
+    let n = sys.size();
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    let mut j = vec![C64::new(0.0, 0.0); n * n];
+    evaluate_affine(sys, &c(&x), &c(&a), &mut f, Some(&mut j));
+    for v in &f {
+        assert!(v.norm() < 1e-9, "residual {f:?}");
+    }
+    let h = 1e-6;
+    for v in 0..n {
+        let (mut xp, mut xm) = (x.clone(), x.clone());
+        xp[v] += h;
+        xm[v] -= h;
+        let mut fp = vec![C64::new(0.0, 0.0); n];
+        let mut fm = vec![C64::new(0.0, 0.0); n];
+        evaluate_affine(sys, &c(&xp), &c(&a), &mut fp, None);
+        evaluate_affine(sys, &c(&xm), &c(&a), &mut fm, None);
+        for e in 0..n {
+            let fd = (fp[e] - fm[e]) / (2.0 * h);
+            let an = j[e * n + v];
+            assert!(
+                (fd - an).norm() < 1e-6 * (1.0 + an.norm()),
+                "d f{e} / d x{v}: {fd} vs {an}"
+            );
+        }
+    }
+    let back = sys.configuration(&x);
+    for (b, qv) in back.iter().zip(q) {
+        assert!(
+            (freeswing_model::wrap_angle(b - qv)).abs() < 1e-9 || (b - qv).abs() < 1e-9,
+            "{back:?} vs {q:?}"
+        );
+    }
+    // Euler's identity at a complex point.
+    let structure = sys.structure();
+    let groups = structure.groups().len();
+    let xc: Vec<C64> = (0..n)
+        .map(|i| C64::new(0.3 + 0.1 * i as f64, -0.7 + 0.05 * i as f64))
+        .collect();
+    let hc: Vec<C64> = (0..groups)
+        .map(|g| C64::new(0.9 - 0.1 * g as f64, 0.4))
+        .collect();
+    let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.2)).collect();
+    let w = n + groups;
+    let mut fc = vec![C64::new(0.0, 0.0); n];
+    let mut jc = vec![C64::new(0.0, 0.0); n * w];
+    sys.evaluate(&xc, &hc, &ac, &mut fc, Some(&mut jc));
+    for e in 0..n {
+        for (g, vars) in structure.groups().iter().enumerate() {
+            let mut s = hc[g] * jc[e * w + n + g];
+            for &v in vars {
+                s += xc[v] * jc[e * w + v];
+            }
+            let d = f64::from(structure.degree(e, g));
+            assert!(
+                (s - fc[e] * d).norm() < 1e-9 * (1.0 + fc[e].norm()),
+                "Euler's identity, equation {e}, group {g}: {s} vs {}",
+                fc[e] * d
+            );
+        }
+    }
+}
+
+#[test]
+fn the_system_is_the_arm_paper_spatial() {
+    let arm = embedded::load("paper-spatial").unwrap();
+    let q = [0.3, -1.1, 2.0, 0.7];
+    for kn in 1..=4 {
+        let failure = Failure::from_number(&arm, kn).unwrap();
+        let (tip, tau) = tip_and_torque(&arm, failure.joint(), &q, 3);
+        check_system(&ZeroTorqueSystem::free(&failure).unwrap(), &tip, tau, &q);
+        let held = ZeroTorqueSystem::held(&failure, q[kn - 1]).unwrap();
+        assert_eq!(held.size(), 6);
+        check_system(&held, &tip, 0.0, &q);
+    }
+}
+
+#[test]
+fn systems_that_do_not_apply_are_refused() {
+    let arm = embedded::load("paper-planar-spring").unwrap();
+    let sprung = (1..=3)
+        .map(|k| Failure::from_number(&arm, k).unwrap())
+        .find(|f| arm.joints()[f.joint().get()].spring().is_some())
+        .unwrap();
+    assert!(matches!(
+        ZeroTorqueSystem::free(&sprung),
+        Err(ZeroTorqueError::Spring { .. })
+    ));
+    // On a stop the spring is a constant: the tip rows alone are polynomial.
+    assert!(ZeroTorqueSystem::held(&sprung, 0.1).is_ok());
+    let seven = freeswing_model::testing::seven_joint_chain();
+    let f = Failure::from_number(&seven, 2).unwrap();
+    assert!(matches!(
+        ZeroTorqueSystem::free(&f),
+        Err(ZeroTorqueError::NotSquare { dof: 7, rows: 3 })
+    ));
+}
+
+/// The real certified solutions' configurations.
+fn real_configurations(sys: &ZeroTorqueSystem, s: &Solutions) -> Vec<Vec<f64>> {
+    s.real()
+        .map(|c| sys.configuration(&c.real_parts()))
+        .collect()
+}
+
+fn same_configuration(chain: &Chain, a: &[f64], b: &[f64]) -> bool {
+    chain.same_configuration(a, b, 1e-7)
+}
+
+#[test]
+fn paper_spatial_point_is_complete_and_certified() {
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let sys = ZeroTorqueSystem::free(&failure).unwrap();
+    let generic = GenericSolutions::new(&sys, 1, &TrackOptions::default()).unwrap();
+    assert!(generic.is_complete());
+    assert_eq!(generic.start_paths(), 384);
+    let mut kin = Kinematics::new(&arm);
+    // A zero-torque configuration of joint 2 (found by the homotopy at a first point), whose
+    // tip is the next point.
+    let s = solve_at(
+        &sys,
+        &generic,
+        &sys.parameters(&[1.2, 0.4, 0.9], 0.0),
+        &TrackOptions::default(),
+    )
+    .unwrap();
+    assert!(s.complete);
+    let found = real_configurations(&sys, &s);
+    for q in &found {
+        kin.update(q).unwrap();
+        let t = kin.tip();
+        assert!((t - Vec3::new(1.2, 0.4, 0.9)).norm() < 1e-10);
+        let (_, tau) = tip_and_torque(&arm, failure.joint(), q, 3);
+        assert!(tau.abs() < 1e-9);
+    }
+    for (i, a) in found.iter().enumerate() {
+        for b in &found[..i] {
+            assert!(!same_configuration(&arm, a, b));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The polynomial system of random arms (revolute and prismatic joints, springs, random
+    /// gravity) is the arm: values, derivatives and homogenisation.
+    #[test]
+    fn random_systems_are_their_arms(
+        (chain, q, kn) in arb_chain_with(4..=4, arb_kind())
+            .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q, 1usize..=4) })
+    ) {
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let (tip, tau) = tip_and_torque(&chain, failure.joint(), &q, 3);
+        match ZeroTorqueSystem::free(&failure) {
+            Ok(sys) => check_system(&sys, &tip, tau, &q),
+            Err(ZeroTorqueError::Spring { .. }) => {}
+            Err(e) => panic!("{e}"),
+        }
+        check_system(&ZeroTorqueSystem::held(&failure, q[kn - 1]).unwrap(), &tip, 0.0, &q);
+    }
+}
+
+/// A planar three-link arm with its centres of mass on the link lines (the paper's model):
+/// lengths `l`, masses `m`, centres `d` from the joints, D-H offsets `theta`, gravity at angle
+/// `dir` in the plane.
+fn planar_chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], dir: f64) -> Chain {
+    let rows = (0..3)
+        .map(|i| {
+            DhLink::revolute(
+                DhParams {
+                    a: l[i],
+                    theta: theta[i],
+                    ..Default::default()
+                },
+                m[i],
+                Vec3::new(d[i] - l[i], 0.0, 0.0),
+            )
+        })
+        .collect();
+    let g = Vec3::new(9.81 * dir.cos(), 9.81 * dir.sin(), 0.0);
+    Chain::from_dh(
+        "random-planar",
+        DhConvention::Standard,
+        rows,
+        g,
+        Vec3::zeros(),
+    )
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// On random eligible planar arms the homotopy finds exactly the polynomial method's
+    /// solutions (eq. 15), and certifies every one.
+    #[test]
+    fn homotopy_equals_the_planar_polynomial(
+        (l, m, d, theta, dir, kn, px, py) in (
+            proptest::array::uniform3(0.3f64..1.5),
+            proptest::array::uniform3(0.1f64..3.0),
+            proptest::array::uniform3(0.0f64..1.0),
+            proptest::array::uniform3(-3.0f64..3.0),
+            -3.0f64..3.0,
+            1usize..=3,
+            -1.0f64..1.0,
+            -1.0f64..1.0,
+        )
+    ) {
+        let chain = planar_chain(l, m, [d[0] * l[0], d[1] * l[1], d[2] * l[2]], theta, dir);
+        prop_assert!(PlanarArm::from_chain(&chain).is_ok());
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let reach = chain.length_scale();
+        let p = [px * reach, py * reach];
+        let SolutionSet::Finite(planar) = PlanarFailure::new(&failure).unwrap().solve(p).unwrap() else {
+            return Ok(());
+        };
+        // Folds (double roots) are where a certificate cannot exist: skip the rare point on one.
+        prop_assume!(planar.iter().all(|s| s.multiplicity == 1));
+        let sys = ZeroTorqueSystem::free(&failure).unwrap();
+        let generic = GenericSolutions::new(&sys, 3, &TrackOptions::default()).unwrap();
+        prop_assert!(generic.is_complete(), "generic {} of {}, failed {}", generic.count(), generic.start_paths(), generic.failed());
+        let s = solve_at(&sys, &generic, &sys.parameters(&p, 0.0), &TrackOptions::default()).unwrap();
+        let ends: Vec<_> = s.endpoints.iter().map(|e| (e.path.end, e.certificate.as_ref().map(|c| c.nature), e.x.clone())).collect();
+        prop_assert!(s.complete, "incomplete at {p:?}: {ends:?}; planar {planar:?}");
+        let found = real_configurations(&sys, &s);
+        prop_assert_eq!(found.len(), planar.len(), "{:?} vs {:?}", found, planar);
+        for ps in &planar {
+            prop_assert!(found.iter().any(|q| same_configuration(&chain, q, &ps.q)), "{:?} missing from {:?}", ps.q, found);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    /// On random spatial four-joint arms, at the tip and torque of a random configuration: the
+    /// certified real solutions satisfy the equations to rounding, are pairwise distinct, and
+    /// (the set being complete) include the configuration the point was made from.
+    #[test]
+    fn certified_solutions_are_true_and_distinct(
+        (chain, q0, kn) in arb_chain_with(4..=4, arb_kind())
+            .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q, 1usize..=4) })
+    ) {
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let Ok(sys) = ZeroTorqueSystem::free(&failure) else { return Ok(()); };
+        let (tip, tau) = tip_and_torque(&chain, failure.joint(), &q0, 3);
+        let generic = GenericSolutions::new(&sys, 5, &TrackOptions::default()).unwrap();
+        let s = solve_at(&sys, &generic, &sys.parameters(&tip, tau), &TrackOptions::default()).unwrap();
+        let found = real_configurations(&sys, &s);
+        let scale = chain.length_scale();
+        for q in &found {
+            let (t, tq) = tip_and_torque(&chain, failure.joint(), q, 3);
+            for r in 0..3 {
+                prop_assert!((t[r] - tip[r]).abs() < 1e-9 * scale);
+            }
+            prop_assert!((tq - tau).abs() < 1e-8 * (1.0 + tau.abs()));
+        }
+        for (i, a) in found.iter().enumerate() {
+            for b in &found[..i] {
+                prop_assert!(!same_configuration(&chain, a, b));
+            }
+        }
+        if s.complete {
+            let ends: Vec<_> = s.endpoints.iter().map(|e| (e.path.end, e.certificate.as_ref().map(|c| c.nature), e.x.clone())).collect();
+            prop_assert!(found.iter().any(|q| same_configuration(&chain, q, &q0)), "{q0:?} not among {found:?}: generic {} of {} paths, failed {}, joint {kn}, kinds {:?}, ends {:?}", generic.count(), generic.start_paths(), generic.failed(), chain.canonical().kinds(), ends);
+        }
+        for e in &s.endpoints {
+            if let Some(cert) = &e.certificate {
+                prop_assert!(cert.nature == Nature::Real || cert.center.iter().any(|v| v.im.abs() > cert.radius));
+            }
+        }
+    }
+}
