@@ -7,7 +7,10 @@ use freeswing::picture::Scene;
 use freeswing::picture::plots::{Marks, View, arms_scene, map_scene, regions_scene, trace_scene};
 use freeswing::polyroot::{PlanarFailure, SolutionSet};
 use freeswing::regions::arrangement::{inside, point_segment_distance};
-use freeswing::regions::{Grid, RegionOptions, Regions, SolutionMap, classify, solution_map};
+use freeswing::regions::{
+    Grid, Method, MethodChoice, PointSolver, RegionOptions, Regions, SolutionMap, classify,
+    solution_map,
+};
 use freeswing::trace::{
     Curve, CurveKind, Plane, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
 };
@@ -652,6 +655,16 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         format!("{certain} uncertain"),
         certain == 0,
     );
+    let by_homotopy = regions
+        .regions
+        .iter()
+        .filter(|g| g.evidence.method == Method::Homotopy && g.evidence.complete)
+        .count();
+    f9.check(
+        "every count by homotopy continuation, complete and certified at both samples",
+        format!("{by_homotopy} of {} regions", regions.regions.len()),
+        by_homotopy == regions.regions.len(),
+    );
     let inside_box = t9
         .curves
         .iter()
@@ -703,22 +716,37 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         "figure-10",
         "Two zero-torque configurations of the spatial arm reach (0.9, -2.6, 1.0) with joint 1 failed (the letter a of Figure 9); both are stable.",
     );
-    let s = solve_zero_torque(&f1, &[0.9, -2.6, 1.0], &SolveOptions::default())
-        .map_err(|e| e.to_string())?;
-    let stable = s
-        .solutions
-        .iter()
-        .filter(|x| x.stability == freeswing::gravity::Stability::Stable)
-        .count();
+    let at = [0.9, -2.6, 1.0];
+    let solver = PointSolver::new(&f1, MethodChoice::Automatic, SolveOptions::default());
+    let h = solver.solve(&at).map_err(|e| e.to_string())?;
+    let stable = h.stable_count();
     f10.check(
-        "two configurations, both stable",
+        "two configurations, both stable, by homotopy continuation: complete and certified",
         format!(
-            "{} configurations, {stable} stable ({} of {} starts converged)",
+            "{} configurations, {stable} stable ({}, {} paths, complete {})",
+            h.rests.len(),
+            h.method.as_str(),
+            h.paths.map_or(0, |p| p.0),
+            h.complete
+        ),
+        h.rests.len() == 2 && stable == 2 && h.method == Method::Homotopy && h.complete,
+    );
+    let s = solve_zero_torque(&f1, &at, &SolveOptions::default()).map_err(|e| e.to_string())?;
+    let agree = s.solutions.len() == h.rests.len()
+        && h.rests.iter().all(|r| {
+            s.solutions
+                .iter()
+                .any(|n| spatial.same_configuration(&n.q, &r.q, 1e-7))
+        });
+    f10.check(
+        "the numeric solver finds the same two",
+        format!(
+            "{} configurations ({} of {} starts converged)",
             s.solutions.len(),
             s.converged,
             s.starts
         ),
-        s.solutions.len() == 2 && stable == 2,
+        agree,
     );
     let point_region = regions
         .regions
@@ -730,7 +758,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         format!("{point_region:?}"),
         point_region == Some(2),
     );
-    let qs: Vec<Vec<f64>> = s.solutions.iter().map(|x| x.q.clone()).collect();
+    let qs: Vec<Vec<f64>> = h.rests.iter().map(|x| x.q.clone()).collect();
     let marks = Marks {
         failed: Some(f1.joint()),
         target: Some(Vec3::new(0.9, -2.6, 1.0)),
@@ -748,7 +776,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
     ctx.golden(
         &mut f10,
         "figure-10",
-        &json!({"solutions": s.solutions.len(), "stable": stable}),
+        &json!({"solutions": h.rests.len(), "stable": stable}),
     )?;
     f10.seconds = t0.elapsed().as_secs_f64();
     figs.push(f10);

@@ -117,7 +117,7 @@ pub(crate) struct TorqueArgs {
 #[derive(Debug, Clone)]
 pub(crate) struct Values(pub(crate) Vec<f64>);
 
-fn parse_values(s: &str) -> Result<Values, String> {
+pub(crate) fn parse_values(s: &str) -> Result<Values, String> {
     s.split(',')
         .map(|t| {
             let t = t.trim();
@@ -139,20 +139,29 @@ pub(crate) struct SolveArgs {
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
     /// The tip point: x,y for planar arms, x,y,z for spatial ones, in metres.
-    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true, value_parser = parse_values)]
-    pub(crate) at: Values,
-    /// Random starts of the numeric solver (used for arms the polynomial method cannot take).
+    #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true, value_parser = parse_values, required_unless_present = "points", conflicts_with = "points")]
+    pub(crate) at: Option<Values>,
+    /// Solve many points in one run, in parallel: FILE holds one point a line, comma-separated
+    /// like --at (blank lines and lines starting with # are skipped); the JSON holds "results",
+    /// one document per point in input order.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) points: Option<std::path::PathBuf>,
+    /// Random starts of the numeric solver (used for arms neither the polynomial method nor
+    /// homotopy continuation can take).
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub(crate) starts: usize,
-    /// Seed of the numeric solver's starts.
+    /// Seed of the numeric solver's starts and of the homotopy's generic instance.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub(crate) seed: u64,
-    /// Use the numeric solver even where the polynomial method applies.
+    /// Use the numeric solver even where the polynomial method or homotopy continuation applies.
     #[arg(long)]
     pub(crate) numeric: bool,
     /// Print JSON (docs/json.md) on stdout instead of the table, or write it to FILE.
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,
+    /// No progress bar (batch mode).
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }
 
 /// Which counts a map picture shows.

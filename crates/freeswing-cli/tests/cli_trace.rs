@@ -179,30 +179,66 @@ fn trace_errors() {
 }
 
 #[test]
-fn numeric_solve_for_arms_the_polynomial_cannot_take() {
-    let out = freeswing(&[
-        "solve",
-        "paper-spatial",
-        "--failed-joint",
-        "1",
-        "--at",
-        "0.9,-2.6,1.0",
-        "--json",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["method"], "numeric");
-    assert_eq!(v["starts"], 200);
-    let sols = v["solutions"].as_array().unwrap();
-    assert_eq!(sols.len(), 2);
-    assert!(
-        sols.iter()
-            .all(|s| s["stable"] == true && s["q"].as_array().unwrap().len() == 4)
-    );
+fn homotopy_and_numeric_solves_for_arms_the_polynomial_cannot_take() {
+    let solve = |extra: &[&str]| {
+        let mut args = vec![
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "1",
+            "--at",
+            "0.9,-2.6,1.0",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = freeswing(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let configurations = |v: &serde_json::Value| {
+        let sols = v["solutions"].as_array().unwrap();
+        assert!(
+            sols.iter()
+                .all(|s| s["stable"] == true && s["q"].as_array().unwrap().len() == 4)
+        );
+        let mut qs: Vec<Vec<f64>> = sols
+            .iter()
+            .map(|s| {
+                s["q"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect();
+        qs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        qs
+    };
+    // Figure 10's point: homotopy by default, complete; the numeric solver agrees.
+    let h = solve(&[]);
+    assert_eq!(h["method"], "homotopy");
+    assert_eq!(h["complete"], true);
+    assert_eq!(h["uncertain_paths"], 0);
+    assert!(h["paths"].as_u64().unwrap() > 0);
+    assert_eq!(h["starts"], serde_json::Value::Null);
+    let n = solve(&["--numeric"]);
+    assert_eq!(n["method"], "numeric");
+    assert_eq!(n["complete"], false);
+    assert_eq!(n["starts"], 200);
+    let (hq, nq) = (configurations(&h), configurations(&n));
+    assert_eq!(hq.len(), 2);
+    assert_eq!(hq.len(), nq.len());
+    for (a, b) in hq.iter().zip(&nq) {
+        assert!(
+            a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-8),
+            "{a:?} vs {b:?}"
+        );
+    }
     let out = freeswing(&[
         "solve",
         "paper-planar-spring",
@@ -281,4 +317,84 @@ fn trace_json_says_how_each_curve_was_found() {
     for c in random["curves"].as_array().unwrap() {
         assert_eq!(c["found_by"]["extremes"], 0);
     }
+}
+
+#[test]
+fn batch_solve_answers_each_point_as_a_single_solve_would() {
+    let file = tmp("batch", "points.txt");
+    std::fs::write(
+        &file,
+        "# three points of Figure 9's slice\n0.9,-2.6,1.0\n\n 0.2, 1.5, 1.0\n-0.5,0.5,1.0\n",
+    )
+    .unwrap();
+    let out = freeswing(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "1",
+        "--points",
+        file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let batch: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(batch["method"], "homotopy");
+    let results = batch["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3);
+    for (r, at) in results
+        .iter()
+        .zip(["0.9,-2.6,1.0", "0.2,1.5,1.0", "-0.5,0.5,1.0"])
+    {
+        let single = freeswing(&[
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "1",
+            "--at",
+            at,
+            "--json",
+        ]);
+        let mut v: serde_json::Value = serde_json::from_slice(&single.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("schema");
+        assert_eq!(r, &v, "point {at}");
+    }
+    assert_eq!(
+        batch["complete"],
+        results.iter().all(|r| r["complete"] == true)
+    );
+    // Refused with the line named: a point of the wrong size, a bad number, no point at all,
+    // both --at and --points.
+    for (text, needle) in [
+        ("0.9,-2.6,1.0\n1,2\n", "line 2"),
+        ("0.9,-2.6,x\n", "line 1"),
+        ("# nothing\n\n", "holds no point"),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let out = freeswing(&[
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "1",
+            "--points",
+            file.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{needle:?} not in {err}");
+    }
+    let out = freeswing(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "1",
+        "--points",
+        file.to_str().unwrap(),
+        "--at",
+        "1,1,1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
 }

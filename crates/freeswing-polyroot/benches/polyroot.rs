@@ -28,5 +28,37 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, homotopy);
 criterion_main!(benches);
+
+/// Homotopy continuation on the paper's spatial arm, joint 2 failed (issue 17 targets: a
+/// complete certified count under 1 ms; a point with no solution under 0.5 ms).
+fn homotopy(c: &mut Criterion) {
+    use freeswing_polyroot::ZeroTorqueSystem;
+    use freeswing_polyroot::homotopy::{GenericSolutions, TrackOptions, solve_at};
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let sys = ZeroTorqueSystem::free(&failure).unwrap();
+    let opts = TrackOptions::default();
+    let generic = GenericSolutions::new(&sys, 1, &opts).unwrap();
+    let six = sys.parameters(&[1.2, 0.4, 0.9], 0.0);
+    let none = sys.parameters(&[0.2, 3.4, 0.3], 0.0);
+    c.bench_function("homotopy_paper_spatial_certified_count", |b| {
+        b.iter(|| {
+            let s = solve_at(&sys, &generic, black_box(&six), &opts).unwrap();
+            black_box((s.complete, s.real().count()))
+        })
+    });
+    c.bench_function("homotopy_paper_spatial_no_solution", |b| {
+        b.iter(|| {
+            let s = solve_at(&sys, &generic, black_box(&none), &opts).unwrap();
+            black_box((s.complete, s.real().count()))
+        })
+    });
+    let mut group = c.benchmark_group("homotopy_generic");
+    group.sample_size(10);
+    group.bench_function("paper_spatial_generic_solve", |b| {
+        b.iter(|| black_box(GenericSolutions::new(&sys, 1, &opts).unwrap().count()))
+    });
+    group.finish();
+}

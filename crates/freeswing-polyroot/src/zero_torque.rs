@@ -65,6 +65,34 @@ impl<T: Scalar> Aff<T> {
             w: o,
         }
     }
+    /// `self` then `b` (the composition `self * b`).
+    fn then(&self, b: &Aff<T>) -> Aff<T> {
+        let mut r = [[T::zero(); 3]; 3];
+        let mut t = [T::zero(); 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i][j] =
+                    self.r[i][0] * b.r[0][j] + self.r[i][1] * b.r[1][j] + self.r[i][2] * b.r[2][j];
+            }
+            t[i] = self.r[i][0] * b.t[0]
+                + self.r[i][1] * b.t[1]
+                + self.r[i][2] * b.t[2]
+                + self.t[i] * b.w;
+        }
+        Aff {
+            r,
+            t,
+            w: self.w * b.w,
+        }
+    }
+    /// `R v`.
+    fn rotate(&self, v: &[T; 3]) -> [T; 3] {
+        let mut o = [T::zero(); 3];
+        for (i, oi) in o.iter_mut().enumerate() {
+            *oi = self.r[i][0] * v[0] + self.r[i][1] * v[1] + self.r[i][2] * v[2];
+        }
+        o
+    }
     /// Applied to the homogeneous point `(v, u)`.
     fn apply(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
         let mut o = [T::zero(); 3];
@@ -433,6 +461,163 @@ impl ZeroTorqueSystem {
         (tip, torque.scale(inv_t))
     }
 
+    /// The variables of joint `j` with their Jacobian columns: `(column, variable)`.
+    fn columns(&self, j: usize) -> ([(usize, Var); 3], usize) {
+        let n = self.size;
+        let none = (0, Var::X(0));
+        match self.roles[j] {
+            Role::Revolute(i, g) => (
+                [(i, Var::X(i)), (i + 1, Var::X(i + 1)), (n + g, Var::H(g))],
+                3,
+            ),
+            Role::Prismatic(i, g) => ([(i, Var::X(i)), (n + g, Var::H(g)), none], 2),
+            _ => ([none; 3], 0),
+        }
+    }
+
+    /// The homogenised tip and torque (scaled as in [`ZeroTorqueSystem::tip_and_torque`]) and
+    /// their derivatives by every variable and `h` into `dtip` and `dtau` (`n + groups`
+    /// entries), from prefix and suffix products: each derivative replaces one factor of a
+    /// product whose other factors are computed once.
+    fn gradients<T: Scalar>(
+        &self,
+        x: &[T],
+        h: &[T],
+        dtip: &mut [[T; 3]],
+        dtau: &mut [T],
+    ) -> ([T; 3], T) {
+        let nj = self.roles.len();
+        let (one, zero) = (T::one(), T::zero());
+        let z: Vec<Aff<T>> = (0..nj).map(|j| self.motion(j, x, h, None)).collect();
+        let f: Vec<Aff<T>> = (0..nj).map(|j| self.fixed_t::<T>(j)).collect();
+        let wt: Vec<T> = (0..nj).map(|j| self.weight(j, h, None)).collect();
+        let inv_l = 1.0 / self.length;
+        // Tip = A_j Z_j S_j with A_j = F_0 Z_0 ... F_j and S_j = F_{j+1} Z_{j+1} ... (tip, 1).
+        let mut suffix = vec![(self.tip.map(T::real), one); nj];
+        for j in (0..nj.saturating_sub(1)).rev() {
+            let (v, u) = z[j + 1].apply(&suffix[j + 1].0, suffix[j + 1].1);
+            suffix[j] = f[j + 1].apply(&v, u);
+        }
+        let mut prefix = f[0];
+        let mut tip = [zero; 3];
+        for j in 0..nj {
+            if j > 0 {
+                prefix = prefix.then(&z[j - 1]).then(&f[j]);
+            }
+            let (cols, count) = self.columns(j);
+            for &(col, var) in &cols[..count] {
+                let dz = self.motion(j, x, h, Some(var));
+                let (v, u) = dz.apply(&suffix[j].0, suffix[j].1);
+                dtip[col] = prefix.apply(&v, u).0.map(|e| e.scale(inv_l));
+            }
+            if j + 1 == nj {
+                let (v, u) = z[j].apply(&suffix[j].0, suffix[j].1);
+                tip = prefix.apply(&v, u).0.map(|e| e.scale(inv_l));
+            }
+        }
+        if !self.free {
+            return (tip, zero);
+        }
+        let k = self.k;
+        let inv_t = 1.0 / self.torque_scale;
+        // Gravity in the frame after F_j (before Z_j), j = 0..=K.
+        let mut u: Vec<[T; 3]> = Vec::with_capacity(k + 1);
+        u.push(f[0].rotate_back(&self.gravity.map(T::real)));
+        for j in 1..=k {
+            let prev = z[j - 1].rotate_back(&u[j - 1]);
+            u.push(f[j].rotate_back(&prev));
+        }
+        let g = u[k];
+        let revolute = matches!(self.roles[k], Role::Revolute(..) | Role::HeldRevolute(..));
+        // tau = omega . g_loc; for the links' terms, tau = gamma . mu.
+        let (torque, omega) = if revolute {
+            // Q_j = c_j P_j + F_{j+1} Z_{j+1} Q_{j+1}, P_j = w_{j+1} ... w_n.
+            let mut q = vec![([zero; 3], zero); nj];
+            let mut p = vec![one; nj];
+            for j in (k..nj).rev() {
+                let mut acc = ([zero; 3], zero);
+                if j + 1 < nj {
+                    p[j] = p[j + 1] * wt[j + 1];
+                    let (v, w) = z[j + 1].apply(&q[j + 1].0, q[j + 1].1);
+                    acc = f[j + 1].apply(&v, w);
+                }
+                let m = self.masses[j];
+                for i in 0..3 {
+                    acc.0[i] = acc.0[i] + p[j].scale(m * self.coms[j][i]);
+                }
+                acc.1 = acc.1 + p[j].scale(m);
+                q[j] = acc;
+            }
+            let mu = z[k].apply(&q[k].0, q[k].1).0;
+            let gamma = [-g[1], g[0], zero];
+            let tau = mu[1] * g[0] - mu[0] * g[1];
+            // Joints K.. : C_d = Z_K F_{K+1} ... Z_{d-1} F_d (C_K the identity).
+            let mut c = Aff::identity();
+            for d in k..nj {
+                if d > k {
+                    c = c.then(&z[d - 1]).then(&f[d]);
+                }
+                let (cols, count) = self.columns(d);
+                for &(col, var) in &cols[..count] {
+                    let dz = self.motion(d, x, h, Some(var));
+                    let (v, w) = dz.apply(&q[d].0, q[d].1);
+                    let (mut dmu, _) = c.apply(&v, w);
+                    if let (Var::H(_), true) = (var, d > k) {
+                        // The homogenising weights P_j (j < d) hold h_d once.
+                        let mut dj = Aff::identity();
+                        for j in k..d {
+                            if j > k {
+                                dj = dj.then(&f[j]);
+                            }
+                            dj = dj.then(&z[j]);
+                            let pj = ((j + 1)..nj)
+                                .filter(|&i| i != d)
+                                .fold(one, |acc, i| acc * wt[i]);
+                            let m = self.masses[j];
+                            let cj = self.coms[j].map(|e| pj.scale(m * e));
+                            let (v, _) = dj.apply(&cj, pj.scale(m));
+                            for i in 0..3 {
+                                dmu[i] = dmu[i] + v[i];
+                            }
+                        }
+                    }
+                    dtau[col] = (gamma[0] * dmu[0] + gamma[1] * dmu[1]).scale(inv_t);
+                }
+            }
+            (tau, [mu[1], -mu[0], zero])
+        } else {
+            let m: f64 = self.masses[k..].iter().sum();
+            let wk = (k..nj).fold(one, |acc, i| acc * wt[i]);
+            for d in k..nj {
+                let (cols, count) = self.columns(d);
+                for &(col, var) in &cols[..count] {
+                    if let Var::H(_) = var {
+                        let others = (k..nj).filter(|&i| i != d).fold(one, |acc, i| acc * wt[i]);
+                        dtau[col] = -(g[2] * others).scale(m * inv_t);
+                    }
+                }
+            }
+            (-(g[2] * wk).scale(m), [zero, zero, -wk.scale(m)])
+        };
+        // Joints before K turn gravity: d tau = rho_d . (dZ_d^T u_d), rho_{K-1} = R(F_K) omega,
+        // rho_{d-1} = R(F_d) Z_d rho_d.
+        if k > 0 {
+            let mut rho = f[k].rotate(&omega);
+            for d in (0..k).rev() {
+                let (cols, count) = self.columns(d);
+                for &(col, var) in &cols[..count] {
+                    let dz = self.motion(d, x, h, Some(var));
+                    let dg = dz.rotate_back(&u[d]);
+                    dtau[col] = (rho[0] * dg[0] + rho[1] * dg[1] + rho[2] * dg[2]).scale(inv_t);
+                }
+                if d > 0 {
+                    rho = f[d].rotate(&z[d].rotate(&rho));
+                }
+            }
+        }
+        (tip, torque.scale(inv_t))
+    }
+
     /// `h_1 ... h_G`, or its derivative by `h_g`.
     fn all_weights<T: Scalar>(h: &[T], by: Option<usize>) -> T {
         h.iter()
@@ -485,19 +670,17 @@ impl PolySystem for ZeroTorqueSystem {
                 jac[e * w + n + g] = h[g].scale(-2.0);
             }
             let equations = self.rows + usize::from(self.free);
+            let mut dtip = vec![[T::zero(); 3]; w];
+            let mut dtau = vec![T::zero(); w];
+            self.gradients(x, h, &mut dtip, &mut dtau);
             for col in 0..w {
-                let var = if col < n {
-                    Var::X(col)
-                } else {
-                    Var::H(col - n)
-                };
-                let (dt, dq) = self.tip_and_torque(x, h, Some(var));
-                let dh = match var {
-                    Var::H(g) => Some(Self::all_weights(h, Some(g))),
-                    Var::X(_) => None,
-                };
+                let dh = (col >= n).then(|| Self::all_weights(h, Some(col - n)));
                 for r in 0..equations {
-                    let mut v = if r < self.rows { dt[r] } else { dq };
+                    let mut v = if r < self.rows {
+                        dtip[col][r]
+                    } else {
+                        dtau[col]
+                    };
                     if let Some(dh) = dh {
                         v = v - a[r] * dh;
                     }

@@ -106,8 +106,12 @@ pub struct Evidence {
     pub at_second_sample: (usize, usize),
     /// Solutions added at the first sample by continuation from neighbouring regions.
     pub continued: usize,
-    /// Numeric starts per sample (0 for the polynomial method).
+    /// Numeric starts per sample (0 for the polynomial method and homotopy).
     pub starts: usize,
+    /// Both samples' solution sets complete and certified (the polynomial method; homotopy when
+    /// every path at both ended and every real solution was certified; never the numeric
+    /// solver).
+    pub complete: bool,
 }
 
 /// One labelled region.
@@ -414,20 +418,26 @@ fn stable_in(found: &Found) -> usize {
 
 /// The solutions at a point by the solver's method, folds repeated by their multiplicity, and the
 /// dimension of the family they belong to (0: isolated).
-fn solutions_at(
-    solver: &PointSolver<'_>,
-    p: &[f64],
-    seed: u64,
-) -> Result<(Found, usize), RegionsError> {
+/// The solutions at one sample point, the largest family dimension among them, and whether the
+/// method showed them complete.
+#[derive(Clone, Debug)]
+struct Sampled {
+    found: Found,
+    dimension: usize,
+    complete: bool,
+}
+
+fn solutions_at(solver: &PointSolver<'_>, p: &[f64], seed: u64) -> Result<Sampled, RegionsError> {
     let s = solver.solve_with_seed(p, seed)?;
-    let dimension = s.family_dimension;
-    Ok((
-        s.rests
+    Ok(Sampled {
+        dimension: s.family_dimension,
+        complete: s.complete,
+        found: s
+            .rests
             .into_iter()
             .flat_map(|r| std::iter::repeat_n((r.q, r.stability, r.rest), r.multiplicity))
             .collect(),
-        dimension,
-    ))
+    })
 }
 
 /// Pass 1: the solutions at each face's sample by the method alone, with their family
@@ -438,7 +448,7 @@ fn count_at_samples(
     slice: &Slice,
     seed: u64,
     done: &(dyn Fn(usize) + Sync),
-) -> Result<Vec<(Found, usize)>, RegionsError> {
+) -> Result<Vec<Sampled>, RegionsError> {
     // Faces are independent (each its own seed): in parallel, gathered in order.
     let count = AtomicUsize::new(0);
     fs.par_iter()
@@ -490,7 +500,7 @@ fn continue_into(
 fn confirm(
     solver: &PointSolver<'_>,
     fs: &[Face],
-    first: &[(Found, usize)],
+    first: &[Sampled],
     slice: &Slice,
     opts: &RegionOptions,
     done: &(dyn Fn(usize) + Sync),
@@ -515,7 +525,7 @@ fn confirm(
 /// The faces with their first solutions, in slice coordinates: what a face's confirmation reads.
 struct Faces<'a> {
     fs: &'a [Face],
-    first: &'a [(Found, usize)],
+    first: &'a [Sampled],
     slice: &'a Slice,
 }
 
@@ -534,7 +544,12 @@ fn confirm_face(
     let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
     let p = slice.lifted(f.sample);
     let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
-    let (mut sols, family_dimension) = first[i].clone();
+    let Sampled {
+        found: mut sols,
+        dimension: family_dimension,
+        complete: first_complete,
+    } = first[i].clone();
+    let mut second_complete = false;
     let at_sample = (sols.len(), stable_in(&sols));
     let mut continued = 0;
     let at_second = match solver.planar() {
@@ -545,8 +560,14 @@ fn confirm_face(
         // A family's answer is reachability, which the starts at two samples give;
         // continuing every sample of the neighbours' families would only add samples.
         None if family_dimension > 0 => {
-            let (at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+            let at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?.found;
             (at2.len(), stable_in(&at2))
+        }
+        // Homotopy counts are complete or say they are not: a second sample, no continuation.
+        None if solver.method() == Method::Homotopy => {
+            let at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+            second_complete = at2.complete;
+            (at2.found.len(), stable_in(&at2.found))
         }
         None => {
             for &nb in &f.neighbours {
@@ -556,9 +577,9 @@ fn confirm_face(
                     to: &p,
                     steps: 50,
                 };
-                continued += continue_into(failure, ws, &first[nb].0, &segment, &mut sols)?;
+                continued += continue_into(failure, ws, &first[nb].found, &segment, &mut sols)?;
             }
-            let (mut at2, _) = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
+            let mut at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?.found;
             let segment = Segment {
                 from: &p,
                 to: &s2,
@@ -587,7 +608,13 @@ fn confirm_face(
     let certain = if family_dimension > 0 {
         reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
     } else {
-        at_second.0 == all && (method == Method::Polynomial || at_sample.0 + continued == all)
+        at_second.0 == all
+            && match method {
+                Method::Polynomial => true,
+                // Both samples' counts complete and certified.
+                Method::Homotopy => first_complete && second_complete,
+                Method::Numeric => at_sample.0 + continued == all,
+            }
     };
     let stable_certain = if family_dimension > 0 {
         certain
@@ -617,6 +644,11 @@ fn confirm_face(
                 opts.starts
             } else {
                 0
+            },
+            complete: match method {
+                Method::Polynomial => true,
+                Method::Homotopy => first_complete && second_complete,
+                Method::Numeric => false,
             },
         },
         neighbours: f.neighbours.clone(),

@@ -27,11 +27,13 @@ pub mod arrangement;
 mod classify;
 mod error;
 mod grid;
+mod homotopy;
 mod map;
 mod solver;
 
 pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
+pub use homotopy::{HomotopyFailure, HomotopySolve, Unavailable};
 pub use map::{SolutionMap, numeric_map, solution_map};
 pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Reach, Rest};

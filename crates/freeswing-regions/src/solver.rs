@@ -2,16 +2,20 @@
 //! that the command-line `solve`, the classifier and embedders share.
 
 use crate::error::RegionsError;
+use crate::homotopy::HomotopyFailure;
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, Level, RestKind};
 use freeswing_polyroot::{PlanarFailure, SolutionSet};
-use freeswing_trace::{SolveOptions, solve_zero_torque};
+use freeswing_trace::{NumericSolution, SolveOptions, solve_zero_torque};
 
 /// Which method found a point's solutions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// The paper's polynomial (eqs. 1-19): certified, every solution.
     Polynomial,
+    /// Homotopy continuation on the rest equations in polynomial form: every isolated solution,
+    /// each real one certified (complete when [`PointSolutions::complete`] says so).
+    Homotopy,
     /// The numeric solver from seeded starts: what the starts find.
     Numeric,
 }
@@ -21,6 +25,7 @@ impl Method {
     pub fn as_str(self) -> &'static str {
         match self {
             Method::Polynomial => "polyroot",
+            Method::Homotopy => "homotopy",
             Method::Numeric => "numeric",
         }
     }
@@ -30,7 +35,9 @@ impl Method {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MethodChoice {
     /// The polynomial method where it applies (a free-swinging failure of an eligible planar
-    /// three-link arm with no spring on the failed joint), the numeric solver otherwise.
+    /// three-link arm with no spring on the failed joint); else homotopy continuation where it
+    /// applies (as many joints as task rows plus one, no spring on the failed joint, and a
+    /// generic solve shown complete); the numeric solver otherwise.
     #[default]
     Automatic,
     /// The numeric solver always.
@@ -67,6 +74,24 @@ pub struct Rest {
     pub psi: Option<[f64; 3]>,
 }
 
+impl Rest {
+    fn from_numeric(s: NumericSolution) -> Rest {
+        Rest {
+            q: s.q,
+            rest: s.rest,
+            level: s.level,
+            torque: s.torque,
+            stability: s.stability,
+            margin: s.margin,
+            residual: s.residual,
+            within_limits: s.within_limits,
+            multiplicity: 1,
+            family_dimension: s.family_dimension,
+            psi: None,
+        }
+    }
+}
+
 /// Everything found at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointSolutions {
@@ -78,8 +103,15 @@ pub struct PointSolutions {
     pub rests: Vec<Rest>,
     /// Numeric method: starts tried and converged.
     pub starts: Option<(usize, usize)>,
-    /// Numeric method: converged starts dropped, outside the limits in force or on a stop that
-    /// gravity pulls away from.
+    /// Homotopy: paths tracked, and of them the ones that failed or ended at a solution that
+    /// could not be certified and may be real.
+    pub paths: Option<(usize, usize)>,
+    /// Every solution is there, certified: always for the polynomial method (unless infinite),
+    /// for homotopy when every path ended and every real solution was certified, never for the
+    /// numeric solver.
+    pub complete: bool,
+    /// Numeric method and homotopy: solutions dropped, outside the limits in force or on a stop
+    /// that gravity pulls away from.
     pub dropped: Option<usize>,
     /// More joints than the task dimension plus one: the rests reaching a point form a family,
     /// of which these are samples.
@@ -210,22 +242,47 @@ impl PointSolutions {
 pub struct PointSolver<'c> {
     failure: Failure<'c>,
     planar: Option<PlanarFailure<'c>>,
+    homotopy: Option<HomotopyFailure<'c>>,
+    /// Why homotopy is not used, when the polynomial method is not either.
+    homotopy_note: Option<String>,
     numeric: SolveOptions,
 }
 
 impl<'c> PointSolver<'c> {
     /// The solver of `failure`: `numeric` are the numeric solver's options (starts, seed), used
     /// when the numeric method is chosen.
+    /// Choosing homotopy solves the generic instances first (a few seconds for a four-joint
+    /// spatial arm, once).
     pub fn new(failure: &Failure<'c>, choice: MethodChoice, numeric: SolveOptions) -> Self {
         let planar = match choice {
             MethodChoice::Automatic => PlanarFailure::new(failure).ok(),
             MethodChoice::Numeric => None,
         };
+        let (homotopy, homotopy_note) = match (choice, &planar) {
+            (MethodChoice::Automatic, None) => match HomotopyFailure::new(failure, numeric.seed) {
+                Ok(h) => (Some(h), None),
+                Err(e) => (None, Some(e.to_string())),
+            },
+            _ => (None, None),
+        };
         Self {
             failure: *failure,
             planar,
+            homotopy,
+            homotopy_note,
             numeric,
         }
+    }
+
+    /// Why homotopy continuation is not the method (it does not apply, or its generic solve was
+    /// not shown complete), when the numeric solver was chosen automatically.
+    pub fn homotopy_note(&self) -> Option<&str> {
+        self.homotopy_note.as_deref()
+    }
+
+    /// The homotopy method, when it was chosen.
+    pub fn homotopy(&self) -> Option<&HomotopyFailure<'c>> {
+        self.homotopy.as_ref()
     }
 
     /// The failure.
@@ -240,6 +297,8 @@ impl<'c> PointSolver<'c> {
     pub fn method(&self) -> Method {
         if self.planar.is_some() {
             Method::Polynomial
+        } else if self.homotopy.is_some() {
+            Method::Homotopy
         } else {
             Method::Numeric
         }
@@ -265,6 +324,20 @@ impl<'c> PointSolver<'c> {
             let chain = self.failure.chain();
             chain.dof() > self.failure.task().count() + 1
         };
+        if let Some(h) = &self.homotopy {
+            let h = h.solve(point)?;
+            return Ok(PointSolutions {
+                method: Method::Homotopy,
+                infinite: false,
+                rests: h.rests.into_iter().map(Rest::from_numeric).collect(),
+                starts: None,
+                paths: Some((h.paths, h.uncertain)),
+                complete: h.complete,
+                dropped: Some(h.dropped),
+                redundant,
+                family_dimension: 0,
+            });
+        }
         match &self.planar {
             Some(pf) => {
                 let p = match point {
@@ -312,9 +385,11 @@ impl<'c> PointSolver<'c> {
                 };
                 Ok(PointSolutions {
                     method: Method::Polynomial,
+                    complete: !infinite,
                     infinite,
                     rests,
                     starts: None,
+                    paths: None,
                     dropped: None,
                     redundant,
                     family_dimension: 0,
@@ -329,24 +404,10 @@ impl<'c> PointSolver<'c> {
                 Ok(PointSolutions {
                     method: Method::Numeric,
                     infinite: false,
-                    rests: r
-                        .solutions
-                        .into_iter()
-                        .map(|s| Rest {
-                            q: s.q,
-                            rest: s.rest,
-                            level: s.level,
-                            torque: s.torque,
-                            stability: s.stability,
-                            margin: s.margin,
-                            residual: s.residual,
-                            within_limits: s.within_limits,
-                            multiplicity: 1,
-                            family_dimension: s.family_dimension,
-                            psi: None,
-                        })
-                        .collect(),
+                    rests: r.solutions.into_iter().map(Rest::from_numeric).collect(),
                     starts: Some((r.starts, r.converged)),
+                    paths: None,
+                    complete: false,
                     dropped: Some(r.dropped),
                     redundant: r.redundant,
                     family_dimension: r.family_dimension,

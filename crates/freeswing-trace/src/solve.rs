@@ -518,36 +518,59 @@ impl Found<'_, '_> {
             s.starts += 1;
             return Ok(());
         }
-        newton.ws.update(&q)?;
-        let torque = newton.ws.tau();
-        if rest.is_stop() && !self.failure.torque_holds(rest, torque) {
+        let Some(mut s) = record_rest(&mut newton.ws, self.point, q, rest, level)? else {
             self.dropped += 1;
             return Ok(());
-        }
-        let st = newton.ws.stability();
-        let family_dimension = local_dimension(newton, rest);
-        let tip = newton.ws.gravity().kinematics().tip();
-        let residual = (0..self.point.len())
-            .map(|i| (tip[i] - self.point[i]).abs())
-            .fold(0.0, f64::max);
-        self.solutions.push(NumericSolution {
-            within_limits: chain.within_limits(&q),
-            q,
-            rest,
-            level,
-            torque,
-            stability: if rest.is_stop() {
-                Stability::Stable
-            } else {
-                st.stability
-            },
-            margin: st.margin,
-            residual,
-            family_dimension,
-            starts: 1,
-        });
+        };
+        s.family_dimension = local_dimension(newton, rest);
+        self.solutions.push(s);
         Ok(())
     }
+}
+
+/// The record of a configuration `q` that rests (of kind `rest`, at `level` for a free rest)
+/// with the tip at `point`, however it was found: placed within the limits in force, with its
+/// torque, stability, margin and tip residual. `None` when it is not one of the failure's rests:
+/// outside the limits in force, or on a stop that gravity pulls away from. The record's
+/// `family_dimension` is 0 and `starts` 1; the numeric solver sets its own.
+pub fn record_rest(
+    ws: &mut FailureWorkspace<'_>,
+    point: &[f64],
+    mut q: Vec<f64>,
+    rest: RestKind,
+    level: Option<Level>,
+) -> Result<Option<NumericSolution>, TraceError> {
+    let failure = *ws.failure();
+    let chain = failure.chain();
+    if !failure.place(&mut q, rest) {
+        return Ok(None);
+    }
+    ws.update(&q)?;
+    let torque = ws.tau();
+    if rest.is_stop() && !failure.torque_holds(rest, torque) {
+        return Ok(None);
+    }
+    let st = ws.stability();
+    let tip = ws.gravity().kinematics().tip();
+    let residual = (0..point.len())
+        .map(|i| (tip[i] - point[i]).abs())
+        .fold(0.0, f64::max);
+    Ok(Some(NumericSolution {
+        within_limits: chain.within_limits(&q),
+        q,
+        rest,
+        level,
+        torque,
+        stability: if rest.is_stop() {
+            Stability::Stable
+        } else {
+            st.stability
+        },
+        margin: st.margin,
+        residual,
+        family_dimension: 0,
+        starts: 1,
+    }))
 }
 
 /// Relative size below which a singular value of the scaled equations' Jacobian counts as zero.

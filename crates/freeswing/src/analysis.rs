@@ -11,14 +11,17 @@ use freeswing_regions::{
 use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions, trace_with_progress};
 
 /// Every rest configuration of `failure` reaching `point` (x, y for planar arms; x, y, z for
-/// spatial ones), by the polynomial method where it applies and the numeric solver otherwise
-/// (`choice`); the answer says which method ran.
+/// spatial ones), by the polynomial method where it applies, else homotopy continuation where
+/// it applies, else the numeric solver (`choice`, [`MethodChoice`]); the answer says which
+/// method ran and whether its set is complete. The numeric options are checked whichever
+/// method runs.
 pub fn solve_at(
     failure: &Failure<'_>,
     point: &[f64],
     choice: MethodChoice,
     numeric: &SolveOptions,
 ) -> Result<PointSolutions, Error> {
+    numeric.validate()?;
     Ok(PointSolver::new(failure, choice, numeric.clone()).solve(point)?)
 }
 

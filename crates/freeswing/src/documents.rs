@@ -189,6 +189,9 @@ pub struct SolveDoc {
     pub failed_joint: usize,
     pub point: Vec<f64>,
     pub method: &'static str,
+    pub complete: bool,
+    pub paths: Option<usize>,
+    pub uncertain_paths: Option<usize>,
     pub starts: Option<usize>,
     pub converged: Option<usize>,
     pub dropped: Option<usize>,
@@ -227,6 +230,9 @@ impl SolveDoc {
             failed_joint: failure.joint().number(),
             point,
             method: found.method.as_str(),
+            complete: found.complete,
+            paths: found.paths.map(|p| p.0),
+            uncertain_paths: found.paths.map(|p| p.1),
             starts: found.starts.map(|s| s.0),
             converged: found.starts.map(|s| s.1),
             dropped: found.dropped,
@@ -407,6 +413,7 @@ pub struct EvidenceDoc {
     pub at_second_sample: (usize, usize),
     pub continued: usize,
     pub starts: usize,
+    pub complete: bool,
 }
 
 /// One region of [`RegionsDoc`].
@@ -488,6 +495,7 @@ impl RegionsDoc {
                             at_second_sample: g.evidence.at_second_sample,
                             continued: g.evidence.continued,
                             starts: g.evidence.starts,
+                            complete: g.evidence.complete,
                         },
                     }
                 })
