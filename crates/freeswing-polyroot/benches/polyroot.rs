@@ -42,7 +42,7 @@ fn homotopy(c: &mut Criterion) {
     let opts = TrackOptions::default();
     let generic = GenericSolutions::new(&sys, 1, &opts).unwrap();
     let six = sys.parameters(&[1.2, 0.4, 0.9], 0.0);
-    let none = sys.parameters(&[0.2, 3.4, 0.3], 0.0);
+    let none = sys.parameters(&[-2.0, -2.0, 1.5], 0.0);
     c.bench_function("homotopy_paper_spatial_certified_count", |b| {
         b.iter(|| {
             let s = solve_at(&sys, &generic, black_box(&six), &opts).unwrap();

@@ -2,9 +2,10 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// The largest degree a [`Poly`] can hold: more than the method needs (eq. 15 has degree 6, the
-/// `m^_3 = 0` circle polynomial 8), few enough that a `Poly` is cheap to copy.
-pub const MAX_DEGREE: usize = 12;
+/// The largest degree a [`Poly`] can hold: what the method needs (eq. 15 has degree 6, the
+/// `m^_3 = 0` circle polynomial 8) and no more, so that a `Poly` (72 bytes of coefficients) is
+/// cheap to copy.
+pub const MAX_DEGREE: usize = 8;
 
 /// An operation would give a polynomial of degree above [`MAX_DEGREE`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
@@ -24,8 +25,8 @@ pub struct DegreeOverflow {
 /// use freeswing_polyroot::Poly;
 /// let p = Poly::linear(-1.0, 1.0).checked_mul(&Poly::linear(1.0, 1.0))?;
 /// assert_eq!(p.coefficients(), &[-1.0, 0.0, 1.0]);
-/// let high = Poly::new(&[1.0; 10]).unwrap();
-/// assert!(high.checked_mul(&high).is_err()); // degree 18
+/// let high = Poly::new(&[1.0; 6]).unwrap();
+/// assert!(high.checked_mul(&high).is_err()); // degree 10
 /// # Ok::<(), freeswing_polyroot::DegreeOverflow>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -304,12 +305,12 @@ mod tests {
         }
         assert!(Poly::new(&[0.0; MAX_DEGREE + 2]).is_none());
         assert!(Poly::new(&[1.0, 0.0, 0.0]).unwrap().degree() == Some(0));
-        // Degree 9 times degree 9 does not fit: refused, not folded into the top coefficient.
-        let nine = Poly::new(&[1.0; 10]).unwrap();
-        assert_eq!(nine.checked_mul(&nine), Err(DegreeOverflow { degree: 18 }));
-        let six = Poly::new(&[1.0; 7]).unwrap();
-        assert_eq!(six.checked_mul(&six).unwrap().degree(), Some(MAX_DEGREE));
-        assert!(six.checked_mul(&Poly::new(&[1.0; 8]).unwrap()).is_err());
+        // Degree 5 times degree 5 does not fit: refused, not folded into the top coefficient.
+        let five = Poly::new(&[1.0; 6]).unwrap();
+        assert_eq!(five.checked_mul(&five), Err(DegreeOverflow { degree: 10 }));
+        let four = Poly::new(&[1.0; 5]).unwrap();
+        assert_eq!(four.checked_mul(&four).unwrap().degree(), Some(MAX_DEGREE));
+        assert!(four.checked_mul(&five).is_err());
         let mut q = Poly::ZERO;
         assert!(q.set_coefficient(MAX_DEGREE + 1, 1.0).is_err() && q.is_zero());
         assert!(q.set_coefficient(MAX_DEGREE, 1.0).is_ok() && q.degree() == Some(MAX_DEGREE));

@@ -316,3 +316,41 @@ proptest! {
         }
     }
 }
+
+#[test]
+#[ignore]
+fn profile_paper_spatial_point() {
+    use std::time::Instant;
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let sys = ZeroTorqueSystem::free(&failure).unwrap();
+    let opts = TrackOptions::default();
+    let generic = GenericSolutions::new(&sys, 1, &opts).unwrap();
+    let a = sys.parameters(&[1.2, 0.4, 0.9], 0.0);
+    let t = Instant::now();
+    for _ in 0..20 {
+        let s = solve_at(&sys, &generic, &a, &opts).unwrap();
+        assert!(s.complete);
+    }
+    eprintln!("solve_at {:?}", t.elapsed() / 20);
+    let s = solve_at(&sys, &generic, &a, &opts).unwrap();
+    let steps: Vec<usize> = s.endpoints.iter().map(|e| e.path.steps).collect();
+    eprintln!("steps {steps:?}");
+    let t = Instant::now();
+    for _ in 0..20 {
+        for e in &s.endpoints {
+            let _ = freeswing_polyroot::homotopy::certify(&sys, &a, &e.x);
+        }
+    }
+    eprintln!("certify all {:?}", t.elapsed() / 20);
+    let x: Vec<C64> = s.endpoints[0].x.clone();
+    let n = sys.size();
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    let mut j = vec![C64::new(0.0, 0.0); n * n];
+    let ac = c(&a);
+    let t = Instant::now();
+    for _ in 0..10000 {
+        evaluate_affine(&sys, &x, &ac, &mut f, Some(&mut j));
+    }
+    eprintln!("evaluate with jacobian {:?}", t.elapsed() / 10000);
+}

@@ -126,3 +126,57 @@ fn every_reference_case_matches() {
     }
     assert_eq!(cases, 72);
 }
+
+/// Homotopy continuation on the same cases: the reference's number of solutions, each of its
+/// configurations among the certified ones (the reference counts a fold's double root twice;
+/// a certificate needs a simple root, so such a case must be reported incomplete instead).
+#[test]
+fn every_reference_case_matches_by_homotopy() {
+    use freeswing_polyroot::ZeroTorqueSystem;
+    use freeswing_polyroot::homotopy::{GenericSolutions, TrackOptions, solve_at};
+    let r = reference();
+    let (mut cases, mut complete) = (0, 0);
+    let opts = TrackOptions::default();
+    for arm in r["arms"].as_array().unwrap() {
+        let (l, m, d) = (arr(&arm["l"]), arr(&arm["m"]), arr(&arm["d"]));
+        let c = chain(&l, &m, &d);
+        for (kname, fj) in arm["failed_joints"].as_object().unwrap() {
+            let k = c.joint_number(kname.parse().unwrap()).unwrap();
+            let failure = Failure::new(&c, k).unwrap();
+            let sys = ZeroTorqueSystem::free(&failure).unwrap();
+            let generic = GenericSolutions::new(&sys, 11, &opts).unwrap();
+            assert!(generic.is_complete(), "{} k={kname}", arm["name"]);
+            for case in fj["cases"].as_array().unwrap() {
+                let p = arr(&case["p"]);
+                let label = format!("{} k={kname} p={p:?}", arm["name"]);
+                let s = solve_at(&sys, &generic, &sys.parameters(&p, 0.0), &opts).unwrap();
+                let found: Vec<Vec<f64>> = s
+                    .real()
+                    .map(|cert| sys.configuration(&cert.real_parts()))
+                    .collect();
+                cases += 1;
+                if !s.complete {
+                    continue;
+                }
+                complete += 1;
+                assert_eq!(
+                    found.len(),
+                    case["n_all"].as_u64().unwrap() as usize,
+                    "{label}: {found:?}"
+                );
+                for e in case["solutions"].as_array().unwrap() {
+                    let q = arr(&e["q"]);
+                    assert!(
+                        found
+                            .iter()
+                            .any(|f| (0..3).all(|i| wrapped_diff(f[i], q[i]) < 1e-6)),
+                        "{label}: reference solution {q:?} not among {found:?}"
+                    );
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 72);
+    // Folds are measure zero: the reference's points are generic.
+    assert_eq!(complete, cases);
+}

@@ -13,7 +13,9 @@
 //! The steps: [`project`] the curves, [`faces_without_slivers`], [`count_at_samples`],
 //! [`confirm`] each count, [`merge`] equal neighbours on request, and [`in_reading_order`].
 
-use crate::arrangement::{Face, P2, faces, inside, point_segment_distance, signed_area};
+use crate::arrangement::{
+    Face, P2, faces, inside, point_segment_distance, point_segment_distance_squared, signed_area,
+};
 use crate::error::RegionsError;
 use crate::solver::{Method, MethodChoice, PointSolver, Reach};
 use freeswing_gravity::{FailureWorkspace, Stability};
@@ -299,7 +301,8 @@ fn join_lost_ends(curves: &[&freeswing_trace::Curve], lines: &mut [(Vec<P2>, boo
     for a in 0..ends.len() {
         for b in a + 1..ends.len() {
             let (pa, pb) = (at(lines, ends[a]), at(lines, ends[b]));
-            if (pa[0] - pb[0]).hypot(pa[1] - pb[1]) <= join {
+            let (dx, dy) = (pa[0] - pb[0], pa[1] - pb[1]);
+            if dx * dx + dy * dy <= join * join {
                 let (ra, rb) = (root(&mut cluster, a), root(&mut cluster, b));
                 cluster[ra] = rb;
             }
@@ -377,10 +380,11 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
         .chain(holes.iter().map(|h| h.as_slice()))
         .flat_map(|poly| (0..poly.len()).map(move |i| (poly[i], poly[(i + 1) % poly.len()])))
         .collect();
+    // The squared clearance: the candidates are compared, never measured.
     let clear = |p: P2| {
         edges
             .iter()
-            .map(|(a, b)| point_segment_distance(p, *a, *b))
+            .map(|(a, b)| point_segment_distance_squared(p, *a, *b))
             .fold(f64::INFINITY, f64::min)
     };
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -397,7 +401,10 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
                 lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / 40.0,
                 lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / 40.0,
             ];
-            if (p[0] - first[0]).hypot(p[1] - first[1]) < 0.75 * clearance || !inside_face(p) {
+            // Squared distances: no square root per candidate.
+            let (dx, dy) = (p[0] - first[0], p[1] - first[1]);
+            let near = 0.75 * clearance;
+            if dx * dx + dy * dy < near * near || !inside_face(p) {
                 continue;
             }
             let c = clear(p);

@@ -412,7 +412,13 @@ fn track_parameters<S: PolySystem>(
         direction: to.iter().zip(from).map(|(t, a)| t - a).collect(),
         at: vec![C64::new(0.0, 0.0); from.len()],
     };
-    let mut tracker = Tracker::new(n + groups, *opts);
+    let mut tracker = Tracker::new(
+        n + groups,
+        TrackOptions {
+            max_step: opts.max_parameter_step,
+            ..*opts
+        },
+    );
     starts
         .iter()
         .map(|y0| {

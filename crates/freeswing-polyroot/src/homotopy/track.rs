@@ -21,8 +21,11 @@ pub(crate) trait Homotopy {
 pub struct TrackOptions {
     /// The most predictor-corrector steps on one path (the endgame included).
     pub max_steps: usize,
-    /// The largest step in `t`.
+    /// The largest step in `t` from the start system (its paths turn sharply near where they
+    /// go to infinity) ...
     pub max_step: f64,
+    /// ... and in a parameter homotopy (smooth paths between nearby instances).
+    pub max_parameter_step: f64,
     /// A step below this ends the path as failed.
     pub min_step: f64,
     /// Newton's relative tolerance at each step.
@@ -39,6 +42,7 @@ impl Default for TrackOptions {
         TrackOptions {
             max_steps: 20_000,
             max_step: 0.05,
+            max_parameter_step: 0.2,
             min_step: 1e-13,
             tolerance: 1e-10,
             divergence: 1e8,
