@@ -111,6 +111,58 @@ impl<T: Scalar> Aff<T> {
     }
 }
 
+/// A fixed transform `F_i` (real rotation rows and translation), applied to values of any
+/// scalar type with real-by-scalar products (half the work of complex-by-complex ones).
+type FixedPose = ([[f64; 3]; 3], [f64; 3]);
+
+fn fixed_apply<T: Scalar>(f: &FixedPose, v: &[T; 3], u: T) -> ([T; 3], T) {
+    let (r, t) = f;
+    let mut o = [T::zero(); 3];
+    for i in 0..3 {
+        o[i] = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]) + u.scale(t[i]);
+    }
+    (o, u)
+}
+
+fn fixed_rotate<T: Scalar>(f: &FixedPose, v: &[T; 3]) -> [T; 3] {
+    let r = &f.0;
+    let mut o = [T::zero(); 3];
+    for (i, oi) in o.iter_mut().enumerate() {
+        *oi = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]);
+    }
+    o
+}
+
+fn fixed_rotate_back<T: Scalar>(f: &FixedPose, v: &[T; 3]) -> [T; 3] {
+    let r = &f.0;
+    let mut o = [T::zero(); 3];
+    for (i, oi) in o.iter_mut().enumerate() {
+        *oi = v[0].scale(r[0][i]) + v[1].scale(r[1][i]) + v[2].scale(r[2][i]);
+    }
+    o
+}
+
+impl<T: Scalar> Aff<T> {
+    /// `self` then the fixed transform `f` (the composition `self * F`).
+    fn then_fixed(&self, f: &FixedPose) -> Aff<T> {
+        let (fr, ft) = f;
+        let mut r = [[T::zero(); 3]; 3];
+        let mut t = [T::zero(); 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[i][j] = self.r[i][0].scale(fr[0][j])
+                    + self.r[i][1].scale(fr[1][j])
+                    + self.r[i][2].scale(fr[2][j]);
+            }
+            t[i] = self.r[i][0].scale(ft[0])
+                + self.r[i][1].scale(ft[1])
+                + self.r[i][2].scale(ft[2])
+                + self.t[i];
+        }
+        Aff { r, t, w: self.w }
+    }
+}
+
 /// One joint's place in the system.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Role {
@@ -133,7 +185,7 @@ enum Role {
 #[derive(Clone, Debug)]
 pub struct ZeroTorqueSystem {
     /// Fixed transforms `F_i` as rotation rows and translation.
-    fixed: Vec<([[f64; 3]; 3], [f64; 3])>,
+    fixed: Vec<FixedPose>,
     roles: Vec<Role>,
     coms: Vec<[f64; 3]>,
     masses: Vec<f64>,
@@ -489,20 +541,20 @@ impl ZeroTorqueSystem {
         let nj = self.roles.len();
         let (one, zero) = (T::one(), T::zero());
         let z: Vec<Aff<T>> = (0..nj).map(|j| self.motion(j, x, h, None)).collect();
-        let f: Vec<Aff<T>> = (0..nj).map(|j| self.fixed_t::<T>(j)).collect();
+        let f = &self.fixed;
         let wt: Vec<T> = (0..nj).map(|j| self.weight(j, h, None)).collect();
         let inv_l = 1.0 / self.length;
         // Tip = A_j Z_j S_j with A_j = F_0 Z_0 ... F_j and S_j = F_{j+1} Z_{j+1} ... (tip, 1).
         let mut suffix = vec![(self.tip.map(T::real), one); nj];
         for j in (0..nj.saturating_sub(1)).rev() {
             let (v, u) = z[j + 1].apply(&suffix[j + 1].0, suffix[j + 1].1);
-            suffix[j] = f[j + 1].apply(&v, u);
+            suffix[j] = fixed_apply(&f[j + 1], &v, u);
         }
-        let mut prefix = f[0];
+        let mut prefix = Aff::identity().then_fixed(&f[0]);
         let mut tip = [zero; 3];
         for j in 0..nj {
             if j > 0 {
-                prefix = prefix.then(&z[j - 1]).then(&f[j]);
+                prefix = prefix.then(&z[j - 1]).then_fixed(&f[j]);
             }
             let (cols, count) = self.columns(j);
             for &(col, var) in &cols[..count] {
@@ -522,10 +574,10 @@ impl ZeroTorqueSystem {
         let inv_t = 1.0 / self.torque_scale;
         // Gravity in the frame after F_j (before Z_j), j = 0..=K.
         let mut u: Vec<[T; 3]> = Vec::with_capacity(k + 1);
-        u.push(f[0].rotate_back(&self.gravity.map(T::real)));
+        u.push(fixed_rotate_back(&f[0], &self.gravity.map(T::real)));
         for j in 1..=k {
             let prev = z[j - 1].rotate_back(&u[j - 1]);
-            u.push(f[j].rotate_back(&prev));
+            u.push(fixed_rotate_back(&f[j], &prev));
         }
         let g = u[k];
         let revolute = matches!(self.roles[k], Role::Revolute(..) | Role::HeldRevolute(..));
@@ -539,7 +591,7 @@ impl ZeroTorqueSystem {
                 if j + 1 < nj {
                     p[j] = p[j + 1] * wt[j + 1];
                     let (v, w) = z[j + 1].apply(&q[j + 1].0, q[j + 1].1);
-                    acc = f[j + 1].apply(&v, w);
+                    acc = fixed_apply(&f[j + 1], &v, w);
                 }
                 let m = self.masses[j];
                 for i in 0..3 {
@@ -551,11 +603,24 @@ impl ZeroTorqueSystem {
             let mu = z[k].apply(&q[k].0, q[k].1).0;
             let gamma = [-g[1], g[0], zero];
             let tau = mu[1] * g[0] - mu[0] * g[1];
+            // D_j c_j with D_j = Z_K F_{K+1} ... F_j Z_j: link j's moment in the frame after
+            // F_K, without its homogenising weight.
+            let mut moments: Vec<[T; 3]> = Vec::with_capacity(nj - k);
+            let mut dj = Aff::identity();
+            for j in k..nj {
+                if j > k {
+                    dj = dj.then_fixed(&f[j]);
+                }
+                dj = dj.then(&z[j]);
+                let m = self.masses[j];
+                let cj = self.coms[j].map(|e| T::real(m * e));
+                moments.push(dj.apply(&cj, T::real(m)).0);
+            }
             // Joints K.. : C_d = Z_K F_{K+1} ... Z_{d-1} F_d (C_K the identity).
             let mut c = Aff::identity();
             for d in k..nj {
                 if d > k {
-                    c = c.then(&z[d - 1]).then(&f[d]);
+                    c = c.then(&z[d - 1]).then_fixed(&f[d]);
                 }
                 let (cols, count) = self.columns(d);
                 for &(col, var) in &cols[..count] {
@@ -564,20 +629,12 @@ impl ZeroTorqueSystem {
                     let (mut dmu, _) = c.apply(&v, w);
                     if let (Var::H(_), true) = (var, d > k) {
                         // The homogenising weights P_j (j < d) hold h_d once.
-                        let mut dj = Aff::identity();
                         for j in k..d {
-                            if j > k {
-                                dj = dj.then(&f[j]);
-                            }
-                            dj = dj.then(&z[j]);
                             let pj = ((j + 1)..nj)
                                 .filter(|&i| i != d)
                                 .fold(one, |acc, i| acc * wt[i]);
-                            let m = self.masses[j];
-                            let cj = self.coms[j].map(|e| pj.scale(m * e));
-                            let (v, _) = dj.apply(&cj, pj.scale(m));
                             for i in 0..3 {
-                                dmu[i] = dmu[i] + v[i];
+                                dmu[i] = dmu[i] + moments[j - k][i] * pj;
                             }
                         }
                     }
@@ -602,7 +659,7 @@ impl ZeroTorqueSystem {
         // Joints before K turn gravity: d tau = rho_d . (dZ_d^T u_d), rho_{K-1} = R(F_K) omega,
         // rho_{d-1} = R(F_d) Z_d rho_d.
         if k > 0 {
-            let mut rho = f[k].rotate(&omega);
+            let mut rho = fixed_rotate(&f[k], &omega);
             for d in (0..k).rev() {
                 let (cols, count) = self.columns(d);
                 for &(col, var) in &cols[..count] {
@@ -611,7 +668,7 @@ impl ZeroTorqueSystem {
                     dtau[col] = (rho[0] * dg[0] + rho[1] * dg[1] + rho[2] * dg[2]).scale(inv_t);
                 }
                 if d > 0 {
-                    rho = f[d].rotate(&z[d].rotate(&rho));
+                    rho = fixed_rotate(&f[d], &z[d].rotate(&rho));
                 }
             }
         }

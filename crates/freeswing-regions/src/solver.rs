@@ -107,7 +107,8 @@ pub struct PointSolutions {
     /// could not be certified and may be real.
     pub paths: Option<(usize, usize)>,
     /// Every solution is there, certified: always for the polynomial method (unless infinite),
-    /// for homotopy when every path ended and every real solution was certified, never for the
+    /// for homotopy when every path ended and every real solution was certified, for any method
+    /// at a point beyond the chain's reach (no solution, by that bound), else never for the
     /// numeric solver.
     pub complete: bool,
     /// Numeric method and homotopy: solutions dropped, outside the limits in force or on a stop
@@ -308,6 +309,34 @@ impl<'c> PointSolver<'c> {
         self.planar.as_ref()
     }
 
+    /// The empty answer for a point farther from the base than the chain's reach (no
+    /// configuration's tip is: the reach bounds it, [`freeswing_model::Chain::reach`]): complete,
+    /// by that bound, whatever the method; `None` for any other point.
+    fn beyond_reach(&self, point: &[f64], redundant: bool) -> Option<PointSolutions> {
+        let chain = self.failure.chain();
+        let reach = chain.reach()?;
+        if point.len() != self.failure.task().count() || !point.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let d2: f64 = point.iter().map(|v| v * v).sum();
+        let bound = reach * (1.0 + 1e-9) + 1e-12;
+        if d2 <= bound * bound {
+            return None;
+        }
+        let method = self.method();
+        Some(PointSolutions {
+            method,
+            infinite: false,
+            rests: Vec::new(),
+            starts: (method == Method::Numeric).then_some((0, 0)),
+            paths: (method == Method::Homotopy).then_some((0, 0)),
+            complete: true,
+            dropped: (method != Method::Polynomial).then_some(0),
+            redundant,
+            family_dimension: 0,
+        })
+    }
+
     /// Every rest reaching `point` (task coordinates) that the method finds.
     pub fn solve(&self, point: &[f64]) -> Result<PointSolutions, RegionsError> {
         self.solve_with_seed(point, self.numeric.seed)
@@ -324,6 +353,9 @@ impl<'c> PointSolver<'c> {
             let chain = self.failure.chain();
             chain.dof() > self.failure.task().count() + 1
         };
+        if let Some(empty) = self.beyond_reach(point, redundant) {
+            return Ok(empty);
+        }
         if let Some(h) = &self.homotopy {
             let h = h.solve(point)?;
             return Ok(PointSolutions {

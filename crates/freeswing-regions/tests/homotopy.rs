@@ -67,3 +67,22 @@ proptest! {
         }
     }
 }
+
+/// A point beyond the reach has no rest, by the reach bound alone: every method answers at once,
+/// complete; a point just inside is solved.
+#[test]
+fn beyond_the_reach_nothing_is_solved_and_the_answer_is_complete() {
+    let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let reach = arm.reach().unwrap();
+    for choice in [MethodChoice::Automatic, MethodChoice::Numeric] {
+        let solver = PointSolver::new(&failure, choice, SolveOptions::default());
+        let far = solver
+            .solve(&[reach * 0.8, reach * 0.6 + 1e-6, 0.0])
+            .unwrap();
+        assert!(far.rests.is_empty() && far.complete, "{choice:?}");
+        assert!(far.starts.is_none_or(|s| s == (0, 0)));
+        let near = solver.solve(&[0.0, reach * 0.999, 0.0]).unwrap();
+        assert!(near.paths.is_some_and(|p| p.0 > 0) || near.starts.is_some_and(|s| s.0 > 0));
+    }
+}
