@@ -96,5 +96,39 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, point_solves);
 criterion_main!(benches);
+
+/// Point solves of `paper-spatial` (joint 2) through the method policy: by homotopy (complete and
+/// certified), by the numeric solver, and at a point beyond the reach (issue 17: a point with no
+/// solution under 0.5 ms by any method).
+fn point_solves(c: &mut Criterion) {
+    use freeswing_regions::{MethodChoice, PointSolver};
+    use freeswing_trace::SolveOptions;
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let homotopy = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+    let numeric = PointSolver::new(&failure, MethodChoice::Numeric, SolveOptions::default());
+    c.bench_function("point_solver_homotopy_paper_spatial", |b| {
+        b.iter(|| black_box(homotopy.solve(black_box(&[1.2, 0.4, 0.9])).unwrap().count()))
+    });
+    c.bench_function("point_solver_numeric_paper_spatial", |b| {
+        b.iter(|| black_box(numeric.solve(black_box(&[1.2, 0.4, 0.9])).unwrap().count()))
+    });
+    c.bench_function("point_solver_numeric_no_solution_within_reach", |b| {
+        b.iter(|| {
+            black_box(
+                numeric
+                    .solve(black_box(&[-2.0, -2.0, 1.5]))
+                    .unwrap()
+                    .count(),
+            )
+        })
+    });
+    c.bench_function("point_solver_beyond_reach_any_method", |b| {
+        b.iter(|| {
+            black_box(homotopy.solve(black_box(&[3.0, 3.0, 0.3])).unwrap().count())
+                + black_box(numeric.solve(black_box(&[3.0, 3.0, 0.3])).unwrap().count())
+        })
+    });
+}

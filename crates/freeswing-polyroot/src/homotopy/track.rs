@@ -96,8 +96,16 @@ pub(crate) struct Tracker {
     y: Vec<C64>,
     scratch: Vec<C64>,
     steps: usize,
+    /// The last accepted step length in `t`, where the next segment starts (a path's steps
+    /// change smoothly from segment to segment; a fresh path starts small).
+    step_hint: f64,
+    /// The last corrector's first correction relative to the point: the predictor's error.
+    first_correction: f64,
     opts: TrackOptions,
 }
+
+/// A fresh path's first step, as a fraction of the largest.
+const FIRST_STEP: f64 = 0.1;
 
 enum Step {
     Done,
@@ -118,6 +126,8 @@ impl Tracker {
             y: z(),
             scratch: z(),
             steps: 0,
+            step_hint: FIRST_STEP * opts.max_step,
+            first_correction: 0.0,
             opts,
         }
     }
@@ -165,6 +175,9 @@ impl Tracker {
             if !dx.is_finite() || (it == 0 && dx > 1e-2 * scale) {
                 return false;
             }
+            if it == 0 {
+                self.first_correction = dx / scale;
+            }
             for (xi, d) in x.iter_mut().zip(&self.h) {
                 *xi += *d;
             }
@@ -180,7 +193,10 @@ impl Tracker {
         let n = self.n;
         let dt = t1 - t0;
         let length = dt.norm();
-        let (mut tau, mut h) = (0.0f64, (self.opts.max_step / length).min(1.0));
+        let (mut tau, mut h) = (
+            0.0f64,
+            (self.step_hint.min(self.opts.max_step) / length).min(1.0),
+        );
         let mut run = 0;
         while tau < 1.0 {
             if self.steps >= self.opts.max_steps {
@@ -206,8 +222,11 @@ impl Tracker {
             }
             if accepted {
                 tau += h;
+                self.step_hint = h * length;
                 run += 1;
-                if run >= 3 {
+                // Longer after three steps in a row, or at once when the predictor was
+                // accurate to a millionth (fourth order: doubling the step costs 32 times that).
+                if run >= 3 || self.first_correction < 1e-6 {
                     h = (2.0 * h).min(self.opts.max_step / length);
                     run = 0;
                 }
@@ -270,6 +289,7 @@ impl Tracker {
     /// Tracks one path from `x0` at `t = 0` to its end at `t = 1`.
     pub(crate) fn track<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
         self.steps = 0;
+        self.step_hint = FIRST_STEP * self.opts.max_step;
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let s0 = self.opts.endgame;
