@@ -14,6 +14,25 @@ def plain(d):
     return json.loads(json.dumps(d))
 
 
+def same(a, b, path="doc"):
+    """Equal documents, numbers to 1e-12 relative: the extension and the command line are two
+    builds whose homotopy answers differ in the last bits (seen: 4e-16 in one angle of
+    paper-spatial's joint 4 solve, each build deterministic run to run); the cause was not
+    traced (a libm call inlined differently is the likeliest)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys(), path
+        for k in a:
+            same(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) and not isinstance(a, bool):
+        assert isinstance(b, (int, float)) and abs(a - b) <= 1e-12 * max(1.0, abs(a), abs(b)), (path, a, b)
+    else:
+        assert a == b, (path, a, b)
+
+
 @pytest.mark.parametrize(
     "source, extra, joint, point",
     [
@@ -29,13 +48,23 @@ def test_solves_match_the_command_line(source, extra, joint, point):
     got = plain(arm.solve(joint, point))
     doc = cli_json("solve", source, *extra, "--failed-joint", str(joint), "--at", ",".join(map(str, point)))
     doc.pop("schema")
-    assert got == doc
+    same(got, doc)
 
 
 def test_the_papers_two_stable_configurations():
     found = freeswing.load("paper-planar").solve(2, [0.41, -1.01])
     assert found["method"] == "polyroot" and found["n_stable"] == 2  # design.md
     assert all(len(s["q"]) == 3 for s in found["solutions"])
+
+
+def test_a_square_spatial_arm_is_solved_completely_by_homotopy():
+    spatial = freeswing.load("paper-spatial")
+    found = spatial.solve(2, [1.2, 0.4, 0.9])
+    assert found["method"] == "homotopy" and found["complete"] and found["uncertain_paths"] == 0
+    assert found["n_all"] == 6 and found["n_stable"] == 2
+    numeric = spatial.solve(2, [1.2, 0.4, 0.9], numeric=True, starts=2000)
+    assert numeric["method"] == "numeric" and not numeric["complete"]
+    assert numeric["n_all"] == found["n_all"]
 
 
 def test_bad_points():

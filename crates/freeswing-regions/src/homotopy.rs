@@ -8,7 +8,7 @@ use freeswing_gravity::FailureWorkspace;
 use freeswing_model::{Failure, Level, RestKind};
 use freeswing_polyroot::homotopy::{GenericSolutions, HomotopyError, TrackOptions, solve_at};
 use freeswing_polyroot::{ZeroTorqueError, ZeroTorqueSystem};
-use freeswing_trace::{NumericSolution, record_rest};
+use freeswing_trace::{NumericSolution, check_point, record_rest};
 
 /// Why the homotopy method does not apply to a failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -124,14 +124,7 @@ impl<'c> HomotopyFailure<'c> {
 
     /// Every rest reaching `point` (task coordinates).
     pub fn solve(&self, point: &[f64]) -> Result<HomotopySolve, RegionsError> {
-        let m = self.failure.task().count();
-        if point.len() != m {
-            return Err(freeswing_trace::TraceError::PointDimension {
-                expected: m,
-                got: point.len(),
-            }
-            .into());
-        }
+        check_point(&self.failure, point)?;
         let mut ws = FailureWorkspace::new(&self.failure);
         let mut out = HomotopySolve {
             rests: Vec::new(),

@@ -353,6 +353,8 @@ impl<'c> PointSolver<'c> {
             let chain = self.failure.chain();
             chain.dof() > self.failure.task().count() + 1
         };
+        // Refused before any method: a point of the wrong size or with a non-finite coordinate.
+        freeswing_trace::check_point(&self.failure, point)?;
         if let Some(empty) = self.beyond_reach(point, redundant) {
             return Ok(empty);
         }

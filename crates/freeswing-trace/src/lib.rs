@@ -41,7 +41,8 @@ pub use extremes::{
 pub use plane::Plane;
 pub use solve::{
     MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,
-    Segment, SolveOptions, continue_solution, continue_stop_rest, record_rest, solve_zero_torque,
+    Segment, SolveOptions, check_point, continue_solution, continue_stop_rest, record_rest,
+    solve_zero_torque,
 };
 pub use system::{CurveKind, HeldReason, held_reason};
 pub use tracer::{

@@ -293,7 +293,9 @@ impl<'c> Newton<'c> {
     }
 }
 
-fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), TraceError> {
+/// Checks a task-space point for `failure`: as many coordinates as task rows, all finite (every
+/// point solver's first step, whichever method answers).
+pub fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), TraceError> {
     let m = failure.task().count();
     if point.len() != m {
         return Err(TraceError::PointDimension {
