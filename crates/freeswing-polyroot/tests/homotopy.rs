@@ -7,9 +7,7 @@
 
 use freeswing_gravity::GravityWorkspace;
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
-use freeswing_model::{
-    Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Kinematics, Vec3, embedded,
-};
+use freeswing_model::{Chain, Failure, JointIndex, Kinematics, Vec3, embedded};
 use freeswing_polyroot::homotopy::{
     C64, GenericSolutions, Nature, PolySystem, Solutions, TrackOptions, evaluate_affine, solve_at,
 };
@@ -17,6 +15,9 @@ use freeswing_polyroot::{
     PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
 };
 use proptest::prelude::*;
+
+mod support;
+use support::chain;
 
 fn c(v: &[f64]) -> Vec<C64> {
     v.iter().map(|x| C64::new(*x, 0.0)).collect()
@@ -205,34 +206,6 @@ proptest! {
     }
 }
 
-/// A planar three-link arm with its centres of mass on the link lines (the paper's model):
-/// lengths `l`, masses `m`, centres `d` from the joints, D-H offsets `theta`, gravity at angle
-/// `dir` in the plane.
-fn planar_chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], dir: f64) -> Chain {
-    let rows = (0..3)
-        .map(|i| {
-            DhLink::revolute(
-                DhParams {
-                    a: l[i],
-                    theta: theta[i],
-                    ..Default::default()
-                },
-                m[i],
-                Vec3::new(d[i] - l[i], 0.0, 0.0),
-            )
-        })
-        .collect();
-    let g = Vec3::new(9.81 * dir.cos(), 9.81 * dir.sin(), 0.0);
-    Chain::from_dh(
-        "random-planar",
-        DhConvention::Standard,
-        rows,
-        g,
-        Vec3::zeros(),
-    )
-    .unwrap()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
@@ -251,7 +224,8 @@ proptest! {
             -1.0f64..1.0,
         )
     ) {
-        let chain = planar_chain(l, m, [d[0] * l[0], d[1] * l[1], d[2] * l[2]], theta, dir);
+        let gravity = Vec3::new(9.81 * dir.cos(), 9.81 * dir.sin(), 0.0);
+        let chain = chain(l, m, [d[0] * l[0], d[1] * l[1], d[2] * l[2]], theta, gravity);
         prop_assert!(PlanarArm::from_chain(&chain).is_ok());
         let failure = Failure::from_number(&chain, kn).unwrap();
         let reach = chain.length_scale();

@@ -3,41 +3,14 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_gravity::{GravityWorkspace, Stability};
-use freeswing_model::{
-    Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Limits, RestKind, Vec3, embedded,
-    wrap_angle,
-};
+use freeswing_model::{Chain, Failure, JointIndex, Limits, RestKind, Vec3, embedded, wrap_angle};
 mod support;
 
 use freeswing_polyroot::{PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
-use support::Planar;
 use support::sweep::{LimitedSweepSolution, SweepRest, sweep, sweep_with_limits};
-
-fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) -> Chain {
-    let rows = (0..3)
-        .map(|i| {
-            DhLink::revolute(
-                DhParams {
-                    a: l[i],
-                    theta: theta[i],
-                    ..Default::default()
-                },
-                m[i],
-                Vec3::new(d[i] - l[i], 0.0, 0.0),
-            )
-        })
-        .collect();
-    Chain::from_dh(
-        "random",
-        DhConvention::Standard,
-        rows,
-        gravity,
-        Vec3::zeros(),
-    )
-    .unwrap()
-}
+use support::{Planar, chain};
 
 fn counts(planar: &Planar, k: JointIndex, p: [f64; 2]) -> Option<(usize, usize)> {
     let c = planar.count(k, p).unwrap();

@@ -4,7 +4,7 @@
 
 pub mod sweep;
 
-use freeswing_model::{Chain, Failure, JointIndex};
+use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Vec3};
 use freeswing_polyroot::{Counts, PlanarArm, PlanarError, PlanarFailure, SolutionSet};
 
 /// The polynomial method of one eligible chain, for any failed joint.
@@ -29,4 +29,30 @@ impl<'c> Planar<'c> {
     pub fn pseudomasses(&self, k: JointIndex) -> Result<[f64; 3], PlanarError> {
         PlanarArm::from_chain(self.0)?.pseudomasses(k)
     }
+}
+
+/// A planar three-link arm with its centres of mass on the link lines (the paper's model):
+/// lengths `l`, masses `m`, centres `d` from the joints, D-H offsets `theta`, `gravity`.
+pub fn chain(l: [f64; 3], m: [f64; 3], d: [f64; 3], theta: [f64; 3], gravity: Vec3) -> Chain {
+    let rows = (0..3)
+        .map(|i| {
+            DhLink::revolute(
+                DhParams {
+                    a: l[i],
+                    theta: theta[i],
+                    ..Default::default()
+                },
+                m[i],
+                Vec3::new(d[i] - l[i], 0.0, 0.0),
+            )
+        })
+        .collect();
+    Chain::from_dh(
+        "random",
+        DhConvention::Standard,
+        rows,
+        gravity,
+        Vec3::zeros(),
+    )
+    .unwrap()
 }
