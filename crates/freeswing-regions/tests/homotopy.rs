@@ -86,3 +86,64 @@ fn beyond_the_reach_nothing_is_solved_and_the_answer_is_complete() {
         assert!(near.paths.is_some_and(|p| p.0 > 0) || near.starts.is_some_and(|s| s.0 > 0));
     }
 }
+
+/// With limits and stops (`paper-spatial` with every joint limited to [-2, 2]) and with a torque
+/// bound: the rests on each stop (the held systems) and at both edges of the band, against the
+/// numeric solver's, through the same policy.
+#[test]
+fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
+    let mut arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+    for j in 1..=4 {
+        let k = arm.joint_number(j).unwrap();
+        arm = arm
+            .with_limits(
+                k,
+                Some(freeswing_model::Limits {
+                    lower: -2.0,
+                    upper: 2.0,
+                }),
+            )
+            .unwrap();
+    }
+    let limited = Failure::from_number(&arm, 2).unwrap();
+    let banded = Failure::from_number(&arm, 3)
+        .unwrap()
+        .with_torque_bound(2.0)
+        .unwrap();
+    for failure in [limited, banded] {
+        let h = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        assert_eq!(h.method(), Method::Homotopy, "{:?}", h.homotopy_note());
+        let n = PointSolver::new(
+            &failure,
+            MethodChoice::Numeric,
+            SolveOptions {
+                starts: 3000,
+                ..SolveOptions::default()
+            },
+        );
+        let mut kinds = std::collections::BTreeSet::new();
+        for p in [[1.2, 0.4, 0.9], [0.5, -1.5, 1.0], [-0.8, 1.1, 0.2]] {
+            let hs = h.solve(&p).unwrap();
+            let ns = n.solve(&p).unwrap();
+            assert!(hs.complete, "{p:?}");
+            for r in &ns.rests {
+                assert!(
+                    hs.rests
+                        .iter()
+                        .any(|s| s.rest == r.rest && s.level == r.level && same_pose(&arm, &s.q, &r.q, 1e-6)),
+                    "{p:?}: numeric {:?} {:?} {:?} not found by homotopy",
+                    r.q,
+                    r.rest,
+                    r.level
+                );
+            }
+            for s in &hs.rests {
+                assert!(arm.within_limits(&s.q), "{:?}", s.q);
+                kinds.insert((s.rest.as_str(), s.level.map(|l| format!("{l:?}"))));
+            }
+        }
+        // Both kinds of rest are exercised: stop rests for the limited failure, both band edges
+        // for the banded one.
+        assert!(kinds.len() >= 2, "{kinds:?}");
+    }
+}
