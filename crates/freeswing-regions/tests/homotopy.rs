@@ -128,9 +128,9 @@ fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
             assert!(hs.complete, "{p:?}");
             for r in &ns.rests {
                 assert!(
-                    hs.rests
-                        .iter()
-                        .any(|s| s.rest == r.rest && s.level == r.level && same_pose(&arm, &s.q, &r.q, 1e-6)),
+                    hs.rests.iter().any(|s| s.rest == r.rest
+                        && s.level == r.level
+                        && same_pose(&arm, &s.q, &r.q, 1e-6)),
                     "{p:?}: numeric {:?} {:?} {:?} not found by homotopy",
                     r.q,
                     r.rest,

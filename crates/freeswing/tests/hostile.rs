@@ -355,12 +355,12 @@ fn gravity_workspaces() {
 
 #[test]
 fn polynomials_and_the_planar_method() {
-    assert!(Poly::new(&[1.0; 18]).is_none());
-    assert!(Poly::from_roots(&[0.5; 17]).is_none());
-    let nine = Poly::new(&[1.0; 10]).unwrap();
-    refused("product of degree 18", || nine.checked_mul(&nine));
+    assert!(Poly::new(&[1.0; 10]).is_none());
+    assert!(Poly::from_roots(&[0.5; 9]).is_none());
+    let five = Poly::new(&[1.0; 6]).unwrap();
+    refused("product of degree 10", || five.checked_mul(&five));
     let mut p = Poly::ZERO;
-    refused("coefficient 17", || p.set_coefficient(17, 1.0));
+    refused("coefficient 9", || p.set_coefficient(9, 1.0));
     refused("coefficient huge index", || {
         p.set_coefficient(usize::MAX, 1.0)
     });
