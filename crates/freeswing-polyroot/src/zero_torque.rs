@@ -198,6 +198,8 @@ pub struct ZeroTorqueSystem {
     length: f64,
     torque_scale: f64,
     size: usize,
+    /// The revolute joints' `(c index, group)`: the circle equations, in order.
+    circles: Vec<(usize, usize)>,
     structure: Structure,
 }
 
@@ -253,6 +255,13 @@ impl ZeroTorqueSystem {
             roles.push(role);
         }
         let size = next;
+        let circle_rows: Vec<(usize, usize)> = roles
+            .iter()
+            .filter_map(|r| match *r {
+                Role::Revolute(i, g) => Some((i, g)),
+                _ => None,
+            })
+            .collect();
         if size > crate::homotopy::MAX_VARIABLES {
             return Err(ZeroTorqueError::TooLarge(size));
         }
@@ -309,6 +318,7 @@ impl ZeroTorqueSystem {
             length,
             torque_scale,
             size,
+            circles: circle_rows,
             structure,
         })
     }
@@ -413,57 +423,25 @@ impl ZeroTorqueSystem {
         }
     }
 
-    /// Joint `j`'s homogenising factor `h_g` (1 for a held joint), or its derivative by `var`.
-    fn weight<T: Scalar>(&self, j: usize, h: &[T], var: Option<Var>) -> T {
+    /// Joint `j`'s homogenising factor `h_g` (1 for a held joint).
+    fn weight<T: Scalar>(&self, j: usize, h: &[T]) -> T {
         match self.roles[j] {
-            Role::Revolute(i, g) | Role::Prismatic(i, g) => match var {
-                Some(Var::H(v)) if v == g => T::one(),
-                Some(Var::X(v))
-                    if v == i || (v == i + 1 && matches!(self.roles[j], Role::Revolute(..))) =>
-                {
-                    T::zero()
-                }
-                _ => h[g],
-            },
+            Role::Revolute(_, g) | Role::Prismatic(_, g) => h[g],
             _ => T::one(),
         }
     }
 
-    /// The joint whose variable (or homogenising variable) `var` is.
-    fn joint_of(&self, var: Var) -> Option<usize> {
-        self.roles.iter().position(|r| match (*r, var) {
-            (Role::Revolute(i, _), Var::X(v)) => v == i || v == i + 1,
-            (Role::Prismatic(i, _), Var::X(v)) => v == i,
-            (Role::Revolute(_, g) | Role::Prismatic(_, g), Var::H(v)) => v == g,
-            _ => false,
-        })
-    }
-
-    fn fixed_t<T: Scalar>(&self, j: usize) -> Aff<T> {
-        Aff::from_f64(&self.fixed[j].0, &self.fixed[j].1)
-    }
-
-    /// The homogenised tip (over `L`) and torque (over `g M L`, when free), or their
-    /// derivatives by `var`: every term is a product with at most one factor holding `var`'s
-    /// joint, so the derivative replaces that factor by its own.
-    fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T], var: Option<Var>) -> ([T; 3], T) {
+    /// The homogenised tip (over `L`) and torque (over its bound, when free): the values alone,
+    /// for an evaluation without derivatives ([`ZeroTorqueSystem::gradients`] gives both).
+    fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T]) -> ([T; 3], T) {
         let n = self.roles.len();
-        let d = match var {
-            None => None,
-            Some(v) => match self.joint_of(v) {
-                Some(j) => Some(j),
-                // No joint's variable: nothing here depends on it.
-                None => return ([T::zero(); 3], T::zero()),
-            },
-        };
-        let pick = |j: usize| if d == Some(j) { var } else { None };
-        let mo = |j: usize| self.motion(j, x, h, pick(j));
-        let wt = |j: usize| self.weight(j, h, pick(j));
+        let mo = |j: usize| self.motion(j, x, h, None);
+        let wt = |j: usize| self.weight(j, h);
         // Tip: F_1 Z_1 ... F_n Z_n (tip, 1).
         let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
         for j in (0..n).rev() {
             chainv = mo(j).apply(&chainv.0, chainv.1);
-            chainv = self.fixed_t::<T>(j).apply(&chainv.0, chainv.1);
+            chainv = fixed_apply(&self.fixed[j], &chainv.0, chainv.1);
         }
         let inv_l = 1.0 / self.length;
         let tip = chainv.0.map(|v| v.scale(inv_l));
@@ -474,7 +452,7 @@ impl ZeroTorqueSystem {
         // Gravity in the frame after F_K: R(F_1 Z_1 ... F_K)^T g.
         let mut g: [T; 3] = self.gravity.map(T::real);
         for j in 0..=k {
-            g = self.fixed_t::<T>(j).rotate_back(&g);
+            g = fixed_rotate_back(&self.fixed[j], &g);
             if j < k {
                 g = mo(j).rotate_back(&g);
             }
@@ -491,7 +469,7 @@ impl ZeroTorqueSystem {
                 for j in (k..n).rev() {
                     if j + 1 < n {
                         q = mo(j + 1).apply(&q.0, q.1);
-                        q = self.fixed_t::<T>(j + 1).apply(&q.0, q.1);
+                        q = fixed_apply(&self.fixed[j + 1], &q.0, q.1);
                         p = p * wt(j + 1);
                     }
                     let m = self.masses[j];
@@ -542,7 +520,7 @@ impl ZeroTorqueSystem {
         let (one, zero) = (T::one(), T::zero());
         let z: Vec<Aff<T>> = (0..nj).map(|j| self.motion(j, x, h, None)).collect();
         let f = &self.fixed;
-        let wt: Vec<T> = (0..nj).map(|j| self.weight(j, h, None)).collect();
+        let wt: Vec<T> = (0..nj).map(|j| self.weight(j, h)).collect();
         let inv_l = 1.0 / self.length;
         // Tip = A_j Z_j S_j with A_j = F_0 Z_0 ... F_j and S_j = F_{j+1} Z_{j+1} ... (tip, 1).
         let mut suffix = vec![(self.tip.map(T::real), one); nj];
@@ -704,46 +682,49 @@ impl PolySystem for ZeroTorqueSystem {
         let n = self.size;
         let groups = self.structure.groups().len();
         let w = n + groups;
-        let circles = self.circles();
+        let circles = &self.circles;
         let nc = circles.len();
         for (e, &(i, g)) in circles.iter().enumerate() {
             f[e] = x[i] * x[i] + x[i + 1] * x[i + 1] - h[g] * h[g];
         }
-        let (tip, torque) = self.tip_and_torque(x, h, None);
         let hall = Self::all_weights(h, None);
+        let equations = self.rows + usize::from(self.free);
+        let (tip, torque) = match jac {
+            None => self.tip_and_torque(x, h),
+            Some(jac) => {
+                for v in jac.iter_mut().take(n * w) {
+                    *v = T::zero();
+                }
+                for (e, &(i, g)) in circles.iter().enumerate() {
+                    jac[e * w + i] = x[i].scale(2.0);
+                    jac[e * w + i + 1] = x[i + 1].scale(2.0);
+                    jac[e * w + n + g] = h[g].scale(-2.0);
+                }
+                let mut dtip = vec![[T::zero(); 3]; w];
+                let mut dtau = vec![T::zero(); w];
+                let values = self.gradients(x, h, &mut dtip, &mut dtau);
+                for col in 0..w {
+                    let dh = (col >= n).then(|| Self::all_weights(h, Some(col - n)));
+                    for r in 0..equations {
+                        let mut v = if r < self.rows {
+                            dtip[col][r]
+                        } else {
+                            dtau[col]
+                        };
+                        if let Some(dh) = dh {
+                            v = v - a[r] * dh;
+                        }
+                        jac[(nc + r) * w + col] = v;
+                    }
+                }
+                values
+            }
+        };
         for r in 0..self.rows {
             f[nc + r] = tip[r] - a[r] * hall;
         }
         if self.free {
             f[nc + self.rows] = torque - a[self.rows] * hall;
-        }
-        if let Some(jac) = jac {
-            for v in jac.iter_mut().take(n * w) {
-                *v = T::zero();
-            }
-            for (e, &(i, g)) in circles.iter().enumerate() {
-                jac[e * w + i] = x[i].scale(2.0);
-                jac[e * w + i + 1] = x[i + 1].scale(2.0);
-                jac[e * w + n + g] = h[g].scale(-2.0);
-            }
-            let equations = self.rows + usize::from(self.free);
-            let mut dtip = vec![[T::zero(); 3]; w];
-            let mut dtau = vec![T::zero(); w];
-            self.gradients(x, h, &mut dtip, &mut dtau);
-            for col in 0..w {
-                let dh = (col >= n).then(|| Self::all_weights(h, Some(col - n)));
-                for r in 0..equations {
-                    let mut v = if r < self.rows {
-                        dtip[col][r]
-                    } else {
-                        dtau[col]
-                    };
-                    if let Some(dh) = dh {
-                        v = v - a[r] * dh;
-                    }
-                    jac[(nc + r) * w + col] = v;
-                }
-            }
         }
     }
     fn real_bound(&self, v: usize) -> Option<f64> {
@@ -771,15 +752,4 @@ impl PolySystem for ZeroTorqueSystem {
     }
 }
 
-impl ZeroTorqueSystem {
-    /// The revolute joints' `(c index, group)`, in equation order.
-    fn circles(&self) -> Vec<(usize, usize)> {
-        self.roles
-            .iter()
-            .filter_map(|r| match *r {
-                Role::Revolute(i, g) => Some((i, g)),
-                _ => None,
-            })
-            .collect()
-    }
-}
+impl ZeroTorqueSystem {}

@@ -16,6 +16,9 @@ pub enum RegionsError {
     /// From the polynomial method.
     #[error(transparent)]
     Planar(#[from] PlanarError),
+    /// From the homotopy solver.
+    #[error(transparent)]
+    Homotopy(#[from] freeswing_polyroot::homotopy::HomotopyError),
     /// From the gravity layer.
     #[error(transparent)]
     Gravity(#[from] GravityError),

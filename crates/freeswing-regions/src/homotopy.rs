@@ -142,8 +142,7 @@ impl<'c> HomotopyFailure<'c> {
             for level in levels {
                 let torque = level.map_or(0.0, |l| self.failure.torque_at(l));
                 let a = kind.system.parameters(point, torque);
-                let s = solve_at(&kind.system, &kind.generic, &a, &self.options)
-                    .map_err(|e| RegionsError::NotMappable(e.to_string()))?;
+                let s = solve_at(&kind.system, &kind.generic, &a, &self.options)?;
                 out.paths += s.endpoints.len();
                 out.uncertain += s.uncertain().count();
                 out.complete &= s.complete;

@@ -311,13 +311,9 @@ impl<'c> PointSolver<'c> {
 
     /// The empty answer for a point farther from the base than the chain's reach (no
     /// configuration's tip is: the reach bounds it, [`freeswing_model::Chain::reach`]): complete,
-    /// by that bound, whatever the method; `None` for any other point.
+    /// by that bound, whatever the method; `None` for any other point (checked already).
     fn beyond_reach(&self, point: &[f64], redundant: bool) -> Option<PointSolutions> {
-        let chain = self.failure.chain();
-        let reach = chain.reach()?;
-        if point.len() != self.failure.task().count() || !point.iter().all(|v| v.is_finite()) {
-            return None;
-        }
+        let reach = self.failure.chain().reach()?;
         let d2: f64 = point.iter().map(|v| v * v).sum();
         let bound = reach * (1.0 + 1e-9) + 1e-12;
         if d2 <= bound * bound {

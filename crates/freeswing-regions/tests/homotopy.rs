@@ -147,3 +147,88 @@ fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
         assert!(kinds.len() >= 2, "{kinds:?}");
     }
 }
+
+/// A real arm made square: the UR10 of `fixtures/urdf` cut at `wrist_1_link` (four joints,
+/// every one with the wide range [-2 pi, 2 pi], limits and stops in force). At the tip of a
+/// configuration where `tau_2` vanishes (found by bisection on the gravity layer's torque, an
+/// independent route to a rest), homotopy is complete, holds that configuration, and holds every
+/// rest the numeric solver finds; the vertical base joint (torque identically zero) is refused
+/// and answered numerically.
+#[test]
+fn a_four_joint_cut_of_the_ur10_by_homotopy() {
+    use freeswing_gravity::GravityWorkspace;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/urdf/ur10/ur10_robot.urdf"
+    );
+    let opts = freeswing_model::LoadOptions {
+        tip: Some("wrist_1_link".into()),
+        ..Default::default()
+    };
+    let arm = freeswing_model::load(path, &opts).unwrap().chain;
+    assert_eq!(arm.dof(), 4);
+    let base = Failure::from_number(&arm, 1).unwrap();
+    let solver = PointSolver::new(&base, MethodChoice::Automatic, SolveOptions::default());
+    assert_eq!(solver.method(), Method::Numeric);
+    assert!(solver.homotopy_note().is_some());
+    for kn in [2, 3] {
+        let failure = Failure::from_number(&arm, kn).unwrap();
+        let k = failure.joint().get();
+        // tau_K along q_K from -pi to pi at q = (0.4, -1.2, -1.0, 0.5): a sign change, bisected.
+        let mut ws = GravityWorkspace::new(&arm);
+        let mut tau = |v: f64| {
+            let mut q = vec![0.4, -1.2, -1.0, 0.5];
+            q[k] = v;
+            ws.update(&q).unwrap();
+            ws.g()[k]
+        };
+        let grid: Vec<f64> = (0..=72)
+            .map(|i| -std::f64::consts::PI + f64::from(i) * std::f64::consts::PI / 36.0)
+            .collect();
+        let (mut lo, mut hi) = grid
+            .windows(2)
+            .map(|w| (w[0], w[1]))
+            .find(|&(a, b)| (tau(a) < 0.0) != (tau(b) < 0.0))
+            .unwrap();
+        let negative_at_lo = tau(lo) < 0.0;
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if (tau(mid) < 0.0) == negative_at_lo {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let mut q0 = vec![0.4, -1.2, -1.0, 0.5];
+        q0[k] = 0.5 * (lo + hi);
+        let mut kin = Kinematics::new(&arm);
+        kin.update(&q0).unwrap();
+        let p = [kin.tip().x, kin.tip().y, kin.tip().z];
+        let h = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        assert_eq!(h.method(), Method::Homotopy, "{:?}", h.homotopy_note());
+        let hs = h.solve(&p).unwrap();
+        assert!(hs.complete, "joint {kn}");
+        assert!(
+            hs.rests.iter().any(|r| same_pose(&arm, &r.q, &q0, 1e-6)),
+            "joint {kn}: {q0:?} not among {:?}",
+            hs.rests.iter().map(|r| &r.q).collect::<Vec<_>>()
+        );
+        let numeric = PointSolver::new(
+            &failure,
+            MethodChoice::Numeric,
+            SolveOptions {
+                starts: 3000,
+                ..SolveOptions::default()
+            },
+        );
+        for r in &numeric.solve(&p).unwrap().rests {
+            assert!(
+                hs.rests
+                    .iter()
+                    .any(|s| s.rest == r.rest && same_pose(&arm, &s.q, &r.q, 1e-6)),
+                "joint {kn}: numeric {:?} not among the homotopy's",
+                r.q
+            );
+        }
+    }
+}

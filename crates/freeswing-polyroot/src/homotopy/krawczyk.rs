@@ -50,7 +50,6 @@ impl Certificate {
 /// Refines `x` by Newton on `F(.; a) = 0` and certifies it: `None` when no box around it
 /// passes the test (a singular or near-singular solution, or not a solution).
 pub fn certify<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Certificate> {
-    let n = system.size();
     let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.0)).collect();
     let mut x = x.to_vec();
     newton(system, &ac, &mut x, 4)?;
@@ -74,7 +73,6 @@ pub fn certify<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Certif
     }
     let radius = krawczyk(system, a, &x)?;
     let misses_reals = x.iter().any(|v| v.im.abs() > radius * (1.0 + v.norm()));
-    let _ = n;
     misses_reals.then_some(Certificate {
         center: x,
         radius,

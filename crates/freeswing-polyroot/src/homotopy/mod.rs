@@ -31,7 +31,9 @@ mod track;
 pub use interval::{CInterval, Interval};
 pub use krawczyk::{Certificate, Nature, certify};
 pub use scalar::{C64, Scalar};
-pub use system::{MAX_VARIABLES, PolySystem, Structure, StructureError, evaluate_affine};
+pub use system::{
+    MAX_EQUATION_DEGREE, MAX_VARIABLES, PolySystem, Structure, StructureError, evaluate_affine,
+};
 pub use track::{Path, PathEnd, TrackOptions};
 
 use rayon::prelude::*;

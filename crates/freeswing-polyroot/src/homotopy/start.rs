@@ -4,7 +4,7 @@
 
 use super::linear::Lu;
 use super::scalar::C64;
-use super::system::Structure;
+use super::system::{MAX_EQUATION_DEGREE, Structure};
 use crate::homotopy::rng::Rng;
 
 /// A random affine chart of multi-projective space: per group `g` the equation
@@ -105,7 +105,12 @@ impl StartSystem {
         let w = y.len();
         jac[..n * w].fill(C64::new(0.0, 0.0));
         for (e, forms) in self.factors.iter().enumerate() {
-            let values: Vec<C64> = forms.iter().map(|f| self.form_value(f, y, n)).collect();
+            // One factor per degree, at most MAX_EQUATION_DEGREE (Structure::new): on the stack.
+            let mut values = [C64::new(0.0, 0.0); MAX_EQUATION_DEGREE];
+            let values = &mut values[..forms.len()];
+            for (v, f) in values.iter_mut().zip(forms) {
+                *v = self.form_value(f, y, n);
+            }
             g[e] = values.iter().fold(C64::new(1.0, 0.0), |p, v| p * v);
             for (i, f) in forms.iter().enumerate() {
                 let others = values

@@ -6,6 +6,10 @@ use super::scalar::Scalar;
 /// sized for small systems: a non-redundant arm of up to seven revolute joints has 14).
 pub const MAX_VARIABLES: usize = 16;
 
+/// The largest total degree of one equation a [`Structure`] may give (the start system holds
+/// one linear factor per degree, on the stack).
+pub const MAX_EQUATION_DEGREE: usize = 32;
+
 /// A square polynomial system `F(x; a) = 0` in `n` variables with `p` parameters, evaluated in
 /// any [`Scalar`] arithmetic (complex for tracking, complex intervals for certification).
 ///
@@ -103,6 +107,16 @@ impl Structure {
                 groups.len()
             )));
         }
+        if let Some((e, d)) = degrees
+            .iter()
+            .map(|d| d.iter().map(|&v| v as usize).sum::<usize>())
+            .enumerate()
+            .find(|&(_, d)| d > MAX_EQUATION_DEGREE)
+        {
+            return Err(StructureError(format!(
+                "equation {e} has total degree {d}: at most {MAX_EQUATION_DEGREE}"
+            )));
+        }
         Ok(Structure { groups, degrees })
     }
     /// The variable groups.
@@ -117,25 +131,74 @@ impl Structure {
     pub fn equations(&self) -> usize {
         self.degrees.len()
     }
-    /// The multi-homogeneous Bezout number: the number of start solutions (paths), counted by
-    /// the same enumeration the start system uses.
+    /// The multi-homogeneous Bezout number: the number of start solutions (paths), the sum over
+    /// the ways of giving each group as many equations as it has variables of the product of the
+    /// chosen degrees; saturating at `u64::MAX`. Counted by dynamic programming over the groups'
+    /// remaining capacities (at most `2^16` states for sixteen variables), not by enumeration.
     pub fn bezout(&self) -> u64 {
-        let mut left: Vec<usize> = self.groups.iter().map(Vec::len).collect();
-        fn count(s: &Structure, e: usize, left: &mut [usize]) -> u64 {
-            if e == s.equations() {
-                return 1;
-            }
-            let mut total = 0;
-            for g in 0..left.len() {
-                let d = s.degree(e, g) as u64;
-                if d > 0 && left[g] > 0 {
-                    left[g] -= 1;
-                    total += d * count(s, e + 1, left);
-                    left[g] += 1;
+        let sizes: Vec<usize> = self.groups.iter().map(Vec::len).collect();
+        // State: the equations each group has taken so far, in mixed radix (size + 1).
+        let states: usize = sizes.iter().map(|s| s + 1).product();
+        let mut ways = vec![0u64; states];
+        ways[0] = 1;
+        for e in 0..self.equations() {
+            let mut next = vec![0u64; states];
+            for (state, &w) in ways.iter().enumerate() {
+                if w == 0 {
+                    continue;
+                }
+                let (mut rest, mut stride) = (state, 1);
+                for (g, &size) in sizes.iter().enumerate() {
+                    let taken = rest % (size + 1);
+                    rest /= size + 1;
+                    let d = u64::from(self.degree(e, g));
+                    if d > 0 && taken < size {
+                        let to = state + stride;
+                        next[to] = next[to].saturating_add(w.saturating_mul(d));
+                    }
+                    stride *= size + 1;
                 }
             }
-            total
+            ways = next;
         }
-        count(self, 0, &mut left)
+        ways[states - 1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn structures_are_checked_and_bezout_numbers_saturate() {
+        // Two circles and two bilinear equations: 2 * 2 * 2! = 8 paths.
+        let s = Structure::new(
+            vec![vec![0, 1], vec![2, 3]],
+            vec![vec![2, 0], vec![0, 2], vec![1, 1], vec![1, 1]],
+        )
+        .unwrap();
+        assert_eq!(s.bezout(), 8);
+        assert!(Structure::new(vec![vec![0], vec![0]], vec![vec![1, 1], vec![1, 1]]).is_err());
+        assert!(Structure::new(vec![vec![0, 1]], vec![vec![1]]).is_err());
+        assert!(Structure::new(vec![vec![0]], vec![vec![33]]).is_err());
+        // Sixteen groups of one, every degree 2: 16! 2^16 paths, counted at once (an
+        // enumeration would take 16! steps).
+        let dense =
+            Structure::new((0..16).map(|v| vec![v]).collect(), vec![vec![2; 16]; 16]).unwrap();
+        let expected = (1..=16u64).product::<u64>().saturating_mul(1 << 16);
+        assert_eq!(dense.bezout(), expected);
+        // One group of sixteen, degree 32 each: 32^16 = 2^80 paths, saturated.
+        let huge = Structure::new(vec![(0..16).collect()], vec![vec![32]; 16]).unwrap();
+        assert_eq!(huge.bezout(), u64::MAX);
+        // The paper's spatial arm: four circles and four multilinear equations, 2^4 4! = 384.
+        let mut degrees = Vec::new();
+        for g in 0..4 {
+            let mut d = vec![0; 4];
+            d[g] = 2;
+            degrees.push(d);
+        }
+        degrees.extend(std::iter::repeat_n(vec![1; 4], 4));
+        let spatial = Structure::new((0..4).map(|g| vec![2 * g, 2 * g + 1]).collect(), degrees);
+        assert_eq!(spatial.unwrap().bezout(), 384);
     }
 }
