@@ -237,7 +237,7 @@ proptest! {
         prop_assume!(planar.iter().all(|s| s.multiplicity == 1));
         let sys = ZeroTorqueSystem::free(&failure).unwrap();
         let generic = GenericSolutions::new(&sys, 3, &TrackOptions::default()).unwrap();
-// A generic solve that cannot show its set complete (a start path that fails or ends
+        // A generic solve that cannot show its set complete (a start path that fails or ends
         // singular, as on a near-degenerate arm with its first two centres of mass on the joints)
         // is reported so and the policy falls back to the numeric solver: nothing to compare.
         prop_assume!(generic.is_complete());
