@@ -10,7 +10,11 @@
 //! them. On a stop the failed joint is held at the stop's value and the system is the tip rows
 //! alone in the other joints.
 
-use crate::homotopy::{PolySystem, Scalar, Structure, StructureError};
+use crate::homotopy::{MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError};
+
+/// The most joints a zero-torque system has (a square system: task rows plus one, at most
+/// six rows and one failed joint).
+const MAX_JOINTS: usize = 8;
 use freeswing_model::{Failure, JointKind};
 
 /// Why an arm's rest set has no polynomial system here.
@@ -36,7 +40,7 @@ pub enum ZeroTorqueError {
     #[error(transparent)]
     Structure(#[from] StructureError),
     /// More variables than the solver takes.
-    #[error("{0} polynomial variables: the homotopy solver takes at most {max}", max = crate::homotopy::MAX_VARIABLES)]
+    #[error("{0} polynomial variables: the homotopy solver takes at most {max}", max = MAX_VARIABLES)]
     TooLarge(usize),
 }
 
@@ -219,7 +223,7 @@ impl ZeroTorqueSystem {
     ) -> Result<ZeroTorqueSystem, ZeroTorqueError> {
         let chain = failure.chain();
         let (n, rows) = (chain.dof(), failure.task().count());
-        if n != rows + 1 {
+        if n != rows + 1 || n > MAX_JOINTS {
             return Err(ZeroTorqueError::NotSquare { dof: n, rows });
         }
         let k = failure.joint().get();
@@ -262,7 +266,7 @@ impl ZeroTorqueSystem {
                 _ => None,
             })
             .collect();
-        if size > crate::homotopy::MAX_VARIABLES {
+        if size > MAX_VARIABLES {
             return Err(ZeroTorqueError::TooLarge(size));
         }
         // Equations: the circles, then the tip rows, then the torque for a free rest.
@@ -491,39 +495,47 @@ impl ZeroTorqueSystem {
         (tip, torque.scale(inv_t))
     }
 
-    /// The variables of joint `j` with their Jacobian columns: `(column, variable)`.
-    fn columns(&self, j: usize) -> ([(usize, Var); 3], usize) {
+    /// The variables of joint `j` with their Jacobian columns: `(column, variable)`, the
+    /// homogenising one only when `homogeneous`.
+    fn columns(&self, j: usize, homogeneous: bool) -> ([(usize, Var); 3], usize) {
         let n = self.size;
         let none = (0, Var::X(0));
+        let h = usize::from(homogeneous);
         match self.roles[j] {
             Role::Revolute(i, g) => (
                 [(i, Var::X(i)), (i + 1, Var::X(i + 1)), (n + g, Var::H(g))],
-                3,
+                2 + h,
             ),
-            Role::Prismatic(i, g) => ([(i, Var::X(i)), (n + g, Var::H(g)), none], 2),
+            Role::Prismatic(i, g) => ([(i, Var::X(i)), (n + g, Var::H(g)), none], 1 + h),
             _ => ([none; 3], 0),
         }
     }
 
     /// The homogenised tip and torque (scaled as in [`ZeroTorqueSystem::tip_and_torque`]) and
-    /// their derivatives by every variable and `h` into `dtip` and `dtau` (`n + groups`
-    /// entries), from prefix and suffix products: each derivative replaces one factor of a
-    /// product whose other factors are computed once.
+    /// their derivatives by every variable (and by each `h` when `homogeneous`) into `dtip` and
+    /// `dtau` (`n + groups` entries), from prefix and suffix products: each derivative replaces
+    /// one factor of a product whose other factors are computed once. Every buffer is on the
+    /// stack (at most [`MAX_JOINTS`] joints).
     fn gradients<T: Scalar>(
         &self,
         x: &[T],
         h: &[T],
+        homogeneous: bool,
         dtip: &mut [[T; 3]],
         dtau: &mut [T],
     ) -> ([T; 3], T) {
         let nj = self.roles.len();
         let (one, zero) = (T::one(), T::zero());
-        let z: Vec<Aff<T>> = (0..nj).map(|j| self.motion(j, x, h, None)).collect();
+        let mut z = [Aff::identity(); MAX_JOINTS];
+        let mut wt = [one; MAX_JOINTS];
+        for j in 0..nj {
+            z[j] = self.motion(j, x, h, None);
+            wt[j] = self.weight(j, h);
+        }
         let f = &self.fixed;
-        let wt: Vec<T> = (0..nj).map(|j| self.weight(j, h)).collect();
         let inv_l = 1.0 / self.length;
         // Tip = A_j Z_j S_j with A_j = F_0 Z_0 ... F_j and S_j = F_{j+1} Z_{j+1} ... (tip, 1).
-        let mut suffix = vec![(self.tip.map(T::real), one); nj];
+        let mut suffix = [(self.tip.map(T::real), one); MAX_JOINTS];
         for j in (0..nj.saturating_sub(1)).rev() {
             let (v, u) = z[j + 1].apply(&suffix[j + 1].0, suffix[j + 1].1);
             suffix[j] = fixed_apply(&f[j + 1], &v, u);
@@ -534,7 +546,7 @@ impl ZeroTorqueSystem {
             if j > 0 {
                 prefix = prefix.then(&z[j - 1]).then_fixed(&f[j]);
             }
-            let (cols, count) = self.columns(j);
+            let (cols, count) = self.columns(j, homogeneous);
             for &(col, var) in &cols[..count] {
                 let dz = self.motion(j, x, h, Some(var));
                 let (v, u) = dz.apply(&suffix[j].0, suffix[j].1);
@@ -551,19 +563,19 @@ impl ZeroTorqueSystem {
         let k = self.k;
         let inv_t = 1.0 / self.torque_scale;
         // Gravity in the frame after F_j (before Z_j), j = 0..=K.
-        let mut u: Vec<[T; 3]> = Vec::with_capacity(k + 1);
-        u.push(fixed_rotate_back(&f[0], &self.gravity.map(T::real)));
+        let mut u = [[zero; 3]; MAX_JOINTS];
+        u[0] = fixed_rotate_back(&f[0], &self.gravity.map(T::real));
         for j in 1..=k {
             let prev = z[j - 1].rotate_back(&u[j - 1]);
-            u.push(fixed_rotate_back(&f[j], &prev));
+            u[j] = fixed_rotate_back(&f[j], &prev);
         }
         let g = u[k];
         let revolute = matches!(self.roles[k], Role::Revolute(..) | Role::HeldRevolute(..));
         // tau = omega . g_loc; for the links' terms, tau = gamma . mu.
         let (torque, omega) = if revolute {
             // Q_j = c_j P_j + F_{j+1} Z_{j+1} Q_{j+1}, P_j = w_{j+1} ... w_n.
-            let mut q = vec![([zero; 3], zero); nj];
-            let mut p = vec![one; nj];
+            let mut q = [([zero; 3], zero); MAX_JOINTS];
+            let mut p = [one; MAX_JOINTS];
             for j in (k..nj).rev() {
                 let mut acc = ([zero; 3], zero);
                 if j + 1 < nj {
@@ -583,16 +595,18 @@ impl ZeroTorqueSystem {
             let tau = mu[1] * g[0] - mu[0] * g[1];
             // D_j c_j with D_j = Z_K F_{K+1} ... F_j Z_j: link j's moment in the frame after
             // F_K, without its homogenising weight.
-            let mut moments: Vec<[T; 3]> = Vec::with_capacity(nj - k);
-            let mut dj = Aff::identity();
-            for j in k..nj {
-                if j > k {
-                    dj = dj.then_fixed(&f[j]);
+            let mut moments = [[zero; 3]; MAX_JOINTS];
+            if homogeneous {
+                let mut dj = Aff::identity();
+                for j in k..nj {
+                    if j > k {
+                        dj = dj.then_fixed(&f[j]);
+                    }
+                    dj = dj.then(&z[j]);
+                    let m = self.masses[j];
+                    let cj = self.coms[j].map(|e| T::real(m * e));
+                    moments[j - k] = dj.apply(&cj, T::real(m)).0;
                 }
-                dj = dj.then(&z[j]);
-                let m = self.masses[j];
-                let cj = self.coms[j].map(|e| T::real(m * e));
-                moments.push(dj.apply(&cj, T::real(m)).0);
             }
             // Joints K.. : C_d = Z_K F_{K+1} ... Z_{d-1} F_d (C_K the identity).
             let mut c = Aff::identity();
@@ -600,7 +614,7 @@ impl ZeroTorqueSystem {
                 if d > k {
                     c = c.then(&z[d - 1]).then_fixed(&f[d]);
                 }
-                let (cols, count) = self.columns(d);
+                let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
                     let dz = self.motion(d, x, h, Some(var));
                     let (v, w) = dz.apply(&q[d].0, q[d].1);
@@ -624,7 +638,7 @@ impl ZeroTorqueSystem {
             let m: f64 = self.masses[k..].iter().sum();
             let wk = (k..nj).fold(one, |acc, i| acc * wt[i]);
             for d in k..nj {
-                let (cols, count) = self.columns(d);
+                let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
                     if let Var::H(_) = var {
                         let others = (k..nj).filter(|&i| i != d).fold(one, |acc, i| acc * wt[i]);
@@ -639,7 +653,7 @@ impl ZeroTorqueSystem {
         if k > 0 {
             let mut rho = fixed_rotate(&f[k], &omega);
             for d in (0..k).rev() {
-                let (cols, count) = self.columns(d);
+                let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
                     let dz = self.motion(d, x, h, Some(var));
                     let dg = dz.rotate_back(&u[d]);
@@ -651,6 +665,69 @@ impl ZeroTorqueSystem {
             }
         }
         (tip, torque.scale(inv_t))
+    }
+
+    /// The system at `(x, h)` into `f` and, when given, its Jacobian into `jac`: row-major
+    /// `n x (n + groups)` (by the variables, then each `h_g`) when `homogeneous`, else
+    /// `n x n` (by the variables alone; `h` is then all ones).
+    fn fill<T: Scalar>(
+        &self,
+        x: &[T],
+        h: &[T],
+        a: &[T],
+        f: &mut [T],
+        jac: Option<&mut [T]>,
+        homogeneous: bool,
+    ) {
+        let n = self.size;
+        let groups = self.structure.groups().len();
+        let w = if homogeneous { n + groups } else { n };
+        let circles = &self.circles;
+        let nc = circles.len();
+        for (e, &(i, g)) in circles.iter().enumerate() {
+            f[e] = x[i] * x[i] + x[i + 1] * x[i + 1] - h[g] * h[g];
+        }
+        let hall = Self::all_weights(h, None);
+        let equations = self.rows + usize::from(self.free);
+        let (tip, torque) = match jac {
+            None => self.tip_and_torque(x, h),
+            Some(jac) => {
+                for v in jac.iter_mut().take(n * w) {
+                    *v = T::zero();
+                }
+                for (e, &(i, g)) in circles.iter().enumerate() {
+                    jac[e * w + i] = x[i].scale(2.0);
+                    jac[e * w + i + 1] = x[i + 1].scale(2.0);
+                    if homogeneous {
+                        jac[e * w + n + g] = h[g].scale(-2.0);
+                    }
+                }
+                let mut dtip = [[T::zero(); 3]; 2 * MAX_VARIABLES];
+                let mut dtau = [T::zero(); 2 * MAX_VARIABLES];
+                let values = self.gradients(x, h, homogeneous, &mut dtip, &mut dtau);
+                for col in 0..w {
+                    let dh = (col >= n).then(|| Self::all_weights(h, Some(col - n)));
+                    for r in 0..equations {
+                        let mut v = if r < self.rows {
+                            dtip[col][r]
+                        } else {
+                            dtau[col]
+                        };
+                        if let Some(dh) = dh {
+                            v = v - a[r] * dh;
+                        }
+                        jac[(nc + r) * w + col] = v;
+                    }
+                }
+                values
+            }
+        };
+        for r in 0..self.rows {
+            f[nc + r] = tip[r] - a[r] * hall;
+        }
+        if self.free {
+            f[nc + self.rows] = torque - a[self.rows] * hall;
+        }
     }
 
     /// `h_1 ... h_G`, or its derivative by `h_g`.
@@ -679,53 +756,11 @@ impl PolySystem for ZeroTorqueSystem {
         &self.structure
     }
     fn evaluate<T: Scalar>(&self, x: &[T], h: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
-        let n = self.size;
-        let groups = self.structure.groups().len();
-        let w = n + groups;
-        let circles = &self.circles;
-        let nc = circles.len();
-        for (e, &(i, g)) in circles.iter().enumerate() {
-            f[e] = x[i] * x[i] + x[i + 1] * x[i + 1] - h[g] * h[g];
-        }
-        let hall = Self::all_weights(h, None);
-        let equations = self.rows + usize::from(self.free);
-        let (tip, torque) = match jac {
-            None => self.tip_and_torque(x, h),
-            Some(jac) => {
-                for v in jac.iter_mut().take(n * w) {
-                    *v = T::zero();
-                }
-                for (e, &(i, g)) in circles.iter().enumerate() {
-                    jac[e * w + i] = x[i].scale(2.0);
-                    jac[e * w + i + 1] = x[i + 1].scale(2.0);
-                    jac[e * w + n + g] = h[g].scale(-2.0);
-                }
-                let mut dtip = vec![[T::zero(); 3]; w];
-                let mut dtau = vec![T::zero(); w];
-                let values = self.gradients(x, h, &mut dtip, &mut dtau);
-                for col in 0..w {
-                    let dh = (col >= n).then(|| Self::all_weights(h, Some(col - n)));
-                    for r in 0..equations {
-                        let mut v = if r < self.rows {
-                            dtip[col][r]
-                        } else {
-                            dtau[col]
-                        };
-                        if let Some(dh) = dh {
-                            v = v - a[r] * dh;
-                        }
-                        jac[(nc + r) * w + col] = v;
-                    }
-                }
-                values
-            }
-        };
-        for r in 0..self.rows {
-            f[nc + r] = tip[r] - a[r] * hall;
-        }
-        if self.free {
-            f[nc + self.rows] = torque - a[self.rows] * hall;
-        }
+        self.fill(x, h, a, f, jac, true);
+    }
+    fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
+        let ones = [T::one(); MAX_VARIABLES];
+        self.fill(x, &ones[..self.structure.groups().len()], a, f, jac, false);
     }
     fn real_bound(&self, v: usize) -> Option<f64> {
         self.roles.iter().find_map(|r| match *r {
@@ -751,5 +786,3 @@ impl PolySystem for ZeroTorqueSystem {
         }
     }
 }
-
-impl ZeroTorqueSystem {}

@@ -104,19 +104,50 @@ impl Neg for Interval {
 
 impl Mul for Interval {
     type Output = Interval;
+    /// By the signs of the bounds (two products unless both straddle zero; a NaN bound falls
+    /// through to a product that is NaN, and [`Interval::outward`] makes it unbounded).
     #[inline]
     fn mul(self, o: Interval) -> Interval {
         if self.lo == self.hi && self.lo == 0.0 || o.lo == o.hi && o.lo == 0.0 {
             return Interval::point(0.0);
         }
-        let p = [
-            self.lo * o.lo,
-            self.lo * o.hi,
-            self.hi * o.lo,
-            self.hi * o.hi,
-        ];
-        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (a, b, c, d) = (self.lo, self.hi, o.lo, o.hi);
+        let (lo, hi) = if a >= 0.0 {
+            if c >= 0.0 {
+                (a * c, b * d)
+            } else if d <= 0.0 {
+                (b * c, a * d)
+            } else {
+                (b * c, b * d)
+            }
+        } else if b <= 0.0 {
+            if c >= 0.0 {
+                (a * d, b * c)
+            } else if d <= 0.0 {
+                (b * d, a * c)
+            } else {
+                (a * d, a * c)
+            }
+        } else if c >= 0.0 {
+            (a * d, b * d)
+        } else if d <= 0.0 {
+            (b * c, a * c)
+        } else {
+            let (p, q, r, s) = (a * d, b * c, a * c, b * d);
+            // Either product may be NaN (an infinite bound times zero): then the bound is.
+            (
+                if p.is_nan() || q.is_nan() {
+                    f64::NAN
+                } else {
+                    p.min(q)
+                },
+                if r.is_nan() || s.is_nan() {
+                    f64::NAN
+                } else {
+                    r.max(s)
+                },
+            )
+        };
         Interval::outward(lo, hi)
     }
 }
@@ -211,5 +242,34 @@ mod tests {
         assert!(d.re.lo() <= -3.0 && d.re.hi() >= -3.0 && d.im.lo() <= 4.0 && d.im.hi() >= 4.0);
         assert!(Interval::point(1.0).strictly_inside(Interval::around(1.0, 1e-12)));
         assert!(!Interval::new(0.0, 1.0).strictly_inside(Interval::new(0.0, 2.0)));
+    }
+
+    #[test]
+    fn products_by_sign_enclose_every_corner() {
+        // Every sign pattern of the two factors, against the four corner products.
+        let bounds = [
+            (-3.0, -0.5),
+            (-2.0, 0.0),
+            (-1.5, 2.5),
+            (0.0, 1.25),
+            (0.75, 4.0),
+            (2.0, 2.0),
+        ];
+        for &(a, b) in &bounds {
+            for &(c, d) in &bounds {
+                let p = Interval::new(a, b) * Interval::new(c, d);
+                let corners = [a * c, a * d, b * c, b * d];
+                let lo = corners.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                assert!(p.lo() <= lo && hi <= p.hi(), "{a} {b} x {c} {d}");
+                assert!(p.lo() >= lo.next_down().next_down() && p.hi() <= hi.next_up().next_up());
+            }
+        }
+        // An infinite bound is carried (never multiplied by zero on these branches) ...
+        let half = Interval::new(-1.0, f64::INFINITY) * Interval::new(-1.0, 0.0);
+        assert!(half.lo() == f64::NEG_INFINITY && half.hi() >= 1.0 && half.hi().is_finite());
+        // ... and a NaN bound makes the product unbounded.
+        let nan = Interval::new(f64::NAN, 1.0) * Interval::new(-1.0, 2.0);
+        assert!(nan.lo() == f64::NEG_INFINITY && nan.hi() == f64::INFINITY);
     }
 }

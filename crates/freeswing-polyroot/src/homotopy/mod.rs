@@ -348,6 +348,47 @@ impl<S: PolySystem> Homotopy for ParameterHomotopy<'_, S> {
     }
 }
 
+/// `F(x; a0 + t (a1 - a0))` in the system's own (affine) coordinates: every `h_g = 1`, so the
+/// tracker solves with `n x n` Jacobians instead of `(n + groups)` square ones. A path going to
+/// infinity cannot end here (it diverges, or the endgame sees it go): the projective homotopy
+/// tracks it again.
+struct AffineHomotopy<'a, S> {
+    system: &'a S,
+    from: &'a [C64],
+    direction: &'a [C64],
+    ones: Vec<C64>,
+    at: Vec<C64>,
+}
+
+impl<'a, S: PolySystem> AffineHomotopy<'a, S> {
+    fn new(system: &'a S, from: &'a [C64], direction: &'a [C64]) -> Self {
+        AffineHomotopy {
+            system,
+            from,
+            direction,
+            ones: vec![C64::new(1.0, 0.0); system.structure().groups().len()],
+            at: vec![C64::new(0.0, 0.0); from.len()],
+        }
+    }
+}
+
+impl<S: PolySystem> Homotopy for AffineHomotopy<'_, S> {
+    fn eval(&mut self, x: &[C64], t: C64, h: &mut [C64], hx: &mut [C64], ht: &mut [C64]) {
+        for ((a, f), d) in self.at.iter_mut().zip(self.from).zip(self.direction) {
+            *a = f + t * d;
+        }
+        self.system.evaluate_affine(x, &self.at, h, Some(hx));
+        self.system
+            .parameter_derivative(x, &self.ones, &self.at, self.direction, ht);
+    }
+    /// `1 / (1 + |x|)`: the homogenising coordinate a chart `h = 1 / (1 + |x|)` would give, so
+    /// that the tracker's tests for paths going to infinity apply (and such a path is then
+    /// tracked again projectively).
+    fn finiteness(&self, x: &[C64]) -> f64 {
+        1.0 / (1.0 + norm(x))
+    }
+}
+
 /// One endpoint at the target parameters, with its certificate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Endpoint {
@@ -395,6 +436,38 @@ impl Solutions {
     }
 }
 
+/// `H = F(x, h; a0 + t (a1 - a0))` between two parameter points, with the projective tracker.
+fn parameter_homotopy<'a, S: PolySystem>(
+    system: &'a S,
+    chart: &'a Chart,
+    from: &'a [C64],
+    to: &[C64],
+) -> ParameterHomotopy<'a, S> {
+    ParameterHomotopy {
+        system,
+        chart,
+        from,
+        direction: to.iter().zip(from).map(|(t, a)| t - a).collect(),
+        at: vec![C64::new(0.0, 0.0); from.len()],
+    }
+}
+
+/// The projective tracker of parameter homotopies.
+fn parameter_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker {
+    parameter_tracker_of(system.size() + system.structure().groups().len(), opts)
+}
+
+/// A tracker of parameter homotopies in `size` coordinates.
+fn parameter_tracker_of(size: usize, opts: &TrackOptions) -> Tracker {
+    Tracker::new(
+        size,
+        TrackOptions {
+            max_step: opts.max_parameter_step,
+            ..*opts
+        },
+    )
+}
+
 /// Tracks `starts` (projective points on `chart`) from parameters `from` to `to` along the
 /// straight segment, each end classified.
 fn track_parameters<S: PolySystem>(
@@ -405,22 +478,8 @@ fn track_parameters<S: PolySystem>(
     starts: &[Vec<C64>],
     opts: &TrackOptions,
 ) -> Vec<Path> {
-    let n = system.size();
-    let groups = system.structure().groups().len();
-    let mut hom = ParameterHomotopy {
-        system,
-        chart,
-        from,
-        direction: to.iter().zip(from).map(|(t, a)| t - a).collect(),
-        at: vec![C64::new(0.0, 0.0); from.len()],
-    };
-    let mut tracker = Tracker::new(
-        n + groups,
-        TrackOptions {
-            max_step: opts.max_parameter_step,
-            ..*opts
-        },
-    );
+    let mut hom = parameter_homotopy(system, chart, from, to);
+    let mut tracker = parameter_tracker(system, opts);
     starts
         .iter()
         .map(|y0| {
@@ -429,6 +488,28 @@ fn track_parameters<S: PolySystem>(
             path
         })
         .collect()
+}
+
+/// The endpoint of a projectively tracked path, certified when regular.
+fn endpoint<S: PolySystem>(system: &S, target: &[f64], path: Path) -> Endpoint {
+    let x = affine(system, &path.x);
+    let certificate = match path.end {
+        PathEnd::Regular => certify(system, target, &x),
+        _ => None,
+    };
+    let beyond_reals = certificate.is_none()
+        && matches!(path.end, PathEnd::Regular | PathEnd::Singular { .. })
+        && x.iter().enumerate().any(|(v, xv)| {
+            system
+                .real_bound(v)
+                .is_some_and(|b| xv.norm() > BEYOND_REAL * b)
+        });
+    Endpoint {
+        path,
+        x,
+        certificate,
+        beyond_reals,
+    }
 }
 
 /// Every isolated solution of `F(x; a1) = 0` (real parameters), by the parameter homotopy from
@@ -447,34 +528,58 @@ pub fn solve_at<S: PolySystem>(
         });
     }
     let to: Vec<C64> = target.iter().map(|t| C64::new(*t, 0.0)).collect();
-    let paths = track_parameters(
-        system,
-        &generic.chart,
-        &generic.parameters,
-        &to,
-        &generic.solutions,
-        opts,
-    );
-    let endpoints: Vec<Endpoint> = paths
-        .into_iter()
-        .map(|path| {
-            let x = affine(system, &path.x);
-            let certificate = match path.end {
-                PathEnd::Regular => certify(system, target, &x),
-                _ => None,
-            };
-            let beyond_reals = certificate.is_none()
-                && matches!(path.end, PathEnd::Regular | PathEnd::Singular { .. })
-                && x.iter().enumerate().any(|(v, xv)| {
-                    system
-                        .real_bound(v)
-                        .is_some_and(|b| xv.norm() > BEYOND_REAL * b)
-                });
-            Endpoint {
-                path,
-                x,
+    let from = &generic.parameters;
+    let direction: Vec<C64> = to.iter().zip(from).map(|(t, a)| t - a).collect();
+    let n = system.size();
+    // The fast path first: each path in affine coordinates, its end certified. A path that
+    // fails there (it may be going to infinity), an end not certified, or two ends in boxes that
+    // meet (a path may have jumped onto another) are tracked again in projective space.
+    let mut fast_hom = AffineHomotopy::new(system, from, &direction);
+    let mut fast = parameter_tracker_of(n, opts);
+    let mut quick: Vec<Option<Endpoint>> = generic
+        .solutions
+        .iter()
+        .map(|y0| {
+            let path = fast.track(&mut fast_hom, &affine(system, y0));
+            if path.end != PathEnd::Regular {
+                return None;
+            }
+            let certificate = Some(certify(system, target, &path.x)?);
+            let y = generic
+                .chart
+                .lift(system.structure().groups(), &path.x, n)?;
+            Some(Endpoint {
+                x: path.x,
+                path: Path { x: y, ..path },
                 certificate,
-                beyond_reals,
+                beyond_reals: false,
+            })
+        })
+        .collect();
+    let mut meets = vec![false; quick.len()];
+    for i in 0..quick.len() {
+        for j in 0..i {
+            if let (Some(a), Some(b)) = (&quick[i], &quick[j])
+                && let (Some(ca), Some(cb)) = (&a.certificate, &b.certificate)
+                && ca.meets(cb)
+            {
+                meets[i] = true;
+                meets[j] = true;
+            }
+        }
+    }
+    let mut hom = parameter_homotopy(system, &generic.chart, from, &to);
+    let mut tracker = parameter_tracker(system, opts);
+    let endpoints: Vec<Endpoint> = quick
+        .iter_mut()
+        .zip(&generic.solutions)
+        .zip(meets)
+        .map(|((q, y0), met)| match q.take() {
+            Some(e) if !met => e,
+            _ => {
+                let mut path = tracker.track(&mut hom, y0);
+                path.end = classify(system, &path);
+                endpoint(system, target, path)
             }
         })
         .collect();
@@ -500,4 +605,100 @@ pub fn solve_at<S: PolySystem>(
         endpoints,
         complete,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `a x^2 + x - 1 = 0`, homogenised `a x^2 + x h - h^2`: two roots for `a != 0`; at
+    /// `a = 0` one is `x = 1` and the other has gone to infinity.
+    struct Quadratic {
+        structure: Structure,
+    }
+
+    impl Quadratic {
+        fn new() -> Quadratic {
+            Quadratic {
+                structure: Structure::new(vec![vec![0]], vec![vec![2]]).unwrap(),
+            }
+        }
+    }
+
+    impl PolySystem for Quadratic {
+        fn size(&self) -> usize {
+            1
+        }
+        fn parameter_count(&self) -> usize {
+            1
+        }
+        fn structure(&self) -> &Structure {
+            &self.structure
+        }
+        fn evaluate<T: Scalar>(
+            &self,
+            x: &[T],
+            h: &[T],
+            a: &[T],
+            f: &mut [T],
+            jac: Option<&mut [T]>,
+        ) {
+            let (x, h, a) = (x[0], h[0], a[0]);
+            f[0] = a * x * x + x * h - h * h;
+            if let Some(j) = jac {
+                j[0] = a * x.scale(2.0) + h;
+                j[1] = x - h.scale(2.0);
+            }
+        }
+        fn parameter_derivative<T: Scalar>(
+            &self,
+            x: &[T],
+            _h: &[T],
+            _a: &[T],
+            da: &[T],
+            out: &mut [T],
+        ) {
+            out[0] = da[0] * x[0] * x[0];
+        }
+    }
+
+    #[test]
+    fn a_root_going_to_infinity_is_tracked_again_projectively() {
+        let system = Quadratic::new();
+        let opts = TrackOptions::default();
+        let generic = GenericSolutions::new(&system, 7, &opts).unwrap();
+        assert_eq!(generic.count(), 2);
+        assert!(generic.is_complete());
+        // a = 0.25: roots (-1 +- sqrt 2) / 0.5, both finite and real: the fast path.
+        let s = solve_at(&system, &generic, &[0.25], &opts).unwrap();
+        assert!(s.complete);
+        let mut roots: Vec<f64> = s.real().map(|c| c.center[0].re).collect();
+        roots.sort_by(f64::total_cmp);
+        let r = 2.0f64.sqrt();
+        assert!((roots[0] - (-1.0 - r) / 0.5).abs() < 1e-12, "{roots:?}");
+        assert!((roots[1] - (-1.0 + r) / 0.5).abs() < 1e-12, "{roots:?}");
+        // a = 0: the affine path of the second root diverges; the projective one ends at
+        // infinity, and the count (one real root, x = 1) is complete.
+        let s = solve_at(&system, &generic, &[0.0], &opts).unwrap();
+        assert!(s.complete);
+        let ends: Vec<PathEnd> = s.endpoints.iter().map(|e| e.path.end).collect();
+        assert!(ends.contains(&PathEnd::AtInfinity), "{ends:?}");
+        let real: Vec<f64> = s.real().map(|c| c.center[0].re).collect();
+        assert_eq!(real.len(), 1);
+        assert!((real[0] - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn lifting_onto_the_chart_inverts_the_affine_view() {
+        let system = Quadratic::new();
+        let generic = GenericSolutions::new(&system, 3, &TrackOptions::default()).unwrap();
+        let x = [C64::new(0.3, -1.7)];
+        let y = generic
+            .chart
+            .lift(system.structure().groups(), &x, 1)
+            .unwrap();
+        let (r, r0) = &generic.chart.rows[0];
+        assert!((r[0] * y[0] + r0 * y[1] - C64::new(1.0, 0.0)).norm() < 1e-14);
+        assert!((affine(&system, &y)[0] - x[0]).norm() < 1e-14);
+    }
 }

@@ -29,6 +29,24 @@ impl Chart {
                 .collect(),
         }
     }
+    /// The point of the chart over the affine point `x`: per group `g`, `(lambda x_g, lambda)`
+    /// with `lambda` chosen to satisfy the chart equation; `None` when `x` lies (nearly) on the
+    /// chart's hyperplane at infinity.
+    pub(crate) fn lift(&self, groups: &[Vec<usize>], x: &[C64], n: usize) -> Option<Vec<C64>> {
+        let mut y = vec![C64::new(0.0, 0.0); n + groups.len()];
+        for (g, ((r, r0), vars)) in self.rows.iter().zip(groups).enumerate() {
+            let d = vars.iter().zip(r).fold(*r0, |s, (&v, c)| s + c * x[v]);
+            if d.norm().is_nan() || d.norm() <= 1e-12 {
+                return None;
+            }
+            let lambda = d.inv();
+            for &v in vars {
+                y[v] = x[v] * lambda;
+            }
+            y[n + g] = lambda;
+        }
+        Some(y)
+    }
     /// The chart equations' values into `h[n..]` and their derivatives into rows `n..` of the
     /// row-major square `jac`, at `y`.
     pub(crate) fn evaluate(

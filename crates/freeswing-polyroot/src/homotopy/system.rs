@@ -37,9 +37,29 @@ pub trait PolySystem: Sync {
         let _ = v;
         None
     }
+    /// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`). The
+    /// default evaluates the homogenisation and drops the `h` columns; a system may skip them.
+    fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
+        let n = self.size();
+        let groups = self.structure().groups().len();
+        let ones = [T::one(); MAX_VARIABLES];
+        let h = &ones[..groups];
+        match jac {
+            None => self.evaluate(x, h, a, f, None),
+            Some(out) => {
+                let w = n + groups;
+                let mut full = [T::zero(); MAX_VARIABLES * 2 * MAX_VARIABLES];
+                self.evaluate(x, h, a, f, Some(&mut full[..n * w]));
+                for r in 0..n {
+                    out[r * n..(r + 1) * n].copy_from_slice(&full[r * w..r * w + n]);
+                }
+            }
+        }
+    }
 }
 
-/// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`).
+/// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`): the
+/// same as [`PolySystem::evaluate_affine`].
 pub fn evaluate_affine<S: PolySystem, T: Scalar>(
     system: &S,
     x: &[T],
@@ -47,20 +67,7 @@ pub fn evaluate_affine<S: PolySystem, T: Scalar>(
     f: &mut [T],
     jac: Option<&mut [T]>,
 ) {
-    let n = system.size();
-    let groups = system.structure().groups().len();
-    let h = vec![T::one(); groups];
-    match jac {
-        None => system.evaluate(x, &h, a, f, None),
-        Some(out) => {
-            let w = n + groups;
-            let mut full = vec![T::zero(); n * w];
-            system.evaluate(x, &h, a, f, Some(&mut full));
-            for r in 0..n {
-                out[r * n..(r + 1) * n].copy_from_slice(&full[r * w..r * w + n]);
-            }
-        }
-    }
+    system.evaluate_affine(x, a, f, jac);
 }
 
 /// The multi-homogeneous structure of a system: disjoint groups of variables covering all of

@@ -101,6 +101,12 @@ pub(crate) struct Tracker {
     step_hint: f64,
     /// The last corrector's first correction relative to the point: the predictor's error.
     first_correction: f64,
+    /// `dx/dt` at the last accepted point `(cached_x, cached_t)`, from the corrector's last
+    /// factorisation (taken a rounding-sized correction away): the next step's first RK4
+    /// stage, and a rejected step's retry, need no evaluation of their own.
+    cached_v: Vec<C64>,
+    cached_x: Vec<C64>,
+    cached_t: Option<C64>,
     opts: TrackOptions,
 }
 
@@ -128,6 +134,9 @@ impl Tracker {
             steps: 0,
             step_hint: FIRST_STEP * opts.max_step,
             first_correction: 0.0,
+            cached_v: z(),
+            cached_x: z(),
+            cached_t: None,
             opts,
         }
     }
@@ -141,6 +150,12 @@ impl Tracker {
         dt: C64,
         slot: usize,
     ) -> bool {
+        if self.cached_t == Some(t) && self.cached_x[..] == x[..self.n] {
+            for i in 0..self.n {
+                self.k[slot][i] = self.cached_v[i] * dt;
+            }
+            return true;
+        }
         hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
         if !self.lu.factor(&self.hx) {
             return false;
@@ -153,7 +168,10 @@ impl Tracker {
         out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
     }
 
-    /// Newton at fixed `t` from `x` (in place): converged within three iterations.
+    /// Newton at fixed `t` from `x` (in place), at most `iterations` corrections: converged
+    /// when a correction is within the tolerance, or when the next one, estimated from the
+    /// contraction of the last two (`dx_k^2 / dx_(k-1)`, an overestimate once convergence is
+    /// quadratic), would be.
     fn correct<H: Homotopy>(
         &mut self,
         hom: &mut H,
@@ -161,6 +179,7 @@ impl Tracker {
         t: C64,
         iterations: usize,
     ) -> bool {
+        let mut last = f64::INFINITY;
         for it in 0..iterations {
             hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
             if !self.lu.factor(&self.hx) {
@@ -172,7 +191,7 @@ impl Tracker {
             self.lu.solve(&mut self.h, &mut self.scratch);
             let scale = 1.0 + norm(x);
             let dx = norm(&self.h);
-            if !dx.is_finite() || (it == 0 && dx > 1e-2 * scale) {
+            if !dx.is_finite() || (it == 0 && dx > 1e-2 * scale) || (it > 0 && dx >= last) {
                 return false;
             }
             if it == 0 {
@@ -181,9 +200,11 @@ impl Tracker {
             for (xi, d) in x.iter_mut().zip(&self.h) {
                 *xi += *d;
             }
-            if dx <= self.opts.tolerance * scale {
+            let tol = self.opts.tolerance * scale;
+            if dx <= tol || (it > 0 && dx * (dx / last) <= tol) {
                 return true;
             }
+            last = dx;
         }
         false
     }
@@ -217,6 +238,13 @@ impl Tracker {
                 accepted = self.correct(hom, &mut y, tn, 3);
                 if accepted {
                     x.copy_from_slice(&y[..n]);
+                    // The tangent at the new point, from the corrector's last factorisation.
+                    for i in 0..n {
+                        self.cached_v[i] = -self.ht[i];
+                    }
+                    self.lu.solve(&mut self.cached_v, &mut self.scratch);
+                    self.cached_x.copy_from_slice(&x[..n]);
+                    self.cached_t = Some(tn);
                 }
                 self.y = y;
             }
@@ -290,6 +318,7 @@ impl Tracker {
     pub(crate) fn track<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
         self.steps = 0;
         self.step_hint = FIRST_STEP * self.opts.max_step;
+        self.cached_t = None;
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let s0 = self.opts.endgame;
