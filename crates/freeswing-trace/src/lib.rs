@@ -25,6 +25,7 @@ mod extremes;
 mod newton;
 mod plane;
 mod rng;
+mod small;
 mod solve;
 mod starts;
 mod system;

@@ -10,6 +10,7 @@
 
 use crate::error::TraceError;
 use crate::rng::Rng;
+use crate::small::{MAX_SMALL, solve_symmetric};
 use crate::starts::random_configuration;
 use freeswing_gravity::{FailureWorkspace, Stability};
 use freeswing_model::{Failure, Level, RestKind};
@@ -149,16 +150,8 @@ enum Equations {
     Stopped,
 }
 
-/// `a^-1 b` for a symmetric `a` that should be positive definite: Cholesky, or LU where
-/// rounding made it fail; `None` when `a` is singular.
-fn spd_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
-    match a.clone().cholesky() {
-        Some(c) => Some(c.solve(b)),
-        None => a.lu().solve(b),
-    }
-}
-
-/// The Newton iteration of one failure for one kind of rest, with its scales and scratch.
+/// The Newton iteration of one failure for one kind of rest, with its scales and scratch (every
+/// buffer sized once: a Levenberg-Marquardt step allocates nothing).
 struct Newton<'c> {
     ws: FailureWorkspace<'c>,
     equations: Equations,
@@ -166,6 +159,10 @@ struct Newton<'c> {
     torque_scale: f64,
     jac: DMatrix<f64>,
     grad: DVector<f64>,
+    /// The scaled equations' Jacobian (`rows x n`; the failed joint's column zero on a stop).
+    scaled: DMatrix<f64>,
+    /// The trial configuration of a step.
+    trial: Vec<f64>,
 }
 
 impl<'c> Newton<'c> {
@@ -173,6 +170,10 @@ impl<'c> Newton<'c> {
         let chain = failure.chain();
         let (m, n) = (failure.task().count(), chain.dof());
         let reach = chain.reach().unwrap_or(1.0).max(1e-9);
+        let rows = match equations {
+            Equations::Rest(_) => m + 1,
+            Equations::Stopped => m,
+        };
         Newton {
             ws: FailureWorkspace::new(failure),
             equations,
@@ -180,24 +181,22 @@ impl<'c> Newton<'c> {
             torque_scale: chain.total_mass() * chain.gravity().norm() * reach + 1e-300,
             jac: DMatrix::zeros(m, n),
             grad: DVector::zeros(n),
+            scaled: DMatrix::zeros(rows, n),
+            trial: vec![0.0; n],
         }
     }
 
-    fn residual(&self, point: &[f64]) -> DVector<f64> {
+    /// The scaled residuals at the workspace's configuration into `r`: the tip rows over the
+    /// reach, then `tau_K` minus the level over the torque scale for a free rest.
+    fn residual(&self, point: &[f64], r: &mut [f64; MAX_SMALL]) {
         let m = point.len();
         let tip = self.ws.gravity().kinematics().tip();
-        let rows = match self.equations {
-            Equations::Rest(_) => m + 1,
-            Equations::Stopped => m,
-        };
-        let mut r = DVector::zeros(rows);
         for i in 0..m {
             r[i] = (tip[i] - point[i]) / self.reach;
         }
         if let Equations::Rest(level) = self.equations {
             r[m] = self.ws.residual(level) / self.torque_scale;
         }
-        r
     }
 
     /// Levenberg-Marquardt steps from `q`; `Some(q)` when it converges within `max_iterations`.
@@ -209,33 +208,39 @@ impl<'c> Newton<'c> {
     ) -> Result<Option<Vec<f64>>, TraceError> {
         let task = self.ws.failure().task();
         let (m, n) = (task.count(), q.len());
+        let rows = self.scaled.nrows();
         // The failed joint's column, when it is held on its stop.
         let held = match self.equations {
             Equations::Rest(_) => None,
             Equations::Stopped => Some(self.ws.failure().joint().get()),
         };
+        let amax = |r: &[f64; MAX_SMALL]| r[..rows].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let norm = |r: &[f64; MAX_SMALL]| r[..rows].iter().map(|v| v * v).sum::<f64>().sqrt();
         self.ws.update(&q)?;
-        let mut r = self.residual(point);
+        let mut r = [0.0; MAX_SMALL];
+        self.residual(point, &mut r);
         let mut mu = 1e-3;
         // Accepted steps in a row that barely lower the residual: a start stuck at a non-zero
         // minimum (a point out of its reach) stops there rather than creeping to the budget.
         let mut creeping = 0;
         for _ in 0..max_iterations {
-            if r.amax() <= 1e-13 {
+            if amax(&r) <= 1e-13 {
                 return Ok(Some(q));
             }
             self.ws
                 .gravity()
                 .kinematics()
                 .jacobian_into(task, &mut self.jac);
-            let mut j = DMatrix::zeros(r.len(), n);
+            let j = &mut self.scaled;
             for c in 0..n {
-                if held == Some(c) {
-                    // A zero column: (J^T J + mu I) gives this joint no step.
-                    continue;
-                }
                 for i in 0..m {
-                    j[(i, c)] = self.jac[(i, c)] / self.reach;
+                    // A zero column for a joint held on its stop: (J^T J + mu I) gives it no
+                    // step.
+                    j[(i, c)] = if held == Some(c) {
+                        0.0
+                    } else {
+                        self.jac[(i, c)] / self.reach
+                    };
                 }
             }
             if held.is_none() {
@@ -246,36 +251,62 @@ impl<'c> Newton<'c> {
             }
             // Levenberg-Marquardt: (J^T J + mu I) d = -J^T r, solved in the smaller of its two
             // equal forms (d = -J^T (J J^T + mu I)^-1 r when J has fewer rows than columns, as
-            // for a redundant arm), by Cholesky (the matrix is symmetric positive definite for
-            // mu > 0) with LU when rounding spoils that.
-            let step = if j.nrows() < n {
-                let a = &j * j.transpose() + DMatrix::identity(j.nrows(), j.nrows()) * mu;
-                spd_solve(a, &r).map(|y| -(j.transpose() * y))
+            // for a redundant arm), of size at most the rows: on the stack.
+            let mut a = [[0.0; MAX_SMALL]; MAX_SMALL];
+            let mut y = [0.0; MAX_SMALL];
+            let solved = if rows < n {
+                for i in 0..rows {
+                    for l in 0..=i {
+                        let v: f64 = (0..n).map(|c| j[(i, c)] * j[(l, c)]).sum();
+                        a[i][l] = v;
+                        a[l][i] = v;
+                    }
+                    a[i][i] += mu;
+                }
+                y[..rows].copy_from_slice(&r[..rows]);
+                solve_symmetric(&a, rows, &mut y)
             } else {
-                let a = j.transpose() * &j + DMatrix::identity(n, n) * mu;
-                spd_solve(a, &(j.transpose() * &r)).map(|y| -y)
+                for c in 0..n {
+                    for d in 0..=c {
+                        let v: f64 = (0..rows).map(|i| j[(i, c)] * j[(i, d)]).sum();
+                        a[c][d] = v;
+                        a[d][c] = v;
+                    }
+                    a[c][c] += mu;
+                    y[c] = (0..rows).map(|i| j[(i, c)] * r[i]).sum();
+                }
+                solve_symmetric(&a, n, &mut y)
             };
-            let Some(step) = step else {
+            if !solved {
                 break;
-            };
-            let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+            }
+            for c in 0..n {
+                let step = if rows < n {
+                    -(0..rows).map(|i| j[(i, c)] * y[i]).sum::<f64>()
+                } else {
+                    -y[c]
+                };
+                self.trial[c] = q[c] + step;
+            }
             // A diverging start (a point far out of reach) ends here, not in an error.
-            if !trial
+            if !self
+                .trial
                 .iter()
                 .all(|v| v.abs() <= freeswing_model::MAX_MAGNITUDE)
             {
                 break;
             }
-            self.ws.update(&trial)?;
-            let rt = self.residual(point);
-            let (now, before) = (rt.norm(), r.norm());
+            self.ws.update(&self.trial)?;
+            let mut rt = [0.0; MAX_SMALL];
+            self.residual(point, &mut rt);
+            let (now, before) = (norm(&rt), norm(&r));
             if now < before {
                 if now > CREEP_RATIO * before && now > CREEP_FLOOR {
                     creeping += 1;
                 } else {
                     creeping = 0;
                 }
-                q = trial;
+                std::mem::swap(&mut q, &mut self.trial);
                 r = rt;
                 mu = (mu * 0.3).max(1e-15);
                 if creeping >= CREEP_STEPS {
@@ -289,7 +320,7 @@ impl<'c> Newton<'c> {
                 }
             }
         }
-        Ok((r.amax() <= 1e-13).then_some(q))
+        Ok((amax(&r) <= 1e-13).then_some(q))
     }
 }
 

@@ -2,6 +2,7 @@
 //! computes its bounds in round-to-nearest and widens them by one unit in the last place, which
 //! encloses the exact result (round-to-nearest errs by at most half a unit).
 
+use super::scalar::C64;
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A closed real interval `[lo, hi]`, `lo <= hi`, both finite (an operation that overflows
@@ -60,6 +61,20 @@ impl Interval {
     /// Whether `0` lies in the interval.
     pub fn contains_zero(self) -> bool {
         self.lo <= 0.0 && 0.0 <= self.hi
+    }
+    /// `v * self` for a number `v`: two products, ordered by the sign of `v` (zero times
+    /// anything is zero, as in the product of intervals).
+    #[inline]
+    pub fn times(self, v: f64) -> Interval {
+        if v > 0.0 {
+            Interval::outward(v * self.lo, v * self.hi)
+        } else if v < 0.0 {
+            Interval::outward(v * self.hi, v * self.lo)
+        } else if v == 0.0 {
+            Interval::point(0.0)
+        } else {
+            Interval::outward(f64::NAN, f64::NAN)
+        }
     }
     fn outward(lo: f64, hi: f64) -> Interval {
         if lo.is_nan() || hi.is_nan() {
@@ -212,6 +227,15 @@ impl Mul for CInterval {
 }
 
 impl CInterval {
+    /// `y * self` for a complex number `y` (products of numbers and intervals, half the work of
+    /// a product of two rectangles).
+    #[inline]
+    pub fn times(self, y: C64) -> CInterval {
+        CInterval::new(
+            self.re.times(y.re) - self.im.times(y.im),
+            self.im.times(y.re) + self.re.times(y.im),
+        )
+    }
     /// `0`.
     pub fn real_zero() -> CInterval {
         CInterval::new(Interval::point(0.0), Interval::point(0.0))
@@ -265,6 +289,24 @@ mod tests {
                 assert!(p.lo() >= lo.next_down().next_down() && p.hi() <= hi.next_up().next_up());
             }
         }
+        // A number times an interval agrees with the product of intervals.
+        for &(a, b) in &bounds {
+            for v in [-2.5, -0.0, 0.0, 0.75] {
+                let i = Interval::new(a, b);
+                let (p, q) = (i.times(v), i * Interval::point(v));
+                assert!(p.lo() <= (v * a).min(v * b) && (v * a).max(v * b) <= p.hi());
+                assert!(p.lo() >= q.lo().next_down() && p.hi() <= q.hi().next_up());
+            }
+        }
+        let y = C64::new(0.5, -2.0);
+        let z = CInterval::new(Interval::new(-1.0, 2.0), Interval::new(0.25, 0.5));
+        let (p, q) = (
+            z.times(y),
+            z * CInterval::new(Interval::point(0.5), Interval::point(-2.0)),
+        );
+        assert!(p.re.lo() <= q.re.lo() + 1e-15 && p.re.hi() >= q.re.hi() - 1e-15);
+        assert!(p.im.lo() <= q.im.lo() + 1e-15 && p.im.hi() >= q.im.hi() - 1e-15);
+        assert!(Interval::new(1.0, 2.0).times(f64::NAN).hi() == f64::INFINITY);
         // An infinite bound is carried (never multiplied by zero on these branches) ...
         let half = Interval::new(-1.0, f64::INFINITY) * Interval::new(-1.0, 0.0);
         assert!(half.lo() == f64::NEG_INFINITY && half.hi() >= 1.0 && half.hi().is_finite());

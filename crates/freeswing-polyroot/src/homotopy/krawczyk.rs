@@ -141,13 +141,16 @@ fn krawczyk<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<f64> {
         }
     }
     let point = |v: C64| CInterval::new(Interval::point(v.re), Interval::point(v.im));
-    let yi: Vec<CInterval> = y.iter().map(|v| point(*v)).collect();
     // F(x) enclosed.
     let xi: Vec<CInterval> = x.iter().map(|v| point(*v)).collect();
     let mut fi = vec![CInterval::real_zero(); n];
     evaluate_affine(system, &xi, &ai, &mut fi, None);
     let yf: Vec<CInterval> = (0..n)
-        .map(|r| (0..n).fold(CInterval::real_zero(), |acc, c| acc + yi[r * n + c] * fi[c]))
+        .map(|r| {
+            (0..n).fold(CInterval::real_zero(), |acc, c| {
+                acc + fi[c].times(y[r * n + c])
+            })
+        })
         .collect();
     // Box half-widths relative to each coordinate's size, so that a solution far out (large
     // cos and sin of a complex angle) gets a box of its own shape.
@@ -174,7 +177,7 @@ fn krawczyk<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<f64> {
             let mut acc = CInterval::real_zero();
             for c in 0..n {
                 let mut m = (0..n).fold(CInterval::real_zero(), |s, k| {
-                    s + yi[row * n + k] * jx[k * n + c]
+                    s + jx[k * n + c].times(y[row * n + k])
                 });
                 m = -m;
                 if row == c {

@@ -54,7 +54,6 @@ impl Scalar for CInterval {
     }
     #[inline]
     fn scale(self, v: f64) -> Self {
-        let s = Interval::point(v);
-        CInterval::new(self.re * s, self.im * s)
+        CInterval::new(self.re.times(v), self.im.times(v))
     }
 }
