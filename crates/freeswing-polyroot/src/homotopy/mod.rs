@@ -533,28 +533,35 @@ pub fn solve_at<S: PolySystem>(
     let n = system.size();
     // The fast path first: each path in affine coordinates, its end certified. A path that
     // fails there (it may be going to infinity), an end not certified, or two ends in boxes that
-    // meet (a path may have jumped onto another) are tracked again in projective space.
-    let mut fast_hom = AffineHomotopy::new(system, from, &direction);
-    let mut fast = parameter_tracker_of(n, opts);
+    // meet (a path may have jumped onto another) are tracked again in projective space. The
+    // paths are independent: in parallel (rayon), each ending the same whichever thread runs it.
     let mut quick: Vec<Option<Endpoint>> = generic
         .solutions
-        .iter()
-        .map(|y0| {
-            let path = fast.track(&mut fast_hom, &affine(system, y0));
-            if path.end != PathEnd::Regular {
-                return None;
-            }
-            let certificate = Some(certify(system, target, &path.x)?);
-            let y = generic
-                .chart
-                .lift(system.structure().groups(), &path.x, n)?;
-            Some(Endpoint {
-                x: path.x,
-                path: Path { x: y, ..path },
-                certificate,
-                beyond_reals: false,
-            })
-        })
+        .par_iter()
+        .map_init(
+            || {
+                (
+                    AffineHomotopy::new(system, from, &direction),
+                    parameter_tracker_of(n, opts),
+                )
+            },
+            |(fast_hom, fast), y0| {
+                let path = fast.track(fast_hom, &affine(system, y0));
+                if path.end != PathEnd::Regular {
+                    return None;
+                }
+                let certificate = Some(certify(system, target, &path.x)?);
+                let y = generic
+                    .chart
+                    .lift(system.structure().groups(), &path.x, n)?;
+                Some(Endpoint {
+                    x: path.x,
+                    path: Path { x: y, ..path },
+                    certificate,
+                    beyond_reals: false,
+                })
+            },
+        )
         .collect();
     let mut meets = vec![false; quick.len()];
     for i in 0..quick.len() {
