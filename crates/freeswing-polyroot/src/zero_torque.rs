@@ -371,52 +371,27 @@ impl ZeroTorqueSystem {
         self.free
     }
 
-    /// Joint `j`'s homogenised motion `Z(q_j)`, or its derivative by `var` when `var` is one of
-    /// the joint's variables or its group's `h`.
-    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T], var: Option<Var>) -> Aff<T> {
-        let (o, z) = (T::one(), T::zero());
+    /// Joint `j`'s homogenised motion `Z(q_j)` (its derivatives are applied without being
+    /// formed: [`ZeroTorqueSystem::motion_derivative_apply`]).
+    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T]) -> Aff<T> {
+        let z = T::zero();
         match self.roles[j] {
             Role::Revolute(i, g) => {
                 let (c, s, w) = (x[i], x[i + 1], h[g]);
-                match var {
-                    Some(Var::X(v)) if v == i => Aff {
-                        r: [[o, z, z], [z, o, z], [z, z, z]],
-                        t: [z; 3],
-                        w: z,
-                    },
-                    Some(Var::X(v)) if v == i + 1 => Aff {
-                        r: [[z, -o, z], [o, z, z], [z, z, z]],
-                        t: [z; 3],
-                        w: z,
-                    },
-                    Some(Var::H(v)) if v == g => Aff {
-                        r: [[z, z, z], [z, z, z], [z, z, o]],
-                        t: [z; 3],
-                        w: o,
-                    },
-                    _ => Aff {
-                        r: [[c, -s, z], [s, c, z], [z, z, w]],
-                        t: [z; 3],
-                        w,
-                    },
+                Aff {
+                    r: [[c, -s, z], [s, c, z], [z, z, w]],
+                    t: [z; 3],
+                    w,
                 }
             }
-            Role::Prismatic(i, g) => match var {
-                Some(Var::X(v)) if v == i => Aff {
-                    r: [[z; 3]; 3],
-                    t: [z, z, T::real(self.length)],
-                    w: z,
-                },
-                Some(Var::H(v)) if v == g => Aff::identity(),
-                _ => {
-                    let w = h[g];
-                    Aff {
-                        r: [[w, z, z], [z, w, z], [z, z, w]],
-                        t: [z, z, x[i].scale(self.length)],
-                        w,
-                    }
+            Role::Prismatic(i, g) => {
+                let w = h[g];
+                Aff {
+                    r: [[w, z, z], [z, w, z], [z, z, w]],
+                    t: [z, z, x[i].scale(self.length)],
+                    w,
                 }
-            },
+            }
             Role::HeldRevolute(c, s) => {
                 Aff::from_f64(&[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], &[0.0; 3])
             }
@@ -424,6 +399,39 @@ impl ZeroTorqueSystem {
                 &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
                 &[0.0, 0.0, v],
             ),
+        }
+    }
+
+    /// `dZ_j/d var` applied to the homogeneous point `(v, u)`, from the derivative's pattern
+    /// (of `Z = [[c, -s, 0], [s, c, 0], [0, 0, h]]` with weight `h`, or `h I` with translation
+    /// `(0, 0, L u)`: each derivative is zeros and ones, so no products).
+    fn motion_derivative_apply<T: Scalar>(
+        &self,
+        j: usize,
+        var: Var,
+        v: &[T; 3],
+        u: T,
+    ) -> ([T; 3], T) {
+        let z = T::zero();
+        match (self.roles[j], var) {
+            (Role::Revolute(i, _), Var::X(w)) if w == i => ([v[0], v[1], z], z),
+            (Role::Revolute(i, _), Var::X(w)) if w == i + 1 => ([-v[1], v[0], z], z),
+            (Role::Revolute(_, g), Var::H(w)) if w == g => ([z, z, v[2]], u),
+            (Role::Prismatic(i, _), Var::X(w)) if w == i => ([z, z, u.scale(self.length)], z),
+            (Role::Prismatic(_, g), Var::H(w)) if w == g => (*v, u),
+            _ => ([z; 3], z),
+        }
+    }
+
+    /// The rotation part of `dZ_j/d var`, transposed, applied to `g`.
+    fn motion_derivative_rotate_back<T: Scalar>(&self, j: usize, var: Var, g: &[T; 3]) -> [T; 3] {
+        let z = T::zero();
+        match (self.roles[j], var) {
+            (Role::Revolute(i, _), Var::X(w)) if w == i => [g[0], g[1], z],
+            (Role::Revolute(i, _), Var::X(w)) if w == i + 1 => [g[1], -g[0], z],
+            (Role::Revolute(_, g2), Var::H(w)) if w == g2 => [z, z, g[2]],
+            (Role::Prismatic(_, g2), Var::H(w)) if w == g2 => *g,
+            _ => [z; 3],
         }
     }
 
@@ -439,7 +447,7 @@ impl ZeroTorqueSystem {
     /// for an evaluation without derivatives ([`ZeroTorqueSystem::gradients`] gives both).
     fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T]) -> ([T; 3], T) {
         let n = self.roles.len();
-        let mo = |j: usize| self.motion(j, x, h, None);
+        let mo = |j: usize| self.motion(j, x, h);
         let wt = |j: usize| self.weight(j, h);
         // Tip: F_1 Z_1 ... F_n Z_n (tip, 1).
         let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
@@ -529,7 +537,7 @@ impl ZeroTorqueSystem {
         let mut z = [Aff::identity(); MAX_JOINTS];
         let mut wt = [one; MAX_JOINTS];
         for j in 0..nj {
-            z[j] = self.motion(j, x, h, None);
+            z[j] = self.motion(j, x, h);
             wt[j] = self.weight(j, h);
         }
         let f = &self.fixed;
@@ -548,8 +556,7 @@ impl ZeroTorqueSystem {
             }
             let (cols, count) = self.columns(j, homogeneous);
             for &(col, var) in &cols[..count] {
-                let dz = self.motion(j, x, h, Some(var));
-                let (v, u) = dz.apply(&suffix[j].0, suffix[j].1);
+                let (v, u) = self.motion_derivative_apply(j, var, &suffix[j].0, suffix[j].1);
                 dtip[col] = prefix.apply(&v, u).0.map(|e| e.scale(inv_l));
             }
             if j + 1 == nj {
@@ -616,8 +623,7 @@ impl ZeroTorqueSystem {
                 }
                 let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
-                    let dz = self.motion(d, x, h, Some(var));
-                    let (v, w) = dz.apply(&q[d].0, q[d].1);
+                    let (v, w) = self.motion_derivative_apply(d, var, &q[d].0, q[d].1);
                     let (mut dmu, _) = c.apply(&v, w);
                     if let (Var::H(_), true) = (var, d > k) {
                         // The homogenising weights P_j (j < d) hold h_d once.
@@ -655,8 +661,7 @@ impl ZeroTorqueSystem {
             for d in (0..k).rev() {
                 let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
-                    let dz = self.motion(d, x, h, Some(var));
-                    let dg = dz.rotate_back(&u[d]);
+                    let dg = self.motion_derivative_rotate_back(d, var, &u[d]);
                     dtau[col] = (rho[0] * dg[0] + rho[1] * dg[1] + rho[2] * dg[2]).scale(inv_t);
                 }
                 if d > 0 {

@@ -103,6 +103,22 @@ fn check_system(sys: &ZeroTorqueSystem, point: &[f64], level: f64, q: &[f64]) {
             );
         }
     }
+    // The affine evaluation (which skips the h columns) is the homogeneous one at h = 1.
+    let ones = vec![C64::new(1.0, 0.0); groups];
+    sys.evaluate(&xc, &ones, &ac, &mut fc, Some(&mut jc));
+    let mut fa = vec![C64::new(0.0, 0.0); n];
+    let mut ja = vec![C64::new(0.0, 0.0); n * n];
+    evaluate_affine(sys, &xc, &ac, &mut fa, Some(&mut ja));
+    for e in 0..n {
+        assert!((fa[e] - fc[e]).norm() <= 1e-12 * (1.0 + fc[e].norm()));
+        for v in 0..n {
+            let (a, h) = (ja[e * n + v], jc[e * w + v]);
+            assert!(
+                (a - h).norm() <= 1e-12 * (1.0 + h.norm()),
+                "d f{e} / d x{v}: {a} vs {h}"
+            );
+        }
+    }
 }
 
 #[test]
