@@ -54,13 +54,6 @@ struct Aff<T> {
 }
 
 impl<T: Scalar> Aff<T> {
-    fn from_f64(r: &[[f64; 3]; 3], t: &[f64; 3]) -> Self {
-        Aff {
-            r: r.map(|row| row.map(T::real)),
-            t: t.map(T::real),
-            w: T::one(),
-        }
-    }
     fn identity() -> Self {
         let (o, z) = (T::one(), T::zero());
         Aff {
@@ -69,34 +62,6 @@ impl<T: Scalar> Aff<T> {
             w: o,
         }
     }
-    /// `self` then `b` (the composition `self * b`).
-    fn then(&self, b: &Aff<T>) -> Aff<T> {
-        let mut r = [[T::zero(); 3]; 3];
-        let mut t = [T::zero(); 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                r[i][j] =
-                    self.r[i][0] * b.r[0][j] + self.r[i][1] * b.r[1][j] + self.r[i][2] * b.r[2][j];
-            }
-            t[i] = self.r[i][0] * b.t[0]
-                + self.r[i][1] * b.t[1]
-                + self.r[i][2] * b.t[2]
-                + self.t[i] * b.w;
-        }
-        Aff {
-            r,
-            t,
-            w: self.w * b.w,
-        }
-    }
-    /// `R v`.
-    fn rotate(&self, v: &[T; 3]) -> [T; 3] {
-        let mut o = [T::zero(); 3];
-        for (i, oi) in o.iter_mut().enumerate() {
-            *oi = self.r[i][0] * v[0] + self.r[i][1] * v[1] + self.r[i][2] * v[2];
-        }
-        o
-    }
     /// Applied to the homogeneous point `(v, u)`.
     fn apply(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
         let mut o = [T::zero(); 3];
@@ -104,14 +69,6 @@ impl<T: Scalar> Aff<T> {
             o[i] = self.r[i][0] * v[0] + self.r[i][1] * v[1] + self.r[i][2] * v[2] + self.t[i] * u;
         }
         (o, self.w * u)
-    }
-    /// `R^T v`.
-    fn rotate_back(&self, v: &[T; 3]) -> [T; 3] {
-        let mut o = [T::zero(); 3];
-        for (i, oi) in o.iter_mut().enumerate() {
-            *oi = self.r[0][i] * v[0] + self.r[1][i] * v[1] + self.r[2][i] * v[2];
-        }
-        o
     }
 }
 
@@ -164,6 +121,66 @@ impl<T: Scalar> Aff<T> {
                 + self.t[i];
         }
         Aff { r, t, w: self.w }
+    }
+}
+
+/// A joint's homogenised motion `Z(q_j)` by its pattern, so that products with it skip its
+/// zeros: a revolute joint `[[c, -s, 0], [s, c, 0], [0, 0, w]]` with weight `w`; a prismatic
+/// one `w I` with translation `(0, 0, d)` and weight `w` (a held joint has real values, `w = 1`).
+#[derive(Clone, Copy, Debug)]
+enum Motion<T> {
+    Revolute { c: T, s: T, w: T },
+    Prismatic { w: T, d: T },
+}
+
+impl<T: Scalar> Motion<T> {
+    /// Applied to the homogeneous point `(v, u)`.
+    fn apply(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
+        match *self {
+            Motion::Revolute { c, s, w } => {
+                ([c * v[0] - s * v[1], s * v[0] + c * v[1], w * v[2]], w * u)
+            }
+            Motion::Prismatic { w, d } => ([w * v[0], w * v[1], w * v[2] + d * u], w * u),
+        }
+    }
+    /// Its rotation part applied to `v`.
+    fn rotate(&self, v: &[T; 3]) -> [T; 3] {
+        match *self {
+            Motion::Revolute { c, s, w } => [c * v[0] - s * v[1], s * v[0] + c * v[1], w * v[2]],
+            Motion::Prismatic { w, .. } => [w * v[0], w * v[1], w * v[2]],
+        }
+    }
+    /// Its rotation part, transposed, applied to `v`.
+    fn rotate_back(&self, v: &[T; 3]) -> [T; 3] {
+        match *self {
+            Motion::Revolute { c, s, w } => [c * v[0] + s * v[1], c * v[1] - s * v[0], w * v[2]],
+            Motion::Prismatic { w, .. } => [w * v[0], w * v[1], w * v[2]],
+        }
+    }
+}
+
+impl<T: Scalar> Aff<T> {
+    /// `self` then the motion `m` (the composition `self * Z`).
+    fn then_motion(&self, m: &Motion<T>) -> Aff<T> {
+        let r = &self.r;
+        match *m {
+            Motion::Revolute { c, s, w } => Aff {
+                r: [0, 1, 2].map(|i| {
+                    [
+                        r[i][0] * c + r[i][1] * s,
+                        r[i][1] * c - r[i][0] * s,
+                        r[i][2] * w,
+                    ]
+                }),
+                t: self.t.map(|v| v * w),
+                w: self.w * w,
+            },
+            Motion::Prismatic { w, d } => Aff {
+                r: [0, 1, 2].map(|i| [r[i][0] * w, r[i][1] * w, r[i][2] * w]),
+                t: [0, 1, 2].map(|i| r[i][2] * d + self.t[i] * w),
+                w: self.w * w,
+            },
+        }
     }
 }
 
@@ -373,32 +390,26 @@ impl ZeroTorqueSystem {
 
     /// Joint `j`'s homogenised motion `Z(q_j)` (its derivatives are applied without being
     /// formed: [`ZeroTorqueSystem::motion_derivative_apply`]).
-    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T]) -> Aff<T> {
-        let z = T::zero();
+    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T]) -> Motion<T> {
         match self.roles[j] {
-            Role::Revolute(i, g) => {
-                let (c, s, w) = (x[i], x[i + 1], h[g]);
-                Aff {
-                    r: [[c, -s, z], [s, c, z], [z, z, w]],
-                    t: [z; 3],
-                    w,
-                }
-            }
-            Role::Prismatic(i, g) => {
-                let w = h[g];
-                Aff {
-                    r: [[w, z, z], [z, w, z], [z, z, w]],
-                    t: [z, z, x[i].scale(self.length)],
-                    w,
-                }
-            }
-            Role::HeldRevolute(c, s) => {
-                Aff::from_f64(&[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], &[0.0; 3])
-            }
-            Role::HeldPrismatic(v) => Aff::from_f64(
-                &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                &[0.0, 0.0, v],
-            ),
+            Role::Revolute(i, g) => Motion::Revolute {
+                c: x[i],
+                s: x[i + 1],
+                w: h[g],
+            },
+            Role::Prismatic(i, g) => Motion::Prismatic {
+                w: h[g],
+                d: x[i].scale(self.length),
+            },
+            Role::HeldRevolute(c, s) => Motion::Revolute {
+                c: T::real(c),
+                s: T::real(s),
+                w: T::one(),
+            },
+            Role::HeldPrismatic(v) => Motion::Prismatic {
+                w: T::one(),
+                d: T::real(v),
+            },
         }
     }
 
@@ -534,7 +545,7 @@ impl ZeroTorqueSystem {
     ) -> ([T; 3], T) {
         let nj = self.roles.len();
         let (one, zero) = (T::one(), T::zero());
-        let mut z = [Aff::identity(); MAX_JOINTS];
+        let mut z = [Motion::Prismatic { w: one, d: zero }; MAX_JOINTS];
         let mut wt = [one; MAX_JOINTS];
         for j in 0..nj {
             z[j] = self.motion(j, x, h);
@@ -552,7 +563,7 @@ impl ZeroTorqueSystem {
         let mut tip = [zero; 3];
         for j in 0..nj {
             if j > 0 {
-                prefix = prefix.then(&z[j - 1]).then_fixed(&f[j]);
+                prefix = prefix.then_motion(&z[j - 1]).then_fixed(&f[j]);
             }
             let (cols, count) = self.columns(j, homogeneous);
             for &(col, var) in &cols[..count] {
@@ -609,7 +620,7 @@ impl ZeroTorqueSystem {
                     if j > k {
                         dj = dj.then_fixed(&f[j]);
                     }
-                    dj = dj.then(&z[j]);
+                    dj = dj.then_motion(&z[j]);
                     let m = self.masses[j];
                     let cj = self.coms[j].map(|e| T::real(m * e));
                     moments[j - k] = dj.apply(&cj, T::real(m)).0;
@@ -619,7 +630,7 @@ impl ZeroTorqueSystem {
             let mut c = Aff::identity();
             for d in k..nj {
                 if d > k {
-                    c = c.then(&z[d - 1]).then_fixed(&f[d]);
+                    c = c.then_motion(&z[d - 1]).then_fixed(&f[d]);
                 }
                 let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
