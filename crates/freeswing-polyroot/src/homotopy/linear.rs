@@ -25,6 +25,7 @@ impl Lu {
     }
 
     /// Factors the row-major matrix `m`; `false` when a pivot is exactly zero or not finite.
+    /// Rows are worked on as slices (no index checks in the elimination's inner loop).
     pub(crate) fn factor(&mut self, m: &[C64]) -> bool {
         let n = self.n;
         self.a.copy_from_slice(&m[..n * n]);
@@ -35,36 +36,36 @@ impl Lu {
         let a = &mut self.a;
         for col in 0..n {
             let (mut best, mut row) = (-1.0, col);
-            for r in col..n {
-                let v = a[r * n + col].norm_sqr();
+            for (r, v) in a[col * n..].chunks_exact(n).enumerate() {
+                let v = v[col].norm_sqr();
                 if v > best {
                     best = v;
-                    row = r;
+                    row = col + r;
                 }
             }
             if best.is_nan() || best <= 0.0 || best.is_infinite() {
                 return false;
             }
             if row != col {
-                for c in 0..n {
-                    a.swap(row * n + c, col * n + c);
-                }
+                let (upper, lower) = a.split_at_mut(row * n);
+                upper[col * n..(col + 1) * n].swap_with_slice(&mut lower[..n]);
                 self.perm.swap(row, col);
             }
-            let piv = a[col * n + col];
             let mag = best.sqrt();
             big = big.max(mag);
             small = small.min(mag);
-            let inv = piv.inv();
-            for r in col + 1..n {
-                let f = a[r * n + col] * inv;
-                a[r * n + col] = f;
+            let (upper, lower) = a.split_at_mut((col + 1) * n);
+            let pivot_row = &upper[col * n..];
+            let inv = pivot_row[col].inv();
+            let pivot_tail = &pivot_row[col + 1..];
+            for row in lower.chunks_exact_mut(n) {
+                let f = row[col] * inv;
+                row[col] = f;
                 if f.re == 0.0 && f.im == 0.0 {
                     continue;
                 }
-                for c in col + 1..n {
-                    let v = a[col * n + c];
-                    a[r * n + c] -= f * v;
+                for (x, p) in row[col + 1..].iter_mut().zip(pivot_tail) {
+                    *x -= f * p;
                 }
             }
         }
@@ -80,25 +81,25 @@ impl Lu {
     /// Solves `A x = b` in place (`b` becomes `x`), with the factorisation of `A`.
     pub(crate) fn solve(&self, b: &mut [C64], scratch: &mut [C64]) {
         let n = self.n;
-        let a = &self.a;
-        for i in 0..n {
-            scratch[i] = b[self.perm[i]];
+        let y = &mut scratch[..n];
+        for (yi, &p) in y.iter_mut().zip(&self.perm) {
+            *yi = b[p];
         }
-        for i in 0..n {
-            let mut s = scratch[i];
-            for j in 0..i {
-                s -= a[i * n + j] * scratch[j];
-            }
-            scratch[i] = s;
+        for (i, row) in self.a.chunks_exact(n).enumerate() {
+            let s = row[..i]
+                .iter()
+                .zip(&y[..i])
+                .fold(y[i], |s, (l, v)| s - l * v);
+            y[i] = s;
         }
-        for i in (0..n).rev() {
-            let mut s = scratch[i];
-            for j in i + 1..n {
-                s -= a[i * n + j] * scratch[j];
-            }
-            scratch[i] = s / a[i * n + i];
+        for (i, row) in self.a.chunks_exact(n).enumerate().rev() {
+            let s = row[i + 1..]
+                .iter()
+                .zip(&y[i + 1..])
+                .fold(y[i], |s, (u, v)| s - u * v);
+            y[i] = s / row[i];
         }
-        b[..n].copy_from_slice(&scratch[..n]);
+        b[..n].copy_from_slice(y);
     }
 }
 
