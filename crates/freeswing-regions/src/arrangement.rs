@@ -356,6 +356,13 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
         .iter()
         .map(|&f| cycles[f].iter().map(|&h| he_from(h)).collect())
         .collect();
+    // Connected components of the graph (union-find over its edges): a clockwise cycle is a
+    // hole only of a face of another component. (Within one component a face cannot hold its
+    // own outer boundary; where rounding lets two of its edges cross without a vertex, the
+    // point test alone could find it does, and a component's outside would become a hole.)
+    let component = components(pts.len(), &edges);
+    let component_of = |c: usize| component[he_from(cycles[c][0])];
+    let face_components: Vec<usize> = by_area.iter().map(|&f| component_of(f)).collect();
     let hosts: Vec<(usize, usize)> = (0..cycles.len())
         .into_par_iter()
         .filter(|&c| areas[c] < 0.0)
@@ -364,10 +371,12 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             // it lies on that face's boundary, which does not happen for disjoint components.
             let probe = polys[c][0];
             let vertex = he_from(cycles[c][0]);
+            let own = component_of(c);
             (0..by_area.len())
                 .find(|&i| {
                     let b = &boxes[i];
-                    probe[0] >= b[0]
+                    face_components[i] != own
+                        && probe[0] >= b[0]
                         && probe[0] <= b[1]
                         && probe[1] >= b[2]
                         && probe[1] <= b[3]
@@ -483,6 +492,26 @@ fn uncovered(polylines: &[(Vec<P2>, bool)], tol: f64) -> Vec<&(Vec<P2>, bool)> {
         .filter(|&i| keep[i])
         .map(|i| &polylines[i])
         .collect()
+}
+
+/// The connected component of each of `n` vertices joined by `edges` (union-find with path
+/// halving): the representative vertex of its component.
+fn components(n: usize, edges: &[(usize, usize)]) -> Vec<usize> {
+    fn find(parent: &mut [usize], mut v: usize) -> usize {
+        while parent[v] != v {
+            parent[v] = parent[parent[v]];
+            v = parent[v];
+        }
+        v
+    }
+    let mut parent: Vec<usize> = (0..n).collect();
+    for &(u, v) in edges {
+        let (a, b) = (find(&mut parent, u), find(&mut parent, v));
+        if a != b {
+            parent[a] = b;
+        }
+    }
+    (0..n).map(|v| find(&mut parent, v)).collect()
 }
 
 /// Records where segments `i` and `j` cross or touch, as parameters along each.
@@ -766,6 +795,16 @@ mod tests {
             [c[0] + r, c[1] + r],
             [c[0] - r, c[1] + r],
         ]
+    }
+
+    #[test]
+    fn components_join_vertices_through_edges() {
+        // 0-1-2 and 3-4 joined; 5 alone.
+        let c = components(6, &[(0, 1), (2, 1), (3, 4)]);
+        assert!(c[0] == c[1] && c[1] == c[2]);
+        assert_eq!(c[3], c[4]);
+        assert!(c[0] != c[3] && c[5] != c[0] && c[5] != c[3]);
+        assert_eq!(c[5], 5);
     }
 
     #[test]

@@ -47,6 +47,6 @@ pub use solve::{
 };
 pub use system::{CurveKind, HeldReason, held_reason};
 pub use tracer::{
-    AtLimit, Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn, Trace,
-    TraceOptions, TracePoint, trace, trace_with_progress,
+    AtLimit, Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn,
+    TRACE_EXTREME_STARTS, Trace, TraceOptions, TracePoint, trace, trace_with_progress,
 };

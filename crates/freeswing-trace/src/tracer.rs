@@ -236,11 +236,18 @@ impl TraceOptions {
     }
 }
 
+/// Runs per direction, level and rest set of the extreme search that aims a default trace's
+/// starts: twice [`ExtremeOptions::default`]'s three. With three, one corner extreme of the iiwa
+/// (joint 4 failed, slice x = 0.3: joints 1 and 2 on their limits) was found by one seed in four
+/// and missed by the trace; with six, every extreme of an 18-slice sweep (Panda and iiwa, joints
+/// 2 to 4, slices z = 0.2, z = 0.5, x = 0.3) is traced, for 6-14 % more trace time.
+pub const TRACE_EXTREME_STARTS: usize = 6;
+
 impl Default for TraceOptions {
     /// 64 starts per family, seed 1, 20,000 steps, steps of 0.05 in joint space and 1% of the
     /// reach at the tip, every kind of curve ([`CurveKind::ALL`]; the kinds of limits and stops
-    /// have no curves on an arm without limits), aimed starts from the default extremes
-    /// ([`ExtremeOptions::default`]).
+    /// have no curves on an arm without limits), aimed starts from the extremes of
+    /// [`ExtremeOptions::default`] with [`TRACE_EXTREME_STARTS`] runs per direction.
     fn default() -> Self {
         TraceOptions {
             starts: 64,
@@ -249,7 +256,10 @@ impl Default for TraceOptions {
             max_step: 0.05,
             max_tip_step: 0.01,
             kinds: CurveKind::ALL.to_vec(),
-            extremes: Some(ExtremeOptions::default()),
+            extremes: Some(ExtremeOptions {
+                starts: TRACE_EXTREME_STARTS,
+                ..ExtremeOptions::default()
+            }),
         }
     }
 }

@@ -210,6 +210,20 @@ fn panda_upper_arm_failure_boundary_is_complete_at_its_corners() {
 }
 
 #[test]
+fn iiwa_elbow_failure_boundary_is_complete_in_a_vertical_slice() {
+    // Its corner extreme with joints 1 and 2 on their limits (q1 = +170 degrees) is found by
+    // the trace's own extreme search only with six runs per direction (TRACE_EXTREME_STARTS).
+    boundary_holds_every_extreme(
+        "kuka_iiwa/model.urdf",
+        "lbr_iiwa_link_7",
+        4,
+        "x=0.3",
+        64,
+        32,
+    );
+}
+
+#[test]
 fn iiwa_shoulder_failure_boundary_is_complete() {
     // One extreme holds joint 1 at its upper limit; the trace finds the curves holding it at the
     // lower one, and turns them (joint 1's axis is along gravity and the slice's normal).
