@@ -9,7 +9,9 @@ use freeswing::documents::TraceDoc;
 use freeswing::picture::plots::trace_scene;
 use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
-use freeswing::trace::{Curve, ExtremeOptions, HeldReason, held_reason, trace_with_progress};
+use freeswing::trace::{
+    Curve, ExtremeOptions, HeldReason, TRACE_EXTREME_STARTS, held_reason, trace_with_progress,
+};
 use freeswing::{Grid, Plane, TraceOptions};
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -36,11 +38,13 @@ pub(crate) fn held_note(failure: &freeswing::Failure<'_>) -> String {
     s
 }
 
-/// The `--aimed N` argument: the extremes searched in `N` directions, none for 0.
+/// The `--aimed N` argument: the extremes searched in `N` directions (with the library's default
+/// trace's runs per direction, [`TRACE_EXTREME_STARTS`]), none for 0.
 pub(crate) fn aimed_options(directions: usize, seed: u64) -> Option<ExtremeOptions> {
     (directions > 0).then(|| ExtremeOptions {
         directions,
         seed,
+        starts: TRACE_EXTREME_STARTS,
         ..ExtremeOptions::default()
     })
 }

@@ -8,7 +8,7 @@ use super::{document, volume};
 use freeswing::documents::{InfoDoc, RegionsDoc, SolveDoc, TraceDoc};
 use freeswing::model::LimitPolicy;
 use freeswing::regions::RegionOptions;
-use freeswing::trace::{CurveKind, ExtremeOptions};
+use freeswing::trace::{CurveKind, ExtremeOptions, TRACE_EXTREME_STARTS};
 use freeswing::workspace::{Bounds, Label, Measure, Shard};
 use freeswing::{
     Chain, Failure, Grid, LoadedArm, MethodChoice, Plane, RegionsOptions, SolveOptions,
@@ -633,6 +633,7 @@ fn trace_options(starts: usize, aimed: usize, seed: u64) -> TraceOptions {
         extremes: (aimed > 0).then(|| ExtremeOptions {
             directions: aimed,
             seed,
+            starts: TRACE_EXTREME_STARTS,
             ..ExtremeOptions::default()
         }),
         ..TraceOptions::default()
