@@ -447,9 +447,14 @@ fn parameter_homotopy<'a, S: PolySystem>(
         system,
         chart,
         from,
-        direction: to.iter().zip(from).map(|(t, a)| t - a).collect(),
+        direction: direction(from, to),
         at: vec![C64::new(0.0, 0.0); from.len()],
     }
+}
+
+/// `to - from`.
+fn direction(from: &[C64], to: &[C64]) -> Vec<C64> {
+    to.iter().zip(from).map(|(t, a)| t - a).collect()
 }
 
 /// The projective tracker of parameter homotopies.
@@ -482,12 +487,36 @@ fn track_parameters<S: PolySystem>(
     let mut tracker = parameter_tracker(system, opts);
     starts
         .iter()
-        .map(|y0| {
-            let mut path = tracker.track(&mut hom, y0);
-            path.end = classify(system, &path);
-            path
-        })
+        .map(|y0| tracked(system, &mut tracker, &mut hom, y0))
         .collect()
+}
+
+/// One path tracked from `y0` with its end classified in the system's terms.
+fn tracked<S: PolySystem, H: Homotopy>(
+    system: &S,
+    tracker: &mut Tracker,
+    hom: &mut H,
+    y0: &[C64],
+) -> Path {
+    let mut path = tracker.track(hom, y0);
+    path.end = classify(system, &path);
+    path
+}
+
+/// For each certificate, whether its box meets another's (they may hold the same solution).
+fn meeting(certificates: &[Option<&Certificate>]) -> Vec<bool> {
+    let mut meets = vec![false; certificates.len()];
+    for i in 0..certificates.len() {
+        for j in 0..i {
+            if let (Some(a), Some(b)) = (certificates[i], certificates[j])
+                && a.meets(b)
+            {
+                meets[i] = true;
+                meets[j] = true;
+            }
+        }
+    }
+    meets
 }
 
 /// The endpoint of a projectively tracked path, certified when regular.
@@ -529,7 +558,7 @@ pub fn solve_at<S: PolySystem>(
     }
     let to: Vec<C64> = target.iter().map(|t| C64::new(*t, 0.0)).collect();
     let from = &generic.parameters;
-    let direction: Vec<C64> = to.iter().zip(from).map(|(t, a)| t - a).collect();
+    let direction = direction(from, &to);
     let n = system.size();
     // The fast path first: each path in affine coordinates, its end certified. A path that
     // fails there (it may be going to infinity), an end not certified, or two ends in boxes that
@@ -563,18 +592,11 @@ pub fn solve_at<S: PolySystem>(
             },
         )
         .collect();
-    let mut meets = vec![false; quick.len()];
-    for i in 0..quick.len() {
-        for j in 0..i {
-            if let (Some(a), Some(b)) = (&quick[i], &quick[j])
-                && let (Some(ca), Some(cb)) = (&a.certificate, &b.certificate)
-                && ca.meets(cb)
-            {
-                meets[i] = true;
-                meets[j] = true;
-            }
-        }
-    }
+    let quick_boxes: Vec<Option<&Certificate>> = quick
+        .iter()
+        .map(|q| q.as_ref().and_then(|e| e.certificate.as_ref()))
+        .collect();
+    let meets = meeting(&quick_boxes);
     let mut hom = parameter_homotopy(system, &generic.chart, from, &to);
     let mut tracker = parameter_tracker(system, opts);
     let endpoints: Vec<Endpoint> = quick
@@ -583,31 +605,19 @@ pub fn solve_at<S: PolySystem>(
         .zip(meets)
         .map(|((q, y0), met)| match q.take() {
             Some(e) if !met => e,
-            _ => {
-                let mut path = tracker.track(&mut hom, y0);
-                path.end = classify(system, &path);
-                endpoint(system, target, path)
-            }
+            _ => endpoint(system, target, tracked(system, &mut tracker, &mut hom, y0)),
         })
         .collect();
-    let mut complete = generic.is_complete()
+    let boxes: Vec<Option<&Certificate>> =
+        endpoints.iter().map(|e| e.certificate.as_ref()).collect();
+    let complete = generic.is_complete()
+        && !meeting(&boxes).contains(&true)
         && endpoints.iter().all(|e| match e.path.end {
             PathEnd::Regular => e.certificate.is_some() || e.beyond_reals,
             PathEnd::Singular { .. } => e.beyond_reals,
             PathEnd::AtInfinity => true,
             PathEnd::Failed => false,
         });
-    let boxes: Vec<&Certificate> = endpoints
-        .iter()
-        .filter_map(|e| e.certificate.as_ref())
-        .collect();
-    for i in 0..boxes.len() {
-        for j in 0..i {
-            if boxes[i].meets(boxes[j]) {
-                complete = false;
-            }
-        }
-    }
     Ok(Solutions {
         endpoints,
         complete,
