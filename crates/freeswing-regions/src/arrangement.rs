@@ -30,6 +30,10 @@ pub struct Face {
 fn sub(a: P2, b: P2) -> P2 {
     [a[0] - b[0], a[1] - b[1]]
 }
+fn dot(a: P2, b: P2) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
 fn cross(a: P2, b: P2) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
@@ -107,18 +111,24 @@ impl Snapper {
             (p[1] / self.tol).floor() as i64,
         )
     }
+    /// The nearest vertex within `tol` of `p`, or a new one at `p`.
     fn id(&mut self, p: P2) -> usize {
         let (kx, ky) = self.key(p);
+        let mut best: Option<(usize, f64)> = None;
         for dx in -1..=1 {
             for dy in -1..=1 {
                 if let Some(ids) = self.cells.get(&(kx + dx, ky + dy)) {
                     for &i in ids {
-                        if dist(self.points[i], p) <= self.tol {
-                            return i;
+                        let d = dist(self.points[i], p);
+                        if d <= self.tol && best.is_none_or(|(_, b)| d < b) {
+                            best = Some((i, d));
                         }
                     }
                 }
             }
+        }
+        if let Some((i, _)) = best {
+            return i;
         }
         let i = self.points.len();
         self.points.push(p);
@@ -196,139 +206,30 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
         }
     }
     segs.retain(|(a, b)| dist(*a, *b) > 0.0);
-    if segs.len() > MAX_SEGMENTS {
-        return Err(RegionsError::ArrangementTooLarge {
-            segments: segs.len(),
-            pair_tests: 0,
-        });
-    }
-    // Intersections: parameters along each segment, found through a uniform grid of buckets
-    // about as many as there are segments.
-    let mut params: Vec<Vec<f64>> = vec![vec![0.0, 1.0]; segs.len()];
-    let (lo, hi) = bounds(segs.iter().flat_map(|(a, b)| [a, b]));
-    let per_side = (segs.len() as f64).sqrt().ceil().max(1.0);
-    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / per_side)
-        .max(tol * 4.0)
-        .max(1e-12);
-    let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    let mut ranges: Vec<[i64; 4]> = Vec::with_capacity(segs.len());
-    for (i, (a, b)) in segs.iter().enumerate() {
-        let (x0, x1) = (a[0].min(b[0]) - tol, a[0].max(b[0]) + tol);
-        let (y0, y1) = (a[1].min(b[1]) - tol, a[1].max(b[1]) + tol);
-        let r = [
-            ((x0 - lo[0]) / cell).floor() as i64,
-            ((x1 - lo[0]) / cell).floor() as i64,
-            ((y0 - lo[1]) / cell).floor() as i64,
-            ((y1 - lo[1]) / cell).floor() as i64,
-        ];
-        for cx in r[0]..=r[1] {
-            for cy in r[2]..=r[3] {
-                buckets.entry((cx, cy)).or_default().push(i);
-            }
+    // Snapping moves vertices by up to `tol`, which can make two edges cross where neither has
+    // a vertex: the graph is then not planar, and its face cycles run across one another (two
+    // faces come out as one, an outside as a hole). Each round intersects the snapped edges
+    // again, until Euler's formula says every connected component is planar.
+    let mut graph = snapped_graph(&segs, tol)?;
+    for _ in 1..SNAP_ROUNDS {
+        if graph.planar() {
+            break;
         }
-        ranges.push(r);
+        let snapped: Vec<(P2, P2)> = graph
+            .edges
+            .iter()
+            .map(|&(u, v)| (graph.pts[u], graph.pts[v]))
+            .collect();
+        graph = snapped_graph(&snapped, tol)?;
     }
-    // Each pair is tested once, in the first bucket (lowest corner) the two share: no list of
-    // pairs is kept.
-    let mut pair_tests = 0usize;
-    for (&(bx, by), ids) in &buckets {
-        for (x, &i) in ids.iter().enumerate() {
-            for &j in &ids[x + 1..] {
-                let (ri, rj) = (&ranges[i], &ranges[j]);
-                if ri[0].max(rj[0]) != bx || ri[2].max(rj[2]) != by {
-                    continue;
-                }
-                pair_tests += 1;
-                if pair_tests > MAX_PAIR_TESTS {
-                    return Err(RegionsError::ArrangementTooLarge {
-                        segments: segs.len(),
-                        pair_tests,
-                    });
-                }
-                intersect(&segs, (i.min(j), i.max(j)), tol, &mut params);
-            }
-        }
-    }
-    // Planar graph.
-    let mut snap = Snapper {
-        tol,
-        cells: HashMap::new(),
-        points: Vec::new(),
-    };
-    let mut edges: Vec<(usize, usize)> = Vec::new();
-    for (k, (a, b)) in segs.iter().enumerate() {
-        let ps = &mut params[k];
-        ps.sort_by(f64::total_cmp);
-        ps.dedup();
-        let mut prev: Option<usize> = None;
-        for &t in ps.iter() {
-            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
-            let v = snap.id(p);
-            if let Some(u) = prev
-                && u != v
-            {
-                edges.push((u.min(v), u.max(v)));
-            }
-            prev = Some(v);
-        }
-    }
-    edges.sort_unstable();
-    edges.dedup();
-    let pts = snap.points;
-    // Half-edges: 2e and 2e+1 are the two directions of edge e.
-    let he_from = |h: usize| {
-        if h.is_multiple_of(2) {
-            edges[h / 2].0
-        } else {
-            edges[h / 2].1
-        }
-    };
-    let he_to = |h: usize| {
-        if h.is_multiple_of(2) {
-            edges[h / 2].1
-        } else {
-            edges[h / 2].0
-        }
-    };
-    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
-    for h in 0..2 * edges.len() {
-        out_of[he_from(h)].push(h);
-    }
-    let angle = |h: usize| {
-        let d = sub(pts[he_to(h)], pts[he_from(h)]);
-        d[1].atan2(d[0])
-    };
-    for list in &mut out_of {
-        list.sort_by(|&x, &y| angle(x).total_cmp(&angle(y)));
-    }
-    // next(h): at h's head, the outgoing half-edge just clockwise of the reverse of h, which
-    // keeps the face on the left: faces traverse counter-clockwise.
-    let next = |h: usize| -> usize {
-        let v = he_to(h);
-        let list = &out_of[v];
-        let twin = h ^ 1;
-        let pos = list.iter().position(|&x| x == twin).unwrap_or(0);
-        list[(pos + list.len() - 1) % list.len()]
-    };
-    let mut face_of = vec![usize::MAX; 2 * edges.len()];
-    let mut cycles: Vec<Vec<usize>> = Vec::new();
-    for h0 in 0..2 * edges.len() {
-        if face_of[h0] != usize::MAX {
-            continue;
-        }
-        let id = cycles.len();
-        let mut cyc = Vec::new();
-        let mut h = h0;
-        for _ in 0..=2 * edges.len() {
-            face_of[h] = id;
-            cyc.push(h);
-            h = next(h);
-            if h == h0 {
-                break;
-            }
-        }
-        cycles.push(cyc);
-    }
+    let Graph {
+        pts,
+        edges,
+        cycles,
+        face_of,
+        component,
+    } = graph;
+    let he_from = |h: usize| he_from(&edges, h);
     let polys: Vec<Vec<P2>> = cycles
         .iter()
         .map(|c| c.iter().map(|&h| pts[he_from(h)]).collect())
@@ -360,7 +261,6 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
     // hole only of a face of another component. (Within one component a face cannot hold its
     // own outer boundary; where rounding lets two of its edges cross without a vertex, the
     // point test alone could find it does, and a component's outside would become a hole.)
-    let component = components(pts.len(), &edges);
     let component_of = |c: usize| component[he_from(cycles[c][0])];
     let face_components: Vec<usize> = by_area.iter().map(|&f| component_of(f)).collect();
     let hosts: Vec<(usize, usize)> = (0..cycles.len())
@@ -421,6 +321,204 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             }
         })
         .collect())
+}
+
+/// How many rounds of intersecting and snapping an arrangement takes at most (see
+/// [`Graph::planar`]); the first is the only one where no snapping moved a vertex across an edge.
+const SNAP_ROUNDS: usize = 4;
+
+/// The planar graph of snapped segments with its face cycles (half-edges `2e` and `2e + 1` are
+/// the two directions of edge `e`).
+struct Graph {
+    pts: Vec<P2>,
+    edges: Vec<(usize, usize)>,
+    /// Each cycle of half-edges, the face on its left.
+    cycles: Vec<Vec<usize>>,
+    /// The cycle of each half-edge.
+    face_of: Vec<usize>,
+    /// The connected component of each vertex (a representative vertex).
+    component: Vec<usize>,
+}
+
+fn he_from(edges: &[(usize, usize)], h: usize) -> usize {
+    if h.is_multiple_of(2) {
+        edges[h / 2].0
+    } else {
+        edges[h / 2].1
+    }
+}
+
+fn he_to(edges: &[(usize, usize)], h: usize) -> usize {
+    if h.is_multiple_of(2) {
+        edges[h / 2].1
+    } else {
+        edges[h / 2].0
+    }
+}
+
+impl Graph {
+    /// Whether every connected component satisfies Euler's formula for the plane, `V - E + F =
+    /// 2` (its face cycles, the outer one included): a component whose edges cross without a
+    /// vertex embeds only on a surface of higher genus and has fewer cycles.
+    fn planar(&self) -> bool {
+        let mut count: HashMap<usize, i64> = HashMap::new();
+        let mut seen = vec![false; self.pts.len()];
+        for &(u, v) in &self.edges {
+            for w in [u, v] {
+                if !seen[w] {
+                    seen[w] = true;
+                    *count.entry(self.component[w]).or_default() += 1;
+                }
+            }
+            *count.entry(self.component[u]).or_default() -= 1;
+        }
+        for c in &self.cycles {
+            *count
+                .entry(self.component[he_from(&self.edges, c[0])])
+                .or_default() += 1;
+        }
+        count.values().all(|&chi| chi == 2)
+    }
+}
+
+/// Every crossing of `segs` (found through a uniform grid of buckets about as many as there are
+/// segments), the segments split there and their ends snapped within `tol`, and the face cycles.
+fn snapped_graph(segs: &[(P2, P2)], tol: f64) -> Result<Graph, RegionsError> {
+    if segs.len() > MAX_SEGMENTS {
+        return Err(RegionsError::ArrangementTooLarge {
+            segments: segs.len(),
+            pair_tests: 0,
+        });
+    }
+    // Intersections: parameters along each segment, found through a uniform grid of buckets
+    // about as many as there are segments.
+    let mut params: Vec<Vec<f64>> = vec![vec![0.0, 1.0]; segs.len()];
+    let (lo, hi) = bounds(segs.iter().flat_map(|(a, b)| [a, b]));
+    let per_side = (segs.len() as f64).sqrt().ceil().max(1.0);
+    let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / per_side)
+        .max(tol * 4.0)
+        .max(1e-12);
+    let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    let mut ranges: Vec<[i64; 4]> = Vec::with_capacity(segs.len());
+    for (i, (a, b)) in segs.iter().enumerate() {
+        let (x0, x1) = (a[0].min(b[0]) - tol, a[0].max(b[0]) + tol);
+        let (y0, y1) = (a[1].min(b[1]) - tol, a[1].max(b[1]) + tol);
+        let r = [
+            ((x0 - lo[0]) / cell).floor() as i64,
+            ((x1 - lo[0]) / cell).floor() as i64,
+            ((y0 - lo[1]) / cell).floor() as i64,
+            ((y1 - lo[1]) / cell).floor() as i64,
+        ];
+        for cx in r[0]..=r[1] {
+            for cy in r[2]..=r[3] {
+                buckets.entry((cx, cy)).or_default().push(i);
+            }
+        }
+        ranges.push(r);
+    }
+    // Each pair is tested once, in the first bucket (lowest corner) the two share: no list of
+    // pairs is kept.
+    let mut pair_tests = 0usize;
+    for (&(bx, by), ids) in &buckets {
+        for (x, &i) in ids.iter().enumerate() {
+            for &j in &ids[x + 1..] {
+                let (ri, rj) = (&ranges[i], &ranges[j]);
+                if ri[0].max(rj[0]) != bx || ri[2].max(rj[2]) != by {
+                    continue;
+                }
+                pair_tests += 1;
+                if pair_tests > MAX_PAIR_TESTS {
+                    return Err(RegionsError::ArrangementTooLarge {
+                        segments: segs.len(),
+                        pair_tests,
+                    });
+                }
+                intersect(segs, (i.min(j), i.max(j)), tol, &mut params);
+            }
+        }
+    }
+    // Planar graph.
+    let mut snap = Snapper {
+        tol,
+        cells: HashMap::new(),
+        points: Vec::new(),
+    };
+    // The segments' ends first, so that a crossing or touching point snaps to the nearest of
+    // them whatever the order of the segments.
+    for (a, b) in segs {
+        snap.id(*a);
+        snap.id(*b);
+    }
+    let mut edges: Vec<(usize, usize)> = Vec::new();
+    for (k, (a, b)) in segs.iter().enumerate() {
+        let ps = &mut params[k];
+        ps.sort_by(f64::total_cmp);
+        ps.dedup();
+        let mut prev: Option<usize> = None;
+        for &t in ps.iter() {
+            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            let v = snap.id(p);
+            if let Some(u) = prev
+                && u != v
+            {
+                edges.push((u.min(v), u.max(v)));
+            }
+            prev = Some(v);
+        }
+    }
+    edges.sort_unstable();
+    edges.dedup();
+    let pts = snap.points;
+    // Half-edges: 2e and 2e+1 are the two directions of edge e.
+    let he_from = |h: usize| he_from(&edges, h);
+    let he_to = |h: usize| he_to(&edges, h);
+    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
+    for h in 0..2 * edges.len() {
+        out_of[he_from(h)].push(h);
+    }
+    let angle = |h: usize| {
+        let d = sub(pts[he_to(h)], pts[he_from(h)]);
+        d[1].atan2(d[0])
+    };
+    for list in &mut out_of {
+        list.sort_by(|&x, &y| angle(x).total_cmp(&angle(y)));
+    }
+    // next(h): at h's head, the outgoing half-edge just clockwise of the reverse of h, which
+    // keeps the face on the left: faces traverse counter-clockwise.
+    let next = |h: usize| -> usize {
+        let v = he_to(h);
+        let list = &out_of[v];
+        let twin = h ^ 1;
+        let pos = list.iter().position(|&x| x == twin).unwrap_or(0);
+        list[(pos + list.len() - 1) % list.len()]
+    };
+    let mut face_of = vec![usize::MAX; 2 * edges.len()];
+    let mut cycles: Vec<Vec<usize>> = Vec::new();
+    for h0 in 0..2 * edges.len() {
+        if face_of[h0] != usize::MAX {
+            continue;
+        }
+        let id = cycles.len();
+        let mut cyc = Vec::new();
+        let mut h = h0;
+        for _ in 0..=2 * edges.len() {
+            face_of[h] = id;
+            cyc.push(h);
+            h = next(h);
+            if h == h0 {
+                break;
+            }
+        }
+        cycles.push(cyc);
+    }
+    let component = components(pts.len(), &edges);
+    Ok(Graph {
+        pts,
+        edges,
+        cycles,
+        face_of,
+        component,
+    })
 }
 
 /// The polylines less those that lie within `tol` of longer ones kept before them (every vertex
@@ -561,9 +659,14 @@ fn intersect(segs: &[(P2, P2)], (i, j): (usize, usize), tol: f64, params: &mut [
 /// kept in place of the last one kept, so that an open curve still ends where it ended).
 fn thinned(pts: &[P2], tol: f64) -> Vec<P2> {
     let mut out: Vec<P2> = Vec::with_capacity(pts.len());
-    for &p in pts {
+    for (i, &p) in pts.iter().enumerate() {
+        // A point where the curve turns back (the tip of a curve traced out and back along
+        // one line, a cusp) is kept however close to the last: dropping it would shorten the
+        // curve, and its tip may be where it meets another.
+        let turns_back =
+            i > 0 && i + 1 < pts.len() && dot(sub(p, pts[i - 1]), sub(pts[i + 1], p)) < 0.0;
         match out.last() {
-            Some(&q) if dist(p, q) <= tol => {}
+            Some(&q) if dist(p, q) <= tol && !turns_back => {}
             _ => out.push(p),
         }
     }
@@ -942,6 +1045,68 @@ mod tests {
             assert_eq!(grid.clearance_above(p, brute), None);
             assert_eq!(grid.clearance_above(p, brute * 0.99), Some(brute));
         }
+    }
+
+    #[test]
+    fn a_crossing_snaps_to_the_nearest_end_and_the_graph_stays_planar() {
+        // From paper-spatial's joint-4 slice at z = -2.6: the end of `a` lies 4.6e-4 from `b`,
+        // whose own end is 7.8e-4 from that touching point. Snapped to the first point within
+        // the tolerance (`b`'s end), `b` was split away from `a`'s end and the two crossed with no
+        // vertex; snapped to the nearest (`a`'s end), they meet there.
+        let tol = 8e-4;
+        let a = ([7.837e-4, -4.633e-4], [4.234e-4, 2.6814e-2]);
+        let b = ([0.0, 0.0], [1.5382e-2, 0.0]);
+        for segs in [[a, b], [b, a]] {
+            let g = snapped_graph(&segs, tol).unwrap();
+            assert!(g.planar());
+            // b is split at a's end: three edges meet there.
+            let end = g.pts.iter().position(|p| dist(*p, a.0) < 1e-12).unwrap();
+            assert_eq!(
+                g.edges.iter().filter(|e| e.0 == end || e.1 == end).count(),
+                3
+            );
+        }
+        // Two crossing diagonals and a square around them: planar (6 faces' cycles with the
+        // outer one: V 5, E 8, F 5), and Euler's formula counts per component.
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let mut segs: Vec<(P2, P2)> = (0..4).map(|i| (square[i], square[(i + 1) % 4])).collect();
+        segs.push(([0.0, 0.0], [1.0, 1.0]));
+        segs.push(([1.0, 0.0], [0.0, 1.0]));
+        segs.push(([3.0, 0.0], [4.0, 0.0]));
+        let g = snapped_graph(&segs, 1e-6).unwrap();
+        assert!(g.planar());
+        assert_eq!((g.pts.len(), g.edges.len(), g.cycles.len()), (7, 9, 6));
+        // The same graph with one crossing left without a vertex is not.
+        let mut broken = g;
+        let centre = broken
+            .pts
+            .iter()
+            .position(|p| dist(*p, [0.5, 0.5]) < 1e-9)
+            .unwrap();
+        broken.edges.retain(|e| e.0 != centre && e.1 != centre);
+        broken.edges.push((0, 2));
+        broken.edges.push((1, 3));
+        let cycles = broken.cycles.len();
+        broken.cycles.truncate(cycles - 1);
+        assert!(!broken.planar());
+    }
+
+    #[test]
+    fn thinning_keeps_the_tip_of_a_curve_that_turns_back() {
+        // Out along the x axis and back, the tip 5e-4 past the point before it.
+        let pts = [
+            [0.0, 0.0],
+            [0.5, 0.0],
+            [0.999, 0.0],
+            [0.9995, 0.0],
+            [0.999, 0.0],
+            [0.5, 0.0],
+        ];
+        let thin = thinned(&pts, 1e-3);
+        assert!(thin.contains(&[0.9995, 0.0]), "{thin:?}");
+        // Points close together along a straight run are still dropped.
+        let line = [[0.0, 0.0], [0.0004, 0.0], [0.0008, 0.0], [0.5, 0.0]];
+        assert_eq!(thinned(&line, 1e-3), vec![[0.0, 0.0], [0.5, 0.0]]);
     }
 
     #[test]

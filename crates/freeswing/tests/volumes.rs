@@ -54,3 +54,59 @@ fn spatial_volume_agrees_with_a_stack_of_slices() {
         "{vr} vs {reachable}"
     );
 }
+
+/// The slices of the stack whose regions once came out wrong, against certified counts at a grid
+/// of points: at z = 0.2 (the two outer crescents, unstable at +y and stable at -y, split only
+/// by a stability curve along the x axis whose tip reaches the outer fold within the snapping
+/// distance) and z = -2.6 (two fold circles, one of whose crossings with a stability curve was
+/// snapped so that two edges crossed without a vertex, leaving 3 regions for 6). Every point
+/// 0.02 m clear of every boundary has the counts of the innermost region holding it.
+#[test]
+fn spatial_regions_agree_with_certified_counts_where_they_once_merged() {
+    use freeswing::{MethodChoice, PointSolver, SolveOptions};
+    let arm = load("paper-spatial", &LoadOptions::default())
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let mut classify = RegionOptions::for_failure(&failure);
+    classify.kinds.push(CurveKind::Stability);
+    let opts = RegionsOptions {
+        trace: Default::default(),
+        classify,
+    };
+    let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+    for z in [0.2, -2.6] {
+        let plane: Plane = format!("z={z}").parse().unwrap();
+        let (_, r) = regions_of(&failure, Some(plane), &opts, &|_, _, _| {}).unwrap();
+        let (mut checked, mut wrong) = (0, Vec::new());
+        for i in 0..24 {
+            for j in 0..24 {
+                let c = [
+                    4.0 * (2.0 * (f64::from(i) + 0.41) / 24.0 - 1.0),
+                    4.0 * (2.0 * (f64::from(j) + 0.59) / 24.0 - 1.0),
+                ];
+                if r.clearance(c) < 0.02 {
+                    continue;
+                }
+                let s = solver.solve(&[c[0], c[1], z]).unwrap();
+                assert!(s.complete, "{c:?}: the count is not complete");
+                let expected = r.holding(c).map_or((0, 0), |g| (g.all, g.stable));
+                checked += 1;
+                if (s.count(), s.stable_count()) != expected {
+                    wrong.push(format!(
+                        "{c:?}: region says {expected:?}, the solve ({}, {})",
+                        s.count(),
+                        s.stable_count()
+                    ));
+                }
+            }
+        }
+        assert!(checked > 300, "z = {z}: {checked} points");
+        assert!(
+            wrong.is_empty(),
+            "z = {z}: {} of {checked}:\n{}",
+            wrong.len(),
+            wrong.join("\n")
+        );
+    }
+}
