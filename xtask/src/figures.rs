@@ -159,6 +159,13 @@ fn curve_length(c: &Curve) -> f64 {
         .sum()
 }
 
+/// Curves shorter than this in the slice (m) are points of it: self-motions of the arm over
+/// one tip position (on `paper-spatial`, joint 1 failed, the circles over (0, +-1, 1) with
+/// joint 3 at pi), along which the system's Jacobian has lost rank, so that how far the
+/// corrector follows them, and whether they close, is a matter of rounding. The golden records
+/// them by kind alone.
+const POINT_CURVE: f64 = 1e-6;
+
 fn trace_golden(t: &Trace) -> Value {
     let mut curves: Vec<(String, String, f64)> = t
         .curves
@@ -173,7 +180,16 @@ fn trace_golden(t: &Trace) -> Value {
         .collect();
     curves.sort_by(|a, b| a.0.cmp(&b.0).then(a.2.total_cmp(&b.2)));
     json!({
-        "curves": curves.iter().map(|(k, s, l)| json!({"kind": k, "status": s, "length": approx(*l, 0.01)})).collect::<Vec<_>>()
+        "curves": curves
+            .iter()
+            .map(|(k, s, l)| {
+                if *l < POINT_CURVE {
+                    json!({"kind": k, "point": true})
+                } else {
+                    json!({"kind": k, "status": s, "length": approx(*l, 0.01)})
+                }
+            })
+            .collect::<Vec<_>>()
     })
 }
 

@@ -296,6 +296,69 @@ impl<'c> Kinematics<'c> {
         }
     }
 
+    /// The derivatives of the Jacobian contracted with a row weighting `lambda` (one entry per
+    /// row of `rows`): `out[(i, k)] = sum_r lambda_r dJ[r, i]/dq_k`, the Hessian of
+    /// `lambda . x(q)` for the task coordinates `x` (symmetric in its linear rows), into `out`
+    /// (resized if it is not `n x n`; nothing allocated otherwise). The same numbers as
+    /// [`Kinematics::jacobian_derivatives_into`] contracted by hand, in `O(n^2)` dot products
+    /// instead of `n^2` cross products: with `c_k = lambda_lin x z_k`, `d_k = lambda_ang x z_k`
+    /// and column `i` of the Jacobian `(l_i, a_i)`, the entry is `c_k . l_i + d_k . a_i` for a
+    /// revolute `k < i` and `c_i . l_k` for a revolute `i <= k` (zero at prismatic joints
+    /// otherwise), because `lambda . (z x v) = (lambda x z) . v`.
+    ///
+    /// # Panics
+    /// If `lambda` has fewer entries than `rows` has rows.
+    pub fn contracted_jacobian_derivatives_into(
+        &self,
+        rows: JacobianRows,
+        lambda: &[f64],
+        out: &mut DMatrix<f64>,
+    ) {
+        let n = self.dof();
+        if out.shape() != (n, n) {
+            *out = DMatrix::zeros(n, n);
+        }
+        let count = rows.count();
+        let lin = Vec3::new(
+            lambda[0],
+            lambda[1],
+            if count >= 3 { lambda[2] } else { 0.0 },
+        );
+        let ang = if rows == JacobianRows::Full {
+            Vec3::new(lambda[3], lambda[4], lambda[5])
+        } else {
+            Vec3::zeros()
+        };
+        // Per joint: its Jacobian column (l, a) and c = lambda_lin x z, d = lambda_ang x z
+        // (zero for a prismatic joint, whose column does not turn), cached for up to 16 joints.
+        let terms = |i: usize| {
+            let (l, a) = self.column(i);
+            match self.kinds()[i] {
+                JointKind::Revolute => [l, a, lin.cross(&self.axis[i]), ang.cross(&self.axis[i])],
+                JointKind::Prismatic => [l, a, Vec3::zeros(), Vec3::zeros()],
+            }
+        };
+        const CACHED: usize = 16;
+        let mut cache = [[Vec3::zeros(); 4]; CACHED];
+        if n <= CACHED {
+            for (i, t) in cache.iter_mut().enumerate().take(n) {
+                *t = terms(i);
+            }
+        }
+        let get = |i: usize| if n <= CACHED { cache[i] } else { terms(i) };
+        for k in 0..n {
+            let [l_k, _, c_k, d_k] = get(k);
+            for i in 0..n {
+                let [l_i, a_i, c_i, _] = get(i);
+                out[(i, k)] = if k < i {
+                    c_k.dot(&l_i) + d_k.dot(&a_i)
+                } else {
+                    c_i.dot(&l_k)
+                };
+            }
+        }
+    }
+
     /// The partial derivative of the Jacobian with respect to `q_k` (allocating).
     pub fn jacobian_derivative(
         &self,

@@ -104,6 +104,31 @@ proptest! {
     }
 
     #[test]
+    fn contracted_jacobian_derivatives_are_the_derivatives_contracted(
+        (chain, q) in arb_chain_and_configuration(),
+        lambda in proptest::collection::vec(-2.0f64..2.0, 6),
+    ) {
+        let mut k = Kinematics::new(&chain);
+        k.update(&q).unwrap();
+        let n = chain.dof();
+        for rows in [JacobianRows::PlanarXY, JacobianRows::Position, JacobianRows::Full] {
+            let mut out = DMatrix::zeros(1, 1);
+            k.contracted_jacobian_derivatives_into(rows, &lambda, &mut out);
+            prop_assert_eq!(out.shape(), (n, n));
+            for kk in chain.joint_indices() {
+                let d = k.jacobian_derivative(kk, rows).unwrap();
+                for i in 0..n {
+                    let expected: f64 = (0..rows.count()).map(|r| lambda[r] * d[(r, i)]).sum();
+                    prop_assert!(
+                        (out[(i, kk.get())] - expected).abs() <= 1e-12 * (1.0 + d.norm()),
+                        "{rows:?} ({i}, {}): {} against {expected}", kk.get(), out[(i, kk.get())]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn frames_centres_of_mass_and_tip_are_consistent((chain, q) in arb_chain_and_configuration()) {
         let mut k = Kinematics::new(&chain);
         k.update(&q).unwrap();

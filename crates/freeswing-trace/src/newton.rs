@@ -4,6 +4,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::small::solve_symmetric_in_place;
+
 /// The largest `|f_i| / |grad f_i|` over the equations: each equation's distance from its
 /// level set in joint space to first order (0 for a satisfied equation, infinite for an
 /// unsatisfied one with a zero gradient).
@@ -22,6 +24,105 @@ pub(crate) fn distance(f: &DVector<f64>, df: &DMatrix<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Gram systems up to this many rows are solved on the stack; larger ones (arms of more than
+/// about eight joints on the extended systems) by a heap LU.
+const STACK_ROWS: usize = 16;
+
+/// Solves `(DF DF^T) y = b` in place (`b` becomes `y`, one entry per row of `df`): the Gram
+/// matrix is symmetric, positive definite where `DF` has full row rank, so by Cholesky (LU
+/// where rounding spoils definiteness, see [`solve_symmetric_in_place`]); `false` when it is singular or
+/// the solution is not finite, with `b` then unspecified.
+pub(crate) fn gram_solve(df: &DMatrix<f64>, b: &mut [f64]) -> bool {
+    debug_assert_eq!(b.len(), df.nrows());
+    match df.nrows() {
+        0 => true,
+        k if k <= 8 => gram_solve_on_stack::<8>(df, b),
+        k if k <= 12 => gram_solve_on_stack::<12>(df, b),
+        k if k <= STACK_ROWS => gram_solve_on_stack::<STACK_ROWS>(df, b),
+        _ => match (df * df.transpose())
+            .lu()
+            .solve(&DVector::from_column_slice(b))
+        {
+            Some(y) if y.iter().all(|v| v.is_finite()) => {
+                b.copy_from_slice(y.as_slice());
+                true
+            }
+            _ => false,
+        },
+    }
+}
+
+fn gram_solve_on_stack<const N: usize>(df: &DMatrix<f64>, b: &mut [f64]) -> bool {
+    let k = df.nrows();
+    let mut gram = [[0.0; N]; N];
+    // Column by column (the storage order), the lower triangle, mirrored after.
+    for col in df.as_slice().chunks_exact(k) {
+        for (i, &ci) in col.iter().enumerate() {
+            for (g, &cj) in gram[i][..=i].iter_mut().zip(&col[..=i]) {
+                *g += ci * cj;
+            }
+        }
+    }
+    for i in 0..k {
+        for j in 0..i {
+            gram[j][i] = gram[i][j];
+        }
+    }
+    let mut y = [0.0; N];
+    y[..k].copy_from_slice(b);
+    if !solve_symmetric_in_place(&mut gram, k, &mut y) || !y[..k].iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    b.copy_from_slice(&y[..k]);
+    true
+}
+
+/// Adds to `x` the minimum-norm Newton step `-DF^T (DF DF^T)^-1 F`, shortened to `max_move`;
+/// `false` (and `x` unchanged) when the Gram matrix is singular or the step is not finite.
+/// Allocates nothing for up to 16 equations and 32 unknowns.
+pub(crate) fn min_norm_step_into(
+    f: &DVector<f64>,
+    df: &DMatrix<f64>,
+    max_move: f64,
+    x: &mut DVector<f64>,
+) -> bool {
+    let (rows, cols) = df.shape();
+    if rows == 0 {
+        return true;
+    }
+    if rows > STACK_ROWS || cols > 2 * STACK_ROWS {
+        return match min_norm_step(f, df, max_move) {
+            Some(step) => {
+                *x += step;
+                true
+            }
+            None => false,
+        };
+    }
+    let mut y = [0.0; STACK_ROWS];
+    y[..rows].copy_from_slice(f.as_slice());
+    if !gram_solve(df, &mut y[..rows]) {
+        return false;
+    }
+    let mut step = [0.0; 2 * STACK_ROWS];
+    for (s, col) in step.iter_mut().zip(df.as_slice().chunks_exact(rows)) {
+        *s = -col.iter().zip(&y[..rows]).map(|(a, b)| a * b).sum::<f64>();
+    }
+    let norm = step[..cols].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !norm.is_finite() {
+        return false;
+    }
+    let scale = if norm > max_move {
+        max_move / norm
+    } else {
+        1.0
+    };
+    for (xi, s) in x.iter_mut().zip(&step[..cols]) {
+        *xi += scale * s;
+    }
+    true
+}
+
 /// The minimum-norm Newton step `-DF^T (DF DF^T)^-1 F`, shortened to `max_move`; `None` when
 /// the Gram matrix is singular or the step is not finite.
 pub(crate) fn min_norm_step(
@@ -29,7 +130,10 @@ pub(crate) fn min_norm_step(
     df: &DMatrix<f64>,
     max_move: f64,
 ) -> Option<DVector<f64>> {
-    let y = (df * df.transpose()).lu().solve(f)?;
+    let mut y = f.clone();
+    if !gram_solve(df, y.as_mut_slice()) {
+        return None;
+    }
     let mut step = -(df.transpose() * y);
     let norm = step.norm();
     if !norm.is_finite() {

@@ -1,38 +1,69 @@
-//! Dense solves of the small symmetric systems of Levenberg-Marquardt steps, on the stack: the
-//! step is solved in the smaller of its two forms, whose size is at most the number of rest
-//! equations (six task rows and the torque).
+//! Dense solves of small symmetric systems on the stack: the Levenberg-Marquardt steps of the
+//! numeric solver (solved in the smaller of their two forms, at most the number of rest
+//! equations: six task rows and the torque) and the Gram systems `DF DF^T` of the tracer's
+//! minimum-norm Newton steps and tangents.
 
-/// The largest system: six task rows and the failed joint's torque.
+/// The largest Levenberg-Marquardt system: six task rows and the failed joint's torque.
 pub(crate) const MAX_SMALL: usize = 7;
 
-/// A `k x k` matrix, `k <=` [`MAX_SMALL`], row-major in a fixed array.
-pub(crate) type SmallMatrix = [[f64; MAX_SMALL]; MAX_SMALL];
+/// A `k x k` matrix, `k <= N`, row-major in a fixed array.
+pub(crate) type SmallMatrix<const N: usize = MAX_SMALL> = [[f64; N]; N];
 
 /// Solves `a x = b` for the symmetric `k x k` matrix `a` (in place: `b` becomes `x`): by
 /// Cholesky, or by LU with partial pivoting when rounding spoils positive definiteness; `false`
 /// when `a` is singular (a zero or non-finite pivot), with `b` then unspecified.
-pub(crate) fn solve_symmetric(a: &SmallMatrix, k: usize, b: &mut [f64; MAX_SMALL]) -> bool {
-    cholesky_solve(a, k, b) || lu_solve(a, k, b)
+pub(crate) fn solve_symmetric<const N: usize>(
+    a: &SmallMatrix<N>,
+    k: usize,
+    b: &mut [f64; N],
+) -> bool {
+    let mut work = *a;
+    solve_symmetric_in_place(&mut work, k, b)
 }
 
-fn cholesky_solve(a: &SmallMatrix, k: usize, b: &mut [f64; MAX_SMALL]) -> bool {
-    let mut l = [[0.0; MAX_SMALL]; MAX_SMALL];
+/// [`solve_symmetric`] on a matrix it may overwrite (its contents are unspecified afterwards):
+/// Cholesky works in its lower triangle; where it fails, the matrix is restored from its upper
+/// triangle and the diagonal for the LU fallback.
+pub(crate) fn solve_symmetric_in_place<const N: usize>(
+    a: &mut SmallMatrix<N>,
+    k: usize,
+    b: &mut [f64; N],
+) -> bool {
+    let mut diagonal = [0.0; N];
+    for (i, d) in diagonal[..k].iter_mut().enumerate() {
+        *d = a[i][i];
+    }
+    if cholesky_in_place(a, k, b) {
+        return true;
+    }
     for i in 0..k {
-        for j in 0..=i {
-            let s = a[i][j] - (0..j).map(|p| l[i][p] * l[j][p]).sum::<f64>();
-            if i == j {
-                if !(s > 0.0 && s.is_finite()) {
-                    return false;
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
+        a[i][i] = diagonal[i];
+        for j in 0..i {
+            a[i][j] = a[j][i];
         }
+    }
+    lu_solve(a, k, b)
+}
+
+/// Cholesky `a = L L^T` with `L` written over the lower triangle of `a` (the upper triangle
+/// untouched), then the two triangular solves on `b`; `false` at a pivot that is not positive
+/// and finite (with `b` unchanged).
+fn cholesky_in_place<const N: usize>(l: &mut SmallMatrix<N>, k: usize, b: &mut [f64; N]) -> bool {
+    for i in 0..k {
+        let (done, rest) = l.split_at_mut(i);
+        let row = &mut rest[0];
+        for (j, lj) in done.iter().enumerate() {
+            row[j] = (row[j] - dot(&row[..j], &lj[..j])) / lj[j];
+        }
+        let s = row[i] - dot(&row[..i], &row[..i]);
+        if !(s > 0.0 && s.is_finite()) {
+            return false;
+        }
+        row[i] = s.sqrt();
     }
     let mut y = *b;
     for i in 0..k {
-        y[i] = (y[i] - (0..i).map(|p| l[i][p] * y[p]).sum::<f64>()) / l[i][i];
+        y[i] = (y[i] - dot(&l[i][..i], &y[..i])) / l[i][i];
     }
     for i in (0..k).rev() {
         y[i] = (y[i] - (i + 1..k).map(|p| l[p][i] * y[p]).sum::<f64>()) / l[i][i];
@@ -41,7 +72,11 @@ fn cholesky_solve(a: &SmallMatrix, k: usize, b: &mut [f64; MAX_SMALL]) -> bool {
     true
 }
 
-fn lu_solve(a: &SmallMatrix, k: usize, b: &mut [f64; MAX_SMALL]) -> bool {
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn lu_solve<const N: usize>(a: &SmallMatrix<N>, k: usize, b: &mut [f64; N]) -> bool {
     let mut m = *a;
     let mut x = *b;
     for col in 0..k {
@@ -110,7 +145,7 @@ mod tests {
         s[1][0] = 1.0;
         s[2][2] = -2.0;
         let mut b = product(&s, 3, &x);
-        assert!(!cholesky_solve(&s, 3, &mut b.clone()));
+        assert!(!cholesky_in_place(&mut s.clone(), 3, &mut b.clone()));
         assert!(solve_symmetric(&s, 3, &mut b));
         assert!((0..3).all(|i| (b[i] - x[i]).abs() < 1e-14), "{b:?}");
         // Singular: refused.

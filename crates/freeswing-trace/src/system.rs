@@ -342,6 +342,8 @@ pub(crate) struct System<'c> {
     plane: Option<Plane>,
     jac: DMatrix<f64>,
     djac: Vec<DMatrix<f64>>,
+    /// `sum_r lambda_r dJ[r, i]/dq_j` for the task rows' multipliers (extended systems).
+    contracted: DMatrix<f64>,
     hess: DMatrix<f64>,
     grad: DVector<f64>,
     /// Derivatives of the margin's gradient (stability boundary of a redundant arm).
@@ -352,7 +354,13 @@ pub(crate) struct System<'c> {
     /// The failed axis across gravity (neutral families): values, gradients, Hessians.
     across: [AxisTerm; 2],
     a: DMatrix<f64>,
+    /// The joint values the workspace is at, when `current`.
     q: Vec<f64>,
+    /// Whether the workspace holds the configuration `q` (false after a failed update).
+    current: bool,
+    /// The residual and Jacobian of the last [`System::eval`], sized once per family.
+    f: DVector<f64>,
+    df: DMatrix<f64>,
 }
 
 impl<'c> System<'c> {
@@ -366,12 +374,16 @@ impl<'c> System<'c> {
             plane,
             jac: DMatrix::zeros(m, n),
             djac: Vec::with_capacity(n),
+            contracted: DMatrix::zeros(n, n),
             hess: DMatrix::zeros(n, n),
             grad: DVector::zeros(n),
             third: Vec::new(),
             probe: None,
             across: [AxisTerm::new(n), AxisTerm::new(n)],
             q: vec![0.0; n],
+            current: false,
+            f: DVector::zeros(0),
+            df: DMatrix::zeros(0, 0),
         }
     }
 
@@ -408,10 +420,19 @@ impl<'c> System<'c> {
     /// Moves the workspace to the joint values in the first `n` entries of `x`.
     pub(crate) fn set(&mut self, x: &DVector<f64>) -> Result<(), TraceError> {
         let n = self.dof();
-        for (q, v) in self.q.iter_mut().zip(x.rows(0, n).iter()) {
-            *q = *v;
+        self.move_to(&x.as_slice()[..n])
+    }
+
+    /// Moves the workspace to the joint values `q`: nothing to do when it is there already (the
+    /// tracer asks for the tip and the domain at the point its corrector just evaluated).
+    fn move_to(&mut self, q: &[f64]) -> Result<(), TraceError> {
+        if self.current && self.q == q {
+            return Ok(());
         }
+        self.current = false;
+        self.q.copy_from_slice(q);
         self.ws.update(&self.q)?;
+        self.current = true;
         Ok(())
     }
 
@@ -544,20 +565,28 @@ impl<'c> System<'c> {
     pub(crate) fn eval(
         &mut self,
         x: &DVector<f64>,
-    ) -> Result<(DVector<f64>, DMatrix<f64>), TraceError> {
+    ) -> Result<(&DVector<f64>, &DMatrix<f64>), TraceError> {
         let n = self.dof();
         let task = self.task();
         let m = task.count();
         self.set(x)?;
         let rows = self.dim() - 1;
         let cols = self.dim();
-        let mut f = DVector::zeros(rows);
-        let mut df = DMatrix::zeros(rows, cols);
+        // The buffers are taken out for the evaluation (an error drops them: they are sized
+        // again on the next call) and put back at the end.
+        let mut f = std::mem::replace(&mut self.f, DVector::zeros(0));
+        let mut df = std::mem::replace(&mut self.df, DMatrix::zeros(0, 0));
+        if f.len() == rows && df.shape() == (rows, cols) {
+            f.as_mut_slice().fill(0.0);
+            df.as_mut_slice().fill(0.0);
+        } else {
+            f = DVector::zeros(rows);
+            df = DMatrix::zeros(rows, cols);
+        }
         self.ws.tau_gradient_into(&mut self.grad);
         let k = self.ws.failure().joint().get();
         let mut r = 0;
-        let held: Vec<Held> = self.family.held().copied().collect();
-        for h in &held {
+        for h in self.family.held() {
             f[r] = x[h.joint] - h.value;
             df[(r, h.joint)] = 1.0;
             r += 1;
@@ -600,7 +629,7 @@ impl<'c> System<'c> {
             }
             Condition::Extended | Condition::StabilityExtended => {
                 let ra = self.family.a_rows(m);
-                let lambda = x.rows(n, ra).into_owned();
+                let lambda = x.rows(n, ra);
                 let margin_row = self.family.has_margin_row();
                 let axis_rows = self.family.axis_rows();
                 let torque_row = self.family.level.is_some();
@@ -621,7 +650,11 @@ impl<'c> System<'c> {
                 self.ws
                     .gravity()
                     .kinematics()
-                    .jacobian_derivatives_into(task, &mut self.djac);
+                    .contracted_jacobian_derivatives_into(
+                        task,
+                        &x.as_slice()[n..n + m],
+                        &mut self.contracted,
+                    );
                 for i in (0..n).filter(|&i| !self.family.is_held(i)) {
                     // (A^T lambda)_i = sum_r lambda_r A[r, i]
                     let mut v = 0.0;
@@ -632,11 +665,7 @@ impl<'c> System<'c> {
                     f[r] = v;
                     // d/dq_j (A^T lambda)_i = sum_r lambda_r dA[r, i]/dq_j
                     for j in 0..n {
-                        let djac = &self.djac[j];
-                        let mut d = 0.0;
-                        for rr in 0..m {
-                            d += lambda[rr] * djac[(rr, i)];
-                        }
+                        let mut d = self.contracted[(i, j)];
                         if torque_row {
                             d += lambda[m] * self.hess[(j, i)];
                         }
@@ -663,7 +692,9 @@ impl<'c> System<'c> {
             r += 1;
         }
         debug_assert_eq!(r, rows, "{:?}", self.family);
-        Ok((f, df))
+        self.f = f;
+        self.df = df;
+        Ok((&self.f, &self.df))
     }
 
     /// A starting null vector `lambda` for the extended system at `q`: the left singular vector
@@ -677,7 +708,7 @@ impl<'c> System<'c> {
     /// squared singular value to the largest (near 0 where `lambda` is not defined by `A_F`: a
     /// double rank loss).
     fn left_null(&mut self, q: &[f64]) -> Result<(DVector<f64>, f64), TraceError> {
-        self.ws.update(q)?;
+        self.move_to(q)?;
         self.ws.tau_gradient_into(&mut self.grad);
         if self.family.has_margin_row() {
             self.ws.tau_hessian_into(&mut self.hess);

@@ -302,21 +302,20 @@ fn correct(
     let mut x = x0.clone();
     for it in 0..=max_iter {
         let (f, df) = sys.eval(&x)?;
-        let worst = newton::distance(&f, &df);
+        let worst = newton::distance(f, df);
         if worst <= CONVERGED {
             return Ok(Some(Corrected {
                 x,
-                df,
+                df: df.clone(),
                 iterations: it,
             }));
         }
         if it == max_iter || !worst.is_finite() {
             return Ok(None);
         }
-        let Some(step) = newton::min_norm_step(&f, &df, max_move) else {
+        if !newton::min_norm_step_into(f, df, max_move, &mut x) {
             return Ok(None);
-        };
-        x += step;
+        }
     }
     Ok(None)
 }
@@ -326,10 +325,8 @@ fn correct(
 /// determinants), falling back to the minors when the projection is short (the tangent turned
 /// by more than about 85 degrees, which the step control then rejects anyway).
 fn tangent_near(df: &DMatrix<f64>, prev: &DVector<f64>) -> Option<DVector<f64>> {
-    let projected = (df * df.transpose())
-        .lu()
-        .solve(&(df * prev))
-        .map(|y| prev - df.transpose() * y);
+    let mut y = df * prev;
+    let projected = newton::gram_solve(df, y.as_mut_slice()).then(|| prev - df.transpose() * y);
     match projected {
         Some(v) if v.norm() > 0.1 && v.norm().is_finite() => {
             let n = v.norm();

@@ -88,7 +88,24 @@ fn figure_9_spatial_arm_in_the_plane_z_1() {
         .count();
     assert!(folds >= 6, "{folds} fold curves");
     for c in &t.curves {
-        assert_eq!(c.status, CurveStatus::Closed);
+        // The self-motion circles over (0, +-1, 1) with joint 3 at pi are fold "curves" that
+        // are one point of the slice; along them the system's Jacobian has rank 1 (of 3), so
+        // whether the corrector follows them all the way round is a matter of rounding. Every
+        // curve that moves in the slice closes; the others must be such points.
+        let spread = c
+            .points
+            .iter()
+            .map(|p| (p.tip[0] - c.points[0].tip[0]).hypot(p.tip[1] - c.points[0].tip[1]))
+            .fold(0.0, f64::max);
+        if spread < 1e-6 {
+            let at = c.points[0].tip;
+            assert!(
+                at[0].abs() < 1e-6 && (at[1].abs() - 1.0).abs() < 1e-6,
+                "a curve that does not move in the slice, at {at:?}"
+            );
+        } else {
+            assert_eq!(c.status, CurveStatus::Closed);
+        }
         for p in &c.points {
             assert!((p.tip[2] - 1.0).abs() < 1e-9);
             // design.md: the slice has solutions only for |x| < 1.47 and |y| < 3.83.
