@@ -222,6 +222,12 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
             .collect();
         graph = snapped_graph(&snapped, tol)?;
     }
+    if !graph.planar() {
+        return Err(RegionsError::NotPlanar {
+            rounds: SNAP_ROUNDS,
+            tolerance: tol,
+        });
+    }
     let Graph {
         pts,
         edges,
@@ -323,9 +329,9 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
         .collect())
 }
 
-/// How many rounds of intersecting and snapping an arrangement takes at most (see
-/// [`Graph::planar`]); the first is the only one where no snapping moved a vertex across an edge.
-const SNAP_ROUNDS: usize = 4;
+/// How many rounds of intersecting and snapping an arrangement takes at most before it is
+/// refused as not planar (see `Graph::planar`): the real arms' slices take up to three.
+pub const SNAP_ROUNDS: usize = 6;
 
 /// The planar graph of snapped segments with its face cycles (half-edges `2e` and `2e + 1` are
 /// the two directions of edge `e`).

@@ -59,6 +59,17 @@ pub enum RegionsError {
         /// Crossing tests made when the budget ran out.
         pair_tests: usize,
     },
+    /// The snapped curves still cross without a vertex after every round of intersecting them
+    /// again ([`crate::arrangement::SNAP_ROUNDS`]): their faces would not be the slice's regions.
+    #[error(
+        "the traced curves could not be cut into regions: after {rounds} rounds of snapping within {tolerance:e}, some of them still cross where no vertex joins them"
+    )]
+    NotPlanar {
+        /// Rounds made.
+        rounds: usize,
+        /// The snapping distance.
+        tolerance: f64,
+    },
     /// More regions than the classification's budget (`RegionOptions::max_regions`).
     #[error(
         "the traced curves cut the slice into {found} regions, more than the {max} to be counted (the curves may wander: trace fewer kinds, or raise the limit)"
