@@ -500,3 +500,42 @@ fn sampled_rests_lie_in_their_regions(
     }
     (checked, stable_checked, outside)
 }
+
+/// The sweep behind docs/boundaries.md ("What is not promised"): the Panda and the iiwa with
+/// joints 2, 3 and 4 failed in z = 0.2, z = 0.5 and x = 0.3, each slice's traced boundary against
+/// the independent extremes; every slice is run and the misses are listed together. Slow (a
+/// minute and a half on two cores): `cargo test --release -p freeswing --test real_arms -- --ignored
+/// sweep`.
+#[test]
+#[ignore = "slow: the 18-slice sweep of docs/boundaries.md"]
+fn sweep_of_the_panda_and_iiwa_boundaries_holds_every_extreme() {
+    let mut misses = Vec::new();
+    for (file, tip) in [
+        ("franka_panda/panda.urdf", "panda_hand_tcp"),
+        ("kuka_iiwa/model.urdf", "lbr_iiwa_link_7"),
+    ] {
+        let arm = load(file, tip);
+        for joint in 2..=4 {
+            for plane in ["z=0.2", "z=0.5", "x=0.3"] {
+                let run = std::panic::catch_unwind(|| {
+                    traced_boundary_holds_every_extreme(&arm, joint, plane)
+                });
+                match run {
+                    Ok((checked, stable)) => {
+                        eprintln!(
+                            "{file} joint {joint} {plane}: {checked} extremes ({stable} stable only), all on the trace"
+                        );
+                    }
+                    Err(e) => {
+                        let why = e
+                            .downcast_ref::<String>()
+                            .cloned()
+                            .unwrap_or_else(|| "panicked".into());
+                        misses.push(format!("{file} joint {joint} {plane}: {why}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(misses.is_empty(), "{}", misses.join("\n"));
+}

@@ -5,23 +5,33 @@
 use freeswing::regions::RegionOptions;
 use freeswing::trace::CurveKind;
 use freeswing::workspace::{Label, WorkspaceOptions, failed_workspace};
-use freeswing::{Failure, LoadOptions, Plane, RegionsOptions, load, regions_of};
+use freeswing::{Chain, Failure, LoadOptions, Plane, RegionsOptions, load, regions_of};
+
+fn spatial_arm() -> Chain {
+    load("paper-spatial", &LoadOptions::default())
+        .unwrap()
+        .chain
+}
+
+/// The default trace, and regions bounded by the stability curves too (so that a region's stable
+/// count is constant).
+fn regions_options(failure: &Failure<'_>) -> RegionsOptions {
+    let mut classify = RegionOptions::for_failure(failure);
+    classify.kinds.push(CurveKind::Stability);
+    RegionsOptions {
+        trace: Default::default(),
+        classify,
+    }
+}
 
 /// Slices z = -3.8, -3.4, ..., 3.8 (midpoint rule, dz = 0.4), each traced and classified with
 /// the stability curves bounding regions (so a region's stable count is constant), against the
 /// workspace's estimate at 0.1 m: within 2 % for the stable volume and for the reachable one.
 #[test]
 fn spatial_volume_agrees_with_a_stack_of_slices() {
-    let arm = load("paper-spatial", &LoadOptions::default())
-        .unwrap()
-        .chain;
+    let arm = spatial_arm();
     let failure = Failure::from_number(&arm, 4).unwrap();
-    let mut classify = RegionOptions::for_failure(&failure);
-    classify.kinds.push(CurveKind::Stability);
-    let opts = RegionsOptions {
-        trace: Default::default(),
-        classify,
-    };
+    let opts = regions_options(&failure);
     let dz = 0.4;
     let (mut stable, mut reachable) = (0.0, 0.0);
     for i in 0..20 {
@@ -64,16 +74,9 @@ fn spatial_volume_agrees_with_a_stack_of_slices() {
 #[test]
 fn spatial_regions_agree_with_certified_counts_where_they_once_merged() {
     use freeswing::{MethodChoice, PointSolver, SolveOptions};
-    let arm = load("paper-spatial", &LoadOptions::default())
-        .unwrap()
-        .chain;
+    let arm = spatial_arm();
     let failure = Failure::from_number(&arm, 4).unwrap();
-    let mut classify = RegionOptions::for_failure(&failure);
-    classify.kinds.push(CurveKind::Stability);
-    let opts = RegionsOptions {
-        trace: Default::default(),
-        classify,
-    };
+    let opts = regions_options(&failure);
     let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
     for z in [0.2, -2.6] {
         let plane: Plane = format!("z={z}").parse().unwrap();
