@@ -394,7 +394,8 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
             hi[d] = hi[d].max(p[d]);
         }
     }
-    let mut best = (first, -1.0);
+    // Candidates with their squared clearance and squared distance from the first sample.
+    let mut candidates: Vec<(P2, f64, f64)> = Vec::new();
     for i in 0..40 {
         for j in 0..40 {
             let p = [
@@ -407,13 +408,18 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
             if dx * dx + dy * dy < near * near || !inside_face(p) {
                 continue;
             }
-            let c = clear(p);
-            if c > best.1 {
-                best = (p, c);
-            }
+            candidates.push((p, clear(p), dx * dx + dy * dy));
         }
     }
-    if best.1 > 0.0 { best.0 } else { first }
+    // Of those at least half as clear as the clearest, the farthest from the first sample: a
+    // face that wrongly joins two regions (a boundary the trace or the arrangement lost) then
+    // shows it more often, its two samples in different parts disagreeing.
+    let clearest = candidates.iter().map(|c| c.1).fold(0.0, f64::max);
+    candidates
+        .iter()
+        .filter(|c| c.1 > 0.0 && c.1 >= 0.25 * clearest)
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .map_or(first, |c| c.0)
 }
 
 /// A configuration with its stability and how it rests: what the passes carry between faces.
@@ -848,4 +854,40 @@ fn merge(regions: Vec<Region>) -> Vec<Region> {
             r
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_second_sample_goes_to_the_far_lobe_of_a_face_that_joins_two() {
+        // A 2 x 2 square and a 0.6 x 0.6 one joined by a corridor 0.1 wide: a face that should
+        // have been two (a boundary lost across the corridor). The first sample is at the big
+        // lobe's centre. The clearest candidate away from it is still in the big lobe (about
+        // 0.47 clear, on a diagonal; the small lobe's centre 0.3); the farthest of those at
+        // least half as clear is in the small lobe, where a second count would show the join.
+        let boundary = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 0.95],
+            [2.5, 0.95],
+            [2.5, 0.7],
+            [3.1, 0.7],
+            [3.1, 1.3],
+            [2.5, 1.3],
+            [2.5, 1.05],
+            [2.0, 1.05],
+            [2.0, 2.0],
+            [0.0, 2.0],
+        ];
+        let s = second_sample(&boundary, &[], [1.0, 1.0], 1.0);
+        assert!(
+            s[0] > 2.6 && s[0] < 3.0 && s[1] > 0.8 && s[1] < 1.2,
+            "{s:?}"
+        );
+        // A face wholly within the first sample's neighbourhood keeps the first.
+        let tiny = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]];
+        assert_eq!(second_sample(&tiny, &[], [0.05, 0.05], 0.5), [0.05, 0.05]);
+    }
 }
