@@ -264,9 +264,9 @@ fn build_faces(polylines: &[(Vec<P2>, bool)], tol: f64) -> Result<Vec<Face>, Reg
         .map(|&f| cycles[f].iter().map(|&h| he_from(h)).collect())
         .collect();
     // Connected components of the graph (union-find over its edges): a clockwise cycle is a
-    // hole only of a face of another component. (Within one component a face cannot hold its
-    // own outer boundary; where rounding lets two of its edges cross without a vertex, the
-    // point test alone could find it does, and a component's outside would become a hole.)
+    // hole only of a face of another component (within one component a face cannot hold its
+    // own outer boundary; the point test alone, at a vertex within rounding of an edge, could
+    // find it does).
     let component_of = |c: usize| component[he_from(cycles[c][0])];
     let face_components: Vec<usize> = by_area.iter().map(|&f| component_of(f)).collect();
     let hosts: Vec<(usize, usize)> = (0..cycles.len())
@@ -363,27 +363,83 @@ fn he_to(edges: &[(usize, usize)], h: usize) -> usize {
 }
 
 impl Graph {
+    /// The graph of `edges` between `pts` with its face cycles: at each vertex the outgoing
+    /// half-edges sorted by angle, each cycle followed by turning to the next one clockwise.
+    fn new(pts: Vec<P2>, edges: Vec<(usize, usize)>) -> Graph {
+        // Half-edges: 2e and 2e+1 are the two directions of edge e.
+        let he_from = |h: usize| he_from(&edges, h);
+        let he_to = |h: usize| he_to(&edges, h);
+        let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
+        for h in 0..2 * edges.len() {
+            out_of[he_from(h)].push(h);
+        }
+        let angle = |h: usize| {
+            let d = sub(pts[he_to(h)], pts[he_from(h)]);
+            d[1].atan2(d[0])
+        };
+        for list in &mut out_of {
+            list.sort_by(|&x, &y| angle(x).total_cmp(&angle(y)));
+        }
+        // next(h): at h's head, the outgoing half-edge just clockwise of the reverse of h, which
+        // keeps the face on the left: faces traverse counter-clockwise.
+        let next = |h: usize| -> usize {
+            let v = he_to(h);
+            let list = &out_of[v];
+            let twin = h ^ 1;
+            let pos = list.iter().position(|&x| x == twin).unwrap_or(0);
+            list[(pos + list.len() - 1) % list.len()]
+        };
+        let mut face_of = vec![usize::MAX; 2 * edges.len()];
+        let mut cycles: Vec<Vec<usize>> = Vec::new();
+        for h0 in 0..2 * edges.len() {
+            if face_of[h0] != usize::MAX {
+                continue;
+            }
+            let id = cycles.len();
+            let mut cyc = Vec::new();
+            let mut h = h0;
+            for _ in 0..=2 * edges.len() {
+                face_of[h] = id;
+                cyc.push(h);
+                h = next(h);
+                if h == h0 {
+                    break;
+                }
+            }
+            cycles.push(cyc);
+        }
+        let component = components(pts.len(), &edges);
+        Graph {
+            pts,
+            edges,
+            cycles,
+            face_of,
+            component,
+        }
+    }
+
     /// Whether every connected component satisfies Euler's formula for the plane, `V - E + F =
     /// 2` (its face cycles, the outer one included): a component whose edges cross without a
     /// vertex embeds only on a surface of higher genus and has fewer cycles.
     fn planar(&self) -> bool {
-        let mut count: HashMap<usize, i64> = HashMap::new();
+        // V - E + F per component, indexed by its representative vertex.
+        let mut chi = vec![0i64; self.pts.len()];
         let mut seen = vec![false; self.pts.len()];
         for &(u, v) in &self.edges {
             for w in [u, v] {
                 if !seen[w] {
                     seen[w] = true;
-                    *count.entry(self.component[w]).or_default() += 1;
+                    chi[self.component[w]] += 1;
                 }
             }
-            *count.entry(self.component[u]).or_default() -= 1;
+            chi[self.component[u]] -= 1;
         }
         for c in &self.cycles {
-            *count
-                .entry(self.component[he_from(&self.edges, c[0])])
-                .or_default() += 1;
+            chi[self.component[he_from(&self.edges, c[0])]] += 1;
         }
-        count.values().all(|&chi| chi == 2)
+        (0..self.pts.len())
+            .filter(|&v| seen[v] && self.component[v] == v)
+            .all(|v| chi[v] == 2)
     }
 }
 
@@ -474,57 +530,7 @@ fn snapped_graph(segs: &[(P2, P2)], tol: f64) -> Result<Graph, RegionsError> {
     }
     edges.sort_unstable();
     edges.dedup();
-    let pts = snap.points;
-    // Half-edges: 2e and 2e+1 are the two directions of edge e.
-    let he_from = |h: usize| he_from(&edges, h);
-    let he_to = |h: usize| he_to(&edges, h);
-    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); pts.len()];
-    for h in 0..2 * edges.len() {
-        out_of[he_from(h)].push(h);
-    }
-    let angle = |h: usize| {
-        let d = sub(pts[he_to(h)], pts[he_from(h)]);
-        d[1].atan2(d[0])
-    };
-    for list in &mut out_of {
-        list.sort_by(|&x, &y| angle(x).total_cmp(&angle(y)));
-    }
-    // next(h): at h's head, the outgoing half-edge just clockwise of the reverse of h, which
-    // keeps the face on the left: faces traverse counter-clockwise.
-    let next = |h: usize| -> usize {
-        let v = he_to(h);
-        let list = &out_of[v];
-        let twin = h ^ 1;
-        let pos = list.iter().position(|&x| x == twin).unwrap_or(0);
-        list[(pos + list.len() - 1) % list.len()]
-    };
-    let mut face_of = vec![usize::MAX; 2 * edges.len()];
-    let mut cycles: Vec<Vec<usize>> = Vec::new();
-    for h0 in 0..2 * edges.len() {
-        if face_of[h0] != usize::MAX {
-            continue;
-        }
-        let id = cycles.len();
-        let mut cyc = Vec::new();
-        let mut h = h0;
-        for _ in 0..=2 * edges.len() {
-            face_of[h] = id;
-            cyc.push(h);
-            h = next(h);
-            if h == h0 {
-                break;
-            }
-        }
-        cycles.push(cyc);
-    }
-    let component = components(pts.len(), &edges);
-    Ok(Graph {
-        pts,
-        edges,
-        cycles,
-        face_of,
-        component,
-    })
+    Ok(Graph::new(snap.points, edges))
 }
 
 /// The polylines less those that lie within `tol` of longer ones kept before them (every vertex
@@ -1082,19 +1088,22 @@ mod tests {
         let g = snapped_graph(&segs, 1e-6).unwrap();
         assert!(g.planar());
         assert_eq!((g.pts.len(), g.edges.len(), g.cycles.len()), (7, 9, 6));
-        // The same graph with one crossing left without a vertex is not.
-        let mut broken = g;
-        let centre = broken
-            .pts
-            .iter()
-            .position(|p| dist(*p, [0.5, 0.5]) < 1e-9)
-            .unwrap();
-        broken.edges.retain(|e| e.0 != centre && e.1 != centre);
-        broken.edges.push((0, 2));
-        broken.edges.push((1, 3));
-        let cycles = broken.cycles.len();
-        broken.cycles.truncate(cycles - 1);
-        assert!(!broken.planar());
+        // The square with its diagonals crossing where no vertex joins them: a plane drawing of
+        // 4 vertices and 6 edges has 4 faces, and the cycles traced around this one are fewer.
+        let crossing = Graph::new(
+            square.to_vec(),
+            vec![(0, 1), (1, 2), (2, 3), (0, 3), (0, 2), (1, 3)],
+        );
+        assert!(crossing.cycles.len() < 4);
+        assert!(!crossing.planar());
+        // Without one diagonal it is.
+        assert!(
+            Graph::new(
+                square.to_vec(),
+                vec![(0, 1), (1, 2), (2, 3), (0, 3), (0, 2)]
+            )
+            .planar()
+        );
     }
 
     #[test]

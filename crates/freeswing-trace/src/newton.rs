@@ -87,40 +87,19 @@ pub(crate) fn min_norm_step_into(
     x: &mut DVector<f64>,
 ) -> bool {
     let (rows, cols) = df.shape();
-    if rows == 0 {
-        return true;
-    }
-    if rows > STACK_ROWS || cols > 2 * STACK_ROWS {
-        return match min_norm_step(f, df, max_move) {
-            Some(step) => {
-                *x += step;
-                true
-            }
-            None => false,
-        };
-    }
-    let mut y = [0.0; STACK_ROWS];
-    y[..rows].copy_from_slice(f.as_slice());
-    if !gram_solve(df, &mut y[..rows]) {
-        return false;
-    }
-    let mut step = [0.0; 2 * STACK_ROWS];
-    for (s, col) in step.iter_mut().zip(df.as_slice().chunks_exact(rows)) {
-        *s = -col.iter().zip(&y[..rows]).map(|(a, b)| a * b).sum::<f64>();
-    }
-    let norm = step[..cols].iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !norm.is_finite() {
-        return false;
-    }
-    let scale = if norm > max_move {
-        max_move / norm
+    if rows <= STACK_ROWS && cols <= 2 * STACK_ROWS {
+        let (mut y, mut step) = ([0.0; STACK_ROWS], [0.0; 2 * STACK_ROWS]);
+        add_step(f, df, max_move, &mut y[..rows], &mut step[..cols], x)
     } else {
-        1.0
-    };
-    for (xi, s) in x.iter_mut().zip(&step[..cols]) {
-        *xi += scale * s;
+        add_step(
+            f,
+            df,
+            max_move,
+            &mut vec![0.0; rows],
+            &mut vec![0.0; cols],
+            x,
+        )
     }
-    true
 }
 
 /// The minimum-norm Newton step `-DF^T (DF DF^T)^-1 F`, shortened to `max_move`; `None` when
@@ -130,17 +109,41 @@ pub(crate) fn min_norm_step(
     df: &DMatrix<f64>,
     max_move: f64,
 ) -> Option<DVector<f64>> {
-    let mut y = f.clone();
-    if !gram_solve(df, y.as_mut_slice()) {
-        return None;
+    let mut step = DVector::zeros(df.ncols());
+    min_norm_step_into(f, df, max_move, &mut step).then_some(step)
+}
+
+/// [`min_norm_step_into`] with its scratch: `y` one entry per equation, `step` one per unknown.
+fn add_step(
+    f: &DVector<f64>,
+    df: &DMatrix<f64>,
+    max_move: f64,
+    y: &mut [f64],
+    step: &mut [f64],
+    x: &mut DVector<f64>,
+) -> bool {
+    let rows = y.len();
+    if rows == 0 {
+        return true;
     }
-    let mut step = -(df.transpose() * y);
-    let norm = step.norm();
+    y.copy_from_slice(f.as_slice());
+    if !gram_solve(df, y) {
+        return false;
+    }
+    for (s, col) in step.iter_mut().zip(df.as_slice().chunks_exact(rows)) {
+        *s = -col.iter().zip(y.iter()).map(|(a, b)| a * b).sum::<f64>();
+    }
+    let norm = step.iter().map(|v| v * v).sum::<f64>().sqrt();
     if !norm.is_finite() {
-        return None;
+        return false;
     }
-    if norm > max_move {
-        step *= max_move / norm;
+    let scale = if norm > max_move {
+        max_move / norm
+    } else {
+        1.0
+    };
+    for (xi, s) in x.iter_mut().zip(step.iter()) {
+        *xi += scale * s;
     }
-    Some(step)
+    true
 }
