@@ -18,6 +18,7 @@
 //! only.
 
 pub mod homotopy;
+pub mod interval_search;
 mod planar;
 mod poly;
 mod roots;

@@ -10,7 +10,7 @@
 //! them. On a stop the failed joint is held at the stop's value and the system is the tip rows
 //! alone in the other joints.
 
-use crate::homotopy::{MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError};
+use crate::homotopy::{Circle, MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError};
 
 /// The most joints a zero-torque system has (a square system: task rows plus one, at most
 /// six rows and one failed joint).
@@ -221,6 +221,8 @@ pub struct ZeroTorqueSystem {
     size: usize,
     /// The revolute joints' `(c index, group)`: the circle equations, in order.
     circles: Vec<(usize, usize)>,
+    /// The same as cosine-sine pairs with their equations (for the interval search).
+    pairs: Vec<Circle>,
     structure: Structure,
 }
 
@@ -339,6 +341,15 @@ impl ZeroTorqueSystem {
             length,
             torque_scale,
             size,
+            pairs: circle_rows
+                .iter()
+                .enumerate()
+                .map(|(e, &(i, _))| Circle {
+                    cos: i,
+                    sin: i + 1,
+                    equation: e,
+                })
+                .collect(),
             circles: circle_rows,
             structure,
         })
@@ -777,6 +788,9 @@ impl PolySystem for ZeroTorqueSystem {
     fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
         let ones = [T::one(); MAX_VARIABLES];
         self.fill(x, &ones[..self.structure.groups().len()], a, f, jac, false);
+    }
+    fn circles(&self) -> &[Circle] {
+        &self.pairs
     }
     fn real_bound(&self, v: usize) -> Option<f64> {
         self.roles.iter().find_map(|r| match *r {

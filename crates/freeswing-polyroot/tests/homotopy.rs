@@ -2,15 +2,17 @@
 //! arm's kinematics and gravity layer (values, derivatives by finite differences, Euler's
 //! identity for the homogenisation), the solver against the paper's polynomial method on random
 //! planar arms, and certified solutions on random spatial arms (true solutions, distinct, the
-//! configuration the point was made from among them).
+//! configuration the point was made from among them), and the interval search
+//! ([`freeswing_polyroot::interval_search`]) against it: the same certified real solutions.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_gravity::GravityWorkspace;
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
-use freeswing_model::{Chain, Failure, JointIndex, Kinematics, Vec3, embedded};
+use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, Vec3, embedded};
 use freeswing_polyroot::homotopy::{
     C64, GenericSolutions, Nature, PolySystem, Solutions, TrackOptions, evaluate_affine, solve_at,
 };
+use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, Undecided, search_real};
 use freeswing_polyroot::{
     PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
 };
@@ -197,6 +199,101 @@ fn paper_spatial_point_is_complete_and_certified() {
     for (i, a) in found.iter().enumerate() {
         for b in &found[..i] {
             assert!(!same_configuration(&arm, a, b));
+        }
+    }
+}
+
+/// The configurations of an interval search that decided, or why it did not.
+fn searched(sys: &ZeroTorqueSystem, a: &[f64]) -> Result<Vec<Vec<f64>>, Undecided> {
+    let search = search_real(
+        sys,
+        a,
+        &SearchOptions {
+            max_boxes: 200_000,
+            ..SearchOptions::default()
+        },
+    )
+    .unwrap();
+    match search.outcome {
+        SearchOutcome::Complete(roots) => {
+            Ok(roots.iter().map(|r| sys.configuration(&r.x)).collect())
+        }
+        SearchOutcome::Undecided(why) => Err(why),
+    }
+}
+
+/// Two lists of configurations hold the same ones.
+fn same_sets(chain: &Chain, a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .all(|p| b.iter().any(|q| same_configuration(chain, p, q)))
+}
+
+/// The interval search (branch and bound, no paths) and the homotopy certify the same real
+/// solutions of `paper-spatial`, joint 2, at points with 0 to 6 rests.
+#[test]
+fn interval_search_equals_homotopy_on_paper_spatial() {
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let sys = ZeroTorqueSystem::free(&failure).unwrap();
+    let opts = TrackOptions::default();
+    let generic = GenericSolutions::new(&sys, 1, &opts).unwrap();
+    let mut counts = Vec::new();
+    for p in [
+        [1.2, 0.4, 0.9],
+        [-2.0, -2.0, 1.5],
+        [0.5, 0.5, 0.5],
+        [1.0, -1.0, 2.0],
+        [0.0, 0.0, 1.0],
+    ] {
+        let a = sys.parameters(&p, 0.0);
+        let s = solve_at(&sys, &generic, &a, &opts).unwrap();
+        assert!(s.complete);
+        let by_paths = real_configurations(&sys, &s);
+        let by_boxes = searched(&sys, &a).expect("the search decides at a regular point");
+        assert!(
+            same_sets(&arm, &by_paths, &by_boxes),
+            "{p:?}: {by_paths:?} vs {by_boxes:?}"
+        );
+        for q in &by_boxes {
+            let (t, tau) = tip_and_torque(&arm, failure.joint(), q, 3);
+            assert!(
+                t.iter().zip(&p).all(|(u, v)| (u - v).abs() < 1e-10),
+                "{t:?}"
+            );
+            assert!(tau.abs() < 1e-9);
+        }
+        counts.push(by_boxes.len());
+    }
+    assert_eq!(counts, [6, 0, 4, 2, 4]);
+    // The wrong number of parameters is an error.
+    assert!(search_real(&sys, &[0.0], &SearchOptions::default()).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    /// On random spatial four-joint revolute arms, at the tip and torque of a random
+    /// configuration: where the interval search decides (within 200,000 boxes: about two thirds
+    /// of these arms), it certifies the homotopy's set (when that is complete), with the
+    /// configuration the point was made from among them.
+    #[test]
+    fn interval_search_equals_homotopy_on_random_arms(
+        (chain, q0, kn) in arb_chain_with(4..=4, Just(JointKind::Revolute))
+            .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q, 1usize..=4) })
+    ) {
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let Ok(sys) = ZeroTorqueSystem::free(&failure) else { return Ok(()); };
+        let (tip, tau) = tip_and_torque(&chain, failure.joint(), &q0, 3);
+        let a = sys.parameters(&tip, tau);
+        let by_boxes = searched(&sys, &a);
+        let Ok(by_boxes) = by_boxes else { return Ok(()); };
+        prop_assert!(by_boxes.iter().any(|q| same_configuration(&chain, q, &q0)), "{q0:?} not among {by_boxes:?}");
+        let generic = GenericSolutions::new(&sys, 5, &TrackOptions::default()).unwrap();
+        let s = solve_at(&sys, &generic, &a, &TrackOptions::default()).unwrap();
+        if s.complete {
+            let found = real_configurations(&sys, &s);
+            prop_assert!(same_sets(&chain, &found, &by_boxes), "{found:?} vs {by_boxes:?}");
         }
     }
 }

@@ -34,6 +34,10 @@ impl Interval {
             hi: (m + r).next_up(),
         }
     }
+    /// `[lo - r, hi + r]` (rounded outward) for `r >= 0`.
+    pub fn widened(self, r: f64) -> Interval {
+        Interval::outward(self.lo - r.abs(), self.hi + r.abs())
+    }
     /// The lower bound.
     pub fn lo(self) -> f64 {
         self.lo

@@ -40,10 +40,25 @@ impl Scalar for C64 {
     }
 }
 
+impl Scalar for f64 {
+    #[inline]
+    fn real(v: f64) -> Self {
+        v
+    }
+    #[inline]
+    fn scale(self, v: f64) -> Self {
+        self * v
+    }
+}
+
 impl Scalar for Interval {
     #[inline]
     fn real(v: f64) -> Self {
         Interval::point(v)
+    }
+    #[inline]
+    fn scale(self, v: f64) -> Self {
+        self.times(v)
     }
 }
 

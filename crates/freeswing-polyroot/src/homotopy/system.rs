@@ -37,6 +37,12 @@ pub trait PolySystem: Sync {
         let _ = v;
         None
     }
+    /// Pairs of variables that are the cosine and sine of one angle, each with its circle
+    /// equation `c^2 + s^2 = 1` (`h_g^2` homogenised): the interval search
+    /// ([`crate::interval_search`]) bisects the angle instead of the pair. None by default.
+    fn circles(&self) -> &[Circle] {
+        &[]
+    }
     /// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`). The
     /// default evaluates the homogenisation and drops the `h` columns; a system may skip them.
     fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
@@ -56,6 +62,18 @@ pub trait PolySystem: Sync {
             }
         }
     }
+}
+
+/// A pair of variables `(x[cos], x[sin]) = (cos theta, sin theta)` of one angle `theta`, and the
+/// index of its equation `x[cos]^2 + x[sin]^2 - 1 = 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Circle {
+    /// The cosine's variable.
+    pub cos: usize,
+    /// The sine's variable.
+    pub sin: usize,
+    /// The circle equation's row.
+    pub equation: usize,
 }
 
 /// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`): the

@@ -1,0 +1,999 @@
+//! Every real solution of a square polynomial system in a bounded domain, by interval branch
+//! and bound (Moore, Kearfott & Cloud, *Introduction to Interval Analysis*, 2009, Sections 8.1
+//! and 8.2): a second, independent way to a complete and certified real solution set, and the
+//! fast way to prove that a point has none.
+//!
+//! The search runs in *search coordinates*: an angle `theta` in `[-pi, pi]` for each
+//! cosine-sine pair of the system ([`PolySystem::circles`]), and each other variable within its
+//! real bound ([`PolySystem::real_bound`]; a variable without one makes the domain unbounded,
+//! and the search declines). The circle equations hold identically there and are left out, so
+//! that `m` equations remain in `m` coordinates. A box `U` of the domain is
+//! - discarded when one equation's range over `U` (the system evaluated in interval arithmetic
+//!   at `cos U`, `sin U`) misses zero, or when the Krawczyk image
+//!   `K(U) = m - Y F(m) + (I - Y J(U)) (U - m)` misses `U` (every solution in `U` lies in
+//!   `K(U)`, for any matrix `Y`);
+//! - proved to hold exactly one solution when `K(U)` lies in the interior of `U`, or when the
+//!   box `V` around a Newton point that covers `U` passes that test;
+//! - bisected otherwise, through its widest coordinate.
+//!
+//! Boxes inside a proved one are discarded (they can hold only its solution); two proved boxes
+//! hold distinct solutions when their Krawczyk images are disjoint and the same one when either
+//! image lies in the other box (angles compared modulo `2 pi`). The work is bounded: a box
+//! narrower than [`SearchOptions::min_width`] that is still undecided (a singular solution or a
+//! tangency), or more than [`SearchOptions::max_boxes`] boxes, ends the search
+//! [`Undecided`], and the caller answers by another method.
+
+use crate::homotopy::{Interval, MAX_VARIABLES, PolySystem, evaluate_affine};
+
+/// The work a search may do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SearchOptions {
+    /// The most boxes examined.
+    pub max_boxes: usize,
+    /// The narrowest box (widest coordinate) bisected further.
+    pub min_width: f64,
+    /// Boxes at most this wide (widest coordinate) are tested by the Krawczyk operator; wider
+    /// ones by their ranges alone (the operator rarely decides a wide box).
+    pub krawczyk_width: f64,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        SearchOptions {
+            max_boxes: 50_000,
+            min_width: 1e-7,
+            krawczyk_width: 0.25,
+        }
+    }
+}
+
+/// Why a search could not be made.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SearchError {
+    /// The parameters do not match the system.
+    #[error("the system has {expected} parameters, {got} given")]
+    Parameters {
+        /// The system's parameter count.
+        expected: usize,
+        /// Given.
+        got: usize,
+    },
+}
+
+/// Why a search ended without a decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Undecided {
+    /// Variable `var` is neither half of a cosine-sine pair nor bounded at real solutions.
+    Unbounded {
+        /// The variable.
+        var: usize,
+    },
+    /// The box budget ran out.
+    Budget,
+    /// A box narrower than the minimum width was neither discarded nor proved to hold one
+    /// solution (a singular solution, or a tangency of the equations' zero sets).
+    SmallBox,
+    /// Two proved boxes could not be told the same solution or distinct ones.
+    Ambiguous,
+}
+
+/// One real solution, proved to be the only solution in its box.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RealRoot {
+    /// The system's variables at the refined solution (cosines and sines of its angles).
+    pub x: Vec<f64>,
+    /// The solution's enclosure in search coordinates (angles, then the other variables, in
+    /// the order of [`PolySystem::circles`] and the remaining variables).
+    pub enclosure: Vec<Interval>,
+}
+
+/// What a search found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SearchOutcome {
+    /// Every real solution in the domain, each in a box proved to hold it alone, pairwise
+    /// distinct (none, when every box was discarded).
+    Complete(Vec<RealRoot>),
+    /// The search ended without a decision.
+    Undecided(Undecided),
+}
+
+/// The outcome and the work it took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Search {
+    /// What was found.
+    pub outcome: SearchOutcome,
+    /// Boxes examined.
+    pub boxes: usize,
+}
+
+/// `2^-50`: more than the error of `f64::cos` and `f64::sin` on values of size at most one.
+const TRIG_ERROR: f64 = 8.881_784_197_001_252e-16;
+/// `pi` rounded up: the domain `[-PI_UP, PI_UP]` covers the circle (its two ends overlap by
+/// a few units in the last place; solutions there are told apart modulo `2 pi`).
+const PI_UP: f64 = 3.141_592_653_589_793_6;
+const TAU: f64 = std::f64::consts::TAU;
+
+/// A search coordinate.
+#[derive(Clone, Copy, Debug)]
+enum Coord {
+    Angle { cos: usize, sin: usize },
+    Raw { var: usize },
+}
+
+/// The search coordinates and the equations other than the circles.
+struct Layout {
+    coords: Vec<Coord>,
+    rows: Vec<usize>,
+    domain: Vec<Interval>,
+}
+
+impl Layout {
+    fn of<S: PolySystem>(system: &S) -> Result<Layout, Undecided> {
+        let n = system.size();
+        let circles = system.circles();
+        let mut paired = [false; MAX_VARIABLES];
+        let mut circle_row = [false; MAX_VARIABLES];
+        let mut coords = Vec::with_capacity(n);
+        let mut domain = Vec::with_capacity(n);
+        for c in circles {
+            paired[c.cos] = true;
+            paired[c.sin] = true;
+            circle_row[c.equation] = true;
+            coords.push(Coord::Angle {
+                cos: c.cos,
+                sin: c.sin,
+            });
+            domain.push(Interval::new(-PI_UP, PI_UP));
+        }
+        for (var, _) in paired.iter().enumerate().take(n).filter(|(_, p)| !**p) {
+            let Some(b) = system.real_bound(var) else {
+                return Err(Undecided::Unbounded { var });
+            };
+            coords.push(Coord::Raw { var });
+            domain.push(Interval::new(-b, b));
+        }
+        let rows = (0..n).filter(|&e| !circle_row[e]).collect();
+        Ok(Layout {
+            coords,
+            rows,
+            domain,
+        })
+    }
+
+    fn m(&self) -> usize {
+        self.coords.len()
+    }
+
+    /// The system's variables over the box `u` (cosines and sines of its angles).
+    fn variables(&self, u: &[Interval], x: &mut [Interval]) {
+        for (k, c) in self.coords.iter().enumerate() {
+            match *c {
+                Coord::Angle { cos, sin } => {
+                    x[cos] = cos_of(u[k]);
+                    x[sin] = sin_of(u[k]);
+                }
+                Coord::Raw { var } => x[var] = u[k],
+            }
+        }
+    }
+
+    /// The system's variables at the point `t` (floats).
+    fn point(&self, t: &[f64], x: &mut [f64]) {
+        for (k, c) in self.coords.iter().enumerate() {
+            match *c {
+                Coord::Angle { cos, sin } => {
+                    let (s, co) = t[k].sin_cos();
+                    x[cos] = co;
+                    x[sin] = s;
+                }
+                Coord::Raw { var } => x[var] = t[k],
+            }
+        }
+    }
+}
+
+/// An enclosure of `cos t` over the interval `t`.
+fn cos_of(t: Interval) -> Interval {
+    trig_of(t, 0.0, f64::cos)
+}
+
+/// An enclosure of `sin t` over the interval `t` (`cos(t - pi/2)`: its maxima at `pi/2`).
+fn sin_of(t: Interval) -> Interval {
+    trig_of(t, std::f64::consts::FRAC_PI_2, f64::sin)
+}
+
+/// The range of a sinusoid with maxima at `peak + 2 k pi` and minima half a turn on, over `t`:
+/// the values at the ends widened by the function's rounding error, and `1` or `-1` where an
+/// extremum lies within (decided with a margin, so that one at an end is never missed).
+fn trig_of(t: Interval, peak: f64, f: fn(f64) -> f64) -> Interval {
+    let (lo, hi) = (t.lo(), t.hi());
+    // A NaN end, or a turn or nearly one: the whole range.
+    if hi - lo >= 6.0 || lo.is_nan() || hi.is_nan() {
+        return Interval::new(-1.0, 1.0);
+    }
+    let (a, b) = (f(lo), f(hi));
+    let mut l = a.min(b) - TRIG_ERROR;
+    let mut h = a.max(b) + TRIG_ERROR;
+    let holds = |p: f64| {
+        let k = ((lo - p) / TAU - 1e-9).ceil();
+        p + k * TAU <= hi + 1e-9
+    };
+    if holds(peak) {
+        h = 1.0;
+    }
+    if holds(peak + std::f64::consts::PI) {
+        l = -1.0;
+    }
+    Interval::new(l.max(-1.0), h.min(1.0))
+}
+
+/// A box proved to hold exactly one solution, with its Krawczyk image (which holds it).
+struct Proved {
+    cover: Vec<Interval>,
+    image: Vec<Interval>,
+    x: Vec<f64>,
+}
+
+/// Interval `a` shifted by `turns` whole turns when coordinate `k` is an angle.
+fn shifted(layout: &Layout, k: usize, a: Interval, turns: f64) -> Interval {
+    match layout.coords[k] {
+        Coord::Angle { .. } if turns != 0.0 => {
+            Interval::new(a.lo() + turns * TAU, a.hi() + turns * TAU)
+                .widened(4.0 * f64::EPSILON * (1.0 + a.mag()))
+        }
+        _ => a,
+    }
+}
+
+/// Whether box `a` lies in box `b` (each angle modulo `2 pi`).
+fn within(layout: &Layout, a: &[Interval], b: &[Interval]) -> bool {
+    (0..layout.m()).all(|k| {
+        [0.0, -1.0, 1.0].iter().any(|&t| {
+            let s = shifted(layout, k, a[k], t);
+            b[k].lo() <= s.lo() && s.hi() <= b[k].hi()
+        })
+    })
+}
+
+/// Whether boxes `a` and `b` share a point (each angle modulo `2 pi`).
+fn meet(layout: &Layout, a: &[Interval], b: &[Interval]) -> bool {
+    (0..layout.m()).all(|k| {
+        [0.0, -1.0, 1.0]
+            .iter()
+            .any(|&t| shifted(layout, k, a[k], t).meets(b[k]))
+    })
+}
+
+/// The widest coordinate of a box and its width.
+fn widest(u: &[Interval]) -> (usize, f64) {
+    u.iter()
+        .enumerate()
+        .map(|(k, v)| (k, v.width()))
+        .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best })
+}
+
+/// Buffers of one search (sized once: no allocation per box but the boxes themselves).
+struct Scratch {
+    n: usize,
+    m: usize,
+    /// The system's variables, values and Jacobian over a box, in intervals.
+    x: Vec<Interval>,
+    f: Vec<Interval>,
+    jac: Vec<Interval>,
+    a: Vec<Interval>,
+    /// The Jacobian in search coordinates over a box, and its midpoint.
+    ju: Vec<Interval>,
+    mid: Vec<f64>,
+    /// An approximate inverse, and the elimination's work space.
+    y: Vec<f64>,
+    work: Vec<f64>,
+    /// A box's midpoint, as floats and as point intervals.
+    t: Vec<f64>,
+    tp: Vec<Interval>,
+    /// The system at a point, in floats, and its Jacobian in search coordinates.
+    af: Vec<f64>,
+    cx: Vec<f64>,
+    cf: Vec<f64>,
+    cj: Vec<f64>,
+    jt: Vec<f64>,
+}
+
+/// What the Krawczyk test made of a box.
+enum Test {
+    /// No solution in the box.
+    Empty,
+    /// Exactly one, in the image.
+    One(Vec<Interval>),
+    /// Undecided; the box intersected with the image (which holds every solution in it).
+    Narrowed(Vec<Interval>),
+}
+
+impl Scratch {
+    fn new(n: usize, m: usize, a: &[f64]) -> Scratch {
+        let zero = Interval::point(0.0);
+        Scratch {
+            n,
+            m,
+            x: vec![zero; n],
+            f: vec![zero; n],
+            jac: vec![zero; n * n],
+            a: a.iter().map(|v| Interval::point(*v)).collect(),
+            ju: vec![zero; m * m],
+            mid: vec![0.0; m * m],
+            y: vec![0.0; m * m],
+            work: vec![0.0; m * m],
+            t: vec![0.0; m],
+            tp: vec![zero; m],
+            af: a.to_vec(),
+            cx: vec![0.0; n],
+            cf: vec![0.0; n],
+            cj: vec![0.0; n * n],
+            jt: vec![0.0; m * m],
+        }
+    }
+
+    /// Whether some equation's range over `u` misses zero.
+    fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, u: &[Interval]) -> bool {
+        layout.variables(u, &mut self.x);
+        evaluate_affine(system, &self.x, &self.a, &mut self.f, None);
+        layout.rows.iter().any(|&e| !self.f[e].contains_zero())
+    }
+
+    /// The Krawczyk test of box `u` in search coordinates (`m` equations and coordinates).
+    fn krawczyk<S: PolySystem>(
+        &mut self,
+        system: &S,
+        layout: &Layout,
+        u: &[Interval],
+    ) -> Option<Test> {
+        let (n, m) = (self.n, self.m);
+        layout.variables(u, &mut self.x);
+        evaluate_affine(system, &self.x, &self.a, &mut self.f, Some(&mut self.jac));
+        if layout.rows.iter().any(|&e| !self.f[e].contains_zero()) {
+            return Some(Test::Empty);
+        }
+        // J(U) in search coordinates: d/dtheta = -sin d/dc + cos d/ds.
+        for (r, &e) in layout.rows.iter().enumerate() {
+            for (k, c) in layout.coords.iter().enumerate() {
+                let v = match *c {
+                    Coord::Angle { cos, sin } => {
+                        self.jac[e * n + sin] * self.x[cos] - self.jac[e * n + cos] * self.x[sin]
+                    }
+                    Coord::Raw { var } => self.jac[e * n + var],
+                };
+                self.ju[r * m + k] = v;
+                self.mid[r * m + k] = 0.5 * (v.lo() + v.hi());
+            }
+        }
+        if !inverse(&self.mid, m, &mut self.work, &mut self.y) {
+            return None;
+        }
+        // F at the midpoint, enclosed.
+        for (k, v) in u.iter().enumerate() {
+            self.t[k] = 0.5 * (v.lo() + v.hi());
+            self.tp[k] = Interval::point(self.t[k]);
+        }
+        layout.variables(&self.tp, &mut self.x);
+        evaluate_affine(system, &self.x, &self.a, &mut self.f, None);
+        let (y, ju, t) = (&self.y, &self.ju, &self.t);
+        let mut image = Vec::with_capacity(m);
+        let mut inside = true;
+        for r in 0..m {
+            let mut k = Interval::point(t[r]);
+            for (c, &e) in layout.rows.iter().enumerate() {
+                k = k - self.f[e].times(y[r * m + c]);
+            }
+            for c in 0..m {
+                let mut g = (0..m).fold(Interval::point(0.0), |s, q| {
+                    s + ju[q * m + c].times(y[r * m + q])
+                });
+                g = -g;
+                if r == c {
+                    g = g + Interval::point(1.0);
+                }
+                k = k + g * (u[c] - Interval::point(t[c]));
+            }
+            if !k.meets(u[r]) {
+                return Some(Test::Empty);
+            }
+            inside &= k.strictly_inside(u[r]);
+            image.push(k);
+        }
+        if inside {
+            return Some(Test::One(image));
+        }
+        let narrowed = image
+            .iter()
+            .zip(u)
+            .map(|(k, v)| Interval::new(k.lo().max(v.lo()), k.hi().min(v.hi())))
+            .collect();
+        Some(Test::Narrowed(narrowed))
+    }
+
+    /// The system at the point `t` in floats, and its Jacobian in search coordinates into
+    /// `jt`.
+    fn at_point<S: PolySystem>(&mut self, system: &S, layout: &Layout, t: &[f64]) {
+        let (n, m) = (self.n, self.m);
+        layout.point(t, &mut self.cx);
+        evaluate_affine(system, &self.cx, &self.af, &mut self.cf, Some(&mut self.cj));
+        let (j, x) = (&self.cj, &self.cx);
+        for (r, &e) in layout.rows.iter().enumerate() {
+            for (k, c) in layout.coords.iter().enumerate() {
+                self.jt[r * m + k] = match *c {
+                    Coord::Angle { cos, sin } => j[e * n + sin] * x[cos] - j[e * n + cos] * x[sin],
+                    Coord::Raw { var } => j[e * n + var],
+                };
+            }
+        }
+    }
+
+    /// The coordinate of box `u` along which the equations change most over it: the largest
+    /// smear `w_k sum_r |dF_r/du_k|` (Kearfott's rule), the derivatives at the box's centre.
+    fn smeared<S: PolySystem>(&mut self, system: &S, layout: &Layout, u: &[Interval]) -> usize {
+        let m = self.m;
+        let mut t = std::mem::take(&mut self.t);
+        for (k, v) in u.iter().enumerate() {
+            t[k] = 0.5 * (v.lo() + v.hi());
+        }
+        self.at_point(system, layout, &t);
+        self.t = t;
+        let mut best = (widest(u).0, -1.0);
+        for (k, v) in u.iter().enumerate() {
+            let d: f64 = (0..m).map(|r| self.jt[r * m + k].abs()).sum();
+            let smear = d * v.width();
+            if smear > best.1 {
+                best = (k, smear);
+            }
+        }
+        best.0
+    }
+
+    /// Newton's method in search coordinates from `t`, in floats: the refined point, when it
+    /// settles.
+    fn newton<S: PolySystem>(
+        &mut self,
+        system: &S,
+        layout: &Layout,
+        t: &[f64],
+    ) -> Option<Vec<f64>> {
+        let m = self.m;
+        let mut t = t.to_vec();
+        for _ in 0..8 {
+            self.at_point(system, layout, &t);
+            if !inverse(&self.jt, m, &mut self.work, &mut self.y) {
+                return None;
+            }
+            let mut step = 0.0f64;
+            for r in 0..m {
+                let d: f64 = (0..m)
+                    .map(|c| self.y[r * m + c] * self.cf[layout.rows[c]])
+                    .sum();
+                t[r] -= d;
+                step = step.max(d.abs());
+            }
+            if !step.is_finite() {
+                return None;
+            }
+            if step <= 1e-15 * (1.0 + t.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
+                break;
+            }
+        }
+        Some(t)
+    }
+}
+
+/// The inverse of the `m x m` row-major matrix `a` into `inv` by Gauss-Jordan elimination with
+/// partial pivoting (`w` its work space); `false` when `a` is singular to working precision or
+/// not finite.
+fn inverse(a: &[f64], m: usize, w: &mut [f64], inv: &mut [f64]) -> bool {
+    if a[..m * m].iter().any(|v| !v.is_finite()) {
+        return false;
+    }
+    let scale = a[..m * m].iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    if scale == 0.0 {
+        return false;
+    }
+    w[..m * m].copy_from_slice(&a[..m * m]);
+    inv[..m * m].fill(0.0);
+    for i in 0..m {
+        inv[i * m + i] = 1.0;
+    }
+    for col in 0..m {
+        let p = (col..m)
+            .max_by(|&r, &q| w[r * m + col].abs().total_cmp(&w[q * m + col].abs()))
+            .unwrap_or(col);
+        if w[p * m + col].abs() <= 1e-13 * scale {
+            return false;
+        }
+        if p != col {
+            for c in 0..m {
+                w.swap(p * m + c, col * m + c);
+                inv.swap(p * m + c, col * m + c);
+            }
+        }
+        let d = 1.0 / w[col * m + col];
+        for c in 0..m {
+            w[col * m + c] *= d;
+            inv[col * m + c] *= d;
+        }
+        for r in 0..m {
+            if r != col {
+                let g = w[r * m + col];
+                if g != 0.0 {
+                    for c in 0..m {
+                        w[r * m + c] -= g * w[col * m + c];
+                        inv[r * m + c] -= g * inv[col * m + c];
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Every real solution of `F(x; a) = 0` in the domain (angles of the cosine-sine pairs in
+/// `[-pi, pi]`, other variables within their real bounds), each proved unique in its box; or
+/// why the search could not decide within `opts`.
+///
+/// ```
+/// use freeswing_model::{Failure, embedded};
+/// use freeswing_polyroot::ZeroTorqueSystem;
+/// use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
+///
+/// let arm = embedded::load("paper-spatial")?;
+/// let system = ZeroTorqueSystem::free(&Failure::from_number(&arm, 2)?)?;
+/// // Within the reach, but no rest of joint 2 reaches (-2, -2, 1.5): proved by intervals.
+/// let a = system.parameters(&[-2.0, -2.0, 1.5], 0.0);
+/// let search = search_real(&system, &a, &SearchOptions::default())?;
+/// assert_eq!(search.outcome, SearchOutcome::Complete(vec![]));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn search_real<S: PolySystem>(
+    system: &S,
+    a: &[f64],
+    opts: &SearchOptions,
+) -> Result<Search, SearchError> {
+    let p = system.parameter_count();
+    if a.len() != p {
+        return Err(SearchError::Parameters {
+            expected: p,
+            got: a.len(),
+        });
+    }
+    let undecided = |why, boxes| {
+        Ok(Search {
+            outcome: SearchOutcome::Undecided(why),
+            boxes,
+        })
+    };
+    let layout = match Layout::of(system) {
+        Ok(l) => l,
+        Err(why) => return undecided(why, 0),
+    };
+    let mut scratch = Scratch::new(system.size(), layout.m(), a);
+    let mut proved: Vec<Proved> = Vec::new();
+    let mut stack = vec![layout.domain.clone()];
+    let mut boxes = 0;
+    while let Some(u) = stack.pop() {
+        boxes += 1;
+        if boxes > opts.max_boxes {
+            return undecided(Undecided::Budget, boxes - 1);
+        }
+        if proved.iter().any(|p| within(&layout, &u, &p.cover)) {
+            continue;
+        }
+        let (k, width) = widest(&u);
+        let mut u = u;
+        if width > opts.krawczyk_width {
+            if scratch.excluded(system, &layout, &u) {
+                continue;
+            }
+        } else {
+            match scratch.krawczyk(system, &layout, &u) {
+                Some(Test::Empty) => continue,
+                Some(Test::One(image)) => {
+                    let t: Vec<f64> = image.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
+                    let x = refined(system, &layout, &mut scratch, &t);
+                    match admit(&layout, &mut proved, u, image, x) {
+                        Ok(()) => continue,
+                        Err(why) => return undecided(why, boxes),
+                    }
+                }
+                Some(Test::Narrowed(v)) => u = v,
+                None => {}
+            }
+            // Around a Newton point, where the operator contracted the box (a solution is
+            // likely near): the box covering `u` centred there.
+            let t: Vec<f64> = u.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
+            let contracted = widest(&u).1 <= 0.5 * width;
+            if contracted && let Some(c) = scratch.newton(system, &layout, &t) {
+                let cover: Vec<Interval> = c
+                    .iter()
+                    .zip(&u)
+                    .map(|(ci, v)| {
+                        let r = (ci - v.lo()).abs().max((v.hi() - ci).abs());
+                        Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
+                    })
+                    .collect();
+                if widest(&cover).1 <= 4.0 * width.max(opts.min_width)
+                    && let Some(Test::One(image)) = scratch.krawczyk(system, &layout, &cover)
+                {
+                    let x = refined(system, &layout, &mut scratch, &c);
+                    match admit(&layout, &mut proved, cover, image, x) {
+                        Ok(()) => continue,
+                        Err(why) => return undecided(why, boxes),
+                    }
+                }
+            }
+        }
+        let (_, width) = if width > opts.krawczyk_width {
+            (k, width)
+        } else {
+            widest(&u)
+        };
+        if width < opts.min_width {
+            return undecided(Undecided::SmallBox, boxes);
+        }
+        let k = scratch.smeared(system, &layout, &u);
+        let c = 0.5 * (u[k].lo() + u[k].hi());
+        let mut right = u.clone();
+        right[k] = Interval::new(c, u[k].hi());
+        let mut left = u;
+        left[k] = Interval::new(left[k].lo(), c);
+        stack.push(right);
+        stack.push(left);
+    }
+    let mut roots: Vec<RealRoot> = proved
+        .into_iter()
+        .map(|p| RealRoot {
+            x: p.x,
+            enclosure: p.image,
+        })
+        .collect();
+    roots.sort_by(|a, b| {
+        a.x.iter()
+            .zip(&b.x)
+            .map(|(p, q)| p.total_cmp(q))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    Ok(Search {
+        outcome: SearchOutcome::Complete(roots),
+        boxes,
+    })
+}
+
+/// The system's variables at search point `t`, refined by Newton where it settles.
+fn refined<S: PolySystem>(
+    system: &S,
+    layout: &Layout,
+    scratch: &mut Scratch,
+    t: &[f64],
+) -> Vec<f64> {
+    let t = scratch
+        .newton(system, layout, t)
+        .unwrap_or_else(|| t.to_vec());
+    let mut x = vec![0.0; system.size()];
+    layout.point(&t, &mut x);
+    x
+}
+
+/// Adds a proved box unless it holds a solution already proved; refuses one that cannot be
+/// told apart from a proved box it meets.
+fn admit(
+    layout: &Layout,
+    proved: &mut Vec<Proved>,
+    cover: Vec<Interval>,
+    image: Vec<Interval>,
+    x: Vec<f64>,
+) -> Result<(), Undecided> {
+    for p in proved.iter() {
+        if !meet(layout, &image, &p.image) {
+            continue;
+        }
+        if within(layout, &image, &p.cover) || within(layout, &p.image, &cover) {
+            return Ok(());
+        }
+        return Err(Undecided::Ambiguous);
+    }
+    proved.push(Proved { cover, image, x });
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::homotopy::{Circle, Scalar, Structure};
+
+    /// `x^2 = a`, homogenised `x^2 - a h^2`, with `|x| <= bound` at real solutions (or no
+    /// bound).
+    struct Square {
+        structure: Structure,
+        bound: Option<f64>,
+    }
+
+    impl Square {
+        fn new(bound: Option<f64>) -> Square {
+            Square {
+                structure: Structure::new(vec![vec![0]], vec![vec![2]]).unwrap(),
+                bound,
+            }
+        }
+    }
+
+    impl PolySystem for Square {
+        fn size(&self) -> usize {
+            1
+        }
+        fn parameter_count(&self) -> usize {
+            1
+        }
+        fn structure(&self) -> &Structure {
+            &self.structure
+        }
+        fn evaluate<T: Scalar>(
+            &self,
+            x: &[T],
+            h: &[T],
+            a: &[T],
+            f: &mut [T],
+            jac: Option<&mut [T]>,
+        ) {
+            f[0] = x[0] * x[0] - a[0] * h[0] * h[0];
+            if let Some(j) = jac {
+                j[0] = x[0].scale(2.0);
+                j[1] = -(a[0] * h[0]).scale(2.0);
+            }
+        }
+        fn parameter_derivative<T: Scalar>(
+            &self,
+            _x: &[T],
+            h: &[T],
+            _a: &[T],
+            da: &[T],
+            out: &mut [T],
+        ) {
+            out[0] = -(da[0] * h[0] * h[0]);
+        }
+        fn real_bound(&self, _v: usize) -> Option<f64> {
+            self.bound
+        }
+    }
+
+    /// `u cos theta + v sin theta = a` as the pair `(c, s)` on the unit circle:
+    /// `c^2 + s^2 = h^2`, `u c + v s = a h`.
+    struct Cosine {
+        structure: Structure,
+        circles: [Circle; 1],
+        u: f64,
+        v: f64,
+    }
+
+    impl Cosine {
+        fn new() -> Cosine {
+            Cosine::along(1.0, 0.0)
+        }
+        fn along(u: f64, v: f64) -> Cosine {
+            Cosine {
+                u,
+                v,
+                structure: Structure::new(vec![vec![0, 1]], vec![vec![2], vec![1]]).unwrap(),
+                circles: [Circle {
+                    cos: 0,
+                    sin: 1,
+                    equation: 0,
+                }],
+            }
+        }
+    }
+
+    impl PolySystem for Cosine {
+        fn size(&self) -> usize {
+            2
+        }
+        fn parameter_count(&self) -> usize {
+            1
+        }
+        fn structure(&self) -> &Structure {
+            &self.structure
+        }
+        fn evaluate<T: Scalar>(
+            &self,
+            x: &[T],
+            h: &[T],
+            a: &[T],
+            f: &mut [T],
+            jac: Option<&mut [T]>,
+        ) {
+            f[0] = x[0] * x[0] + x[1] * x[1] - h[0] * h[0];
+            f[1] = x[0].scale(self.u) + x[1].scale(self.v) - a[0] * h[0];
+            if let Some(j) = jac {
+                j[0] = x[0].scale(2.0);
+                j[1] = x[1].scale(2.0);
+                j[2] = -h[0].scale(2.0);
+                j[3] = T::real(self.u);
+                j[4] = T::real(self.v);
+                j[5] = -a[0];
+            }
+        }
+        fn parameter_derivative<T: Scalar>(
+            &self,
+            _x: &[T],
+            h: &[T],
+            _a: &[T],
+            da: &[T],
+            out: &mut [T],
+        ) {
+            out[0] = T::zero();
+            out[1] = -(da[0] * h[0]);
+        }
+        fn circles(&self) -> &[Circle] {
+            &self.circles
+        }
+    }
+
+    fn roots(outcome: SearchOutcome) -> Vec<Vec<f64>> {
+        match outcome {
+            SearchOutcome::Complete(r) => r.into_iter().map(|r| r.x).collect(),
+            SearchOutcome::Undecided(why) => panic!("undecided: {why:?}"),
+        }
+    }
+
+    #[test]
+    fn bounded_variables_are_searched_and_unbounded_ones_declined() {
+        let opts = SearchOptions::default();
+        let found = roots(
+            search_real(&Square::new(Some(3.0)), &[2.0], &opts)
+                .unwrap()
+                .outcome,
+        );
+        assert_eq!(found.len(), 2);
+        assert!(
+            (found[0][0] + 2f64.sqrt()).abs() < 1e-15 && (found[1][0] - 2f64.sqrt()).abs() < 1e-15
+        );
+        // No real root: every box discarded.
+        assert!(
+            roots(
+                search_real(&Square::new(Some(3.0)), &[-1.0], &opts)
+                    .unwrap()
+                    .outcome
+            )
+            .is_empty()
+        );
+        // Roots beyond the bound are outside the domain.
+        assert!(
+            roots(
+                search_real(&Square::new(Some(1.0)), &[4.0], &opts)
+                    .unwrap()
+                    .outcome
+            )
+            .is_empty()
+        );
+        let s = search_real(&Square::new(None), &[2.0], &opts).unwrap();
+        assert_eq!(
+            s.outcome,
+            SearchOutcome::Undecided(Undecided::Unbounded { var: 0 })
+        );
+        assert!(search_real(&Square::new(None), &[1.0, 2.0], &opts).is_err());
+    }
+
+    #[test]
+    fn angles_are_searched_round_the_circle() {
+        let opts = SearchOptions::default();
+        let found = roots(search_real(&Cosine::new(), &[0.5], &opts).unwrap().outcome);
+        assert_eq!(found.len(), 2, "{found:?}");
+        for x in &found {
+            assert!((x[0] - 0.5).abs() < 1e-15 && (x[1].abs() - 0.75f64.sqrt()).abs() < 1e-15);
+        }
+        // sin theta = 0 at theta = 0 and at theta = pi, where the domain's two ends meet and
+        // overlap: two roots, not three.
+        let sine = Cosine::along(0.0, 1.0);
+        let found = roots(search_real(&sine, &[0.0], &opts).unwrap().outcome);
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!((found[0][0] + 1.0).abs() < 1e-15 && (found[1][0] - 1.0).abs() < 1e-15);
+        // Two roots either side of pi, 9e-5 apart.
+        let found = roots(
+            search_real(&Cosine::new(), &[-1.0 + 1e-9], &opts)
+                .unwrap()
+                .outcome,
+        );
+        assert_eq!(found.len(), 2);
+        // cos theta = 1 is a double root (the line touches the circle): no box can prove it
+        // alone, and the search says so instead of counting it.
+        let s = search_real(&Cosine::new(), &[1.0], &opts).unwrap();
+        assert_eq!(s.outcome, SearchOutcome::Undecided(Undecided::SmallBox));
+        // A budget too small to decide.
+        let tight = SearchOptions {
+            max_boxes: 3,
+            ..opts
+        };
+        let s = search_real(&Cosine::new(), &[0.5], &tight).unwrap();
+        assert_eq!(s.outcome, SearchOutcome::Undecided(Undecided::Budget));
+        assert_eq!(s.boxes, 3);
+    }
+
+    fn rng(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The trigonometric enclosures hold the function at points sampled in the interval and at
+    /// its ends, for intervals anywhere in a few turns, narrow and wide, across extrema.
+    #[test]
+    fn cosine_and_sine_enclosures_hold_their_values() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        for i in 0..20_000 {
+            let lo = -8.0 + 16.0 * rng(&mut seed);
+            let w = if i % 3 == 0 {
+                1e-9
+            } else {
+                7.0 * rng(&mut seed) * rng(&mut seed)
+            };
+            let t = Interval::new(lo, lo + w);
+            let (c, s) = (cos_of(t), sin_of(t));
+            for k in 0..=8 {
+                let v = t.lo() + (t.hi() - t.lo()) * k as f64 / 8.0;
+                assert!(
+                    c.lo() <= v.cos() && v.cos() <= c.hi(),
+                    "cos {v} in {t:?}: {c:?}"
+                );
+                assert!(
+                    s.lo() <= v.sin() && v.sin() <= s.hi(),
+                    "sin {v} in {t:?}: {s:?}"
+                );
+            }
+        }
+        // Extrema inside, and at the ends.
+        let pi = std::f64::consts::PI;
+        assert_eq!(cos_of(Interval::new(-0.1, 0.1)).hi(), 1.0);
+        assert_eq!(cos_of(Interval::new(3.0, 3.2)).lo(), -1.0);
+        assert_eq!(cos_of(Interval::new(pi, 3.5)).lo(), -1.0);
+        assert_eq!(sin_of(Interval::new(-pi / 2.0, -1.0)).lo(), -1.0);
+        assert_eq!(sin_of(Interval::new(7.0, 8.0)).hi(), 1.0);
+        assert!(cos_of(Interval::new(0.5, 1.0)).hi() < 0.9);
+    }
+
+    #[test]
+    fn inverse_inverts_and_refuses_singular_matrices() {
+        let a = [2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 4.0];
+        let (mut w, mut inv) = ([0.0; 9], [0.0; 9]);
+        assert!(inverse(&a, 3, &mut w, &mut inv));
+        for r in 0..3 {
+            for c in 0..3 {
+                let v: f64 = (0..3).map(|k| a[r * 3 + k] * inv[k * 3 + c]).sum();
+                assert!((v - f64::from(u8::from(r == c))).abs() < 1e-14);
+            }
+        }
+        assert!(!inverse(&[1.0, 2.0, 2.0, 4.0], 2, &mut w, &mut inv));
+        assert!(!inverse(&[0.0; 4], 2, &mut w, &mut inv));
+        assert!(!inverse(&[f64::NAN, 0.0, 0.0, 1.0], 2, &mut w, &mut inv));
+    }
+
+    #[test]
+    fn angles_compare_modulo_a_turn() {
+        let layout = Layout {
+            coords: vec![Coord::Angle { cos: 0, sin: 1 }, Coord::Raw { var: 2 }],
+            rows: vec![1, 2],
+            domain: vec![],
+        };
+        let pi = std::f64::consts::PI;
+        let near_pi = [Interval::new(pi - 1e-3, pi + 1e-3), Interval::new(0.0, 1.0)];
+        let near_minus_pi = [
+            Interval::new(-pi - 1e-4, -pi + 1e-4),
+            Interval::new(0.2, 0.3),
+        ];
+        assert!(within(&layout, &near_minus_pi, &near_pi));
+        assert!(meet(&layout, &near_pi, &near_minus_pi));
+        // The raw coordinate is not periodic.
+        let shifted_raw = [
+            Interval::new(-pi - 1e-4, -pi + 1e-4),
+            Interval::new(0.2 + TAU, 0.3 + TAU),
+        ];
+        assert!(!within(&layout, &shifted_raw, &near_pi));
+        assert!(!meet(&layout, &shifted_raw, &near_pi));
+        let apart = [Interval::new(0.0, 1.0), Interval::new(0.0, 1.0)];
+        assert!(!meet(&layout, &apart, &near_pi));
+    }
+}
