@@ -154,8 +154,14 @@ pub(crate) struct SolveArgs {
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub(crate) seed: u64,
     /// Use the numeric solver even where the polynomial method or homotopy continuation applies.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "intervals")]
     pub(crate) numeric: bool,
+    /// Where homotopy would run, try the interval search first ("method": "intervals": every
+    /// real rest proved, no generic solve, so one point takes milliseconds instead of about a
+    /// second); homotopy answers a point the search cannot decide. For a few points; a large
+    /// --points file is faster by homotopy, whose generic solve the points share.
+    #[arg(long)]
+    pub(crate) intervals: bool,
     /// Print JSON (docs/json.md) on stdout instead of the table, or write it to FILE.
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     pub(crate) json: Option<std::path::PathBuf>,

@@ -398,3 +398,81 @@ fn batch_solve_answers_each_point_as_a_single_solve_would() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn solve_by_the_interval_search_first() {
+    let solve = |extra: &[&str]| {
+        let mut args = vec![
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "2",
+            "--at",
+            "1.2,0.4,0.9",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = freeswing(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let i = solve(&["--intervals"]);
+    assert_eq!(i["method"], "intervals");
+    assert_eq!(i["complete"], true);
+    assert!(i["boxes"].as_u64().unwrap() > 0);
+    assert_eq!(i["paths"], serde_json::Value::Null);
+    let h = solve(&[]);
+    assert_eq!(h["method"], "homotopy");
+    assert_eq!(h["boxes"], serde_json::Value::Null);
+    for key in ["n_all", "n_stable", "n_neutral"] {
+        assert_eq!(i[key], h[key], "{key}");
+    }
+    assert_eq!(i["n_all"], 6);
+    let poses = |v: &serde_json::Value| -> Vec<Vec<f64>> {
+        v["solutions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                s["q"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    for (a, b) in poses(&i).iter().zip(&poses(&h)) {
+        assert!(
+            a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9),
+            "{a:?} vs {b:?}"
+        );
+    }
+    // The table says which method ran; two methods at once are refused.
+    let out = freeswing(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "2",
+        "--at",
+        "1.2,0.4,0.9",
+        "--intervals",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("interval search"));
+    let out = freeswing(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "2",
+        "--at",
+        "1.2,0.4,0.9",
+        "--intervals",
+        "--numeric",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -67,6 +67,20 @@ def test_a_square_spatial_arm_is_solved_completely_by_homotopy():
     assert numeric["n_all"] == found["n_all"]
 
 
+def test_the_interval_search_answers_as_the_command_line_and_as_homotopy():
+    spatial = freeswing.load("paper-spatial")
+    found = spatial.solve(2, [1.2, 0.4, 0.9], intervals=True)
+    assert found["method"] == "intervals" and found["complete"] and found["boxes"] > 0
+    assert found["paths"] is None
+    doc = cli_json("solve", "paper-spatial", "--failed-joint", "2", "--at", "1.2,0.4,0.9", "--intervals")
+    doc.pop("schema")
+    same(plain(found), doc)
+    by_paths = spatial.solve(2, [1.2, 0.4, 0.9])
+    assert (found["n_all"], found["n_stable"]) == (by_paths["n_all"], by_paths["n_stable"]) == (6, 2)
+    with pytest.raises(ValueError, match="two methods"):
+        spatial.solve(2, [1.2, 0.4, 0.9], intervals=True, numeric=True)
+
+
 def test_bad_points():
     arm = freeswing.load("paper-spatial")
     with pytest.raises(ValueError, match="3"):

@@ -577,7 +577,7 @@ fn confirm_face(
             (at2.len(), stable_in(&at2))
         }
         // Homotopy counts are complete or say they are not: a second sample, no continuation.
-        None if solver.method() == Method::Homotopy => {
+        None if matches!(solver.method(), Method::Homotopy | Method::Intervals) => {
             let at2 = solutions_at(solver, &s2, opts.seed.wrapping_add(7919 + i as u64))?;
             second_complete = at2.complete;
             (at2.found.len(), stable_in(&at2.found))
@@ -625,7 +625,7 @@ fn confirm_face(
             && match method {
                 Method::Polynomial => true,
                 // Both samples' counts complete and certified.
-                Method::Homotopy => first_complete && second_complete,
+                Method::Homotopy | Method::Intervals => first_complete && second_complete,
                 Method::Numeric => at_sample.0 + continued == all,
             }
     };
@@ -660,7 +660,7 @@ fn confirm_face(
             },
             complete: match method {
                 Method::Polynomial => true,
-                Method::Homotopy => first_complete && second_complete,
+                Method::Homotopy | Method::Intervals => first_complete && second_complete,
                 Method::Numeric => false,
             },
         },

@@ -19,6 +19,9 @@ pub enum RegionsError {
     /// From the homotopy solver.
     #[error(transparent)]
     Homotopy(#[from] freeswing_polyroot::homotopy::HomotopyError),
+    /// From the interval search.
+    #[error(transparent)]
+    Search(#[from] freeswing_polyroot::interval_search::SearchError),
     /// From the gravity layer.
     #[error(transparent)]
     Gravity(#[from] GravityError),

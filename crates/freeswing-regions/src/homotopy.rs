@@ -5,8 +5,9 @@
 
 use crate::error::RegionsError;
 use freeswing_gravity::FailureWorkspace;
-use freeswing_model::{Failure, Level, RestKind};
+use freeswing_model::{Failure, JointKind, Level, RestKind};
 use freeswing_polyroot::homotopy::{GenericSolutions, HomotopyError, TrackOptions, solve_at};
+use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
 use freeswing_polyroot::{ZeroTorqueError, ZeroTorqueSystem};
 use freeswing_trace::{NumericSolution, check_point, record_rest};
 
@@ -34,12 +35,102 @@ pub enum Unavailable {
     },
 }
 
-/// One kind of rest: its system and generic solutions.
-#[derive(Clone, Debug)]
-struct Kind {
-    rest: RestKind,
-    system: ZeroTorqueSystem,
-    generic: GenericSolutions,
+/// The polynomial systems of a failure's rests: free, and on each stop in force.
+fn systems(failure: &Failure<'_>) -> Result<Vec<(RestKind, ZeroTorqueSystem)>, ZeroTorqueError> {
+    failure
+        .rests()
+        .iter()
+        .map(|&rest| {
+            let system = match failure.stop_value(rest) {
+                Some(stop) if rest.is_stop() => ZeroTorqueSystem::held(failure, stop)?,
+                _ => ZeroTorqueSystem::free(failure)?,
+            };
+            Ok((rest, system))
+        })
+        .collect()
+}
+
+/// One system to solve at a point: a kind of rest (its index), at a torque level for a free
+/// rest, with the system's parameters.
+struct Job {
+    kind: usize,
+    level: Option<Level>,
+    parameters: Vec<f64>,
+}
+
+/// What one method made of one job.
+struct Answer {
+    /// The certified real solutions (the system's variables).
+    real: Vec<Vec<f64>>,
+    /// Paths tracked (homotopy) or boxes examined (interval search).
+    work: usize,
+    /// Paths that failed or ended uncertified and possibly real.
+    uncertain: usize,
+    complete: bool,
+}
+
+/// The systems to solve at `point`: every kind of rest, at each torque level for free rests.
+fn jobs(
+    failure: &Failure<'_>,
+    kinds: &[(RestKind, ZeroTorqueSystem)],
+    point: &[f64],
+) -> Result<Vec<Job>, RegionsError> {
+    check_point(failure, point)?;
+    let mut out = Vec::new();
+    for (kind, (rest, system)) in kinds.iter().enumerate() {
+        let levels: Vec<Option<Level>> = if rest.is_stop() {
+            vec![None]
+        } else {
+            failure.levels().iter().map(|l| Some(*l)).collect()
+        };
+        for level in levels {
+            let torque = level.map_or(0.0, |l| failure.torque_at(l));
+            out.push(Job {
+                kind,
+                level,
+                parameters: system.parameters(point, torque),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The rests of the answers to `jobs` at `point`: each certified solution placed within the
+/// limits in force and classified, or dropped.
+fn rests_of(
+    failure: &Failure<'_>,
+    kinds: &[(RestKind, ZeroTorqueSystem)],
+    point: &[f64],
+    jobs: &[Job],
+    answers: Vec<Answer>,
+) -> Result<HomotopySolve, RegionsError> {
+    let mut ws = FailureWorkspace::new(failure);
+    let mut out = HomotopySolve {
+        rests: Vec::new(),
+        complete: true,
+        paths: 0,
+        uncertain: 0,
+        dropped: 0,
+    };
+    for (job, k) in jobs.iter().zip(answers) {
+        let (rest, system) = &kinds[job.kind];
+        out.paths += k.work;
+        out.uncertain += k.uncertain;
+        out.complete &= k.complete;
+        for x in &k.real {
+            let q = system.configuration(x);
+            match record_rest(&mut ws, point, q, *rest, job.level)? {
+                Some(r) => out.rests.push(r),
+                None => out.dropped += 1,
+            }
+        }
+    }
+    out.rests.sort_by(|a, b| {
+        (a.rest, a.level)
+            .cmp(&(b.rest, b.level))
+            .then(a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal))
+    });
+    Ok(out)
 }
 
 /// The homotopy method of one failure, its generic solution sets solved (once; a few seconds
@@ -47,7 +138,8 @@ struct Kind {
 #[derive(Clone, Debug)]
 pub struct HomotopyFailure<'c> {
     failure: Failure<'c>,
-    kinds: Vec<Kind>,
+    kinds: Vec<(RestKind, ZeroTorqueSystem)>,
+    generic: Vec<GenericSolutions>,
     options: TrackOptions,
 }
 
@@ -57,9 +149,10 @@ pub struct HomotopySolve {
     /// The rests within the limits in force (certified isolated solutions, so
     /// `family_dimension` is 0).
     pub rests: Vec<NumericSolution>,
-    /// Every path of every kind of rest ended, and every real solution is certified.
+    /// Every path of every kind of rest ended, and every real solution is certified (always,
+    /// for the interval search).
     pub complete: bool,
-    /// Paths tracked (all kinds and levels).
+    /// Paths tracked (all kinds and levels); for the interval search, boxes examined.
     pub paths: usize,
     /// Paths that failed or ended at an uncertified solution that may be real.
     pub uncertain: usize,
@@ -74,29 +167,23 @@ impl<'c> HomotopyFailure<'c> {
     /// not apply or a generic set is not shown complete.
     pub fn new(failure: &Failure<'c>, seed: u64) -> Result<Self, Unavailable> {
         let options = TrackOptions::default();
-        let mut kinds = Vec::new();
-        for &rest in failure.rests() {
-            let system = match failure.stop_value(rest) {
-                Some(stop) if rest.is_stop() => ZeroTorqueSystem::held(failure, stop)?,
-                _ => ZeroTorqueSystem::free(failure)?,
-            };
-            let generic = GenericSolutions::new(&system, seed, &options)?;
-            if !generic.is_complete() {
+        let kinds = systems(failure)?;
+        let mut generic = Vec::with_capacity(kinds.len());
+        for (rest, system) in &kinds {
+            let g = GenericSolutions::new(system, seed, &options)?;
+            if !g.is_complete() {
                 return Err(Unavailable::Incomplete {
                     rest: rest.as_str(),
-                    failed: generic.failed(),
-                    paths: generic.start_paths(),
+                    failed: g.failed(),
+                    paths: g.start_paths(),
                 });
             }
-            kinds.push(Kind {
-                rest,
-                system,
-                generic,
-            });
+            generic.push(g);
         }
         Ok(HomotopyFailure {
             failure: *failure,
             kinds,
+            generic,
             options,
         })
     }
@@ -111,55 +198,108 @@ impl<'c> HomotopyFailure<'c> {
     pub fn paths(&self) -> usize {
         self.kinds
             .iter()
-            .map(|k| {
-                let levels = if k.rest.is_stop() {
+            .zip(&self.generic)
+            .map(|((rest, _), g)| {
+                let levels = if rest.is_stop() {
                     1
                 } else {
                     self.failure.levels().len()
                 };
-                k.generic.count() * levels
+                g.count() * levels
             })
             .sum()
     }
 
     /// Every rest reaching `point` (task coordinates).
     pub fn solve(&self, point: &[f64]) -> Result<HomotopySolve, RegionsError> {
-        check_point(&self.failure, point)?;
-        let mut ws = FailureWorkspace::new(&self.failure);
-        let mut out = HomotopySolve {
-            rests: Vec::new(),
-            complete: true,
-            paths: 0,
-            uncertain: 0,
-            dropped: 0,
-        };
-        for kind in &self.kinds {
-            let levels: Vec<Option<Level>> = if kind.rest.is_stop() {
-                vec![None]
-            } else {
-                self.failure.levels().iter().map(|l| Some(*l)).collect()
-            };
-            for level in levels {
-                let torque = level.map_or(0.0, |l| self.failure.torque_at(l));
-                let a = kind.system.parameters(point, torque);
-                let s = solve_at(&kind.system, &kind.generic, &a, &self.options)?;
-                out.paths += s.endpoints.len();
-                out.uncertain += s.uncertain().count();
-                out.complete &= s.complete;
-                for c in s.real() {
-                    let q = kind.system.configuration(&c.real_parts());
-                    match record_rest(&mut ws, point, q, kind.rest, level)? {
-                        Some(r) => out.rests.push(r),
-                        None => out.dropped += 1,
-                    }
-                }
+        let jobs = jobs(&self.failure, &self.kinds, point)?;
+        let answers = jobs
+            .iter()
+            .map(|job| {
+                let system = &self.kinds[job.kind].1;
+                let s = solve_at(
+                    system,
+                    &self.generic[job.kind],
+                    &job.parameters,
+                    &self.options,
+                )?;
+                Ok(Answer {
+                    real: s.real().map(|c| c.real_parts()).collect(),
+                    work: s.endpoints.len(),
+                    uncertain: s.uncertain().count(),
+                    complete: s.complete,
+                })
+            })
+            .collect::<Result<Vec<_>, RegionsError>>()?;
+        rests_of(&self.failure, &self.kinds, point, &jobs, answers)
+    }
+}
+
+/// The interval search of one failure (branch and bound on the rest equations in polynomial
+/// form, [`freeswing_polyroot::interval_search`]): every real rest reaching a point, each proved
+/// unique in its box, with no generic solve; for arms whose joints are all revolute (a
+/// prismatic variable has no bound to search within). A point where the search cannot decide
+/// within its budget (a fold, or a hard arm) is answered by another method.
+#[derive(Clone, Debug)]
+pub struct IntervalFailure<'c> {
+    failure: Failure<'c>,
+    kinds: Vec<(RestKind, ZeroTorqueSystem)>,
+    options: SearchOptions,
+}
+
+/// Why the interval search does not apply to a failure.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntervalUnavailable {
+    /// The rest equations have no polynomial system here.
+    #[error(transparent)]
+    System(#[from] ZeroTorqueError),
+    /// A prismatic joint moves (its displacement has no bound to search within).
+    #[error("joint {joint} is prismatic: the interval search needs every moving joint revolute")]
+    Prismatic {
+        /// The joint (1-based).
+        joint: usize,
+    },
+}
+
+impl<'c> IntervalFailure<'c> {
+    /// The systems of `failure`'s rests; refused where the search does not apply. `options`
+    /// bound each search's work.
+    pub fn new(failure: &Failure<'c>, options: SearchOptions) -> Result<Self, IntervalUnavailable> {
+        let kinds = systems(failure)?;
+        if let Some(j) = failure
+            .chain()
+            .canonical()
+            .kinds()
+            .iter()
+            .position(|k| *k == JointKind::Prismatic)
+        {
+            return Err(IntervalUnavailable::Prismatic { joint: j + 1 });
+        }
+        Ok(IntervalFailure {
+            failure: *failure,
+            kinds,
+            options,
+        })
+    }
+
+    /// Every rest reaching `point` (task coordinates), complete and certified; `None` where a
+    /// search did not decide (the reason is not kept: the caller answers by another method).
+    /// `paths` counts the boxes examined.
+    pub fn solve(&self, point: &[f64]) -> Result<Option<HomotopySolve>, RegionsError> {
+        let jobs = jobs(&self.failure, &self.kinds, point)?;
+        let mut answers = Vec::with_capacity(jobs.len());
+        for job in &jobs {
+            let search = search_real(&self.kinds[job.kind].1, &job.parameters, &self.options)?;
+            match search.outcome {
+                SearchOutcome::Complete(roots) => answers.push(Answer {
+                    real: roots.into_iter().map(|r| r.x).collect(),
+                    work: search.boxes,
+                    uncertain: 0,
+                    complete: true,
+                }),
+                SearchOutcome::Undecided(_) => return Ok(None),
             }
         }
-        out.rests.sort_by(|a, b| {
-            (a.rest, a.level)
-                .cmp(&(b.rest, b.level))
-                .then(a.q.partial_cmp(&b.q).unwrap_or(std::cmp::Ordering::Equal))
-        });
-        Ok(out)
+        rests_of(&self.failure, &self.kinds, point, &jobs, answers).map(Some)
     }
 }

@@ -34,6 +34,8 @@ mod solver;
 pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
-pub use homotopy::{HomotopyFailure, HomotopySolve, Unavailable};
+pub use homotopy::{
+    HomotopyFailure, HomotopySolve, IntervalFailure, IntervalUnavailable, Unavailable,
+};
 pub use map::{SolutionMap, numeric_map, solution_map};
 pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Reach, Rest};

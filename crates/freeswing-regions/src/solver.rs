@@ -2,11 +2,13 @@
 //! that the command-line `solve`, the classifier and embedders share.
 
 use crate::error::RegionsError;
-use crate::homotopy::HomotopyFailure;
+use crate::homotopy::{HomotopyFailure, HomotopySolve, IntervalFailure};
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, Level, RestKind};
+use freeswing_polyroot::interval_search::SearchOptions;
 use freeswing_polyroot::{PlanarFailure, SolutionSet};
 use freeswing_trace::{NumericSolution, SolveOptions, solve_zero_torque};
+use std::sync::OnceLock;
 
 /// Which method found a point's solutions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -16,16 +18,21 @@ pub enum Method {
     /// Homotopy continuation on the rest equations in polynomial form: every isolated solution,
     /// each real one certified (complete when [`PointSolutions::complete`] says so).
     Homotopy,
+    /// Interval branch and bound on the same equations: every real solution, each proved
+    /// unique in its box, the rest of the domain proved empty (always complete; a point it
+    /// cannot decide is answered by homotopy).
+    Intervals,
     /// The numeric solver from seeded starts: what the starts find.
     Numeric,
 }
 
 impl Method {
-    /// `"polyroot"` or `"numeric"`.
+    /// `"polyroot"`, `"homotopy"`, `"intervals"` or `"numeric"`.
     pub fn as_str(self) -> &'static str {
         match self {
             Method::Polynomial => "polyroot",
             Method::Homotopy => "homotopy",
+            Method::Intervals => "intervals",
             Method::Numeric => "numeric",
         }
     }
@@ -40,6 +47,13 @@ pub enum MethodChoice {
     /// generic solve shown complete); the numeric solver otherwise.
     #[default]
     Automatic,
+    /// As [`MethodChoice::Automatic`], but where homotopy would run, the interval search first
+    /// at each point ([`Method::Intervals`]: no generic solve, so that one point costs
+    /// milliseconds where the generic solve costs about a second), homotopy where it does not
+    /// decide (its generic solve made then, once): the faster choice for a few points, slower
+    /// for many (each search takes milliseconds to a tenth of a second; a homotopy solve after
+    /// the generic one, about a millisecond).
+    IntervalsFirst,
     /// The numeric solver always.
     Numeric,
 }
@@ -106,8 +120,11 @@ pub struct PointSolutions {
     /// Homotopy: paths tracked, and of them the ones that failed or ended at a solution that
     /// could not be certified and may be real.
     pub paths: Option<(usize, usize)>,
-    /// Every solution is there, certified: always for the polynomial method (unless infinite),
-    /// for homotopy when every path ended and every real solution was certified, for any method
+    /// The interval search: boxes examined.
+    pub boxes: Option<usize>,
+    /// Every solution is there, certified: always for the polynomial method (unless infinite)
+    /// and the interval search, for homotopy when every path ended and every real solution was
+    /// certified, for any method
     /// at a point beyond the chain's reach (no solution, by that bound), else never for the
     /// numeric solver.
     pub complete: bool,
@@ -243,9 +260,13 @@ impl PointSolutions {
 pub struct PointSolver<'c> {
     failure: Failure<'c>,
     planar: Option<PlanarFailure<'c>>,
-    homotopy: Option<HomotopyFailure<'c>>,
-    /// Why homotopy is not used, when the polynomial method is not either.
-    homotopy_note: Option<String>,
+    intervals: Option<IntervalFailure<'c>>,
+    /// Whether homotopy is to be tried (not the numeric choice, and the polynomial method does
+    /// not apply).
+    homotopy_wanted: bool,
+    /// Homotopy, its generic solve made in [`PointSolver::new`] or at the first point the
+    /// interval search leaves undecided; `Err`: why it does not apply.
+    homotopy: OnceLock<Result<HomotopyFailure<'c>, String>>,
     numeric: SolveOptions,
 }
 
@@ -256,34 +277,58 @@ impl<'c> PointSolver<'c> {
     /// spatial arm, once).
     pub fn new(failure: &Failure<'c>, choice: MethodChoice, numeric: SolveOptions) -> Self {
         let planar = match choice {
-            MethodChoice::Automatic => PlanarFailure::new(failure).ok(),
+            MethodChoice::Automatic | MethodChoice::IntervalsFirst => {
+                PlanarFailure::new(failure).ok()
+            }
             MethodChoice::Numeric => None,
         };
-        let (homotopy, homotopy_note) = match (choice, &planar) {
-            (MethodChoice::Automatic, None) => match HomotopyFailure::new(failure, numeric.seed) {
-                Ok(h) => (Some(h), None),
-                Err(e) => (None, Some(e.to_string())),
-            },
-            _ => (None, None),
+        let intervals = match (choice, &planar) {
+            (MethodChoice::IntervalsFirst, None) => {
+                IntervalFailure::new(failure, SearchOptions::default()).ok()
+            }
+            _ => None,
         };
-        Self {
+        let solver = Self {
             failure: *failure,
+            homotopy_wanted: choice != MethodChoice::Numeric && planar.is_none(),
             planar,
-            homotopy,
-            homotopy_note,
+            intervals,
+            homotopy: OnceLock::new(),
             numeric,
+        };
+        if solver.intervals.is_none() {
+            // Homotopy (if wanted) from the start: the method is then known at once.
+            solver.homotopy_failure();
         }
+        solver
+    }
+
+    /// The homotopy method, its generic solve made on first use; `None` where it is not wanted
+    /// or does not apply.
+    fn homotopy_failure(&self) -> Option<&HomotopyFailure<'c>> {
+        if !self.homotopy_wanted {
+            return None;
+        }
+        self.homotopy
+            .get_or_init(|| {
+                HomotopyFailure::new(&self.failure, self.numeric.seed).map_err(|e| e.to_string())
+            })
+            .as_ref()
+            .ok()
     }
 
     /// Why homotopy continuation is not the method (it does not apply, or its generic solve was
     /// not shown complete), when the numeric solver was chosen automatically.
     pub fn homotopy_note(&self) -> Option<&str> {
-        self.homotopy_note.as_deref()
+        match self.homotopy.get() {
+            Some(Err(e)) => Some(e),
+            _ => None,
+        }
     }
 
-    /// The homotopy method, when it was chosen.
+    /// The homotopy method, when it was chosen and its generic solve has been made.
     pub fn homotopy(&self) -> Option<&HomotopyFailure<'c>> {
-        self.homotopy.as_ref()
+        self.homotopy.get().and_then(|h| h.as_ref().ok())
     }
 
     /// The failure.
@@ -294,11 +339,14 @@ impl<'c> PointSolver<'c> {
     pub fn seed(&self) -> u64 {
         self.numeric.seed
     }
-    /// The method chosen.
+    /// The method chosen (the one tried first: a point the interval search leaves undecided is
+    /// answered by homotopy, as its [`PointSolutions::method`] says).
     pub fn method(&self) -> Method {
         if self.planar.is_some() {
             Method::Polynomial
-        } else if self.homotopy.is_some() {
+        } else if self.intervals.is_some() {
+            Method::Intervals
+        } else if self.homotopy().is_some() {
             Method::Homotopy
         } else {
             Method::Numeric
@@ -326,6 +374,7 @@ impl<'c> PointSolver<'c> {
             rests: Vec::new(),
             starts: (method == Method::Numeric).then_some((0, 0)),
             paths: (method == Method::Homotopy).then_some((0, 0)),
+            boxes: (method == Method::Intervals).then_some(0),
             complete: true,
             dropped: (method != Method::Polynomial).then_some(0),
             redundant,
@@ -354,19 +403,25 @@ impl<'c> PointSolver<'c> {
         if let Some(empty) = self.beyond_reach(point, redundant) {
             return Ok(empty);
         }
-        if let Some(h) = &self.homotopy {
-            let h = h.solve(point)?;
-            return Ok(PointSolutions {
-                method: Method::Homotopy,
-                infinite: false,
-                rests: h.rests.into_iter().map(Rest::from_numeric).collect(),
-                starts: None,
-                paths: Some((h.paths, h.uncertain)),
-                complete: h.complete,
-                dropped: Some(h.dropped),
-                redundant,
-                family_dimension: 0,
-            });
+        let certified = |method: Method, h: HomotopySolve| PointSolutions {
+            method,
+            infinite: false,
+            rests: h.rests.into_iter().map(Rest::from_numeric).collect(),
+            starts: None,
+            paths: (method == Method::Homotopy).then_some((h.paths, h.uncertain)),
+            boxes: (method == Method::Intervals).then_some(h.paths),
+            complete: h.complete,
+            dropped: Some(h.dropped),
+            redundant,
+            family_dimension: 0,
+        };
+        if let Some(i) = &self.intervals
+            && let Some(found) = i.solve(point)?
+        {
+            return Ok(certified(Method::Intervals, found));
+        }
+        if let Some(h) = self.homotopy_failure() {
+            return Ok(certified(Method::Homotopy, h.solve(point)?));
         }
         match &self.planar {
             Some(pf) => {
@@ -420,6 +475,7 @@ impl<'c> PointSolver<'c> {
                     rests,
                     starts: None,
                     paths: None,
+                    boxes: None,
                     dropped: None,
                     redundant,
                     family_dimension: 0,
@@ -437,6 +493,7 @@ impl<'c> PointSolver<'c> {
                     rests: r.solutions.into_iter().map(Rest::from_numeric).collect(),
                     starts: Some((r.starts, r.converged)),
                     paths: None,
+                    boxes: None,
                     complete: false,
                     dropped: Some(r.dropped),
                     redundant: r.redundant,

@@ -121,11 +121,22 @@ fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
                 ..SolveOptions::default()
             },
         );
+        let i = PointSolver::new(
+            &failure,
+            MethodChoice::IntervalsFirst,
+            SolveOptions::default(),
+        );
+        assert_eq!(i.method(), Method::Intervals);
         let mut kinds = std::collections::BTreeSet::new();
         for p in [[1.2, 0.4, 0.9], [0.5, -1.5, 1.0], [-0.8, 1.1, 0.2]] {
             let hs = h.solve(&p).unwrap();
             let ns = n.solve(&p).unwrap();
             assert!(hs.complete, "{p:?}");
+            // The interval search certifies the same rests, stops and band edges included.
+            let is = i.solve(&p).unwrap();
+            assert_eq!(is.method, Method::Intervals, "{p:?}");
+            assert!(is.complete && is.boxes.unwrap() > 0 && is.paths.is_none());
+            assert_eq!(same_rests(&arm, &is.rests, &hs.rests), Ok(()), "{p:?}");
             for r in &ns.rests {
                 assert!(
                     hs.rests.iter().any(|s| s.rest == r.rest
@@ -146,6 +157,26 @@ fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
         // for the banded one.
         assert!(kinds.len() >= 2, "{kinds:?}");
     }
+}
+
+/// Whether two answers hold the same rests (kind, level, pose).
+fn same_rests(
+    chain: &Chain,
+    a: &[freeswing_regions::Rest],
+    b: &[freeswing_regions::Rest],
+) -> Result<(), String> {
+    if a.len() != b.len() {
+        return Err(format!("{} rests against {}", a.len(), b.len()));
+    }
+    for r in a {
+        if !b
+            .iter()
+            .any(|s| s.rest == r.rest && s.level == r.level && same_pose(chain, &s.q, &r.q, 1e-9))
+        {
+            return Err(format!("{:?} {:?} {:?} only in one", r.q, r.rest, r.level));
+        }
+    }
+    Ok(())
 }
 
 /// A real arm made square: the UR10 of `fixtures/urdf` cut at `wrist_1_link` (four joints,
@@ -171,6 +202,14 @@ fn a_four_joint_cut_of_the_ur10_by_homotopy() {
     let solver = PointSolver::new(&base, MethodChoice::Automatic, SolveOptions::default());
     assert_eq!(solver.method(), Method::Numeric);
     assert!(solver.homotopy_note().is_some());
+    // The interval search cannot decide there either (the rests form families: no box proves
+    // one alone), and the answer falls through homotopy, refused, to the numeric solver.
+    let first = PointSolver::new(&base, MethodChoice::IntervalsFirst, SolveOptions::default());
+    assert_eq!(first.method(), Method::Intervals);
+    assert!(first.homotopy().is_none() && first.homotopy_note().is_none());
+    let fallen = first.solve(&[0.3, 0.4, 0.5]).unwrap();
+    assert_eq!(fallen.method, Method::Numeric);
+    assert!(!fallen.complete && first.homotopy_note().is_some());
     for kn in [2, 3] {
         let failure = Failure::from_number(&arm, kn).unwrap();
         let k = failure.joint().get();
@@ -208,6 +247,15 @@ fn a_four_joint_cut_of_the_ur10_by_homotopy() {
         assert_eq!(h.method(), Method::Homotopy, "{:?}", h.homotopy_note());
         let hs = h.solve(&p).unwrap();
         assert!(hs.complete, "joint {kn}");
+        let is = PointSolver::new(
+            &failure,
+            MethodChoice::IntervalsFirst,
+            SolveOptions::default(),
+        )
+        .solve(&p)
+        .unwrap();
+        assert_eq!(is.method, Method::Intervals, "joint {kn}");
+        assert_eq!(same_rests(&arm, &is.rests, &hs.rests), Ok(()), "joint {kn}");
         assert!(
             hs.rests.iter().any(|r| same_pose(&arm, &r.q, &q0, 1e-6)),
             "joint {kn}: {q0:?} not among {:?}",

@@ -54,6 +54,8 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
     };
     let choice = if args.numeric {
         MethodChoice::Numeric
+    } else if args.intervals {
+        MethodChoice::IntervalsFirst
     } else {
         MethodChoice::Automatic
     };
@@ -211,6 +213,10 @@ fn text(result: &SolveDoc, homotopy_note: Option<&str>) -> String {
                     result.uncertain_paths.unwrap_or(0)
                 )
             }
+        ),
+        "intervals" => format!(
+            "interval search, {} boxes: complete, every real solution certified",
+            result.boxes.unwrap_or(0)
         ),
         _ => "polynomial method".to_string(),
     };

@@ -58,8 +58,10 @@ class Arm:
         seed: Optional[int] = None,
         witnesses: int = 5,
         ignore_limits: bool = False,
+        intervals: bool = False,
     ) -> dict:
-        """Every rest reaching ``point`` (x, y or x, y, z): ``freeswing solve --json``'s keys."""
+        """Every rest reaching ``point`` (x, y or x, y, z): ``freeswing solve --json``'s keys
+        (``intervals=True``: the interval search first, as ``--intervals``)."""
     def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
         """Gravity torques g(q), shape (dof,), or (N, dof) for an (N, dof) batch."""
     def gravity_gradient(self, q: ArrayLike) -> npt.NDArray[np.float64]:

@@ -224,10 +224,12 @@ impl Arm {
     /// Every rest of joint `failed_joint`'s failure with the tip at `point` (x, y for a planar
     /// arm; x, y, z for a spatial one): a dict with the keys of `freeswing solve --json`
     /// (docs/json.md). The paper's polynomial where it applies (every solution, certified), else
-    /// (or with `numeric=True`) the numeric solver from `starts` seeded starts; when the rests
-    /// form a family (a redundant arm) the counts are `None` and `solutions` holds up to
-    /// `witnesses` of them, stable first.
-    #[pyo3(signature = (failed_joint, point, numeric=false, starts=None, seed=None, witnesses=5, ignore_limits=false))]
+    /// homotopy continuation where it applies (with `intervals=True` the interval search
+    /// first: no generic solve, milliseconds for one point), else (or with `numeric=True`) the
+    /// numeric solver from `starts` seeded starts; when the rests form a family (a redundant
+    /// arm) the counts are `None` and `solutions` holds up to `witnesses` of them, stable
+    /// first.
+    #[pyo3(signature = (failed_joint, point, numeric=false, starts=None, seed=None, witnesses=5, ignore_limits=false, intervals=false))]
     #[allow(clippy::too_many_arguments)]
     fn solve<'py>(
         &self,
@@ -239,7 +241,13 @@ impl Arm {
         seed: Option<u64>,
         witnesses: usize,
         ignore_limits: bool,
+        intervals: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
+        if numeric && intervals {
+            return Err(PyValueError::new_err(
+                "numeric=True and intervals=True ask for two methods: give one",
+            ));
+        }
         let defaults = SolveOptions::default();
         let opts = SolveOptions {
             starts: starts.unwrap_or(defaults.starts),
@@ -248,6 +256,8 @@ impl Arm {
         };
         let choice = if numeric {
             MethodChoice::Numeric
+        } else if intervals {
+            MethodChoice::IntervalsFirst
         } else {
             MethodChoice::Automatic
         };
