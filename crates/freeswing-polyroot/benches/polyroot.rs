@@ -1,5 +1,5 @@
 //! One point of the planar zero-torque inverse kinematics (issue target: under 2 us).
-#![allow(missing_docs, clippy::unwrap_used)]
+#![allow(missing_docs, clippy::unwrap_used, clippy::panic)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use freeswing_model::{Failure, embedded};
@@ -31,8 +31,9 @@ fn bench(c: &mut Criterion) {
 criterion_group!(benches, bench, homotopy);
 criterion_main!(benches);
 
-/// Homotopy continuation on the paper's spatial arm, joint 2 failed (issue 17 targets: a
-/// complete certified count under 1 ms; a point with no solution under 0.5 ms).
+/// Homotopy continuation and the interval search on the paper's spatial arm, joint 2 failed
+/// (issue 17 targets: a complete certified count under 1 ms; a point with no solution under
+/// 0.5 ms).
 fn homotopy(c: &mut Criterion) {
     use freeswing_polyroot::ZeroTorqueSystem;
     use freeswing_polyroot::homotopy::{GenericSolutions, TrackOptions, solve_at};
@@ -55,6 +56,24 @@ fn homotopy(c: &mut Criterion) {
             black_box((s.complete, s.real().count()))
         })
     });
+    // The interval search at the same points: no generic solve, one thread.
+    use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
+    let search = SearchOptions::default();
+    for (name, a, rests) in [
+        ("interval_search_paper_spatial_certified_count", &six, 6),
+        ("interval_search_paper_spatial_no_solution", &none, 0),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let s = search_real(&sys, black_box(a), &search).unwrap();
+                match s.outcome {
+                    SearchOutcome::Complete(r) => assert_eq!(r.len(), rests),
+                    SearchOutcome::Undecided(why) => panic!("undecided: {why:?}"),
+                }
+                black_box(s.boxes)
+            })
+        });
+    }
     let mut group = c.benchmark_group("homotopy_generic");
     group.sample_size(10);
     group.bench_function("paper_spatial_generic_solve", |b| {
