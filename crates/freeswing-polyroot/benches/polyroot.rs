@@ -56,7 +56,7 @@ fn homotopy(c: &mut Criterion) {
             black_box((s.complete, s.real().count()))
         })
     });
-    // The interval search at the same points: no generic solve, one thread.
+    // The interval search at the same points: no generic solve, its domain's parts in parallel.
     use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
     let search = SearchOptions::default();
     for (name, a, rests) in [

@@ -22,8 +22,16 @@
 //! narrower than [`SearchOptions::min_width`] that is still undecided (a singular solution or a
 //! tangency), or more than [`SearchOptions::max_boxes`] boxes, ends the search
 //! [`Undecided`], and the caller answers by another method.
+//!
+//! The domain is cut once through each of its first four coordinates and the parts searched in
+//! parallel (rayon) within one box budget; their proved boxes are then merged by the same rules.
+//! A complete outcome is the same whichever thread searched which part; where parts end
+//! undecided for different reasons, the reason reported is one of theirs, and on a budget the
+//! boxes counted may differ from run to run.
 
 use crate::homotopy::{Interval, MAX_VARIABLES, PolySystem, evaluate_affine};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// The work a search may do.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -570,78 +578,42 @@ pub fn search_real<S: PolySystem>(
         Ok(l) => l,
         Err(why) => return undecided(why, 0),
     };
-    let mut scratch = Scratch::new(system.size(), layout.m(), a);
+    // The domain cut once through each of its first coordinates (at most 16 parts), the
+    // parts searched in parallel with one budget; their proofs merged as within one part.
+    let mut parts = vec![layout.domain.clone()];
+    for k in 0..layout.m().min(4) {
+        parts = parts
+            .into_iter()
+            .flat_map(|u| {
+                let c = 0.5 * (u[k].lo() + u[k].hi());
+                let mut right = u.clone();
+                right[k] = Interval::new(c, u[k].hi());
+                let mut left = u;
+                left[k] = Interval::new(left[k].lo(), c);
+                [left, right]
+            })
+            .collect();
+    }
+    let work = Work {
+        boxes: AtomicUsize::new(0),
+        stop: AtomicBool::new(false),
+    };
+    let found: Vec<Result<Vec<Proved>, Option<Undecided>>> = parts
+        .into_par_iter()
+        .map(|part| explore(system, &layout, a, opts, part, &work))
+        .collect();
+    let boxes = work.boxes.load(Ordering::Relaxed).min(opts.max_boxes);
+    if let Some(why) = found
+        .iter()
+        .find_map(|f| f.as_ref().err().copied().flatten())
+    {
+        return undecided(why, boxes);
+    }
     let mut proved: Vec<Proved> = Vec::new();
-    let mut stack = vec![layout.domain.clone()];
-    let mut boxes = 0;
-    while let Some(u) = stack.pop() {
-        boxes += 1;
-        if boxes > opts.max_boxes {
-            return undecided(Undecided::Budget, boxes - 1);
+    for p in found.into_iter().flatten().flatten() {
+        if let Err(why) = admit(&layout, &mut proved, p.cover, p.image, p.x) {
+            return undecided(why, boxes);
         }
-        if proved.iter().any(|p| within(&layout, &u, &p.cover)) {
-            continue;
-        }
-        let (k, width) = widest(&u);
-        let mut u = u;
-        if width > opts.krawczyk_width {
-            if scratch.excluded(system, &layout, &u) {
-                continue;
-            }
-        } else {
-            match scratch.krawczyk(system, &layout, &u) {
-                Some(Test::Empty) => continue,
-                Some(Test::One(image)) => {
-                    let t: Vec<f64> = image.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
-                    let x = refined(system, &layout, &mut scratch, &t);
-                    match admit(&layout, &mut proved, u, image, x) {
-                        Ok(()) => continue,
-                        Err(why) => return undecided(why, boxes),
-                    }
-                }
-                Some(Test::Narrowed(v)) => u = v,
-                None => {}
-            }
-            // Around a Newton point, where the operator contracted the box (a solution is
-            // likely near): the box covering `u` centred there.
-            let t: Vec<f64> = u.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
-            let contracted = widest(&u).1 <= 0.5 * width;
-            if contracted && let Some(c) = scratch.newton(system, &layout, &t) {
-                let cover: Vec<Interval> = c
-                    .iter()
-                    .zip(&u)
-                    .map(|(ci, v)| {
-                        let r = (ci - v.lo()).abs().max((v.hi() - ci).abs());
-                        Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
-                    })
-                    .collect();
-                if widest(&cover).1 <= 4.0 * width.max(opts.min_width)
-                    && let Some(Test::One(image)) = scratch.krawczyk(system, &layout, &cover)
-                {
-                    let x = refined(system, &layout, &mut scratch, &c);
-                    match admit(&layout, &mut proved, cover, image, x) {
-                        Ok(()) => continue,
-                        Err(why) => return undecided(why, boxes),
-                    }
-                }
-            }
-        }
-        let (_, width) = if width > opts.krawczyk_width {
-            (k, width)
-        } else {
-            widest(&u)
-        };
-        if width < opts.min_width {
-            return undecided(Undecided::SmallBox, boxes);
-        }
-        let k = scratch.smeared(system, &layout, &u);
-        let c = 0.5 * (u[k].lo() + u[k].hi());
-        let mut right = u.clone();
-        right[k] = Interval::new(c, u[k].hi());
-        let mut left = u;
-        left[k] = Interval::new(left[k].lo(), c);
-        stack.push(right);
-        stack.push(left);
     }
     let mut roots: Vec<RealRoot> = proved
         .into_iter()
@@ -661,6 +633,104 @@ pub fn search_real<S: PolySystem>(
         outcome: SearchOutcome::Complete(roots),
         boxes,
     })
+}
+
+/// The work shared by the parts of one search: boxes examined, and whether a part has ended
+/// undecided (the others then stop).
+struct Work {
+    boxes: AtomicUsize,
+    stop: AtomicBool,
+}
+
+/// The proved boxes of one part of the domain, or why it ended undecided (`None`: stopped
+/// because another part did).
+fn explore<S: PolySystem>(
+    system: &S,
+    layout: &Layout,
+    a: &[f64],
+    opts: &SearchOptions,
+    part: Vec<Interval>,
+    work: &Work,
+) -> Result<Vec<Proved>, Option<Undecided>> {
+    let fail = |why| {
+        work.stop.store(true, Ordering::Relaxed);
+        Err(Some(why))
+    };
+    let mut scratch = Scratch::new(system.size(), layout.m(), a);
+    let mut proved: Vec<Proved> = Vec::new();
+    let mut stack = vec![part];
+    while let Some(u) = stack.pop() {
+        if work.stop.load(Ordering::Relaxed) {
+            return Err(None);
+        }
+        if work.boxes.fetch_add(1, Ordering::Relaxed) >= opts.max_boxes {
+            return fail(Undecided::Budget);
+        }
+        if proved.iter().any(|p| within(layout, &u, &p.cover)) {
+            continue;
+        }
+        let (k, width) = widest(&u);
+        let mut u = u;
+        if width > opts.krawczyk_width {
+            if scratch.excluded(system, layout, &u) {
+                continue;
+            }
+        } else {
+            match scratch.krawczyk(system, layout, &u) {
+                Some(Test::Empty) => continue,
+                Some(Test::One(image)) => {
+                    let t: Vec<f64> = image.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
+                    let x = refined(system, layout, &mut scratch, &t);
+                    match admit(layout, &mut proved, u, image, x) {
+                        Ok(()) => continue,
+                        Err(why) => return fail(why),
+                    }
+                }
+                Some(Test::Narrowed(v)) => u = v,
+                None => {}
+            }
+            // Around a Newton point, where the operator contracted the box (a solution is
+            // likely near): the box covering `u` centred there.
+            let t: Vec<f64> = u.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
+            let contracted = widest(&u).1 <= 0.5 * width;
+            if contracted && let Some(c) = scratch.newton(system, layout, &t) {
+                let cover: Vec<Interval> = c
+                    .iter()
+                    .zip(&u)
+                    .map(|(ci, v)| {
+                        let r = (ci - v.lo()).abs().max((v.hi() - ci).abs());
+                        Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
+                    })
+                    .collect();
+                if widest(&cover).1 <= 4.0 * width.max(opts.min_width)
+                    && let Some(Test::One(image)) = scratch.krawczyk(system, layout, &cover)
+                {
+                    let x = refined(system, layout, &mut scratch, &c);
+                    match admit(layout, &mut proved, cover, image, x) {
+                        Ok(()) => continue,
+                        Err(why) => return fail(why),
+                    }
+                }
+            }
+        }
+        let (_, width) = if width > opts.krawczyk_width {
+            (k, width)
+        } else {
+            widest(&u)
+        };
+        if width < opts.min_width {
+            return fail(Undecided::SmallBox);
+        }
+        let k = scratch.smeared(system, layout, &u);
+        let c = 0.5 * (u[k].lo() + u[k].hi());
+        let mut right = u.clone();
+        right[k] = Interval::new(c, u[k].hi());
+        let mut left = u;
+        left[k] = Interval::new(left[k].lo(), c);
+        stack.push(right);
+        stack.push(left);
+    }
+    Ok(proved)
 }
 
 /// The system's variables at search point `t`, refined by Newton where it settles.
