@@ -174,14 +174,20 @@ impl Layout {
 
     /// The system's variables over the box `u` (cosines and sines of its angles).
     fn variables(&self, u: &[Interval], x: &mut [Interval]) {
-        for (k, c) in self.coords.iter().enumerate() {
-            match *c {
-                Coord::Angle { cos, sin } => {
-                    x[cos] = cos_of(u[k]);
-                    x[sin] = sin_of(u[k]);
-                }
-                Coord::Raw { var } => x[var] = u[k],
+        for (k, uk) in u.iter().enumerate() {
+            self.variable(k, *uk, x);
+        }
+    }
+
+    /// The variables of search coordinate `k` over `uk` (the others in `x` left as they are:
+    /// a bisected box's halves share them).
+    fn variable(&self, k: usize, uk: Interval, x: &mut [Interval]) {
+        match self.coords[k] {
+            Coord::Angle { cos, sin } => {
+                x[cos] = cos_of(uk);
+                x[sin] = sin_of(uk);
             }
+            Coord::Raw { var } => x[var] = uk,
         }
     }
 
@@ -340,22 +346,24 @@ impl Scratch {
         }
     }
 
-    /// Whether some equation's range over `u` misses zero.
-    fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, u: &[Interval]) -> bool {
-        layout.variables(u, &mut self.x);
-        evaluate_affine(system, &self.x, &self.a, &mut self.f, None);
+    /// Whether some equation's range over a box misses zero (`xu` the system's variables over
+    /// it).
+    fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, xu: &[Interval]) -> bool {
+        evaluate_affine(system, xu, &self.a, &mut self.f, None);
         layout.rows.iter().any(|&e| !self.f[e].contains_zero())
     }
 
-    /// The Krawczyk test of box `u` in search coordinates (`m` equations and coordinates).
+    /// The Krawczyk test of box `u` in search coordinates (`m` equations and coordinates; `xu`
+    /// the system's variables over it).
     fn krawczyk<S: PolySystem>(
         &mut self,
         system: &S,
         layout: &Layout,
         u: &[Interval],
+        xu: &[Interval],
     ) -> Option<Test> {
         let (n, m) = (self.n, self.m);
-        layout.variables(u, &mut self.x);
+        self.x.copy_from_slice(xu);
         evaluate_affine(system, &self.x, &self.a, &mut self.f, Some(&mut self.jac));
         if layout.rows.iter().any(|&e| !self.f[e].contains_zero()) {
             return Some(Test::Empty);
@@ -658,8 +666,11 @@ fn explore<S: PolySystem>(
     };
     let mut scratch = Scratch::new(system.size(), layout.m(), a);
     let mut proved: Vec<Proved> = Vec::new();
-    let mut stack = vec![part];
-    while let Some(u) = stack.pop() {
+    let mut x0 = vec![Interval::point(0.0); system.size()];
+    layout.variables(&part, &mut x0);
+    // Boxes with the system's variables over them.
+    let mut stack = vec![(part, x0)];
+    while let Some((u, mut xu)) = stack.pop() {
         if work.stop.load(Ordering::Relaxed) {
             return Err(None);
         }
@@ -672,11 +683,11 @@ fn explore<S: PolySystem>(
         let (k, width) = widest(&u);
         let mut u = u;
         if width > opts.krawczyk_width {
-            if scratch.excluded(system, layout, &u) {
+            if scratch.excluded(system, layout, &xu) {
                 continue;
             }
         } else {
-            match scratch.krawczyk(system, layout, &u) {
+            match scratch.krawczyk(system, layout, &u, &xu) {
                 Some(Test::Empty) => continue,
                 Some(Test::One(image)) => {
                     let t: Vec<f64> = image.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
@@ -686,7 +697,10 @@ fn explore<S: PolySystem>(
                         Err(why) => return fail(why),
                     }
                 }
-                Some(Test::Narrowed(v)) => u = v,
+                Some(Test::Narrowed(v)) => {
+                    u = v;
+                    layout.variables(&u, &mut xu);
+                }
                 None => {}
             }
             // Around a Newton point, where the operator contracted the box (a solution is
@@ -702,8 +716,10 @@ fn explore<S: PolySystem>(
                         Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
                     })
                     .collect();
+                let mut xc = vec![Interval::point(0.0); system.size()];
+                layout.variables(&cover, &mut xc);
                 if widest(&cover).1 <= 4.0 * width.max(opts.min_width)
-                    && let Some(Test::One(image)) = scratch.krawczyk(system, layout, &cover)
+                    && let Some(Test::One(image)) = scratch.krawczyk(system, layout, &cover, &xc)
                 {
                     let x = refined(system, layout, &mut scratch, &c);
                     match admit(layout, &mut proved, cover, image, x) {
@@ -727,8 +743,11 @@ fn explore<S: PolySystem>(
         right[k] = Interval::new(c, u[k].hi());
         let mut left = u;
         left[k] = Interval::new(left[k].lo(), c);
-        stack.push(right);
-        stack.push(left);
+        let mut xr = xu.clone();
+        layout.variable(k, right[k], &mut xr);
+        layout.variable(k, left[k], &mut xu);
+        stack.push((right, xr));
+        stack.push((left, xu));
     }
     Ok(proved)
 }
