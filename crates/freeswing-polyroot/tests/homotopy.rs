@@ -323,7 +323,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     /// On random eligible planar arms the homotopy finds exactly the polynomial method's
-    /// solutions (eq. 15), and certifies every one.
+    /// solutions (eq. 15), and certifies every one; so does the interval search where it
+    /// decides (it did at every point of these arms when this was written).
     #[test]
     fn homotopy_equals_the_planar_polynomial(
         (l, m, d, theta, dir, kn, px, py) in (
@@ -361,6 +362,12 @@ proptest! {
         prop_assert_eq!(found.len(), planar.len(), "{:?} vs {:?}", found, planar);
         for ps in &planar {
             prop_assert!(found.iter().any(|q| same_configuration(&chain, q, &ps.q)), "{:?} missing from {:?}", ps.q, found);
+        }
+        // The interval search, a third method with neither polynomial nor paths, where it
+        // decides: the same solutions.
+        if let Ok(by_boxes) = searched(&sys, &sys.parameters(&p, 0.0)) {
+            let planar_q: Vec<Vec<f64>> = planar.iter().map(|s| s.q.to_vec()).collect();
+            prop_assert!(same_sets(&chain, &by_boxes, &planar_q), "{by_boxes:?} vs {planar_q:?}");
         }
     }
 }
