@@ -1,6 +1,7 @@
 //! The polynomial method against `fixtures/reference/planar-cases.json` (an independent planar
 //! solver): numbers of stable and of all solutions exactly, the angles to 1e-6, the pseudomasses
-//! and the coefficients of eq. 15.
+//! and the coefficients of eq. 15; homotopy continuation and the interval search on the same
+//! cases (numbers of solutions and the angles).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, Vec3};
@@ -179,4 +180,48 @@ fn every_reference_case_matches_by_homotopy() {
     assert_eq!(cases, 72);
     // Folds are measure zero: the reference's points are generic.
     assert_eq!(complete, cases);
+}
+
+/// The interval search on the same cases: at each it decides, with the reference's number of
+/// solutions and each of its configurations among the proved ones.
+#[test]
+fn every_reference_case_matches_by_the_interval_search() {
+    use freeswing_polyroot::ZeroTorqueSystem;
+    use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
+    let r = reference();
+    let mut cases = 0;
+    for arm in r["arms"].as_array().unwrap() {
+        let (l, m, d) = (arr(&arm["l"]), arr(&arm["m"]), arr(&arm["d"]));
+        let c = chain(&l, &m, &d);
+        for (kname, fj) in arm["failed_joints"].as_object().unwrap() {
+            let k = c.joint_number(kname.parse().unwrap()).unwrap();
+            let sys = ZeroTorqueSystem::free(&Failure::new(&c, k).unwrap()).unwrap();
+            for case in fj["cases"].as_array().unwrap() {
+                let p = arr(&case["p"]);
+                let label = format!("{} k={kname} p={p:?}", arm["name"]);
+                let search =
+                    search_real(&sys, &sys.parameters(&p, 0.0), &SearchOptions::default()).unwrap();
+                let SearchOutcome::Complete(roots) = search.outcome else {
+                    panic!("{label}: undecided, {:?}", search.outcome)
+                };
+                let found: Vec<Vec<f64>> = roots.iter().map(|r| sys.configuration(&r.x)).collect();
+                assert_eq!(
+                    found.len(),
+                    case["n_all"].as_u64().unwrap() as usize,
+                    "{label}: {found:?}"
+                );
+                for e in case["solutions"].as_array().unwrap() {
+                    let q = arr(&e["q"]);
+                    assert!(
+                        found
+                            .iter()
+                            .any(|f| (0..3).all(|i| wrapped_diff(f[i], q[i]) < 1e-6)),
+                        "{label}: reference solution {q:?} not among {found:?}"
+                    );
+                }
+                cases += 1;
+            }
+        }
+    }
+    assert_eq!(cases, 72);
 }
