@@ -45,6 +45,36 @@ pub struct SearchOptions {
     pub krawczyk_width: f64,
 }
 
+/// The most boxes a search may be allowed ([`SearchOptions::max_boxes`]).
+pub const MAX_BOXES: usize = 100_000_000;
+
+impl SearchOptions {
+    /// Refuses options that would not bound the work: no boxes or more than [`MAX_BOXES`], a
+    /// minimum width that is not a positive number of at least `1e-15` (a box that narrow cannot
+    /// be halved in floats), a Krawczyk width that is negative or not finite.
+    pub fn validate(&self) -> Result<(), SearchError> {
+        if self.max_boxes == 0 || self.max_boxes > MAX_BOXES {
+            return Err(SearchError::Options(format!(
+                "max_boxes is {}: give 1 to {MAX_BOXES}",
+                self.max_boxes
+            )));
+        }
+        if !(self.min_width >= 1e-15 && self.min_width.is_finite()) {
+            return Err(SearchError::Options(format!(
+                "min_width is {}: give a finite number of at least 1e-15",
+                self.min_width
+            )));
+        }
+        if !(self.krawczyk_width >= 0.0 && self.krawczyk_width.is_finite()) {
+            return Err(SearchError::Options(format!(
+                "krawczyk_width is {}: give a finite number of at least 0",
+                self.krawczyk_width
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Default for SearchOptions {
     fn default() -> Self {
         SearchOptions {
@@ -57,7 +87,11 @@ impl Default for SearchOptions {
 
 /// Why a search could not be made.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SearchError {
+    /// Options that would not bound the work ([`SearchOptions::validate`]).
+    #[error("bad search options: {0}")]
+    Options(String),
     /// The parameters do not match the system.
     #[error("the system has {expected} parameters, {got} given")]
     Parameters {
@@ -569,6 +603,7 @@ pub fn search_real<S: PolySystem>(
     a: &[f64],
     opts: &SearchOptions,
 ) -> Result<Search, SearchError> {
+    opts.validate()?;
     let p = system.parameter_count();
     if a.len() != p {
         return Err(SearchError::Parameters {
@@ -964,6 +999,54 @@ mod tests {
             SearchOutcome::Undecided(Undecided::Unbounded { var: 0 })
         );
         assert!(search_real(&Square::new(None), &[1.0, 2.0], &opts).is_err());
+        // Options that would not bound the work are refused, naming the field.
+        for (bad, field) in [
+            (
+                SearchOptions {
+                    max_boxes: 0,
+                    ..opts
+                },
+                "max_boxes",
+            ),
+            (
+                SearchOptions {
+                    max_boxes: MAX_BOXES + 1,
+                    ..opts
+                },
+                "max_boxes",
+            ),
+            (
+                SearchOptions {
+                    min_width: 0.0,
+                    ..opts
+                },
+                "min_width",
+            ),
+            (
+                SearchOptions {
+                    min_width: f64::NAN,
+                    ..opts
+                },
+                "min_width",
+            ),
+            (
+                SearchOptions {
+                    krawczyk_width: f64::INFINITY,
+                    ..opts
+                },
+                "krawczyk_width",
+            ),
+            (
+                SearchOptions {
+                    krawczyk_width: -1.0,
+                    ..opts
+                },
+                "krawczyk_width",
+            ),
+        ] {
+            let e = search_real(&Square::new(Some(3.0)), &[2.0], &bad).unwrap_err();
+            assert!(e.to_string().contains(field), "{e}");
+        }
     }
 
     #[test]
