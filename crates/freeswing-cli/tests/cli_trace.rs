@@ -178,46 +178,61 @@ fn trace_errors() {
     }
 }
 
+/// `freeswing solve paper-spatial --failed-joint K --at AT --json EXTRA...`'s document.
+fn spatial_solve(joint: &str, at: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        joint,
+        "--at",
+        at,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    json_of(&args)
+}
+
+/// The same configurations, in the same order, each angle within `tol`.
+fn same_poses(a: &[Vec<f64>], b: &[Vec<f64>], tol: f64) {
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for (p, q) in a.iter().zip(b) {
+        assert!(
+            p.iter().zip(q).all(|(x, y)| (x - y).abs() < tol),
+            "{p:?} vs {q:?}"
+        );
+    }
+}
+
+/// A solve document's configurations, sorted.
+fn poses(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    let mut qs: Vec<Vec<f64>> = v["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            s["q"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect();
+    qs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    qs
+}
+
 #[test]
 fn homotopy_and_numeric_solves_for_arms_the_polynomial_cannot_take() {
-    let solve = |extra: &[&str]| {
-        let mut args = vec![
-            "solve",
-            "paper-spatial",
-            "--failed-joint",
-            "1",
-            "--at",
-            "0.9,-2.6,1.0",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        let out = freeswing(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
-    };
+    let solve = |extra: &[&str]| spatial_solve("1", "0.9,-2.6,1.0", extra);
     let configurations = |v: &serde_json::Value| {
         let sols = v["solutions"].as_array().unwrap();
         assert!(
             sols.iter()
                 .all(|s| s["stable"] == true && s["q"].as_array().unwrap().len() == 4)
         );
-        let mut qs: Vec<Vec<f64>> = sols
-            .iter()
-            .map(|s| {
-                s["q"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|x| x.as_f64().unwrap())
-                    .collect()
-            })
-            .collect();
-        qs.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        qs
+        poses(v)
     };
     // Figure 10's point: homotopy by default, complete; the numeric solver agrees.
     let h = solve(&[]);
@@ -232,13 +247,7 @@ fn homotopy_and_numeric_solves_for_arms_the_polynomial_cannot_take() {
     assert_eq!(n["starts"], 200);
     let (hq, nq) = (configurations(&h), configurations(&n));
     assert_eq!(hq.len(), 2);
-    assert_eq!(hq.len(), nq.len());
-    for (a, b) in hq.iter().zip(&nq) {
-        assert!(
-            a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-8),
-            "{a:?} vs {b:?}"
-        );
-    }
+    same_poses(&hq, &nq, 1e-8);
     let out = freeswing(&[
         "solve",
         "paper-planar-spring",
@@ -283,13 +292,7 @@ fn trace_json_says_how_each_curve_was_found() {
             "-",
         ];
         args.extend_from_slice(extra);
-        let out = freeswing(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).unwrap()
+        json_of(&args)
     };
     let aimed = json(&[]);
     // tool0 lies on wrist 3's axis, as do the wrist masses: the tracer holds it, and says so.
@@ -327,45 +330,36 @@ fn batch_solve_answers_each_point_as_a_single_solve_would() {
         "# three points of Figure 9's slice\n0.9,-2.6,1.0\n\n 0.2, 1.5, 1.0\n-0.5,0.5,1.0\n",
     )
     .unwrap();
-    let out = freeswing(&[
-        "solve",
-        "paper-spatial",
-        "--failed-joint",
-        "1",
-        "--points",
-        file.to_str().unwrap(),
-        "--json",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let batch: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(batch["method"], "homotopy");
-    let results = batch["results"].as_array().unwrap();
-    assert_eq!(results.len(), 3);
-    for (r, at) in results
-        .iter()
-        .zip(["0.9,-2.6,1.0", "0.2,1.5,1.0", "-0.5,0.5,1.0"])
-    {
-        let single = freeswing(&[
+    // By default (homotopy) and with --intervals: each result is the single solve's document.
+    for (extra, method) in [(None, "homotopy"), (Some("--intervals"), "intervals")] {
+        let mut args = vec![
             "solve",
             "paper-spatial",
             "--failed-joint",
             "1",
-            "--at",
-            at,
+            "--points",
+            file.to_str().unwrap(),
             "--json",
-        ]);
-        let mut v: serde_json::Value = serde_json::from_slice(&single.stdout).unwrap();
-        v.as_object_mut().unwrap().remove("schema");
-        assert_eq!(r, &v, "point {at}");
+        ];
+        args.extend(extra);
+        let batch = json_of(&args);
+        assert_eq!(batch["method"], method);
+        let results = batch["results"].as_array().unwrap();
+        assert_eq!(results.len(), 3);
+        for (r, at) in results
+            .iter()
+            .zip(["0.9,-2.6,1.0", "0.2,1.5,1.0", "-0.5,0.5,1.0"])
+        {
+            let mut v = spatial_solve("1", at, &extra.into_iter().collect::<Vec<_>>());
+            v.as_object_mut().unwrap().remove("schema");
+            assert_eq!(r, &v, "point {at}");
+            assert_eq!(r["method"], method, "point {at}");
+        }
+        assert_eq!(
+            batch["complete"],
+            results.iter().all(|r| r["complete"] == true)
+        );
     }
-    assert_eq!(
-        batch["complete"],
-        results.iter().all(|r| r["complete"] == true)
-    );
     // Refused with the line named: a point of the wrong size, a bad number, no point at all,
     // both --at and --points.
     for (text, needle) in [
@@ -401,25 +395,7 @@ fn batch_solve_answers_each_point_as_a_single_solve_would() {
 
 #[test]
 fn solve_by_the_interval_search_first() {
-    let solve = |extra: &[&str]| {
-        let mut args = vec![
-            "solve",
-            "paper-spatial",
-            "--failed-joint",
-            "2",
-            "--at",
-            "1.2,0.4,0.9",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        let out = freeswing(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
-    };
+    let solve = |extra: &[&str]| spatial_solve("2", "1.2,0.4,0.9", extra);
     let i = solve(&["--intervals"]);
     assert_eq!(i["method"], "intervals");
     assert_eq!(i["complete"], true);
@@ -432,47 +408,21 @@ fn solve_by_the_interval_search_first() {
         assert_eq!(i[key], h[key], "{key}");
     }
     assert_eq!(i["n_all"], 6);
-    let poses = |v: &serde_json::Value| -> Vec<Vec<f64>> {
-        v["solutions"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|s| {
-                s["q"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|x| x.as_f64().unwrap())
-                    .collect()
-            })
-            .collect()
-    };
-    for (a, b) in poses(&i).iter().zip(&poses(&h)) {
-        assert!(
-            a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9),
-            "{a:?} vs {b:?}"
-        );
-    }
+    same_poses(&poses(&i), &poses(&h), 1e-9);
     // The table says which method ran; two methods at once are refused.
-    let out = freeswing(&[
-        "solve",
-        "paper-spatial",
-        "--failed-joint",
-        "2",
-        "--at",
-        "1.2,0.4,0.9",
-        "--intervals",
-    ]);
-    assert!(String::from_utf8_lossy(&out.stdout).contains("interval search"));
-    let out = freeswing(&[
-        "solve",
-        "paper-spatial",
-        "--failed-joint",
-        "2",
-        "--at",
-        "1.2,0.4,0.9",
-        "--intervals",
-        "--numeric",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
+    let table = |extra: &[&str]| {
+        let mut args = vec![
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "2",
+            "--at",
+            "1.2,0.4,0.9",
+            "--intervals",
+        ];
+        args.extend_from_slice(extra);
+        freeswing(&args)
+    };
+    assert!(String::from_utf8_lossy(&table(&[]).stdout).contains("interval search"));
+    assert_eq!(table(&["--numeric"]).status.code(), Some(2));
 }

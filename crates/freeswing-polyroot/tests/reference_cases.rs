@@ -128,6 +128,25 @@ fn every_reference_case_matches() {
     assert_eq!(cases, 72);
 }
 
+/// The reference's number of solutions at `case`, and each of its configurations among `found`
+/// (angles to 1e-6).
+fn check_found(label: &str, case: &Value, found: &[Vec<f64>]) {
+    assert_eq!(
+        found.len(),
+        case["n_all"].as_u64().unwrap() as usize,
+        "{label}: {found:?}"
+    );
+    for e in case["solutions"].as_array().unwrap() {
+        let q = arr(&e["q"]);
+        assert!(
+            found
+                .iter()
+                .any(|f| (0..3).all(|i| wrapped_diff(f[i], q[i]) < 1e-6)),
+            "{label}: reference solution {q:?} not among {found:?}"
+        );
+    }
+}
+
 /// Homotopy continuation on the same cases: the reference's number of solutions, each of its
 /// configurations among the certified ones (the reference counts a fold's double root twice;
 /// a certificate needs a simple root, so such a case must be reported incomplete instead).
@@ -160,20 +179,7 @@ fn every_reference_case_matches_by_homotopy() {
                     continue;
                 }
                 complete += 1;
-                assert_eq!(
-                    found.len(),
-                    case["n_all"].as_u64().unwrap() as usize,
-                    "{label}: {found:?}"
-                );
-                for e in case["solutions"].as_array().unwrap() {
-                    let q = arr(&e["q"]);
-                    assert!(
-                        found
-                            .iter()
-                            .any(|f| (0..3).all(|i| wrapped_diff(f[i], q[i]) < 1e-6)),
-                        "{label}: reference solution {q:?} not among {found:?}"
-                    );
-                }
+                check_found(&label, case, &found);
             }
         }
     }
@@ -205,20 +211,7 @@ fn every_reference_case_matches_by_the_interval_search() {
                     panic!("{label}: undecided, {:?}", search.outcome)
                 };
                 let found: Vec<Vec<f64>> = roots.iter().map(|r| sys.configuration(&r.x)).collect();
-                assert_eq!(
-                    found.len(),
-                    case["n_all"].as_u64().unwrap() as usize,
-                    "{label}: {found:?}"
-                );
-                for e in case["solutions"].as_array().unwrap() {
-                    let q = arr(&e["q"]);
-                    assert!(
-                        found
-                            .iter()
-                            .any(|f| (0..3).all(|i| wrapped_diff(f[i], q[i]) < 1e-6)),
-                        "{label}: reference solution {q:?} not among {found:?}"
-                    );
-                }
+                check_found(&label, case, &found);
                 cases += 1;
             }
         }
