@@ -1,7 +1,8 @@
 //! Every real solution of a square polynomial system in a bounded domain, by interval branch
 //! and bound (Moore, Kearfott & Cloud, *Introduction to Interval Analysis*, 2009, Sections 8.1
-//! and 8.2): a second, independent way to a complete and certified real solution set, and the
-//! fast way to prove that a point has none.
+//! and 8.2): a second way to a complete and certified real solution set, independent of the
+//! homotopy and needing no generic solve (a proof that a point has none costs about what one
+//! parameter homotopy does; a point with rests costs it ten to twenty times more).
 //!
 //! The search runs in *search coordinates*: an angle `theta` in `[-pi, pi]` for each
 //! cosine-sine pair of the system ([`PolySystem::circles`]), and each other variable within its
@@ -14,7 +15,8 @@
 //!   `K(U)`, for any matrix `Y`);
 //! - proved to hold exactly one solution when `K(U)` lies in the interior of `U`, or when the
 //!   box `V` around a Newton point that covers `U` passes that test;
-//! - bisected otherwise, through its widest coordinate.
+//! - bisected otherwise, through the coordinate of largest smear (its width times the summed
+//!   magnitudes of the equations' derivatives along it at the box's centre; Kearfott's rule).
 //!
 //! Boxes inside a proved one are discarded (they can hold only its solution); two proved boxes
 //! hold distinct solutions when their Krawczyk images are disjoint and the same one when either
