@@ -282,6 +282,11 @@ impl<'c> IntervalFailure<'c> {
         })
     }
 
+    /// The same with each search bounded by `options`.
+    pub fn with_options(self, options: SearchOptions) -> Self {
+        IntervalFailure { options, ..self }
+    }
+
     /// Every rest reaching `point` (task coordinates), complete and certified; `None` where a
     /// search did not decide (the reason is not kept: the caller answers by another method).
     /// `paths` counts the boxes examined.

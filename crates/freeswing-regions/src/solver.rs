@@ -274,7 +274,8 @@ impl<'c> PointSolver<'c> {
     /// The solver of `failure`: `numeric` are the numeric solver's options (starts, seed), used
     /// when the numeric method is chosen.
     /// Choosing homotopy solves the generic instances first (a few seconds for a four-joint
-    /// spatial arm, once).
+    /// spatial arm, once); with [`MethodChoice::IntervalsFirst`] that waits for the first point
+    /// the interval search leaves undecided.
     pub fn new(failure: &Failure<'c>, choice: MethodChoice, numeric: SolveOptions) -> Self {
         let planar = match choice {
             MethodChoice::Automatic | MethodChoice::IntervalsFirst => {
@@ -303,18 +304,32 @@ impl<'c> PointSolver<'c> {
         solver
     }
 
+    /// The interval search's budget for [`MethodChoice::IntervalsFirst`] (by default
+    /// [`SearchOptions::default`]); refused when it would not bound the work.
+    pub fn with_search(mut self, options: SearchOptions) -> Result<Self, RegionsError> {
+        options.validate()?;
+        if let Some(i) = self.intervals.take() {
+            self.intervals = Some(i.with_options(options));
+        }
+        Ok(self)
+    }
+
     /// The homotopy method, its generic solve made on first use; `None` where it is not wanted
     /// or does not apply.
     fn homotopy_failure(&self) -> Option<&HomotopyFailure<'c>> {
         if !self.homotopy_wanted {
             return None;
         }
-        self.homotopy
-            .get_or_init(|| {
-                HomotopyFailure::new(&self.failure, self.numeric.seed).map_err(|e| e.to_string())
-            })
-            .as_ref()
-            .ok()
+        if self.homotopy.get().is_none() {
+            // Not `get_or_init`: the generic solve runs rayon tasks, and a thread waiting for
+            // them may take up another point's task that needs this cell (a reentrant
+            // initialisation would deadlock). Threads that race each make the solve; it is
+            // deterministic, so the one kept is the same whichever it is.
+            let made =
+                HomotopyFailure::new(&self.failure, self.numeric.seed).map_err(|e| e.to_string());
+            let _ = self.homotopy.set(made);
+        }
+        self.homotopy.get().and_then(|h| h.as_ref().ok())
     }
 
     /// Why homotopy continuation is not the method (it does not apply, or its generic solve was

@@ -159,6 +159,51 @@ fn stops_and_torque_bands_by_homotopy_hold_every_rest_the_starts_find() {
     }
 }
 
+/// Points the interval search cannot decide within its budget fall back to homotopy, whose
+/// generic solve is made at the first of them; solved in parallel (the generic solve's own
+/// tasks may take up other points' tasks that need it too), every answer is homotopy's.
+#[test]
+fn undecided_points_fall_back_to_homotopy_in_parallel() {
+    use rayon::prelude::*;
+    let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let tight = freeswing_polyroot::interval_search::SearchOptions {
+        max_boxes: 20,
+        ..Default::default()
+    };
+    let first = PointSolver::new(
+        &failure,
+        MethodChoice::IntervalsFirst,
+        SolveOptions::default(),
+    )
+    .with_search(tight)
+    .unwrap();
+    assert!(first.homotopy().is_none());
+    let points: Vec<[f64; 3]> = (0..8)
+        .map(|i| [1.2 - 0.1 * f64::from(i), 0.4, 0.9])
+        .collect();
+    let answers: Vec<_> = points.par_iter().map(|p| first.solve(p).unwrap()).collect();
+    let automatic = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+    for (p, a) in points.iter().zip(&answers) {
+        assert_eq!(a.method, Method::Homotopy, "{p:?}");
+        assert_eq!(a, &automatic.solve(p).unwrap(), "{p:?}");
+    }
+    assert!(first.homotopy().is_some());
+    let bad = freeswing_polyroot::interval_search::SearchOptions {
+        max_boxes: 0,
+        ..Default::default()
+    };
+    assert!(
+        PointSolver::new(
+            &failure,
+            MethodChoice::IntervalsFirst,
+            SolveOptions::default()
+        )
+        .with_search(bad)
+        .is_err()
+    );
+}
+
 /// Whether two answers hold the same rests (kind, level, pose).
 fn same_rests(
     chain: &Chain,
