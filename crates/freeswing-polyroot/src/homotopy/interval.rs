@@ -124,7 +124,7 @@ impl Neg for Interval {
 impl Mul for Interval {
     type Output = Interval;
     /// By the signs of the bounds (two products unless both straddle zero; a NaN bound falls
-    /// through to a product that is NaN, and [`Interval::outward`] makes it unbounded).
+    /// through to a product that is NaN, and the outward rounding makes it unbounded).
     #[inline]
     fn mul(self, o: Interval) -> Interval {
         if self.lo == self.hi && self.lo == 0.0 || o.lo == o.hi && o.lo == 0.0 {
