@@ -44,6 +44,22 @@ impl Certificate {
             (a.re - b.re).abs() <= r && (a.im - b.im).abs() <= r
         })
     }
+    /// The mirror image of the box in the real axis (of a real system at real parameters: the
+    /// box of the conjugate solution).
+    pub fn conjugate(&self) -> Certificate {
+        Certificate {
+            center: self.center.iter().map(|v| v.conj()).collect(),
+            radius: self.radius,
+            nature: self.nature,
+        }
+    }
+    /// Whether the point `x` lies in the box.
+    pub fn holds(&self, x: &[C64]) -> bool {
+        self.center.iter().zip(x).all(|(c, v)| {
+            let r = self.radius * (1.0 + c.norm());
+            (v.re - c.re).abs() <= r && (v.im - c.im).abs() <= r
+        })
+    }
     /// The real parts of the centre.
     pub fn real_parts(&self) -> Vec<f64> {
         self.center.iter().map(|v| v.re).collect()
@@ -82,6 +98,14 @@ pub fn certify<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Certif
         radius,
         nature: Nature::NonReal,
     })
+}
+
+/// `x` refined by Newton on `F(.; a) = 0`, when it settles.
+pub(crate) fn refine<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Vec<C64>> {
+    let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.0)).collect();
+    let mut x = x.to_vec();
+    newton(system, &ac, &mut x, 4)?;
+    Some(x)
 }
 
 /// Newton's method in complex floats; `Some(())` when it settles to rounding.

@@ -542,6 +542,30 @@ fn endpoint<S: PolySystem>(system: &S, target: &[f64], path: Path) -> Endpoint {
     }
 }
 
+/// Whether a point lies in the lower half of complex space: its first clearly non-real
+/// coordinate has a negative imaginary part.
+fn in_lower_half(x: &[C64]) -> bool {
+    let scale = 1.0 + norm(x);
+    x.iter()
+        .find(|v| v.im.abs() > 1e-7 * scale)
+        .is_some_and(|v| v.im < 0.0)
+}
+
+/// The mirror image of an upper certificate that holds `x` refined by Newton (at real
+/// parameters `a`: the conjugate of its solution, alone in the mirrored box), if one does.
+fn mirrored<S: PolySystem>(
+    system: &S,
+    a: &[f64],
+    x: &[C64],
+    upper: &[Option<Certificate>],
+) -> Option<Certificate> {
+    let refined = krawczyk::refine(system, a, x)?;
+    upper.iter().flatten().find_map(|c| {
+        let m = c.conjugate();
+        (c.nature == Nature::NonReal && m.holds(&refined)).then_some(m)
+    })
+}
+
 /// Every isolated solution of `F(x; a1) = 0` (real parameters), by the parameter homotopy from
 /// `generic`, each regular one certified.
 pub fn solve_at<S: PolySystem>(
@@ -565,7 +589,7 @@ pub fn solve_at<S: PolySystem>(
     // fails there (it may be going to infinity), an end not certified, or two ends in boxes that
     // meet (a path may have jumped onto another) are tracked again in projective space. The
     // paths are independent: in parallel (rayon), each ending the same whichever thread runs it.
-    let mut quick: Vec<Option<Endpoint>> = generic
+    let ends: Vec<Option<Path>> = generic
         .solutions
         .par_iter()
         .map_init(
@@ -577,21 +601,52 @@ pub fn solve_at<S: PolySystem>(
             },
             |(fast_hom, fast), y0| {
                 let path = fast.track(fast_hom, &affine(system, y0));
-                if path.end != PathEnd::Regular {
-                    return None;
-                }
-                let certificate = Some(certify(system, target, &path.x)?);
-                let y = generic
-                    .chart
-                    .lift(system.structure().groups(), &path.x, n)?;
-                Some(Endpoint {
-                    x: path.x,
-                    path: Path { x: y, ..path },
-                    certificate,
-                    beyond_reals: false,
-                })
+                (path.end == PathEnd::Regular).then_some(path)
             },
         )
+        .collect();
+    // At real parameters the system's coefficients are real (a `PolySystem` makes its constants
+    // with `Scalar::real`), so solutions come in conjugate pairs and the mirror image of a box
+    // proved to hold one solution holds exactly one too, its conjugate. The ends in the upper
+    // half (the first clearly non-real coordinate with a positive imaginary part) and the
+    // nearly real ones are certified; an end in the lower half takes the mirror of an upper
+    // certificate when, refined by Newton, it lies in that mirror, and is certified itself
+    // otherwise.
+    let upper: Vec<Option<Certificate>> = ends
+        .par_iter()
+        .map(|e| match e {
+            Some(path) if !in_lower_half(&path.x) => certify(system, target, &path.x),
+            _ => None,
+        })
+        .collect();
+    let certificates: Vec<Option<Certificate>> = ends
+        .par_iter()
+        .zip(upper.par_iter())
+        .map(|(e, up)| match (e, up) {
+            (_, Some(c)) => Some(c.clone()),
+            (Some(path), None) if in_lower_half(&path.x) => {
+                mirrored(system, target, &path.x, &upper)
+                    .or_else(|| certify(system, target, &path.x))
+            }
+            _ => None,
+        })
+        .collect();
+    let mut quick: Vec<Option<Endpoint>> = ends
+        .into_iter()
+        .zip(certificates)
+        .map(|(e, certificate)| {
+            let path = e?;
+            let certificate = Some(certificate?);
+            let y = generic
+                .chart
+                .lift(system.structure().groups(), &path.x, n)?;
+            Some(Endpoint {
+                x: path.x.clone(),
+                path: Path { x: y, ..path },
+                certificate,
+                beyond_reals: false,
+            })
+        })
         .collect();
     let quick_boxes: Vec<Option<&Certificate>> = quick
         .iter()
@@ -704,6 +759,42 @@ mod tests {
         let real: Vec<f64> = s.real().map(|c| c.center[0].re).collect();
         assert_eq!(real.len(), 1);
         assert!((real[0] - 1.0).abs() < 1e-14);
+    }
+
+    /// `-x^2 + x - 1 = 0` (a = -1): the conjugate roots `(1 +- i sqrt 3) / 2`. The lower one
+    /// takes the mirror of the upper one's certificate.
+    #[test]
+    fn a_lower_root_takes_the_mirror_of_the_upper_certificate() {
+        let system = Quadratic::new();
+        let opts = TrackOptions::default();
+        let generic = GenericSolutions::new(&system, 7, &opts).unwrap();
+        let s = solve_at(&system, &generic, &[-1.0], &opts).unwrap();
+        assert!(s.complete);
+        let certs: Vec<&Certificate> = s
+            .endpoints
+            .iter()
+            .map(|e| e.certificate.as_ref().unwrap())
+            .collect();
+        assert!(certs.iter().all(|c| c.nature == Nature::NonReal));
+        assert_eq!(s.real().count(), 0);
+        let root = |sign: f64| C64::new(0.5, sign * 3f64.sqrt() / 2.0);
+        let (up, down) = (root(1.0), root(-1.0));
+        assert!(
+            !in_lower_half(&[up])
+                && in_lower_half(&[down])
+                && !in_lower_half(&[C64::new(2.0, 1e-12)])
+        );
+        let upper = certs
+            .iter()
+            .find(|c| c.holds(&[up]))
+            .copied()
+            .unwrap()
+            .clone();
+        assert!(upper.conjugate().holds(&[down]) && !upper.holds(&[down]));
+        let m = mirrored(&system, &[-1.0], &[down], &[Some(upper.clone()), None]).unwrap();
+        assert_eq!(m, upper.conjugate());
+        // The upper root itself is not in the mirror of its own box.
+        assert!(mirrored(&system, &[-1.0], &[up], &[Some(upper)]).is_none());
     }
 
     #[test]
