@@ -48,7 +48,7 @@ pub enum MethodChoice {
     #[default]
     Automatic,
     /// As [`MethodChoice::Automatic`], but where homotopy would run, the interval search first
-    /// at each point ([`Method::Intervals`]: no generic solve, so that one point costs
+    /// at each point ([`Method::Intervals`]: no generic solve, so that one point costs tens of
     /// milliseconds where the generic solve costs about a second), homotopy where it does not
     /// decide (its generic solve made then, once): the faster choice for a few points, slower
     /// for many (each search takes milliseconds to a tenth of a second; a homotopy solve after
