@@ -31,7 +31,8 @@
 //! undecided for different reasons, the reason reported is one of theirs, and on a budget the
 //! boxes counted may differ from run to run.
 
-use crate::homotopy::{Interval, MAX_VARIABLES, PolySystem, evaluate_affine};
+use crate::homotopy::linear::Lu;
+use crate::homotopy::{C64, Interval, MAX_VARIABLES, PolySystem, Scalar, evaluate_affine};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -94,6 +95,10 @@ pub enum SearchError {
     /// Options that would not bound the work ([`SearchOptions::validate`]).
     #[error("bad search options: {0}")]
     Options(String),
+    /// The system's cosine-sine pairs ([`PolySystem::circles`]) name a variable or an equation
+    /// out of range, or one twice.
+    #[error("the system's cosine-sine pairs are malformed: {0}")]
+    Circles(String),
     /// The parameters do not match the system.
     #[error("the system has {expected} parameters, {got} given")]
     Parameters {
@@ -172,17 +177,28 @@ struct Layout {
 }
 
 impl Layout {
-    fn of<S: PolySystem>(system: &S) -> Result<Layout, Undecided> {
-        let n = system.size();
-        let circles = system.circles();
+    /// The layout of `system`: `Err(Ok(why))` where the search declines, `Err(Err(..))` where
+    /// the system's pairs are malformed.
+    fn of<S: PolySystem>(system: &S) -> Result<Layout, Result<Undecided, SearchError>> {
+        let n = system.size().min(MAX_VARIABLES);
         let mut paired = [false; MAX_VARIABLES];
         let mut circle_row = [false; MAX_VARIABLES];
         let mut coords = Vec::with_capacity(n);
         let mut domain = Vec::with_capacity(n);
-        for c in circles {
-            paired[c.cos] = true;
-            paired[c.sin] = true;
-            circle_row[c.equation] = true;
+        for c in system.circles() {
+            let bad = |what: &str, i: usize| {
+                Err(Err(SearchError::Circles(format!(
+                    "{what} {i} of {n} is out of range or named twice"
+                ))))
+            };
+            for v in [c.cos, c.sin] {
+                if v >= n || std::mem::replace(&mut paired[v], true) {
+                    return bad("variable", v);
+                }
+            }
+            if c.equation >= n || std::mem::replace(&mut circle_row[c.equation], true) {
+                return bad("equation", c.equation);
+            }
             coords.push(Coord::Angle {
                 cos: c.cos,
                 sin: c.sin,
@@ -191,7 +207,7 @@ impl Layout {
         }
         for (var, _) in paired.iter().enumerate().take(n).filter(|(_, p)| !**p) {
             let Some(b) = system.real_bound(var) else {
-                return Err(Undecided::Unbounded { var });
+                return Err(Ok(Undecided::Unbounded { var }));
             };
             coords.push(Coord::Raw { var });
             domain.push(Interval::new(-b, b));
@@ -224,6 +240,22 @@ impl Layout {
                 x[sin] = sin_of(uk);
             }
             Coord::Raw { var } => x[var] = uk,
+        }
+    }
+
+    /// The Jacobian in search coordinates (`m x m`, row-major, into `out`) from the system's
+    /// (`n x n`) at variables `x`: `d/dtheta = -sin d/dc + cos d/ds` for an angle.
+    fn reduced_jacobian<T: Scalar>(&self, jac: &[T], x: &[T], n: usize, out: &mut [T]) {
+        let m = self.m();
+        for (r, &e) in self.rows.iter().enumerate() {
+            for (k, c) in self.coords.iter().enumerate() {
+                out[r * m + k] = match *c {
+                    Coord::Angle { cos, sin } => {
+                        jac[e * n + sin] * x[cos] - jac[e * n + cos] * x[sin]
+                    }
+                    Coord::Raw { var } => jac[e * n + var],
+                };
+            }
         }
     }
 
@@ -314,6 +346,16 @@ fn meet(layout: &Layout, a: &[Interval], b: &[Interval]) -> bool {
     })
 }
 
+/// Box `u` cut in two at the middle of coordinate `k`.
+fn halves(u: Vec<Interval>, k: usize) -> (Vec<Interval>, Vec<Interval>) {
+    let c = u[k].mid();
+    let mut right = u.clone();
+    right[k] = Interval::new(c, u[k].hi());
+    let mut left = u;
+    left[k] = Interval::new(left[k].lo(), c);
+    (left, right)
+}
+
 /// The widest coordinate of a box and its width.
 fn widest(u: &[Interval]) -> (usize, f64) {
     u.iter()
@@ -334,9 +376,13 @@ struct Scratch {
     /// The Jacobian in search coordinates over a box, and its midpoint.
     ju: Vec<Interval>,
     mid: Vec<f64>,
-    /// An approximate inverse, and the elimination's work space.
+    /// An approximate inverse, and the LU (complex, with zero imaginary parts) that makes it
+    /// and the Newton steps: its matrix, right-hand side and work space.
     y: Vec<f64>,
-    work: Vec<f64>,
+    lu: Lu,
+    cm: Vec<C64>,
+    cb: Vec<C64>,
+    cs: Vec<C64>,
     /// A box's midpoint, as floats and as point intervals.
     t: Vec<f64>,
     tp: Vec<Interval>,
@@ -371,7 +417,10 @@ impl Scratch {
             ju: vec![zero; m * m],
             mid: vec![0.0; m * m],
             y: vec![0.0; m * m],
-            work: vec![0.0; m * m],
+            lu: Lu::new(m),
+            cm: vec![C64::new(0.0, 0.0); m * m],
+            cb: vec![C64::new(0.0, 0.0); m],
+            cs: vec![C64::new(0.0, 0.0); m],
             t: vec![0.0; m],
             tp: vec![zero; m],
             af: a.to_vec(),
@@ -404,25 +453,16 @@ impl Scratch {
         if layout.rows.iter().any(|&e| !self.f[e].contains_zero()) {
             return Some(Test::Empty);
         }
-        // J(U) in search coordinates: d/dtheta = -sin d/dc + cos d/ds.
-        for (r, &e) in layout.rows.iter().enumerate() {
-            for (k, c) in layout.coords.iter().enumerate() {
-                let v = match *c {
-                    Coord::Angle { cos, sin } => {
-                        self.jac[e * n + sin] * self.x[cos] - self.jac[e * n + cos] * self.x[sin]
-                    }
-                    Coord::Raw { var } => self.jac[e * n + var],
-                };
-                self.ju[r * m + k] = v;
-                self.mid[r * m + k] = 0.5 * (v.lo() + v.hi());
-            }
+        layout.reduced_jacobian(&self.jac, &self.x, n, &mut self.ju);
+        for (mid, v) in self.mid.iter_mut().zip(&self.ju) {
+            *mid = v.mid();
         }
-        if !inverse(&self.mid, m, &mut self.work, &mut self.y) {
+        if !self.invert() {
             return None;
         }
         // F at the midpoint, enclosed.
         for (k, v) in u.iter().enumerate() {
-            self.t[k] = 0.5 * (v.lo() + v.hi());
+            self.t[k] = v.mid();
             self.tp[k] = Interval::point(self.t[k]);
         }
         layout.variables(&self.tp, &mut self.x);
@@ -462,33 +502,44 @@ impl Scratch {
         Some(Test::Narrowed(narrowed))
     }
 
+    /// `Y = mid^-1` into `y`, by the homotopy's LU (`false` when a pivot vanishes or is not
+    /// finite; any `Y` serves the Krawczyk test, a good one makes it decide).
+    fn invert(&mut self) -> bool {
+        let m = self.m;
+        for (c, v) in self.cm.iter_mut().zip(&self.mid) {
+            *c = C64::new(*v, 0.0);
+        }
+        if !self.lu.factor(&self.cm) {
+            return false;
+        }
+        for col in 0..m {
+            self.cb.fill(C64::new(0.0, 0.0));
+            self.cb[col] = C64::new(1.0, 0.0);
+            self.lu.solve(&mut self.cb, &mut self.cs);
+            for r in 0..m {
+                self.y[r * m + col] = self.cb[r].re;
+            }
+        }
+        true
+    }
+
     /// The system at the point `t` in floats, and its Jacobian in search coordinates into
     /// `jt`.
     fn at_point<S: PolySystem>(&mut self, system: &S, layout: &Layout, t: &[f64]) {
-        let (n, m) = (self.n, self.m);
         layout.point(t, &mut self.cx);
         evaluate_affine(system, &self.cx, &self.af, &mut self.cf, Some(&mut self.cj));
-        let (j, x) = (&self.cj, &self.cx);
-        for (r, &e) in layout.rows.iter().enumerate() {
-            for (k, c) in layout.coords.iter().enumerate() {
-                self.jt[r * m + k] = match *c {
-                    Coord::Angle { cos, sin } => j[e * n + sin] * x[cos] - j[e * n + cos] * x[sin],
-                    Coord::Raw { var } => j[e * n + var],
-                };
-            }
-        }
+        layout.reduced_jacobian(&self.cj, &self.cx, self.n, &mut self.jt);
     }
 
     /// The coordinate of box `u` along which the equations change most over it: the largest
     /// smear `w_k sum_r |dF_r/du_k|` (Kearfott's rule), the derivatives at the box's centre.
     fn smeared<S: PolySystem>(&mut self, system: &S, layout: &Layout, u: &[Interval]) -> usize {
         let m = self.m;
-        let mut t = std::mem::take(&mut self.t);
-        for (k, v) in u.iter().enumerate() {
-            t[k] = 0.5 * (v.lo() + v.hi());
+        let mut t = [0.0; MAX_VARIABLES];
+        for (tk, v) in t.iter_mut().zip(u) {
+            *tk = v.mid();
         }
-        self.at_point(system, layout, &t);
-        self.t = t;
+        self.at_point(system, layout, &t[..m]);
         let mut best = (widest(u).0, -1.0);
         for (k, v) in u.iter().enumerate() {
             let d: f64 = (0..m).map(|r| self.jt[r * m + k].abs()).sum();
@@ -508,20 +559,23 @@ impl Scratch {
         layout: &Layout,
         t: &[f64],
     ) -> Option<Vec<f64>> {
-        let m = self.m;
         let mut t = t.to_vec();
         for _ in 0..8 {
             self.at_point(system, layout, &t);
-            if !inverse(&self.jt, m, &mut self.work, &mut self.y) {
+            for (c, v) in self.cm.iter_mut().zip(&self.jt) {
+                *c = C64::new(*v, 0.0);
+            }
+            if !self.lu.factor(&self.cm) {
                 return None;
             }
+            for (b, &e) in self.cb.iter_mut().zip(&layout.rows) {
+                *b = C64::new(self.cf[e], 0.0);
+            }
+            self.lu.solve(&mut self.cb, &mut self.cs);
             let mut step = 0.0f64;
-            for r in 0..m {
-                let d: f64 = (0..m)
-                    .map(|c| self.y[r * m + c] * self.cf[layout.rows[c]])
-                    .sum();
-                t[r] -= d;
-                step = step.max(d.abs());
+            for (tk, d) in t.iter_mut().zip(&self.cb) {
+                *tk -= d.re;
+                step = step.max(d.re.abs());
             }
             if !step.is_finite() {
                 return None;
@@ -532,55 +586,6 @@ impl Scratch {
         }
         Some(t)
     }
-}
-
-/// The inverse of the `m x m` row-major matrix `a` into `inv` by Gauss-Jordan elimination with
-/// partial pivoting (`w` its work space); `false` when `a` is singular to working precision or
-/// not finite.
-fn inverse(a: &[f64], m: usize, w: &mut [f64], inv: &mut [f64]) -> bool {
-    if a[..m * m].iter().any(|v| !v.is_finite()) {
-        return false;
-    }
-    let scale = a[..m * m].iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    if scale == 0.0 {
-        return false;
-    }
-    w[..m * m].copy_from_slice(&a[..m * m]);
-    inv[..m * m].fill(0.0);
-    for i in 0..m {
-        inv[i * m + i] = 1.0;
-    }
-    for col in 0..m {
-        let p = (col..m)
-            .max_by(|&r, &q| w[r * m + col].abs().total_cmp(&w[q * m + col].abs()))
-            .unwrap_or(col);
-        if w[p * m + col].abs() <= 1e-13 * scale {
-            return false;
-        }
-        if p != col {
-            for c in 0..m {
-                w.swap(p * m + c, col * m + c);
-                inv.swap(p * m + c, col * m + c);
-            }
-        }
-        let d = 1.0 / w[col * m + col];
-        for c in 0..m {
-            w[col * m + c] *= d;
-            inv[col * m + c] *= d;
-        }
-        for r in 0..m {
-            if r != col {
-                let g = w[r * m + col];
-                if g != 0.0 {
-                    for c in 0..m {
-                        w[r * m + c] -= g * w[col * m + c];
-                        inv[r * m + c] -= g * inv[col * m + c];
-                    }
-                }
-            }
-        }
-    }
-    true
 }
 
 /// Every real solution of `F(x; a) = 0` in the domain (angles of the cosine-sine pairs in
@@ -621,7 +626,8 @@ pub fn search_real<S: PolySystem>(
     };
     let layout = match Layout::of(system) {
         Ok(l) => l,
-        Err(why) => return undecided(why, 0),
+        Err(Ok(why)) => return undecided(why, 0),
+        Err(Err(e)) => return Err(e),
     };
     // The domain cut once through each of its first coordinates (at most 16 parts), the
     // parts searched in parallel with one budget; their proofs merged as within one part.
@@ -630,11 +636,7 @@ pub fn search_real<S: PolySystem>(
         parts = parts
             .into_iter()
             .flat_map(|u| {
-                let c = 0.5 * (u[k].lo() + u[k].hi());
-                let mut right = u.clone();
-                right[k] = Interval::new(c, u[k].hi());
-                let mut left = u;
-                left[k] = Interval::new(left[k].lo(), c);
+                let (left, right) = halves(u, k);
                 [left, right]
             })
             .collect();
@@ -707,7 +709,7 @@ fn explore<S: PolySystem>(
     layout.variables(&part, &mut x0);
     // Boxes with the system's variables over them.
     let mut stack = vec![(part, x0)];
-    while let Some((u, mut xu)) = stack.pop() {
+    while let Some((u, xu)) = stack.pop() {
         if work.stop.load(Ordering::Relaxed) {
             return Err(None);
         }
@@ -717,69 +719,19 @@ fn explore<S: PolySystem>(
         if proved.iter().any(|p| within(layout, &u, &p.cover)) {
             continue;
         }
-        let (k, width) = widest(&u);
-        let mut u = u;
-        if width > opts.krawczyk_width {
-            if scratch.excluded(system, layout, &xu) {
-                continue;
-            }
-        } else {
-            match scratch.krawczyk(system, layout, &u, &xu) {
-                Some(Test::Empty) => continue,
-                Some(Test::One(image)) => {
-                    let t: Vec<f64> = image.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
-                    let x = refined(system, layout, &mut scratch, &t);
-                    match admit(layout, &mut proved, u, image, x) {
-                        Ok(()) => continue,
-                        Err(why) => return fail(why),
-                    }
-                }
-                Some(Test::Narrowed(v)) => {
-                    u = v;
-                    layout.variables(&u, &mut xu);
-                }
-                None => {}
-            }
-            // Around a Newton point, where the operator contracted the box (a solution is
-            // likely near): the box covering `u` centred there.
-            let t: Vec<f64> = u.iter().map(|v| 0.5 * (v.lo() + v.hi())).collect();
-            let contracted = widest(&u).1 <= 0.5 * width;
-            if contracted && let Some(c) = scratch.newton(system, layout, &t) {
-                let cover: Vec<Interval> = c
-                    .iter()
-                    .zip(&u)
-                    .map(|(ci, v)| {
-                        let r = (ci - v.lo()).abs().max((v.hi() - ci).abs());
-                        Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
-                    })
-                    .collect();
-                let mut xc = vec![Interval::point(0.0); system.size()];
-                layout.variables(&cover, &mut xc);
-                if widest(&cover).1 <= 4.0 * width.max(opts.min_width)
-                    && let Some(Test::One(image)) = scratch.krawczyk(system, layout, &cover, &xc)
-                {
-                    let x = refined(system, layout, &mut scratch, &c);
-                    match admit(layout, &mut proved, cover, image, x) {
-                        Ok(()) => continue,
-                        Err(why) => return fail(why),
-                    }
-                }
-            }
-        }
-        let (_, width) = if width > opts.krawczyk_width {
-            (k, width)
-        } else {
-            widest(&u)
+        let (u, mut xu) = match scratch.decide(system, layout, opts, u, xu) {
+            Verdict::Empty => continue,
+            Verdict::One { cover, image, x } => match admit(layout, &mut proved, cover, image, x) {
+                Ok(()) => continue,
+                Err(why) => return fail(why),
+            },
+            Verdict::Open(u, xu) => (u, xu),
         };
-        if width < opts.min_width {
+        if widest(&u).1 < opts.min_width {
             return fail(Undecided::SmallBox);
         }
         let k = scratch.smeared(system, layout, &u);
-        let c = 0.5 * (u[k].lo() + u[k].hi());
-        let mut right = u.clone();
-        right[k] = Interval::new(c, u[k].hi());
-        let mut left = u;
-        left[k] = Interval::new(left[k].lo(), c);
+        let (left, right) = halves(u, k);
         let mut xr = xu.clone();
         layout.variable(k, right[k], &mut xr);
         layout.variable(k, left[k], &mut xu);
@@ -787,6 +739,83 @@ fn explore<S: PolySystem>(
         stack.push((left, xu));
     }
     Ok(proved)
+}
+
+/// What the tests made of one box.
+enum Verdict {
+    /// No solution in it.
+    Empty,
+    /// At most one, in `cover` (which holds the box) and its image, at variables `x`.
+    One {
+        cover: Vec<Interval>,
+        image: Vec<Interval>,
+        x: Vec<f64>,
+    },
+    /// Undecided: the box (narrowed where the Krawczyk image allowed) and its variables.
+    Open(Vec<Interval>, Vec<Interval>),
+}
+
+impl Scratch {
+    /// Box `u` (with its variables `xu`) tested: by its ranges when wider than the Krawczyk
+    /// width, else by the Krawczyk operator on the box and, where that contracted the box (a
+    /// solution is likely near), on the box around a Newton point that covers it.
+    fn decide<S: PolySystem>(
+        &mut self,
+        system: &S,
+        layout: &Layout,
+        opts: &SearchOptions,
+        mut u: Vec<Interval>,
+        mut xu: Vec<Interval>,
+    ) -> Verdict {
+        let width = widest(&u).1;
+        if width > opts.krawczyk_width {
+            return if self.excluded(system, layout, &xu) {
+                Verdict::Empty
+            } else {
+                Verdict::Open(u, xu)
+            };
+        }
+        match self.krawczyk(system, layout, &u, &xu) {
+            Some(Test::Empty) => return Verdict::Empty,
+            Some(Test::One(image)) => {
+                let t: Vec<f64> = image.iter().map(|v| v.mid()).collect();
+                let x = refined(system, layout, self, &t);
+                return Verdict::One { cover: u, image, x };
+            }
+            Some(Test::Narrowed(v)) => {
+                u = v;
+                layout.variables(&u, &mut xu);
+            }
+            None => {}
+        }
+        if widest(&u).1 > 0.5 * width {
+            return Verdict::Open(u, xu);
+        }
+        let t: Vec<f64> = u.iter().map(|v| v.mid()).collect();
+        let Some(c) = self.newton(system, layout, &t) else {
+            return Verdict::Open(u, xu);
+        };
+        let cover: Vec<Interval> = c
+            .iter()
+            .zip(&u)
+            .map(|(ci, v)| {
+                let r = (ci - v.lo()).abs().max((v.hi() - ci).abs());
+                Interval::around(*ci, 1.0625 * r + 1e-12 * (1.0 + ci.abs()))
+            })
+            .collect();
+        if widest(&cover).1 > 4.0 * width.max(opts.min_width) {
+            return Verdict::Open(u, xu);
+        }
+        let mut xc = vec![Interval::point(0.0); system.size()];
+        layout.variables(&cover, &mut xc);
+        match self.krawczyk(system, layout, &cover, &xc) {
+            Some(Test::One(image)) => {
+                let x = refined(system, layout, self, &c);
+                Verdict::One { cover, image, x }
+            }
+            _ => Verdict::Open(u, xu),
+        }
+    }
 }
 
 /// The system's variables at search point `t`, refined by Newton where it settles.
@@ -953,8 +982,38 @@ mod tests {
             out[0] = T::zero();
             out[1] = -(da[0] * h[0]);
         }
-        fn circles(&self) -> &[Circle] {
-            &self.circles
+        fn circles(&self) -> Vec<Circle> {
+            self.circles.to_vec()
+        }
+    }
+
+    /// A system whose pairs name a variable twice or an equation out of range is refused.
+    #[test]
+    fn malformed_pairs_are_refused() {
+        let opts = SearchOptions::default();
+        for circles in [
+            [Circle {
+                cos: 0,
+                sin: 0,
+                equation: 0,
+            }],
+            [Circle {
+                cos: 0,
+                sin: 1,
+                equation: 2,
+            }],
+            [Circle {
+                cos: 0,
+                sin: 7,
+                equation: 0,
+            }],
+        ] {
+            let system = Cosine {
+                circles,
+                ..Cosine::new()
+            };
+            let e = search_real(&system, &[0.5], &opts).unwrap_err();
+            assert!(matches!(e, SearchError::Circles(_)), "{e}");
         }
     }
 
@@ -1127,22 +1186,6 @@ mod tests {
         assert_eq!(sin_of(Interval::new(-pi / 2.0, -1.0)).lo(), -1.0);
         assert_eq!(sin_of(Interval::new(7.0, 8.0)).hi(), 1.0);
         assert!(cos_of(Interval::new(0.5, 1.0)).hi() < 0.9);
-    }
-
-    #[test]
-    fn inverse_inverts_and_refuses_singular_matrices() {
-        let a = [2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 4.0];
-        let (mut w, mut inv) = ([0.0; 9], [0.0; 9]);
-        assert!(inverse(&a, 3, &mut w, &mut inv));
-        for r in 0..3 {
-            for c in 0..3 {
-                let v: f64 = (0..3).map(|k| a[r * 3 + k] * inv[k * 3 + c]).sum();
-                assert!((v - f64::from(u8::from(r == c))).abs() < 1e-14);
-            }
-        }
-        assert!(!inverse(&[1.0, 2.0, 2.0, 4.0], 2, &mut w, &mut inv));
-        assert!(!inverse(&[0.0; 4], 2, &mut w, &mut inv));
-        assert!(!inverse(&[f64::NAN, 0.0, 0.0, 1.0], 2, &mut w, &mut inv));
     }
 
     #[test]

@@ -221,8 +221,6 @@ pub struct ZeroTorqueSystem {
     size: usize,
     /// The revolute joints' `(c index, group)`: the circle equations, in order.
     circles: Vec<(usize, usize)>,
-    /// The same as cosine-sine pairs with their equations (for the interval search).
-    pairs: Vec<Circle>,
     structure: Structure,
 }
 
@@ -341,15 +339,6 @@ impl ZeroTorqueSystem {
             length,
             torque_scale,
             size,
-            pairs: circle_rows
-                .iter()
-                .enumerate()
-                .map(|(e, &(i, _))| Circle {
-                    cos: i,
-                    sin: i + 1,
-                    equation: e,
-                })
-                .collect(),
             circles: circle_rows,
             structure,
         })
@@ -789,8 +778,16 @@ impl PolySystem for ZeroTorqueSystem {
         let ones = [T::one(); MAX_VARIABLES];
         self.fill(x, &ones[..self.structure.groups().len()], a, f, jac, false);
     }
-    fn circles(&self) -> &[Circle] {
-        &self.pairs
+    fn circles(&self) -> Vec<Circle> {
+        self.circles
+            .iter()
+            .enumerate()
+            .map(|(e, &(i, _))| Circle {
+                cos: i,
+                sin: i + 1,
+                equation: e,
+            })
+            .collect()
     }
     fn real_bound(&self, v: usize) -> Option<f64> {
         self.roles.iter().find_map(|r| match *r {

@@ -46,6 +46,10 @@ impl Interval {
     pub fn hi(self) -> f64 {
         self.hi
     }
+    /// `(lo + hi) / 2` (rounded to nearest; inside the interval).
+    pub fn mid(self) -> f64 {
+        0.5 * self.lo + 0.5 * self.hi
+    }
     /// `hi - lo` (rounded up).
     pub fn width(self) -> f64 {
         (self.hi - self.lo).next_up()

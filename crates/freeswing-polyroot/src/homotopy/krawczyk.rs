@@ -69,9 +69,8 @@ impl Certificate {
 /// Refines `x` by Newton on `F(.; a) = 0` and certifies it: `None` when no box around it
 /// passes the test (a singular or near-singular solution, or not a solution).
 pub fn certify<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<Certificate> {
+    let x = refine(system, a, x)?;
     let ac: Vec<C64> = a.iter().map(|v| C64::new(*v, 0.0)).collect();
-    let mut x = x.to_vec();
-    newton(system, &ac, &mut x, 4)?;
     let scale = 1.0 + norm(&x);
     let nearly_real = x.iter().all(|v| v.im.abs() <= 1e-7 * scale);
     if nearly_real {

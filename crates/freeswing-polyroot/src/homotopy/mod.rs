@@ -21,7 +21,7 @@
 
 mod interval;
 mod krawczyk;
-mod linear;
+pub(crate) mod linear;
 mod rng;
 mod scalar;
 mod start;
@@ -619,29 +619,25 @@ pub fn solve_at<S: PolySystem>(
             _ => None,
         })
         .collect();
-    let certificates: Vec<Option<Certificate>> = ends
+    let lower: Vec<Option<Certificate>> = ends
         .par_iter()
-        .zip(upper.par_iter())
-        .map(|(e, up)| match (e, up) {
-            (_, Some(c)) => Some(c.clone()),
-            (Some(path), None) if in_lower_half(&path.x) => {
-                mirrored(system, target, &path.x, &upper)
-                    .or_else(|| certify(system, target, &path.x))
-            }
+        .map(|e| match e {
+            Some(path) if in_lower_half(&path.x) => mirrored(system, target, &path.x, &upper)
+                .or_else(|| certify(system, target, &path.x)),
             _ => None,
         })
         .collect();
     let mut quick: Vec<Option<Endpoint>> = ends
         .into_iter()
-        .zip(certificates)
-        .map(|(e, certificate)| {
+        .zip(upper.into_iter().zip(lower))
+        .map(|(e, (up, low))| {
             let path = e?;
-            let certificate = Some(certificate?);
+            let certificate = Some(up.or(low)?);
             let y = generic
                 .chart
                 .lift(system.structure().groups(), &path.x, n)?;
             Some(Endpoint {
-                x: path.x.clone(),
+                x: path.x,
                 path: Path { x: y, ..path },
                 certificate,
                 beyond_reals: false,

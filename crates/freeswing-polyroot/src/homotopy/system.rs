@@ -39,9 +39,10 @@ pub trait PolySystem: Sync {
     }
     /// Pairs of variables that are the cosine and sine of one angle, each with its circle
     /// equation `c^2 + s^2 = 1` (`h_g^2` homogenised): the interval search
-    /// ([`crate::interval_search`]) bisects the angle instead of the pair. None by default.
-    fn circles(&self) -> &[Circle] {
-        &[]
+    /// ([`crate::interval_search`]) bisects the angle instead of the pair (asked once per
+    /// search). None by default.
+    fn circles(&self) -> Vec<Circle> {
+        Vec::new()
     }
     /// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`). The
     /// default evaluates the homogenisation and drops the `h` columns; a system may skip them.
