@@ -32,11 +32,14 @@
 //! the axis sign) pushes the joint into that stop ([`Failure::torque_holds`]) and the actuated
 //! joints are within their limits; stop rests are always stable.
 
-use crate::poly::{DegreeOverflow, MAX_DEGREE, Poly};
+use crate::poly::Poly;
 use crate::roots::real_roots_with_bound;
+use construction::{CONSTRUCTION_TOLERANCE, circle_polynomial, eq15};
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, RestKind, wrap_angle};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
+
+mod construction;
 
 /// Why an arm cannot be solved by the polynomial method.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -88,10 +91,6 @@ pub enum PlanarError {
     /// The point is not finite.
     #[error("the point ({0}, {1}) is not finite")]
     NonFinitePoint(f64, f64),
-    /// A polynomial construction exceeded the polynomial capacity (a bug: eq. 15 has degree 8
-    /// before cancellation).
-    #[error(transparent)]
-    Degree(#[from] DegreeOverflow),
 }
 
 /// A planar three-link arm in the paper's terms, with what is needed to map back to the chain.
@@ -247,31 +246,30 @@ impl PointProblem {
         )
     }
 
-    /// Newton steps on eq. 4 from `psi`; the polished angles and their scaled residual. One set
-    /// of sines and cosines per step serves the residual, its check and the Jacobian.
-    fn polish(&self, mut psi: [f64; 3]) -> ([f64; 3], f64) {
+    /// Newton steps on eq. 4 from `start`; the polished angles and their scaled residual. One set
+    /// of sines and cosines per step serves the residual, its check, the Jacobian and the caller.
+    fn polish(&self, start: Angles) -> (Angles, f64) {
         let tiny = 1e-15 * self.l.iter().sum::<f64>();
-        let (mut s, mut c) = sc(&psi);
-        let mut r = self.residual_sc(&s, &c);
-        let mut best = (psi, self.scaled(&r));
+        let mut at = start;
+        let mut r = self.residual_sc(&at.s, &at.c);
+        let mut best = (at, self.scaled(&r));
         for _ in 0..30 {
             if best.1 < tiny {
                 break;
             }
-            let Some(step) = self.jacobian_sc(&s, &c).lu().solve(&(-r)) else {
+            // The closed-form 3 x 3 inverse: a fraction of an LU's work.
+            let Some(inverse) = self.jacobian_sc(&at.s, &at.c).try_inverse() else {
                 break;
             };
+            let step = -(inverse * r);
             if !step.iter().all(|x| x.is_finite()) {
                 break;
             }
-            for i in 0..3 {
-                psi[i] += step[i];
-            }
-            (s, c) = sc(&psi);
-            r = self.residual_sc(&s, &c);
+            at = Angles::new(std::array::from_fn(|i| at.psi[i] + step[i]));
+            r = self.residual_sc(&at.s, &at.c);
             let res = self.scaled(&r);
             if res < best.1 {
-                best = (psi, res);
+                best = (at, res);
             }
             if step.amax() < 1e-15 {
                 break;
@@ -295,12 +293,41 @@ impl PointProblem {
 
     /// Eq. 5's left side (negative when stable).
     fn y_moment(&self, psi: &[f64; 3]) -> f64 {
-        let (s, _) = sc(psi);
+        self.y_moment_s(&sc(psi).0)
+    }
+
+    /// Eq. 5's left side from the sines of the absolute angles.
+    fn y_moment_s(&self, s: &Vec3a) -> f64 {
         (0..3).map(|i| self.big_m[i] * self.l[i] * s[i]).sum()
     }
 }
 
 type Vec3a = [f64; 3];
+
+/// Absolute angles with their sines and cosines.
+#[derive(Clone, Copy)]
+struct Angles {
+    psi: [f64; 3],
+    s: Vec3a,
+    c: Vec3a,
+}
+
+impl Angles {
+    fn new(psi: [f64; 3]) -> Angles {
+        let (s, c) = sc(&psi);
+        Angles { psi, s, c }
+    }
+
+    /// From the cosines and sines (each pair of unit length to rounding), taking the angles by
+    /// `atan2`.
+    fn from_unit(c: Vec3a, s: Vec3a) -> Angles {
+        Angles {
+            psi: std::array::from_fn(|i| s[i].atan2(c[i])),
+            s,
+            c,
+        }
+    }
+}
 
 fn sc(psi: &[f64; 3]) -> (Vec3a, Vec3a) {
     let (s0, c0) = psi[0].sin_cos();
@@ -409,7 +436,7 @@ impl PlanarArm {
     }
 
     /// Solves; `Ok(false)` for infinitely many solutions.
-    fn solve_into(&self, pr: &PointProblem, found: &mut Found) -> Result<bool, DegreeOverflow> {
+    fn solve_into(&self, pr: &PointProblem, found: &mut Found) -> bool {
         // Out of reach: no configuration at all (the annulus of the three links).
         let l = pr.l;
         let r = pr.px.hypot(pr.py);
@@ -419,10 +446,10 @@ impl PlanarArm {
             .max(l[2] - l[0] - l[1])
             .max(0.0);
         if r > max_reach * (1.0 + 1e-12) || r < min_reach * (1.0 - 1e-12) {
-            return Ok(true);
+            return true;
         }
         if self.gravity == 0.0 {
-            return Ok(false);
+            return false;
         }
         let scale_m = pr.mass_scale();
         let tiny = 1e-12 * scale_m;
@@ -431,9 +458,9 @@ impl PlanarArm {
             // m^_2 = 0: eq. 4 gives c1 directly (the first and third rows combined).
             if m1.abs() <= tiny {
                 if (m3 * pr.px).abs() <= tiny * l.iter().sum::<f64>() {
-                    return Ok(false);
+                    return false;
                 }
-                return Ok(true);
+                return true;
             }
             let c1 = -m3 * pr.px / (l[0] * m1);
             if c1.abs() <= 1.0 + 1e-12 {
@@ -443,23 +470,23 @@ impl PlanarArm {
                     self.two_link_candidates(pr, psi1, found, 1);
                 }
             }
-            return Ok(true);
+            return true;
         }
         let (tracked, factor) = if m3.abs() <= tiny {
-            circle_polynomial(pr)?
+            circle_polynomial(pr)
         } else {
-            eq15(pr)?
+            eq15(pr)
         };
         // Identically zero (to within its construction's rounding): infinitely many solutions.
         if tracked.p.max_abs_coefficient()
             <= 1e3 * CONSTRUCTION_TOLERANCE * tracked.m.max_abs_coefficient()
         {
-            return Ok(false);
+            return false;
         }
         let Ok(roots) =
             real_roots_with_bound(&tracked.p, &tracked.m, -1.0..=1.0, CONSTRUCTION_TOLERANCE)
         else {
-            return Ok(false);
+            return false;
         };
         for root in roots.as_slice() {
             let before = found.len;
@@ -488,14 +515,21 @@ impl PlanarArm {
             };
             for s1 in [sine_of(c1), -sine_of(c1)] {
                 for s2 in [sine_of(c2), -sine_of(c2)] {
-                    let psi = [s1.atan2(c1), s2.atan2(c2), 0.0];
                     // Link 3 closes the position (eq. 4, rows 1-2).
                     let cx = (pr.px - l[0] * c1 - l[1] * c2) / l[2];
                     let sy = (pr.py - l[0] * s1 - l[1] * s2) / l[2];
                     if (cx * cx + sy * sy - 1.0).abs() > filter {
                         continue;
                     }
-                    self.accept(pr, [psi[0], psi[1], sy.atan2(cx)], found);
+                    // The closing direction, normalised: the candidate's sines and cosines
+                    // need no recomputation.
+                    let h = (cx * cx + sy * sy).sqrt();
+                    let start = if h > 0.0 {
+                        Angles::from_unit([c1, c2, cx / h], [s1, s2, sy / h])
+                    } else {
+                        Angles::new([s1.atan2(c1), s2.atan2(c2), 0.0])
+                    };
+                    self.accept(pr, start, found);
                 }
             }
             // A multiple root that gave a single configuration where eq. 4's Jacobian is singular is
@@ -506,7 +540,7 @@ impl PlanarArm {
                 found.s[before].multiplicity = 2;
             }
         }
-        Ok(true)
+        true
     }
 
     /// Links 2-3 reaching `p - l1 e1` in closed form (both elbows), for a fixed `psi1`.
@@ -522,18 +556,18 @@ impl PlanarArm {
         for s in [sine_of(c), -sine_of(c)] {
             let rel = s.atan2(c);
             let psi2 = ry.atan2(rx) - (l[2] * s).atan2(l[1] + l[2] * c);
-            self.accept(pr, [psi1, psi2, psi2 + rel], found);
+            self.accept(pr, Angles::new([psi1, psi2, psi2 + rel]), found);
         }
     }
 
     /// Polishes a candidate, and keeps it if it solves eq. 4 and is new.
-    fn accept(&self, pr: &PointProblem, psi: [f64; 3], found: &mut Found) {
-        let (psi, res) = pr.polish(psi);
+    fn accept(&self, pr: &PointProblem, start: Angles, found: &mut Found) {
+        let (at, res) = pr.polish(start);
         let scale = pr.l.iter().sum::<f64>();
-        if res > 1e-9 * scale {
+        if res.is_nan() || res > 1e-9 * scale {
             return;
         }
-        let psi = psi.map(wrap_angle);
+        let psi = at.psi.map(wrap_angle);
         if found
             .as_slice()
             .iter()
@@ -547,7 +581,7 @@ impl PlanarArm {
         found.s[found.len] = Kept {
             psi,
             residual: res,
-            y_moment: pr.y_moment(&psi),
+            y_moment: pr.y_moment_s(&at.s),
             multiplicity: 1,
         };
         found.len += 1;
@@ -761,7 +795,7 @@ impl<'c> PlanarFailure<'c> {
     /// degree-6 polynomial in `c1` (its degree-7 and -8 terms cancel exactly and are not formed).
     pub fn polynomial(&self, p: [f64; 2]) -> Result<Poly, PlanarError> {
         let pr = self.problem(p)?;
-        Ok(eq15(&pr)?.0.p)
+        Ok(eq15(&pr).0.p)
     }
 
     /// Every rest configuration reaching `p` (base frame): the zero-torque ones within the
@@ -810,7 +844,7 @@ impl<'c> PlanarFailure<'c> {
     ) -> Result<bool, PlanarError> {
         let pr = self.problem(p)?;
         let mut found = Found::new();
-        if !self.arm.solve_into(&pr, &mut found)? {
+        if !self.arm.solve_into(&pr, &mut found) {
             return Ok(false);
         }
         let scale = pr.mass_scale() * pr.l.iter().sum::<f64>();
@@ -910,131 +944,4 @@ impl<'c> PlanarFailure<'c> {
             }
         }
     }
-}
-
-/// A polynomial with a bound on its coefficients' rounding errors: `m` (non-negative) bounds, up
-/// to a few units in the last place, what each coefficient of `p` may be off by, propagated
-/// through the construction (`m(a +- b) = m(a) + m(b)`, `m(ab) = m(a) m(b)`). A product beyond
-/// the polynomial capacity sets `overflow`, which sticks through every later operation and is
-/// turned into an error once, when the construction ends ([`Tracked::done`]).
-#[derive(Clone, Copy)]
-struct Tracked {
-    p: Poly,
-    m: Poly,
-    overflow: bool,
-}
-
-impl Tracked {
-    fn of(p: Poly) -> Tracked {
-        Tracked {
-            p,
-            m: p.abs_coefficients(),
-            overflow: false,
-        }
-    }
-    fn constant(a: f64) -> Tracked {
-        Tracked::of(Poly::constant(a))
-    }
-    fn add(self, o: Tracked) -> Tracked {
-        Tracked {
-            p: self.p + o.p,
-            m: self.m + o.m,
-            overflow: self.overflow || o.overflow,
-        }
-    }
-    fn sub(self, o: Tracked) -> Tracked {
-        Tracked {
-            p: self.p - o.p,
-            m: self.m + o.m,
-            overflow: self.overflow || o.overflow,
-        }
-    }
-    fn mul(self, o: Tracked) -> Tracked {
-        let mut t = Tracked {
-            p: Poly::ZERO,
-            m: Poly::ZERO,
-            overflow: self.overflow || o.overflow,
-        };
-        let fits = self.p.mul_into(&o.p, &mut t.p) && self.m.mul_into(&o.m, &mut t.m);
-        t.overflow |= !fits;
-        t
-    }
-    fn scale(self, s: f64) -> Tracked {
-        Tracked {
-            p: self.p * s,
-            m: self.m * s.abs(),
-            overflow: self.overflow,
-        }
-    }
-    fn sq(self) -> Tracked {
-        self.mul(self)
-    }
-    /// The construction's result, or the overflow it met.
-    fn done(self) -> Result<Tracked, DegreeOverflow> {
-        if self.overflow {
-            Err(DegreeOverflow {
-                degree: MAX_DEGREE + 1,
-            })
-        } else {
-            Ok(self)
-        }
-    }
-}
-
-/// Relative rounding per unit of the tracked magnitude: the constructions below take a few dozen
-/// operations.
-pub(crate) const CONSTRUCTION_TOLERANCE: f64 = 64.0 * f64::EPSILON;
-
-/// Eq. 15 as a polynomial in `c1` with its error bound, and whether it is the factor `F` of the
-/// `p_y = 0` case (each root standing for a double root).
-fn eq15(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflow> {
-    let [l1, l2, l3] = pr.l;
-    let [m1, m2, m3] = pr.mh;
-    let (px, py) = (pr.px, pr.py);
-    let c = Tracked::constant;
-    let lin = |a: f64, b: f64| Tracked::of(Poly::linear(a, b));
-    let a = c(m2 * m2 * l3 * l3).sub(lin(px * (m2 + m3), l1 * m1).sq()); // eq. 9
-    let b = Tracked::of(Poly::quadratic(m2 * m2 * l1 * l1, 0.0, -m2 * m2 * l1 * l1)); // eq. 10
-    let cc = c(m2 * m2 * l2 * l2).sub(lin(px * m3, l1 * (m1 + m2)).sq()); // eq. 11
-    let d = m2 * py; // eq. 12
-    let d2 = d * d;
-    let e = a.sub(b).sub(cc).sub(c(d2)).scale(0.5); // eq. 13
-    let mut f = e.sq().add(cc.scale(d2)).sub(b.mul(cc)).sub(b.scale(d2)); // eq. 14
-    // The c1^4 terms of E^2 and BC are equal (both l1^4 m2^2 (m1 + m2)^2): F is a cubic, exactly.
-    f.p.set_coefficient(4, 0.0)?;
-    f.m.set_coefficient(4, 0.0)?;
-    if py == 0.0 {
-        return Ok((f.done()?, true));
-    }
-    let t = b.add(e).sq().mul(cc).scale(4.0 * d2);
-    Ok((f.sq().sub(t).done()?, false)) // eq. 15
-}
-
-/// The `m^_3 = 0` case: `c2 = alpha c1` from eq. 4 and the circle condition on link 3, squared
-/// out to a polynomial of degree 8 in `c1`.
-fn circle_polynomial(pr: &PointProblem) -> Result<(Tracked, bool), DegreeOverflow> {
-    let [l1, l2, l3] = pr.l;
-    let (px, py) = (pr.px, pr.py);
-    let alpha = -pr.big_m[0] * l1 / (pr.mh[1] * l2);
-    let c = Tracked::constant;
-    // K = |p|^2 + l1^2 + l2^2 - l3^2 - 2 l1 px c1 - 2 l2 px c2 + 2 l1 l2 c1 c2
-    let k = Tracked::of(Poly::quadratic(
-        px * px + py * py + l1 * l1 + l2 * l2 - l3 * l3,
-        -2.0 * l1 * px - 2.0 * l2 * px * alpha,
-        2.0 * l1 * l2 * alpha,
-    ));
-    let s1sq = Tracked::of(Poly::quadratic(1.0, 0.0, -1.0));
-    let s2sq = Tracked::of(Poly::quadratic(1.0, 0.0, -alpha * alpha));
-    // K - 2 l1 py S1 = S2 (2 l2 py - 2 l1 l2 S1), squared and split by powers of S1.
-    let p0 = k
-        .sq()
-        .add(s1sq.scale(4.0 * l1 * l1 * py * py))
-        .sub(s2sq.mul(c(4.0 * l2 * l2 * py * py).add(s1sq.scale(4.0 * l1 * l1 * l2 * l2))));
-    if py == 0.0 {
-        return Ok((p0.done()?, true));
-    }
-    let p1 = k
-        .scale(4.0 * l1 * py)
-        .sub(s2sq.scale(8.0 * l1 * l2 * l2 * py));
-    Ok((p0.sq().sub(s1sq.mul(p1.sq())).done()?, false))
 }

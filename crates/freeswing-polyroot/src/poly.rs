@@ -53,6 +53,21 @@ impl Poly {
         Some(p.trimmed())
     }
 
+    /// From a fixed number of coefficients, lowest degree first; `N > MAX_DEGREE + 1` does not
+    /// compile.
+    ///
+    /// ```
+    /// use freeswing_polyroot::Poly;
+    /// assert_eq!(Poly::from_array([1.0, 2.0, 0.0]).degree(), Some(1));
+    /// ```
+    pub fn from_array<const N: usize>(coefficients: [f64; N]) -> Poly {
+        const { assert!(N <= MAX_DEGREE + 1) };
+        let mut p = Poly::ZERO;
+        p.c[..N].copy_from_slice(&coefficients);
+        p.len = N;
+        p.trimmed()
+    }
+
     /// A constant.
     pub fn constant(a: f64) -> Poly {
         let mut p = Poly::ZERO;

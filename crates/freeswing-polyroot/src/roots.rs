@@ -13,6 +13,8 @@
 use crate::poly::{MAX_DEGREE, Poly};
 use std::ops::RangeInclusive;
 
+mod bernstein;
+
 /// Relative size of evaluation error below which a polynomial's sign counts as unknown: a few
 /// hundred units in the last place of `sum |c_i| |x|^i`.
 pub const DEFAULT_TOLERANCE: f64 = 256.0 * f64::EPSILON;
@@ -356,11 +358,16 @@ pub fn real_roots_with_bound(
     let b = b.scale(s);
     // Horner's own rounding on top of the coefficient errors.
     let b = b + q.abs_coefficients();
-    Ok(Search {
+    let search = Search {
         p: &q,
         bound: &b,
         tol: tolerance,
         rel_step: 2.0 * f64::EPSILON,
-    }
-    .isolate(lo, hi))
+    };
+    // Descartes' rule in the Bernstein basis decides most intervals at a fraction of the cost;
+    // what it leaves, the derivative recursion decides.
+    let fast = (lo < 0.0 && hi > 0.0)
+        .then(|| bernstein::isolate(search, lo, hi))
+        .flatten();
+    Ok(fast.unwrap_or_else(|| search.isolate(lo, hi)))
 }
