@@ -248,9 +248,13 @@ impl Joint {
 /// use freeswing_model::wrap_angle;
 /// assert_eq!(wrap_angle(std::f64::consts::PI), -std::f64::consts::PI);
 /// assert!((wrap_angle(7.0) - (7.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-15);
+/// assert_eq!(wrap_angle(0.1), 0.1); // an angle already in range is returned unchanged
 /// ```
 pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::PI;
+    if (-PI..PI).contains(&a) {
+        return a;
+    }
     let w = (a + PI).rem_euclid(2.0 * PI) - PI;
     if w >= PI { w - 2.0 * PI } else { w }
 }

@@ -265,7 +265,7 @@ impl PointProblem {
             if !step.iter().all(|x| x.is_finite()) {
                 break;
             }
-            at = Angles::new(std::array::from_fn(|i| at.psi[i] + step[i]));
+            at = at.advanced([step[0], step[1], step[2]]);
             r = self.residual_sc(&at.s, &at.c);
             let res = self.scaled(&r);
             if res < best.1 {
@@ -315,6 +315,25 @@ struct Angles {
 impl Angles {
     fn new(psi: [f64; 3]) -> Angles {
         let (s, c) = sc(&psi);
+        Angles { psi, s, c }
+    }
+
+    /// The angles moved by `step`. A polishing step is tiny: below `1e-6` the sines and cosines
+    /// are rotated by the step's (`sin d = d - d^3 / 6`, `cos d = 1 - d^2 / 2`, both exact to
+    /// rounding there) instead of being computed afresh.
+    fn advanced(&self, step: [f64; 3]) -> Angles {
+        let psi = std::array::from_fn(|i| self.psi[i] + step[i]);
+        if step.iter().any(|d| d.abs() > 1e-6) {
+            return Angles::new(psi);
+        }
+        let mut s = self.s;
+        let mut c = self.c;
+        for i in 0..3 {
+            let d = step[i];
+            let (sd, cd) = (d - d * d * d / 6.0, 1.0 - 0.5 * d * d);
+            s[i] = self.s[i] * cd + self.c[i] * sd;
+            c[i] = self.c[i] * cd - self.s[i] * sd;
+        }
         Angles { psi, s, c }
     }
 

@@ -148,15 +148,17 @@ impl Search<'_> {
     /// The root in a bracket where `p` is monotonic: Newton steps from the secant point, kept
     /// inside the shrinking bracket, falling back to bisection.
     fn refine(self, bracket: Bracket) -> f64 {
+        let Bracket { a, b, fa, fb } = bracket;
+        self.refine_from(bracket, a - fa * (b - a) / (fb - fa))
+    }
+
+    /// [`Search::refine`] from a first guess `x` (the middle when it is not inside).
+    fn refine_from(self, bracket: Bracket, mut x: f64) -> f64 {
         let Bracket {
-            mut a,
-            mut b,
-            fa,
-            fb,
+            mut a, mut b, fa, ..
         } = bracket;
         let p = self.p;
         let fa_pos = fa > 0.0;
-        let mut x = a - fa * (b - a) / (fb - fa);
         if !(x > a && x < b) {
             x = 0.5 * (a + b);
         }
@@ -335,29 +337,28 @@ pub fn real_roots_with_bound(
     if !(tolerance.is_finite() && tolerance >= 0.0) {
         return Err(RootError::BadTolerance(tolerance));
     }
-    if p.coefficients()
-        .iter()
-        .chain(bound.coefficients())
-        .any(|c| !c.is_finite())
-    {
+    let (pc, bc) = (p.coefficients(), bound.coefficients());
+    if pc.iter().chain(bc).any(|c| !c.is_finite()) {
         return Err(RootError::NonFinite);
     }
     if p.is_zero() {
         return Err(RootError::ZeroPolynomial);
     }
     // Normalise so that tolerances and steps are scale-free (in two steps when the largest
-    // coefficient is so small that its reciprocal would overflow).
-    let mut q = *p;
-    let mut b = bound.abs_coefficients();
-    if q.max_abs_coefficient() < 1e-300 {
-        q = q.scale(1e300);
-        b = b.scale(1e300);
+    // coefficient is so small that its reciprocal would overflow), in one pass over fixed arrays.
+    let largest = p.max_abs_coefficient();
+    let pre = if largest < 1e-300 { 1e300 } else { 1.0 };
+    let s = 1.0 / (largest * pre);
+    let mut qa = [0.0; MAX_DEGREE + 1];
+    let mut ba = [0.0; MAX_DEGREE + 1];
+    for (i, c) in pc.iter().enumerate() {
+        qa[i] = c * pre * s;
     }
-    let s = 1.0 / q.max_abs_coefficient();
-    let q = q.scale(s);
-    let b = b.scale(s);
-    // Horner's own rounding on top of the coefficient errors.
-    let b = b + q.abs_coefficients();
+    for i in 0..=MAX_DEGREE {
+        // Horner's own rounding on top of the coefficient errors.
+        ba[i] = bc.get(i).map_or(0.0, |c| c.abs() * pre * s) + qa[i].abs();
+    }
+    let (q, b) = (Poly::from_array(qa), Poly::from_array(ba));
     let search = Search {
         p: &q,
         bound: &b,

@@ -24,14 +24,21 @@ const MAX_DEPTH: u32 = 14;
 /// round no worse, for when the middle's sign is uncertain.
 const CUTS: [f64; 5] = [0.5, 0.375, 0.625, 0.25, 0.75];
 
-/// `binomial(n, i)` for `n <= MAX_DEGREE`, exact in `f64`.
-fn binomial(n: usize, i: usize) -> f64 {
-    let mut c = 1.0;
-    for k in 0..i {
-        c = c * (n - k) as f64 / (k + 1) as f64;
+/// `binomial(n, i)` for `n <= MAX_DEGREE`: Pascal's triangle, exact in `f64`.
+const BINOMIAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
+    let mut t = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+    let mut n = 0;
+    while n <= MAX_DEGREE {
+        t[n][0] = 1.0;
+        let mut i = 1;
+        while i <= n {
+            t[n][i] = t[n - 1][i - 1] + t[n - 1][i];
+            i += 1;
+        }
+        n += 1;
     }
-    c
-}
+    t
+};
 
 /// A polynomial on an interval in the Bernstein basis, with a bound on its coefficients' errors.
 #[derive(Clone, Copy)]
@@ -61,18 +68,12 @@ impl Piece {
         let mut a = [0.0; MAX_DEGREE + 1];
         let mut power = 1.0;
         for (i, ai) in a.iter_mut().enumerate().take(n + 1) {
-            *ai = q.coefficient(i) * power / binomial(n, i);
+            *ai = q.coefficient(i) * power / BINOMIAL[n][i];
             power *= s;
         }
         let mut b = [0.0; MAX_DEGREE + 1];
         for (j, bj) in b.iter_mut().enumerate().take(n + 1) {
-            let mut row = 1.0; // binomial(j, i)
-            let mut sum = 0.0;
-            for (i, ai) in a.iter().enumerate().take(j + 1) {
-                sum += row * ai;
-                row = row * (j - i) as f64 / (i + 1) as f64;
-            }
-            *bj = sum;
+            *bj = (0..=j).map(|i| BINOMIAL[j][i] * a[i]).sum();
         }
         // x^i on [0, s] has Bernstein coefficients within [0, |s|^i]: an error e_i in q_i moves
         // every b_j by at most sum e_i |s|^i, the bound polynomial at |s|. Conversion rounding:
@@ -94,6 +95,16 @@ impl Piece {
             depth: 0,
         };
         (error.is_finite() && b.iter().all(|c| c.is_finite())).then_some(piece)
+    }
+
+    /// Where the control polygon `(j / n, b_j)` crosses zero (one sign change): close to the
+    /// root, a better first guess than the secant through the ends.
+    fn crossing(&self, n: usize) -> f64 {
+        let j = (0..n)
+            .find(|&j| (self.b[j] > 0.0) != (self.b[j + 1] > 0.0))
+            .unwrap_or(0);
+        let t = (j as f64 + self.b[j] / (self.b[j] - self.b[j + 1])) / n as f64;
+        self.lo + t * (self.hi - self.lo)
     }
 
     fn certain(&self, v: f64) -> bool {
@@ -125,8 +136,14 @@ impl Piece {
         right[n] = w[n];
         let u = 1.0 - t;
         for level in 1..=n {
-            for j in 0..=n - level {
-                w[j] = u * w[j] + t * w[j + 1];
+            if t == 0.5 {
+                for j in 0..=n - level {
+                    w[j] = 0.5 * (w[j] + w[j + 1]);
+                }
+            } else {
+                for j in 0..=n - level {
+                    w[j] = u * w[j] + t * w[j + 1];
+                }
             }
             left[level] = w[0];
             right[n - level] = w[n - level];
@@ -159,57 +176,52 @@ pub(super) fn isolate(search: Search, lo: f64, hi: f64) -> Option<Roots> {
         return None;
     }
     let mut out = Roots::EMPTY;
-    // Depth first, left before right, so the roots come out increasing. A cut replaces one piece
-    // by two, one level deeper: at most MAX_DEPTH + 2 wait at once.
-    let mut stack = [left; MAX_DEPTH as usize + 3];
-    stack[0] = right;
-    stack[1] = left;
-    let mut len = 2;
-    while len > 0 {
-        len -= 1;
-        let piece = stack[len];
-        match piece.verdict(n) {
-            Verdict::NoRoot => {}
-            Verdict::OneRoot => out.push(Root {
-                x: search.refine(Bracket {
+    // Left before right, so the roots come out increasing.
+    visit(&search, n, &left, &mut out);
+    visit(&search, n, &right, &mut out);
+    Some(out)
+}
+
+/// The roots in one piece: decided by its signs, or by its halves (at most [`MAX_DEPTH`] levels
+/// of recursion), or by the derivative recursion.
+fn visit(search: &Search, n: usize, piece: &Piece, out: &mut Roots) {
+    match piece.verdict(n) {
+        Verdict::NoRoot => {}
+        Verdict::OneRoot => out.push(Root {
+            x: search.refine_from(
+                Bracket {
                     a: piece.lo,
                     b: piece.hi,
                     fa: piece.b[0],
                     fb: piece.b[n],
-                }),
-                multiplicity: 1,
-            }),
-            Verdict::Unknown => {
-                let halves = if piece.depth < MAX_DEPTH {
-                    CUTS.iter().find_map(|&t| piece.cut(n, t))
-                } else {
-                    None
-                };
-                match halves {
-                    Some((l, r)) => {
-                        stack[len] = r;
-                        stack[len + 1] = l;
-                        len += 2;
+                },
+                piece.crossing(n),
+            ),
+            multiplicity: 1,
+        }),
+        Verdict::Unknown => {
+            let halves = if piece.depth < MAX_DEPTH {
+                CUTS.iter().find_map(|&t| piece.cut(n, t))
+            } else {
+                None
+            };
+            if let Some((l, r)) = halves {
+                visit(search, n, &l, out);
+                visit(search, n, &r, out);
+                return;
+            }
+            for root in search.isolate(piece.lo, piece.hi).as_slice() {
+                // Two undecided pieces sharing an end whose sign the recursion reads as zero
+                // both report it: once.
+                match out.len.checked_sub(1).map(|i| &mut out.r[i]) {
+                    Some(last) if (root.x - last.x).abs() <= 1e-12 * (1.0 + root.x.abs()) => {
+                        last.multiplicity = last.multiplicity.max(root.multiplicity);
                     }
-                    None => {
-                        for root in search.isolate(piece.lo, piece.hi).as_slice() {
-                            // Two undecided pieces sharing an end whose sign the recursion
-                            // reads as zero both report it: once.
-                            match out.len.checked_sub(1).map(|i| &mut out.r[i]) {
-                                Some(last)
-                                    if (root.x - last.x).abs() <= 1e-12 * (1.0 + root.x.abs()) =>
-                                {
-                                    last.multiplicity = last.multiplicity.max(root.multiplicity);
-                                }
-                                _ => out.push(*root),
-                            }
-                        }
-                    }
+                    _ => out.push(*root),
                 }
             }
         }
     }
-    Some(out)
 }
 
 #[cfg(test)]
@@ -322,10 +334,18 @@ mod tests {
             let fast = fast.unwrap_or(slow);
             prop_assert_eq!(fast.count_with_multiplicity(), slow.count_with_multiplicity());
             prop_assert_eq!(fast.len(), slow.len());
+            // Both stop refining once |p| is within its sign tolerance: a simple root is known
+            // only to that tolerance over the slope (ill-conditioned beside a near pair).
+            let q = p.scale(1.0 / p.max_abs_coefficient());
             for (a, b) in fast.as_slice().iter().zip(slow.as_slice()) {
                 prop_assert_eq!(a.multiplicity, b.multiplicity);
-                let tol = if a.is_simple() { 1e-10 } else { 1e-6 };
-                prop_assert!((a.x - b.x).abs() < tol, "{} {}", a.x, b.x);
+                let (_, slope, size) = q.eval_all(a.x);
+                let tol = if a.is_simple() {
+                    8.0 * DEFAULT_TOLERANCE * size / slope.abs() + 1e-12
+                } else {
+                    1e-6
+                };
+                prop_assert!((a.x - b.x).abs() < tol, "{} {} (tolerance {:e})", a.x, b.x, tol);
             }
         }
     }
