@@ -1,14 +1,20 @@
 //! Every real root of a polynomial in an interval, with a certified count.
 //!
-//! Isolation by the derivative recursion: the real roots of `p'` (found the same way, down to
-//! degree 1) cut the interval into pieces on which `p` is monotonic, so each piece holds at most
-//! one root, and holds exactly one when `p` has strictly opposite signs at its ends. Signs are
-//! taken as certain only when `|p(x)|` exceeds a rounding bound, `tolerance * sum |c_i| |x|^i`;
-//! a critical point where `|p|` is within the bound is a multiple root, or a pair (or triple) of
-//! roots too close to separate in floating point: it is reported once, with its multiplicity (2 when
-//! `p` keeps its sign on both sides, 3 when it crosses), never as one root and never as a spurious
-//! extra. Each simple root is polished by safeguarded Newton steps inside its bracket. The work is
-//! bounded: at most `degree` levels, 100 steps per root.
+//! On an interval around zero, most of the work is done by Descartes' rule of signs in the
+//! Bernstein basis (`bernstein`): pieces whose coefficients have certain signs with no change
+//! hold no root, with one change exactly one; the rest are halved. What that cannot decide (a
+//! multiple root, a cluster, a root where pieces meet) goes to the derivative recursion on the
+//! smallest such piece, and the recursion answers alone on other intervals.
+//!
+//! The derivative recursion: the real roots of `p'` (found the same way, down to degree 1) cut
+//! the interval into pieces on which `p` is monotonic, so each piece holds at most one root, and
+//! holds exactly one when `p` has strictly opposite signs at its ends. Signs are taken as certain
+//! only when `|p(x)|` exceeds a rounding bound, `tolerance * sum |c_i| |x|^i`; a critical point
+//! where `|p|` is within the bound is a multiple root, or a pair (or triple) of roots too close
+//! to separate in floating point: it is reported once, with its multiplicity (2 when `p` keeps
+//! its sign on both sides, 3 when it crosses), never as one root and never as a spurious extra.
+//! Each simple root is polished by safeguarded Halley steps (Newton's far from the root) inside
+//! its bracket. The work is bounded: at most `degree` levels, 14 halvings, 100 steps per root.
 
 use crate::poly::{MAX_DEGREE, Poly};
 use std::ops::RangeInclusive;
@@ -119,6 +125,19 @@ struct Bracket {
     fb: f64,
 }
 
+/// `p(x)`, `p'(x)`, `p''(x) / 2` and `sum |c_i| |x|^i`, by one Horner pass.
+fn value_slope_curvature(p: &Poly, x: f64) -> (f64, f64, f64, f64) {
+    let ax = x.abs();
+    let (mut y, mut d, mut h, mut m) = (0.0, 0.0, 0.0, 0.0);
+    for &a in p.coefficients().iter().rev() {
+        h = h * x + d;
+        d = d * x + y;
+        y = y * x + a;
+        m = m * ax + a.abs();
+    }
+    (y, d, h, m)
+}
+
 /// One root search: the polynomial, the bound on its coefficients' errors, the sign tolerance
 /// and the relative Newton step at which a root counts as converged.
 #[derive(Clone, Copy)]
@@ -163,16 +182,31 @@ impl Search<'_> {
             x = 0.5 * (a + b);
         }
         for _ in 0..100 {
-            let (y, d, m) = p.eval_all(x);
+            let (y, d, half_dd, m) = value_slope_curvature(p, x);
             if y.abs() <= self.tol * m * 0.25 {
-                return x;
+                // Within the sign tolerance; the Newton step already at hand still removes what
+                // of the error lies above plain rounding.
+                let last = x - y / d;
+                return if d != 0.0 && last > a && last < b {
+                    last
+                } else {
+                    x
+                };
             }
             if (y > 0.0) == fa_pos {
                 a = x;
             } else {
                 b = x;
             }
-            let step = y / d;
+            // Halley's step (cubic convergence: two close roots slow Newton's for several
+            // steps), Newton's where the correction would not be small.
+            let newton_step = y / d;
+            let denominator = d - newton_step * half_dd;
+            let step = if (newton_step * half_dd).abs() <= 0.5 * d.abs() {
+                y / denominator
+            } else {
+                newton_step
+            };
             let newton = x - step;
             if d != 0.0 && newton > a && newton < b {
                 if step.abs() <= self.rel_step * x.abs().max(1e-3) {
