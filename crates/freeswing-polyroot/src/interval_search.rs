@@ -433,9 +433,25 @@ impl Scratch {
 
     /// Whether some equation's range over a box misses zero (`xu` the system's variables over
     /// it).
+    /// The system's leading rows (for an arm, the tip) are tested first, alone: most boxes far
+    /// from the point miss it, and the rest (the torque) is then not evaluated.
     fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, xu: &[Interval]) -> bool {
-        evaluate_affine(system, xu, &self.a, &mut self.f, None);
-        layout.rows.iter().any(|&e| !self.f[e].contains_zero())
+        let (n, split) = (self.n, system.leading_rows().min(self.n));
+        let misses = |f: &[Interval], range: std::ops::Range<usize>| {
+            layout
+                .rows
+                .iter()
+                .any(|e| range.contains(e) && !f[*e].contains_zero())
+        };
+        system.evaluate_rows_affine(xu, &self.a, &mut self.f, 0..split);
+        if misses(&self.f, 0..split) {
+            return true;
+        }
+        if split == n {
+            return false;
+        }
+        system.evaluate_rows_affine(xu, &self.a, &mut self.f, split..n);
+        misses(&self.f, split..n)
     }
 
     /// The Krawczyk test of box `u` in search coordinates (`m` equations and coordinates; `xu`

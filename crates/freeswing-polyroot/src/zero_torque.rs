@@ -11,6 +11,9 @@
 //! alone in the other joints.
 
 use crate::homotopy::{Circle, MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError};
+use fixed::FixedPose;
+
+mod fixed;
 
 /// The most joints a zero-torque system has (a square system: task rows plus one, at most
 /// six rows and one failed joint).
@@ -69,58 +72,6 @@ impl<T: Scalar> Aff<T> {
             o[i] = self.r[i][0] * v[0] + self.r[i][1] * v[1] + self.r[i][2] * v[2] + self.t[i] * u;
         }
         (o, self.w * u)
-    }
-}
-
-/// A fixed transform `F_i` (real rotation rows and translation), applied to values of any
-/// scalar type with real-by-scalar products (half the work of complex-by-complex ones).
-type FixedPose = ([[f64; 3]; 3], [f64; 3]);
-
-fn fixed_apply<T: Scalar>(f: &FixedPose, v: &[T; 3], u: T) -> ([T; 3], T) {
-    let (r, t) = f;
-    let mut o = [T::zero(); 3];
-    for i in 0..3 {
-        o[i] = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]) + u.scale(t[i]);
-    }
-    (o, u)
-}
-
-fn fixed_rotate<T: Scalar>(f: &FixedPose, v: &[T; 3]) -> [T; 3] {
-    let r = &f.0;
-    let mut o = [T::zero(); 3];
-    for (i, oi) in o.iter_mut().enumerate() {
-        *oi = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]);
-    }
-    o
-}
-
-fn fixed_rotate_back<T: Scalar>(f: &FixedPose, v: &[T; 3]) -> [T; 3] {
-    let r = &f.0;
-    let mut o = [T::zero(); 3];
-    for (i, oi) in o.iter_mut().enumerate() {
-        *oi = v[0].scale(r[0][i]) + v[1].scale(r[1][i]) + v[2].scale(r[2][i]);
-    }
-    o
-}
-
-impl<T: Scalar> Aff<T> {
-    /// `self` then the fixed transform `f` (the composition `self * F`).
-    fn then_fixed(&self, f: &FixedPose) -> Aff<T> {
-        let (fr, ft) = f;
-        let mut r = [[T::zero(); 3]; 3];
-        let mut t = [T::zero(); 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                r[i][j] = self.r[i][0].scale(fr[0][j])
-                    + self.r[i][1].scale(fr[1][j])
-                    + self.r[i][2].scale(fr[2][j]);
-            }
-            t[i] = self.r[i][0].scale(ft[0])
-                + self.r[i][1].scale(ft[1])
-                + self.r[i][2].scale(ft[2])
-                + self.t[i];
-        }
-        Aff { r, t, w: self.w }
     }
 }
 
@@ -303,13 +254,14 @@ impl ZeroTorqueSystem {
             .map(|f| {
                 let m = f.rotation.matrix();
                 let t = f.translation.vector;
-                (
+                FixedPose::new(
                     [
                         [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
                         [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
                         [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
                     ],
                     [t.x, t.y, t.z],
+                    length,
                 )
             })
             .collect();
@@ -457,25 +409,35 @@ impl ZeroTorqueSystem {
     /// The homogenised tip (over `L`) and torque (over its bound, when free): the values alone,
     /// for an evaluation without derivatives ([`ZeroTorqueSystem::gradients`] gives both).
     fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T]) -> ([T; 3], T) {
+        let torque = if self.free {
+            self.torque(x, h)
+        } else {
+            T::zero()
+        };
+        (self.tip(x, h), torque)
+    }
+
+    /// The homogenised tip over `L`: `F_1 Z_1 ... F_n Z_n (tip, 1)`.
+    fn tip<T: Scalar>(&self, x: &[T], h: &[T]) -> [T; 3] {
+        let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
+        for j in (0..self.roles.len()).rev() {
+            chainv = self.motion(j, x, h).apply(&chainv.0, chainv.1);
+            chainv = self.fixed[j].apply(&chainv.0, chainv.1);
+        }
+        let inv_l = 1.0 / self.length;
+        chainv.0.map(|v| v.scale(inv_l))
+    }
+
+    /// The homogenised torque `tau_K` over its bound (a free rest's system only).
+    fn torque<T: Scalar>(&self, x: &[T], h: &[T]) -> T {
         let n = self.roles.len();
         let mo = |j: usize| self.motion(j, x, h);
         let wt = |j: usize| self.weight(j, h);
-        // Tip: F_1 Z_1 ... F_n Z_n (tip, 1).
-        let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
-        for j in (0..n).rev() {
-            chainv = mo(j).apply(&chainv.0, chainv.1);
-            chainv = fixed_apply(&self.fixed[j], &chainv.0, chainv.1);
-        }
-        let inv_l = 1.0 / self.length;
-        let tip = chainv.0.map(|v| v.scale(inv_l));
-        if !self.free {
-            return (tip, T::zero());
-        }
         let k = self.k;
         // Gravity in the frame after F_K: R(F_1 Z_1 ... F_K)^T g.
         let mut g: [T; 3] = self.gravity.map(T::real);
         for j in 0..=k {
-            g = fixed_rotate_back(&self.fixed[j], &g);
+            g = self.fixed[j].rotate_back(&g);
             if j < k {
                 g = mo(j).rotate_back(&g);
             }
@@ -492,7 +454,7 @@ impl ZeroTorqueSystem {
                 for j in (k..n).rev() {
                     if j + 1 < n {
                         q = mo(j + 1).apply(&q.0, q.1);
-                        q = fixed_apply(&self.fixed[j + 1], &q.0, q.1);
+                        q = self.fixed[j + 1].apply(&q.0, q.1);
                         p = p * wt(j + 1);
                     }
                     let m = self.masses[j];
@@ -511,7 +473,7 @@ impl ZeroTorqueSystem {
                 -(g[2] * p).scale(m)
             }
         };
-        (tip, torque.scale(inv_t))
+        torque.scale(inv_t)
     }
 
     /// The variables of joint `j` with their Jacobian columns: `(column, variable)`, the
@@ -557,7 +519,7 @@ impl ZeroTorqueSystem {
         let mut suffix = [(self.tip.map(T::real), one); MAX_JOINTS];
         for j in (0..nj.saturating_sub(1)).rev() {
             let (v, u) = z[j + 1].apply(&suffix[j + 1].0, suffix[j + 1].1);
-            suffix[j] = fixed_apply(&f[j + 1], &v, u);
+            suffix[j] = f[j + 1].apply(&v, u);
         }
         let mut prefix = Aff::identity().then_fixed(&f[0]);
         let mut tip = [zero; 3];
@@ -582,10 +544,10 @@ impl ZeroTorqueSystem {
         let inv_t = 1.0 / self.torque_scale;
         // Gravity in the frame after F_j (before Z_j), j = 0..=K.
         let mut u = [[zero; 3]; MAX_JOINTS];
-        u[0] = fixed_rotate_back(&f[0], &self.gravity.map(T::real));
+        u[0] = f[0].rotate_back(&self.gravity.map(T::real));
         for j in 1..=k {
             let prev = z[j - 1].rotate_back(&u[j - 1]);
-            u[j] = fixed_rotate_back(&f[j], &prev);
+            u[j] = f[j].rotate_back(&prev);
         }
         let g = u[k];
         let revolute = matches!(self.roles[k], Role::Revolute(..) | Role::HeldRevolute(..));
@@ -599,7 +561,7 @@ impl ZeroTorqueSystem {
                 if j + 1 < nj {
                     p[j] = p[j + 1] * wt[j + 1];
                     let (v, w) = z[j + 1].apply(&q[j + 1].0, q[j + 1].1);
-                    acc = fixed_apply(&f[j + 1], &v, w);
+                    acc = f[j + 1].apply(&v, w);
                 }
                 let m = self.masses[j];
                 for i in 0..3 {
@@ -668,7 +630,7 @@ impl ZeroTorqueSystem {
         // Joints before K turn gravity: d tau = rho_d . (dZ_d^T u_d), rho_{K-1} = R(F_K) omega,
         // rho_{d-1} = R(F_d) Z_d rho_d.
         if k > 0 {
-            let mut rho = fixed_rotate(&f[k], &omega);
+            let mut rho = f[k].rotate(&omega);
             for d in (0..k).rev() {
                 let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
@@ -676,7 +638,7 @@ impl ZeroTorqueSystem {
                     dtau[col] = (rho[0] * dg[0] + rho[1] * dg[1] + rho[2] * dg[2]).scale(inv_t);
                 }
                 if d > 0 {
-                    rho = fixed_rotate(&f[d], &z[d].rotate(&rho));
+                    rho = f[d].rotate(&z[d].rotate(&rho));
                 }
             }
         }
@@ -777,6 +739,36 @@ impl PolySystem for ZeroTorqueSystem {
     fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
         let ones = [T::one(); MAX_VARIABLES];
         self.fill(x, &ones[..self.structure.groups().len()], a, f, jac, false);
+    }
+    /// The circles and the tip rows come before the torque: the torque's chain (gravity into
+    /// the failed joint's frame, the outboard links' moment) is evaluated apart.
+    fn leading_rows(&self) -> usize {
+        self.circles.len() + self.rows
+    }
+    fn evaluate_rows_affine<T: Scalar>(
+        &self,
+        x: &[T],
+        a: &[T],
+        f: &mut [T],
+        rows: std::ops::Range<usize>,
+    ) {
+        let ones = [T::one(); MAX_VARIABLES];
+        let h = &ones[..self.structure.groups().len()];
+        let nc = self.circles.len();
+        for (e, &(i, _)) in self.circles.iter().enumerate() {
+            if rows.contains(&e) {
+                f[e] = x[i] * x[i] + x[i + 1] * x[i + 1] - T::one();
+            }
+        }
+        if rows.start < nc + self.rows && rows.end > nc {
+            let tip = self.tip(x, h);
+            for r in 0..self.rows {
+                f[nc + r] = tip[r] - a[r];
+            }
+        }
+        if self.free && rows.contains(&(nc + self.rows)) {
+            f[nc + self.rows] = self.torque(x, h) - a[self.rows];
+        }
     }
     fn circles(&self) -> Vec<Circle> {
         self.circles

@@ -105,6 +105,25 @@ fn check_system(sys: &ZeroTorqueSystem, point: &[f64], level: f64, q: &[f64]) {
             );
         }
     }
+    // The leading rows and the rest, evaluated apart (the interval search's first test), are
+    // the whole evaluation's.
+    let split = sys.leading_rows();
+    assert!(split <= n);
+    let mut whole = vec![C64::new(0.0, 0.0); n];
+    evaluate_affine(sys, &xc, &ac, &mut whole, None);
+    let nan = C64::new(f64::NAN, f64::NAN);
+    for rows in [0..split, split..n] {
+        let mut part = vec![nan; n];
+        sys.evaluate_rows_affine(&xc, &ac, &mut part, rows.clone());
+        for e in rows {
+            assert!(
+                (part[e] - whole[e]).norm() <= 1e-12 * (1.0 + whole[e].norm()),
+                "row {e} apart: {} vs {}",
+                part[e],
+                whole[e]
+            );
+        }
+    }
     // The affine evaluation (which skips the h columns) is the homogeneous one at h = 1.
     let ones = vec![C64::new(1.0, 0.0); groups];
     sys.evaluate(&xc, &ones, &ac, &mut fc, Some(&mut jc));

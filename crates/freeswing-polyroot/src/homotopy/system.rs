@@ -44,6 +44,24 @@ pub trait PolySystem: Sync {
     fn circles(&self) -> Vec<Circle> {
         Vec::new()
     }
+    /// How many leading equations [`PolySystem::evaluate_rows_affine`] evaluates apart from the
+    /// rest (a first, cheaper test of a box in the interval search). All of them by default.
+    fn leading_rows(&self) -> usize {
+        self.size()
+    }
+    /// `F(x; a)` (every `h_g = 1`) at least for the equations in `rows` (`0..leading_rows()` or
+    /// `leading_rows()..size()`); other entries of `f` may be left as they were. The default
+    /// evaluates every equation.
+    fn evaluate_rows_affine<T: Scalar>(
+        &self,
+        x: &[T],
+        a: &[T],
+        f: &mut [T],
+        rows: std::ops::Range<usize>,
+    ) {
+        let _ = rows;
+        self.evaluate_affine(x, a, f, None);
+    }
     /// `F(x; a)` and `dF/dx` (row-major `n x n`) of the system itself (every `h_g = 1`). The
     /// default evaluates the homogenisation and drops the `h` columns; a system may skip them.
     fn evaluate_affine<T: Scalar>(&self, x: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {

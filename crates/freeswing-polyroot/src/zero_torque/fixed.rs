@@ -1,0 +1,239 @@
+//! The fixed transforms `F_i` of the canonical form, held by their nonzero entries.
+//!
+//! Most entries of a D-H or URDF joint's fixed rotation are 0 or +-1 (cosines and sines of
+//! multiples of pi/2), so a product with `F_i` is mostly copies and sign changes: held as such,
+//! it costs no multiplication and, in interval arithmetic, no outward rounding. Entries within
+//! four units in the last place of 0 or +-1 are taken as exactly that: they are the rounded
+//! cosines and sines of such angles (`cos(pi/2)` is `6.1e-17` in floating point), and the
+//! difference is far below any tolerance of the kinematics.
+
+use super::Aff;
+use crate::homotopy::Scalar;
+
+/// What multiplying by one entry takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Factor {
+    One,
+    MinusOne,
+    General(f64),
+}
+
+impl Factor {
+    /// `None` for a zero.
+    fn of(v: f64, snap: f64) -> Option<Factor> {
+        if v.abs() <= snap {
+            None
+        } else if (v - 1.0).abs() <= snap {
+            Some(Factor::One)
+        } else if (v + 1.0).abs() <= snap {
+            Some(Factor::MinusOne)
+        } else {
+            Some(Factor::General(v))
+        }
+    }
+
+    #[inline(always)]
+    fn times<T: Scalar>(self, x: T) -> T {
+        match self {
+            Factor::One => x,
+            Factor::MinusOne => -x,
+            Factor::General(v) => x.scale(v),
+        }
+    }
+}
+
+/// A sum `sum_k factor_k x_(index_k)` over at most four nonzero terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Terms {
+    items: [(usize, Factor); 4],
+    len: usize,
+}
+
+impl Terms {
+    fn new(entries: impl IntoIterator<Item = (usize, Option<Factor>)>) -> Terms {
+        let mut t = Terms {
+            items: [(0, Factor::One); 4],
+            len: 0,
+        };
+        for (i, f) in entries {
+            if let Some(f) = f {
+                t.items[t.len] = (i, f);
+                t.len += 1;
+            }
+        }
+        t
+    }
+
+    /// The sum over `x(index)`; the first term starts it (no addition of a zero).
+    #[inline(always)]
+    fn sum<T: Scalar>(&self, x: impl Fn(usize) -> T) -> T {
+        let mut terms = self.items[..self.len].iter();
+        let Some(&(i, f)) = terms.next() else {
+            return T::zero();
+        };
+        terms.fold(f.times(x(i)), |acc, &(i, f)| match f {
+            Factor::One => acc + x(i),
+            Factor::MinusOne => acc - x(i),
+            Factor::General(v) => acc + x(i).scale(v),
+        })
+    }
+}
+
+/// A fixed transform `(R, t)` by its nonzero entries: `R`'s rows with `t` (index 3), `R`'s
+/// columns, and `t` alone.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct FixedPose {
+    rows: [Terms; 3],
+    rotation_rows: [Terms; 3],
+    columns: [Terms; 3],
+    translation: Terms,
+}
+
+impl FixedPose {
+    /// From the rotation's rows and the translation; translation entries within four units in
+    /// the last place of `length` count as zero.
+    pub(super) fn new(r: [[f64; 3]; 3], t: [f64; 3], length: f64) -> FixedPose {
+        let snap = 4.0 * f64::EPSILON;
+        let snap_t = snap * length;
+        let entry = |v: f64| Factor::of(v, snap);
+        let shift = |v: f64| {
+            if v.abs() <= snap_t {
+                None
+            } else if v == 1.0 {
+                Some(Factor::One)
+            } else if v == -1.0 {
+                Some(Factor::MinusOne)
+            } else {
+                Some(Factor::General(v))
+            }
+        };
+        FixedPose {
+            rows: [0, 1, 2].map(|i| {
+                Terms::new(
+                    (0..3)
+                        .map(|j| (j, entry(r[i][j])))
+                        .chain([(3, shift(t[i]))]),
+                )
+            }),
+            rotation_rows: [0, 1, 2].map(|i| Terms::new((0..3).map(|j| (j, entry(r[i][j]))))),
+            columns: [0, 1, 2].map(|j| Terms::new((0..3).map(|i| (i, entry(r[i][j]))))),
+            translation: Terms::new((0..3).map(|k| (k, shift(t[k])))),
+        }
+    }
+
+    /// Applied to the homogeneous point `(v, u)`: `(R v + t u, u)`.
+    #[inline]
+    pub(super) fn apply<T: Scalar>(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
+        let x = [v[0], v[1], v[2], u];
+        let mut o = [T::zero(); 3];
+        for (oi, row) in o.iter_mut().zip(&self.rows) {
+            *oi = row.sum(|i| x[i]);
+        }
+        (o, u)
+    }
+
+    /// `R v`.
+    #[inline]
+    pub(super) fn rotate<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
+        let mut o = [T::zero(); 3];
+        for (oi, row) in o.iter_mut().zip(&self.rotation_rows) {
+            *oi = row.sum(|i| v[i]);
+        }
+        o
+    }
+
+    /// `R^T v`.
+    #[inline]
+    pub(super) fn rotate_back<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
+        let mut o = [T::zero(); 3];
+        for (oi, column) in o.iter_mut().zip(&self.columns) {
+            *oi = column.sum(|i| v[i]);
+        }
+        o
+    }
+}
+
+impl<T: Scalar> Aff<T> {
+    /// `self` then the fixed transform `f` (the composition `self * F`).
+    #[inline]
+    pub(super) fn then_fixed(&self, f: &FixedPose) -> Aff<T> {
+        let mut r = [[T::zero(); 3]; 3];
+        let mut t = [T::zero(); 3];
+        for i in 0..3 {
+            let row = &self.r[i];
+            for (rij, column) in r[i].iter_mut().zip(&f.columns) {
+                *rij = column.sum(|k| row[k]);
+            }
+            t[i] = if f.translation.len == 0 {
+                self.t[i]
+            } else {
+                f.translation.sum(|k| row[k]) + self.t[i]
+            };
+        }
+        Aff { r, t, w: self.w }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dense_apply(r: &[[f64; 3]; 3], t: &[f64; 3], v: &[f64; 3], u: f64) -> [f64; 3] {
+        [0, 1, 2].map(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2] + t[i] * u)
+    }
+
+    #[test]
+    fn sparse_products_equal_the_dense_ones() {
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let poses = [
+            // cos(pi/2) as floating point gives it: snapped to an exact zero.
+            (
+                [
+                    [std::f64::consts::FRAC_PI_2.cos(), 0.0, -1.0],
+                    [0.0, 1.0, 0.0],
+                    [1.0, 0.0, 6.1e-17],
+                ],
+                [1.0, 0.0, 0.0],
+            ),
+            (
+                [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+                [0.2, -1.0, 0.7],
+            ),
+        ];
+        let (v, u) = ([0.4, -1.3, 2.1], 0.9);
+        for (r, t) in poses {
+            let f = FixedPose::new(r, t, 1.0);
+            let (got, w) = f.apply(&v, u);
+            assert_eq!(w, u);
+            let want = dense_apply(&r, &t, &v, u);
+            for i in 0..3 {
+                assert!((got[i] - want[i]).abs() < 1e-15, "{got:?} {want:?}");
+            }
+            let rot = f.rotate(&v);
+            let want = dense_apply(&r, &[0.0; 3], &v, 0.0);
+            let back = f.rotate_back(&v);
+            let rt = [0, 1, 2].map(|i| [r[0][i], r[1][i], r[2][i]]);
+            let want_back = dense_apply(&rt, &[0.0; 3], &v, 0.0);
+            for i in 0..3 {
+                assert!((rot[i] - want[i]).abs() < 1e-15);
+                assert!((back[i] - want_back[i]).abs() < 1e-15);
+            }
+            // (A F) p = A (F p) for an affine A.
+            let a = Aff {
+                r: [[0.1, 0.7, -0.2], [0.5, -0.3, 0.9], [-0.8, 0.4, 0.6]],
+                t: [0.3, -0.6, 1.1],
+                w: 1.0,
+            };
+            let (fp, fu) = f.apply(&v, u);
+            let (want, _) = a.apply(&fp, fu);
+            let (got, _) = a.then_fixed(&f).apply(&v, u);
+            for i in 0..3 {
+                assert!((got[i] - want[i]).abs() < 1e-14);
+            }
+        }
+        // The quarter-turn pose is signed copies: one term a row.
+        let f = FixedPose::new(poses[0].0, poses[0].1, 1.0);
+        assert_eq!(f.rows.map(|r| r.len), [2, 1, 1]);
+        assert_eq!(f.columns.map(|c| c.len), [1, 1, 1]);
+    }
+}
