@@ -547,24 +547,25 @@ impl Scratch {
         layout.reduced_jacobian(&self.cj, &self.cx, self.n, &mut self.jt);
     }
 
-    /// The coordinate of box `u` along which the equations change most over it: the largest
-    /// smear `w_k sum_r |dF_r/du_k|` (Kearfott's rule), the derivatives at the box's centre.
-    fn smeared<S: PolySystem>(&mut self, system: &S, layout: &Layout, u: &[Interval]) -> usize {
+    /// `sum_r |dF_r/du_k|` for each search coordinate `k`, the derivatives at the centre of box
+    /// `u`: what the smear rule weighs the widths by.
+    fn derivative_sums<S: PolySystem>(
+        &mut self,
+        system: &S,
+        layout: &Layout,
+        u: &[Interval],
+    ) -> Sums {
         let m = self.m;
         let mut t = [0.0; MAX_VARIABLES];
         for (tk, v) in t.iter_mut().zip(u) {
             *tk = v.mid();
         }
         self.at_point(system, layout, &t[..m]);
-        let mut best = (widest(u).0, -1.0);
-        for (k, v) in u.iter().enumerate() {
-            let d: f64 = (0..m).map(|r| self.jt[r * m + k].abs()).sum();
-            let smear = d * v.width();
-            if smear > best.1 {
-                best = (k, smear);
-            }
+        let mut d = [0.0; MAX_VARIABLES];
+        for (k, dk) in d.iter_mut().enumerate().take(m) {
+            *dk = (0..m).map(|r| self.jt[r * m + k].abs()).sum();
         }
-        best.0
+        d
     }
 
     /// Newton's method in search coordinates from `t`, in floats: the refined point, when it
@@ -698,6 +699,22 @@ pub fn search_real<S: PolySystem>(
     })
 }
 
+/// Per search coordinate, the summed derivative magnitudes at a box's centre.
+type Sums = [f64; MAX_VARIABLES];
+
+/// The coordinate of box `u` along which the equations change most over it: the largest smear
+/// `w_k sum_r |dF_r/du_k|` (Kearfott's rule), from the derivative sums `d`.
+fn smeared(u: &[Interval], d: &Sums) -> usize {
+    let mut best = (widest(u).0, -1.0);
+    for (k, v) in u.iter().enumerate() {
+        let smear = d[k] * v.width();
+        if smear > best.1 {
+            best = (k, smear);
+        }
+    }
+    best.0
+}
+
 /// The work shared by the parts of one search: boxes examined, and whether a part has ended
 /// undecided (the others then stop).
 struct Work {
@@ -723,9 +740,11 @@ fn explore<S: PolySystem>(
     let mut proved: Vec<Proved> = Vec::new();
     let mut x0 = vec![Interval::point(0.0); system.size()];
     layout.variables(&part, &mut x0);
-    // Boxes with the system's variables over them.
-    let mut stack = vec![(part, x0)];
-    while let Some((u, xu)) = stack.pop() {
+    // Boxes with the system's variables over them, and the derivative sums a parent leaves its
+    // halves (each box's own are taken every other level: the bisection rule is a heuristic,
+    // and the derivatives at the parent's centre are half the cost of an evaluation away).
+    let mut stack: Vec<(Vec<Interval>, Vec<Interval>, Option<Sums>)> = vec![(part, x0, None)];
+    while let Some((u, xu, inherited)) = stack.pop() {
         if work.stop.load(Ordering::Relaxed) {
             return Err(None);
         }
@@ -746,13 +765,19 @@ fn explore<S: PolySystem>(
         if widest(&u).1 < opts.min_width {
             return fail(Undecided::SmallBox);
         }
-        let k = scratch.smeared(system, layout, &u);
+        let (k, passed) = match inherited {
+            Some(d) => (smeared(&u, &d), None),
+            None => {
+                let d = scratch.derivative_sums(system, layout, &u);
+                (smeared(&u, &d), Some(d))
+            }
+        };
         let (left, right) = halves(u, k);
         let mut xr = xu.clone();
         layout.variable(k, right[k], &mut xr);
         layout.variable(k, left[k], &mut xu);
-        stack.push((right, xr));
-        stack.push((left, xu));
+        stack.push((right, xr, passed));
+        stack.push((left, xu, passed));
     }
     Ok(proved)
 }
