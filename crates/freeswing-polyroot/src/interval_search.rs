@@ -10,13 +10,16 @@
 //! and the search declines). The circle equations hold identically there and are left out, so
 //! that `m` equations remain in `m` coordinates. A box `U` of the domain is
 //! - discarded when one equation's range over `U` (the system evaluated in interval arithmetic
-//!   at `cos U`, `sin U`) misses zero, or when the Krawczyk image
+//!   at `cos U`, `sin U`; the system's leading rows first and alone,
+//!   [`PolySystem::leading_rows`], for an arm the tip) misses zero, or when the Krawczyk image
 //!   `K(U) = m - Y F(m) + (I - Y J(U)) (U - m)` misses `U` (every solution in `U` lies in
 //!   `K(U)`, for any matrix `Y`);
 //! - proved to hold exactly one solution when `K(U)` lies in the interior of `U`, or when the
 //!   box `V` around a Newton point that covers `U` passes that test;
 //! - bisected otherwise, through the coordinate of largest smear (its width times the summed
-//!   magnitudes of the equations' derivatives along it at the box's centre; Kearfott's rule).
+//!   magnitudes of the equations' derivatives along it at the box's centre; Kearfott's rule;
+//!   a box's halves take their parent's derivatives, so that they are evaluated every other
+//!   level).
 //!
 //! Boxes inside a proved one are discarded (they can hold only its solution); two proved boxes
 //! hold distinct solutions when their Krawczyk images are disjoint and the same one when either

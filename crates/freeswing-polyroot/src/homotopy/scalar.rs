@@ -27,6 +27,10 @@ pub trait Scalar:
     fn scale(self, v: f64) -> Self {
         Self::real(v) * self
     }
+    /// Whether a product costs more than its floating-point operations (outward rounding, sign
+    /// cases): constant matrices are then applied by their nonzero entries, else densely (which
+    /// the compiler vectorises).
+    const COSTLY_PRODUCTS: bool = false;
 }
 
 impl Scalar for C64 {
@@ -52,6 +56,7 @@ impl Scalar for f64 {
 }
 
 impl Scalar for Interval {
+    const COSTLY_PRODUCTS: bool = true;
     #[inline]
     fn real(v: f64) -> Self {
         Interval::point(v)
@@ -63,6 +68,7 @@ impl Scalar for Interval {
 }
 
 impl Scalar for CInterval {
+    const COSTLY_PRODUCTS: bool = true;
     #[inline]
     fn real(v: f64) -> Self {
         CInterval::new(Interval::point(v), Interval::point(0.0))

@@ -1,8 +1,12 @@
-//! The fixed transforms `F_i` of the canonical form, held by their nonzero entries.
+//! The fixed transforms `F_i` of the canonical form, held densely and by their nonzero entries.
 //!
 //! Most entries of a D-H or URDF joint's fixed rotation are 0 or +-1 (cosines and sines of
-//! multiples of pi/2), so a product with `F_i` is mostly copies and sign changes: held as such,
-//! it costs no multiplication and, in interval arithmetic, no outward rounding. Entries within
+//! multiples of pi/2), so a product with `F_i` is mostly copies and sign changes: applied by its
+//! nonzero entries it costs no multiplication and, in interval arithmetic, no outward rounding.
+//! Scalars whose products are plain floating-point operations ([`Scalar::COSTLY_PRODUCTS`] false:
+//! `f64`, complex numbers) take the dense product instead, branch-free and vectorised, which is
+//! faster for them (measured: the sparse form made the homotopy's point solve 7 % slower). Both
+//! forms hold the same entries. Entries within
 //! four units in the last place of 0 or +-1 are taken as exactly that: they are the rounded
 //! cosines and sines of such angles (`cos(pi/2)` is `6.1e-17` in floating point), and the
 //! difference is far below any tolerance of the kinematics.
@@ -83,6 +87,9 @@ impl Terms {
 /// columns, and `t` alone.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct FixedPose {
+    /// `R` (rows) and `t`, with the near-zero and near-unit entries made exact.
+    r: [[f64; 3]; 3],
+    t: [f64; 3],
     rows: [Terms; 3],
     rotation_rows: [Terms; 3],
     columns: [Terms; 3],
@@ -107,7 +114,15 @@ impl FixedPose {
                 Some(Factor::General(v))
             }
         };
+        let value = |f: Option<Factor>| match f {
+            None => 0.0,
+            Some(Factor::One) => 1.0,
+            Some(Factor::MinusOne) => -1.0,
+            Some(Factor::General(v)) => v,
+        };
         FixedPose {
+            r: r.map(|row| row.map(|v| value(entry(v)))),
+            t: t.map(|v| value(shift(v))),
             rows: [0, 1, 2].map(|i| {
                 Terms::new(
                     (0..3)
@@ -124,8 +139,16 @@ impl FixedPose {
     /// Applied to the homogeneous point `(v, u)`: `(R v + t u, u)`.
     #[inline]
     pub(super) fn apply<T: Scalar>(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
-        let x = [v[0], v[1], v[2], u];
         let mut o = [T::zero(); 3];
+        if !T::COSTLY_PRODUCTS {
+            let (r, t) = (&self.r, &self.t);
+            for i in 0..3 {
+                o[i] =
+                    v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]) + u.scale(t[i]);
+            }
+            return (o, u);
+        }
+        let x = [v[0], v[1], v[2], u];
         for (oi, row) in o.iter_mut().zip(&self.rows) {
             *oi = row.sum(|i| x[i]);
         }
@@ -136,6 +159,13 @@ impl FixedPose {
     #[inline]
     pub(super) fn rotate<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
         let mut o = [T::zero(); 3];
+        if !T::COSTLY_PRODUCTS {
+            let r = &self.r;
+            for (i, oi) in o.iter_mut().enumerate() {
+                *oi = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]);
+            }
+            return o;
+        }
         for (oi, row) in o.iter_mut().zip(&self.rotation_rows) {
             *oi = row.sum(|i| v[i]);
         }
@@ -146,6 +176,13 @@ impl FixedPose {
     #[inline]
     pub(super) fn rotate_back<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
         let mut o = [T::zero(); 3];
+        if !T::COSTLY_PRODUCTS {
+            let r = &self.r;
+            for (i, oi) in o.iter_mut().enumerate() {
+                *oi = v[0].scale(r[0][i]) + v[1].scale(r[1][i]) + v[2].scale(r[2][i]);
+            }
+            return o;
+        }
         for (oi, column) in o.iter_mut().zip(&self.columns) {
             *oi = column.sum(|i| v[i]);
         }
@@ -159,6 +196,21 @@ impl<T: Scalar> Aff<T> {
     pub(super) fn then_fixed(&self, f: &FixedPose) -> Aff<T> {
         let mut r = [[T::zero(); 3]; 3];
         let mut t = [T::zero(); 3];
+        if !T::COSTLY_PRODUCTS {
+            let (fr, ft) = (&f.r, &f.t);
+            for i in 0..3 {
+                for j in 0..3 {
+                    r[i][j] = self.r[i][0].scale(fr[0][j])
+                        + self.r[i][1].scale(fr[1][j])
+                        + self.r[i][2].scale(fr[2][j]);
+                }
+                t[i] = self.r[i][0].scale(ft[0])
+                    + self.r[i][1].scale(ft[1])
+                    + self.r[i][2].scale(ft[2])
+                    + self.t[i];
+            }
+            return Aff { r, t, w: self.w };
+        }
         for i in 0..3 {
             let row = &self.r[i];
             for (rij, column) in r[i].iter_mut().zip(&f.columns) {
