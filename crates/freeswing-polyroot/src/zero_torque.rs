@@ -80,32 +80,57 @@ impl<T: Scalar> Aff<T> {
 /// one `w I` with translation `(0, 0, d)` and weight `w` (a held joint has real values, `w = 1`).
 #[derive(Clone, Copy, Debug)]
 enum Motion<T> {
-    Revolute { c: T, s: T, w: T },
-    Prismatic { w: T, d: T },
+    Revolute { c: T, s: T, w: Weight<T> },
+    Prismatic { w: Weight<T>, d: T },
+}
+
+/// A homogenising weight, or none where it is exactly one (a held joint, an affine
+/// evaluation): no product then, which in interval arithmetic also means no outward rounding.
+type Weight<T> = Option<T>;
+
+/// `w v`.
+#[inline]
+fn weighted<T: Scalar>(w: Weight<T>, v: T) -> T {
+    match w {
+        Some(w) => w * v,
+        None => v,
+    }
 }
 
 impl<T: Scalar> Motion<T> {
     /// Applied to the homogeneous point `(v, u)`.
     fn apply(&self, v: &[T; 3], u: T) -> ([T; 3], T) {
         match *self {
-            Motion::Revolute { c, s, w } => {
-                ([c * v[0] - s * v[1], s * v[0] + c * v[1], w * v[2]], w * u)
-            }
-            Motion::Prismatic { w, d } => ([w * v[0], w * v[1], w * v[2] + d * u], w * u),
+            Motion::Revolute { c, s, w } => (
+                [c * v[0] - s * v[1], s * v[0] + c * v[1], weighted(w, v[2])],
+                weighted(w, u),
+            ),
+            Motion::Prismatic { w, d } => (
+                [
+                    weighted(w, v[0]),
+                    weighted(w, v[1]),
+                    weighted(w, v[2]) + d * u,
+                ],
+                weighted(w, u),
+            ),
         }
     }
     /// Its rotation part applied to `v`.
     fn rotate(&self, v: &[T; 3]) -> [T; 3] {
         match *self {
-            Motion::Revolute { c, s, w } => [c * v[0] - s * v[1], s * v[0] + c * v[1], w * v[2]],
-            Motion::Prismatic { w, .. } => [w * v[0], w * v[1], w * v[2]],
+            Motion::Revolute { c, s, w } => {
+                [c * v[0] - s * v[1], s * v[0] + c * v[1], weighted(w, v[2])]
+            }
+            Motion::Prismatic { w, .. } => v.map(|e| weighted(w, e)),
         }
     }
     /// Its rotation part, transposed, applied to `v`.
     fn rotate_back(&self, v: &[T; 3]) -> [T; 3] {
         match *self {
-            Motion::Revolute { c, s, w } => [c * v[0] + s * v[1], c * v[1] - s * v[0], w * v[2]],
-            Motion::Prismatic { w, .. } => [w * v[0], w * v[1], w * v[2]],
+            Motion::Revolute { c, s, w } => {
+                [c * v[0] + s * v[1], c * v[1] - s * v[0], weighted(w, v[2])]
+            }
+            Motion::Prismatic { w, .. } => v.map(|e| weighted(w, e)),
         }
     }
 }
@@ -120,16 +145,16 @@ impl<T: Scalar> Aff<T> {
                     [
                         r[i][0] * c + r[i][1] * s,
                         r[i][1] * c - r[i][0] * s,
-                        r[i][2] * w,
+                        weighted(w, r[i][2]),
                     ]
                 }),
-                t: self.t.map(|v| v * w),
-                w: self.w * w,
+                t: self.t.map(|v| weighted(w, v)),
+                w: weighted(w, self.w),
             },
             Motion::Prismatic { w, d } => Aff {
-                r: [0, 1, 2].map(|i| [r[i][0] * w, r[i][1] * w, r[i][2] * w]),
-                t: [0, 1, 2].map(|i| r[i][2] * d + self.t[i] * w),
-                w: self.w * w,
+                r: [0, 1, 2].map(|i| r[i].map(|e| weighted(w, e))),
+                t: [0, 1, 2].map(|i| r[i][2] * d + weighted(w, self.t[i])),
+                w: weighted(w, self.w),
             },
         }
     }
@@ -342,24 +367,24 @@ impl ZeroTorqueSystem {
 
     /// Joint `j`'s homogenised motion `Z(q_j)` (its derivatives are applied without being
     /// formed: [`ZeroTorqueSystem::motion_derivative_apply`]).
-    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: &[T]) -> Motion<T> {
+    fn motion<T: Scalar>(&self, j: usize, x: &[T], h: Option<&[T]>) -> Motion<T> {
         match self.roles[j] {
             Role::Revolute(i, g) => Motion::Revolute {
                 c: x[i],
                 s: x[i + 1],
-                w: h[g],
+                w: h.map(|h| h[g]),
             },
             Role::Prismatic(i, g) => Motion::Prismatic {
-                w: h[g],
+                w: h.map(|h| h[g]),
                 d: x[i].scale(self.length),
             },
             Role::HeldRevolute(c, s) => Motion::Revolute {
                 c: T::real(c),
                 s: T::real(s),
-                w: T::one(),
+                w: None,
             },
             Role::HeldPrismatic(v) => Motion::Prismatic {
-                w: T::one(),
+                w: None,
                 d: T::real(v),
             },
         }
@@ -400,15 +425,22 @@ impl ZeroTorqueSystem {
 
     /// Joint `j`'s homogenising factor `h_g` (1 for a held joint).
     fn weight<T: Scalar>(&self, j: usize, h: &[T]) -> T {
+        self.weight_of(j, Some(h)).unwrap_or(T::one())
+    }
+
+    /// Joint `j`'s homogenising factor, `None` where it is one (a held joint, or `h = None`:
+    /// an affine evaluation).
+    fn weight_of<T: Scalar>(&self, j: usize, h: Option<&[T]>) -> Weight<T> {
         match self.roles[j] {
-            Role::Revolute(_, g) | Role::Prismatic(_, g) => h[g],
-            _ => T::one(),
+            Role::Revolute(_, g) | Role::Prismatic(_, g) => h.map(|h| h[g]),
+            _ => None,
         }
     }
 
     /// The homogenised tip (over `L`) and torque (over its bound, when free): the values alone,
-    /// for an evaluation without derivatives ([`ZeroTorqueSystem::gradients`] gives both).
-    fn tip_and_torque<T: Scalar>(&self, x: &[T], h: &[T]) -> ([T; 3], T) {
+    /// for an evaluation without derivatives ([`ZeroTorqueSystem::gradients`] gives both); `h`
+    /// `None` for an affine one (every weight one).
+    fn tip_and_torque<T: Scalar>(&self, x: &[T], h: Option<&[T]>) -> ([T; 3], T) {
         let torque = if self.free {
             self.torque(x, h)
         } else {
@@ -418,7 +450,7 @@ impl ZeroTorqueSystem {
     }
 
     /// The homogenised tip over `L`: `F_1 Z_1 ... F_n Z_n (tip, 1)`.
-    fn tip<T: Scalar>(&self, x: &[T], h: &[T]) -> [T; 3] {
+    fn tip<T: Scalar>(&self, x: &[T], h: Option<&[T]>) -> [T; 3] {
         let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
         for j in (0..self.roles.len()).rev() {
             chainv = self.motion(j, x, h).apply(&chainv.0, chainv.1);
@@ -429,10 +461,10 @@ impl ZeroTorqueSystem {
     }
 
     /// The homogenised torque `tau_K` over its bound (a free rest's system only).
-    fn torque<T: Scalar>(&self, x: &[T], h: &[T]) -> T {
+    fn torque<T: Scalar>(&self, x: &[T], h: Option<&[T]>) -> T {
         let n = self.roles.len();
         let mo = |j: usize| self.motion(j, x, h);
-        let wt = |j: usize| self.weight(j, h);
+        let wt = |j: usize| self.weight_of(j, h);
         let k = self.k;
         // Gravity in the frame after F_K: R(F_1 Z_1 ... F_K)^T g.
         let mut g: [T; 3] = self.gravity.map(T::real);
@@ -455,7 +487,7 @@ impl ZeroTorqueSystem {
                     if j + 1 < n {
                         q = mo(j + 1).apply(&q.0, q.1);
                         q = self.fixed[j + 1].apply(&q.0, q.1);
-                        p = p * wt(j + 1);
+                        p = weighted(wt(j + 1), p);
                     }
                     let m = self.masses[j];
                     for i in 0..3 {
@@ -469,7 +501,7 @@ impl ZeroTorqueSystem {
             }
             Role::Prismatic(..) | Role::HeldPrismatic(_) => {
                 let m: f64 = self.masses[k..].iter().sum();
-                let p = (k..n).fold(T::one(), |p, j| p * wt(j));
+                let p = (k..n).fold(T::one(), |p, j| weighted(wt(j), p));
                 -(g[2] * p).scale(m)
             }
         };
@@ -507,10 +539,10 @@ impl ZeroTorqueSystem {
     ) -> ([T; 3], T) {
         let nj = self.roles.len();
         let (one, zero) = (T::one(), T::zero());
-        let mut z = [Motion::Prismatic { w: one, d: zero }; MAX_JOINTS];
+        let mut z = [Motion::Prismatic { w: None, d: zero }; MAX_JOINTS];
         let mut wt = [one; MAX_JOINTS];
         for j in 0..nj {
-            z[j] = self.motion(j, x, h);
+            z[j] = self.motion(j, x, homogeneous.then_some(h));
             wt[j] = self.weight(j, h);
         }
         let f = &self.fixed;
@@ -668,7 +700,7 @@ impl ZeroTorqueSystem {
         let hall = Self::all_weights(h, None);
         let equations = self.rows + usize::from(self.free);
         let (tip, torque) = match jac {
-            None => self.tip_and_torque(x, h),
+            None => self.tip_and_torque(x, homogeneous.then_some(h)),
             Some(jac) => {
                 for v in jac.iter_mut().take(n * w) {
                     *v = T::zero();
@@ -752,8 +784,6 @@ impl PolySystem for ZeroTorqueSystem {
         f: &mut [T],
         rows: std::ops::Range<usize>,
     ) {
-        let ones = [T::one(); MAX_VARIABLES];
-        let h = &ones[..self.structure.groups().len()];
         let nc = self.circles.len();
         for (e, &(i, _)) in self.circles.iter().enumerate() {
             if rows.contains(&e) {
@@ -761,13 +791,13 @@ impl PolySystem for ZeroTorqueSystem {
             }
         }
         if rows.start < nc + self.rows && rows.end > nc {
-            let tip = self.tip(x, h);
+            let tip = self.tip(x, None);
             for r in 0..self.rows {
                 f[nc + r] = tip[r] - a[r];
             }
         }
         if self.free && rows.contains(&(nc + self.rows)) {
-            f[nc + self.rows] = self.torque(x, h) - a[self.rows];
+            f[nc + self.rows] = self.torque(x, None) - a[self.rows];
         }
     }
     fn circles(&self) -> Vec<Circle> {
