@@ -800,9 +800,11 @@ enum Verdict {
 }
 
 impl Scratch {
-    /// Box `u` (with its variables `xu`) tested: by its ranges when wider than the Krawczyk
-    /// width, else by the Krawczyk operator on the box and, where that contracted the box (a
-    /// solution is likely near), on the box around a Newton point that covers it.
+    /// Box `u` (with its variables `xu`) tested: by its ranges first (the direct evaluation,
+    /// tighter than the one that comes with the interval Jacobian: at a point with six rests
+    /// 11,626 -> 10,998 boxes), then, when no wider than the Krawczyk width, by the Krawczyk
+    /// operator on the box and, where that contracted the box (a solution is likely near), on
+    /// the box around a Newton point that covers it.
     fn decide<S: PolySystem>(
         &mut self,
         system: &S,
@@ -812,12 +814,11 @@ impl Scratch {
         mut xu: Vec<Interval>,
     ) -> Verdict {
         let width = widest(&u).1;
+        if self.excluded(system, layout, &xu) {
+            return Verdict::Empty;
+        }
         if width > opts.krawczyk_width {
-            return if self.excluded(system, layout, &xu) {
-                Verdict::Empty
-            } else {
-                Verdict::Open(u, xu)
-            };
+            return Verdict::Open(u, xu);
         }
         match self.krawczyk(system, layout, &u, &xu) {
             Some(Test::Empty) => return Verdict::Empty,
