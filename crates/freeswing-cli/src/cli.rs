@@ -157,7 +157,7 @@ pub(crate) struct SolveArgs {
     #[arg(long, conflicts_with = "intervals")]
     pub(crate) numeric: bool,
     /// Where homotopy would run, try the interval search first ("method": "intervals": every
-    /// real rest proved, no generic solve, so one point takes tens of milliseconds instead of
+    /// real rest proved, no generic solve, so one point takes milliseconds instead of
     /// about a second); homotopy answers a point the search cannot decide. For a few points; a
     /// large --points file is faster by homotopy, whose generic solve the points share.
     #[arg(long)]

@@ -48,11 +48,11 @@ pub enum MethodChoice {
     #[default]
     Automatic,
     /// As [`MethodChoice::Automatic`], but where homotopy would run, the interval search first
-    /// at each point ([`Method::Intervals`]: no generic solve, so that one point costs tens of
+    /// at each point ([`Method::Intervals`]: no generic solve, so that one point costs
     /// milliseconds where the generic solve costs about a second), homotopy where it does not
     /// decide (its generic solve made then, once): the faster choice for a few points, slower
-    /// for many (each search takes milliseconds to a tenth of a second; a homotopy solve after
-    /// the generic one, about a millisecond).
+    /// for many (a search takes about a millisecond at a point with no rest and tens of them at
+    /// a point with rests; a homotopy solve after the generic one, about two).
     IntervalsFirst,
     /// The numeric solver always.
     Numeric,

@@ -225,7 +225,7 @@ impl Arm {
     /// arm; x, y, z for a spatial one): a dict with the keys of `freeswing solve --json`
     /// (docs/json.md). The paper's polynomial where it applies (every solution, certified), else
     /// homotopy continuation where it applies (with `intervals=True` the interval search
-    /// first: no generic solve, tens of milliseconds for one point), else (or with
+    /// first: no generic solve, milliseconds for one point), else (or with
     /// `numeric=True`) the numeric solver from `starts` seeded starts; when the rests form a
     /// family (a redundant arm) the counts are `None` and `solutions` holds up to `witnesses`
     /// of them, stable first.
