@@ -89,6 +89,8 @@ impl Terms {
 pub(super) struct FixedPose {
     /// `R` (rows) and `t`, with the near-zero and near-unit entries made exact.
     r: [[f64; 3]; 3],
+    /// `R^T`.
+    rt: [[f64; 3]; 3],
     t: [f64; 3],
     rows: [Terms; 3],
     rotation_rows: [Terms; 3],
@@ -120,8 +122,10 @@ impl FixedPose {
             Some(Factor::MinusOne) => -1.0,
             Some(Factor::General(v)) => v,
         };
+        let exact = r.map(|row| row.map(|v| value(entry(v))));
         FixedPose {
-            r: r.map(|row| row.map(|v| value(entry(v)))),
+            r: exact,
+            rt: [0, 1, 2].map(|j| [exact[0][j], exact[1][j], exact[2][j]]),
             t: t.map(|v| value(shift(v))),
             rows: [0, 1, 2].map(|i| {
                 Terms::new(
@@ -158,36 +162,30 @@ impl FixedPose {
     /// `R v`.
     #[inline]
     pub(super) fn rotate<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
-        let mut o = [T::zero(); 3];
-        if !T::COSTLY_PRODUCTS {
-            let r = &self.r;
-            for (i, oi) in o.iter_mut().enumerate() {
-                *oi = v[0].scale(r[i][0]) + v[1].scale(r[i][1]) + v[2].scale(r[i][2]);
-            }
-            return o;
-        }
-        for (oi, row) in o.iter_mut().zip(&self.rotation_rows) {
-            *oi = row.sum(|i| v[i]);
-        }
-        o
+        linear(&self.r, &self.rotation_rows, v)
     }
 
     /// `R^T v`.
     #[inline]
     pub(super) fn rotate_back<T: Scalar>(&self, v: &[T; 3]) -> [T; 3] {
-        let mut o = [T::zero(); 3];
-        if !T::COSTLY_PRODUCTS {
-            let r = &self.r;
-            for (i, oi) in o.iter_mut().enumerate() {
-                *oi = v[0].scale(r[0][i]) + v[1].scale(r[1][i]) + v[2].scale(r[2][i]);
-            }
-            return o;
-        }
-        for (oi, column) in o.iter_mut().zip(&self.columns) {
-            *oi = column.sum(|i| v[i]);
-        }
-        o
+        linear(&self.rt, &self.columns, v)
     }
+}
+
+/// `M v` for a 3 x 3 matrix held densely (`m`, rows) and by its rows' nonzero entries (`rows`).
+#[inline]
+fn linear<T: Scalar>(m: &[[f64; 3]; 3], rows: &[Terms; 3], v: &[T; 3]) -> [T; 3] {
+    let mut o = [T::zero(); 3];
+    if T::COSTLY_PRODUCTS {
+        for (oi, row) in o.iter_mut().zip(rows) {
+            *oi = row.sum(|i| v[i]);
+        }
+    } else {
+        for (oi, mi) in o.iter_mut().zip(m) {
+            *oi = v[0].scale(mi[0]) + v[1].scale(mi[1]) + v[2].scale(mi[2]);
+        }
+    }
+    o
 }
 
 impl<T: Scalar> Aff<T> {
