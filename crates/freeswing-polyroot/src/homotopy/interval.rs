@@ -1,6 +1,6 @@
 //! Interval arithmetic with outward rounding, real and rectangular complex: each operation
-//! computes its bounds in round-to-nearest and widens them by one unit in the last place, which
-//! encloses the exact result (round-to-nearest errs by at most half a unit).
+//! computes its bounds in round-to-nearest and widens them by one or two units in the last place,
+//! which encloses the exact result (round-to-nearest errs by at most half a unit).
 
 use super::scalar::C64;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -84,16 +84,23 @@ impl Interval {
             Interval::outward(f64::NAN, f64::NAN)
         }
     }
+    /// Bounds computed in round-to-nearest, widened to enclose the exact ones: each moves by
+    /// `|x| 2^-52 + 2^-1074`, more than the half unit in the last place a rounding can err by,
+    /// so that the result is at least the neighbouring float (`next_down`/`next_up`, which this
+    /// replaces: four operations and no branches instead of a dozen with several). A NaN bound
+    /// (or an infinity met from the wrong side) gives the unbounded interval.
+    #[inline]
     fn outward(lo: f64, hi: f64) -> Interval {
-        if lo.is_nan() || hi.is_nan() {
-            return Interval {
+        const SMALLEST: f64 = f64::from_bits(1); // 2^-1074
+        let lo = lo - (lo.abs() * f64::EPSILON + SMALLEST);
+        let hi = hi + (hi.abs() * f64::EPSILON + SMALLEST);
+        if lo <= hi {
+            Interval { lo, hi }
+        } else {
+            Interval {
                 lo: f64::NEG_INFINITY,
                 hi: f64::INFINITY,
-            };
-        }
-        Interval {
-            lo: lo.next_down(),
-            hi: hi.next_up(),
+            }
         }
     }
 }
@@ -274,6 +281,47 @@ mod tests {
         assert!(d.re.lo() <= -3.0 && d.re.hi() >= -3.0 && d.im.lo() <= 4.0 && d.im.hi() >= 4.0);
         assert!(Interval::point(1.0).strictly_inside(Interval::around(1.0, 1e-12)));
         assert!(!Interval::new(0.0, 1.0).strictly_inside(Interval::new(0.0, 2.0)));
+    }
+
+    #[test]
+    fn outward_rounding_encloses_the_exact_sum_and_product() {
+        // The exact result is the rounded one plus its error, found exactly (Knuth's two-sum,
+        // the fused multiply-add for products): the widened bounds must lie beyond it, across
+        // magnitudes from subnormal to huge, powers of two included.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = ((state >> 3) % 600) as i32 - 300;
+            let sign = if state & 1 == 0 { 1.0 } else { -1.0 };
+            match state % 7 {
+                0 => sign * 2f64.powi(exponent),
+                1 => sign * f64::from_bits(state % 4096),
+                _ => sign * (1.0 + mantissa) * 2f64.powi(exponent),
+            }
+        };
+        for _ in 0..20_000 {
+            let (a, b) = (next(), next());
+            let sum = Interval::point(a) + Interval::point(b);
+            let s = a + b;
+            let bb = s - a;
+            let err = (a - (s - bb)) + (b - bb);
+            assert!(sum.lo() - s <= err && err <= sum.hi() - s, "{a:e} + {b:e}");
+            assert!(sum.lo() < s || s == f64::NEG_INFINITY);
+            let product = Interval::point(a) * Interval::point(b);
+            let p = a * b;
+            if p.is_finite() && p.abs() > 1e-290 {
+                let err = a.mul_add(b, -p);
+                assert!(
+                    product.lo() - p <= err && err <= product.hi() - p,
+                    "{a:e} * {b:e}"
+                );
+            } else {
+                assert!(product.lo() <= p && p <= product.hi(), "{a:e} * {b:e}");
+            }
+        }
     }
 
     #[test]
