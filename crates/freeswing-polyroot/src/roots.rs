@@ -164,8 +164,9 @@ impl Search<'_> {
         (s, y)
     }
 
-    /// The root in a bracket where `p` is monotonic: Newton steps from the secant point, kept
-    /// inside the shrinking bracket, falling back to bisection.
+    /// The root in a bracket that holds exactly one (where `p` is monotonic, or one Descartes'
+    /// rule proved): safeguarded Halley steps from the secant point, kept inside the shrinking
+    /// bracket, falling back to bisection.
     fn refine(self, bracket: Bracket) -> f64 {
         let Bracket { a, b, fa, fb } = bracket;
         self.refine_from(bracket, a - fa * (b - a) / (fb - fa))
