@@ -435,9 +435,8 @@ impl Scratch {
     }
 
     /// Whether some equation's range over a box misses zero (`xu` the system's variables over
-    /// it).
-    /// The system's leading rows (for an arm, the tip) are tested first, alone: most boxes far
-    /// from the point miss it, and the rest (the torque) is then not evaluated.
+    /// it). The system's leading rows (for an arm, the tip) are tested first, alone: most boxes
+    /// far from the point miss it, and the rest (the torque) is then not evaluated.
     fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, xu: &[Interval]) -> bool {
         let (n, split) = (self.n, system.leading_rows().min(self.n));
         let misses = |f: &[Interval], range: std::ops::Range<usize>| {
@@ -525,10 +524,7 @@ impl Scratch {
     /// finite; any `Y` serves the Krawczyk test, a good one makes it decide).
     fn invert(&mut self) -> bool {
         let m = self.m;
-        for (c, v) in self.cm.iter_mut().zip(&self.mid) {
-            *c = C64::new(*v, 0.0);
-        }
-        if !self.lu.factor(&self.cm) {
+        if !factor_real(&mut self.lu, &mut self.cm, &self.mid) {
             return false;
         }
         for col in 0..m {
@@ -582,10 +578,7 @@ impl Scratch {
         let mut t = t.to_vec();
         for _ in 0..8 {
             self.at_point(system, layout, &t);
-            for (c, v) in self.cm.iter_mut().zip(&self.jt) {
-                *c = C64::new(*v, 0.0);
-            }
-            if !self.lu.factor(&self.cm) {
+            if !factor_real(&mut self.lu, &mut self.cm, &self.jt) {
                 return None;
             }
             for (b, &e) in self.cb.iter_mut().zip(&layout.rows) {
@@ -606,6 +599,15 @@ impl Scratch {
         }
         Some(t)
     }
+}
+
+/// Factors the real `m x m` matrix `a` (row-major) by the homotopy's complex LU, through its
+/// matrix buffer `cm`; `false` when a pivot vanishes or is not finite.
+fn factor_real(lu: &mut Lu, cm: &mut [C64], a: &[f64]) -> bool {
+    for (c, v) in cm.iter_mut().zip(a) {
+        *c = C64::new(*v, 0.0);
+    }
+    lu.factor(cm)
 }
 
 /// Every real solution of `F(x; a) = 0` in the domain (angles of the cosine-sine pairs in

@@ -262,9 +262,9 @@ pub enum IntervalUnavailable {
 }
 
 impl<'c> IntervalFailure<'c> {
-    /// The systems of `failure`'s rests; refused where the search does not apply. `options`
-    /// bound each search's work.
-    pub fn new(failure: &Failure<'c>, options: SearchOptions) -> Result<Self, IntervalUnavailable> {
+    /// The systems of `failure`'s rests, each search bounded by [`SearchOptions::default`]
+    /// ([`IntervalFailure::with_options`] for others); refused where the search does not apply.
+    pub fn new(failure: &Failure<'c>) -> Result<Self, IntervalUnavailable> {
         let kinds = systems(failure)?;
         if let Some(j) = failure
             .chain()
@@ -278,7 +278,7 @@ impl<'c> IntervalFailure<'c> {
         Ok(IntervalFailure {
             failure: *failure,
             kinds,
-            options,
+            options: SearchOptions::default(),
         })
     }
 

@@ -124,9 +124,8 @@ pub struct PointSolutions {
     pub boxes: Option<usize>,
     /// Every solution is there, certified: always for the polynomial method (unless infinite)
     /// and the interval search, for homotopy when every path ended and every real solution was
-    /// certified, for any method
-    /// at a point beyond the chain's reach (no solution, by that bound), else never for the
-    /// numeric solver.
+    /// certified, for any method at a point beyond the chain's reach (no solution, by that
+    /// bound), else never for the numeric solver.
     pub complete: bool,
     /// Numeric method and homotopy: solutions dropped, outside the limits in force or on a stop
     /// that gravity pulls away from.
@@ -284,9 +283,7 @@ impl<'c> PointSolver<'c> {
             MethodChoice::Numeric => None,
         };
         let intervals = match (choice, &planar) {
-            (MethodChoice::IntervalsFirst, None) => {
-                IntervalFailure::new(failure, SearchOptions::default()).ok()
-            }
+            (MethodChoice::IntervalsFirst, None) => IntervalFailure::new(failure).ok(),
             _ => None,
         };
         let solver = Self {
