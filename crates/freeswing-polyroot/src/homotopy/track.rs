@@ -1,6 +1,7 @@
 //! The path tracker: an adaptive fourth-order Runge-Kutta predictor on the Davidenko equation
-//! `H_x dx/dt = -H_t`, a Newton corrector at the new `t`, step halving on failure and doubling
-//! after runs of success; and the Cauchy endgame for paths that end at a singular solution.
+//! `H_x dx/dt = -H_t`, a Newton corrector at the new `t` (to a looser tolerance along the path
+//! than at its end), step halving on failure and step lengths aimed at a predictor error after
+//! success; and the Cauchy endgame for paths that end at a singular solution.
 
 use super::linear::Lu;
 use super::scalar::C64;
@@ -28,8 +29,13 @@ pub struct TrackOptions {
     pub max_parameter_step: f64,
     /// A step below this ends the path as failed.
     pub min_step: f64,
-    /// Newton's relative tolerance at each step.
+    /// Newton's relative tolerance at endpoints and in the endgame (whose loops compare
+    /// points to `1e-8`) ...
     pub tolerance: f64,
+    /// ... and at each step before it, where a point only needs to be near enough the path
+    /// for the next prediction (Bertini's tracking tolerance before the endgame; the endpoint
+    /// is refined to `tolerance` all the same).
+    pub step_tolerance: f64,
     /// A path whose largest coordinate exceeds this goes to infinity (the system's variables
     /// are scaled so that real solutions are of size about one).
     pub divergence: f64,
@@ -45,6 +51,7 @@ impl Default for TrackOptions {
             max_parameter_step: 0.2,
             min_step: 1e-13,
             tolerance: 1e-10,
+            step_tolerance: 1e-7,
             divergence: 1e8,
             endgame: 0.02,
         }
@@ -96,6 +103,8 @@ pub(crate) struct Tracker {
     y: Vec<C64>,
     scratch: Vec<C64>,
     steps: usize,
+    /// Newton's tolerance in the segment being tracked.
+    segment_tolerance: f64,
     /// The last accepted step length in `t`, where the next segment starts (a path's steps
     /// change smoothly from segment to segment; a fresh path starts small).
     step_hint: f64,
@@ -112,6 +121,17 @@ pub(crate) struct Tracker {
 
 /// A fresh path's first step, as a fraction of the largest.
 const FIRST_STEP: f64 = 0.1;
+/// The relative predictor error (the corrector's first correction) that step lengths aim at:
+/// a third of the most a step may have (`1e-2`, beyond which it is rejected), where Newton
+/// still reaches the step tolerance in about two corrections. Of `1e-3`, `3e-3`, `5e-3` and
+/// `1e-2`, the fewest evaluations over 400 points of `paper-spatial` (every joint failed).
+const TARGET_ERROR: f64 = 3e-3;
+/// A step's length is at most this many times the last one's ...
+const MAX_GROWTH: f64 = 4.0;
+/// ... at least this fraction of it (an accepted step with a large error) ...
+const MIN_GROWTH: f64 = 0.7;
+/// ... and aimed a little short of the target.
+const SAFETY: f64 = 0.9;
 
 enum Step {
     Done,
@@ -132,6 +152,7 @@ impl Tracker {
             y: z(),
             scratch: z(),
             steps: 0,
+            segment_tolerance: opts.tolerance,
             step_hint: FIRST_STEP * opts.max_step,
             first_correction: 0.0,
             cached_v: z(),
@@ -178,6 +199,7 @@ impl Tracker {
         x: &mut [C64],
         t: C64,
         iterations: usize,
+        tolerance: f64,
     ) -> bool {
         let mut last = f64::INFINITY;
         for it in 0..iterations {
@@ -200,7 +222,7 @@ impl Tracker {
             for (xi, d) in x.iter_mut().zip(&self.h) {
                 *xi += *d;
             }
-            let tol = self.opts.tolerance * scale;
+            let tol = tolerance * scale;
             if dx <= tol || (it > 0 && dx * (dx / last) <= tol) {
                 return true;
             }
@@ -218,7 +240,7 @@ impl Tracker {
             0.0f64,
             (self.step_hint.min(self.opts.max_step) / length).min(1.0),
         );
-        let mut run = 0;
+        let mut retried = false;
         while tau < 1.0 {
             if self.steps >= self.opts.max_steps {
                 return Step::Failed;
@@ -235,7 +257,7 @@ impl Tracker {
                     t0 + dt * (tau + h)
                 };
                 let mut y = std::mem::take(&mut self.y);
-                accepted = self.correct(hom, &mut y, tn, 3);
+                accepted = self.correct(hom, &mut y, tn, 3, self.segment_tolerance);
                 if accepted {
                     x.copy_from_slice(&y[..n]);
                     // The tangent at the new point, from the corrector's last factorisation.
@@ -251,19 +273,20 @@ impl Tracker {
             if accepted {
                 tau += h;
                 self.step_hint = h * length;
-                run += 1;
-                // Longer after three steps in a row, or at once when the predictor was
-                // accurate to a millionth (fourth order: doubling the step costs 32 times that).
-                if run >= 3 || self.first_correction < 1e-6 {
-                    h = (2.0 * h).min(self.opts.max_step / length);
-                    run = 0;
-                }
+                // The next step from this one's predictor error: fourth order, so the error
+                // scales as `h^5`; aimed at `TARGET_ERROR`, growing at most `MAX_GROWTH` times
+                // (not at all just after a rejection), shrinking at most to `MIN_GROWTH`.
+                let aim = SAFETY
+                    * (TARGET_ERROR / self.first_correction.max(f64::MIN_POSITIVE)).powf(0.2);
+                let growth = aim.clamp(MIN_GROWTH, if retried { 1.0 } else { MAX_GROWTH });
+                h = (h * growth).min(self.opts.max_step / length);
+                retried = false;
                 if norm(x) > self.opts.divergence {
                     return Step::Diverged;
                 }
             } else {
                 h *= 0.5;
-                run = 0;
+                retried = true;
                 if h * length < self.opts.min_step {
                     return if norm(x) > self.opts.divergence.sqrt() {
                         Step::Diverged
@@ -322,6 +345,7 @@ impl Tracker {
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let s0 = self.opts.endgame;
+        self.segment_tolerance = self.opts.step_tolerance;
         let end = (|| {
             match self.segment(hom, &mut x, C64::new(0.0, 0.0), C64::new(1.0 - s0, 0.0)) {
                 Step::Done => {}
@@ -343,6 +367,7 @@ impl Tracker {
                     return PathEnd::Regular;
                 }
             }
+            self.segment_tolerance = self.opts.tolerance;
             self.cauchy(hom, &mut x, s0)
         })();
         Path {
@@ -355,7 +380,7 @@ impl Tracker {
     /// Whether `x` is a nonsingular solution at `t` (Newton refines it in place, and the
     /// Jacobian's pivots stay within a ratio of `1e8`, relative to the point's scale).
     fn regular_at<H: Homotopy>(&mut self, hom: &mut H, x: &mut [C64], t: C64) -> bool {
-        self.correct(hom, x, t, 4) && {
+        self.correct(hom, x, t, 4, self.opts.tolerance) && {
             hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
             // A point far out on the chart (small homogenising coordinates) has a Jacobian
             // scaled by them: the bound on the pivot ratio grows with that scale.
