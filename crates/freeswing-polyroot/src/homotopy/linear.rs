@@ -78,6 +78,11 @@ impl Lu {
         self.pivots.0 / self.pivots.1
     }
 
+    /// The largest and smallest pivot magnitudes.
+    pub(crate) fn pivot_range(&self) -> (f64, f64) {
+        self.pivots
+    }
+
     /// Solves `A x = b` in place (`b` becomes `x`), with the factorisation of `A`.
     pub(crate) fn solve(&self, b: &mut [C64], scratch: &mut [C64]) {
         let n = self.n;

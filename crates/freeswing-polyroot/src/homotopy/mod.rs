@@ -22,6 +22,7 @@
 mod interval;
 mod krawczyk;
 pub(crate) mod linear;
+mod paired;
 mod rng;
 mod scalar;
 mod start;
@@ -37,6 +38,7 @@ pub use system::{
 };
 pub use track::{Path, PathEnd, TrackOptions};
 
+use paired::PairRow;
 use rayon::prelude::*;
 use rng::Rng;
 use start::{Chart, StartSystem};
@@ -460,13 +462,28 @@ fn direction(from: &[C64], to: &[C64]) -> Vec<C64> {
 
 /// The projective tracker of parameter homotopies.
 fn parameter_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker {
-    parameter_tracker_of(system.size() + system.structure().groups().len(), opts)
+    parameter_tracker_of(system.size() + system.structure().groups().len(), &[], opts)
+}
+
+/// The affine tracker of parameter homotopies: in the system's own coordinates a circle
+/// equation's Jacobian row is `2c, 2s` alone, so its linear solves eliminate those rows first.
+fn affine_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker {
+    let pairs: Vec<PairRow> = system
+        .circles()
+        .iter()
+        .map(|c| PairRow {
+            row: c.equation,
+            cols: [c.cos, c.sin],
+        })
+        .collect();
+    parameter_tracker_of(system.size(), &pairs, opts)
 }
 
 /// A tracker of parameter homotopies in `size` coordinates.
-fn parameter_tracker_of(size: usize, opts: &TrackOptions) -> Tracker {
-    Tracker::new(
+fn parameter_tracker_of(size: usize, pairs: &[PairRow], opts: &TrackOptions) -> Tracker {
+    Tracker::with_pairs(
         size,
+        pairs,
         TrackOptions {
             max_step: opts.max_parameter_step,
             ..*opts
@@ -596,7 +613,7 @@ pub fn solve_at<S: PolySystem>(
             || {
                 (
                     AffineHomotopy::new(system, from, &direction),
-                    parameter_tracker_of(n, opts),
+                    affine_tracker(system, opts),
                 )
             },
             |(fast_hom, fast), y0| {

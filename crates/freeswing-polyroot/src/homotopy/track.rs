@@ -3,7 +3,7 @@
 //! than at its end), step halving on failure and step lengths aimed at a predictor error after
 //! success; and the Cauchy endgame for paths that end at a singular solution.
 
-use super::linear::Lu;
+use super::paired::{PairRow, PairedLu};
 use super::scalar::C64;
 use std::f64::consts::TAU;
 
@@ -95,13 +95,12 @@ pub(crate) fn norm(x: &[C64]) -> f64 {
 /// Buffers of one tracker, reused from path to path (no allocation per step).
 pub(crate) struct Tracker {
     n: usize,
-    lu: Lu,
+    lu: PairedLu,
     h: Vec<C64>,
     hx: Vec<C64>,
     ht: Vec<C64>,
     k: [Vec<C64>; 4],
     y: Vec<C64>,
-    scratch: Vec<C64>,
     steps: usize,
     /// Newton's tolerance in the segment being tracked.
     segment_tolerance: f64,
@@ -141,16 +140,21 @@ enum Step {
 
 impl Tracker {
     pub(crate) fn new(n: usize, opts: TrackOptions) -> Tracker {
+        Tracker::with_pairs(n, &[], opts)
+    }
+
+    /// A tracker whose Jacobians have the rows `pairs` with two nonzero entries each (the circle
+    /// equations of an affine homotopy): its linear solves eliminate them first.
+    pub(crate) fn with_pairs(n: usize, pairs: &[PairRow], opts: TrackOptions) -> Tracker {
         let z = || vec![C64::new(0.0, 0.0); n];
         Tracker {
             n,
-            lu: Lu::new(n),
+            lu: PairedLu::new(n, pairs),
             h: z(),
             hx: vec![C64::new(0.0, 0.0); n * n],
             ht: z(),
             k: [z(), z(), z(), z()],
             y: z(),
-            scratch: z(),
             steps: 0,
             segment_tolerance: opts.tolerance,
             step_hint: FIRST_STEP * opts.max_step,
@@ -185,7 +189,7 @@ impl Tracker {
         for i in 0..self.n {
             out[i] = -self.ht[i] * dt;
         }
-        self.lu.solve(out, &mut self.scratch);
+        self.lu.solve(out);
         out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
     }
 
@@ -210,7 +214,7 @@ impl Tracker {
             for v in self.h.iter_mut() {
                 *v = -*v;
             }
-            self.lu.solve(&mut self.h, &mut self.scratch);
+            self.lu.solve(&mut self.h);
             let scale = 1.0 + norm(x);
             let dx = norm(&self.h);
             if !dx.is_finite() || (it == 0 && dx > 1e-2 * scale) || (it > 0 && dx >= last) {
@@ -264,7 +268,7 @@ impl Tracker {
                     for i in 0..n {
                         self.cached_v[i] = -self.ht[i];
                     }
-                    self.lu.solve(&mut self.cached_v, &mut self.scratch);
+                    self.lu.solve(&mut self.cached_v);
                     self.cached_x.copy_from_slice(&x[..n]);
                     self.cached_t = Some(tn);
                 }
