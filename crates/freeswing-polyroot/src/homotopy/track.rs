@@ -51,7 +51,7 @@ impl Default for TrackOptions {
             max_parameter_step: 0.2,
             min_step: 1e-13,
             tolerance: 1e-10,
-            step_tolerance: 1e-7,
+            step_tolerance: 1e-6,
             divergence: 1e8,
             endgame: 0.02,
         }
@@ -102,6 +102,8 @@ pub(crate) struct Tracker {
     k: [Vec<C64>; 4],
     y: Vec<C64>,
     steps: usize,
+    /// The last two-correction Newton step's contraction `dx_1 / dx_0^2` on this path.
+    contraction: Option<f64>,
     /// Newton's tolerance in the segment being tracked.
     segment_tolerance: f64,
     /// The last accepted step length in `t`, where the next segment starts (a path's steps
@@ -110,7 +112,7 @@ pub(crate) struct Tracker {
     /// The last corrector's first correction relative to the point: the predictor's error.
     first_correction: f64,
     /// `dx/dt` at the last accepted point `(cached_x, cached_t)`, from the corrector's last
-    /// factorisation (taken a rounding-sized correction away): the next step's first RK4
+    /// factorisation (one correction away, at most the predictor's error): the next step's first RK4
     /// stage, and a rejected step's retry, need no evaluation of their own.
     cached_v: Vec<C64>,
     cached_x: Vec<C64>,
@@ -157,6 +159,7 @@ impl Tracker {
             y: z(),
             steps: 0,
             segment_tolerance: opts.tolerance,
+            contraction: None,
             step_hint: FIRST_STEP * opts.max_step,
             first_correction: 0.0,
             cached_v: z(),
@@ -196,7 +199,10 @@ impl Tracker {
     /// Newton at fixed `t` from `x` (in place), at most `iterations` corrections: converged
     /// when a correction is within the tolerance, or when the next one, estimated from the
     /// contraction of the last two (`dx_k^2 / dx_(k-1)`, an overestimate once convergence is
-    /// quadratic), would be.
+    /// quadratic), would be. `along_path`: a corrector step of a path, where after the first
+    /// correction the next is estimated from the last step's contraction (`kappa dx_0^2`, the
+    /// path's Newton constant changing slowly), so that one correction may do; an endpoint's
+    /// refinement is never accepted on that estimate.
     fn correct<H: Homotopy>(
         &mut self,
         hom: &mut H,
@@ -204,6 +210,7 @@ impl Tracker {
         t: C64,
         iterations: usize,
         tolerance: f64,
+        along_path: bool,
     ) -> bool {
         let mut last = f64::INFINITY;
         for it in 0..iterations {
@@ -227,7 +234,17 @@ impl Tracker {
                 *xi += *d;
             }
             let tol = tolerance * scale;
-            if dx <= tol || (it > 0 && dx * (dx / last) <= tol) {
+            if it == 1 && along_path {
+                self.contraction = Some(dx / (last * last));
+            }
+            // The next correction's size: from this one's contraction, or after the first
+            // correction along a path from the last step's (Newton's `dx_1 ~ kappa dx_0^2`).
+            let guess = match (it, self.contraction) {
+                (0, Some(kappa)) if along_path => kappa * dx * dx,
+                (0, _) => f64::INFINITY,
+                _ => dx * (dx / last),
+            };
+            if dx <= tol || guess <= tol {
                 return true;
             }
             last = dx;
@@ -261,7 +278,7 @@ impl Tracker {
                     t0 + dt * (tau + h)
                 };
                 let mut y = std::mem::take(&mut self.y);
-                accepted = self.correct(hom, &mut y, tn, 3, self.segment_tolerance);
+                accepted = self.correct(hom, &mut y, tn, 3, self.segment_tolerance, true);
                 if accepted {
                     x.copy_from_slice(&y[..n]);
                     // The tangent at the new point, from the corrector's last factorisation.
@@ -346,6 +363,7 @@ impl Tracker {
         self.steps = 0;
         self.step_hint = FIRST_STEP * self.opts.max_step;
         self.cached_t = None;
+        self.contraction = None;
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let s0 = self.opts.endgame;
@@ -384,7 +402,7 @@ impl Tracker {
     /// Whether `x` is a nonsingular solution at `t` (Newton refines it in place, and the
     /// Jacobian's pivots stay within a ratio of `1e8`, relative to the point's scale).
     fn regular_at<H: Homotopy>(&mut self, hom: &mut H, x: &mut [C64], t: C64) -> bool {
-        self.correct(hom, x, t, 4, self.opts.tolerance) && {
+        self.correct(hom, x, t, 4, self.opts.tolerance, false) && {
             hom.eval(x, t, &mut self.h, &mut self.hx, &mut self.ht);
             // A point far out on the chart (small homogenising coordinates) has a Jacobian
             // scaled by them: the bound on the pivot ratio grows with that scale.
