@@ -138,25 +138,31 @@ impl<T: Scalar> Motion<T> {
 impl<T: Scalar> Aff<T> {
     /// `self` then the motion `m` (the composition `self * Z`).
     fn then_motion(&self, m: &Motion<T>) -> Aff<T> {
+        // Written out entry by entry: `array::map` here did not compile to straight-line code
+        // (its drain guard was a sixth of the homotopy's point solve).
         let r = &self.r;
+        let mut out = *self;
         match *m {
-            Motion::Revolute { c, s, w } => Aff {
-                r: [0, 1, 2].map(|i| {
-                    [
-                        r[i][0] * c + r[i][1] * s,
-                        r[i][1] * c - r[i][0] * s,
-                        weighted(w, r[i][2]),
-                    ]
-                }),
-                t: self.t.map(|v| weighted(w, v)),
-                w: weighted(w, self.w),
-            },
-            Motion::Prismatic { w, d } => Aff {
-                r: [0, 1, 2].map(|i| r[i].map(|e| weighted(w, e))),
-                t: [0, 1, 2].map(|i| r[i][2] * d + weighted(w, self.t[i])),
-                w: weighted(w, self.w),
-            },
+            Motion::Revolute { c, s, w } => {
+                for i in 0..3 {
+                    out.r[i][0] = r[i][0] * c + r[i][1] * s;
+                    out.r[i][1] = r[i][1] * c - r[i][0] * s;
+                    out.r[i][2] = weighted(w, r[i][2]);
+                    out.t[i] = weighted(w, self.t[i]);
+                }
+            }
+            Motion::Prismatic { w, d } => {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        out.r[i][j] = weighted(w, r[i][j]);
+                    }
+                    out.t[i] = r[i][2] * d + weighted(w, self.t[i]);
+                }
+            }
         }
+        let (Motion::Revolute { w, .. } | Motion::Prismatic { w, .. }) = *m;
+        out.w = weighted(w, self.w);
+        out
     }
 }
 
