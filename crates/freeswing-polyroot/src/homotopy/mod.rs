@@ -617,7 +617,7 @@ pub fn solve_at<S: PolySystem>(
                 )
             },
             |(fast_hom, fast), y0| {
-                let path = fast.track(fast_hom, &affine(system, y0));
+                let path = fast.track_direct(fast_hom, &affine(system, y0));
                 (path.end == PathEnd::Regular).then_some(path)
             },
         )

@@ -38,6 +38,8 @@ pub(crate) struct PairedLu {
     /// complement's rows; its columns are each pair's kept column, then these).
     rest_rows: Vec<usize>,
     free_cols: Vec<usize>,
+    /// The entries (row-major indices) of the pair rows that must be zero.
+    zeros: Vec<usize>,
     pivots: Vec<Pivot>,
     /// Entries of the eliminated columns in the rest rows (row-major, `rest x pairs`).
     eliminated: Vec<C64>,
@@ -71,8 +73,17 @@ impl PairedLu {
         let rest_rows: Vec<usize> = (0..n).filter(|&r| !row_used[r]).collect();
         let free_cols: Vec<usize> = (0..n).filter(|&c| !col_used[c]).collect();
         let k = n - pairs.len();
+        let zeros = pairs
+            .iter()
+            .flat_map(|p| {
+                (0..n)
+                    .filter(|c| !p.cols.contains(c))
+                    .map(move |c| p.row * n + c)
+            })
+            .collect();
         let zero = C64::new(0.0, 0.0);
         PairedLu {
+            zeros,
             n,
             pivots: Vec::with_capacity(pairs.len()),
             eliminated: vec![zero; rest_rows.len() * pairs.len()],
@@ -94,13 +105,7 @@ impl PairedLu {
     pub(crate) fn factor(&mut self, m: &[C64]) -> bool {
         let n = self.n;
         let zero = C64::new(0.0, 0.0);
-        let sparse = !self.pairs.is_empty()
-            && self.pairs.iter().all(|p| {
-                m[p.row * n..(p.row + 1) * n]
-                    .iter()
-                    .enumerate()
-                    .all(|(c, v)| *v == zero || p.cols.contains(&c))
-            });
+        let sparse = !self.pairs.is_empty() && self.zeros.iter().all(|&i| m[i] == zero);
         self.used_dense = !sparse;
         if !sparse {
             return self.dense.factor(m);

@@ -358,6 +358,35 @@ impl Tracker {
         ok
     }
 
+    /// Tracks one path from `x0` at `t = 0` straight to `t = 1`, no endgame, and refines its
+    /// end by Newton: [`PathEnd::Regular`] when both succeed (the end is then only presumed
+    /// nonsingular: a caller certifies it, and tracks the path again with [`Tracker::track`]
+    /// where that fails), [`PathEnd::Failed`] otherwise. The fast way for paths expected to end
+    /// regular, as a parameter homotopy's between generic points do.
+    pub(crate) fn track_direct<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
+        self.steps = 0;
+        self.step_hint = FIRST_STEP * self.opts.max_step;
+        self.cached_t = None;
+        self.contraction = None;
+        self.segment_tolerance = self.opts.step_tolerance;
+        let mut x = x0.to_vec();
+        let one = C64::new(1.0, 0.0);
+        let done = matches!(
+            self.segment(hom, &mut x, C64::new(0.0, 0.0), one),
+            Step::Done
+        );
+        let end = if done && self.correct(hom, &mut x, one, 4, self.opts.tolerance, false) {
+            PathEnd::Regular
+        } else {
+            PathEnd::Failed
+        };
+        Path {
+            end,
+            x,
+            steps: self.steps,
+        }
+    }
+
     /// Tracks one path from `x0` at `t = 0` to its end at `t = 1`.
     pub(crate) fn track<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
         self.steps = 0;
