@@ -135,7 +135,48 @@ impl<T: Scalar> Motion<T> {
     }
 }
 
+/// A joint motion's derivative applied to a homogeneous point `(v, u)`, by its pattern: what
+/// a transform applied to it has to multiply.
+#[derive(Clone, Copy, Debug)]
+enum Derivative<T> {
+    /// `((a, b, 0), 0)`: a revolute joint's, by its cosine or sine.
+    Planar(T, T),
+    /// `((0, 0, c), u)` (`u` zero when `None`): by a revolute joint's weight, or a prismatic
+    /// joint's displacement.
+    Axial(T, Option<T>),
+    /// Any `(v, u)`.
+    Full([T; 3], T),
+    Zero,
+}
+
 impl<T: Scalar> Aff<T> {
+    /// The vector part of `self` applied to a derivative: `R v + t u`, without the products by
+    /// the derivative's zeros.
+    fn apply_derivative(&self, d: Derivative<T>) -> [T; 3] {
+        let (r, t) = (&self.r, &self.t);
+        let mut o = [T::zero(); 3];
+        match d {
+            Derivative::Planar(a, b) => {
+                for i in 0..3 {
+                    o[i] = r[i][0] * a + r[i][1] * b;
+                }
+            }
+            Derivative::Axial(c, None) => {
+                for i in 0..3 {
+                    o[i] = r[i][2] * c;
+                }
+            }
+            Derivative::Axial(c, Some(u)) => {
+                for i in 0..3 {
+                    o[i] = r[i][2] * c + t[i] * u;
+                }
+            }
+            Derivative::Full(v, u) => o = self.apply(&v, u).0,
+            Derivative::Zero => {}
+        }
+        o
+    }
+
     /// `self` then the motion `m` (the composition `self * Z`).
     fn then_motion(&self, m: &Motion<T>) -> Aff<T> {
         // Written out entry by entry: `array::map` here did not compile to straight-line code
@@ -398,22 +439,24 @@ impl ZeroTorqueSystem {
 
     /// `dZ_j/d var` applied to the homogeneous point `(v, u)`, from the derivative's pattern
     /// (of `Z = [[c, -s, 0], [s, c, 0], [0, 0, h]]` with weight `h`, or `h I` with translation
-    /// `(0, 0, L u)`: each derivative is zeros and ones, so no products).
+    /// `(0, 0, L u)`: each derivative is zeros and ones, so no products), kept in its pattern
+    /// so that a transform applied to it skips the zeros.
     fn motion_derivative_apply<T: Scalar>(
         &self,
         j: usize,
         var: Var,
         v: &[T; 3],
         u: T,
-    ) -> ([T; 3], T) {
-        let z = T::zero();
+    ) -> Derivative<T> {
         match (self.roles[j], var) {
-            (Role::Revolute(i, _), Var::X(w)) if w == i => ([v[0], v[1], z], z),
-            (Role::Revolute(i, _), Var::X(w)) if w == i + 1 => ([-v[1], v[0], z], z),
-            (Role::Revolute(_, g), Var::H(w)) if w == g => ([z, z, v[2]], u),
-            (Role::Prismatic(i, _), Var::X(w)) if w == i => ([z, z, u.scale(self.length)], z),
-            (Role::Prismatic(_, g), Var::H(w)) if w == g => (*v, u),
-            _ => ([z; 3], z),
+            (Role::Revolute(i, _), Var::X(w)) if w == i => Derivative::Planar(v[0], v[1]),
+            (Role::Revolute(i, _), Var::X(w)) if w == i + 1 => Derivative::Planar(-v[1], v[0]),
+            (Role::Revolute(_, g), Var::H(w)) if w == g => Derivative::Axial(v[2], Some(u)),
+            (Role::Prismatic(i, _), Var::X(w)) if w == i => {
+                Derivative::Axial(u.scale(self.length), None)
+            }
+            (Role::Prismatic(_, g), Var::H(w)) if w == g => Derivative::Full(*v, u),
+            _ => Derivative::Zero,
         }
     }
 
@@ -567,8 +610,8 @@ impl ZeroTorqueSystem {
             }
             let (cols, count) = self.columns(j, homogeneous);
             for &(col, var) in &cols[..count] {
-                let (v, u) = self.motion_derivative_apply(j, var, &suffix[j].0, suffix[j].1);
-                dtip[col] = prefix.apply(&v, u).0.map(|e| e.scale(inv_l));
+                let d = self.motion_derivative_apply(j, var, &suffix[j].0, suffix[j].1);
+                dtip[col] = prefix.apply_derivative(d).map(|e| e.scale(inv_l));
             }
             if j + 1 == nj {
                 let (v, u) = z[j].apply(&suffix[j].0, suffix[j].1);
@@ -634,8 +677,8 @@ impl ZeroTorqueSystem {
                 }
                 let (cols, count) = self.columns(d, homogeneous);
                 for &(col, var) in &cols[..count] {
-                    let (v, w) = self.motion_derivative_apply(d, var, &q[d].0, q[d].1);
-                    let (mut dmu, _) = c.apply(&v, w);
+                    let mut dmu =
+                        c.apply_derivative(self.motion_derivative_apply(d, var, &q[d].0, q[d].1));
                     if let (Var::H(_), true) = (var, d > k) {
                         // The homogenising weights P_j (j < d) hold h_d once.
                         for j in k..d {

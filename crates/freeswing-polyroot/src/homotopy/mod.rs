@@ -606,7 +606,14 @@ pub fn solve_at<S: PolySystem>(
     // fails there (it may be going to infinity), an end not certified, or two ends in boxes that
     // meet (a path may have jumped onto another) are tracked again in projective space. The
     // paths are independent: in parallel (rayon), each ending the same whichever thread runs it.
-    let ends: Vec<Option<Path>> = generic
+    // At real parameters the system's coefficients are real (a `PolySystem` makes its constants
+    // with `Scalar::real`), so solutions come in conjugate pairs and the mirror image of a box
+    // proved to hold one solution holds exactly one too, its conjugate. The ends in the upper
+    // half (the first clearly non-real coordinate with a positive imaginary part) and the
+    // nearly real ones are certified as soon as their paths end (in the same parallel task);
+    // an end in the lower half takes the mirror of an upper certificate when, refined by
+    // Newton, it lies in that mirror, and is certified itself otherwise.
+    let (ends, upper): (Vec<Option<Path>>, Vec<Option<Certificate>>) = generic
         .solutions
         .par_iter()
         .map_init(
@@ -618,24 +625,18 @@ pub fn solve_at<S: PolySystem>(
             },
             |(fast_hom, fast), y0| {
                 let path = fast.track_direct(fast_hom, &affine(system, y0));
-                (path.end == PathEnd::Regular).then_some(path)
+                if path.end != PathEnd::Regular {
+                    return (None, None);
+                }
+                let certificate = if in_lower_half(&path.x) {
+                    None
+                } else {
+                    certify(system, target, &path.x)
+                };
+                (Some(path), certificate)
             },
         )
-        .collect();
-    // At real parameters the system's coefficients are real (a `PolySystem` makes its constants
-    // with `Scalar::real`), so solutions come in conjugate pairs and the mirror image of a box
-    // proved to hold one solution holds exactly one too, its conjugate. The ends in the upper
-    // half (the first clearly non-real coordinate with a positive imaginary part) and the
-    // nearly real ones are certified; an end in the lower half takes the mirror of an upper
-    // certificate when, refined by Newton, it lies in that mirror, and is certified itself
-    // otherwise.
-    let upper: Vec<Option<Certificate>> = ends
-        .par_iter()
-        .map(|e| match e {
-            Some(path) if !in_lower_half(&path.x) => certify(system, target, &path.x),
-            _ => None,
-        })
-        .collect();
+        .unzip();
     let lower: Vec<Option<Certificate>> = ends
         .par_iter()
         .map(|e| match e {
