@@ -468,14 +468,7 @@ fn parameter_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker 
 /// The affine tracker of parameter homotopies: in the system's own coordinates a circle
 /// equation's Jacobian row is `2c, 2s` alone, so its linear solves eliminate those rows first.
 fn affine_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker {
-    let pairs: Vec<PairRow> = system
-        .circles()
-        .iter()
-        .map(|c| PairRow {
-            row: c.equation,
-            cols: [c.cos, c.sin],
-        })
-        .collect();
+    let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
     parameter_tracker_of(system.size(), &pairs, opts)
 }
 

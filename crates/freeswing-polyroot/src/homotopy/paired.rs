@@ -8,12 +8,23 @@
 
 use super::linear::Lu;
 use super::scalar::C64;
+use super::system::Circle;
 
 /// A row with (at most) two nonzero entries, at columns `cols`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct PairRow {
     pub(crate) row: usize,
     pub(crate) cols: [usize; 2],
+}
+
+impl From<Circle> for PairRow {
+    /// A circle equation's row in the affine Jacobian: `2c` and `2s` alone.
+    fn from(c: Circle) -> PairRow {
+        PairRow {
+            row: c.equation,
+            cols: [c.cos, c.sin],
+        }
+    }
 }
 
 /// One pair row's elimination in the last factorisation.
@@ -198,6 +209,10 @@ mod tests {
     use super::*;
     use crate::homotopy::rng::Rng;
 
+    fn pair(row: usize, cols: [usize; 2]) -> PairRow {
+        PairRow { row, cols }
+    }
+
     /// A random `n x n` matrix whose `pairs` rows are `2c, 2s` at their columns (a circle
     /// row at a random complex point), everything else random.
     fn matrix(n: usize, pairs: &[PairRow], rng: &mut Rng) -> Vec<C64> {
@@ -253,35 +268,9 @@ mod tests {
         // Circle rows first (as a zero-torque system has them), interleaved, and one whose
         // columns are not adjacent; with and without unpaired columns.
         let cases: Vec<(usize, Vec<PairRow>)> = vec![
-            (
-                8,
-                (0..4)
-                    .map(|i| PairRow {
-                        row: i,
-                        cols: [2 * i, 2 * i + 1],
-                    })
-                    .collect(),
-            ),
-            (
-                5,
-                vec![
-                    PairRow {
-                        row: 3,
-                        cols: [4, 0],
-                    },
-                    PairRow {
-                        row: 1,
-                        cols: [2, 3],
-                    },
-                ],
-            ),
-            (
-                2,
-                vec![PairRow {
-                    row: 0,
-                    cols: [0, 1],
-                }],
-            ),
+            (8, (0..4).map(|i| pair(i, [2 * i, 2 * i + 1])).collect()),
+            (5, vec![pair(3, [4, 0]), pair(1, [2, 3])]),
+            (2, vec![pair(0, [0, 1])]),
         ];
         for (n, pairs) in &cases {
             for _ in 0..50 {
@@ -301,34 +290,13 @@ mod tests {
     #[test]
     fn a_pair_row_with_other_entries_or_malformed_pairs_fall_back_to_the_dense_lu() {
         let mut rng = Rng::new(11);
-        let pairs = [
-            PairRow {
-                row: 0,
-                cols: [0, 1],
-            },
-            PairRow {
-                row: 1,
-                cols: [2, 3],
-            },
-        ];
+        let pairs = [pair(0, [0, 1]), pair(1, [2, 3])];
         let mut m = matrix(4, &pairs, &mut rng);
         m[3] = C64::new(0.5, 0.0);
         solves_like_dense(4, &pairs, &m, true, &mut rng);
         for bad in [
-            vec![PairRow {
-                row: 4,
-                cols: [0, 1],
-            }],
-            vec![
-                PairRow {
-                    row: 0,
-                    cols: [0, 1],
-                },
-                PairRow {
-                    row: 1,
-                    cols: [1, 2],
-                },
-            ],
+            vec![pair(4, [0, 1])],
+            vec![pair(0, [0, 1]), pair(1, [1, 2])],
         ] {
             let m = matrix(4, &[], &mut rng);
             solves_like_dense(4, &bad, &m, true, &mut rng);
@@ -337,10 +305,7 @@ mod tests {
 
     #[test]
     fn a_singular_matrix_is_refused() {
-        let pairs = [PairRow {
-            row: 0,
-            cols: [0, 1],
-        }];
+        let pairs = [pair(0, [0, 1])];
         let z = C64::new(0.0, 0.0);
         let one = C64::new(1.0, 0.0);
         // A zero circle row, then a Schur complement that is singular.
@@ -358,14 +323,7 @@ mod tests {
         let failure = freeswing_model::Failure::from_number(&arm, 2).unwrap();
         let system = ZeroTorqueSystem::free(&failure).unwrap();
         let n = system.size();
-        let pairs: Vec<PairRow> = system
-            .circles()
-            .iter()
-            .map(|c| PairRow {
-                row: c.equation,
-                cols: [c.cos, c.sin],
-            })
-            .collect();
+        let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
         assert!(!pairs.is_empty());
         let mut rng = Rng::new(3);
         let x: Vec<C64> = (0..n).map(|_| rng.complex()).collect();
