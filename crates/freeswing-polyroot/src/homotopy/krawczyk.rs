@@ -9,7 +9,7 @@
 //! distinct real solutions and none of them is in a box that misses the reals.
 
 use super::interval::{CInterval, Interval};
-use super::linear::Lu;
+use super::paired::{PairRow, PairedLu};
 use super::scalar::C64;
 use super::scalar::Scalar;
 use super::system::{PolySystem, evaluate_affine};
@@ -107,13 +107,18 @@ pub(crate) fn refine<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<
     Some(x)
 }
 
+/// The linear solver of the system's affine Jacobians (circle rows eliminated first).
+fn affine_lu<S: PolySystem>(system: &S) -> PairedLu {
+    let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
+    PairedLu::new(system.size(), &pairs)
+}
+
 /// Newton's method in complex floats; `Some(())` when it settles to rounding.
 fn newton<S: PolySystem>(system: &S, a: &[C64], x: &mut [C64], iterations: usize) -> Option<()> {
     let n = system.size();
     let mut f = vec![C64::new(0.0, 0.0); n];
     let mut j = vec![C64::new(0.0, 0.0); n * n];
-    let mut s = vec![C64::new(0.0, 0.0); n];
-    let mut lu = Lu::new(n);
+    let mut lu = affine_lu(system);
     let mut last = f64::INFINITY;
     for _ in 0..iterations {
         evaluate_affine(system, x, a, &mut f, Some(&mut j));
@@ -123,7 +128,7 @@ fn newton<S: PolySystem>(system: &S, a: &[C64], x: &mut [C64], iterations: usize
         for v in f.iter_mut() {
             *v = -*v;
         }
-        lu.solve(&mut f, &mut s);
+        lu.solve(&mut f);
         let d = norm(&f);
         if !d.is_finite() {
             return None;
@@ -209,17 +214,16 @@ fn krawczyk<S: PolySystem, I: Enclosure>(system: &S, a: &[f64], x: &[C64]) -> Op
     let mut f = vec![C64::new(0.0, 0.0); n];
     let mut j = vec![C64::new(0.0, 0.0); n * n];
     evaluate_affine(system, x, &ac, &mut f, Some(&mut j));
-    let mut lu = Lu::new(n);
+    let mut lu = affine_lu(system);
     if !lu.factor(&j) {
         return None;
     }
     let mut y = vec![C64::new(0.0, 0.0); n * n];
     let mut col = vec![C64::new(0.0, 0.0); n];
-    let mut s = vec![C64::new(0.0, 0.0); n];
     for c in 0..n {
         col.fill(C64::new(0.0, 0.0));
         col[c] = C64::new(1.0, 0.0);
-        lu.solve(&mut col, &mut s);
+        lu.solve(&mut col);
         for r in 0..n {
             y[r * n + c] = col[r];
         }
