@@ -33,8 +33,10 @@ pub struct TrackOptions {
     /// points to `1e-8`) ...
     pub tolerance: f64,
     /// ... and at each step before it, where a point only needs to be near enough the path
-    /// for the next prediction (Bertini's tracking tolerance before the endgame; the endpoint
-    /// is refined to `tolerance` all the same).
+    /// for the next prediction (`1e-5`, Bertini's default tracking tolerance before its
+    /// endgame; the endpoint is refined to `tolerance` all the same). Over 400 points of
+    /// `paper-spatial` `1e-5` took 9 % fewer evaluations than `1e-6` and `1e-7`, with the same
+    /// solutions.
     pub step_tolerance: f64,
     /// A path whose largest coordinate exceeds this goes to infinity (the system's variables
     /// are scaled so that real solutions are of size about one).
@@ -51,7 +53,7 @@ impl Default for TrackOptions {
             max_parameter_step: 0.2,
             min_step: 1e-13,
             tolerance: 1e-10,
-            step_tolerance: 1e-6,
+            step_tolerance: 1e-5,
             divergence: 1e8,
             endgame: 0.02,
         }
