@@ -35,8 +35,8 @@ pub struct TrackOptions {
     /// ... and at each step before it, where a point only needs to be near enough the path
     /// for the next prediction (`1e-5`, Bertini's default tracking tolerance before its
     /// endgame; the endpoint is refined to `tolerance` all the same). Over 400 points of
-    /// `paper-spatial` `1e-5` took 9 % fewer evaluations than `1e-6` and `1e-7`, with the same
-    /// solutions.
+    /// `paper-spatial` `1e-5` took 5 % fewer evaluations than `1e-6` and 10 % fewer than
+    /// `1e-7`, with the same solutions.
     pub step_tolerance: f64,
     /// A path whose largest coordinate exceeds this goes to infinity (the system's variables
     /// are scaled so that real solutions are of size about one).
