@@ -1,8 +1,8 @@
 //! Every real solution of a square polynomial system in a bounded domain, by interval branch
 //! and bound (Moore, Kearfott & Cloud, *Introduction to Interval Analysis*, 2009, Sections 8.1
 //! and 8.2): a second way to a complete and certified real solution set, independent of the
-//! homotopy and needing no generic solve (a proof that a point has none costs about half what
-//! one parameter homotopy does; a point with rests costs it about ten times more).
+//! homotopy and needing no generic solve (a proof that a point has none costs about what one
+//! parameter homotopy does; a point with rests costs it over ten times more).
 //!
 //! The search runs in *search coordinates*: an angle `theta` in `[-pi, pi]` for each
 //! cosine-sine pair of the system ([`PolySystem::circles`]), and each other variable within its

@@ -9,7 +9,7 @@
 //! distinct real solutions and none of them is in a box that misses the reals.
 
 use super::interval::{CInterval, Interval};
-use super::paired::{PairRow, PairedLu};
+use super::paired::{PairedLu, affine_pairs};
 use super::scalar::C64;
 use super::scalar::Scalar;
 use super::system::{PolySystem, evaluate_affine};
@@ -109,8 +109,7 @@ pub(crate) fn refine<S: PolySystem>(system: &S, a: &[f64], x: &[C64]) -> Option<
 
 /// The linear solver of the system's affine Jacobians (circle rows eliminated first).
 fn affine_lu<S: PolySystem>(system: &S) -> PairedLu {
-    let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
-    PairedLu::new(system.size(), &pairs)
+    PairedLu::new(system.size(), &affine_pairs(system))
 }
 
 /// Newton's method in complex floats; `Some(())` when it settles to rounding.

@@ -38,7 +38,7 @@ pub use system::{
 };
 pub use track::{Path, PathEnd, TrackOptions};
 
-use paired::PairRow;
+use paired::{PairRow, affine_pairs};
 use rayon::prelude::*;
 use rng::Rng;
 use start::{Chart, StartSystem};
@@ -468,8 +468,7 @@ fn parameter_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker 
 /// The affine tracker of parameter homotopies: in the system's own coordinates a circle
 /// equation's Jacobian row is `2c, 2s` alone, so its linear solves eliminate those rows first.
 fn affine_tracker<S: PolySystem>(system: &S, opts: &TrackOptions) -> Tracker {
-    let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
-    parameter_tracker_of(system.size(), &pairs, opts)
+    parameter_tracker_of(system.size(), &affine_pairs(system), opts)
 }
 
 /// A tracker of parameter homotopies in `size` coordinates.

@@ -8,7 +8,7 @@
 
 use super::linear::Lu;
 use super::scalar::C64;
-use super::system::Circle;
+use super::system::{Circle, PolySystem};
 
 /// A row with (at most) two nonzero entries, at columns `cols`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,6 +25,11 @@ impl From<Circle> for PairRow {
             cols: [c.cos, c.sin],
         }
     }
+}
+
+/// The pair rows of `system`'s affine Jacobian: its circle equations' rows.
+pub(crate) fn affine_pairs<S: PolySystem>(system: &S) -> Vec<PairRow> {
+    system.circles().into_iter().map(PairRow::from).collect()
 }
 
 /// One pair row's elimination in the last factorisation.
@@ -323,7 +328,7 @@ mod tests {
         let failure = freeswing_model::Failure::from_number(&arm, 2).unwrap();
         let system = ZeroTorqueSystem::free(&failure).unwrap();
         let n = system.size();
-        let pairs: Vec<PairRow> = system.circles().into_iter().map(PairRow::from).collect();
+        let pairs = affine_pairs(&system);
         assert!(!pairs.is_empty());
         let mut rng = Rng::new(3);
         let x: Vec<C64> = (0..n).map(|_| rng.complex()).collect();

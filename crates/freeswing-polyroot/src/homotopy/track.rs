@@ -114,8 +114,8 @@ pub(crate) struct Tracker {
     /// The last corrector's first correction relative to the point: the predictor's error.
     first_correction: f64,
     /// `dx/dt` at the last accepted point `(cached_x, cached_t)`, from the corrector's last
-    /// factorisation (one correction away, at most the predictor's error): the next step's first RK4
-    /// stage, and a rejected step's retry, need no evaluation of their own.
+    /// factorisation (one correction away, at most the predictor's error): the next step's
+    /// first RK4 stage, and a rejected step's retry, need no evaluation of their own.
     cached_v: Vec<C64>,
     cached_x: Vec<C64>,
     cached_t: Option<C64>,
@@ -360,17 +360,23 @@ impl Tracker {
         ok
     }
 
+    /// A fresh path's state: no steps, a small first step, no tangent or contraction from
+    /// another path, the step tolerance.
+    fn begin_path(&mut self) {
+        self.steps = 0;
+        self.step_hint = FIRST_STEP * self.opts.max_step;
+        self.cached_t = None;
+        self.contraction = None;
+        self.segment_tolerance = self.opts.step_tolerance;
+    }
+
     /// Tracks one path from `x0` at `t = 0` straight to `t = 1`, no endgame, and refines its
     /// end by Newton: [`PathEnd::Regular`] when both succeed (the end is then only presumed
     /// nonsingular: a caller certifies it, and tracks the path again with [`Tracker::track`]
     /// where that fails), [`PathEnd::Failed`] otherwise. The fast way for paths expected to end
     /// regular, as a parameter homotopy's between generic points do.
     pub(crate) fn track_direct<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
-        self.steps = 0;
-        self.step_hint = FIRST_STEP * self.opts.max_step;
-        self.cached_t = None;
-        self.contraction = None;
-        self.segment_tolerance = self.opts.step_tolerance;
+        self.begin_path();
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let done = matches!(
@@ -391,14 +397,10 @@ impl Tracker {
 
     /// Tracks one path from `x0` at `t = 0` to its end at `t = 1`.
     pub(crate) fn track<H: Homotopy>(&mut self, hom: &mut H, x0: &[C64]) -> Path {
-        self.steps = 0;
-        self.step_hint = FIRST_STEP * self.opts.max_step;
-        self.cached_t = None;
-        self.contraction = None;
+        self.begin_path();
         let mut x = x0.to_vec();
         let one = C64::new(1.0, 0.0);
         let s0 = self.opts.endgame;
-        self.segment_tolerance = self.opts.step_tolerance;
         let end = (|| {
             match self.segment(hom, &mut x, C64::new(0.0, 0.0), C64::new(1.0 - s0, 0.0)) {
                 Step::Done => {}
