@@ -35,7 +35,7 @@
 //! boxes counted may differ from run to run.
 
 use crate::homotopy::linear::Lu;
-use crate::homotopy::{C64, Interval, MAX_VARIABLES, PolySystem, Scalar, evaluate_affine};
+use crate::homotopy::{BoxTest, C64, Interval, MAX_VARIABLES, PolySystem, Scalar, evaluate_affine};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -434,9 +434,10 @@ impl Scratch {
         }
     }
 
-    /// Whether some equation's range over a box misses zero (`xu` the system's variables over
-    /// it). The system's leading rows (for an arm, the tip) are tested first, alone: most boxes
-    /// far from the point miss it, and the rest (the torque) is then not evaluated.
+    /// Whether the system's own test ([`PolySystem::test_box`]) or some equation's range over
+    /// a box misses zero (`xu` the system's variables over it). The system's leading rows (for
+    /// an arm, the tip) are tested first, alone (unless the system's test did): most boxes far
+    /// from the point miss it, and the rest (the torque) is then not evaluated.
     fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, xu: &[Interval]) -> bool {
         let (n, split) = (self.n, system.leading_rows().min(self.n));
         let misses = |f: &[Interval], range: std::ops::Range<usize>| {
@@ -445,9 +446,15 @@ impl Scratch {
                 .iter()
                 .any(|e| range.contains(e) && !f[*e].contains_zero())
         };
-        system.evaluate_rows_affine(xu, &self.a, &mut self.f, 0..split);
-        if misses(&self.f, 0..split) {
-            return true;
+        match system.test_box(xu, &self.a) {
+            BoxTest::Excluded => return true,
+            BoxTest::LeadingRowsHold => {}
+            BoxTest::Untested => {
+                system.evaluate_rows_affine(xu, &self.a, &mut self.f, 0..split);
+                if misses(&self.f, 0..split) {
+                    return true;
+                }
+            }
         }
         if split == n {
             return false;

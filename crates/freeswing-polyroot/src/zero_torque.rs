@@ -10,7 +10,9 @@
 //! them. On a stop the failed joint is held at the stop's value and the system is the tip rows
 //! alone in the other joints.
 
-use crate::homotopy::{Circle, MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError};
+use crate::homotopy::{
+    BoxTest, Circle, Interval, MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError,
+};
 use fixed::FixedPose;
 
 mod fixed;
@@ -848,6 +850,56 @@ impl PolySystem for ZeroTorqueSystem {
         if self.free && rows.contains(&(nc + self.rows)) {
             f[nc + self.rows] = self.torque(x, None) - a[self.rows];
         }
+    }
+    /// For a position task: the tip rows, and at each revolute joint `j` reached through
+    /// revolute joints alone the two conditions its turn cannot change. With `S_j` the tip in
+    /// the frame after `Z_j` (from the joints after `j`) and `P_j` the point in the frame
+    /// before it (the inverse transforms of the joints before `j` applied to the point), the
+    /// tip rows say `Z_j S_j = P_j`; a turn about `z` keeps the height and the distance from
+    /// the axis, so `S_j,z = P_j,z` and `S_j,x^2 + S_j,y^2 = P_j,x^2 + P_j,y^2`, in which
+    /// joint `j`'s own interval (the widest source of overestimation in a chain) does not
+    /// appear. The inverse of `Z_i` is `Z_i^T` for the true cosine and sine the intervals
+    /// hold; a fixed transform's inverse is enclosed ([`FixedPose::unapply_enclosed`]). At
+    /// `paper-spatial`'s point with no rest the search examines 810 boxes instead of 1,420.
+    fn test_box(&self, x: &[Interval], a: &[Interval]) -> BoxTest {
+        let n = self.roles.len();
+        if self.rows != 3 || a.len() < 3 || n == 0 {
+            return BoxTest::Untested;
+        }
+        let one = Interval::point(1.0);
+        // S_j, j = n-1 down to 0, and the tip F_0 Z_0 S_0.
+        let mut s = [[Interval::point(0.0); 3]; MAX_JOINTS];
+        s[n - 1] = self.tip.map(Interval::point);
+        for j in (1..n).rev() {
+            let (v, _) = self.motion(j, x, None).apply(&s[j], one);
+            s[j - 1] = self.fixed[j].apply(&v, one).0;
+        }
+        let (v, _) = self.motion(0, x, None).apply(&s[0], one);
+        let tip = self.fixed[0].apply(&v, one).0;
+        let point: [Interval; 3] = [0, 1, 2].map(|i| a[i].scale(self.length));
+        if (0..3).any(|i| !(tip[i] - point[i]).contains_zero()) {
+            return BoxTest::Excluded;
+        }
+        let mut p = point;
+        for j in 0..n {
+            if j > 0 {
+                // Only a revolute joint's inverse is its transpose.
+                let Role::Revolute(..) = self.roles[j - 1] else {
+                    break;
+                };
+                p = self.motion(j - 1, x, None).rotate_back(&p);
+            }
+            p = self.fixed[j].unapply_enclosed(&p);
+            if let Role::Revolute(..) = self.roles[j] {
+                let height = s[j][2] - p[2];
+                let radial =
+                    (s[j][0].square() + s[j][1].square()) - (p[0].square() + p[1].square());
+                if !height.contains_zero() || !radial.contains_zero() {
+                    return BoxTest::Excluded;
+                }
+            }
+        }
+        BoxTest::LeadingRowsHold
     }
     fn circles(&self) -> Vec<Circle> {
         self.circles

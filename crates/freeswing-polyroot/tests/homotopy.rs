@@ -10,7 +10,8 @@ use freeswing_gravity::GravityWorkspace;
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, Vec3, embedded};
 use freeswing_polyroot::homotopy::{
-    C64, GenericSolutions, Nature, PolySystem, Solutions, TrackOptions, evaluate_affine, solve_at,
+    BoxTest, C64, GenericSolutions, Interval, Nature, PolySystem, Solutions, TrackOptions,
+    evaluate_affine, solve_at,
 };
 use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, Undecided, search_real};
 use freeswing_polyroot::{
@@ -389,6 +390,85 @@ proptest! {
             prop_assert!(same_sets(&chain, &by_boxes, &planar_q), "{by_boxes:?} vs {planar_q:?}");
         }
     }
+}
+
+/// Boxes of variables around `x` (each entry within `[x - r (1 + f), x + r (1 - f)]` for
+/// offsets `f` in `(-1, 1)`, so `x` is inside but not at the centre).
+fn box_around(x: &[f64], r: f64, offsets: &[f64]) -> Vec<Interval> {
+    x.iter()
+        .zip(offsets.iter().cycle())
+        .map(|(v, f)| Interval::new(v - r * (1.0 + f), v + r * (1.0 - f)))
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The system's own box test ([`PolySystem::test_box`]: the tip rows and the conditions a
+    /// joint's turn cannot change) never excludes a box that holds a solution: on random arms
+    /// (revolute and prismatic joints, random gravity), free and held on a stop, at the tip
+    /// and torque of a random configuration, boxes of many widths around its variables. And
+    /// it is not vacuous: a narrow box is excluded once the point is moved away.
+    #[test]
+    fn the_box_test_keeps_every_box_with_a_solution(
+        (chain, q, kn) in arb_chain_with(4..=4, arb_kind())
+            .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q, 1usize..=4) }),
+        offsets in proptest::collection::vec(-0.99f64..0.99, 8),
+    ) {
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let (tip, tau) = tip_and_torque(&chain, failure.joint(), &q, 3);
+        let mut systems = vec![(ZeroTorqueSystem::held(&failure, q[kn - 1]).unwrap(), 0.0)];
+        if let Ok(free) = ZeroTorqueSystem::free(&failure) {
+            systems.push((free, tau));
+        }
+        for (sys, level) in &systems {
+            let a: Vec<Interval> =
+                sys.parameters(&tip, *level).iter().map(|v| Interval::point(*v)).collect();
+            let x = sys.variables(&q);
+            for r in [0.0, 1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0] {
+                let u = box_around(&x, r, &offsets);
+                prop_assert_ne!(sys.test_box(&u, &a), BoxTest::Excluded, "r = {}", r);
+            }
+            let far: Vec<f64> = tip.iter().map(|v| v + 3.0 * chain.length_scale()).collect();
+            let af: Vec<Interval> =
+                sys.parameters(&far, *level).iter().map(|v| Interval::point(*v)).collect();
+            prop_assert_eq!(sys.test_box(&box_around(&x, 1e-6, &offsets), &af), BoxTest::Excluded);
+        }
+    }
+}
+
+/// The conditions a turn cannot change exclude what the tip rows alone do not: on
+/// `paper-spatial`, a box whole in the first joint and narrow in the others, at a point moved
+/// away from the first joint's axis (so that the tip rows, with the first angle anywhere,
+/// still hold zero).
+#[test]
+fn a_first_joint_turn_cannot_reach_another_distance() {
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let sys = ZeroTorqueSystem::free(&failure).unwrap();
+    let q = [0.3, -1.1, 2.0, 0.7];
+    let (tip, tau) = tip_and_torque(&arm, failure.joint(), &q, 3);
+    let x = sys.variables(&q);
+    let mut u: Vec<Interval> = x.iter().map(|v| Interval::around(*v, 1e-9)).collect();
+    u[0] = Interval::new(-1.0, 1.0);
+    u[1] = Interval::new(-1.0, 1.0);
+    let at = |p: &[f64]| -> Vec<Interval> {
+        sys.parameters(p, tau)
+            .iter()
+            .map(|v| Interval::point(*v))
+            .collect()
+    };
+    assert_eq!(sys.test_box(&u, &at(&tip)), BoxTest::LeadingRowsHold);
+    // Joint 1 turns about the base z axis: a point 0.2 further from it is out of reach of
+    // this box.
+    let r = tip[0].hypot(tip[1]);
+    let farther = [tip[0] * (r + 0.2) / r, tip[1] * (r + 0.2) / r, tip[2]];
+    assert_eq!(sys.test_box(&u, &at(&farther)), BoxTest::Excluded);
+    // The tip rows alone (cosine and sine of the first angle anywhere in [-1, 1]) hold zero.
+    let mut f = vec![Interval::point(0.0); sys.size()];
+    let nc = sys.circles().len();
+    sys.evaluate_rows_affine(&u, &at(&farther), &mut f, 0..sys.leading_rows());
+    assert!(f[nc..nc + 3].iter().all(|v| v.contains_zero()), "{f:?}");
 }
 
 proptest! {

@@ -84,6 +84,27 @@ impl Interval {
             Interval::outward(f64::NAN, f64::NAN)
         }
     }
+    /// `{x^2 : x in self}` (rounded outward, never below 0): tighter than `self * self` for an
+    /// interval holding zero, whose product bound is `lo * hi < 0`.
+    #[inline]
+    pub fn squared(self) -> Interval {
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        let r = if self.lo == 0.0 && self.hi == 0.0 {
+            return Interval::point(0.0);
+        } else if self.lo >= 0.0 {
+            Interval::outward(a, b)
+        } else if self.hi <= 0.0 {
+            Interval::outward(b, a)
+        } else if a.is_nan() || b.is_nan() {
+            Interval::outward(f64::NAN, f64::NAN)
+        } else {
+            Interval::outward(0.0, a.max(b))
+        };
+        Interval {
+            lo: r.lo.max(0.0),
+            hi: r.hi,
+        }
+    }
     /// Bounds computed in round-to-nearest, widened to enclose the exact ones: each moves by
     /// `|x| 2^-52 + 2^-1074`, more than the half unit in the last place a rounding can err by,
     /// so that the result is at least the neighbouring float (`next_down`/`next_up`, which this
@@ -281,6 +302,29 @@ mod tests {
         assert!(d.re.lo() <= -3.0 && d.re.hi() >= -3.0 && d.im.lo() <= 4.0 && d.im.hi() >= 4.0);
         assert!(Interval::point(1.0).strictly_inside(Interval::around(1.0, 1e-12)));
         assert!(!Interval::new(0.0, 1.0).strictly_inside(Interval::new(0.0, 2.0)));
+    }
+
+    #[test]
+    fn squares_enclose_every_square_and_never_go_below_zero() {
+        for (lo, hi) in [
+            (-1.5, 2.0),
+            (-3.0, 0.5),
+            (0.25, 0.5),
+            (-0.5, -0.25),
+            (0.0, 0.0),
+        ] {
+            let sq = Interval::new(lo, hi).squared();
+            assert!(sq.lo() >= 0.0, "{lo} {hi}: {sq:?}");
+            for i in 0..=100 {
+                let x: f64 = lo + (hi - lo) * f64::from(i) / 100.0;
+                assert!(sq.lo() <= x * x && x * x <= sq.hi(), "{x}: {sq:?}");
+            }
+            // No wider than the product, and tighter where the interval holds zero.
+            let p = Interval::new(lo, hi) * Interval::new(lo, hi);
+            assert!(p.lo() <= sq.lo() && sq.hi() <= p.hi());
+        }
+        assert_eq!(Interval::new(-1.0, 2.0).squared().lo(), 0.0);
+        assert!(Interval::new(-1.0, f64::NAN).squared().hi().is_infinite());
     }
 
     #[test]

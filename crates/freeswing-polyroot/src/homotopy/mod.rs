@@ -33,7 +33,7 @@ pub use interval::{CInterval, Interval};
 pub use krawczyk::{Certificate, Nature, certify};
 pub use scalar::{C64, Scalar};
 pub use system::{
-    Circle, MAX_EQUATION_DEGREE, MAX_VARIABLES, PolySystem, Structure, StructureError,
+    BoxTest, Circle, MAX_EQUATION_DEGREE, MAX_VARIABLES, PolySystem, Structure, StructureError,
     evaluate_affine,
 };
 pub use track::{Path, PathEnd, TrackOptions};

@@ -31,6 +31,10 @@ pub trait Scalar:
     /// cases): constant matrices are then applied by their nonzero entries, else densely (which
     /// the compiler vectorises).
     const COSTLY_PRODUCTS: bool = false;
+    /// `self * self` (an interval type gives the tighter range of a square: never below 0).
+    fn square(self) -> Self {
+        self * self
+    }
 }
 
 impl Scalar for C64 {
@@ -64,6 +68,10 @@ impl Scalar for Interval {
     #[inline]
     fn scale(self, v: f64) -> Self {
         self.times(v)
+    }
+    #[inline]
+    fn square(self) -> Self {
+        self.squared()
     }
 }
 

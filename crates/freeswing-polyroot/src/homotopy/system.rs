@@ -1,5 +1,6 @@
 //! Square polynomial systems with parameters, as the homotopy solver sees them.
 
+use super::interval::Interval;
 use super::scalar::Scalar;
 
 /// The most variables a system may have (the solver's buffers and start-system enumeration are
@@ -44,6 +45,14 @@ pub trait PolySystem: Sync {
     fn circles(&self) -> Vec<Circle> {
         Vec::new()
     }
+    /// A system's own first test of a box in the interval search ([`crate::interval_search`]),
+    /// `x` the system's variables over it in intervals and `a` the parameters: by necessary
+    /// conditions of the equations (every `h_g = 1`) that enclose tighter than the equations'
+    /// own ranges. The default has none ([`BoxTest::Untested`]).
+    fn test_box(&self, x: &[Interval], a: &[Interval]) -> BoxTest {
+        let _ = (x, a);
+        BoxTest::Untested
+    }
     /// How many leading equations [`PolySystem::evaluate_rows_affine`] evaluates apart from the
     /// rest (a first, cheaper test of a box in the interval search). All of them by default.
     fn leading_rows(&self) -> usize {
@@ -81,6 +90,18 @@ pub trait PolySystem: Sync {
             }
         }
     }
+}
+
+/// What a system's own test of a box found ([`PolySystem::test_box`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoxTest {
+    /// The box holds no solution.
+    Excluded,
+    /// It may hold one; the ranges of the leading rows ([`PolySystem::leading_rows`]) over it
+    /// were among the tests and hold zero (the search does not evaluate them again).
+    LeadingRowsHold,
+    /// The system has no test of its own.
+    Untested,
 }
 
 /// A pair of variables `(x[cos], x[sin]) = (cos theta, sin theta)` of one angle `theta`, and the

@@ -12,7 +12,7 @@
 //! difference is far below any tolerance of the kinematics.
 
 use super::Aff;
-use crate::homotopy::Scalar;
+use crate::homotopy::{Interval, Scalar};
 
 /// What multiplying by one entry takes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,6 +96,8 @@ pub(super) struct FixedPose {
     rotation_rows: [Terms; 3],
     columns: [Terms; 3],
     translation: Terms,
+    /// A bound on `|R^-1 w - R^T w| / |w|_1` (`R` is orthogonal only to rounding).
+    inverse_slack: f64,
 }
 
 impl FixedPose {
@@ -123,7 +125,23 @@ impl FixedPose {
             Some(Factor::General(v)) => v,
         };
         let exact = r.map(|row| row.map(|v| value(entry(v))));
+        // |R^-1 w - R^T w| = |R^-1 (I - R R^T) w| <= |R^-1| |I - R R^T| |w|: with every entry of
+        // I - R R^T at most e, |I - R R^T| <= 3 e and |R^-1| <= 1 / (1 - 3 e) < 2 (e is of
+        // the order of the rounding; a matrix far from orthogonal gets a wide slack).
+        let e = (0..3)
+            .flat_map(|i| (0..3).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let d: f64 = (0..3).map(|k| exact[i][k] * exact[j][k]).sum();
+                (d - if i == j { 1.0 } else { 0.0 }).abs()
+            })
+            .fold(0.0f64, f64::max);
+        let inverse_slack = if 3.0 * e < 0.5 {
+            6.0 * (e + 4.0 * f64::EPSILON)
+        } else {
+            f64::INFINITY
+        };
         FixedPose {
+            inverse_slack,
             r: exact,
             rt: [0, 1, 2].map(|j| [exact[0][j], exact[1][j], exact[2][j]]),
             t: t.map(|v| value(shift(v))),
@@ -157,6 +175,15 @@ impl FixedPose {
             *oi = row.sum(|i| x[i]);
         }
         (o, u)
+    }
+
+    /// An enclosure of `R^-1 (v - t)` (the inverse transform applied to the point `v`): `R^T`
+    /// in its place, widened by how far `R` is from orthogonal.
+    #[inline]
+    pub(super) fn unapply_enclosed(&self, v: &[Interval; 3]) -> [Interval; 3] {
+        let w = [0, 1, 2].map(|i| v[i] - Interval::point(self.t[i]));
+        let slack = self.inverse_slack * (w[0].mag() + w[1].mag() + w[2].mag());
+        self.rotate_back(&w).map(|e| e.widened(slack))
     }
 
     /// `R v`.
@@ -285,5 +312,42 @@ mod tests {
         let f = FixedPose::new(poses[0].0, poses[0].1, 1.0);
         assert_eq!(f.rows.map(|r| r.len), [2, 1, 1]);
         assert_eq!(f.columns.map(|c| c.len), [1, 1, 1]);
+    }
+
+    #[test]
+    fn the_enclosed_inverse_holds_the_point_transformed() {
+        // The exact inverse, solved in floats by Cramer's rule, must lie in the enclosure, for
+        // a rotation to rounding and for matrices a little and far from orthogonal.
+        let (c, s) = (0.7f64.cos(), 0.7f64.sin());
+        let rotation = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
+        let skewed = [[c, 0.0, s * (1.0 + 1e-9)], [0.0, 1.0, 0.0], [-s, 0.0, c]];
+        let far = [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let t = [0.3, -1.2, 0.5];
+        let p = [0.4, -1.3, 2.1];
+        for r in [rotation, skewed, far] {
+            let f = FixedPose::new(r, t, 1.0);
+            let w = [p[0] - t[0], p[1] - t[1], p[2] - t[2]];
+            let det = |m: [[f64; 3]; 3]| {
+                m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                    - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                    + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+            };
+            let d = det(r);
+            let got = f.unapply_enclosed(&p.map(Interval::point));
+            for (col, g) in got.iter().enumerate() {
+                let mut m = r;
+                for row in 0..3 {
+                    m[row][col] = w[row];
+                }
+                let exact = det(m) / d;
+                assert!(
+                    g.lo() <= exact && exact <= g.hi(),
+                    "{r:?}: {exact} not in {g:?}"
+                );
+            }
+        }
+        // An orthogonal matrix to rounding keeps a tight enclosure.
+        let got = FixedPose::new(rotation, t, 1.0).unapply_enclosed(&p.map(Interval::point));
+        assert!(got.iter().all(|g| g.width() < 1e-13));
     }
 }
