@@ -262,6 +262,20 @@ impl Layout {
         }
     }
 
+    /// The system's variables of search coordinate `k` (into `out`).
+    fn variables_of<'v>(&self, k: usize, out: &'v mut [usize; 2]) -> &'v [usize] {
+        match self.coords[k] {
+            Coord::Angle { cos, sin } => {
+                *out = [cos, sin];
+                &out[..]
+            }
+            Coord::Raw { var } => {
+                out[0] = var;
+                &out[..1]
+            }
+        }
+    }
+
     /// The system's variables at the point `t` (floats).
     fn point(&self, t: &[f64], x: &mut [f64]) {
         for (k, c) in self.coords.iter().enumerate() {
@@ -438,7 +452,13 @@ impl Scratch {
     /// a box misses zero (`xu` the system's variables over it). The system's leading rows (for
     /// an arm, the tip) are tested first, alone (unless the system's test did): most boxes far
     /// from the point miss it, and the rest (the torque) is then not evaluated.
-    fn excluded<S: PolySystem>(&mut self, system: &S, layout: &Layout, xu: &[Interval]) -> bool {
+    fn excluded<S: PolySystem>(
+        &mut self,
+        system: &S,
+        layout: &Layout,
+        xu: &[Interval],
+        memo: &mut Memo<S::BoxMemo>,
+    ) -> bool {
         let (n, split) = (self.n, system.leading_rows().min(self.n));
         let misses = |f: &[Interval], range: std::ops::Range<usize>| {
             layout
@@ -446,7 +466,9 @@ impl Scratch {
                 .iter()
                 .any(|e| range.contains(e) && !f[*e].contains_zero())
         };
-        match system.test_box(xu, &self.a) {
+        let mut vars = [0; 2];
+        let changed = memo.changed.map(|k| layout.variables_of(k, &mut vars));
+        match system.test_box(xu, &self.a, &mut memo.kept, changed) {
             BoxTest::Excluded => return true,
             BoxTest::LeadingRowsHold => {}
             BoxTest::Untested => {
@@ -752,11 +774,27 @@ fn explore<S: PolySystem>(
     let mut proved: Vec<Proved> = Vec::new();
     let mut x0 = vec![Interval::point(0.0); system.size()];
     layout.variables(&part, &mut x0);
-    // Boxes with the system's variables over them, and the derivative sums a parent leaves its
+    // Boxes with the system's variables over them, the derivative sums a parent leaves its
     // halves (each box's own are taken every other level: the bisection rule is a heuristic,
-    // and the derivatives at the parent's centre are half the cost of an evaluation away).
-    let mut stack: Vec<(Vec<Interval>, Vec<Interval>, Option<Sums>)> = vec![(part, x0, None)];
-    while let Some((u, xu, inherited)) = stack.pop() {
+    // and the derivatives at the parent's centre are half the cost of an evaluation away), and
+    // what the system's own test kept of the parent (the halves share all but one coordinate:
+    // for an arm, most of the chain).
+    let mut stack = vec![Pending {
+        u: part,
+        xu: x0,
+        sums: None,
+        memo: Memo {
+            kept: S::BoxMemo::default(),
+            changed: None,
+        },
+    }];
+    while let Some(Pending {
+        u,
+        xu,
+        sums: inherited,
+        mut memo,
+    }) = stack.pop()
+    {
         if work.stop.load(Ordering::Relaxed) {
             return Err(None);
         }
@@ -766,13 +804,13 @@ fn explore<S: PolySystem>(
         if proved.iter().any(|p| within(layout, &u, &p.cover)) {
             continue;
         }
-        let (u, mut xu) = match scratch.decide(system, layout, opts, u, xu) {
+        let (u, mut xu, narrowed) = match scratch.decide(system, layout, opts, u, xu, &mut memo) {
             Verdict::Empty => continue,
             Verdict::One { cover, image, x } => match admit(layout, &mut proved, cover, image, x) {
                 Ok(()) => continue,
                 Err(why) => return fail(why),
             },
-            Verdict::Open(u, xu) => (u, xu),
+            Verdict::Open(u, xu, narrowed) => (u, xu, narrowed),
         };
         if widest(&u).1 < opts.min_width {
             return fail(Undecided::SmallBox);
@@ -788,10 +826,44 @@ fn explore<S: PolySystem>(
         let mut xr = xu.clone();
         layout.variable(k, right[k], &mut xr);
         layout.variable(k, left[k], &mut xu);
-        stack.push((right, xr, passed));
-        stack.push((left, xu, passed));
+        // What the test kept is of this box, which the halves differ from in coordinate `k`
+        // alone; unless the tests narrowed it (what was kept is then of the wider box: sound,
+        // but looser).
+        let memo = Memo {
+            kept: memo.kept,
+            changed: (!narrowed).then_some(k),
+        };
+        stack.push(Pending {
+            u: right,
+            xu: xr,
+            sums: passed,
+            memo: memo.clone(),
+        });
+        stack.push(Pending {
+            u: left,
+            xu,
+            sums: passed,
+            memo,
+        });
     }
     Ok(proved)
+}
+
+/// A box still to examine: its search coordinates, the system's variables over it, the
+/// derivative sums its parent left it, and what the system's test kept of its parent.
+struct Pending<M> {
+    u: Vec<Interval>,
+    xu: Vec<Interval>,
+    sums: Option<Sums>,
+    memo: Memo<M>,
+}
+
+/// What a system's box test kept of a box's parent, and the search coordinate the box differs
+/// from it in (`None`: nothing of it kept, or the parent narrowed since).
+#[derive(Clone)]
+struct Memo<M> {
+    kept: M,
+    changed: Option<usize>,
 }
 
 /// What the tests made of one box.
@@ -804,8 +876,9 @@ enum Verdict {
         image: Vec<Interval>,
         x: Vec<f64>,
     },
-    /// Undecided: the box (narrowed where the Krawczyk image allowed) and its variables.
-    Open(Vec<Interval>, Vec<Interval>),
+    /// Undecided: the box (narrowed where the Krawczyk image allowed: then `true`) and its
+    /// variables.
+    Open(Vec<Interval>, Vec<Interval>, bool),
 }
 
 impl Scratch {
@@ -821,14 +894,16 @@ impl Scratch {
         opts: &SearchOptions,
         mut u: Vec<Interval>,
         mut xu: Vec<Interval>,
+        memo: &mut Memo<S::BoxMemo>,
     ) -> Verdict {
         let width = widest(&u).1;
-        if self.excluded(system, layout, &xu) {
+        if self.excluded(system, layout, &xu, memo) {
             return Verdict::Empty;
         }
         if width > opts.krawczyk_width {
-            return Verdict::Open(u, xu);
+            return Verdict::Open(u, xu, false);
         }
+        let mut narrowed = false;
         match self.krawczyk(system, layout, &u, &xu) {
             Some(Test::Empty) => return Verdict::Empty,
             Some(Test::One(image)) => {
@@ -839,15 +914,16 @@ impl Scratch {
             Some(Test::Narrowed(v)) => {
                 u = v;
                 layout.variables(&u, &mut xu);
+                narrowed = true;
             }
             None => {}
         }
         if widest(&u).1 > 0.5 * width {
-            return Verdict::Open(u, xu);
+            return Verdict::Open(u, xu, narrowed);
         }
         let t: Vec<f64> = u.iter().map(|v| v.mid()).collect();
         let Some(c) = self.newton(system, layout, &t) else {
-            return Verdict::Open(u, xu);
+            return Verdict::Open(u, xu, narrowed);
         };
         let cover: Vec<Interval> = c
             .iter()
@@ -858,7 +934,7 @@ impl Scratch {
             })
             .collect();
         if widest(&cover).1 > 4.0 * width.max(opts.min_width) {
-            return Verdict::Open(u, xu);
+            return Verdict::Open(u, xu, narrowed);
         }
         let mut xc = vec![Interval::point(0.0); system.size()];
         layout.variables(&cover, &mut xc);
@@ -867,7 +943,7 @@ impl Scratch {
                 let x = refined(system, layout, self, &c);
                 Verdict::One { cover, image, x }
             }
-            _ => Verdict::Open(u, xu),
+            _ => Verdict::Open(u, xu, narrowed),
         }
     }
 }
@@ -931,6 +1007,7 @@ mod tests {
     }
 
     impl PolySystem for Square {
+        type BoxMemo = ();
         fn size(&self) -> usize {
             1
         }
@@ -997,6 +1074,7 @@ mod tests {
     }
 
     impl PolySystem for Cosine {
+        type BoxMemo = ();
         fn size(&self) -> usize {
             2
         }

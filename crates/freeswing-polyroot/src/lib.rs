@@ -30,4 +30,4 @@ pub use roots::{
     DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
     real_roots_with_tolerance,
 };
-pub use zero_torque::{ZeroTorqueError, ZeroTorqueSystem};
+pub use zero_torque::{ChainMemo, ZeroTorqueError, ZeroTorqueSystem};

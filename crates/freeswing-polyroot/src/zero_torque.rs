@@ -209,6 +209,32 @@ impl<T: Scalar> Aff<T> {
     }
 }
 
+/// What the zero-torque system's box test keeps of a box ([`PolySystem::test_box`]): the
+/// tip in each joint's frame (`s[j]` for `j >= s_from`, from the joints after `j`) and the
+/// point brought back before each joint (`p[j]`, `j < p_len`, from the joints before it).
+#[derive(Clone, Copy, Debug)]
+pub struct ChainMemo {
+    s: [[Interval; 3]; POSITION_JOINTS],
+    s_from: usize,
+    p: [[Interval; 3]; POSITION_JOINTS],
+    p_len: usize,
+}
+
+/// The joints of a square system for a position task (three tip rows and the torque).
+const POSITION_JOINTS: usize = 4;
+
+impl Default for ChainMemo {
+    fn default() -> Self {
+        let zero = [Interval::point(0.0); 3];
+        ChainMemo {
+            s: [zero; POSITION_JOINTS],
+            s_from: POSITION_JOINTS,
+            p: [zero; POSITION_JOINTS],
+            p_len: 0,
+        }
+    }
+}
+
 /// One joint's place in the system.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Role {
@@ -407,6 +433,15 @@ impl ZeroTorqueSystem {
             }
         }
         x
+    }
+
+    /// Whether any of `vars` is one of joint `j`'s variables.
+    fn joint_has(&self, j: usize, vars: &[usize]) -> bool {
+        match self.roles[j] {
+            Role::Revolute(i, _) => vars.iter().any(|&v| v == i || v == i + 1),
+            Role::Prismatic(i, _) => vars.contains(&i),
+            _ => false,
+        }
     }
 
     /// Whether the failed joint's torque equation is in (a free rest) or not (held on a stop).
@@ -851,6 +886,7 @@ impl PolySystem for ZeroTorqueSystem {
             f[nc + self.rows] = self.torque(x, None) - a[self.rows];
         }
     }
+    type BoxMemo = ChainMemo;
     /// For a position task: the tip rows, and at each revolute joint `j` reached through
     /// revolute joints alone the two conditions its turn cannot change. With `S_j` the tip in
     /// the frame after `Z_j` (from the joints after `j`) and `P_j` the point in the frame
@@ -861,39 +897,67 @@ impl PolySystem for ZeroTorqueSystem {
     /// appear. The inverse of `Z_i` is `Z_i^T` for the true cosine and sine the intervals
     /// hold; a fixed transform's inverse is enclosed ([`FixedPose::unapply_enclosed`]). At
     /// `paper-spatial`'s point with no rest the search examines 810 boxes instead of 1,420.
-    fn test_box(&self, x: &[Interval], a: &[Interval]) -> BoxTest {
+    ///
+    /// The memo keeps `S_j` and `P_j`: a box's halves differ in one joint `k`, and share
+    /// `S_j` for `j >= k` and `P_j` for `j <= k`.
+    fn test_box(
+        &self,
+        x: &[Interval],
+        a: &[Interval],
+        memo: &mut ChainMemo,
+        changed: Option<&[usize]>,
+    ) -> BoxTest {
         let n = self.roles.len();
-        if self.rows != 3 || a.len() < 3 || n == 0 {
+        if self.rows != 3 || a.len() < 3 || n != POSITION_JOINTS {
             return BoxTest::Untested;
         }
+        // The lowest joint whose variables changed (all of them when nothing was kept).
+        let k = match changed {
+            Some(vars) => (0..n).find(|&j| self.joint_has(j, vars)).unwrap_or(n),
+            None => {
+                memo.s_from = n;
+                memo.p_len = 0;
+                0
+            }
+        };
         let one = Interval::point(1.0);
-        // S_j, j = n-1 down to 0, and the tip F_0 Z_0 S_0.
-        let mut s = [[Interval::point(0.0); 3]; MAX_JOINTS];
-        s[n - 1] = self.tip.map(Interval::point);
-        for j in (1..n).rev() {
+        // S_j, j = n-1 down to 0 (S_j for j >= k kept), and the tip F_0 Z_0 S_0.
+        let s = &mut memo.s;
+        if memo.s_from >= n {
+            s[n - 1] = self.tip.map(Interval::point);
+            memo.s_from = n - 1;
+        }
+        for j in (1..=memo.s_from.max(k.min(n - 1))).rev() {
             let (v, _) = self.motion(j, x, None).apply(&s[j], one);
             s[j - 1] = self.fixed[j].apply(&v, one).0;
         }
+        memo.s_from = 0;
         let (v, _) = self.motion(0, x, None).apply(&s[0], one);
         let tip = self.fixed[0].apply(&v, one).0;
         let point: [Interval; 3] = [0, 1, 2].map(|i| a[i].scale(self.length));
         if (0..3).any(|i| !(tip[i] - point[i]).contains_zero()) {
             return BoxTest::Excluded;
         }
-        let mut p = point;
+        // P_j for j <= k kept (as far as they were computed).
+        memo.p_len = memo.p_len.min(k + 1);
         for j in 0..n {
-            if j > 0 {
-                // Only a revolute joint's inverse is its transpose.
-                let Role::Revolute(..) = self.roles[j - 1] else {
-                    break;
+            if j >= memo.p_len {
+                let p = if j == 0 {
+                    point
+                } else {
+                    // Only a revolute joint's inverse is its transpose.
+                    let Role::Revolute(..) = self.roles[j - 1] else {
+                        break;
+                    };
+                    self.motion(j - 1, x, None).rotate_back(&memo.p[j - 1])
                 };
-                p = self.motion(j - 1, x, None).rotate_back(&p);
+                memo.p[j] = self.fixed[j].unapply_enclosed(&p);
+                memo.p_len = j + 1;
             }
-            p = self.fixed[j].unapply_enclosed(&p);
             if let Role::Revolute(..) = self.roles[j] {
-                let height = s[j][2] - p[2];
-                let radial =
-                    (s[j][0].square() + s[j][1].square()) - (p[0].square() + p[1].square());
+                let (sj, p) = (&memo.s[j], &memo.p[j]);
+                let height = sj[2] - p[2];
+                let radial = (sj[0].square() + sj[1].square()) - (p[0].square() + p[1].square());
                 if !height.contains_zero() || !radial.contains_zero() {
                     return BoxTest::Excluded;
                 }

@@ -15,7 +15,7 @@ use freeswing_polyroot::homotopy::{
 };
 use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, Undecided, search_real};
 use freeswing_polyroot::{
-    PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
+    ChainMemo, PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
 };
 use proptest::prelude::*;
 
@@ -407,13 +407,16 @@ proptest! {
     /// The system's own box test ([`PolySystem::test_box`]: the tip rows and the conditions a
     /// joint's turn cannot change) never excludes a box that holds a solution: on random arms
     /// (revolute and prismatic joints, random gravity), free and held on a stop, at the tip
-    /// and torque of a random configuration, boxes of many widths around its variables. And
-    /// it is not vacuous: a narrow box is excluded once the point is moved away.
+    /// and torque of a random configuration, boxes of many widths around its variables. What
+    /// it keeps of a box serves a half of it as a fresh test would (the same verdict, a joint
+    /// narrowed). And it is not vacuous: a narrow box is excluded once the point is moved
+    /// away.
     #[test]
     fn the_box_test_keeps_every_box_with_a_solution(
         (chain, q, kn) in arb_chain_with(4..=4, arb_kind())
             .prop_flat_map(|c| { let q = arb_configuration(&c); (Just(c), q, 1usize..=4) }),
         offsets in proptest::collection::vec(-0.99f64..0.99, 8),
+        narrowed in 0usize..8,
     ) {
         let failure = Failure::from_number(&chain, kn).unwrap();
         let (tip, tau) = tip_and_torque(&chain, failure.joint(), &q, 3);
@@ -427,12 +430,35 @@ proptest! {
             let x = sys.variables(&q);
             for r in [0.0, 1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0] {
                 let u = box_around(&x, r, &offsets);
-                prop_assert_ne!(sys.test_box(&u, &a), BoxTest::Excluded, "r = {}", r);
+                let mut memo = ChainMemo::default();
+                let verdict = sys.test_box(&u, &a, &mut memo, None);
+                prop_assert_ne!(verdict, BoxTest::Excluded, "r = {}", r);
+                // Halves: one variable (a cosine or sine, so one joint) narrowed to a point, at
+                // the solution (the memo left must be the fresh test's, entry for entry) and
+                // away from it (the same verdict: often excluded, where the parent's values
+                // would not be).
+                let v = narrowed % x.len();
+                for (shift, whole) in [(0.0, true), (0.3 + r, false), (-0.3 - r, false)] {
+                    let mut half = u.clone();
+                    half[v] = Interval::point(x[v] + shift);
+                    let mut fresh_memo = ChainMemo::default();
+                    let mut kept_memo = memo;
+                    let fresh = sys.test_box(&half, &a, &mut fresh_memo, None);
+                    let kept = sys.test_box(&half, &a, &mut kept_memo, Some(&[v]));
+                    prop_assert_eq!(fresh, kept, "r = {}, variable {}, shift {}", r, v, shift);
+                    if whole {
+                        prop_assert_eq!(format!("{fresh_memo:?}"), format!("{kept_memo:?}"));
+                    }
+                }
             }
             let far: Vec<f64> = tip.iter().map(|v| v + 3.0 * chain.length_scale()).collect();
             let af: Vec<Interval> =
                 sys.parameters(&far, *level).iter().map(|v| Interval::point(*v)).collect();
-            prop_assert_eq!(sys.test_box(&box_around(&x, 1e-6, &offsets), &af), BoxTest::Excluded);
+            let narrow = box_around(&x, 1e-6, &offsets);
+            prop_assert_eq!(
+                sys.test_box(&narrow, &af, &mut ChainMemo::default(), None),
+                BoxTest::Excluded
+            );
         }
     }
 }
@@ -458,12 +484,13 @@ fn a_first_joint_turn_cannot_reach_another_distance() {
             .map(|v| Interval::point(*v))
             .collect()
     };
-    assert_eq!(sys.test_box(&u, &at(&tip)), BoxTest::LeadingRowsHold);
+    let test = |u: &[Interval], a: &[Interval]| sys.test_box(u, a, &mut ChainMemo::default(), None);
+    assert_eq!(test(&u, &at(&tip)), BoxTest::LeadingRowsHold);
     // Joint 1 turns about the base z axis: a point 0.2 further from it is out of reach of
     // this box.
     let r = tip[0].hypot(tip[1]);
     let farther = [tip[0] * (r + 0.2) / r, tip[1] * (r + 0.2) / r, tip[2]];
-    assert_eq!(sys.test_box(&u, &at(&farther)), BoxTest::Excluded);
+    assert_eq!(test(&u, &at(&farther)), BoxTest::Excluded);
     // The tip rows alone (cosine and sine of the first angle anywhere in [-1, 1]) hold zero.
     let mut f = vec![Interval::point(0.0); sys.size()];
     let nc = sys.circles().len();

@@ -705,6 +705,7 @@ mod tests {
     }
 
     impl PolySystem for Quadratic {
+        type BoxMemo = ();
         fn size(&self) -> usize {
             1
         }

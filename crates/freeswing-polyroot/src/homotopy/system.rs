@@ -45,12 +45,24 @@ pub trait PolySystem: Sync {
     fn circles(&self) -> Vec<Circle> {
         Vec::new()
     }
+    /// What [`PolySystem::test_box`] keeps of a box for the box's halves (`()` for a system
+    /// without a test of its own).
+    type BoxMemo: Clone + Send + Default;
     /// A system's own first test of a box in the interval search ([`crate::interval_search`]),
     /// `x` the system's variables over it in intervals and `a` the parameters: by necessary
     /// conditions of the equations (every `h_g = 1`) that enclose tighter than the equations'
-    /// own ranges. The default has none ([`BoxTest::Untested`]).
-    fn test_box(&self, x: &[Interval], a: &[Interval]) -> BoxTest {
-        let _ = (x, a);
+    /// own ranges. `memo` is what the test kept of the box's parent, which differed from this
+    /// box in the variables `changed` alone (`None`: nothing kept, the memo is the default or
+    /// another box's), and is left holding what it keeps of this box. The default has no test
+    /// ([`BoxTest::Untested`]).
+    fn test_box(
+        &self,
+        x: &[Interval],
+        a: &[Interval],
+        memo: &mut Self::BoxMemo,
+        changed: Option<&[usize]>,
+    ) -> BoxTest {
+        let _ = (x, a, memo, changed);
         BoxTest::Untested
     }
     /// How many leading equations [`PolySystem::evaluate_rows_affine`] evaluates apart from the
