@@ -470,6 +470,7 @@ impl Scratch {
         let changed = memo.changed.map(|k| layout.variables_of(k, &mut vars));
         match system.test_box(xu, &self.a, &mut memo.kept, changed) {
             BoxTest::Excluded => return true,
+            BoxTest::AllRowsHold => return false,
             BoxTest::LeadingRowsHold => {}
             BoxTest::Untested => {
                 system.evaluate_rows_affine(xu, &self.a, &mut self.f, 0..split);

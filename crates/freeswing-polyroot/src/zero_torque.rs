@@ -218,6 +218,12 @@ pub struct ChainMemo {
     s_from: usize,
     p: [[Interval; 3]; POSITION_JOINTS],
     p_len: usize,
+    /// Gravity in the frame after `F_j` (`j < g_len`), and the first moment of links `j..` in
+    /// the frame after `Z_j` with their mass (`j >= q_from`): the torque's two chains.
+    g: [[Interval; 3]; POSITION_JOINTS],
+    g_len: usize,
+    q: [([Interval; 3], Interval); POSITION_JOINTS],
+    q_from: usize,
 }
 
 /// The joints of a square system for a position task (three tip rows and the torque).
@@ -231,6 +237,10 @@ impl Default for ChainMemo {
             s_from: POSITION_JOINTS,
             p: [zero; POSITION_JOINTS],
             p_len: 0,
+            g: [zero; POSITION_JOINTS],
+            g_len: 0,
+            q: [(zero, Interval::point(0.0)); POSITION_JOINTS],
+            q_from: POSITION_JOINTS,
         }
     }
 }
@@ -433,6 +443,55 @@ impl ZeroTorqueSystem {
             }
         }
         x
+    }
+
+    /// The torque row's `tau_K` over a box (over its bound, affine), from the memo's chains and
+    /// those of its parts that joint `k` and later changed (as [`ZeroTorqueSystem::torque`]
+    /// computes it: gravity into the failed joint's frame, the outboard links' first moment
+    /// out to it); `None` where the box test leaves the torque to the equations (a stop, a
+    /// prismatic failed joint, a system of another size).
+    fn box_torque(&self, x: &[Interval], memo: &mut ChainMemo, k: usize) -> Option<Interval> {
+        let n = self.roles.len();
+        let kf = self.k;
+        if !self.free || n != POSITION_JOINTS || !matches!(self.roles[kf], Role::Revolute(..)) {
+            return None;
+        }
+        // G_j for j <= k kept (the joints before j unchanged).
+        memo.g_len = memo.g_len.min(k + 1);
+        for j in memo.g_len..=kf {
+            let g = if j == 0 {
+                self.gravity.map(Interval::point)
+            } else {
+                self.motion(j - 1, x, None).rotate_back(&memo.g[j - 1])
+            };
+            memo.g[j] = self.fixed[j].rotate_back(&g);
+        }
+        memo.g_len = memo.g_len.max(kf + 1);
+        // Q_j for j >= k kept (the joints after j unchanged).
+        let own = |j: usize| {
+            let m = self.masses[j];
+            (
+                self.coms[j].map(|c| Interval::point(m * c)),
+                Interval::point(m),
+            )
+        };
+        if memo.q_from >= n {
+            memo.q[n - 1] = own(n - 1);
+            memo.q_from = n - 1;
+        }
+        let from = memo.q_from.max(k.min(n - 1));
+        for j in (kf..from).rev() {
+            let (v, u) = memo.q[j + 1];
+            let (v, u) = self.motion(j + 1, x, None).apply(&v, u);
+            let (v, u) = self.fixed[j + 1].apply(&v, u);
+            let (c, m) = own(j);
+            memo.q[j] = ([v[0] + c[0], v[1] + c[1], v[2] + c[2]], u + m);
+        }
+        memo.q_from = memo.q_from.min(kf);
+        let (v, u) = memo.q[kf];
+        let mu = self.motion(kf, x, None).apply(&v, u).0;
+        let g = memo.g[kf];
+        Some((-(mu[0] * g[1] - mu[1] * g[0])).scale(1.0 / self.torque_scale))
     }
 
     /// Whether any of `vars` is one of joint `j`'s variables.
@@ -917,6 +976,8 @@ impl PolySystem for ZeroTorqueSystem {
             None => {
                 memo.s_from = n;
                 memo.p_len = 0;
+                memo.g_len = 0;
+                memo.q_from = n;
                 0
             }
         };
@@ -963,7 +1024,11 @@ impl PolySystem for ZeroTorqueSystem {
                 }
             }
         }
-        BoxTest::LeadingRowsHold
+        match self.box_torque(x, memo, k) {
+            Some(tau) if !(tau - a[self.rows]).contains_zero() => BoxTest::Excluded,
+            Some(_) => BoxTest::AllRowsHold,
+            None => BoxTest::LeadingRowsHold,
+        }
     }
     fn circles(&self) -> Vec<Circle> {
         self.circles

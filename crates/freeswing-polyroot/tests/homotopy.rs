@@ -485,7 +485,7 @@ fn a_first_joint_turn_cannot_reach_another_distance() {
             .collect()
     };
     let test = |u: &[Interval], a: &[Interval]| sys.test_box(u, a, &mut ChainMemo::default(), None);
-    assert_eq!(test(&u, &at(&tip)), BoxTest::LeadingRowsHold);
+    assert_eq!(test(&u, &at(&tip)), BoxTest::AllRowsHold);
     // Joint 1 turns about the base z axis: a point 0.2 further from it is out of reach of
     // this box.
     let r = tip[0].hypot(tip[1]);

@@ -112,6 +112,9 @@ pub enum BoxTest {
     /// It may hold one; the ranges of the leading rows ([`PolySystem::leading_rows`]) over it
     /// were among the tests and hold zero (the search does not evaluate them again).
     LeadingRowsHold,
+    /// It may hold one; every equation's range over it (circle equations aside, which hold in
+    /// the search's coordinates) was among the tests and holds zero.
+    AllRowsHold,
     /// The system has no test of its own.
     Untested,
 }
