@@ -1,17 +1,20 @@
 //! Every real solution of a square polynomial system in a bounded domain, by interval branch
 //! and bound (Moore, Kearfott & Cloud, *Introduction to Interval Analysis*, 2009, Sections 8.1
 //! and 8.2): a second way to a complete and certified real solution set, independent of the
-//! homotopy and needing no generic solve (a proof that a point has none costs about what one
-//! parameter homotopy does; a point with rests costs it over ten times more).
+//! homotopy and needing no generic solve (a proof that a point has none costs about a third of
+//! one parameter homotopy; a point with rests costs it several times more).
 //!
 //! The search runs in *search coordinates*: an angle `theta` in `[-pi, pi]` for each
 //! cosine-sine pair of the system ([`PolySystem::circles`]), and each other variable within its
 //! real bound ([`PolySystem::real_bound`]; a variable without one makes the domain unbounded,
 //! and the search declines). The circle equations hold identically there and are left out, so
 //! that `m` equations remain in `m` coordinates. A box `U` of the domain is
-//! - discarded when one equation's range over `U` (the system evaluated in interval arithmetic
-//!   at `cos U`, `sin U`; the system's leading rows first and alone,
-//!   [`PolySystem::leading_rows`], for an arm the tip) misses zero, or when the Krawczyk image
+//! - discarded when the system's own test says so ([`PolySystem::test_box`]: for an arm, the
+//!   tip rows, the conditions each joint's turn cannot change, and the torque, from chains
+//!   kept for the box's halves, [`PolySystem::BoxMemo`]), when one equation's range over `U`
+//!   (the system evaluated in interval arithmetic at `cos U`, `sin U`; the system's leading
+//!   rows first and alone, [`PolySystem::leading_rows`], unless its own test took them)
+//!   misses zero, or when the Krawczyk image
 //!   `K(U) = m - Y F(m) + (I - Y J(U)) (U - m)` misses `U` (every solution in `U` lies in
 //!   `K(U)`, for any matrix `Y`);
 //! - proved to hold exactly one solution when `K(U)` lies in the interior of `U`, or when the

@@ -954,11 +954,13 @@ impl PolySystem for ZeroTorqueSystem {
     /// the axis, so `S_j,z = P_j,z` and `S_j,x^2 + S_j,y^2 = P_j,x^2 + P_j,y^2`, in which
     /// joint `j`'s own interval (the widest source of overestimation in a chain) does not
     /// appear. The inverse of `Z_i` is `Z_i^T` for the true cosine and sine the intervals
-    /// hold; a fixed transform's inverse is enclosed ([`FixedPose::unapply_enclosed`]). At
+    /// hold; a fixed transform's inverse is enclosed (its transpose, widened by how far it is
+    /// from orthogonal). Then the torque row, for a free rest of a revolute joint. At
     /// `paper-spatial`'s point with no rest the search examines 810 boxes instead of 1,420.
     ///
-    /// The memo keeps `S_j` and `P_j`: a box's halves differ in one joint `k`, and share
-    /// `S_j` for `j >= k` and `P_j` for `j <= k`.
+    /// The memo keeps `S_j`, `P_j` and the torque's two chains: a box's halves differ in one
+    /// joint `k`, and share `S_j` for `j >= k` and `P_j` for `j <= k` (likewise the outboard
+    /// moment and gravity in the joints' frames).
     fn test_box(
         &self,
         x: &[Interval],
