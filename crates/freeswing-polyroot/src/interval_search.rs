@@ -831,8 +831,8 @@ fn explore<S: PolySystem>(
         layout.variable(k, right[k], &mut xr);
         layout.variable(k, left[k], &mut xu);
         // What the test kept is of this box, which the halves differ from in coordinate `k`
-        // alone; unless the tests narrowed it (what was kept is then of the wider box: sound,
-        // but looser).
+        // alone; unless the tests narrowed it in every coordinate (the halves' tests then
+        // start afresh: what was kept would be sound for them, but looser).
         let memo = Memo {
             kept: memo.kept,
             changed: (!narrowed).then_some(k),

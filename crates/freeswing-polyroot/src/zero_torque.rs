@@ -969,7 +969,8 @@ impl PolySystem for ZeroTorqueSystem {
         changed: Option<&[usize]>,
     ) -> BoxTest {
         let n = self.roles.len();
-        if self.rows != 3 || a.len() < 3 || n != POSITION_JOINTS {
+        let sized = x.len() >= self.size && a.len() >= self.parameter_count();
+        if self.rows != 3 || n != POSITION_JOINTS || !sized {
             return BoxTest::Untested;
         }
         // The lowest joint whose variables changed (all of them when nothing was kept).

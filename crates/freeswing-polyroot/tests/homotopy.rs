@@ -459,6 +459,10 @@ proptest! {
                 sys.test_box(&narrow, &af, &mut ChainMemo::default(), None),
                 BoxTest::Excluded
             );
+            // Too few variables or parameters: no test (and no panic).
+            let mut memo = ChainMemo::default();
+            prop_assert_eq!(sys.test_box(&narrow[..1], &af, &mut memo, None), BoxTest::Untested);
+            prop_assert_eq!(sys.test_box(&narrow, &af[..1], &mut memo, None), BoxTest::Untested);
         }
     }
 }
