@@ -19,6 +19,62 @@ pub const MAX_EQUATION_DEGREE: usize = 32;
 /// homogenisation, with one homogenising variable `h_g` per group of its [`Structure`], in which
 /// equation `e` is homogeneous of degree `d_eg` in group `g`'s variables and `h_g`. With every
 /// `h_g = 1` it is the system itself ([`evaluate_affine`]).
+///
+/// A system of one's own, solved by both methods: the unit circle `c^2 + s^2 = 1` met by the
+/// line `c = a`, one group `{c, s}` homogenised by `h`.
+///
+/// ```
+/// use freeswing_polyroot::homotopy::{
+///     Circle, GenericSolutions, PolySystem, Scalar, Structure, TrackOptions, solve_at,
+/// };
+/// use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
+///
+/// struct Chord(Structure);
+///
+/// impl PolySystem for Chord {
+///     type BoxMemo = (); // no box test of its own
+///     fn size(&self) -> usize {
+///         2
+///     }
+///     fn parameter_count(&self) -> usize {
+///         1
+///     }
+///     fn structure(&self) -> &Structure {
+///         &self.0
+///     }
+///     fn evaluate<T: Scalar>(&self, x: &[T], h: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
+///         f[0] = x[0] * x[0] + x[1] * x[1] - h[0] * h[0];
+///         f[1] = x[0] - a[0] * h[0];
+///         if let Some(j) = jac {
+///             // Row-major 2 x 3: by c, s, then h.
+///             let (o, z) = (T::one(), T::zero());
+///             let rows = [x[0].scale(2.0), x[1].scale(2.0), -h[0].scale(2.0), o, z, -a[0]];
+///             j[..6].copy_from_slice(&rows);
+///         }
+///     }
+///     fn parameter_derivative<T: Scalar>(&self, _: &[T], h: &[T], _: &[T], da: &[T], out: &mut [T]) {
+///         out[0] = T::zero();
+///         out[1] = -(da[0] * h[0]);
+///     }
+///     // For the interval search: the pair is an angle's cosine and sine.
+///     fn circles(&self) -> Vec<Circle> {
+///         vec![Circle { cos: 0, sin: 1, equation: 0 }]
+///     }
+/// }
+///
+/// let chord = Chord(Structure::new(vec![vec![0, 1]], vec![vec![2], vec![1]])?);
+/// let opts = TrackOptions::default();
+/// let generic = GenericSolutions::new(&chord, 1, &opts)?;
+/// let by_paths = solve_at(&chord, &generic, &[0.6], &opts)?;
+/// assert!(by_paths.complete);
+/// assert_eq!(by_paths.real().count(), 2); // (0.6, 0.8) and (0.6, -0.8)
+/// let by_boxes = search_real(&chord, &[0.6], &SearchOptions::default())?;
+/// let SearchOutcome::Complete(roots) = by_boxes.outcome else {
+///     return Err("the search did not decide".into());
+/// };
+/// assert_eq!(roots.len(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait PolySystem: Sync {
     /// Number of variables, equal to the number of equations (at most [`MAX_VARIABLES`]).
     fn size(&self) -> usize;
