@@ -407,7 +407,12 @@ proptest! {
     /// The system's own box test ([`PolySystem::test_box`]: the tip rows and the conditions a
     /// joint's turn cannot change) never excludes a box that holds a solution: on random arms
     /// (revolute and prismatic joints, random gravity), free and held on a stop, at the tip
-    /// and torque of a random configuration, boxes of many widths around its variables. What
+    /// and torque of a random configuration, boxes of many widths around its variables. The
+    /// box holds a solution for certain: the exact cosines and sines of the configuration's
+    /// angles are within a unit in the last place of their floats (inside every box here),
+    /// and the parameters are intervals around the floating-point tip and torque, wide
+    /// enough to hold their exact values (a point box, or parameters taken as exact, would
+    /// not: rounding alone can exclude them). What
     /// it keeps of a box serves a half of it as a fresh test would (the same verdict, a joint
     /// narrowed). And it is not vacuous: a narrow box is excluded once the point is moved
     /// away.
@@ -425,10 +430,12 @@ proptest! {
             systems.push((free, tau));
         }
         for (sys, level) in &systems {
-            let a: Vec<Interval> =
-                sys.parameters(&tip, *level).iter().map(|v| Interval::point(*v)).collect();
+            let around = |p: Vec<f64>| -> Vec<Interval> {
+                p.iter().map(|v| Interval::around(*v, 1e-10 * (1.0 + v.abs()))).collect()
+            };
+            let a = around(sys.parameters(&tip, *level));
             let x = sys.variables(&q);
-            for r in [0.0, 1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0] {
+            for r in [1e-12, 1e-9, 1e-6, 1e-3, 0.05, 0.3, 1.0] {
                 let u = box_around(&x, r, &offsets);
                 let mut memo = ChainMemo::default();
                 let verdict = sys.test_box(&u, &a, &mut memo, None);
@@ -452,8 +459,7 @@ proptest! {
                 }
             }
             let far: Vec<f64> = tip.iter().map(|v| v + 3.0 * chain.length_scale()).collect();
-            let af: Vec<Interval> =
-                sys.parameters(&far, *level).iter().map(|v| Interval::point(*v)).collect();
+            let af = around(sys.parameters(&far, *level));
             let narrow = box_around(&x, 1e-6, &offsets);
             prop_assert_eq!(
                 sys.test_box(&narrow, &af, &mut ChainMemo::default(), None),
