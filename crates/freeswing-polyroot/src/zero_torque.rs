@@ -459,32 +459,22 @@ impl ZeroTorqueSystem {
         // G_j for j <= k kept (the joints before j unchanged).
         memo.g_len = memo.g_len.min(k + 1);
         for j in memo.g_len..=kf {
-            let g = if j == 0 {
-                self.gravity.map(Interval::point)
-            } else {
-                self.motion(j - 1, x, None).rotate_back(&memo.g[j - 1])
+            let before = match j {
+                0 => self.gravity.map(Interval::point),
+                _ => memo.g[j - 1],
             };
-            memo.g[j] = self.fixed[j].rotate_back(&g);
+            memo.g[j] = self.gravity_out(j, x, None, &before);
         }
         memo.g_len = memo.g_len.max(kf + 1);
         // Q_j for j >= k kept (the joints after j unchanged).
-        let own = |j: usize| {
-            let m = self.masses[j];
-            (
-                self.coms[j].map(|c| Interval::point(m * c)),
-                Interval::point(m),
-            )
-        };
         if memo.q_from >= n {
-            memo.q[n - 1] = own(n - 1);
+            memo.q[n - 1] = self.own_moment(n - 1, None);
             memo.q_from = n - 1;
         }
         let from = memo.q_from.max(k.min(n - 1));
         for j in (kf..from).rev() {
-            let (v, u) = memo.q[j + 1];
-            let (v, u) = self.motion(j + 1, x, None).apply(&v, u);
-            let (v, u) = self.fixed[j + 1].apply(&v, u);
-            let (c, m) = own(j);
+            let (v, u) = self.link(j + 1, x, None, memo.q[j + 1]);
+            let (c, m) = self.own_moment(j, None);
             memo.q[j] = ([v[0] + c[0], v[1] + c[1], v[2] + c[2]], u + m);
         }
         memo.q_from = memo.q_from.min(kf);
@@ -598,11 +588,41 @@ impl ZeroTorqueSystem {
     fn tip<T: Scalar>(&self, x: &[T], h: Option<&[T]>) -> [T; 3] {
         let mut chainv: ([T; 3], T) = (self.tip.map(T::real), T::one());
         for j in (0..self.roles.len()).rev() {
-            chainv = self.motion(j, x, h).apply(&chainv.0, chainv.1);
-            chainv = self.fixed[j].apply(&chainv.0, chainv.1);
+            chainv = self.link(j, x, h, chainv);
         }
         let inv_l = 1.0 / self.length;
         chainv.0.map(|v| v.scale(inv_l))
+    }
+
+    /// One link toward the base: `F_j Z_j (v, u)` (a step of the tip's chain and of the
+    /// outboard moment's).
+    #[inline]
+    fn link<T: Scalar>(&self, j: usize, x: &[T], h: Option<&[T]>, vu: ([T; 3], T)) -> ([T; 3], T) {
+        let (v, u) = self.motion(j, x, h).apply(&vu.0, vu.1);
+        self.fixed[j].apply(&v, u)
+    }
+
+    /// Gravity one frame outward: `g` in the frame after `F_{j-1}` taken to the frame after
+    /// `F_j` (`F_j^T Z_{j-1}^T g`; for `j = 0` gravity in the base frame, `F_0^T g`).
+    #[inline]
+    fn gravity_out<T: Scalar>(&self, j: usize, x: &[T], h: Option<&[T]>, g: &[T; 3]) -> [T; 3] {
+        let g = if j == 0 {
+            *g
+        } else {
+            self.motion(j - 1, x, h).rotate_back(g)
+        };
+        self.fixed[j].rotate_back(&g)
+    }
+
+    /// Link `j`'s first moment and mass `(m_j c_j, m_j)`, times the weight `p` (none: one).
+    #[inline]
+    fn own_moment<T: Scalar>(&self, j: usize, p: Weight<T>) -> ([T; 3], T) {
+        let m = self.masses[j];
+        let times = |v: f64| match p {
+            Some(p) => p.scale(v),
+            None => T::real(v),
+        };
+        (self.coms[j].map(|c| times(m * c)), times(m))
     }
 
     /// The homogenised torque `tau_K` over its bound (a free rest's system only).
@@ -614,31 +634,25 @@ impl ZeroTorqueSystem {
         // Gravity in the frame after F_K: R(F_1 Z_1 ... F_K)^T g.
         let mut g: [T; 3] = self.gravity.map(T::real);
         for j in 0..=k {
-            g = self.fixed[j].rotate_back(&g);
-            if j < k {
-                g = mo(j).rotate_back(&g);
-            }
+            g = self.gravity_out(j, x, h, &g);
         }
-        let z = T::zero();
         let inv_t = 1.0 / self.torque_scale;
         let torque = match self.roles[k] {
             Role::Revolute(..) | Role::HeldRevolute(..) => {
                 // First moment of links K..n about joint K's origin, in the frame after F_K:
                 // Q_n = (m_n c_n, m_n), Q_j = (m_j c_j, m_j) P_j + F_{j+1} Z_{j+1} Q_{j+1} with
                 // P_j = h_{j+1} ... h_n homogenising the constant, then Z_K.
-                let mut q: ([T; 3], T) = ([z; 3], z);
-                let mut p = T::one();
-                for j in (k..n).rev() {
-                    if j + 1 < n {
-                        q = mo(j + 1).apply(&q.0, q.1);
-                        q = self.fixed[j + 1].apply(&q.0, q.1);
-                        p = weighted(wt(j + 1), p);
-                    }
-                    let m = self.masses[j];
-                    for i in 0..3 {
-                        q.0[i] = q.0[i] + p.scale(m * self.coms[j][i]);
-                    }
-                    q.1 = q.1 + p.scale(m);
+                let mut p: Weight<T> = None;
+                let mut q = self.own_moment(n - 1, p);
+                for j in (k..n - 1).rev() {
+                    let (v, u) = self.link(j + 1, x, h, q);
+                    p = match (wt(j + 1), p) {
+                        (Some(w), Some(p)) => Some(w * p),
+                        (w, None) => w,
+                        (None, p) => p,
+                    };
+                    let (c, m) = self.own_moment(j, p);
+                    q = ([v[0] + c[0], v[1] + c[1], v[2] + c[2]], u + m);
                 }
                 let mu = mo(k).apply(&q.0, q.1).0;
                 // tau = -e_z . (mu x g): the torque an actuator supplies against gravity.
@@ -992,12 +1006,10 @@ impl PolySystem for ZeroTorqueSystem {
             memo.s_from = n - 1;
         }
         for j in (1..=memo.s_from.max(k.min(n - 1))).rev() {
-            let (v, _) = self.motion(j, x, None).apply(&s[j], one);
-            s[j - 1] = self.fixed[j].apply(&v, one).0;
+            s[j - 1] = self.link(j, x, None, (s[j], one)).0;
         }
         memo.s_from = 0;
-        let (v, _) = self.motion(0, x, None).apply(&s[0], one);
-        let tip = self.fixed[0].apply(&v, one).0;
+        let tip = self.link(0, x, None, (s[0], one)).0;
         let point: [Interval; 3] = [0, 1, 2].map(|i| a[i].scale(self.length));
         if (0..3).any(|i| !(tip[i] - point[i]).contains_zero()) {
             return BoxTest::Excluded;

@@ -88,10 +88,11 @@ impl Interval {
     /// interval holding zero, whose product bound is `lo * hi < 0`.
     #[inline]
     pub fn squared(self) -> Interval {
-        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
-        let r = if self.lo == 0.0 && self.hi == 0.0 {
+        if self.lo == 0.0 && self.hi == 0.0 {
             return Interval::point(0.0);
-        } else if self.lo >= 0.0 {
+        }
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        let r = if self.lo >= 0.0 {
             Interval::outward(a, b)
         } else if self.hi <= 0.0 {
             Interval::outward(b, a)
