@@ -1,0 +1,472 @@
+//! `freeswing solve`, `map` and `draw` end to end.
+
+use crate::common::*;
+
+#[test]
+fn solve_json_contract() {
+    let out = freeswing(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--at",
+        "0.41,-1.01",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["failed_joint"], 2);
+    assert_eq!(v["point"], serde_json::json!([0.41, -1.01]));
+    assert_eq!(v["method"], "polyroot");
+    let sols = v["solutions"].as_array().unwrap();
+    assert_eq!(sols.iter().filter(|s| s["stable"] == true).count(), 2);
+    for s in sols {
+        assert_eq!(s["q"].as_array().unwrap().len(), 3);
+        assert!(s["residual"].as_f64().unwrap() < 1e-9);
+        for q in s["q"].as_array().unwrap() {
+            let q = q.as_f64().unwrap();
+            assert!((-std::f64::consts::PI..std::f64::consts::PI).contains(&q));
+        }
+    }
+    let text = String::from_utf8(
+        freeswing(&[
+            "solve",
+            "paper-planar",
+            "--failed-joint",
+            "2",
+            "--at",
+            "0.41,-1.01",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    assert!(text.contains("stable"), "{text}");
+}
+
+#[test]
+fn solve_refuses_what_it_cannot_take() {
+    // A spatial point needs three coordinates.
+    let out = freeswing(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "1",
+        "--at",
+        "0.9,-2.6",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = freeswing(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "4",
+        "--at",
+        "1,1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = freeswing(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "1",
+        "--at",
+        "1,1,1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    // A spring on the failed joint: the numeric solver takes over.
+    let out = freeswing(&[
+        "solve",
+        "paper-planar-spring",
+        "--failed-joint",
+        "2",
+        "--at",
+        "1,1",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "numeric");
+}
+
+#[test]
+fn map_json_contract_and_pictures() {
+    let json = tmp("cli", "map.json");
+    let svg = tmp("cli", "map.svg");
+    let out = freeswing(&[
+        "map",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--grid",
+        "40",
+        "--json",
+        json.to_str().unwrap(),
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["grid"]["n"], 40);
+    assert_eq!(v["grid"]["cells"], "centers");
+    let extent: Vec<f64> = serde_json::from_value(v["grid"]["extent"].clone()).unwrap();
+    assert!((extent[0] + 3.06).abs() < 1e-12 && (extent[3] - 3.06).abs() < 1e-12);
+    let stable: Vec<Vec<u8>> = serde_json::from_value(v["stable_counts"].clone()).unwrap();
+    let all: Vec<Vec<u8>> = serde_json::from_value(v["all_counts"].clone()).unwrap();
+    assert_eq!(stable.len(), 40);
+    assert!(stable.iter().all(|r| r.len() == 40));
+    // Figure 3: stable counts 0, 2 and 4 only, and never more stable than all.
+    assert!(stable.iter().flatten().all(|c| [0, 2, 4].contains(c)));
+    for (rs, ra) in stable.iter().zip(&all) {
+        assert!(rs.iter().zip(ra).all(|(s, a)| s <= a));
+    }
+    // Rows run bottom to top: the arm hangs, so the stable workspace reaches y = -3 but not y = +3.
+    let bottom: usize = stable[1].iter().map(|c| *c as usize).sum();
+    let top: usize = stable[38].iter().map(|c| *c as usize).sum();
+    assert!(bottom > 0 && top == 0, "bottom {bottom}, top {top}");
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg") && svg_text.contains("<rect"));
+    let png = tmp("cli", "map.png");
+    let out = freeswing(&[
+        "map",
+        "paper-planar",
+        "--failed-joint",
+        "1",
+        "--grid",
+        "30",
+        "--out",
+        png.to_str().unwrap(),
+        "--counts",
+        "all",
+    ]);
+    assert!(out.status.success());
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    // JSON on stdout.
+    let out = freeswing(&[
+        "map",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--grid",
+        "10",
+        "--extent",
+        "-1,1,-2,0",
+        "--json",
+        "-",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v["grid"]["extent"],
+        serde_json::json!([-1.0, 1.0, -2.0, 0.0])
+    );
+}
+
+#[test]
+fn map_errors() {
+    for args in [
+        &["map", "paper-spatial", "--failed-joint", "1"][..],
+        &["map", "paper-planar", "--failed-joint", "1", "--grid", "0"],
+        &[
+            "map",
+            "paper-planar",
+            "--failed-joint",
+            "1",
+            "--extent",
+            "1,0,0,1",
+        ],
+        &[
+            "map",
+            "paper-planar",
+            "--failed-joint",
+            "1",
+            "--extent",
+            "1,2,3",
+        ],
+        &[
+            "map",
+            "paper-planar",
+            "--failed-joint",
+            "1",
+            "--out",
+            "map.jpg",
+        ],
+    ] {
+        let out = freeswing(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn draw_writes_pictures() {
+    let svg = tmp("cli", "draw.svg");
+    let out = freeswing(&[
+        "draw",
+        "paper-planar",
+        "--q",
+        "0,-pi/2,0",
+        "--q",
+        "0.5,-2.5,1",
+        "--failed-joint",
+        "2",
+        "--at",
+        "1,-2",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.matches("<polyline").count() >= 2);
+    let out = freeswing(&[
+        "draw",
+        "paper-planar",
+        "--q",
+        "0,1",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+/// Joint limits from the command line: rests on a stop in `solve` (JSON and table), every
+/// command taking `--ignore-limits`, a locked failed joint refused with exit 2.
+#[test]
+fn limits_and_stops_on_the_command_line() {
+    // (sqrt 2, -1) is reached with joint 2 on its lower stop (-pi/2).
+    let at = "1.41421356237,-1";
+    let v = json_of(&[
+        "solve",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+        "--json",
+    ]);
+    assert_eq!(v["limits"], true);
+    let sols = v["solutions"].as_array().unwrap();
+    let on_stop: Vec<_> = sols.iter().filter(|s| s["rest"] == "lower_stop").collect();
+    assert!(!on_stop.is_empty(), "{v}");
+    for s in &on_stop {
+        assert_eq!(s["q"][1].as_f64().unwrap(), -std::f64::consts::FRAC_PI_2);
+        assert!(s["torque"].as_f64().unwrap() > 0.0);
+        assert_eq!(s["stable"], true);
+    }
+    assert_eq!(v["n_on_stop"].as_u64().unwrap() as usize, on_stop.len());
+    for s in sols {
+        assert_eq!(s["within_limits"], true);
+        assert!(["free", "lower_stop", "upper_stop"].contains(&s["rest"].as_str().unwrap()));
+    }
+    let table = freeswing(&[
+        "solve",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+    ]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(text.contains("within the joint limits"), "{text}");
+    assert!(text.contains("on the lower stop"), "{text}");
+    // The paper's model: no stop rests.
+    let w = json_of(&[
+        "solve",
+        "paper-planar-limited",
+        "--ignore-limits",
+        "--failed-joint",
+        "2",
+        "--at",
+        at,
+        "--json",
+    ]);
+    assert_eq!(w["limits"], false);
+    assert!(
+        w["solutions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|s| s["rest"] == "free")
+    );
+    // Every command takes --ignore-limits.
+    for args in [
+        &["info", "paper-planar-limited"][..],
+        &[
+            "torque",
+            "paper-planar-limited",
+            "--q",
+            "0,0,0",
+            "--failed-joint",
+            "2",
+        ],
+        &[
+            "map",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--grid",
+            "20",
+            "--quiet",
+        ],
+        &[
+            "trace",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--quiet",
+        ],
+        &[
+            "regions",
+            "paper-planar-limited",
+            "--failed-joint",
+            "2",
+            "--quiet",
+        ],
+    ] {
+        let mut a: Vec<&str> = args.to_vec();
+        a.push("--ignore-limits");
+        let out = freeswing(&a);
+        assert!(
+            out.status.success(),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // Trace JSON names the new kinds, with rest, held joint and ends.
+    let tv = json_of(&[
+        "trace",
+        "paper-planar-limited",
+        "--failed-joint",
+        "2",
+        "--quiet",
+        "--json",
+    ]);
+    let kinds: Vec<&str> = tv["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["kind"].as_str().unwrap())
+        .collect();
+    for k in ["fold", "joint_limit", "stop", "stop_limit", "release"] {
+        assert!(kinds.contains(&k), "{kinds:?}");
+    }
+    for c in tv["curves"].as_array().unwrap() {
+        assert_eq!(c["ends"].as_array().unwrap().len(), 2);
+        match c["kind"].as_str().unwrap() {
+            "stop" | "stop_limit" => assert!(c["alpha"].is_null() && c["rest"] != "free"),
+            "joint_limit" => assert!(c["at_limit"]["joint"].is_u64()),
+            _ => {}
+        }
+    }
+    // A locked failed joint: exit 2 and a message.
+    let dir = tmp("locked", "x");
+    let path = dir.with_file_name("locked.toml");
+    // The paper's arm with joint 2's limits both 0.3.
+    let text = std::fs::read_to_string(fixture("../crates/freeswing-model/arms/paper-planar.toml"))
+        .unwrap()
+        .replace(
+        "joint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\n[[links]]\njoint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n",
+        "joint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\n[[links]]\njoint = \"revolute\"\ndh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\nlimits = [0.3, 0.3]\n",
+    );
+    assert!(text.contains("limits = [0.3, 0.3]"));
+    std::fs::write(&path, text).unwrap();
+    let p = path.to_str().unwrap();
+    let locked = freeswing(&["solve", p, "--failed-joint", "2", "--at", "1,1"]);
+    assert_eq!(locked.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&locked.stderr);
+    assert!(err.contains("locked"), "{err}");
+    let fine = freeswing(&[
+        "solve",
+        p,
+        "--failed-joint",
+        "2",
+        "--at",
+        "1,1",
+        "--ignore-limits",
+    ]);
+    assert!(
+        fine.status.success(),
+        "{}",
+        String::from_utf8_lossy(&fine.stderr)
+    );
+}
+
+/// A redundant arm's rests form a family: `solve` answers reachability with witnesses, and no
+/// counts; an arm with isolated rests keeps its counts.
+#[test]
+fn families_are_answered_with_reachability() {
+    let panda = fixture("urdf/franka_panda/panda.urdf");
+    let v = json_of(&[
+        "solve",
+        &panda,
+        "--tip",
+        "panda_hand_tcp",
+        "--failed-joint",
+        "4",
+        "--at",
+        "0.5,0,0.4",
+        "--json",
+    ]);
+    assert_eq!(v["family"], true);
+    assert_eq!(v["family_dimension"], 3);
+    assert_eq!(v["reachable"], "stable");
+    assert!(v["n_all"].is_null() && v["n_stable"].is_null());
+    let w = v["solutions"].as_array().unwrap();
+    assert!(!w.is_empty() && w.len() <= 5);
+    assert_eq!(w[0]["stable"], true);
+    let planar = json_of(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--at",
+        "0.41,-1.01",
+        "--json",
+    ]);
+    assert_eq!(planar["family"], false);
+    assert_eq!(planar["family_dimension"], 0);
+    assert_eq!(planar["n_stable"], 2);
+    let spatial = json_of(&[
+        "solve",
+        "paper-spatial",
+        "--failed-joint",
+        "1",
+        "--at",
+        "1,1,1",
+        "--json",
+    ]);
+    assert_eq!(spatial["family"], false);
+    assert!(spatial["n_all"].as_u64().unwrap() >= 1);
+    // The Panda cut at link 4 has four joints for three task rows (not redundant by count), but
+    // its tip lies on joint 4's axis, so its task Jacobian is deficient everywhere: a family.
+    let cut = json_of(&[
+        "solve",
+        &panda,
+        "--tip",
+        "panda_link4",
+        "--failed-joint",
+        "3",
+        "--at",
+        "0.20767654060535556,0.0813983710181253,0.5715519014340228",
+        "--json",
+    ]);
+    assert_eq!(cut["redundant"], false);
+    assert_eq!(cut["family"], true, "{cut}");
+    assert!(cut["family_dimension"].as_u64().unwrap() >= 1);
+}

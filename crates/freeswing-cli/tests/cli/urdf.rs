@@ -1,0 +1,88 @@
+//! URDF arms through the command line.
+
+use crate::common::*;
+
+#[test]
+fn info_on_a_urdf_arm_shows_joint_names() {
+    let panda = fixture("urdf/franka_panda/panda.urdf");
+    let out = freeswing(&["info", &panda, "--tip", "panda_hand_tcp", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["format"], "urdf");
+    assert_eq!(v["dof"], 7);
+    assert_eq!(v["tip_link"], "panda_hand_tcp");
+    assert_eq!(v["joints"][0]["name"], "panda_joint1");
+    assert_eq!(v["joints"][6]["name"], "panda_joint7");
+    let text =
+        String::from_utf8(freeswing(&["info", &panda, "--tip", "panda_hand_tcp"]).stdout).unwrap();
+    assert!(
+        text.contains("panda_joint4") && text.contains("panda_link0 -> panda_hand_tcp"),
+        "{text}"
+    );
+}
+
+#[test]
+fn several_leaves_need_a_tip() {
+    let out = freeswing(&["info", &fixture("urdf/ur5/ur5_robot.urdf")]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("tool0") && err.contains("--tip"), "{err}");
+}
+
+#[test]
+fn torque_on_a_urdf_arm_and_gravity_override() {
+    let iiwa = fixture("urdf/kuka_iiwa/model.urdf");
+    let out = freeswing(&[
+        "torque",
+        &iiwa,
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--failed-joint",
+        "2",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["g"].as_array().unwrap().len(), 7);
+    assert_eq!(v["specifier"], "smallest_singular_value");
+    assert_eq!(v["joint_names"][1], "lbr_iiwa_joint_2");
+    let g2 = v["g"][1].as_f64().unwrap();
+    let out = freeswing(&[
+        "torque",
+        &iiwa,
+        "--q",
+        "0,0.5,0,-1,0,0.5,0",
+        "--gravity",
+        "0,0,-19.62",
+        "--json",
+    ]);
+    let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((w["g"][1].as_f64().unwrap() - 2.0 * g2).abs() < 1e-9);
+}
+
+#[test]
+fn bad_urdf_files_exit_with_code_2() {
+    for name in [
+        "truncated",
+        "negative-mass",
+        "cycle",
+        "mimic-on-chain",
+        "deep-nesting",
+    ] {
+        let out = freeswing(&["info", &fixture(&format!("bad/urdf/{name}.urdf"))]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains(&format!("{name}.urdf")), "{err}");
+    }
+    // URDF-only options on a TOML arm are refused.
+    let out = freeswing(&["info", "paper-planar", "--tip", "x"]);
+    assert_eq!(out.status.code(), Some(2));
+}

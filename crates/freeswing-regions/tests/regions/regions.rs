@@ -1,0 +1,269 @@
+//! The region classifier: Figure 9's sixteen regions and their counts, and agreement with the
+//! grid maps for planar arms (Figures 2 and 3).
+
+use freeswing_model::{Failure, Vec3, embedded};
+use freeswing_polyroot::PlanarFailure;
+use freeswing_regions::arrangement::inside;
+use freeswing_regions::{Grid, Method, RegionOptions, classify, solution_map};
+use freeswing_trace::{Plane, TraceOptions, trace};
+
+#[test]
+fn figure_9_sixteen_regions_with_the_papers_counts() {
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
+    assert_eq!(
+        r.regions.len(),
+        16,
+        "{:?}",
+        r.regions
+            .iter()
+            .map(|g| (g.all, g.area))
+            .collect::<Vec<_>>()
+    );
+    // design.md: a has 2; b, d, o have 4; eight regions have 6; f, i, k, m have 8.
+    let mut counts: Vec<usize> = r.regions.iter().map(|g| g.all).collect();
+    counts.sort_unstable();
+    assert_eq!(counts, [2, 4, 4, 4, 6, 6, 6, 6, 6, 6, 6, 6, 8, 8, 8, 8]);
+    assert!(r.regions.iter().all(|g| g.certain), "{:?}", r.regions);
+    // Two pairs of neighbouring eight-solution regions whose common trace changes no count (the
+    // paper's f/i and k/m).
+    assert_eq!(r.equal_neighbours.len(), 2, "{:?}", r.equal_neighbours);
+    for (a, b) in &r.equal_neighbours {
+        let count = |l: &str| r.regions.iter().find(|g| g.label == *l).unwrap().all;
+        assert_eq!((count(a), count(b)), (8, 8));
+    }
+    // Merging them leaves fourteen.
+    let merged = classify(
+        &failure,
+        &t,
+        &RegionOptions {
+            merge_equal: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(merged.regions.len(), 14);
+    assert!(merged.equal_neighbours.is_empty());
+    // Areas add up and samples lie in the slice.
+    assert!(
+        r.regions
+            .iter()
+            .all(|g| g.area > 0.0 && (g.sample[2] - 1.0).abs() < 1e-12)
+    );
+}
+
+#[test]
+fn planar_regions_agree_with_the_grid_maps() {
+    let arm = embedded::load("paper-planar").unwrap();
+    for k in [1, 2] {
+        let failure = Failure::from_number(&arm, k).unwrap();
+        let planar = PlanarFailure::new(&failure).unwrap();
+        let t = trace(&failure, None, &TraceOptions::default()).unwrap();
+        let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
+        assert!(
+            r.regions
+                .iter()
+                .all(|g| g.certain && g.evidence.method == Method::Polynomial)
+        );
+        let grid = Grid::around_reach(80, arm.reach().unwrap()).unwrap();
+        let map = solution_map(&planar, grid, &|_, _| {}).unwrap();
+        let mut checked = 0;
+        for j in 0..grid.n() {
+            for i in 0..grid.n() {
+                let p = [grid.x(i), grid.y(j)];
+                let Some(g) = r.regions.iter().find(|g| inside(&g.boundary, p)) else {
+                    // Outside every bounded region: no solutions.
+                    assert_eq!(
+                        map.all[j][i], 0,
+                        "joint {k}: cell {p:?} outside the regions"
+                    );
+                    continue;
+                };
+                // Skip cells inside holes (a region containing another) and on the curves.
+                if r.regions.iter().filter(|h| inside(&h.boundary, p)).count() > 1 {
+                    continue;
+                }
+                assert_eq!(
+                    map.all[j][i] as usize, g.all,
+                    "joint {k}: cell {p:?} in region {}",
+                    g.label
+                );
+                assert_eq!(
+                    map.stable[j][i] as usize, g.stable,
+                    "joint {k}: cell {p:?} in region {}",
+                    g.label
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
+}
+
+#[test]
+fn a_trace_of_another_failure_is_refused() {
+    let arm = embedded::load("paper-planar").unwrap();
+    let one = Failure::from_number(&arm, 1).unwrap();
+    let two = Failure::from_number(&arm, 2).unwrap();
+    let t = trace(
+        &one,
+        None,
+        &TraceOptions {
+            starts: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        classify(&two, &t, &RegionOptions::default()),
+        Err(freeswing_regions::RegionsError::TraceMismatch {
+            traced: 1,
+            joint: 2,
+            ..
+        })
+    ));
+    let partial = one.with_torque_bound(1.0).unwrap();
+    let tp = trace(
+        &partial,
+        None,
+        &TraceOptions {
+            starts: 4,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(matches!(
+        classify(&partial, &tp, &RegionOptions::default()),
+        Err(freeswing_regions::RegionsError::PartialFailure { joint: 1, .. })
+    ));
+}
+
+/// A redundant planar arm: its regions are labelled by reachability (no counts), and the labels
+/// agree with independent solves (other seeds, more starts) at points well inside the regions.
+#[test]
+fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm() {
+    use freeswing_regions::arrangement::point_segment_distance;
+    use freeswing_regions::{MethodChoice, PointSolver, Reach};
+    use freeswing_trace::SolveOptions;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/arms/planar-four.toml");
+    let arm = freeswing_model::load_arm_file(&path).unwrap().chain;
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    let t = trace(&failure, None, &TraceOptions::default()).unwrap();
+    let r = classify(&failure, &t, &RegionOptions::default()).unwrap();
+    assert!(r.regions.len() >= 10, "{} regions", r.regions.len());
+    assert!(r.regions.iter().all(|g| g.family_dimension == 1));
+    assert!(r.regions.iter().any(|g| g.reach == Reach::Stable));
+    assert!(r.regions.iter().any(|g| g.reach == Reach::UnstableOnly));
+    for g in &r.regions {
+        if g.reach == Reach::Stable {
+            assert!(g.witness.is_some());
+        }
+    }
+    let solver = PointSolver::new(
+        &failure,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 100,
+            seed: 99,
+            ..SolveOptions::default()
+        },
+    );
+    let outside = PointSolver::new(
+        &failure,
+        MethodChoice::Numeric,
+        SolveOptions {
+            starts: 40,
+            seed: 7,
+            max_iterations: 40,
+            ..SolveOptions::default()
+        },
+    );
+    // Points on a coarse grid, kept where they lie inside one region (or none) and 0.02 m from
+    // its boundary.
+    let mut checked = 0;
+    for i in 0..25 {
+        for j in 0..25 {
+            let p = [
+                -2.7 + 0.225 * i as f64 + 0.01,
+                -2.7 + 0.225 * j as f64 + 0.013,
+            ];
+            let holders: Vec<_> = r
+                .regions
+                .iter()
+                .filter(|g| inside(&g.boundary, p))
+                .collect();
+            if holders.is_empty() {
+                // Outside every region: unreachable, far from every boundary.
+                if r.clearance(p) > 0.02 && (i + j) % 7 == 0 {
+                    assert_eq!(
+                        outside.solve(&p).unwrap().reach(),
+                        Reach::NoneFound,
+                        "at {p:?}"
+                    );
+                    checked += 1;
+                }
+                continue;
+            }
+            let [g] = holders.as_slice() else {
+                continue;
+            };
+            let b = &g.boundary;
+            let clear = (0..b.len())
+                .map(|k| point_segment_distance(p, b[k], b[(k + 1) % b.len()]))
+                .fold(f64::INFINITY, f64::min);
+            if clear < 0.02 {
+                continue;
+            }
+            let s = solver.solve(&p).unwrap();
+            assert_eq!(
+                s.reach(),
+                g.reach,
+                "at {p:?}: region {} says {:?}",
+                g.label,
+                g.reach
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "{checked} points checked");
+}
+
+#[test]
+fn curves_lost_at_special_points_still_close_their_faces() {
+    // paper-spatial with joint 4 failed, z = 1: half of the fold curves end lost near the
+    // special points (+-1, 0, 1), their ends a few millimetres apart. Joined there, the
+    // six-solution crescent at (1.7373, -0.0386) is its own region (6 rests, 4 stable, as a
+    // 2000-start solve finds) instead of merging with its four-solution neighbour.
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    assert!(
+        t.curves
+            .iter()
+            .any(|c| c.ends.contains(&freeswing_trace::CurveStatus::Lost))
+    );
+    let p = [1.7373, -0.0386];
+    let holder = |r: &freeswing_regions::Regions| r.holding(p).cloned().unwrap();
+    // Bounded by the curves where counts change: six rests; stability curves cross the region,
+    // so its stable count is not certain.
+    let g = holder(&classify(&failure, &t, &RegionOptions::default()).unwrap());
+    assert_eq!(g.all, 6, "region {}", g.label);
+    assert!(
+        g.stable == 4 || !g.stable_certain,
+        "region {}: {g:?}",
+        g.label
+    );
+    // Bounded by the stability curves too: six rests, four stable.
+    let with_stability = RegionOptions {
+        kinds: freeswing_trace::CurveKind::ALL.to_vec(),
+        ..RegionOptions::default()
+    };
+    let g = holder(&classify(&failure, &t, &with_stability).unwrap());
+    assert_eq!((g.all, g.stable), (6, 4), "region {}", g.label);
+    assert!(g.certain && g.stable_certain);
+}

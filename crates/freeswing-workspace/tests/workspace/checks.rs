@@ -1,0 +1,310 @@
+//! The workspace against second methods: the paper's planar arm against the polynomial map's
+//! stable cells, a healthy spatial arm against its closed-form shell, and determinism.
+
+use freeswing_model::{Chain, Failure, LoadOptions, load};
+use freeswing_polyroot::PlanarFailure;
+use freeswing_regions::{Grid, solution_map};
+use freeswing_workspace::{Bounds, Label, WorkspaceOptions, workspace};
+
+fn embedded(name: &str) -> Chain {
+    load(name, &LoadOptions::default()).unwrap().chain
+}
+
+/// The paper's planar arm, joints 1-3: the stable area of `workspace` (its estimate: the cells a
+/// stable rest reaches, less half the boundary cells) within 1 % of the area of the polynomial
+/// map's cells with a stable solution at their centre, on the same cells.
+#[test]
+fn planar_stable_area_matches_the_polynomial_map() {
+    let arm = embedded("paper-planar");
+    let reach = arm.reach().unwrap();
+    let n = 400;
+    let r = reach * 1.02;
+    let step = 2.0 * r / n as f64;
+    for joint in 1..=3 {
+        let failure = Failure::from_number(&arm, joint).unwrap();
+        let map = solution_map(
+            &PlanarFailure::new(&failure).unwrap(),
+            Grid::new(n, [-r, r, -r, r]).unwrap(),
+            &|_, _| {},
+        )
+        .unwrap();
+        let map_cells: usize = map
+            .stable
+            .iter()
+            .map(|row| row.iter().filter(|&&c| c > 0).count())
+            .sum();
+        let map_area = map_cells as f64 * step * step;
+        let opts = WorkspaceOptions {
+            resolution: Some(step),
+            bounds: Some(Bounds {
+                min: [-r, -r, 0.0],
+                max: [r, r, 0.0],
+            }),
+            ..Default::default()
+        };
+        let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
+        assert_eq!(w.failed.grid.dims(), [n, n, 1]);
+        let area = w.failed.estimate(Label::Stable);
+        let rel = (area - map_area).abs() / map_area;
+        eprintln!(
+            "joint {joint}: workspace {area:.4} m^2 (+- {:.4}), map {map_area:.4} m^2, {:.3} %, rounds {:?}",
+            w.failed.error(Label::Stable),
+            100.0 * rel,
+            w.failed.rounds
+        );
+        assert!(w.failed.converged);
+        assert!(rel < 0.01, "joint {joint}: {area} vs {map_area}");
+    }
+}
+
+const SHELL: &str = r#"
+name = "shell"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+tip = [0.0, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.0, alpha = "pi/2", d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [0.0, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [-0.5, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.6, alpha = 0.0, d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [-0.3, 0.0, 0.0]
+"#;
+
+/// A healthy two-link spatial arm (yaw and pitch at the shoulder, an elbow; links 1.0 and
+/// 0.6 m, no limits): its workspace is the shell between radii 0.4 and 1.6 m, of volume
+/// 4/3 pi (1.6^3 - 0.4^3). Within 1 %.
+#[test]
+fn healthy_two_link_arm_fills_its_shell() {
+    let arm = freeswing_model::parse_arm(SHELL, "shell.toml")
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 3).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.04),
+        samples_per_round: Some(400_000),
+        ..Default::default()
+    };
+    let h = freeswing_workspace::healthy_workspace(&failure, &opts, &|_, _| {}).unwrap();
+    let exact = 4.0 / 3.0 * std::f64::consts::PI * (1.6f64.powi(3) - 0.4f64.powi(3));
+    let v = h.estimate(Label::Stable);
+    let rel = (v - exact).abs() / exact;
+    eprintln!(
+        "shell: {v:.4} m^3 +- {:.4}, exact {exact:.4}, {:.3} %, rounds {:?}",
+        h.error(Label::Stable),
+        100.0 * rel,
+        h.rounds
+    );
+    assert!(h.converged);
+    assert!(rel < 0.01, "{v} vs {exact}");
+    assert!(
+        (v - exact).abs() <= h.error(Label::Stable),
+        "the error bound holds the truth"
+    );
+}
+
+/// The same labels on one thread as on two (chunks merge in order), and the same again.
+#[test]
+fn labels_do_not_depend_on_the_threads() {
+    let arm = embedded("paper-spatial");
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.25),
+        samples_per_round: Some(30_000),
+        max_rounds: 3,
+        ..Default::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| workspace(&failure, &opts, &|_, _| {}).unwrap())
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one, two);
+    assert!(one.failed.count(Label::Stable) > 0 && one.failed.count(Label::Unstable) > 0);
+    // Another seed draws other samples (and may label a few cells otherwise).
+    let other = workspace(
+        &failure,
+        &WorkspaceOptions {
+            seed: 9,
+            ..opts.clone()
+        },
+        &|_, _| {},
+    );
+    assert_ne!(other.unwrap().failed.rounds, one.failed.rounds);
+}
+
+/// Shards cover every joint once, and merged parts (in any order) are the whole report.
+#[test]
+fn merged_shards_are_the_whole_report() {
+    use freeswing_model::LimitPolicy;
+    use freeswing_workspace::{Shard, merge, report, report_part};
+    for dof in 1..=9 {
+        for n in 1..=5 {
+            let mut all: Vec<usize> = (1..=n)
+                .flat_map(|i| Shard::new(i, n).unwrap().joints(dof))
+                .collect();
+            all.sort_unstable();
+            assert_eq!(all, (1..=dof).collect::<Vec<_>>());
+        }
+    }
+    let arm = embedded("paper-spatial");
+    let opts = WorkspaceOptions {
+        resolution: Some(0.5),
+        ..Default::default()
+    };
+    let whole = report(&arm, LimitPolicy::Respect, &opts, &|_, _| {}).unwrap();
+    let mut parts: Vec<_> = (1..=3)
+        .map(|i| {
+            report_part(
+                &arm,
+                LimitPolicy::Respect,
+                Shard::new(i, 3).unwrap(),
+                &opts,
+                &|_, _| {},
+            )
+            .unwrap()
+        })
+        .collect();
+    parts.reverse();
+    assert_eq!(merge(parts.clone()).unwrap(), whole);
+    assert_eq!(whole.joints.len(), 4);
+    assert!(whole.worst().is_some());
+    parts.pop();
+    assert!(merge(parts).is_err());
+    assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
+}
+
+/// A workspace cut into parts and merged is the unsharded workspace exactly (labels, centres,
+/// every round's numbers), for any count and order of parts, on a spatial arm, a planar arm with
+/// stops, a spring arm and a partial failure; broken part sets are refused with a reason.
+#[test]
+fn merged_workspace_parts_are_the_whole_workspace() {
+    use freeswing_workspace::{Shard, merge_workspace, workspace_part};
+    let cases: Vec<(&str, usize, Option<f64>, f64)> = vec![
+        ("paper-spatial", 4, None, 0.25),
+        ("paper-planar-limited", 2, None, 0.05),
+        ("paper-planar-spring", 1, None, 0.05),
+        ("paper-spatial", 2, Some(3.0), 0.3),
+    ];
+    for (name, joint, bound, step) in cases {
+        let arm = embedded(name);
+        let mut failure = Failure::from_number(&arm, joint).unwrap();
+        if let Some(t) = bound {
+            failure = failure.with_torque_bound(t).unwrap();
+        }
+        let opts = WorkspaceOptions {
+            resolution: Some(step),
+            samples_per_round: Some(15_000),
+            max_rounds: 4,
+            ..Default::default()
+        };
+        let whole = workspace(&failure, &opts, &|_, _| {}).unwrap();
+        assert!(whole.failed.count(Label::Stable) > 0, "{name}");
+        for n in [1, 3, 4] {
+            let mut parts: Vec<_> = (1..=n)
+                .map(|i| workspace_part(&failure, &opts, Shard::new(i, n).unwrap(), &|_, _| {}))
+                .collect::<Result<_, _>>()
+                .unwrap();
+            parts.reverse();
+            let merged = merge_workspace(&failure, &opts, parts, &|_, _| {}).unwrap();
+            assert_eq!(merged, whole, "{name} joint {joint}, {n} parts");
+        }
+    }
+    // Broken sets: a part missing, a part of another joint, a record naming no such rest.
+    let arm = embedded("paper-spatial");
+    let failure = Failure::from_number(&arm, 4).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.3),
+        samples_per_round: Some(10_000),
+        max_rounds: 2,
+        ..Default::default()
+    };
+    let parts: Vec<_> = (1..=2)
+        .map(|i| workspace_part(&failure, &opts, Shard::new(i, 2).unwrap(), &|_, _| {}).unwrap())
+        .collect();
+    let err = |parts: Vec<_>| {
+        merge_workspace(&failure, &opts, parts, &|_, _| {})
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(err(parts[..1].to_vec()).contains("1 of 2 parts"));
+    let other = Failure::from_number(&arm, 3).unwrap();
+    let e = merge_workspace(&other, &opts, parts.clone(), &|_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("joint 4"), "{e}");
+    let mut bad = parts.clone();
+    bad[1].failed[0][0].rest += 7;
+    assert!(err(bad).contains("has no"));
+    let mut bad = parts;
+    bad[0].failed[1][0].sample = 0; // chunk 0 of round 1 belongs to part 1, not round 2
+    assert!(err(bad).contains("share"));
+}
+
+/// The shell arm's base joint turns about gravity: it bears no torque anywhere, so every rest of
+/// its failure is neutral (none stable), and the neutral volume is the healthy shell.
+#[test]
+fn an_axis_along_gravity_leaves_only_neutral_rests() {
+    let arm = freeswing_model::parse_arm(SHELL, "shell.toml")
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.1),
+        samples_per_round: Some(100_000),
+        ..Default::default()
+    };
+    let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
+    assert_eq!(w.failed.count(Label::Stable), 0);
+    assert_eq!(w.failed.count(Label::Unstable), 0);
+    let (neutral, healthy) = (
+        w.failed.estimate(Label::Neutral),
+        w.healthy.estimate(Label::Stable),
+    );
+    assert!(
+        (neutral - healthy).abs() < 0.01 * healthy,
+        "{neutral} vs {healthy}"
+    );
+}
+
+/// A partial failure (the joint keeps |tau| <= T): with T above every torque the joint could
+/// need, the failed arm holds every configuration and its stable area is the healthy arm's;
+/// with a small T it holds at least what the free-swinging joint rests stably at.
+#[test]
+fn a_torque_bound_holds_the_band() {
+    let arm = embedded("paper-planar");
+    let free = Failure::from_number(&arm, 2).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.05),
+        ..Default::default()
+    };
+    let swinging = workspace(&free, &opts, &|_, _| {}).unwrap();
+    let strong = free.with_torque_bound(1e6).unwrap();
+    let held = workspace(&strong, &opts, &|_, _| {}).unwrap();
+    let (h, all) = (
+        held.failed.estimate(Label::Stable),
+        held.healthy.estimate(Label::Stable),
+    );
+    assert!((h - all).abs() < 0.01 * all, "{h} vs {all}");
+    let weak = free.with_torque_bound(2.0).unwrap();
+    let some = workspace(&weak, &opts, &|_, _| {}).unwrap();
+    let (s0, s1) = (
+        swinging.failed.estimate(Label::Stable),
+        some.failed.estimate(Label::Stable),
+    );
+    eprintln!("stable: free-swinging {s0:.3}, T = 2: {s1:.3}, T = 1e6: {h:.3}, healthy {all:.3}");
+    assert!(s1 > s0 && s1 < all, "{s0} {s1} {all}");
+}
