@@ -5,15 +5,12 @@ use crate::golden::{approx, check};
 use freeswing::model::{Chain, Failure, Vec3, embedded};
 use freeswing::picture::Scene;
 use freeswing::picture::plots::{Marks, View, arms_scene, map_scene, regions_scene, trace_scene};
-use freeswing::polyroot::{PlanarFailure, SolutionSet};
 use freeswing::regions::arrangement::{inside, point_segment_distance};
-use freeswing::regions::{
-    Grid, Method, MethodChoice, PointSolver, RegionOptions, Regions, SolutionMap, classify,
-    solution_map,
-};
-use freeswing::trace::{
-    Curve, CurveKind, Plane, SolveOptions, Trace, TraceOptions, solve_zero_torque, trace,
-};
+use freeswing::regions::{Grid, RegionOptions, Regions, SolutionMap, classify, solution_map};
+use freeswing::rests::{Method, MethodChoice, PointSolver};
+use freeswing::rests::{PlanarFailure, SolutionSet};
+use freeswing::rests::{SolveOptions, solve_zero_torque};
+use freeswing::trace::{Curve, CurveKind, Plane, Trace, TraceOptions, trace};
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -1039,7 +1036,7 @@ fn limits_figure(ctx: &mut Ctx, k: usize) -> Result<Figure, String> {
 fn panda_stop_figure(ctx: &mut Ctx, root: &Path) -> Result<Figure, String> {
     use freeswing::gravity::GravityWorkspace;
     use freeswing::model::{LoadOptions, RestKind};
-    use freeswing::regions::{MethodChoice, PointSolver};
+    use freeswing::rests::{MethodChoice, PointSolver};
     let t0 = Instant::now();
     let mut fig = Figure::new(
         "limits-panda-joint-4",

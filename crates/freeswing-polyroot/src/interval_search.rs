@@ -645,21 +645,9 @@ fn factor_real(lu: &mut Lu, cm: &mut [C64], a: &[f64]) -> bool {
 
 /// Every real solution of `F(x; a) = 0` in the domain (angles of the cosine-sine pairs in
 /// `[-pi, pi]`, other variables within their real bounds), each proved unique in its box; or
-/// why the search could not decide within `opts`.
-///
-/// ```
-/// use freeswing_model::{Failure, embedded};
-/// use freeswing_polyroot::ZeroTorqueSystem;
-/// use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
-///
-/// let arm = embedded::load("paper-spatial")?;
-/// let system = ZeroTorqueSystem::free(&Failure::from_number(&arm, 2)?)?;
-/// // Within the reach, but no rest of joint 2 reaches (-2, -2, 1.5): proved by intervals.
-/// let a = system.parameters(&[-2.0, -2.0, 1.5], 0.0);
-/// let search = search_real(&system, &a, &SearchOptions::default())?;
-/// assert_eq!(search.outcome, SearchOutcome::Complete(vec![]));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
+/// why the search could not decide within `opts`. A system of one's own searched both ways is
+/// in [`PolySystem`]'s example; the rests of a failed arm are searched through
+/// `freeswing_rests::IntervalFailure`.
 pub fn search_real<S: PolySystem>(
     system: &S,
     a: &[f64],
@@ -1281,18 +1269,15 @@ mod tests {
         assert_eq!(s.boxes, 3);
     }
 
-    fn rng(seed: &mut u64) -> f64 {
-        *seed ^= *seed << 13;
-        *seed ^= *seed >> 7;
-        *seed ^= *seed << 17;
-        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    fn rng(g: &mut crate::rng::SplitMix64) -> f64 {
+        g.unit()
     }
 
     /// The trigonometric enclosures hold the function at points sampled in the interval and at
     /// its ends, for intervals anywhere in a few turns, narrow and wide, across extrema.
     #[test]
     fn cosine_and_sine_enclosures_hold_their_values() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut seed = crate::rng::SplitMix64::new(0);
         for i in 0..20_000 {
             let lo = -8.0 + 16.0 * rng(&mut seed);
             let w = if i % 3 == 0 {

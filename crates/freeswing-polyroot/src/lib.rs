@@ -1,33 +1,28 @@
 //! # freeswing-polyroot
 //!
-//! The method of English & Maciejewski's Section 2 that *guarantees* all solutions: every
-//! zero-torque inverse-kinematic configuration of a planar three-link arm with centres of mass on
-//! its link lines, from the real roots of a degree-6 polynomial in `c1 = cos(psi_1)` (eq. 15).
+//! The robot-free mathematics under freeswing's rest solvers: nothing here knows an arm.
 //!
 //! * [`Poly`] and [`real_roots`]: low-degree polynomials and all their real roots in an interval,
 //!   isolated by the derivative recursion with certified signs (multiple roots and unresolvable
-//!   clusters reported with their multiplicity).
-//! * [`PlanarArm`]: eligibility from a general chain and the paper's parameters; pseudomasses
-//!   (eqs. 16-19).
-//! * [`PlanarFailure`]: the method for one [`freeswing_model::Failure`]: the polynomial,
-//!   [`PlanarFailure::solve`] and the allocation-free [`PlanarFailure::count`].
+//!   clusters reported with their multiplicity); the paper's eq. 15 is such a polynomial.
+//! * [`homotopy`]: every isolated solution of a square polynomial system with parameters
+//!   ([`homotopy::PolySystem`]), by a generic solve once and parameter homotopy per instance,
+//!   each solution certified by Krawczyk's test in complex interval arithmetic.
+//! * [`interval_search`]: every real solution of such a system in a bounded domain, by bisection
+//!   and exclusion with outward-rounded intervals, each proved unique in its box.
+//! * [`rng`]: the toolkit's one seeded random-number generator.
 //!
-//! The polynomial and root-isolation modules ([`Poly`], [`real_roots`]) know nothing of robots;
-//! only the planar module reads a chain. An independent brute-force sweep that checks the method
-//! lives in the tests (`tests/support/sweep.rs`), with the gravity crate as a test dependency
-//! only.
+//! The systems of a failed arm's rests, and the policy that picks a method for a point, are in
+//! the `freeswing-rests` crate, which builds on this one.
 
 pub mod homotopy;
 pub mod interval_search;
-mod planar;
 mod poly;
+pub mod rng;
 mod roots;
-mod zero_torque;
 
-pub use planar::{Counts, PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 pub use poly::{DegreeOverflow, MAX_DEGREE, Poly};
 pub use roots::{
     DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
     real_roots_with_tolerance,
 };
-pub use zero_torque::{ChainMemo, ZeroTorqueError, ZeroTorqueSystem};

@@ -4,8 +4,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use freeswing_model::{Failure, embedded};
-use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{Grid, solution_map};
+use freeswing_rests::PlanarFailure;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -103,8 +103,8 @@ criterion_main!(benches);
 /// certified), by the numeric solver, and at a point beyond the reach (issue 17: a point with no
 /// solution under 0.5 ms by any method).
 fn point_solves(c: &mut Criterion) {
-    use freeswing_regions::{MethodChoice, PointSolver};
-    use freeswing_trace::SolveOptions;
+    use freeswing_rests::SolveOptions;
+    use freeswing_rests::{MethodChoice, PointSolver};
     let arm = embedded::load("paper-spatial").unwrap();
     let failure = Failure::from_number(&arm, 2).unwrap();
     let homotopy = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());

@@ -17,13 +17,11 @@ use crate::arrangement::{
     Face, P2, faces, inside, point_segment_distance, point_segment_distance_squared, signed_area,
 };
 use crate::error::RegionsError;
-use crate::solver::{Method, MethodChoice, PointSolver, Reach};
 use freeswing_gravity::{FailureWorkspace, Stability};
 use freeswing_model::{Chain, Failure, JacobianRows, Level, RestKind, Vec3};
-use freeswing_trace::{
-    CurveKind, Plane, ProgressFn, Segment, SolveOptions, Trace, continue_solution,
-    continue_stop_rest,
-};
+use freeswing_rests::{Method, MethodChoice, PointSolver, Reach};
+use freeswing_rests::{Segment, SolveOptions, continue_solution, continue_stop_rest};
+use freeswing_trace::{CurveKind, Plane, ProgressFn, Trace};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -3,7 +3,7 @@
 use crate::grid::GridError;
 use freeswing_gravity::GravityError;
 use freeswing_model::{LoadError, ModelError};
-use freeswing_polyroot::PlanarError;
+use freeswing_rests::{PlanarError, RestsError};
 use freeswing_trace::TraceError;
 
 /// Why a map, a classification, an arrangement or a point solve could not be made.
@@ -13,15 +13,12 @@ pub enum RegionsError {
     /// From the tracer or the numeric solver.
     #[error(transparent)]
     Trace(#[from] TraceError),
+    /// From a point solve.
+    #[error(transparent)]
+    Rests(#[from] RestsError),
     /// From the polynomial method.
     #[error(transparent)]
     Planar(#[from] PlanarError),
-    /// From the homotopy solver.
-    #[error(transparent)]
-    Homotopy(#[from] freeswing_polyroot::homotopy::HomotopyError),
-    /// From the interval search.
-    #[error(transparent)]
-    Search(#[from] freeswing_polyroot::interval_search::SearchError),
     /// From the gravity layer.
     #[error(transparent)]
     Gravity(#[from] GravityError),

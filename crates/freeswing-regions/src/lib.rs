@@ -2,14 +2,13 @@
 //!
 //! The post-failure workspace as regions of constant solution count: solution-count maps on grids
 //! of cell centres by the polynomial method (the paper's Figures 2 and 3), computed in parallel
-//! and deterministically; the arrangement of traced boundaries and its labelled faces (Figure 9);
-//! and [`PointSolver`], the one policy that picks the method for a point (the polynomial where it
-//! applies, the numeric solver otherwise), shared by the classifier, the command line and
-//! embedders.
+//! and deterministically; and the arrangement of traced boundaries and its labelled faces
+//! (Figure 9), each face's count found at a sample point by `freeswing_rests::PointSolver`, the
+//! one method policy every caller shares.
 //!
 //! ```
 //! use freeswing_model::{Failure, embedded};
-//! use freeswing_polyroot::PlanarFailure;
+//! use freeswing_rests::PlanarFailure;
 //! use freeswing_regions::{Grid, solution_map};
 //! let arm = embedded::load("paper-planar")?;
 //! let failure = Failure::from_number(&arm, 2)?;
@@ -27,15 +26,9 @@ pub mod arrangement;
 mod classify;
 mod error;
 mod grid;
-mod homotopy;
 mod map;
-mod solver;
 
 pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
 pub use error::RegionsError;
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE};
-pub use homotopy::{
-    HomotopyFailure, HomotopySolve, IntervalFailure, IntervalUnavailable, Unavailable,
-};
 pub use map::{SolutionMap, numeric_map, solution_map};
-pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Reach, Rest};

@@ -4,9 +4,9 @@
 
 use crate::error::RegionsError;
 use crate::grid::Grid;
-use crate::solver::PointSolver;
 use freeswing_model::{JacobianRows, JointIndex};
-use freeswing_polyroot::{PlanarError, PlanarFailure};
+use freeswing_rests::PointSolver;
+use freeswing_rests::{PlanarError, PlanarFailure};
 use freeswing_trace::ProgressFn;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -16,20 +16,6 @@ pub enum TraceError {
     /// The arm could not be loaded.
     #[error(transparent)]
     Load(#[from] LoadError),
-    /// A point with the wrong number of coordinates for the arm's task space.
-    #[error("the point needs {expected} coordinates for this arm's task space, got {got}")]
-    PointDimension {
-        /// Task-space dimension.
-        expected: usize,
-        /// Coordinates given.
-        got: usize,
-    },
-    /// A point coordinate that is NaN or infinite.
-    #[error("the point {point:?} is not finite")]
-    NonFinitePoint {
-        /// The coordinates given.
-        point: Vec<f64>,
-    },
     /// A slice plane whose normal is zero or not finite, or whose offset is not finite.
     #[error(
         "a slice plane needs a finite non-zero normal and a finite offset, got {normal:?} and {offset}"

@@ -18,12 +18,12 @@
 //! [`ExtremeOptions::max_iterations`] per run.
 
 use crate::error::TraceError;
-use crate::newton;
 use crate::plane::Plane;
-use crate::rng::Rng;
-use crate::starts::random_configuration;
 use freeswing_gravity::{FailureWorkspace, NeutralReason, Stability};
 use freeswing_model::{Failure, JacobianRows, JointIndex, Level, Vec3};
+use freeswing_polyroot::rng::SplitMix64;
+use freeswing_rests::newton;
+use freeswing_rests::starts::random_configuration;
 use nalgebra::{DMatrix, DVector};
 
 /// Choices for the search of extremes.
@@ -276,7 +276,7 @@ fn run(
     runner: &mut Runner<'_>,
     d: &Vec3,
     stable_only: bool,
-    rng: &mut Rng,
+    rng: &mut SplitMix64,
     max_iterations: usize,
 ) -> Result<Option<Extreme>, TraceError> {
     let failure = *runner.ws.failure();
@@ -443,7 +443,7 @@ pub fn extremes(
         })
         .collect();
     let mut out = Vec::new();
-    let mut rng = Rng::new(opts.seed);
+    let mut rng = SplitMix64::new(opts.seed);
     for &level in failure.levels() {
         let mut runner = Runner {
             ws: FailureWorkspace::new(failure),

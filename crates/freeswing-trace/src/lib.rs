@@ -3,8 +3,8 @@
 //! The post-failure workspace boundary of any serial arm, planar or spatial, by predictor-
 //! corrector continuation of the curves where `tau_k` sits at its level and the boundary
 //! specifier vanishes (English & Maciejewski, Sections 3, 4.A.2 and 4.B), and of the curves where
-//! a rest configuration changes stability; and the general numeric solver of rest configurations
-//! at a point, with continuation of a solution along a path.
+//! a rest configuration changes stability. The rests at a point (and the numeric solver that
+//! seeds nothing here but shares its Newton step and starts) are in `freeswing-rests`.
 //!
 //! Every entry point takes a [`freeswing_model::Failure`]; spatial arms are traced in a slice
 //! [`Plane`] (eq. 48).
@@ -22,12 +22,7 @@
 
 mod error;
 mod extremes;
-mod newton;
 mod plane;
-mod rng;
-mod small;
-mod solve;
-mod starts;
 mod system;
 mod tracer;
 
@@ -40,11 +35,6 @@ pub use extremes::{
     MAX_EXTREME_STARTS, extremes,
 };
 pub use plane::Plane;
-pub use solve::{
-    MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolution, NumericSolve,
-    Segment, SolveOptions, check_point, continue_solution, continue_stop_rest, record_rest,
-    solve_zero_torque,
-};
 pub use system::{CurveKind, HeldReason, held_reason};
 pub use tracer::{
     AtLimit, Curve, CurveStatus, MAX_TRACE_STARTS, MAX_TRACE_STEPS, ProgressFn,

@@ -1122,7 +1122,7 @@ mod tests {
                 }
             });
             let f = DVector::from_vec(vec![tau, off]);
-            let step = crate::newton::min_norm_step(&f, &df, 0.1)?;
+            let step = freeswing_rests::newton::min_norm_step(&f, &df, 0.1)?;
             for (c, &j) in free.iter().enumerate() {
                 x[j] += step[c];
             }
@@ -1147,7 +1147,7 @@ mod tests {
         let plane: Plane = "z=0.5".parse().unwrap();
         let t = crate::trace(&failure, Some(plane), &crate::TraceOptions::default()).unwrap();
         let mut ws = FailureWorkspace::new(&failure);
-        let mut rng = crate::rng::Rng::new(5);
+        let mut rng = freeswing_polyroot::rng::SplitMix64::new(5);
         let (mut inside, mut bounding, mut kept_inside) = (0, 0, 0);
         for c in t.curves.iter().filter(|c| {
             c.kind == CurveKind::JointLimit && c.rest == RestKind::Free && c.at_limits.len() >= 2

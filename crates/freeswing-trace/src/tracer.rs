@@ -6,13 +6,13 @@
 
 use crate::error::TraceError;
 use crate::extremes::{Extreme, ExtremeOptions, extremes};
-use crate::newton;
 use crate::plane::Plane;
-use crate::rng::Rng;
-use crate::starts::random_configuration;
 use crate::system::{CurveKind, Family, Held, ReleaseMeasures, System, null_vector};
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, JointIndex, Level, RestKind};
+use freeswing_polyroot::rng::SplitMix64;
+use freeswing_rests::newton;
+use freeswing_rests::starts::random_configuration;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -616,7 +616,7 @@ fn refine_end(
     Ok(best)
 }
 
-fn random_start(sys: &mut System<'_>, rng: &mut Rng) -> Result<DVector<f64>, TraceError> {
+fn random_start(sys: &mut System<'_>, rng: &mut SplitMix64) -> Result<DVector<f64>, TraceError> {
     let q = random_configuration(sys.ws.failure(), rng);
     start_at(sys, &q)
 }
@@ -917,7 +917,7 @@ fn run_job(
         known,
     } = job;
     // Each family draws the same starts, so that its curves do not depend on the others.
-    let mut rng = Rng::new(opts.seed);
+    let mut rng = SplitMix64::new(opts.seed);
     let mut sys = System::new(failure, family, plane);
     let mut starts = Vec::with_capacity(random + seeds.len());
     for _ in 0..random {
@@ -1492,7 +1492,7 @@ mod tests {
         let range = failure.limits(j).unwrap();
         let mut ws = freeswing_gravity::FailureWorkspace::new(&failure);
         let mut grad = DVector::zeros(chain.dof());
-        let mut rng = Rng::new(3);
+        let mut rng = SplitMix64::new(3);
         let (mut found, mut none) = (0, 0);
         for _ in 0..200 {
             let q = random_configuration(&failure, &mut rng);

@@ -1,6 +1,8 @@
 //! A Halton sequence with a random shift (Cranley-Patterson rotation): low-discrepancy points
 //! in the unit cube, the same for a given seed and dimension.
 
+use freeswing_polyroot::rng::SplitMix64;
+
 /// Points `u in [0, 1)^d`: coordinate `a` of point `i` is the radical inverse of `i` in the
 /// `a`-th prime base, shifted by a seed-drawn offset modulo 1.
 #[derive(Clone, Debug)]
@@ -20,18 +22,8 @@ impl Halton {
             }
             candidate += 1;
         }
-        // splitmix64 for the shifts.
-        let mut state = seed ^ 0x9e37_79b9_7f4a_7c15;
-        let shift = (0..d)
-            .map(|_| {
-                state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-                let mut z = state;
-                z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-                z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-                z ^= z >> 31;
-                (z >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .collect();
+        let mut rng = SplitMix64::new(seed);
+        let shift = (0..d).map(|_| rng.unit()).collect();
         Halton { bases, shift }
     }
 

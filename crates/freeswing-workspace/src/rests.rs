@@ -4,6 +4,7 @@
 use crate::label::Label;
 use freeswing_gravity::{FailureWorkspace, GravityTorques, Stability};
 use freeswing_model::{Failure, JacobianRows, JointIndex, Kinematics, RestKind};
+use freeswing_rests::newton::min_norm_step;
 use nalgebra::{DMatrix, DVector};
 
 /// Values scanned over the failed joint's range when its torque is not a sinusoid (a spring, a
@@ -69,22 +70,6 @@ fn tip_of(kin: &Kinematics<'_>) -> [f64; 3] {
 
 /// Most a targeted solve moves the joints per step (radians or metres, the step's norm).
 const MAX_MOVE: f64 = 0.5;
-
-/// The minimum-norm Newton step `-A^T (A A^T)^-1 f` (lightly regularised), shortened to
-/// [`MAX_MOVE`]; `None` when the Gram matrix is singular or the step not finite.
-fn min_norm_step(a: &DMatrix<f64>, f: &DVector<f64>) -> Option<DVector<f64>> {
-    let rows = a.nrows();
-    let gram = a * a.transpose() + DMatrix::identity(rows, rows) * 1e-12;
-    let mut step = -(a.transpose() * gram.cholesky()?.solve(f));
-    let norm = step.norm();
-    if !norm.is_finite() {
-        return None;
-    }
-    if norm > MAX_MOVE {
-        step *= MAX_MOVE / norm;
-    }
-    Some(step)
-}
 
 /// Moves the joints `free` of `q` by `step` (one entry each), each clamped into its limits in
 /// force.
@@ -408,8 +393,10 @@ impl Worker for RestWorker<'_, '_> {
             .filter(|&j| rest == RestKind::Free || j != k)
             .collect();
         // A free rest of a free-swinging joint needs tau_K = 0; in a partial failure's band the
-        // torque only has to stay within the bound, checked at the end.
-        let torque_row = rest == RestKind::Free && !self.failure.is_partial();
+        // torque only has to stay within the bound, checked at the end; a joint that bears no
+        // torque anywhere rests wherever it is (its torque row would be zero).
+        let torque_row =
+            rest == RestKind::Free && !self.failure.is_partial() && !self.failure.bears_no_torque();
         let rows = if torque_row { m + 1 } else { m };
         self.q.copy_from_slice(from);
         for _ in 0..SOLVE_ITERATIONS {
@@ -441,7 +428,7 @@ impl Worker for RestWorker<'_, '_> {
                     self.grad[free[c]] / self.scale * reach
                 }
             });
-            let step = min_norm_step(&a, &f)?;
+            let step = min_norm_step(&f, &a, MAX_MOVE)?;
             clamped_move(self.failure, self.ranges, &mut self.q, &free, &step);
         }
         None
@@ -514,7 +501,7 @@ impl Worker for HealthyWorker<'_, '_, '_> {
                 });
             }
             self.kin.jacobian_into(task, &mut self.jac);
-            let step = min_norm_step(&self.jac, &f)?;
+            let step = min_norm_step(&f, &self.jac, MAX_MOVE)?;
             clamped_move(
                 self.source.failure,
                 &self.source.ranges,

@@ -3,12 +3,13 @@
 
 use crate::error::Error;
 use freeswing_model::Failure;
-use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{
-    Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
-    classify_with_progress, numeric_map, solution_map,
+    Grid, RegionOptions, Regions, SolutionMap, classify_with_progress, numeric_map, solution_map,
 };
-use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions, trace_with_progress};
+use freeswing_rests::PlanarFailure;
+use freeswing_rests::SolveOptions;
+use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver};
+use freeswing_trace::{Plane, ProgressFn, Trace, TraceOptions, trace_with_progress};
 
 /// Every rest configuration of `failure` reaching `point` (x, y for planar arms; x, y, z for
 /// spatial ones), by the polynomial method where it applies, else homotopy continuation where

@@ -20,7 +20,8 @@
 
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, LimitPolicy, LoadedArm, Vec3};
-use freeswing_regions::{Method, PointSolutions, Regions, Rest};
+use freeswing_regions::Regions;
+use freeswing_rests::{Method, PointSolutions, Rest};
 use freeswing_trace::{AtLimit, Curve, Plane, Trace, held_reason};
 
 fn arr3(v: &Vec3) -> [f64; 3] {

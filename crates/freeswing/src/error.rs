@@ -4,8 +4,8 @@
 use crate::picture::PictureError;
 use freeswing_gravity::GravityError;
 use freeswing_model::{ArmFileError, LoadError, ModelError, UrdfError};
-use freeswing_polyroot::PlanarError;
 use freeswing_regions::{GridError, RegionsError};
+use freeswing_rests::{PlanarError, RestsError};
 use freeswing_trace::TraceError;
 
 /// Any error of the freeswing layers, with its type kept.
@@ -24,7 +24,10 @@ pub enum Error {
     /// The polynomial method.
     #[error(transparent)]
     Planar(#[from] PlanarError),
-    /// The tracer and the numeric solver.
+    /// The rests at a point: every method and the policy.
+    #[error(transparent)]
+    Rests(#[from] RestsError),
+    /// The tracer.
     #[error(transparent)]
     Trace(#[from] TraceError),
     /// Maps, regions and point solves.

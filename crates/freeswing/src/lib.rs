@@ -5,8 +5,8 @@
 //! freely under gravity, what can the arm still reach, and in which configurations?
 //!
 //! This facade is the library an embedder depends on: it re-exports the layers ([`model`],
-//! [`gravity`], [`polyroot`], [`trace`], [`regions`]), brings the everyday types to the top
-//! level, adds the few calls that combine layers ([`map`], [`regions_of`], [`solve_at`]), one
+//! [`gravity`], [`polyroot`], [`rests`], [`trace`], [`regions`], [`workspace`]), brings the
+//! everyday types to the top level, adds the few calls that combine layers ([`map`], [`regions_of`], [`solve_at`]), one
 //! [`Error`] for `?` across all of them, and [`picture`]s (SVG and PNG). The `freeswing`
 //! command-line tool is a thin layer over it (the `freeswing-cli` package).
 //!
@@ -31,6 +31,7 @@ pub use freeswing_gravity as gravity;
 pub use freeswing_model as model;
 pub use freeswing_polyroot as polyroot;
 pub use freeswing_regions as regions;
+pub use freeswing_rests as rests;
 pub use freeswing_trace as trace;
 pub use freeswing_workspace as workspace;
 
@@ -49,8 +50,7 @@ pub use freeswing_model::{
     Chain, Failure, JacobianRows, JointIndex, Level, LimitPolicy, LoadOptions, LoadedArm, RestKind,
     Vec3, load,
 };
-pub use freeswing_regions::{
-    Grid, Method, MethodChoice, PointSolutions, PointSolver, RegionOptions, Regions, SolutionMap,
-};
-pub use freeswing_trace::{Plane, ProgressFn, SolveOptions, Trace, TraceOptions};
+pub use freeswing_regions::{Grid, RegionOptions, Regions, SolutionMap};
+pub use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver, SolveOptions};
+pub use freeswing_trace::{Plane, ProgressFn, Trace, TraceOptions};
 pub use freeswing_workspace::{Label, LabelGrid, Workspace, WorkspaceOptions};

@@ -7,7 +7,7 @@ use crate::output::number;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
-use freeswing::polyroot::PlanarFailure;
+use freeswing::rests::PlanarFailure;
 use freeswing::{
     Grid, MethodChoice, SolutionMap, SolveOptions, count_map, default_map_grid, healthy_annulus,
 };

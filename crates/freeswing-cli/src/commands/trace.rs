@@ -7,8 +7,8 @@ use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::documents::TraceDoc;
 use freeswing::picture::plots::trace_scene;
-use freeswing::polyroot::PlanarFailure;
 use freeswing::regions::solution_map;
+use freeswing::rests::PlanarFailure;
 use freeswing::trace::{
     Curve, ExtremeOptions, HeldReason, TRACE_EXTREME_STARTS, held_reason, trace_with_progress,
 };

@@ -333,11 +333,9 @@ mod tests {
         // The exact result is the rounded one plus its error, found exactly (Knuth's two-sum,
         // the fused multiply-add for products): the widened bounds must lie beyond it, across
         // magnitudes from subnormal to huge, powers of two included.
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rng = crate::rng::SplitMix64::new(1);
         let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
+            let state = rng.next_u64();
             let mantissa = (state >> 11) as f64 / (1u64 << 53) as f64;
             let exponent = ((state >> 3) % 600) as i32 - 300;
             let sign = if state & 1 == 0 { 1.0 } else { -1.0 };

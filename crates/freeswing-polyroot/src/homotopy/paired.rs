@@ -213,6 +213,7 @@ impl PairedLu {
 mod tests {
     use super::*;
     use crate::homotopy::rng::Rng;
+    use crate::homotopy::{Circle as PairCircle, Scalar, Structure};
 
     fn pair(row: usize, cols: [usize; 2]) -> PairRow {
         PairRow { row, cols }
@@ -320,16 +321,97 @@ mod tests {
         assert!(lu.factor(&[one, one, one, -one]));
     }
 
+    /// Two angles' cosines and sines `(c1, s1, c2, s2)` with their circle rows, coupled by two
+    /// bilinear rows (the shape of an arm's rest equations, with no arm).
+    struct TwoAngles(Structure);
+
+    impl crate::homotopy::PolySystem for TwoAngles {
+        type BoxMemo = ();
+        fn size(&self) -> usize {
+            4
+        }
+        fn parameter_count(&self) -> usize {
+            6
+        }
+        fn structure(&self) -> &Structure {
+            &self.0
+        }
+        fn evaluate<T: Scalar>(
+            &self,
+            x: &[T],
+            h: &[T],
+            a: &[T],
+            f: &mut [T],
+            jac: Option<&mut [T]>,
+        ) {
+            let (c1, s1, c2, s2, h1, h2) = (x[0], x[1], x[2], x[3], h[0], h[1]);
+            f[0] = c1 * c1 + s1 * s1 - h1 * h1;
+            f[1] = a[0] * c1 * c2 + a[1] * s1 * h2 + a[2] * s2 * h1 - a[3] * h1 * h2;
+            f[2] = c2 * c2 + s2 * s2 - h2 * h2;
+            f[3] = a[4] * c1 * h2 + s1 * s2 - a[5] * h1 * h2;
+            if let Some(j) = jac {
+                let z = T::zero();
+                // Row-major 4 x 6: by c1, s1, c2, s2, then h1, h2.
+                let rows = [
+                    [c1.scale(2.0), s1.scale(2.0), z, z, -h1.scale(2.0), z],
+                    [
+                        a[0] * c2,
+                        a[1] * h2,
+                        a[0] * c1,
+                        a[2] * h1,
+                        a[2] * s2 - a[3] * h2,
+                        a[1] * s1 - a[3] * h1,
+                    ],
+                    [z, z, c2.scale(2.0), s2.scale(2.0), z, -h2.scale(2.0)],
+                    [a[4] * h2, s2, z, s1, -(a[5] * h2), a[4] * c1 - a[5] * h1],
+                ];
+                for (r, row) in rows.iter().enumerate() {
+                    j[r * 6..(r + 1) * 6].copy_from_slice(row);
+                }
+            }
+        }
+        fn parameter_derivative<T: Scalar>(
+            &self,
+            x: &[T],
+            h: &[T],
+            _: &[T],
+            da: &[T],
+            out: &mut [T],
+        ) {
+            let (c1, s1, c2, s2, h1, h2) = (x[0], x[1], x[2], x[3], h[0], h[1]);
+            out[0] = T::zero();
+            out[1] = da[0] * c1 * c2 + da[1] * s1 * h2 + da[2] * s2 * h1 - da[3] * h1 * h2;
+            out[2] = T::zero();
+            out[3] = da[4] * c1 * h2 - da[5] * h1 * h2;
+        }
+        fn circles(&self) -> Vec<PairCircle> {
+            vec![
+                PairCircle {
+                    cos: 0,
+                    sin: 1,
+                    equation: 0,
+                },
+                PairCircle {
+                    cos: 2,
+                    sin: 3,
+                    equation: 2,
+                },
+            ]
+        }
+    }
+
     #[test]
-    fn a_zero_torque_systems_circle_rows_are_eliminated() {
-        use crate::ZeroTorqueSystem;
+    fn a_systems_declared_circle_rows_are_eliminated() {
         use crate::homotopy::PolySystem;
-        let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
-        let failure = freeswing_model::Failure::from_number(&arm, 2).unwrap();
-        let system = ZeroTorqueSystem::free(&failure).unwrap();
+        let structure = Structure::new(
+            vec![vec![0, 1], vec![2, 3]],
+            vec![vec![2, 0], vec![1, 1], vec![0, 2], vec![1, 1]],
+        )
+        .unwrap();
+        let system = TwoAngles(structure);
         let n = system.size();
         let pairs = affine_pairs(&system);
-        assert!(!pairs.is_empty());
+        assert_eq!(pairs.len(), 2);
         let mut rng = Rng::new(3);
         let x: Vec<C64> = (0..n).map(|_| rng.complex()).collect();
         let a: Vec<C64> = (0..system.parameter_count())

@@ -1,8 +1,4 @@
 //! The integration tests of `freeswing-polyroot`, one binary: a module per subject.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod homotopy;
-mod planar;
-mod reference_cases;
 mod roots;
-mod support;

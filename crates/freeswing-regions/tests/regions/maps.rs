@@ -2,8 +2,8 @@
 //! agreement with the point solver cell by cell.
 
 use freeswing_model::{Failure, embedded};
-use freeswing_polyroot::{PlanarError, PlanarFailure};
 use freeswing_regions::{Grid, solution_map};
+use freeswing_rests::{PlanarError, PlanarFailure};
 
 #[test]
 fn figures_2_and_3_stable_counts_are_0_2_or_4_with_regions_of_2_and_4() {
@@ -71,8 +71,9 @@ fn ineligible_failed_joint_is_an_error() {
 #[test]
 fn numeric_and_polynomial_agree_with_limits_and_stops() {
     use freeswing_model::wrap_angle;
-    use freeswing_regions::{MethodChoice, PointSolver, numeric_map};
-    use freeswing_trace::SolveOptions;
+    use freeswing_regions::numeric_map;
+    use freeswing_rests::SolveOptions;
+    use freeswing_rests::{MethodChoice, PointSolver};
     let arm = embedded::load("paper-planar-limited").unwrap();
     let grid = Grid::around_reach(17, arm.reach().unwrap()).unwrap();
     for k in 1..=3 {

@@ -2,9 +2,10 @@
 //! grid maps for planar arms (Figures 2 and 3).
 
 use freeswing_model::{Failure, Vec3, embedded};
-use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::arrangement::inside;
-use freeswing_regions::{Grid, Method, RegionOptions, classify, solution_map};
+use freeswing_regions::{Grid, RegionOptions, classify, solution_map};
+use freeswing_rests::Method;
+use freeswing_rests::PlanarFailure;
 use freeswing_trace::{Plane, TraceOptions, trace};
 
 #[test]
@@ -146,8 +147,8 @@ fn a_trace_of_another_failure_is_refused() {
 #[test]
 fn a_redundant_arm_is_labelled_by_reachability_that_independent_solves_confirm() {
     use freeswing_regions::arrangement::point_segment_distance;
-    use freeswing_regions::{MethodChoice, PointSolver, Reach};
-    use freeswing_trace::SolveOptions;
+    use freeswing_rests::SolveOptions;
+    use freeswing_rests::{MethodChoice, PointSolver, Reach};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/arms/planar-four.toml");
     let arm = freeswing_model::load_arm_file(&path).unwrap().chain;

@@ -2,8 +2,8 @@
 //! (Figures 2 and 3), both ways.
 
 use freeswing_model::{Failure, embedded};
-use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{Grid, solution_map};
+use freeswing_rests::PlanarFailure;
 use freeswing_trace::{CurveKind, Trace, TraceOptions, trace};
 
 fn stable_tips(t: &Trace) -> Vec<[f64; 2]> {

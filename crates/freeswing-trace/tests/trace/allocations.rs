@@ -5,7 +5,7 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use freeswing_model::{Failure, embedded};
-use freeswing_trace::{SolveOptions, solve_zero_torque};
+use freeswing_rests::{SolveOptions, solve_zero_torque};
 
 /// Allocations made on this thread while `f` runs (the counting allocator is
 /// `allocation-counter`'s).

@@ -4,4 +4,3 @@
 mod allocations;
 mod figures;
 mod properties;
-mod solve;

@@ -2,8 +2,8 @@
 //! stable cells, a healthy spatial arm against its closed-form shell, and determinism.
 
 use freeswing_model::{Chain, Failure, LoadOptions, load};
-use freeswing_polyroot::PlanarFailure;
 use freeswing_regions::{Grid, solution_map};
+use freeswing_rests::PlanarFailure;
 use freeswing_workspace::{Bounds, Label, WorkspaceOptions, workspace};
 
 fn embedded(name: &str) -> Chain {

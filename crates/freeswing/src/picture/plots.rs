@@ -3,8 +3,9 @@
 
 use super::{Anchor, Item, Rgb, Scene};
 use freeswing_model::{Chain, JointIndex, Kinematics, Vec3};
+use freeswing_regions::SolutionMap;
 use freeswing_regions::arrangement::inside;
-use freeswing_regions::{Reach, SolutionMap};
+use freeswing_rests::Reach;
 use freeswing_trace::Plane;
 
 const LEFT: f64 = 70.0;

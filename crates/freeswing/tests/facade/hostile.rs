@@ -11,13 +11,13 @@ use freeswing::model::{
 };
 use freeswing::picture::Scene;
 use freeswing::picture::plots::{Marks, View, arms_scene};
-use freeswing::polyroot::{PlanarArm, PlanarFailure};
 use freeswing::polyroot::{Poly, real_roots, real_roots_with_bound, real_roots_with_tolerance};
 use freeswing::regions::arrangement::{faces, inside, point_segment_distance, signed_area};
-use freeswing::regions::{Grid, MethodChoice, PointSolver, RegionOptions, classify};
-use freeswing::trace::{
-    Plane, Segment, SolveOptions, TraceOptions, continue_solution, solve_zero_torque, trace,
-};
+use freeswing::regions::{Grid, RegionOptions, classify};
+use freeswing::rests::{MethodChoice, PointSolver};
+use freeswing::rests::{PlanarArm, PlanarFailure};
+use freeswing::rests::{Segment, SolveOptions, continue_solution, solve_zero_torque};
+use freeswing::trace::{Plane, TraceOptions, trace};
 use freeswing::{MapOptions, RegionsOptions, map, regions_of, solve_at};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
@@ -522,16 +522,20 @@ fn tracer_and_solver() {
             solve_zero_torque(&fs, &[0.9, -2.6, 1.0], &o)
         });
     }
-    // A huge finite point: nothing reaches it, and the solver ends.
-    let far = solve_zero_torque(
-        &fs,
-        &[HUGE, HUGE, HUGE],
-        &SolveOptions {
-            starts: 5,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    // A huge finite point is refused by name, beyond the magnitude bound; a far point within
+    // it is solved: nothing reaches it, and the solver ends.
+    let few = SolveOptions {
+        starts: 5,
+        ..Default::default()
+    };
+    match solve_zero_torque(&fs, &[HUGE, HUGE, HUGE], &few) {
+        Err(freeswing::rests::RestsError::PointTooFar { bound, .. }) => {
+            assert!(bound.is_finite() && bound < 1e12, "{bound}");
+        }
+        other => panic!("a point at 1e308 was not refused as too far: {other:?}"),
+    }
+    let bound = freeswing::rests::MAX_POINT_SCALE * fs.chain().length_scale().max(1.0);
+    let far = solve_zero_torque(&fs, &[0.5 * bound, 0.0, 0.0], &few).unwrap();
     assert!(far.solutions.is_empty());
     // Continuation.
     let q = [0.1, 0.2, 0.3, 0.4];
@@ -823,19 +827,19 @@ fn limits_and_stops() {
     };
     let q = [0.78, -std::f64::consts::FRAC_PI_2, -0.78];
     refused("continue a free rest as a stop rest", || {
-        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::Free, &q, &seg)
+        freeswing::rests::continue_stop_rest(&f, freeswing::RestKind::Free, &q, &seg)
     });
     refused("continue a stop rest of a failure without stops", || {
         let plain = embedded::load("paper-planar").unwrap();
         let pf = Failure::from_number(&plain, 2).unwrap();
-        freeswing::trace::continue_stop_rest(&pf, freeswing::RestKind::LowerStop, &q, &seg)
+        freeswing::rests::continue_stop_rest(&pf, freeswing::RestKind::LowerStop, &q, &seg)
             .map(|_| ())
     });
     refused("continue a NaN stop rest", || {
-        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[NAN; 3], &seg)
+        freeswing::rests::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[NAN; 3], &seg)
     });
     refused("continue a short stop rest", || {
-        freeswing::trace::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[0.0], &seg)
+        freeswing::rests::continue_stop_rest(&f, freeswing::RestKind::LowerStop, &[0.0], &seg)
     });
     // Numeric maps of arms that cannot be mapped.
     let spatial = embedded::load("paper-spatial").unwrap();

@@ -321,7 +321,7 @@ fn iiwa_regions_are_labelled_as_independent_solves_find() {
 /// `[-half, half]^2`: at every point 0.01 m clear of every boundary the innermost region's
 /// reachability (or, outside every region, none found) is what the solve finds.
 fn regions_agree_with_independent_solves(arm: &Chain, joint: usize, plane: &str, half: f64) {
-    use freeswing::regions::Reach;
+    use freeswing::rests::Reach;
     use freeswing::trace::CurveKind;
     use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
     let failure = Failure::from_number(arm, joint).unwrap();
@@ -403,7 +403,7 @@ fn sampled_rests_lie_in_their_regions(
     r: &freeswing::regions::Regions,
     samples: usize,
 ) -> (usize, usize, Vec<String>) {
-    use freeswing::regions::Reach;
+    use freeswing::rests::Reach;
     use freeswing::{FailureWorkspace, Stability};
     let chain = failure.chain();
     let k = failure.joint().get();
@@ -414,13 +414,8 @@ fn sampled_rests_lie_in_their_regions(
                 (l.lower, l.upper)
             })
     };
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = freeswing::polyroot::rng::SplitMix64::new(0);
+    let mut uniform = || rng.unit();
     let mut ws = FailureWorkspace::new(failure);
     let mut rests: Vec<([f64; 2], bool)> = Vec::new();
     let mut near_slice = |ws: &mut FailureWorkspace<'_>, q: &[f64], stable: bool| {

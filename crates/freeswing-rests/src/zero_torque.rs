@@ -10,10 +10,10 @@
 //! them. On a stop the failed joint is held at the stop's value and the system is the tip rows
 //! alone in the other joints.
 
-use crate::homotopy::{
+use fixed::FixedPose;
+use freeswing_polyroot::homotopy::{
     BoxTest, Circle, Interval, MAX_VARIABLES, PolySystem, Scalar, Structure, StructureError,
 };
-use fixed::FixedPose;
 
 mod fixed;
 

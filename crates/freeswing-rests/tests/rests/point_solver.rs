@@ -5,8 +5,8 @@
 
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
 use freeswing_model::{Chain, Failure, JointKind, Kinematics, wrap_angle};
-use freeswing_regions::{Method, MethodChoice, PointSolver};
-use freeswing_trace::SolveOptions;
+use freeswing_rests::SolveOptions;
+use freeswing_rests::{Method, MethodChoice, PointSolver};
 use proptest::prelude::*;
 
 /// The same pose: revolute joints compared modulo 2 pi even when sprung (a spring on a joint
@@ -206,8 +206,8 @@ fn undecided_points_fall_back_to_homotopy_in_parallel() {
 /// Whether two answers hold the same rests (kind, level, pose).
 fn same_rests(
     chain: &Chain,
-    a: &[freeswing_regions::Rest],
-    b: &[freeswing_regions::Rest],
+    a: &[freeswing_rests::Rest],
+    b: &[freeswing_rests::Rest],
 ) -> Result<(), String> {
     if a.len() != b.len() {
         return Err(format!("{} rests against {}", a.len(), b.len()));

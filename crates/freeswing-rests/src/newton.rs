@@ -9,7 +9,7 @@ use crate::small::solve_symmetric_in_place;
 /// The largest `|f_i| / |grad f_i|` over the equations: each equation's distance from its
 /// level set in joint space to first order (0 for a satisfied equation, infinite for an
 /// unsatisfied one with a zero gradient).
-pub(crate) fn distance(f: &DVector<f64>, df: &DMatrix<f64>) -> f64 {
+pub fn distance(f: &DVector<f64>, df: &DMatrix<f64>) -> f64 {
     (0..f.len())
         .map(|i| {
             let g = df.row(i).norm();
@@ -32,7 +32,7 @@ const STACK_ROWS: usize = 16;
 /// matrix is symmetric, positive definite where `DF` has full row rank, so by Cholesky (LU
 /// where rounding spoils definiteness, see [`solve_symmetric_in_place`]); `false` when it is singular or
 /// the solution is not finite, with `b` then unspecified.
-pub(crate) fn gram_solve(df: &DMatrix<f64>, b: &mut [f64]) -> bool {
+pub fn gram_solve(df: &DMatrix<f64>, b: &mut [f64]) -> bool {
     debug_assert_eq!(b.len(), df.nrows());
     match df.nrows() {
         0 => true,
@@ -77,16 +77,22 @@ fn gram_solve_on_stack<const N: usize>(df: &DMatrix<f64>, b: &mut [f64]) -> bool
     true
 }
 
-/// Adds to `x` the minimum-norm Newton step `-DF^T (DF DF^T)^-1 F`, shortened to `max_move`;
-/// `false` (and `x` unchanged) when the Gram matrix is singular or the step is not finite.
-/// Allocates nothing for up to 16 equations and 32 unknowns.
-pub(crate) fn min_norm_step_into(
+/// Adds to `x` the Newton step `-DF^+ F` (`DF^+` the pseudo-inverse), shortened to `max_move`:
+/// the minimum-norm step `-DF^T (DF DF^T)^-1 F` when there are no more equations than
+/// unknowns, the least-squares step `-(DF^T DF)^-1 DF^T F` when there are more (a targeted
+/// solve that holds some joints still); `false` (and `x` unchanged) when the Gram matrix is
+/// singular or the step is not finite. Allocates nothing for up to 16 equations and 32
+/// unknowns, no more equations than unknowns.
+pub fn min_norm_step_into(
     f: &DVector<f64>,
     df: &DMatrix<f64>,
     max_move: f64,
     x: &mut DVector<f64>,
 ) -> bool {
     let (rows, cols) = df.shape();
+    if rows > cols {
+        return add_least_squares_step(f, df, max_move, x);
+    }
     if rows <= STACK_ROWS && cols <= 2 * STACK_ROWS {
         let (mut y, mut step) = ([0.0; STACK_ROWS], [0.0; 2 * STACK_ROWS]);
         add_step(f, df, max_move, &mut y[..rows], &mut step[..cols], x)
@@ -102,13 +108,9 @@ pub(crate) fn min_norm_step_into(
     }
 }
 
-/// The minimum-norm Newton step `-DF^T (DF DF^T)^-1 F`, shortened to `max_move`; `None` when
+/// The Newton step `-DF^+ F` of [`min_norm_step_into`], shortened to `max_move`; `None` when
 /// the Gram matrix is singular or the step is not finite.
-pub(crate) fn min_norm_step(
-    f: &DVector<f64>,
-    df: &DMatrix<f64>,
-    max_move: f64,
-) -> Option<DVector<f64>> {
+pub fn min_norm_step(f: &DVector<f64>, df: &DMatrix<f64>, max_move: f64) -> Option<DVector<f64>> {
     let mut step = DVector::zeros(df.ncols());
     min_norm_step_into(f, df, max_move, &mut step).then_some(step)
 }
@@ -146,4 +148,66 @@ fn add_step(
         *xi += scale * s;
     }
     true
+}
+
+/// The least-squares step `-(DF^T DF)^-1 DF^T F` of an overdetermined system, added to `x`.
+fn add_least_squares_step(
+    f: &DVector<f64>,
+    df: &DMatrix<f64>,
+    max_move: f64,
+    x: &mut DVector<f64>,
+) -> bool {
+    let dft = df.transpose();
+    let mut y = (&dft * f).as_slice().to_vec();
+    if !gram_solve(&dft, &mut y) {
+        return false;
+    }
+    let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !norm.is_finite() {
+        return false;
+    }
+    let scale = if norm > max_move {
+        max_move / norm
+    } else {
+        1.0
+    };
+    for (xi, s) in x.iter_mut().zip(y.iter()) {
+        *xi -= scale * s;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The step is the pseudo-inverse's, `DF^+ F` solving `DF s = -F` exactly when it can and in
+    /// least squares otherwise, for wide, square and tall systems.
+    #[test]
+    fn the_step_is_the_pseudo_inverse_step() {
+        let mut rng = freeswing_polyroot::rng::SplitMix64::new(9);
+        for (rows, cols) in [(2, 5), (3, 3), (5, 2), (20, 30)] {
+            let df = DMatrix::from_fn(rows, cols, |_, _| rng.uniform(-1.0, 1.0));
+            let f = DVector::from_fn(rows, |_, _| rng.uniform(-1.0, 1.0));
+            let step = min_norm_step(&f, &df, f64::INFINITY).unwrap();
+            let pinv = df.clone().pseudo_inverse(1e-14).unwrap();
+            let expected = -(pinv * &f);
+            assert!(
+                (&step - &expected).norm() <= 1e-9 * expected.norm().max(1.0),
+                "{rows} x {cols}"
+            );
+            let capped = min_norm_step(&f, &df, 0.1).unwrap();
+            assert!((capped.norm() - expected.norm().min(0.1)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_singular_gram_matrix_gives_no_step() {
+        let df = DMatrix::from_row_slice(2, 3, &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0]);
+        let f = DVector::from_row_slice(&[1.0, 0.0]);
+        assert!(min_norm_step(&f, &df, 1.0).is_none());
+        let mut x = DVector::from_row_slice(&[1.0, 1.0, 1.0]);
+        assert!(!min_norm_step_into(&f, &df, 1.0, &mut x));
+        assert_eq!(x, DVector::from_row_slice(&[1.0, 1.0, 1.0]));
+    }
 }

@@ -32,10 +32,10 @@
 //! the axis sign) pushes the joint into that stop ([`Failure::torque_holds`]) and the actuated
 //! joints are within their limits; stop rests are always stable.
 
-use crate::poly::Poly;
-use crate::roots::real_roots_with_bound;
 use construction::{CONSTRUCTION_TOLERANCE, circle_polynomial, eq15};
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, RestKind, wrap_angle};
+use freeswing_polyroot::Poly;
+use freeswing_polyroot::real_roots_with_bound;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -675,7 +675,7 @@ impl PlanarArm {
 ///
 /// ```
 /// use freeswing_model::{Failure, embedded};
-/// use freeswing_polyroot::{PlanarFailure, SolutionSet};
+/// use freeswing_rests::{PlanarFailure, SolutionSet};
 /// let arm = embedded::load("paper-planar")?;
 /// let failure = Failure::from_number(&arm, 2)?;
 /// let planar = PlanarFailure::new(&failure)?;

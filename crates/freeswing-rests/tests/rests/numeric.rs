@@ -3,8 +3,9 @@
 
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, embedded};
-use freeswing_polyroot::{PlanarFailure, SolutionSet};
-use freeswing_trace::{SolveOptions, TraceError, solve_zero_torque};
+use freeswing_rests::RestsError;
+use freeswing_rests::{PlanarFailure, SolutionSet};
+use freeswing_rests::{SolveOptions, solve_zero_torque};
 
 #[test]
 fn numeric_solver_finds_every_polynomial_solution_on_the_paper_arm() {
@@ -61,13 +62,13 @@ fn bad_points_are_errors() {
     let failure = Failure::from_number(&arm, 1).unwrap();
     assert!(matches!(
         solve_zero_torque(&failure, &[0.9, -2.6], &SolveOptions::default()),
-        Err(TraceError::PointDimension {
+        Err(RestsError::PointDimension {
             expected: 3,
             got: 2
         })
     ));
     assert!(matches!(
         solve_zero_torque(&failure, &[0.9, f64::NAN, 1.0], &SolveOptions::default()),
-        Err(TraceError::NonFinitePoint { .. })
+        Err(RestsError::NonFinitePoint { .. })
     ));
 }

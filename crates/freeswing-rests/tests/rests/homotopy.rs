@@ -13,7 +13,7 @@ use freeswing_polyroot::homotopy::{
     evaluate_affine, solve_at,
 };
 use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, Undecided, search_real};
-use freeswing_polyroot::{
+use freeswing_rests::{
     ChainMemo, PlanarArm, PlanarFailure, SolutionSet, ZeroTorqueError, ZeroTorqueSystem,
 };
 use proptest::prelude::*;

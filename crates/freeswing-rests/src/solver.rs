@@ -1,13 +1,14 @@
 //! Every rest configuration reaching a point, by the best method that applies: the one policy
 //! that the command-line `solve`, the classifier and embedders share.
 
-use crate::error::RegionsError;
-use crate::homotopy::{HomotopyFailure, HomotopySolve, IntervalFailure};
+use crate::certified::{HomotopyFailure, HomotopySolve, IntervalFailure};
+use crate::error::RestsError;
+use crate::numeric::{SolveOptions, solve_zero_torque};
+use crate::planar::{PlanarFailure, SolutionSet};
+use crate::rest::Rest;
 use freeswing_gravity::Stability;
-use freeswing_model::{Failure, Level, RestKind};
+use freeswing_model::{Failure, Level};
 use freeswing_polyroot::interval_search::SearchOptions;
-use freeswing_polyroot::{PlanarFailure, SolutionSet};
-use freeswing_trace::{NumericSolution, SolveOptions, solve_zero_torque};
 use std::sync::OnceLock;
 
 /// Which method found a point's solutions.
@@ -56,54 +57,6 @@ pub enum MethodChoice {
     IntervalsFirst,
     /// The numeric solver always.
     Numeric,
-}
-
-/// One rest configuration at a point.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Rest {
-    /// Joint values: periodic ones wrapped to `[-pi, pi)`, or within their limits where limits
-    /// are in force (exactly the stop for the failed joint on a stop).
-    pub q: Vec<f64>,
-    /// How the failed joint rests: free, or on one of its stops.
-    pub rest: RestKind,
-    /// For a free rest, the torque level it sits at; `None` for a stop rest.
-    pub level: Option<Level>,
-    /// The torque `tau_K` an actuator would have to supply there (the level's torque for a free
-    /// rest, the torque pressing the joint into its stop for a stop rest).
-    pub torque: f64,
-    /// Stability for the failed joint (eq. 24 / eq. 5; a stop rest is stable).
-    pub stability: Stability,
-    /// `d tau_K / d q_K`.
-    pub margin: f64,
-    /// Tip error of the solution (m; the polynomial method's eq. 4 residual).
-    pub residual: f64,
-    /// Whether every joint value lies within the chain's limits, whether or not the failure
-    /// respects them (always, when it does).
-    pub within_limits: bool,
-    /// 1, or 2 on a fold (where two solutions meet), so that counts stay even.
-    pub multiplicity: usize,
-    /// The dimension of the family of rests of this kind through this one (0: isolated).
-    pub family_dimension: usize,
-    /// The polynomial method's absolute link angles in the gravity-aligned frame (eq. 2).
-    pub psi: Option<[f64; 3]>,
-}
-
-impl Rest {
-    fn from_numeric(s: NumericSolution) -> Rest {
-        Rest {
-            q: s.q,
-            rest: s.rest,
-            level: s.level,
-            torque: s.torque,
-            stability: s.stability,
-            margin: s.margin,
-            residual: s.residual,
-            within_limits: s.within_limits,
-            multiplicity: 1,
-            family_dimension: s.family_dimension,
-            psi: None,
-        }
-    }
 }
 
 /// Everything found at one point.
@@ -246,7 +199,7 @@ impl PointSolutions {
 ///
 /// ```
 /// use freeswing_model::{Failure, embedded};
-/// use freeswing_regions::{Method, MethodChoice, PointSolver};
+/// use freeswing_rests::{Method, MethodChoice, PointSolver};
 /// let arm = embedded::load("paper-planar")?;
 /// let failure = Failure::from_number(&arm, 2)?;
 /// let solver = PointSolver::new(&failure, MethodChoice::Automatic, Default::default());
@@ -303,7 +256,7 @@ impl<'c> PointSolver<'c> {
 
     /// The interval search's budget for [`MethodChoice::IntervalsFirst`] (by default
     /// [`SearchOptions::default`]); refused when it would not bound the work.
-    pub fn with_search(mut self, options: SearchOptions) -> Result<Self, RegionsError> {
+    pub fn with_search(mut self, options: SearchOptions) -> Result<Self, RestsError> {
         options.validate()?;
         if let Some(i) = self.intervals.take() {
             self.intervals = Some(i.with_options(options));
@@ -395,30 +348,26 @@ impl<'c> PointSolver<'c> {
     }
 
     /// Every rest reaching `point` (task coordinates) that the method finds.
-    pub fn solve(&self, point: &[f64]) -> Result<PointSolutions, RegionsError> {
+    pub fn solve(&self, point: &[f64]) -> Result<PointSolutions, RestsError> {
         self.solve_with_seed(point, self.numeric.seed)
     }
 
     /// [`PointSolver::solve`] with the numeric solver's seed replaced (the classifier seeds each
     /// sample point differently).
-    pub fn solve_with_seed(
-        &self,
-        point: &[f64],
-        seed: u64,
-    ) -> Result<PointSolutions, RegionsError> {
+    pub fn solve_with_seed(&self, point: &[f64], seed: u64) -> Result<PointSolutions, RestsError> {
         let redundant = {
             let chain = self.failure.chain();
             chain.dof() > self.failure.task().count() + 1
         };
         // Refused before any method: a point of the wrong size or with a non-finite coordinate.
-        freeswing_trace::check_point(&self.failure, point)?;
+        crate::numeric::check_point(&self.failure, point)?;
         if let Some(empty) = self.beyond_reach(point, redundant) {
             return Ok(empty);
         }
         let certified = |method: Method, h: HomotopySolve| PointSolutions {
             method,
             infinite: false,
-            rests: h.rests.into_iter().map(Rest::from_numeric).collect(),
+            rests: h.rests,
             starts: None,
             paths: (method == Method::Homotopy).then_some((h.paths, h.uncertain)),
             boxes: (method == Method::Intervals).then_some(h.paths),
@@ -440,11 +389,10 @@ impl<'c> PointSolver<'c> {
                 let p = match point {
                     [x, y] => [*x, *y],
                     _ => {
-                        return Err(freeswing_trace::TraceError::PointDimension {
+                        return Err(RestsError::PointDimension {
                             expected: 2,
                             got: point.len(),
-                        }
-                        .into());
+                        });
                     }
                 };
                 // The gravity layer's relative tolerance for a zero margin (eq. 24).
@@ -502,7 +450,7 @@ impl<'c> PointSolver<'c> {
                 Ok(PointSolutions {
                     method: Method::Numeric,
                     infinite: false,
-                    rests: r.solutions.into_iter().map(Rest::from_numeric).collect(),
+                    rests: r.solutions,
                     starts: Some((r.starts, r.converged)),
                     paths: None,
                     boxes: None,

@@ -4,7 +4,7 @@
 //! cases (numbers of solutions and the angles).
 
 use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, Vec3};
-use freeswing_polyroot::{PlanarArm, PlanarFailure, SolutionSet};
+use freeswing_rests::{PlanarArm, PlanarFailure, SolutionSet};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -151,8 +151,8 @@ fn check_found(label: &str, case: &Value, found: &[Vec<f64>]) {
 /// a certificate needs a simple root, so such a case must be reported incomplete instead).
 #[test]
 fn every_reference_case_matches_by_homotopy() {
-    use freeswing_polyroot::ZeroTorqueSystem;
     use freeswing_polyroot::homotopy::{GenericSolutions, TrackOptions, solve_at};
+    use freeswing_rests::ZeroTorqueSystem;
     let r = reference();
     let (mut cases, mut complete) = (0, 0);
     let opts = TrackOptions::default();
@@ -191,8 +191,8 @@ fn every_reference_case_matches_by_homotopy() {
 /// solutions and each of its configurations among the proved ones.
 #[test]
 fn every_reference_case_matches_by_the_interval_search() {
-    use freeswing_polyroot::ZeroTorqueSystem;
     use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
+    use freeswing_rests::ZeroTorqueSystem;
     let r = reference();
     let mut cases = 0;
     for arm in r["arms"].as_array().unwrap() {

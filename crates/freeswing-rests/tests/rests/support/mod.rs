@@ -5,7 +5,7 @@
 pub mod sweep;
 
 use freeswing_model::{Chain, DhConvention, DhLink, DhParams, Failure, JointIndex, Vec3};
-use freeswing_polyroot::{Counts, PlanarArm, PlanarError, PlanarFailure, SolutionSet};
+use freeswing_rests::{Counts, PlanarArm, PlanarError, PlanarFailure, SolutionSet};
 
 /// The polynomial method of one eligible chain, for any failed joint.
 pub struct Planar<'c>(pub &'c Chain);

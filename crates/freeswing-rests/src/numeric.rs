@@ -8,12 +8,13 @@
 //! iteration on `f(q) - p = 0` alone with `q_K` held on the stop, kept when `tau_K` pushes the
 //! joint into it.
 
-use crate::error::TraceError;
-use crate::rng::Rng;
+use crate::error::{MAX_POINT_SCALE, RestsError};
+use crate::rest::Rest;
 use crate::small::{MAX_SMALL, solve_symmetric};
 use crate::starts::random_configuration;
 use freeswing_gravity::{FailureWorkspace, Stability};
 use freeswing_model::{Failure, Level, RestKind};
+use freeswing_polyroot::rng::SplitMix64;
 use nalgebra::{DMatrix, DVector};
 
 /// Choices for the numeric solver.
@@ -48,15 +49,15 @@ pub const MAX_CONTINUATION_STEPS: usize = 100_000;
 impl SolveOptions {
     /// Checks every choice: `starts` in 1..=[`MAX_SOLVE_STARTS`], `max_iterations` in
     /// 1..=[`MAX_SOLVE_ITERATIONS`].
-    pub fn validate(&self) -> Result<(), TraceError> {
+    pub fn validate(&self) -> Result<(), RestsError> {
         if !(1..=MAX_SOLVE_STARTS).contains(&self.starts) {
-            return Err(TraceError::BadOption {
+            return Err(RestsError::BadOption {
                 option: "starts",
                 problem: format!("{}: give 1 to {MAX_SOLVE_STARTS}", self.starts),
             });
         }
         if !(1..=MAX_SOLVE_ITERATIONS).contains(&self.max_iterations) {
-            return Err(TraceError::BadOption {
+            return Err(RestsError::BadOption {
                 option: "max_iterations",
                 problem: format!("{}: give 1 to {MAX_SOLVE_ITERATIONS}", self.max_iterations),
             });
@@ -76,45 +77,11 @@ impl Default for SolveOptions {
     }
 }
 
-/// One configuration found.
-#[derive(Clone, Debug, PartialEq)]
-pub struct NumericSolution {
-    /// Joint values: periodic ones wrapped to `[-pi, pi)`, or, for a joint with limits in force,
-    /// the value within them ([`freeswing_model::Limits::representative`]; exactly the stop for
-    /// the failed joint on a stop).
-    pub q: Vec<f64>,
-    /// How the failed joint rests.
-    pub rest: RestKind,
-    /// For a free rest, the torque level it sits at ([`Level::Free`] for a free-swinging joint,
-    /// an edge of the band for a partial failure); `None` for a stop rest.
-    pub level: Option<Level>,
-    /// The torque `tau_K` an actuator would have to supply there (the level's torque for a free
-    /// rest; pressing the joint into its stop for a stop rest).
-    pub torque: f64,
-    /// Stability for the failed joint (a stop rest is stable).
-    pub stability: Stability,
-    /// The stability margin `d tau_k / d q_k`.
-    pub margin: f64,
-    /// Tip position error (m).
-    pub residual: f64,
-    /// Within the chain's joint limits, whether or not the failure respects them (always, when
-    /// it does).
-    pub within_limits: bool,
-    /// The dimension of the set of rests of this kind reaching the point, near this one: the
-    /// joints free to move (all, or all but the failed joint on a stop) minus the rank of the
-    /// equations' Jacobian (`[J; grad tau_K]`, or `J` without the failed joint's column on a
-    /// stop), rows scaled to one unit. 0 for an isolated solution; more for a redundant arm, or a
-    /// chain whose task Jacobian is deficient everywhere (a tip on a joint axis).
-    pub family_dimension: usize,
-    /// How many starts converged to it.
-    pub starts: usize,
-}
-
 /// What the solver found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NumericSolve {
     /// Distinct configurations.
-    pub solutions: Vec<NumericSolution>,
+    pub solutions: Vec<Rest>,
     /// Starts tried.
     pub starts: usize,
     /// Starts that converged.
@@ -125,7 +92,7 @@ pub struct NumericSolve {
     /// The arm has more joints than the task dimension plus one: the zero-torque configurations
     /// reaching a point form a family, of which these are samples.
     pub redundant: bool,
-    /// The largest [`NumericSolution::family_dimension`] found (0 when every solution is
+    /// The largest [`Rest::family_dimension`] found (0 when every solution is
     /// isolated, or none was found).
     pub family_dimension: usize,
 }
@@ -205,7 +172,7 @@ impl<'c> Newton<'c> {
         point: &[f64],
         mut q: Vec<f64>,
         max_iterations: usize,
-    ) -> Result<Option<Vec<f64>>, TraceError> {
+    ) -> Result<Option<Vec<f64>>, RestsError> {
         let task = self.ws.failure().task();
         let (m, n) = (task.count(), q.len());
         let rows = self.scaled.nrows();
@@ -324,19 +291,27 @@ impl<'c> Newton<'c> {
     }
 }
 
-/// Checks a task-space point for `failure`: as many coordinates as task rows, all finite (every
+/// Checks a task-space point for `failure`: as many coordinates as task rows, all finite and
+/// within [`MAX_POINT_SCALE`] length scales of the origin (every
 /// point solver's first step, whichever method answers).
-pub fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), TraceError> {
+pub fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), RestsError> {
     let m = failure.task().count();
     if point.len() != m {
-        return Err(TraceError::PointDimension {
+        return Err(RestsError::PointDimension {
             expected: m,
             got: point.len(),
         });
     }
     if point.iter().any(|v| !v.is_finite()) {
-        return Err(TraceError::NonFinitePoint {
+        return Err(RestsError::NonFinitePoint {
             point: point.to_vec(),
+        });
+    }
+    let bound = MAX_POINT_SCALE * failure.chain().length_scale().max(1.0);
+    if point.iter().any(|v| v.abs() > bound) {
+        return Err(RestsError::PointTooFar {
+            point: point.to_vec(),
+            bound,
         });
     }
     Ok(())
@@ -351,7 +326,7 @@ pub fn continue_solution(
     level: Level,
     q: &[f64],
     segment: &Segment<'_>,
-) -> Result<Option<Vec<f64>>, TraceError> {
+) -> Result<Option<Vec<f64>>, RestsError> {
     continue_along(failure, Equations::Rest(level), RestKind::Free, q, segment)
 }
 
@@ -364,9 +339,9 @@ pub fn continue_stop_rest(
     rest: RestKind,
     q: &[f64],
     segment: &Segment<'_>,
-) -> Result<Option<Vec<f64>>, TraceError> {
+) -> Result<Option<Vec<f64>>, RestsError> {
     let Some(stop) = failure.stop_value(rest) else {
-        return Err(TraceError::BadOption {
+        return Err(RestsError::BadOption {
             option: "rest",
             problem: format!("{rest} is not a stop of this failure"),
         });
@@ -383,12 +358,12 @@ fn continue_along(
     rest: RestKind,
     q: &[f64],
     segment: &Segment<'_>,
-) -> Result<Option<Vec<f64>>, TraceError> {
+) -> Result<Option<Vec<f64>>, RestsError> {
     check_point(failure, segment.from)?;
     check_point(failure, segment.to)?;
     failure.chain().check_configuration(q)?;
     if segment.steps > MAX_CONTINUATION_STEPS {
-        return Err(TraceError::BadOption {
+        return Err(RestsError::BadOption {
             option: "steps",
             problem: format!("{}: give at most {MAX_CONTINUATION_STEPS}", segment.steps),
         });
@@ -443,12 +418,12 @@ pub fn solve_zero_torque(
     failure: &Failure<'_>,
     point: &[f64],
     opts: &SolveOptions,
-) -> Result<NumericSolve, TraceError> {
+) -> Result<NumericSolve, RestsError> {
     check_point(failure, point)?;
     opts.validate()?;
     let chain = failure.chain();
     let (n, m) = (chain.dof(), failure.task().count());
-    let mut rng = Rng::new(opts.seed);
+    let mut rng = SplitMix64::new(opts.seed);
     let mut found = Found {
         failure,
         point,
@@ -517,7 +492,7 @@ pub fn solve_zero_torque(
 struct Found<'a, 'c> {
     failure: &'a Failure<'c>,
     point: &'a [f64],
-    solutions: Vec<NumericSolution>,
+    solutions: Vec<Rest>,
     converged: usize,
     dropped: usize,
 }
@@ -538,17 +513,18 @@ impl Found<'_, '_> {
         mut q: Vec<f64>,
         rest: RestKind,
         level: Option<Level>,
-    ) -> Result<(), TraceError> {
+    ) -> Result<(), RestsError> {
         self.converged += 1;
         let chain = self.failure.chain();
         if !self.failure.place(&mut q, rest) {
             self.dropped += 1;
             return Ok(());
         }
-        if let Some(s) = self.solutions.iter_mut().find(|s| {
-            s.rest == rest && s.level == level && chain.same_configuration(&s.q, &q, 1e-6)
-        }) {
-            s.starts += 1;
+        if self
+            .solutions
+            .iter()
+            .any(|s| s.rest == rest && s.level == level && chain.same_configuration(&s.q, &q, 1e-6))
+        {
             return Ok(());
         }
         let Some(mut s) = record_rest(&mut newton.ws, self.point, q, rest, level)? else {
@@ -565,14 +541,14 @@ impl Found<'_, '_> {
 /// with the tip at `point`, however it was found: placed within the limits in force, with its
 /// torque, stability, margin and tip residual. `None` when it is not one of the failure's rests:
 /// outside the limits in force, or on a stop that gravity pulls away from. The record's
-/// `family_dimension` is 0 and `starts` 1; the numeric solver sets its own.
+/// `family_dimension` is 0 (the numeric solver sets its own) and its multiplicity 1.
 pub fn record_rest(
     ws: &mut FailureWorkspace<'_>,
     point: &[f64],
     mut q: Vec<f64>,
     rest: RestKind,
     level: Option<Level>,
-) -> Result<Option<NumericSolution>, TraceError> {
+) -> Result<Option<Rest>, RestsError> {
     let failure = *ws.failure();
     let chain = failure.chain();
     if !failure.place(&mut q, rest) {
@@ -588,7 +564,7 @@ pub fn record_rest(
     let residual = (0..point.len())
         .map(|i| (tip[i] - point[i]).abs())
         .fold(0.0, f64::max);
-    Ok(Some(NumericSolution {
+    Ok(Some(Rest {
         within_limits: chain.within_limits(&q),
         q,
         rest,
@@ -601,8 +577,9 @@ pub fn record_rest(
         },
         margin: st.margin,
         residual,
+        multiplicity: 1,
         family_dimension: 0,
-        starts: 1,
+        psi: None,
     }))
 }
 
@@ -610,7 +587,7 @@ pub fn record_rest(
 const RANK_TOLERANCE: f64 = 1e-8;
 
 /// The local dimension of the rest set of kind `rest` at the workspace's configuration (see
-/// [`NumericSolution::family_dimension`]).
+/// [`Rest::family_dimension`]).
 fn local_dimension(newton: &mut Newton<'_>, rest: RestKind) -> usize {
     let k = newton.ws.failure().joint().get();
     let (reach, torque_scale) = (newton.reach, newton.torque_scale);

@@ -12,7 +12,7 @@
 //! difference is far below any tolerance of the kinematics.
 
 use super::Aff;
-use crate::homotopy::{Interval, Scalar};
+use freeswing_polyroot::homotopy::{Interval, Scalar};
 
 /// What multiplying by one entry takes.
 #[derive(Clone, Copy, Debug, PartialEq)]

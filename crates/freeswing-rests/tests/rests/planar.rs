@@ -6,7 +6,7 @@ use freeswing_model::{Chain, Failure, JointIndex, Limits, RestKind, Vec3, embedd
 
 use crate::support::sweep::{LimitedSweepSolution, SweepRest, sweep, sweep_with_limits};
 use crate::support::{Planar, chain};
-use freeswing_polyroot::{PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
+use freeswing_rests::{PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -467,7 +467,7 @@ fn ineligible_arms_are_refused_with_a_reason() {
         .with_torque_bound(1.0)
         .unwrap();
     assert!(matches!(
-        freeswing_polyroot::PlanarFailure::new(&partial),
+        freeswing_rests::PlanarFailure::new(&partial),
         Err(PlanarError::PartialFailure { joint: 2, .. })
     ));
     assert!(matches!(

@@ -7,7 +7,7 @@
 //! eq. 15 has.
 
 use super::PointProblem;
-use crate::poly::Poly;
+use freeswing_polyroot::Poly;
 
 /// Relative rounding per unit of the tracked magnitude: the constructions below take a few dozen
 /// operations.

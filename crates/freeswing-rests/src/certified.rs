@@ -3,13 +3,14 @@
 //! one, no spring on the failed joint): [`freeswing_polyroot::homotopy`] on
 //! [`ZeroTorqueSystem`]s, one generic solution set per kind of rest, solved once.
 
-use crate::error::RegionsError;
+use crate::error::RestsError;
+use crate::numeric::{check_point, record_rest};
+use crate::rest::Rest;
+use crate::zero_torque::{ZeroTorqueError, ZeroTorqueSystem};
 use freeswing_gravity::FailureWorkspace;
 use freeswing_model::{Failure, JointKind, Level, RestKind};
 use freeswing_polyroot::homotopy::{GenericSolutions, HomotopyError, TrackOptions, solve_at};
 use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_real};
-use freeswing_polyroot::{ZeroTorqueError, ZeroTorqueSystem};
-use freeswing_trace::{NumericSolution, check_point, record_rest};
 
 /// Why the homotopy method does not apply to a failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -74,7 +75,7 @@ fn jobs(
     failure: &Failure<'_>,
     kinds: &[(RestKind, ZeroTorqueSystem)],
     point: &[f64],
-) -> Result<Vec<Job>, RegionsError> {
+) -> Result<Vec<Job>, RestsError> {
     check_point(failure, point)?;
     let mut out = Vec::new();
     for (kind, (rest, system)) in kinds.iter().enumerate() {
@@ -103,7 +104,7 @@ fn rests_of(
     point: &[f64],
     jobs: &[Job],
     answers: Vec<Answer>,
-) -> Result<HomotopySolve, RegionsError> {
+) -> Result<HomotopySolve, RestsError> {
     let mut ws = FailureWorkspace::new(failure);
     let mut out = HomotopySolve {
         rests: Vec::new(),
@@ -148,7 +149,7 @@ pub struct HomotopyFailure<'c> {
 pub struct HomotopySolve {
     /// The rests within the limits in force (certified isolated solutions, so
     /// `family_dimension` is 0).
-    pub rests: Vec<NumericSolution>,
+    pub rests: Vec<Rest>,
     /// Every path of every kind of rest ended, and every real solution is certified (always,
     /// for the interval search).
     pub complete: bool,
@@ -211,7 +212,7 @@ impl<'c> HomotopyFailure<'c> {
     }
 
     /// Every rest reaching `point` (task coordinates).
-    pub fn solve(&self, point: &[f64]) -> Result<HomotopySolve, RegionsError> {
+    pub fn solve(&self, point: &[f64]) -> Result<HomotopySolve, RestsError> {
         let jobs = jobs(&self.failure, &self.kinds, point)?;
         let answers = jobs
             .iter()
@@ -230,7 +231,7 @@ impl<'c> HomotopyFailure<'c> {
                     complete: s.complete,
                 })
             })
-            .collect::<Result<Vec<_>, RegionsError>>()?;
+            .collect::<Result<Vec<_>, RestsError>>()?;
         rests_of(&self.failure, &self.kinds, point, &jobs, answers)
     }
 }
@@ -290,7 +291,7 @@ impl<'c> IntervalFailure<'c> {
     /// Every rest reaching `point` (task coordinates), complete and certified; `None` where a
     /// search did not decide (the reason is not kept: the caller answers by another method).
     /// `paths` counts the boxes examined.
-    pub fn solve(&self, point: &[f64]) -> Result<Option<HomotopySolve>, RegionsError> {
+    pub fn solve(&self, point: &[f64]) -> Result<Option<HomotopySolve>, RestsError> {
         let jobs = jobs(&self.failure, &self.kinds, point)?;
         let mut answers = Vec::with_capacity(jobs.len());
         for job in &jobs {
