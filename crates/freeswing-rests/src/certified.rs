@@ -21,19 +21,109 @@ pub enum Unavailable {
     /// The generic solve was refused.
     #[error(transparent)]
     Solver(#[from] HomotopyError),
-    /// The generic solve did not give evidence that its solution set is complete (a start path
-    /// failed or ended singular, or the monodromy loops found more).
-    #[error(
-        "the generic solve of the {rest} rests was not complete ({failed} of {paths} start paths failed or ended singular)"
-    )]
+    /// The generic solve did not give evidence that its solution set is complete.
+    #[error("the generic solve of the {rest} rests was not complete: {why}")]
     Incomplete {
         /// `"free"` or the stop.
         rest: &'static str,
+        /// What the evidence lacked.
+        why: Shortfall,
+    },
+}
+
+/// What a generic solve's evidence of completeness lacked ([`Unavailable::Incomplete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Shortfall {
+    /// Start paths failed or ended singular.
+    FailedPaths {
         /// Failed start paths.
         failed: usize,
         /// Start paths.
         paths: usize,
     },
+    /// Every start path ended, but the monodromy loops found solutions they had missed, and
+    /// then did not close twice in a row within their budget.
+    MonodromyFoundMore {
+        /// Distinct solutions the start paths found.
+        from_paths: usize,
+        /// Solutions after the monodromy loops.
+        found: usize,
+        /// Start paths.
+        paths: usize,
+    },
+    /// Every start path ended, none at a regular solution: for generic parameters the system
+    /// has no isolated solution (its solutions form families, or there are none), and nothing
+    /// shows it complete.
+    NoRegularSolution {
+        /// Start paths.
+        paths: usize,
+    },
+    /// Every start path ended and the monodromy loops found nothing new, but they did not close
+    /// twice in a row (paths on them failed).
+    MonodromyUnchecked {
+        /// Distinct solutions the start paths found.
+        found: usize,
+        /// Start paths.
+        paths: usize,
+    },
+}
+
+impl std::fmt::Display for Shortfall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Shortfall::FailedPaths { failed, paths } => {
+                write!(
+                    f,
+                    "{failed} of {paths} start paths failed or ended singular"
+                )
+            }
+            Shortfall::MonodromyFoundMore {
+                from_paths,
+                found,
+                paths,
+            } => write!(
+                f,
+                "its {paths} start paths all ended, at {from_paths} distinct solutions, but monodromy loops found {found} in all, so the start paths had missed some"
+            ),
+            Shortfall::NoRegularSolution { paths } => write!(
+                f,
+                "none of its {paths} start paths ended at a regular solution (for generic points the rests are not isolated, or there are none)"
+            ),
+            Shortfall::MonodromyUnchecked { found, paths } => write!(
+                f,
+                "its {paths} start paths all ended, at {found} distinct solutions, but the monodromy loops could not confirm the set (paths on them failed)"
+            ),
+        }
+    }
+}
+
+impl Shortfall {
+    /// What `g` lacked, when it is not complete.
+    fn of(g: &GenericSolutions) -> Option<Shortfall> {
+        let paths = g.start_paths();
+        if g.is_complete() {
+            None
+        } else if g.failed() > 0 {
+            Some(Shortfall::FailedPaths {
+                failed: g.failed(),
+                paths,
+            })
+        } else if g.count() > g.from_start_paths() {
+            Some(Shortfall::MonodromyFoundMore {
+                from_paths: g.from_start_paths(),
+                found: g.count(),
+                paths,
+            })
+        } else if g.count() == 0 {
+            Some(Shortfall::NoRegularSolution { paths })
+        } else {
+            Some(Shortfall::MonodromyUnchecked {
+                found: g.count(),
+                paths,
+            })
+        }
+    }
 }
 
 /// The polynomial systems of a failure's rests: free, and on each stop in force.
@@ -172,11 +262,10 @@ impl<'c> HomotopyFailure<'c> {
         let mut generic = Vec::with_capacity(kinds.len());
         for (rest, system) in &kinds {
             let g = GenericSolutions::new(system, seed, &options)?;
-            if !g.is_complete() {
+            if let Some(why) = Shortfall::of(&g) {
                 return Err(Unavailable::Incomplete {
                     rest: rest.as_str(),
-                    failed: g.failed(),
-                    paths: g.start_paths(),
+                    why,
                 });
             }
             generic.push(g);

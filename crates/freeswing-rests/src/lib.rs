@@ -48,7 +48,7 @@ pub mod starts;
 mod zero_torque;
 
 pub use certified::{
-    HomotopyFailure, HomotopySolve, IntervalFailure, IntervalUnavailable, Unavailable,
+    HomotopyFailure, HomotopySolve, IntervalFailure, IntervalUnavailable, Shortfall, Unavailable,
 };
 pub use error::{MAX_POINT_SCALE, RestsError};
 pub use numeric::{
@@ -58,5 +58,5 @@ pub use numeric::{
 };
 pub use planar::{Counts, PlanarArm, PlanarError, PlanarFailure, PlanarSolution, SolutionSet};
 pub use rest::Rest;
-pub use solver::{Method, MethodChoice, PointSolutions, PointSolver, Reach};
+pub use solver::{Answered, Method, MethodChoice, PointSolutions, PointSolver, Reach};
 pub use zero_torque::{ChainMemo, ZeroTorqueError, ZeroTorqueSystem};

@@ -1,7 +1,7 @@
 //! Every rest configuration reaching a point, by the best method that applies: the one policy
 //! that the command-line `solve`, the classifier and embedders share.
 
-use crate::certified::{HomotopyFailure, HomotopySolve, IntervalFailure};
+use crate::certified::{HomotopyFailure, HomotopySolve, IntervalFailure, Unavailable};
 use crate::error::RestsError;
 use crate::numeric::{SolveOptions, solve_zero_torque};
 use crate::planar::{PlanarFailure, SolutionSet};
@@ -64,6 +64,9 @@ pub enum MethodChoice {
 pub struct PointSolutions {
     /// The method used.
     pub method: Method,
+    /// Why that method answered: the one chosen for the failure, or another after it was not
+    /// complete or did not decide at this point.
+    pub answered: Answered,
     /// Infinitely many solutions (the polynomial vanishes identically, or zero gravity).
     pub infinite: bool,
     /// The solutions found.
@@ -110,6 +113,66 @@ impl Reach {
             Reach::Stable => "stable",
             Reach::UnstableOnly => "unstable_only",
             Reach::NoneFound => "none_found",
+        }
+    }
+}
+
+/// Why the method that answered a point did ([`PointSolutions::answered`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Answered {
+    /// The method chosen for the failure answered ([`PointSolver::method`]).
+    Chosen,
+    /// Homotopy's answer was not complete at this point (`uncertain` of its `paths` failed or
+    /// ended at a solution it could not certify), so the interval search was asked, and it
+    /// decided: the answer is complete.
+    HomotopyIncomplete {
+        /// Paths homotopy tracked.
+        paths: usize,
+        /// Of them, the ones that failed or ended uncertified and possibly real.
+        uncertain: usize,
+    },
+    /// The interval search, tried first, did not decide within its budget, and the method
+    /// after it answered (homotopy, or the numeric solver where homotopy does not apply).
+    IntervalsUndecided,
+    /// Neither certified method was complete here: homotopy's answer (not complete) is given,
+    /// the interval search having not decided within its budget.
+    NeitherComplete {
+        /// Paths homotopy tracked.
+        paths: usize,
+        /// Of them, the ones that failed or ended uncertified and possibly real.
+        uncertain: usize,
+    },
+}
+
+impl Answered {
+    /// `"chosen"`, `"homotopy_incomplete"`, `"intervals_undecided"` or `"neither_complete"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Answered::Chosen => "chosen",
+            Answered::HomotopyIncomplete { .. } => "homotopy_incomplete",
+            Answered::IntervalsUndecided => "intervals_undecided",
+            Answered::NeitherComplete { .. } => "neither_complete",
+        }
+    }
+}
+
+impl std::fmt::Display for Answered {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Answered::Chosen => write!(f, "the method chosen for this failure"),
+            Answered::HomotopyIncomplete { paths, uncertain } => write!(
+                f,
+                "homotopy was not complete here ({uncertain} of {paths} paths failed or ended uncertified), so the interval search answered, completely"
+            ),
+            Answered::IntervalsUndecided => write!(
+                f,
+                "the interval search, tried first, did not decide within its budget"
+            ),
+            Answered::NeitherComplete { paths, uncertain } => write!(
+                f,
+                "homotopy was not complete here ({uncertain} of {paths} paths failed or ended uncertified) and the interval search did not decide within its budget"
+            ),
         }
     }
 }
@@ -218,7 +281,10 @@ pub struct PointSolver<'c> {
     homotopy_wanted: bool,
     /// Homotopy, its generic solve made in [`PointSolver::new`] or at the first point the
     /// interval search leaves undecided; `Err`: why it does not apply.
-    homotopy: OnceLock<Result<HomotopyFailure<'c>, String>>,
+    homotopy: OnceLock<Result<HomotopyFailure<'c>, Unavailable>>,
+    /// The interval search asked at a point where homotopy is not complete (where it applies
+    /// and homotopy is wanted, for [`MethodChoice::Automatic`]).
+    fallback: Option<IntervalFailure<'c>>,
     numeric: SolveOptions,
 }
 
@@ -239,12 +305,17 @@ impl<'c> PointSolver<'c> {
             (MethodChoice::IntervalsFirst, None) => IntervalFailure::new(failure).ok(),
             _ => None,
         };
+        let fallback = match (choice, &planar) {
+            (MethodChoice::Automatic, None) => IntervalFailure::new(failure).ok(),
+            _ => None,
+        };
         let solver = Self {
             failure: *failure,
             homotopy_wanted: choice != MethodChoice::Numeric && planar.is_none(),
             planar,
             intervals,
             homotopy: OnceLock::new(),
+            fallback,
             numeric,
         };
         if solver.intervals.is_none() {
@@ -254,12 +325,16 @@ impl<'c> PointSolver<'c> {
         solver
     }
 
-    /// The interval search's budget for [`MethodChoice::IntervalsFirst`] (by default
-    /// [`SearchOptions::default`]); refused when it would not bound the work.
+    /// The interval search's budget (by default [`SearchOptions::default`]), for
+    /// [`MethodChoice::IntervalsFirst`] and for the search asked where homotopy is not complete;
+    /// refused when it would not bound the work.
     pub fn with_search(mut self, options: SearchOptions) -> Result<Self, RestsError> {
         options.validate()?;
         if let Some(i) = self.intervals.take() {
             self.intervals = Some(i.with_options(options));
+        }
+        if let Some(i) = self.fallback.take() {
+            self.fallback = Some(i.with_options(options));
         }
         Ok(self)
     }
@@ -275,8 +350,7 @@ impl<'c> PointSolver<'c> {
             // them may take up another point's task that needs this cell (a reentrant
             // initialisation would deadlock). Threads that race each make the solve; it is
             // deterministic, so the one kept is the same whichever it is.
-            let made =
-                HomotopyFailure::new(&self.failure, self.numeric.seed).map_err(|e| e.to_string());
+            let made = HomotopyFailure::new(&self.failure, self.numeric.seed);
             let _ = self.homotopy.set(made);
         }
         self.homotopy.get().and_then(|h| h.as_ref().ok())
@@ -284,7 +358,7 @@ impl<'c> PointSolver<'c> {
 
     /// Why homotopy continuation is not the method (it does not apply, or its generic solve was
     /// not shown complete), when the numeric solver was chosen automatically.
-    pub fn homotopy_note(&self) -> Option<&str> {
+    pub fn homotopy_note(&self) -> Option<&Unavailable> {
         match self.homotopy.get() {
             Some(Err(e)) => Some(e),
             _ => None,
@@ -335,6 +409,7 @@ impl<'c> PointSolver<'c> {
         let method = self.method();
         Some(PointSolutions {
             method,
+            answered: Answered::Chosen,
             infinite: false,
             rests: Vec::new(),
             starts: (method == Method::Numeric).then_some((0, 0)),
@@ -364,8 +439,9 @@ impl<'c> PointSolver<'c> {
         if let Some(empty) = self.beyond_reach(point, redundant) {
             return Ok(empty);
         }
-        let certified = |method: Method, h: HomotopySolve| PointSolutions {
+        let certified = |method: Method, h: HomotopySolve, answered: Answered| PointSolutions {
             method,
+            answered,
             infinite: false,
             rests: h.rests,
             starts: None,
@@ -376,13 +452,41 @@ impl<'c> PointSolver<'c> {
             redundant,
             family_dimension: 0,
         };
-        if let Some(i) = &self.intervals
-            && let Some(found) = i.solve(point)?
-        {
-            return Ok(certified(Method::Intervals, found));
+        let mut undecided = false;
+        if let Some(i) = &self.intervals {
+            match i.solve(point)? {
+                Some(found) => return Ok(certified(Method::Intervals, found, Answered::Chosen)),
+                None => undecided = true,
+            }
         }
         if let Some(h) = self.homotopy_failure() {
-            return Ok(certified(Method::Homotopy, h.solve(point)?));
+            let found = h.solve(point)?;
+            if found.complete {
+                let answered = if undecided {
+                    Answered::IntervalsUndecided
+                } else {
+                    Answered::Chosen
+                };
+                return Ok(certified(Method::Homotopy, found, answered));
+            }
+            // Not complete here (a path failed, or ended at a solution it could not
+            // certify): the interval search decides where it applies.
+            let (paths, uncertain) = (found.paths, found.uncertain);
+            let mut answered = if undecided {
+                Answered::NeitherComplete { paths, uncertain }
+            } else {
+                Answered::Chosen
+            };
+            if let Some(i) = &self.fallback {
+                match i.solve(point)? {
+                    Some(proved) => {
+                        let why = Answered::HomotopyIncomplete { paths, uncertain };
+                        return Ok(certified(Method::Intervals, proved, why));
+                    }
+                    None => answered = Answered::NeitherComplete { paths, uncertain },
+                }
+            }
+            return Ok(certified(Method::Homotopy, found, answered));
         }
         match &self.planar {
             Some(pf) => {
@@ -430,6 +534,7 @@ impl<'c> PointSolver<'c> {
                 };
                 Ok(PointSolutions {
                     method: Method::Polynomial,
+                    answered: Answered::Chosen,
                     complete: !infinite,
                     infinite,
                     rests,
@@ -449,6 +554,11 @@ impl<'c> PointSolver<'c> {
                 let r = solve_zero_torque(&self.failure, point, &opts)?;
                 Ok(PointSolutions {
                     method: Method::Numeric,
+                    answered: if undecided {
+                        Answered::IntervalsUndecided
+                    } else {
+                        Answered::Chosen
+                    },
                     infinite: false,
                     rests: r.solutions,
                     starts: Some((r.starts, r.converged)),

@@ -21,7 +21,7 @@
 use freeswing_gravity::Stability;
 use freeswing_model::{Failure, LimitPolicy, LoadedArm, Vec3};
 use freeswing_regions::Regions;
-use freeswing_rests::{Method, PointSolutions, Rest};
+use freeswing_rests::{Answered, Method, PointSolutions, Rest};
 use freeswing_trace::{AtLimit, Curve, Plane, Trace, held_reason};
 
 fn arr3(v: &Vec3) -> [f64; 3] {
@@ -190,6 +190,8 @@ pub struct SolveDoc {
     pub failed_joint: usize,
     pub point: Vec<f64>,
     pub method: &'static str,
+    pub answered: &'static str,
+    pub answered_note: Option<String>,
     pub complete: bool,
     pub paths: Option<usize>,
     pub uncertain_paths: Option<usize>,
@@ -232,6 +234,8 @@ impl SolveDoc {
             failed_joint: failure.joint().number(),
             point,
             method: found.method.as_str(),
+            answered: found.answered.as_str(),
+            answered_note: (found.answered != Answered::Chosen).then(|| found.answered.to_string()),
             complete: found.complete,
             paths: found.paths.map(|p| p.0),
             uncertain_paths: found.paths.map(|p| p.1),

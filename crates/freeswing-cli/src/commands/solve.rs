@@ -186,7 +186,7 @@ fn batch_text(batch: &Batch) -> String {
     t
 }
 
-fn text(result: &SolveDoc, homotopy_note: Option<&str>) -> String {
+fn text(result: &SolveDoc, homotopy_note: Option<&freeswing::rests::Unavailable>) -> String {
     let mut t = String::new();
     let at: Vec<String> = result.point.iter().map(|v| v.to_string()).collect();
     let method = match result.method {
@@ -227,6 +227,9 @@ fn text(result: &SolveDoc, homotopy_note: Option<&str>) -> String {
         result.failed_joint,
         at.join(", ")
     );
+    if let Some(note) = &result.answered_note {
+        let _ = writeln!(t, "({note})");
+    }
     if result.family {
         let _ = writeln!(
             t,

@@ -85,6 +85,7 @@ pub struct GenericSolutions {
     solutions: Vec<Vec<C64>>,
     start_paths: usize,
     failed: usize,
+    from_start_paths: usize,
     agreed: bool,
 }
 
@@ -143,6 +144,7 @@ impl GenericSolutions {
                 PathEnd::Singular { .. } | PathEnd::Failed => failed += 1,
             }
         }
+        let from_start_paths = solutions.len();
         // Monodromy check: carried around loops in parameter space, the solutions must map onto
         // themselves. A solution outside the set means the set was incomplete (it is added, and
         // the count of clean loops starts again); a loop on which a path fails proves nothing
@@ -185,6 +187,7 @@ impl GenericSolutions {
             solutions,
             start_paths: paths as usize,
             failed,
+            from_start_paths,
             agreed,
         })
     }
@@ -204,6 +207,15 @@ impl GenericSolutions {
     /// Start paths that failed or ended singular.
     pub fn failed(&self) -> usize {
         self.failed
+    }
+    /// Distinct regular solutions the start paths found (before the monodromy loops added any
+    /// they missed).
+    pub fn from_start_paths(&self) -> usize {
+        self.from_start_paths
+    }
+    /// Whether two monodromy loops in a row mapped the set onto itself.
+    pub fn monodromy_agreed(&self) -> bool {
+        self.agreed
     }
     /// Whether no start path failed or ended singular and two monodromy loops in a row mapped
     /// the set onto itself (an empty set never passes): the evidence that the generic solution

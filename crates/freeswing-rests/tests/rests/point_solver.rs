@@ -185,7 +185,14 @@ fn undecided_points_fall_back_to_homotopy_in_parallel() {
     let automatic = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
     for (p, a) in points.iter().zip(&answers) {
         assert_eq!(a.method, Method::Homotopy, "{p:?}");
-        assert_eq!(a, &automatic.solve(p).unwrap(), "{p:?}");
+        // The same answer as the default policy's, saying why homotopy gave it.
+        let by_default = automatic.solve(p).unwrap();
+        assert_eq!(by_default.answered, freeswing_rests::Answered::Chosen);
+        let expected = freeswing_rests::PointSolutions {
+            answered: freeswing_rests::Answered::IntervalsUndecided,
+            ..by_default
+        };
+        assert_eq!(a, &expected, "{p:?}");
     }
     assert!(first.homotopy().is_some());
     let bad = freeswing_polyroot::interval_search::SearchOptions {
@@ -323,4 +330,95 @@ fn a_four_joint_cut_of_the_ur10_by_homotopy() {
             );
         }
     }
+}
+
+/// The default policy is complete where a complete method applies: at this point of the paper's
+/// spatial arm (joint 1 failed) one homotopy path fails near two nearly coincident rests, and
+/// the interval search, asked then, proves all 8. Whichever method answers by default, the
+/// answer is complete, has the 8 rests the interval search proves, and says why it came from
+/// the method it came from.
+#[test]
+fn the_default_answer_is_complete_where_homotopy_is_not() {
+    use freeswing_rests::{Answered, HomotopyFailure};
+    let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let point = [0.1440263402588351, -0.9828762556868167, 1.0];
+    let by_default = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default())
+        .solve(&point)
+        .unwrap();
+    let proved = PointSolver::new(
+        &failure,
+        MethodChoice::IntervalsFirst,
+        SolveOptions::default(),
+    )
+    .solve(&point)
+    .unwrap();
+    assert_eq!(proved.method, Method::Intervals);
+    assert!(proved.complete);
+    assert_eq!(proved.count(), 8);
+    assert!(by_default.complete, "{:?}", by_default.answered);
+    assert_eq!(by_default.count(), 8);
+    let homotopy = HomotopyFailure::new(&failure, SolveOptions::default().seed)
+        .unwrap()
+        .solve(&point)
+        .unwrap();
+    if homotopy.complete {
+        assert_eq!(by_default.method, Method::Homotopy);
+        assert_eq!(by_default.answered, Answered::Chosen);
+    } else {
+        assert_eq!(by_default.method, Method::Intervals);
+        assert_eq!(
+            by_default.answered,
+            Answered::HomotopyIncomplete {
+                paths: homotopy.paths,
+                uncertain: homotopy.uncertain
+            }
+        );
+        let said = by_default.answered.to_string();
+        assert!(said.contains("interval search answered"), "{said}");
+    }
+    for (a, b) in by_default.rests.iter().zip(&proved.rests) {
+        assert!(same_pose(arm_chain(&failure), &a.q, &b.q, 1e-9));
+    }
+}
+
+fn arm_chain<'c>(failure: &Failure<'c>) -> &'c Chain {
+    failure.chain()
+}
+
+/// A generic solve that is not complete says what it lacked, and never that paths failed when
+/// none did: the Panda cut at `panda_link4` ends every one of its 384 start paths, none at a
+/// regular solution.
+#[test]
+fn an_incomplete_generic_solve_says_what_it_lacked() {
+    use freeswing_rests::{HomotopyFailure, Shortfall, Unavailable};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/urdf/franka_panda/panda.urdf"
+    );
+    let opts = freeswing_model::LoadOptions {
+        tip: Some("panda_link4".into()),
+        ..Default::default()
+    };
+    let arm = freeswing_model::load(path, &opts).unwrap().chain;
+    let failure = Failure::from_number(&arm, 2).unwrap();
+    match HomotopyFailure::new(&failure, 1) {
+        Err(Unavailable::Incomplete { why, .. }) => {
+            assert_eq!(why, Shortfall::NoRegularSolution { paths: 384 });
+            let said = why.to_string();
+            assert!(!said.contains("failed"), "{said}");
+        }
+        other => panic!("expected an incomplete generic solve, got {other:?}"),
+    }
+    let failed = Shortfall::FailedPaths {
+        failed: 3,
+        paths: 16,
+    };
+    assert!(failed.to_string().contains("3 of 16 start paths failed"));
+    let more = Shortfall::MonodromyFoundMore {
+        from_paths: 4,
+        found: 6,
+        paths: 16,
+    };
+    assert!(!more.to_string().contains("failed"), "{more}");
 }
