@@ -14,7 +14,18 @@ pub enum GridError {
     /// An extent that is not finite or has no width.
     #[error("the extent [{0}, {1}] x [{2}, {3}] must be finite with xmin < xmax and ymin < ymax")]
     BadExtent(f64, f64, f64, f64),
+    /// An extent with a coordinate beyond [`MAX_EXTENT`] in magnitude (its width would
+    /// overflow, or its cells lose every digit).
+    #[error(
+        "the extent [{0:e}, {1:e}] x [{2:e}, {3:e}] is too large: its coordinates must be at most {max:e} m in magnitude",
+        max = MAX_EXTENT
+    )]
+    ExtentTooLarge(f64, f64, f64, f64),
 }
+
+/// The largest coordinate magnitude of a grid's extent, in metres (a million kilometres: far
+/// beyond any arm, and far within the range where widths and cell centres stay exact enough).
+pub const MAX_EXTENT: f64 = 1e9;
 
 /// The largest number of cells per side (16 million cells; a map of them takes about half a
 /// minute on two cores).
@@ -39,6 +50,9 @@ impl Grid {
         let [a, b, c, d] = extent;
         if !(extent.iter().all(|v| v.is_finite()) && a < b && c < d) {
             return Err(GridError::BadExtent(a, b, c, d));
+        }
+        if extent.iter().any(|v| v.abs() > MAX_EXTENT) {
+            return Err(GridError::ExtentTooLarge(a, b, c, d));
         }
         Ok(Grid { n, extent })
     }

@@ -17,9 +17,7 @@ pub enum TraceError {
     #[error(transparent)]
     Load(#[from] LoadError),
     /// A slice plane whose normal is zero or not finite, or whose offset is not finite.
-    #[error(
-        "a slice plane needs a finite non-zero normal and a finite offset, got {normal:?} and {offset}"
-    )]
+    #[error("{}", bad_plane(normal, *offset))]
     BadPlane {
         /// The normal given.
         normal: [f64; 3],
@@ -60,4 +58,21 @@ pub enum TraceError {
         /// What is wrong with its value.
         problem: String,
     },
+}
+
+/// [`TraceError::BadPlane`]'s words: what is wrong with the plane, named.
+fn bad_plane(normal: &[f64; 3], offset: f64) -> String {
+    if normal.iter().all(|v| *v == 0.0) {
+        format!(
+            "a slice plane's normal is zero (0, 0, 0): it needs a direction, as in 0,0,1,{offset} for z = {offset}"
+        )
+    } else if normal.iter().any(|v| !v.is_finite()) {
+        format!("a slice plane's normal {normal:?} is not finite")
+    } else if !offset.is_finite() {
+        format!("a slice plane's offset {offset} is not finite")
+    } else {
+        format!(
+            "a slice plane's normal {normal:?} is too small or too large to scale to unit length"
+        )
+    }
 }

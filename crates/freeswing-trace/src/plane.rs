@@ -156,7 +156,7 @@ impl FromStr for Plane {
                 "z" => Vec3::z(),
                 _ => return Err(bad()),
             };
-            return Plane::new(normal, c).map_err(|_| bad());
+            return Plane::new(normal, c);
         }
         let v: Vec<f64> = s
             .split(',')
@@ -164,7 +164,7 @@ impl FromStr for Plane {
             .collect::<Result<_, _>>()
             .map_err(|_| bad())?;
         match v.as_slice() {
-            [a, b, c, d] => Plane::new(Vec3::new(*a, *b, *c), *d).map_err(|_| bad()),
+            [a, b, c, d] => Plane::new(Vec3::new(*a, *b, *c), *d),
             _ => Err(bad()),
         }
     }

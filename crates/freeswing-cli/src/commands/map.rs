@@ -7,6 +7,7 @@ use crate::output::number;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
+use freeswing::regions::GridError;
 use freeswing::rests::PlanarFailure;
 use freeswing::{
     Grid, MethodChoice, SolutionMap, SolveOptions, count_map, default_map_grid, healthy_annulus,
@@ -132,7 +133,12 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let k = failure.joint();
     let grid = match &args.extent {
         Some(v) => match v.0.as_slice() {
-            [a, b, c, d] => Grid::new(args.grid, [*a, *b, *c, *d])?,
+            [a, b, c, d] => Grid::new(args.grid, [*a, *b, *c, *d]).map_err(|e| match e {
+                GridError::BadExtent(..) | GridError::ExtentTooLarge(..) => {
+                    CliError::Usage(format!("--extent: {e}"))
+                }
+                other => other.into(),
+            })?,
             other => {
                 return Err(CliError::Usage(format!(
                     "--extent takes xmin,xmax,ymin,ymax; got {} numbers",

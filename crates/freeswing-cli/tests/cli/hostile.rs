@@ -69,6 +69,20 @@ fn files_that_are_not_regular_are_refused_without_reading_them() {
         &within(10, &["info", xacro.to_str().unwrap()]),
         "expand it first",
     );
+    // A loop of symbolic links is named as one, for both kinds of arm file.
+    for ext in ["urdf", "toml"] {
+        let (a, b) = (
+            tmp("hostile", &format!("loop-a.{ext}")),
+            tmp("hostile", &format!("loop-b.{ext}")),
+        );
+        let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
+        std::os::unix::fs::symlink(&b, &a).unwrap();
+        std::os::unix::fs::symlink(&a, &b).unwrap();
+        refused(
+            &within(10, &["info", a.to_str().unwrap()]),
+            "loop of symbolic links",
+        );
+    }
     // A missing URDF with --tip is a missing file, not a misplaced option.
     refused(
         &within(10, &["info", "/no/such/robot.urdf", "--tip", "tool0"]),
@@ -268,6 +282,50 @@ fn numbers_that_would_overflow_are_refused_with_the_field_named() {
     let out = within(10, &["info", long.to_str().unwrap()]);
     refused(&out, "too large");
     assert!(!String::from_utf8_lossy(&out.stderr).contains("zero length"));
+    // An extent whose width overflows names the option, not a point at infinity.
+    let png = tmp("hostile", "huge-extent.png");
+    let out = within(
+        10,
+        &[
+            "map",
+            "paper-planar",
+            "--failed-joint",
+            "2",
+            "--extent",
+            "-1e308,1e308,-1e308,1e308",
+            "--out",
+            png.to_str().unwrap(),
+        ],
+    );
+    refused(&out, "--extent");
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("inf"));
+    assert!(!png.exists());
+    // A point beyond the magnitude bound is refused as every other number is.
+    let out = within(
+        10,
+        &[
+            "solve",
+            "paper-spatial",
+            "--failed-joint",
+            "2",
+            "--at",
+            "1e308,0,0",
+        ],
+    );
+    refused(&out, "too far out");
+    // A plane whose normal is zero says so.
+    let out = within(
+        10,
+        &[
+            "trace",
+            "paper-spatial",
+            "--failed-joint",
+            "2",
+            "--plane",
+            "0,0,0,1",
+        ],
+    );
+    refused(&out, "normal is zero");
 }
 
 #[test]
