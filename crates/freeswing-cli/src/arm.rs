@@ -91,13 +91,8 @@ pub(crate) fn failure<'c>(
     ArmSpec::of(arg)?.failure(chain, number)
 }
 
-/// FNV-1a (64 bits) of the chain's full description, in hex: part files of different arms of
-/// one name differ.
+/// The chain's fingerprint ([`Chain::fingerprint`]) as part files write it: part files of
+/// different arms of one name differ.
 pub(crate) fn fingerprint(chain: &Chain) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in format!("{chain:?}").bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    chain.fingerprint().to_string()
 }

@@ -71,6 +71,9 @@ fn hint(e: &freeswing::Error) -> &'static str {
         }
         freeswing::Error::Trace(TraceError::SliceRequired) => " (e.g. --plane z=1)",
         freeswing::Error::Trace(TraceError::SliceNotAllowed) => " (drop --plane)",
+        freeswing::Error::Workspace(freeswing::workspace::WorkspaceError::TooManyCells {
+            ..
+        }) => " (set them with --resolution and --bounds)",
         _ => "",
     }
 }

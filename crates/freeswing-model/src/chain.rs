@@ -312,6 +312,22 @@ impl Chain {
             dof: self.dof(),
         })
     }
+    /// The chain's [`crate::Fingerprint`]: 64 bits of everything that enters the physics
+    /// (joints, links, springs, limits, gravity, tip; not the names), the same on every
+    /// platform, so that results computed apart can be checked to be of one arm.
+    ///
+    /// ```
+    /// use freeswing_model::embedded;
+    /// let arm = embedded::load("paper-planar")?;
+    /// let print = arm.fingerprint();
+    /// assert_eq!(print, embedded::load("paper-planar")?.fingerprint());
+    /// assert_ne!(print, embedded::load("paper-spatial")?.fingerprint());
+    /// assert_eq!(print.to_string().len(), 16); // hex digits
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fingerprint(&self) -> crate::Fingerprint {
+        crate::fingerprint::fingerprint(self)
+    }
     /// Physical gravitational acceleration in the base frame (points down).
     #[inline]
     pub fn gravity(&self) -> &Vec3 {

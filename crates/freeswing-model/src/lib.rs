@@ -37,6 +37,7 @@ mod dh;
 pub mod embedded;
 mod error;
 mod failure;
+mod fingerprint;
 mod index;
 mod joint;
 mod kinematics;
@@ -58,6 +59,7 @@ pub use chain::{CanonicalForm, Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};
 pub use failure::{Failure, Level, LimitPolicy, NEGLIGIBLE_SHARE, RestKind};
+pub use fingerprint::Fingerprint;
 pub use index::JointIndex;
 pub use joint::{
     Joint, JointKind, JointSpec, LIMIT_SLACK, Limits, LinkInertia, Spring, wrap_angle,

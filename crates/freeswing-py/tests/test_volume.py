@@ -51,7 +51,6 @@ def test_report_parts_merge_into_the_report_and_match_the_command_line():
     assert freeswing.merge_report(parts) == whole
     doc = cli_json("report", "paper-spatial", "--resolution", "0.5")
     doc.pop("schema")
-    doc.pop("fingerprint")
     doc["grid"].pop("cells")
     got = dict(whole)
     got["grid"] = {k: list(v) if isinstance(v, (list, tuple)) else v for k, v in got["grid"].items()}

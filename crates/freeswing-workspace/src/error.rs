@@ -5,6 +5,7 @@ use thiserror::Error;
 
 /// Why a workspace could not be computed.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum WorkspaceError {
     /// An option is out of range.
     #[error("workspace option `{field}`: {problem}")]
@@ -16,7 +17,7 @@ pub enum WorkspaceError {
     },
     /// The grid would have more cells than [`crate::MAX_CELLS`].
     #[error(
-        "the grid would have {cells} cells ({dims:?}), more than {max}: choose a coarser --resolution or smaller --bounds"
+        "the grid would have {cells} cells ({dims:?}), more than {max}: choose a coarser resolution or smaller bounds"
     )]
     TooManyCells {
         /// Cells per axis.
@@ -33,6 +34,16 @@ pub enum WorkspaceError {
     UnboundedJoint {
         /// The joint, numbered from 1.
         joint: usize,
+    },
+    /// Parts to merge that were not computed for one arm, policy, failure and options.
+    #[error("part {part}/{count} was computed for {field} than the merge")]
+    PartMismatch {
+        /// The part's index (from 1).
+        part: usize,
+        /// The part count.
+        count: usize,
+        /// What differs.
+        field: crate::PartField,
     },
     /// The model refused a configuration (not finite, wrong length).
     #[error(transparent)]

@@ -54,7 +54,9 @@ pub use report::{
     Fill, HealthySummary, JointSummary, Measure, Report, ReportPart, merge, report, report_part,
     report_part_with,
 };
-pub use shard::{MAX_SHARDS, Shard, WorkspacePart, merge_workspace, workspace_part};
+pub use shard::{
+    MAX_SHARDS, PartField, PartIdentity, Shard, WorkspacePart, merge_workspace, workspace_part,
+};
 
 use fill::{FillPlan, Filled, boundary_error, fill};
 use freeswing_model::{Chain, Failure};

@@ -2,7 +2,7 @@
 //! the healthy workspace; and its shards, parts of that work that merge into the same report.
 
 use crate::label::Label;
-use crate::shard::{Shard, check_parts};
+use crate::shard::{PartIdentity, Shard, check_identity, check_parts};
 use crate::{
     LabelGrid, Round, WorkspaceError, WorkspaceOptions, failed_workspace, healthy_workspace,
 };
@@ -111,6 +111,8 @@ impl Report {
 pub struct ReportPart {
     /// Which part.
     pub shard: Shard,
+    /// What it was computed for.
+    pub identity: PartIdentity,
     /// The healthy arm (part 1 only).
     pub healthy: Option<HealthySummary>,
     /// Its joints' lines.
@@ -179,13 +181,15 @@ pub fn report_part_with(
     }
     Ok(ReportPart {
         shard,
+        identity: PartIdentity::of(chain, policy, opts),
         healthy,
         joints: lines,
     })
 }
 
 /// The report the parts make together: every shard of one count exactly once, the healthy
-/// line from part 1, the joints in order. Errors name what is missing or repeated.
+/// line from part 1, the joints in order. Errors name what is missing or repeated, and a part
+/// of another arm, limit policy or options than the others ([`WorkspaceError::PartMismatch`]).
 pub fn merge(mut parts: Vec<ReportPart>) -> Result<Report, WorkspaceError> {
     let bad = |problem: String| WorkspaceError::Option {
         field: "parts",
@@ -193,6 +197,10 @@ pub fn merge(mut parts: Vec<ReportPart>) -> Result<Report, WorkspaceError> {
     };
     parts.sort_by_key(|p| p.shard.index());
     check_parts(&parts.iter().map(|p| p.shard).collect::<Vec<_>>())?;
+    check_identity(
+        &parts[0].identity,
+        parts.iter().map(|p| (p.shard, &p.identity)),
+    )?;
     let healthy = parts[0]
         .healthy
         .clone()

@@ -14,7 +14,86 @@
 use crate::fill::{Record, fill_from_parts, fill_part};
 use crate::rests::Source;
 use crate::{LabelGrid, Setup, Workspace, WorkspaceError, WorkspaceOptions};
-use freeswing_model::Failure;
+use freeswing_model::{Chain, Failure, Fingerprint, LimitPolicy};
+
+/// What a part was computed for ([`WorkspacePart::identity`], [`crate::ReportPart::identity`]):
+/// the merge refuses parts that differ in any of it, or (for a workspace) differ from the
+/// failure and options it is given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartIdentity {
+    /// The arm's [`Chain::fingerprint`].
+    pub fingerprint: Fingerprint,
+    /// Whether limits and stops were in force.
+    pub policy: LimitPolicy,
+    /// The options the part was computed with (the grid follows from them and the arm).
+    pub options: WorkspaceOptions,
+}
+
+impl PartIdentity {
+    /// The identity of a part of `chain`'s work with `policy` and `opts`.
+    pub fn of(chain: &Chain, policy: LimitPolicy, opts: &WorkspaceOptions) -> PartIdentity {
+        PartIdentity {
+            fingerprint: chain.fingerprint(),
+            policy,
+            options: opts.clone(),
+        }
+    }
+
+    /// Which field of `self` differs from `other`, if any.
+    pub(crate) fn differs(&self, other: &PartIdentity) -> Option<PartField> {
+        if self.fingerprint != other.fingerprint {
+            Some(PartField::Arm)
+        } else if self.policy != other.policy {
+            Some(PartField::LimitPolicy)
+        } else if self.options != other.options {
+            Some(PartField::Options)
+        } else {
+            None
+        }
+    }
+}
+
+/// What differs between parts that do not merge ([`WorkspaceError::PartMismatch`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PartField {
+    /// The arm (its fingerprint).
+    Arm,
+    /// Whether limits and stops were in force.
+    LimitPolicy,
+    /// The options (resolution, bounds, samples, rounds, tolerance, seed, refinement).
+    Options,
+    /// The failure's torque bound (a partial failure's band).
+    TorqueBound,
+}
+
+impl std::fmt::Display for PartField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PartField::Arm => "another arm (its fingerprint differs)",
+            PartField::LimitPolicy => "another limit policy",
+            PartField::Options => "other options",
+            PartField::TorqueBound => "another torque bound",
+        })
+    }
+}
+
+/// The first part (in `parts`' order) whose identity differs from `expected`, as an error.
+pub(crate) fn check_identity<'a>(
+    expected: &PartIdentity,
+    parts: impl IntoIterator<Item = (Shard, &'a PartIdentity)>,
+) -> Result<(), WorkspaceError> {
+    for (shard, identity) in parts {
+        if let Some(field) = identity.differs(expected) {
+            return Err(WorkspaceError::PartMismatch {
+                part: shard.index(),
+                count: shard.count(),
+                field,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// Part `index` (from 1) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,8 +178,12 @@ pub(crate) fn check_parts(shards: &[Shard]) -> Result<(), WorkspaceError> {
 pub struct WorkspacePart {
     /// Which part.
     pub shard: Shard,
+    /// What it was computed for.
+    pub identity: PartIdentity,
     /// The failed joint, numbered from 1.
     pub failed_joint: usize,
+    /// The failure's torque bound (0 for a free-swinging joint).
+    pub torque_bound: f64,
     /// The post-failure fill's records, per round.
     pub failed: Vec<Vec<Record>>,
     /// The healthy fill's records, per round.
@@ -125,7 +208,9 @@ pub fn workspace_part(
     })?;
     Ok(WorkspacePart {
         shard,
+        identity: PartIdentity::of(failure.chain(), failure.limit_policy(), opts),
         failed_joint: failure.joint().get() + 1,
+        torque_bound: failure.torque_bound(),
         failed,
         healthy,
     })
@@ -133,8 +218,9 @@ pub fn workspace_part(
 
 /// The workspace the parts make together: exactly what [`crate::workspace`] computes for the
 /// same `failure` and `opts` (every part of one count once, computed with them). Errors name a
-/// missing or repeated part, a part of another joint, and a record that does not name a rest of
-/// this arm's (parts from another arm, options or version). `progress(done, total)` counts
+/// missing or repeated part, a part of another joint, a part of another arm, limit policy,
+/// torque bound or options than `failure` and `opts` ([`WorkspaceError::PartMismatch`]), and a
+/// record that does not name a rest of this arm's (parts from another version). `progress(done, total)` counts
 /// rounds.
 pub fn merge_workspace(
     failure: &Failure<'_>,
@@ -154,6 +240,18 @@ pub fn merge_workspace(
                 p.shard.count(),
                 p.failed_joint
             ),
+        });
+    }
+    let expected = PartIdentity::of(failure.chain(), failure.limit_policy(), opts);
+    check_identity(&expected, parts.iter().map(|p| (p.shard, &p.identity)))?;
+    if let Some(p) = parts
+        .iter()
+        .find(|p| p.torque_bound.to_bits() != failure.torque_bound().to_bits())
+    {
+        return Err(WorkspaceError::PartMismatch {
+            part: p.shard.index(),
+            count: p.shard.count(),
+            field: PartField::TorqueBound,
         });
     }
     let s = Setup::new(failure, opts)?;

@@ -12,8 +12,8 @@ use crate::progress::Progress;
 use freeswing::model::LimitPolicy;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
-    Fill, HealthySummary, JointSummary, LabelGrid, Report, ReportPart, Shard, grid_for,
-    merge as merge_parts, report_part_with,
+    Fill, HealthySummary, JointSummary, LabelGrid, PartIdentity, Report, ReportPart, Shard,
+    grid_for, merge as merge_parts, report_part_with,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -25,7 +25,7 @@ use std::time::Instant;
 struct Setup {
     arm: String,
     dof: usize,
-    /// FNV-1a of the chain's full description: parts of different arms of one name differ.
+    /// The chain's fingerprint (`Chain::fingerprint`): parts of different arms of one name differ.
     fingerprint: String,
     unit: String,
     grid: serde_json::Value,
@@ -34,6 +34,32 @@ struct Setup {
     rounds: usize,
     seed: u64,
     ignore_limits: bool,
+}
+
+impl Setup {
+    /// The identity of a part computed with this setup, as the library's merge checks it.
+    fn identity(&self, shown: &str) -> Result<PartIdentity, CliError> {
+        Ok(PartIdentity {
+            fingerprint: self.fingerprint.parse().map_err(|_| {
+                CliError::Usage(format!(
+                    "{shown}: the fingerprint {:?} is not 16 hex digits",
+                    self.fingerprint
+                ))
+            })?,
+            policy: if self.ignore_limits {
+                LimitPolicy::Ignore
+            } else {
+                LimitPolicy::Respect
+            },
+            options: freeswing::WorkspaceOptions {
+                resolution: self.resolution,
+                samples_per_round: self.samples,
+                max_rounds: self.rounds,
+                seed: self.seed,
+                ..Default::default()
+            },
+        })
+    }
 }
 
 #[derive(Serialize, Deserialize, Clone, PartialEq, Debug)]
@@ -447,6 +473,7 @@ pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliErr
         }
         parts.push(ReportPart {
             shard,
+            identity: part.setup.identity(&shown)?,
             healthy: part.healthy.as_ref().map(|h| HealthySummary {
                 measure: h.measure.to_measure(),
                 fill: fill_in(&h.fill),

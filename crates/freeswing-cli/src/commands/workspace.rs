@@ -9,8 +9,8 @@ use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
-    Bounds, Label, LabelGrid, Measure, Record, Round, Shard, VoxelGrid, WorkspacePart, grid_for,
-    merge_workspace, workspace, workspace_part,
+    Bounds, Label, LabelGrid, Measure, PartIdentity, Record, Round, Shard, VoxelGrid,
+    WorkspacePart, grid_for, merge_workspace, workspace, workspace_part,
 };
 use freeswing::{Chain, Failure, WorkspaceOptions};
 use serde::{Deserialize, Serialize};
@@ -603,13 +603,20 @@ pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliErr
         let records = |rounds: &[RecordsOut]| -> Result<Vec<Vec<Record>>, CliError> {
             rounds.iter().map(|r| r.to_records(&shown)).collect()
         };
-        parts.push(WorkspacePart {
-            shard: Shard::new(part.part[0], part.part[1])
-                .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?,
-            failed_joint: part.setup.failed_joint,
-            failed: records(&part.failed)?,
-            healthy: records(&part.healthy)?,
-        });
+        let fingerprint = part.setup.fingerprint.parse().map_err(|_| {
+            CliError::Usage(format!(
+                "{shown}: the fingerprint {:?} is not 16 hex digits",
+                part.setup.fingerprint
+            ))
+        })?;
+        let shard = Shard::new(part.part[0], part.part[1])
+            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+        parts.push((
+            fingerprint,
+            shard,
+            records(&part.failed)?,
+            records(&part.healthy)?,
+        ));
     }
     let (_, setup) = setup.ok_or_else(|| CliError::Usage("no part files given".into()))?;
     let mut spec = setup.arm.clone();
@@ -627,6 +634,22 @@ pub(crate) fn merge(texts: Vec<PartText>, args: &MergeArgs) -> Result<(), CliErr
         )));
     }
     let (failure, opts) = setup.problem(chain)?;
+    // Each part as its file describes it: the library's merge checks them against the failure.
+    let parts: Vec<WorkspacePart> = parts
+        .into_iter()
+        .map(|(fingerprint, shard, failed, healthy)| WorkspacePart {
+            shard,
+            identity: PartIdentity {
+                fingerprint,
+                policy: failure.limit_policy(),
+                options: opts.clone(),
+            },
+            failed_joint: setup.failed_joint,
+            torque_bound: setup.torque_bound.unwrap_or(0.0),
+            failed,
+            healthy,
+        })
+        .collect();
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
     let w = merge_workspace(&failure, &opts, parts, &|d, t| {

@@ -421,6 +421,7 @@ impl Arm {
         let chain = self.chain();
         let d = PyDict::new(py);
         d.set_item("arm", chain.name())?;
+        d.set_item("fingerprint", chain.fingerprint().to_string())?;
         d.set_item("failed_joint", w.failed_joint)?;
         d.set_item("unit", if chain.is_planar() { "m^2" } else { "m^3" })?;
         d.set_item("grid", volume::grid_dict(py, &w.failed.grid)?)?;
@@ -442,8 +443,8 @@ impl Arm {
     }
 
     /// The failure-tolerance report: every joint's failure in turn against the healthy
-    /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md; no
-    /// `fingerprint`). Options as for `workspace`. Releases the GIL; Ctrl-C stops it.
+    /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md). Options as
+    /// for `workspace`. Releases the GIL; Ctrl-C stops it.
     #[pyo3(signature = (resolution=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
     fn report<'py>(
         &self,
@@ -495,16 +496,12 @@ impl Arm {
         head.set_item("rounds", rounds)?;
         head.set_item("seed", seed)?;
         head.set_item("ignore_limits", ignore_limits)?;
-        let setup = {
-            use std::hash::{Hash, Hasher};
-            let mut h = std::hash::DefaultHasher::new();
-            format!("{chain:?}").hash(&mut h);
-            format!(
-                "{} {:016x} resolution={resolution:?} samples={samples:?} rounds={rounds} seed={seed} ignore_limits={ignore_limits}",
-                chain.name(),
-                h.finish()
-            )
-        };
+        head.set_item("fingerprint", chain.fingerprint().to_string())?;
+        let setup = format!(
+            "{} {} resolution={resolution:?} samples={samples:?} rounds={rounds} seed={seed} ignore_limits={ignore_limits}",
+            chain.name(),
+            chain.fingerprint()
+        );
         let policy = if ignore_limits {
             LimitPolicy::Ignore
         } else {

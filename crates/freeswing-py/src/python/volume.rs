@@ -140,7 +140,7 @@ impl JointOut {
 }
 
 /// A report part as a dict: `part` (`(I, N)`), `setup` (what every part of one report must
-/// share: the arm's name, a hash of its full description, the options), `head` (the report's
+/// share: the arm's name, its fingerprint, the options), `head` (the report's
 /// keys before `healthy`), `healthy` (part 1, else `None`), `joints`.
 #[derive(IntoPyObject, FromPyObject)]
 #[pyo3(from_item_all)]
@@ -167,6 +167,34 @@ impl PartOut {
     }
 }
 
+/// What a part was computed for, from its head keys (`fingerprint`, `ignore_limits`,
+/// `resolution`, `samples`, `rounds`, `seed`), as the library's merge checks it.
+fn identity_of(head: &Bound<'_, PyDict>) -> PyResult<freeswing::workspace::PartIdentity> {
+    let item = |key: &str| {
+        head.get_item(key)?
+            .ok_or_else(|| PyValueError::new_err(format!("a report part without `{key}`")))
+    };
+    let print: String = item("fingerprint")?.extract()?;
+    let ignore: bool = item("ignore_limits")?.extract()?;
+    Ok(freeswing::workspace::PartIdentity {
+        fingerprint: print.parse().map_err(|_| {
+            PyValueError::new_err(format!("the fingerprint {print:?} is not 16 hex digits"))
+        })?,
+        policy: if ignore {
+            freeswing::LimitPolicy::Ignore
+        } else {
+            freeswing::LimitPolicy::Respect
+        },
+        options: freeswing::WorkspaceOptions {
+            resolution: item("resolution")?.extract()?,
+            samples_per_round: item("samples")?.extract()?,
+            max_rounds: item("rounds")?.extract()?,
+            seed: item("seed")?.extract()?,
+            ..Default::default()
+        },
+    })
+}
+
 /// The library's parts from their dicts, checked to share one setup; returns the first part's
 /// head keys too.
 pub(crate) fn parts_from(
@@ -188,6 +216,7 @@ pub(crate) fn parts_from(
         }
         out.push(ReportPart {
             shard: Shard::new(p.part.0, p.part.1).map_err(|e| super::to_py(e.into()))?,
+            identity: identity_of(p.head.bind(py))?,
             healthy: p.healthy.map(|h| HealthySummary {
                 measure: h.measure.to_measure(),
                 fill: h.fill.to_fill(),

@@ -184,6 +184,26 @@ fn merged_shards_are_the_whole_report() {
     assert_eq!(merge(parts.clone()).unwrap(), whole);
     assert_eq!(whole.joints.len(), 4);
     assert!(whole.worst().is_some());
+    // A part of another arm, limit policy or options is refused by name.
+    use freeswing_workspace::{PartField, WorkspaceError};
+    let mismatch = |parts: Vec<_>| match merge(parts) {
+        Err(WorkspaceError::PartMismatch { field, .. }) => field,
+        other => panic!("merged parts that differ: {other:?}"),
+    };
+    let other_arm = embedded("paper-spatial")
+        .with_gravity(freeswing_model::Vec3::new(-9.81, 0.0, 0.0))
+        .unwrap();
+    let mut mixed = parts.clone();
+    mixed[0].identity.fingerprint = other_arm.fingerprint();
+    assert_eq!(mismatch(mixed), PartField::Arm);
+    let mut mixed = parts.clone();
+    mixed[1].identity.policy = LimitPolicy::Ignore;
+    assert_eq!(mismatch(mixed), PartField::LimitPolicy);
+    let mut mixed = parts.clone();
+    mixed[2].identity.options.seed += 1;
+    let e = mismatch(mixed);
+    assert_eq!(e, PartField::Options);
+    assert!(e.to_string().contains("other options"));
     parts.pop();
     assert!(merge(parts).is_err());
     assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
@@ -249,9 +269,26 @@ fn merged_workspace_parts_are_the_whole_workspace() {
     let mut bad = parts.clone();
     bad[1].failed[0][0].rest += 7;
     assert!(err(bad).contains("has no"));
-    let mut bad = parts;
+    let mut bad = parts.clone();
     bad[0].failed[1][0].sample = 0; // chunk 0 of round 1 belongs to part 1, not round 2
     assert!(err(bad).contains("share"));
+    // Parts computed with other options, another arm or a torque bound than the merge's.
+    let other = WorkspaceOptions {
+        seed: 2,
+        ..opts.clone()
+    };
+    let e = merge_workspace(&failure, &other, parts.clone(), &|_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("other options"), "{e}");
+    let heavier = arm
+        .clone()
+        .with_gravity(freeswing_model::Vec3::new(0.0, 0.0, -20.0))
+        .unwrap();
+    let f = Failure::from_number(&heavier, 4).unwrap();
+    let e = merge_workspace(&f, &opts, parts.clone(), &|_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("another arm"), "{e}");
+    let banded = failure.with_torque_bound(0.5).unwrap();
+    let e = merge_workspace(&banded, &opts, parts, &|_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("torque bound"), "{e}");
 }
 
 /// The shell arm's base joint turns about gravity: it bears no torque anywhere, so every rest of
