@@ -1,4 +1,4 @@
-//! `cargo xtask figures`: regenerate the paper's Figures 2-10, check the facts of design.md and
+//! `cargo xtask figures`: regenerate the paper's Figures 2-10, check the facts of docs/conventions.md and
 //! the agreement between the methods, compare with golden files, and write a report.
 
 use crate::golden::{approx, check};
@@ -508,7 +508,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         };
         let stable: Vec<_> = s.iter().filter(|x| x.stable).collect();
         f4.check(
-            &format!("{reading}: design.md says {expected} stable"),
+            &format!("{reading}: docs/conventions.md says {expected} stable"),
             format!("{} stable of {}", stable.len(), s.len()),
             stable.len() == expected,
         );
@@ -548,7 +548,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         band.last().copied().unwrap_or(f64::NAN),
     );
     f4.check(
-        "along y = -1.01 the four-solution band spans roughly x = 0.11..0.34 (design.md)",
+        "along y = -1.01 the four-solution band spans roughly x = 0.11..0.34 (docs/conventions.md)",
         format!("x = {lo:.3}..{hi:.3}"),
         (lo - 0.11).abs() < 0.02 && (hi - 0.34).abs() < 0.02,
     );
@@ -684,7 +684,7 @@ pub(crate) fn run(quick: bool, bless: bool, root: &Path) -> Result<bool, String>
         .flat_map(|c| c.points.iter())
         .all(|p| p.tip[0].abs() < 1.47 + 1e-6 && p.tip[1].abs() < 3.83 + 1e-6);
     f9.check(
-        "the slice has solutions only for |x| < 1.47 and |y| < 3.83 (design.md)",
+        "the slice has solutions only for |x| < 1.47 and |y| < 3.83 (docs/conventions.md)",
         format!("{inside_box}"),
         inside_box,
     );

@@ -1,7 +1,7 @@
 //! `cargo xtask`: project tasks for freeswing.
 //!
 //! * `figures [--quick] [--bless]`: the paper-figure regression suite: Figures 2-10 regenerated
-//!   into `target/figures/` (SVG and PNG), the facts of design.md and the agreement between the
+//!   into `target/figures/` (SVG and PNG), the facts of docs/conventions.md and the agreement between the
 //!   methods checked, numbers compared with `fixtures/golden/`, `report.md` and `report.json`.
 //! * `bench`: the criterion benchmarks, with the table in `docs/performance.md` rewritten.
 //! * `check`: the same checks as `.ci/run`.

@@ -146,7 +146,7 @@ impl<'c> FailureWorkspace<'c> {
         self.failure.joint().get()
     }
 
-    /// The torque on the failed joint, `tau_K = g_K + spring` (design.md; eq. 47 for the paper's
+    /// The torque on the failed joint, `tau_K = g_K + spring` (docs/conventions.md; eq. 47 for the paper's
     /// spring): zero at a free rest.
     pub fn tau(&self) -> f64 {
         self.ws.tau_at(self.k())

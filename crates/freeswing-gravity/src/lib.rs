@@ -12,7 +12,7 @@
 //!   `tau_K`, its derivatives, stability and the boundary specifier.
 //! * [`GravityTorques`]: `g` alone by the paper's local-frame recursion, the fast path.
 //!
-//! Sign convention (design.md): `g_i = dU/dq_i` with `U = -sum m gravity . c`, the generalized
+//! Sign convention (docs/conventions.md): `g_i = dU/dq_i` with `U = -sum m gravity . c`, the generalized
 //! force the actuator must supply to hold the arm still; this is Pinocchio's
 //! `computeGeneralizedGravity`. A free-swinging joint `k` can rest only where
 //! `tau_k = g_k + stiffness_k (q_k - rest_k) = 0`.

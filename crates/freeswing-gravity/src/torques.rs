@@ -8,7 +8,7 @@
 //! * `v_i = w_i x s*_i` for a revolute joint, `v_i = M_i w_i` for a prismatic one;
 //! * the gravity torque `g_i = -gravity . v_i`, which is eq. 22 (revolute) and eq. 23 (prismatic)
 //!   with the paper's upward `g = -gravity`, and equals `dU/dq_i` for the potential energy
-//!   `U = -sum_l m_l gravity . c_l` (design.md; Pinocchio's `computeGeneralizedGravity`).
+//!   `U = -sum_l m_l gravity . c_l` (docs/conventions.md; Pinocchio's `computeGeneralizedGravity`).
 //!
 //! Differentiating with eqs. 31-34 (a revolute joint `a` rotates everything outboard of it
 //! rigidly about its axis; a prismatic joint translates it, which changes no direction and no
@@ -262,7 +262,7 @@ impl<'c> GravityWorkspace<'c> {
     }
 
     /// The torque the actuator of joint `k` must supply: `tau_k = g_k + stiffness (q_k - rest)`
-    /// (design.md; eq. 47 for the paper's spring).
+    /// (docs/conventions.md; eq. 47 for the paper's spring).
     pub fn tau(&self, k: JointIndex) -> Result<f64, ModelError> {
         Ok(self.tau_at(self.check(k)?))
     }

@@ -441,7 +441,7 @@ impl Chain {
         })
     }
 
-    /// `q` with the values of periodic joints wrapped to `[-pi, pi)` (design.md's reporting
+    /// `q` with the values of periodic joints wrapped to `[-pi, pi)` (docs/conventions.md's reporting
     /// convention); other values unchanged. Refused: a `q` of the wrong length or not finite.
     pub fn wrap_configuration(&self, q: &[f64]) -> Result<Vec<f64>, ModelError> {
         self.check_configuration(q)?;
@@ -487,7 +487,7 @@ impl Chain {
         Some(sum)
     }
 
-    /// Whether the chain is a planar arm in the base x-y plane (design.md): every revolute axis
+    /// Whether the chain is a planar arm in the base x-y plane (docs/conventions.md): every revolute axis
     /// along +-z, every prismatic axis in the plane, every joint origin, centre of mass and the tip
     /// in `z = 0`, and gravity in the plane (tolerance `1e-12` relative to the reach). Checked at
     /// the zero configuration, which suffices: rotations about z and translations in the plane

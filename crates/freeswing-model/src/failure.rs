@@ -81,7 +81,7 @@ impl fmt::Display for RestKind {
 }
 
 /// The torque level a rest configuration of the failed joint sits at: the equation
-/// `tau_K = level` (design.md; the paper's Section 4.A.2 for partial failures).
+/// `tau_K = level` (docs/conventions.md; the paper's Section 4.A.2 for partial failures).
 ///
 /// A full (free-swinging) failure has one level, [`Level::Free`]. A partial failure whose joint
 /// still holds `|tau_K| <= T` has a band of rests; its boundary comes from the two edges

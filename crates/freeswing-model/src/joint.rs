@@ -23,7 +23,7 @@ impl JointKind {
 }
 
 /// A linear joint spring: it adds `stiffness * (q - rest)` to the torque the actuator must supply
-/// (design.md; the paper's eq. 47 uses `stiffness = |gravity|`, `rest = 0`).
+/// (docs/conventions.md; the paper's eq. 47 uses `stiffness = |gravity|`, `rest = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spring {
     /// Stiffness in N m/rad (revolute) or N/m (prismatic), non-negative.
@@ -242,7 +242,7 @@ impl Joint {
     }
 }
 
-/// An angle wrapped to `[-pi, pi)` (design.md's convention for reported joint angles).
+/// An angle wrapped to `[-pi, pi)` (docs/conventions.md's convention for reported joint angles).
 ///
 /// ```
 /// use freeswing_model::wrap_angle;

@@ -13,7 +13,7 @@
 //! geometric Jacobian and its partial derivatives for a configuration. A [`Failure`] names the
 //! joint that lost its actuator and the torque it can still hold; every analysis layer takes one.
 //!
-//! Conventions (design.md): SI units and radians; joints numbered from 1 at the base wherever a
+//! Conventions (docs/conventions.md): SI units and radians; joints numbered from 1 at the base wherever a
 //! person reads them, [`JointIndex`] inside the code; gravity is the physical acceleration (pointing
 //! down) in the base frame. A [`JointIndex`] is a position, not tied to a chain: every function
 //! that takes one checks it against its chain and answers `None` or an error when it is not one

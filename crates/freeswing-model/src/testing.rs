@@ -99,7 +99,7 @@ pub fn arb_chain_with(
         })
 }
 
-/// A random valid planar chain (design.md: every revolute axis along +-z, everything in `z = 0`,
+/// A random valid planar chain (docs/conventions.md: every revolute axis along +-z, everything in `z = 0`,
 /// gravity in the plane) of revolute joints, standard D-H rows with `alpha` 0 or pi and `d = 0`.
 pub fn arb_planar_chain(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Chain> {
     let joint = (

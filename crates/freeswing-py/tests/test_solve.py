@@ -53,7 +53,7 @@ def test_solves_match_the_command_line(source, extra, joint, point):
 
 def test_the_papers_two_stable_configurations():
     found = freeswing.load("paper-planar").solve(2, [0.41, -1.01])
-    assert found["method"] == "polyroot" and found["n_stable"] == 2  # design.md
+    assert found["method"] == "polyroot" and found["n_stable"] == 2  # docs/conventions.md
     assert all(len(s["q"]) == 3 for s in found["solutions"])
 
 

@@ -1,4 +1,4 @@
-//! Grids of cell centres (design.md): for `n` cells over `[xmin, xmax]`,
+//! Grids of cell centres (docs/conventions.md): for `n` cells over `[xmin, xmax]`,
 //! `x_i = xmin + (i + 0.5) (xmax - xmin) / n`; rows run bottom to top.
 
 /// Why a grid is not valid.

@@ -680,7 +680,7 @@ impl PlanarArm {
 /// let failure = Failure::from_number(&arm, 2)?;
 /// let planar = PlanarFailure::new(&failure)?;
 /// let SolutionSet::Finite(sols) = planar.solve([0.41, -1.01])? else { unreachable!() };
-/// // design.md: two stable configurations at (0.41, -1.01) for the arm as stated.
+/// // docs/conventions.md: two stable configurations at (0.41, -1.01) for the arm as stated.
 /// assert_eq!(sols.iter().filter(|s| s.stable).count(), 2);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -10,7 +10,7 @@ pub enum Label {
     Unstable = 1,
     /// A neutral rest reaches it, no stable one: gravity puts no restoring torque on the failed
     /// joint there to first order (its axis along gravity, or its outboard masses on the axis),
-    /// so it stays where it is left but nothing brings it back (design.md: not stable).
+    /// so it stays where it is left but nothing brings it back (docs/conventions.md: not stable).
     Neutral = 2,
     /// A stable rest reaches it (a stop rest counts as stable). For the healthy arm: reached.
     Stable = 3,

@@ -15,7 +15,7 @@
 //! let arm = load("paper-planar", &LoadOptions::default())?;
 //! let failure = Failure::from_number(&arm.chain, 2)?;
 //! let found = solve_at(&failure, &[0.41, -1.01], MethodChoice::Automatic, &Default::default())?;
-//! // design.md: two stable configurations at (0.41, -1.01), found by the paper's polynomial.
+//! // docs/conventions.md: two stable configurations at (0.41, -1.01), found by the paper's polynomial.
 //! assert_eq!(found.stable_count(), 2);
 //! assert_eq!(found.method.as_str(), "polyroot");
 //! # Ok::<(), freeswing::Error>(())

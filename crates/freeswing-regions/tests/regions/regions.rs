@@ -24,7 +24,7 @@ fn figure_9_sixteen_regions_with_the_papers_counts() {
             .map(|g| (g.all, g.area))
             .collect::<Vec<_>>()
     );
-    // design.md: a has 2; b, d, o have 4; eight regions have 6; f, i, k, m have 8.
+    // docs/conventions.md: a has 2; b, d, o have 4; eight regions have 6; f, i, k, m have 8.
     let mut counts: Vec<usize> = r.regions.iter().map(|g| g.all).collect();
     counts.sort_unstable();
     assert_eq!(counts, [2, 4, 4, 4, 6, 6, 6, 6, 6, 6, 6, 6, 8, 8, 8, 8]);

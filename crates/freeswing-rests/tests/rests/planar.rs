@@ -283,7 +283,7 @@ fn paper_arm_general_model_agreement_on_a_grid() {
 
 #[test]
 fn figure_4_point_for_both_readings() {
-    // design.md: at (0.41, -1.01) the stated arm (d = 1/2) has two stable configurations with
+    // docs/conventions.md: at (0.41, -1.01) the stated arm (d = 1/2) has two stable configurations with
     // joint 2 failed; with the masses at the link ends (d = 1) it has four.
     let k = JointIndex::new(1);
     let stated_arm = embedded::load("paper-planar").unwrap();

@@ -107,7 +107,7 @@ fn figure_9_spatial_arm_in_the_plane_z_1() {
         }
         for p in &c.points {
             assert!((p.tip[2] - 1.0).abs() < 1e-9);
-            // design.md: the slice has solutions only for |x| < 1.47 and |y| < 3.83.
+            // docs/conventions.md: the slice has solutions only for |x| < 1.47 and |y| < 3.83.
             assert!(
                 p.tip[0].abs() < 1.47 + 1e-6 && p.tip[1].abs() < 3.83 + 1e-6,
                 "{:?}",
