@@ -17,6 +17,9 @@ pub(crate) struct ArmSpec {
     pub(crate) gravity: Option<[f64; 3]>,
     pub(crate) freeze_mimic: bool,
     pub(crate) ignore_limits: bool,
+    /// `--exact-torque` (absent in part files written before it: off).
+    #[serde(default)]
+    pub(crate) exact_torque: bool,
 }
 
 impl ArmSpec {
@@ -39,6 +42,7 @@ impl ArmSpec {
             gravity,
             freeze_mimic: arg.freeze_mimic,
             ignore_limits: arg.ignore_limits,
+            exact_torque: arg.exact_torque,
         })
     }
 
@@ -49,6 +53,7 @@ impl ArmSpec {
             branch_q: self.branch_q.clone(),
             gravity: self.gravity.map(|[x, y, z]| Vec3::new(x, y, z)),
             freeze_mimic: self.freeze_mimic,
+            exact_torque: self.exact_torque,
         };
         Ok(freeswing::load(&self.source, &opts)?)
     }

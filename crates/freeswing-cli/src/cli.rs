@@ -71,6 +71,11 @@ pub(crate) struct ArmArg {
     /// pushes it into one.
     #[arg(long)]
     pub(crate) ignore_limits: bool,
+    /// Keep the exact model where a base joint's axis is a hair off gravity: by default, when
+    /// its gravity torque is below 1e-4 of the arm's torque scale everywhere (far below any
+    /// friction), gravity is turned onto its axis (by that hair) and the joint is neutral.
+    #[arg(long)]
+    pub(crate) exact_torque: bool,
 }
 
 /// A `NAME=VALUE` pair.

@@ -31,6 +31,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod alignment;
 mod arm_file;
 mod chain;
 mod dh;
@@ -52,6 +53,7 @@ mod urdf;
 /// so that callers use the matching version.
 pub use nalgebra;
 
+pub use alignment::{GravityAlignment, NEGLIGIBLE_TORQUE};
 pub use arm_file::{
     ArmFile, ArmFileError, MAX_ARM_FILE_BYTES, load_arm_file, parse_angle, parse_arm,
 };

@@ -22,6 +22,10 @@ pub struct LoadOptions {
     /// URDF arms: accept mimic joints off the chain that follow a joint on it, frozen
     /// ([`UrdfOptions::freeze_mimic`]).
     pub freeze_mimic: bool,
+    /// Keep the model exact: no turn of gravity onto a base joint whose gravity torque is
+    /// negligible ([`Chain::aligned_gravity`]; by default such a turn is made and reported in
+    /// [`LoadedArm::aligned`]).
+    pub exact_torque: bool,
 }
 
 impl LoadOptions {
@@ -75,6 +79,9 @@ pub struct LoadedArm {
     pub dh: Vec<Option<DhParams>>,
     /// URDF arms: root and tip links and branch values.
     pub urdf: Option<UrdfDetails>,
+    /// How gravity was turned onto a base joint whose torque was negligible (`None`: not, or
+    /// [`LoadOptions::exact_torque`]).
+    pub aligned: Option<crate::GravityAlignment>,
     /// What the user should know about how the file became a chain.
     pub warnings: Vec<UrdfWarning>,
 }
@@ -94,6 +101,9 @@ impl LoadedArm {
         if chain.gravity().norm() == 0.0 {
             notes.push("gravity is zero: every configuration has zero gravity torque".into());
         }
+        if let Some(a) = &self.aligned {
+            notes.push(a.to_string());
+        }
         notes
     }
 }
@@ -108,6 +118,7 @@ impl From<ArmFile> for LoadedArm {
             dh: f.dh,
             urdf: None,
             warnings: Vec::new(),
+            aligned: None,
         }
     }
 }
@@ -127,6 +138,7 @@ impl From<UrdfArm> for LoadedArm {
                 branch_values: u.branch_values,
             }),
             warnings: u.warnings,
+            aligned: None,
         }
     }
 }
@@ -218,7 +230,7 @@ pub fn load(source: &str, opts: &LoadOptions) -> Result<LoadedArm, LoadError> {
                 gravity: opts.gravity,
                 freeze_mimic: opts.freeze_mimic,
             };
-            return Ok(load_urdf_file(path, &urdf)?.into());
+            return Ok(aligned(load_urdf_file(path, &urdf)?.into(), opts));
         }
         load_arm_file(path)?.into()
     } else if let Some(r) = embedded_arm {
@@ -237,5 +249,17 @@ pub fn load(source: &str, opts: &LoadOptions) -> Result<LoadedArm, LoadError> {
     if let Some(g) = opts.gravity {
         loaded.chain = loaded.chain.with_gravity(g)?;
     }
-    Ok(loaded)
+    Ok(aligned(loaded, opts))
+}
+
+/// `loaded` with gravity turned onto a base joint whose torque is negligible, unless the exact
+/// model was asked for ([`Chain::aligned_gravity`]).
+fn aligned(mut loaded: LoadedArm, opts: &LoadOptions) -> LoadedArm {
+    if !opts.exact_torque
+        && let Some((chain, how)) = loaded.chain.aligned_gravity()
+    {
+        loaded.chain = chain;
+        loaded.aligned = Some(how);
+    }
+    loaded
 }

@@ -86,3 +86,42 @@ fn bad_urdf_files_exit_with_code_2() {
     let out = freeswing(&["info", "paper-planar", "--tip", "x"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// Kinova's Gen3 URDF, whose base axis is 7.3e-6 rad off vertical: `info` says the joint is
+/// treated as bearing no torque, a failure of it leaves only neutral rests, and
+/// `--exact-torque` keeps the tilt (and says nothing).
+#[test]
+fn a_negligible_base_torque_is_no_torque_unless_the_exact_model_is_asked_for() {
+    let gen3 = fixture("urdf/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf");
+    let out = freeswing(&["info", &gen3]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let said = format!("{}{err}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        said.contains("from vertical") && said.contains("below any friction"),
+        "{said}"
+    );
+    let exact = freeswing(&["info", &gen3, "--exact-torque"]);
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&exact.stdout),
+        String::from_utf8_lossy(&exact.stderr)
+    );
+    assert!(!said.contains("from vertical"), "{said}");
+    let doc = json_of(&[
+        "solve",
+        &gen3,
+        "--failed-joint",
+        "1",
+        "--at",
+        "0.3,0.2,0.6",
+        "--json",
+        "-",
+    ]);
+    let solutions = doc["solutions"].as_array().unwrap();
+    assert!(!solutions.is_empty());
+    assert!(
+        solutions.iter().all(|s| s["stability"] == "neutral"),
+        "{solutions:?}"
+    );
+}

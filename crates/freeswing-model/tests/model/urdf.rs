@@ -538,3 +538,111 @@ fn a_nearly_balanced_roll_joint_is_negligible_for_the_joints_before_it() {
             .is_empty()
     );
 }
+
+/// Kinova's own Gen3 URDF: joint 1's axis is 7.3e-6 rad off vertical (`rpy="3.1416 ..."`), so
+/// its gravity torque is at most about 2e-4 N m where joint 2 bears 15 N m. The loader turns
+/// gravity onto that axis (and says so); the exact model keeps the tilt. No other fixture's base
+/// joint is turned onto, on a floor, a wall or a ceiling.
+#[test]
+fn a_base_axis_a_hair_off_gravity_is_treated_as_vertical() {
+    use freeswing_model::{
+        GravityAlignment, JointIndex, Kinematics, LoadOptions, NEGLIGIBLE_TORQUE,
+    };
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/urdf/kinova_gen3/GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf"
+    );
+    let turned = freeswing_model::load(path, &LoadOptions::default()).unwrap();
+    let GravityAlignment {
+        joint,
+        tilt,
+        torque_bound,
+        torque_scale,
+        to,
+        ..
+    } = turned.aligned.unwrap();
+    assert_eq!(joint, JointIndex::new(0));
+    assert!((tilt - 7.35e-6).abs() < 0.1e-6, "{tilt}");
+    assert!(torque_bound > 0.0 && torque_bound <= NEGLIGIBLE_TORQUE * torque_scale);
+    assert!((to.norm() - 9.81).abs() < 1e-12);
+    assert!(turned.notes().iter().any(|n| n.contains("from vertical")));
+    // Joint 1's torque now vanishes to rounding in any configuration; joint 2's is as before.
+    let exact = freeswing_model::load(
+        path,
+        &LoadOptions {
+            exact_torque: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(exact.aligned.is_none());
+    let q = [0.3, 0.7, -0.4, 1.1, 0.2, -0.9, 0.5];
+    let torque = |chain: &freeswing_model::Chain, j: usize| {
+        let mut kin = Kinematics::new(chain);
+        kin.update(&q).unwrap();
+        // tau_j = -gravity . (w_j x s*_j), summed over the links after j.
+        let (w, o) = (
+            kin.axes()[j],
+            *kin.joint_origin(JointIndex::new(j)).unwrap(),
+        );
+        let mut s = freeswing_model::Vec3::zeros();
+        for l in j..chain.dof() {
+            let m = chain.joints()[l].link().mass;
+            s += (kin.com(JointIndex::new(l)).unwrap() - o) * m;
+        }
+        -chain.gravity().dot(&w.cross(&s))
+    };
+    assert!(
+        torque(&turned.chain, 0).abs() < 1e-12,
+        "{}",
+        torque(&turned.chain, 0)
+    );
+    let before = torque(&exact.chain, 0).abs();
+    assert!(before > 1e-6 && before <= torque_bound, "{before}");
+    let (t2, e2) = (torque(&turned.chain, 1), torque(&exact.chain, 1));
+    assert!(
+        t2.abs() > 1.0 && ((t2 - e2) / e2).abs() < 1e-4,
+        "{t2} vs {e2}"
+    );
+    // The other fixtures, on a floor, a wall and a ceiling: no turn.
+    for (arm, tip) in [
+        ("ur3/ur3_robot.urdf", "tool0"),
+        ("ur5/ur5_robot.urdf", "tool0"),
+        ("ur10/ur10_robot.urdf", "tool0"),
+        ("franka_panda/panda.urdf", "panda_hand_tcp"),
+        ("kuka_iiwa/model.urdf", "lbr_iiwa_link_7"),
+        ("kinova/kinova.urdf", "j2s6s200_end_effector"),
+    ] {
+        for g in [[0.0, 0.0, -9.81], [9.81, 0.0, 0.0], [0.0, 0.0, 9.81]] {
+            let file = format!("{}/../../fixtures/urdf/{arm}", env!("CARGO_MANIFEST_DIR"));
+            let opts = LoadOptions {
+                tip: Some(tip.into()),
+                gravity: Some(freeswing_model::Vec3::new(g[0], g[1], g[2])),
+                ..Default::default()
+            };
+            let loaded = freeswing_model::load(&file, &opts).unwrap();
+            assert!(loaded.aligned.is_none(), "{arm} with gravity {g:?}");
+        }
+    }
+    // The Gen3 on a ceiling is turned onto too; on a wall its base joint bears a real torque.
+    let ceiling = LoadOptions {
+        gravity: Some(freeswing_model::Vec3::new(0.0, 0.0, 9.81)),
+        ..Default::default()
+    };
+    assert!(
+        freeswing_model::load(path, &ceiling)
+            .unwrap()
+            .aligned
+            .is_some()
+    );
+    let wall = LoadOptions {
+        gravity: Some(freeswing_model::Vec3::new(9.81, 0.0, 0.0)),
+        ..Default::default()
+    };
+    assert!(
+        freeswing_model::load(path, &wall)
+            .unwrap()
+            .aligned
+            .is_none()
+    );
+}

@@ -16,11 +16,14 @@ def load(
     branch_q: Optional[Mapping[str, float]] = None,
     gravity: Optional[Sequence[float]] = None,
     freeze_mimic: bool = False,
+    exact_torque: bool = False,
 ) -> Arm:
     """Loads an arm: a TOML or URDF arm file, or an embedded arm's name (``embedded_arms()``).
 
     ``tip``: URDF arms, the link at the chain's tip; ``branch_q``: values of movable joints off
-    the chain (fingers), lumped rigidly; ``gravity``: physical gravity in the base frame, m/s^2.
+    the chain (fingers), lumped rigidly; ``gravity``: physical gravity in the base frame, m/s^2;
+    ``exact_torque``: keep the exact model of a base joint whose gravity torque is negligible
+    (by default gravity is turned onto its axis and the joint is neutral).
     Raises ``ValueError`` naming the file, field and problem.
     """
 

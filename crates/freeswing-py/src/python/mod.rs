@@ -30,9 +30,10 @@ pub(crate) fn document<'py>(
 
 /// Loads an arm: `source` is a path to a TOML or URDF arm file, or the name of an embedded arm
 /// (`freeswing.embedded_arms()`); `tip`, `branch_q` and `gravity` as the command line's
-/// `--tip`, `--branch-q NAME=VALUE` and `--gravity x,y,z`.
+/// `--tip`, `--branch-q NAME=VALUE` and `--gravity x,y,z`; `exact_torque` keeps the exact model
+/// of a base joint whose gravity torque is negligible (`LoadOptions::exact_torque`).
 #[pyfunction]
-#[pyo3(signature = (source, tip=None, branch_q=None, gravity=None, freeze_mimic=false))]
+#[pyo3(signature = (source, tip=None, branch_q=None, gravity=None, freeze_mimic=false, exact_torque=false))]
 fn load(
     py: Python<'_>,
     source: std::path::PathBuf,
@@ -40,6 +41,7 @@ fn load(
     branch_q: Option<std::collections::BTreeMap<String, f64>>,
     gravity: Option<[f64; 3]>,
     freeze_mimic: bool,
+    exact_torque: bool,
 ) -> PyResult<arm::Arm> {
     let source = source.to_string_lossy().into_owned();
     let opts = freeswing::LoadOptions {
@@ -47,6 +49,7 @@ fn load(
         branch_q: branch_q.unwrap_or_default().into_iter().collect(),
         gravity: gravity.map(|[x, y, z]| freeswing::Vec3::new(x, y, z)),
         freeze_mimic,
+        exact_torque,
     };
     let loaded = py
         .detach(|| freeswing::load(&source, &opts))
