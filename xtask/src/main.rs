@@ -81,3 +81,18 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The quick paper-figure regression (`cargo xtask figures --quick`), run by the test
+    /// command (`cargo test --workspace --release`), so that CI builds the suite once, with the
+    /// tests, instead of again with the xtask binary's own features.
+    #[test]
+    fn the_quick_paper_figure_regression_passes() {
+        let passed = super::figures::run(true, false, &super::root()).unwrap();
+        assert!(
+            passed,
+            "some figure checks failed (see the list above and target/figures/report.md)"
+        );
+    }
+}
