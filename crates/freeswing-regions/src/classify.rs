@@ -625,6 +625,8 @@ fn confirm_face(
                 // Both samples' counts complete and certified.
                 Method::Homotopy | Method::Intervals => first_complete && second_complete,
                 Method::Numeric => at_sample.0 + continued == all,
+                // A method this classifier does not know certifies nothing here.
+                _ => false,
             }
     };
     let stable_certain = if family_dimension > 0 {
@@ -660,6 +662,7 @@ fn confirm_face(
                 Method::Polynomial => true,
                 Method::Homotopy | Method::Intervals => first_complete && second_complete,
                 Method::Numeric => false,
+                _ => false,
             },
         },
         neighbours: f.neighbours.clone(),
@@ -719,6 +722,18 @@ pub fn classify_with_progress(
     opts: &RegionOptions,
     progress: &ProgressFn<'_>,
 ) -> Result<Regions, RegionsError> {
+    if trace.fingerprint != failure.chain().fingerprint() {
+        return Err(RegionsError::TraceOfAnotherArm {
+            traced: trace.fingerprint,
+            arm: failure.chain().fingerprint(),
+        });
+    }
+    if trace.limit_policy != failure.limit_policy() {
+        return Err(RegionsError::TraceLimitPolicy {
+            traced: trace.limit_policy,
+            policy: failure.limit_policy(),
+        });
+    }
     if trace.failed_joint != failure.joint() || trace.torque_bound != failure.torque_bound() {
         return Err(RegionsError::TraceMismatch {
             traced: trace.failed_joint.number(),

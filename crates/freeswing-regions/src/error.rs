@@ -102,6 +102,29 @@ pub enum RegionsError {
         /// The failure's torque bound.
         bound: f64,
     },
+    /// A trace made for another arm (another fingerprint) than the failure's.
+    #[error(
+        "the trace was made for another arm (fingerprint {traced}) than the failure being classified (fingerprint {arm})"
+    )]
+    TraceOfAnotherArm {
+        /// The trace's arm.
+        traced: freeswing_model::Fingerprint,
+        /// The failure's arm.
+        arm: freeswing_model::Fingerprint,
+    },
+    /// A trace made with limits in force (or ignored) for a failure that ignores (or respects)
+    /// them.
+    #[error(
+        "the trace was made with limits {}, the failure being classified has them {}",
+        policy_words(*traced),
+        policy_words(*policy)
+    )]
+    TraceLimitPolicy {
+        /// The trace's policy.
+        traced: freeswing_model::LimitPolicy,
+        /// The failure's.
+        policy: freeswing_model::LimitPolicy,
+    },
     /// Region counts are counts of rests of a free-swinging joint.
     #[error(
         "regions are counted for a free-swinging joint; joint {joint} still holds |tau| <= {bound}, and its rests at a point form a band, not a count"
@@ -112,4 +135,12 @@ pub enum RegionsError {
         /// The torque bound.
         bound: f64,
     },
+}
+
+/// "in force" or "ignored".
+fn policy_words(p: freeswing_model::LimitPolicy) -> &'static str {
+    match p {
+        freeswing_model::LimitPolicy::Respect => "in force",
+        freeswing_model::LimitPolicy::Ignore => "ignored",
+    }
 }

@@ -14,6 +14,7 @@ use freeswing_polyroot::interval_search::{SearchOptions, SearchOutcome, search_r
 
 /// Why the homotopy method does not apply to a failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Unavailable {
     /// The rest equations have no polynomial system here.
     #[error(transparent)]
@@ -339,6 +340,7 @@ pub struct IntervalFailure<'c> {
 
 /// Why the interval search does not apply to a failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum IntervalUnavailable {
     /// The rest equations have no polynomial system here.
     #[error(transparent)]

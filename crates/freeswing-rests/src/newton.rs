@@ -9,6 +9,7 @@ use crate::small::solve_symmetric_in_place;
 /// The largest `|f_i| / |grad f_i|` over the equations: each equation's distance from its
 /// level set in joint space to first order (0 for a satisfied equation, infinite for an
 /// unsatisfied one with a zero gradient).
+#[inline]
 pub fn distance(f: &DVector<f64>, df: &DMatrix<f64>) -> f64 {
     (0..f.len())
         .map(|i| {
@@ -32,6 +33,7 @@ const STACK_ROWS: usize = 16;
 /// matrix is symmetric, positive definite where `DF` has full row rank, so by Cholesky (LU
 /// where rounding spoils definiteness, see [`solve_symmetric_in_place`]); `false` when it is singular or
 /// the solution is not finite, with `b` then unspecified.
+#[inline]
 pub fn gram_solve(df: &DMatrix<f64>, b: &mut [f64]) -> bool {
     debug_assert_eq!(b.len(), df.nrows());
     match df.nrows() {
@@ -83,6 +85,7 @@ fn gram_solve_on_stack<const N: usize>(df: &DMatrix<f64>, b: &mut [f64]) -> bool
 /// solve that holds some joints still); `false` (and `x` unchanged) when the Gram matrix is
 /// singular or the step is not finite. Allocates nothing for up to 16 equations and 32
 /// unknowns, no more equations than unknowns.
+#[inline]
 pub fn min_norm_step_into(
     f: &DVector<f64>,
     df: &DMatrix<f64>,
@@ -110,6 +113,7 @@ pub fn min_norm_step_into(
 
 /// The Newton step `-DF^+ F` of [`min_norm_step_into`], shortened to `max_move`; `None` when
 /// the Gram matrix is singular or the step is not finite.
+#[inline]
 pub fn min_norm_step(f: &DVector<f64>, df: &DMatrix<f64>, max_move: f64) -> Option<DVector<f64>> {
     let mut step = DVector::zeros(df.ncols());
     min_norm_step_into(f, df, max_move, &mut step).then_some(step)

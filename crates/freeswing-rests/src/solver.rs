@@ -13,6 +13,7 @@ use std::sync::OnceLock;
 
 /// Which method found a point's solutions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Method {
     /// The paper's polynomial (eqs. 1-19): certified, every solution.
     Polynomial,
@@ -41,6 +42,7 @@ impl Method {
 
 /// How to choose the method.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum MethodChoice {
     /// The polynomial method where it applies (a free-swinging failure of an eligible planar
     /// three-link arm with no spring on the failed joint); else homotopy continuation where it
@@ -97,6 +99,7 @@ pub struct PointSolutions {
 
 /// Whether a point is reachable after the failure, for an arm whose rests form families.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Reach {
     /// Some rest found is stable.
     Stable,

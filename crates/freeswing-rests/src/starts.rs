@@ -7,6 +7,7 @@ use std::f64::consts::PI;
 /// A configuration drawn uniformly: within a joint's limits where they are in force, else over a
 /// full turn for a revolute joint and over `[-L, L]` for a prismatic one (`L` the chain's length
 /// scale).
+#[inline]
 pub fn random_configuration(failure: &Failure<'_>, rng: &mut SplitMix64) -> Vec<f64> {
     let chain = failure.chain();
     let reach = chain.length_scale();

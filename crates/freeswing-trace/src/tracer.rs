@@ -268,10 +268,14 @@ impl Default for TraceOptions {
 /// was traced for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
+    /// The arm's fingerprint ([`freeswing_model::Chain::fingerprint`]).
+    pub fingerprint: freeswing_model::Fingerprint,
     /// The failed joint.
     pub failed_joint: JointIndex,
     /// The failure's torque bound.
     pub torque_bound: f64,
+    /// Whether the failure's limits and stops were in force.
+    pub limit_policy: freeswing_model::LimitPolicy,
     /// The slice plane (spatial arms).
     pub plane: Option<Plane>,
     /// The curves.
@@ -1458,8 +1462,10 @@ pub fn trace_with_progress(
     let tried = tried.into_inner();
     progress(total, total);
     Ok(Trace {
+        fingerprint: failure.chain().fingerprint(),
         failed_joint: failure.joint(),
         torque_bound: failure.torque_bound(),
+        limit_policy: failure.limit_policy(),
         plane,
         curves,
         starts_tried: tried,

@@ -90,7 +90,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
                     match g.reach {
                         Reach::Stable => "with a stable rest",
                         Reach::UnstableOnly => "only with unstable rests",
-                        Reach::NoneFound => "no rest found",
+                        _ => "no rest found",
                     },
                     g.area,
                     g.sample[0],

@@ -126,6 +126,28 @@ fn a_trace_of_another_failure_is_refused() {
             ..
         })
     ));
+    // A trace of another arm (the same joint, gravity turned) or made under the other limit
+    // policy is refused by name.
+    let turned = arm
+        .clone()
+        .with_gravity(freeswing_model::Vec3::new(-9.81, 0.0, 0.0))
+        .unwrap();
+    let other = Failure::from_number(&turned, 1).unwrap();
+    let e = classify(&other, &t, &RegionOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, freeswing_regions::RegionsError::TraceOfAnotherArm { .. }),
+        "{e}"
+    );
+    let ignoring = Failure::with_policy(
+        &arm,
+        freeswing_model::JointIndex::new(0),
+        freeswing_model::LimitPolicy::Ignore,
+    )
+    .unwrap();
+    let mut respected = t.clone();
+    respected.limit_policy = freeswing_model::LimitPolicy::Respect;
+    let e = classify(&ignoring, &respected, &RegionOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("limits in force"), "{e}");
     let partial = one.with_torque_bound(1.0).unwrap();
     let tp = trace(
         &partial,

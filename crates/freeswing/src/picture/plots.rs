@@ -688,7 +688,7 @@ fn reach_colour(reach: Reach) -> Rgb {
     match reach {
         Reach::Stable => count_colour(1),
         Reach::UnstableOnly => Rgb(200, 200, 215),
-        Reach::NoneFound => Rgb::WHITE,
+        _ => Rgb::WHITE,
     }
 }
 
