@@ -139,14 +139,20 @@ fn add_step(
     for (s, col) in step.iter_mut().zip(df.as_slice().chunks_exact(rows)) {
         *s = -col.iter().zip(y.iter()).map(|(a, b)| a * b).sum::<f64>();
     }
+    add_capped(step, 1.0, max_move, x)
+}
+
+/// Adds `sign * step` to `x`, shortened to `max_move`; `false` (and `x` unchanged) when the
+/// step is not finite.
+fn add_capped(step: &[f64], sign: f64, max_move: f64, x: &mut DVector<f64>) -> bool {
     let norm = step.iter().map(|v| v * v).sum::<f64>().sqrt();
     if !norm.is_finite() {
         return false;
     }
     let scale = if norm > max_move {
-        max_move / norm
+        sign * max_move / norm
     } else {
-        1.0
+        sign
     };
     for (xi, s) in x.iter_mut().zip(step.iter()) {
         *xi += scale * s;
@@ -163,22 +169,7 @@ fn add_least_squares_step(
 ) -> bool {
     let dft = df.transpose();
     let mut y = (&dft * f).as_slice().to_vec();
-    if !gram_solve(&dft, &mut y) {
-        return false;
-    }
-    let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !norm.is_finite() {
-        return false;
-    }
-    let scale = if norm > max_move {
-        max_move / norm
-    } else {
-        1.0
-    };
-    for (xi, s) in x.iter_mut().zip(y.iter()) {
-        *xi -= scale * s;
-    }
-    true
+    gram_solve(&dft, &mut y) && add_capped(&y, -1.0, max_move, x)
 }
 
 #[cfg(test)]
