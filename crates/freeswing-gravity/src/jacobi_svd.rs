@@ -1,7 +1,8 @@
-//! The smallest singular value of a small wide matrix with its singular vectors, by one-sided
-//! Jacobi rotations (Hestenes). Jacobi is accurate to high relative precision even for the small
-//! singular values that matter here (the boundary is where the smallest one vanishes), needs no
-//! allocation beyond reusable scratch, and its work is bounded by a sweep limit.
+//! Singular values by one-sided Jacobi rotations (Hestenes): the smallest of a small wide matrix
+//! with its singular vectors, and every one of any matrix. Jacobi is accurate to high relative
+//! precision even for the small singular values that matter here (the boundary is where the
+//! smallest one vanishes; a family's dimension is how many vanish), needs no allocation beyond
+//! reusable scratch for the triplet, and its work is bounded by a sweep limit.
 
 use nalgebra::DMatrix;
 
@@ -40,55 +41,7 @@ pub(crate) fn smallest_singular_triplet(
     }
     let w = &mut scratch.w;
     let v = &mut scratch.v;
-    // Columns below rounding of the largest one are numerically zero: rotating them against the
-    // others only stirs rounding noise.
-    let frob2: f64 = w.iter().map(|x| x * x).sum();
-    let negligible = (f64::EPSILON * f64::EPSILON) * frob2;
-    let mut converged = false;
-    for _ in 0..MAX_SWEEPS {
-        let mut rotated = false;
-        for i in 0..p {
-            for j in i + 1..p {
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for r in 0..n {
-                    let (x, y) = (w[i * n + r], w[j * n + r]);
-                    alpha += x * x;
-                    beta += y * y;
-                    gamma += x * y;
-                }
-                // Orthogonal to rounding: a few units in the last place relative to the column
-                // norms (a threshold of one unit lets rounding recreate what a rotation removed,
-                // and the sweeps never end).
-                if gamma == 0.0
-                    || alpha.min(beta) <= negligible
-                    || gamma.abs() <= 4.0 * n as f64 * f64::EPSILON * (alpha * beta).sqrt()
-                {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let t = if zeta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = c * t;
-                for r in 0..n {
-                    let (x, y) = (w[i * n + r], w[j * n + r]);
-                    w[i * n + r] = c * x - s * y;
-                    w[j * n + r] = s * x + c * y;
-                }
-                for r in 0..p {
-                    let (x, y) = (v[i * p + r], v[j * p + r]);
-                    v[i * p + r] = c * x - s * y;
-                    v[j * p + r] = s * x + c * y;
-                }
-            }
-        }
-        if !rotated {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
+    if !orthogonalise(w, p, n, Some(v)) {
         return None;
     }
     let norm = |i: usize| {
@@ -131,6 +84,96 @@ pub(crate) fn smallest_singular_triplet(
         v_out.extend(best);
     }
     Some(sigma)
+}
+
+/// One-sided Jacobi: rotates the `count` vectors of length `len` held in `w` (vector `i` at
+/// `w[i * len..]`) until every pair is orthogonal to rounding, accumulating the rotations in `v`
+/// (`count x count`, column-major) when given. `false` if the sweeps do not converge.
+fn orthogonalise(w: &mut [f64], count: usize, len: usize, mut v: Option<&mut Vec<f64>>) -> bool {
+    let (p, n) = (count, len);
+    // Vectors below rounding of the largest one are numerically zero: rotating them against the
+    // others only stirs rounding noise.
+    let frob2: f64 = w.iter().map(|x| x * x).sum();
+    let negligible = (f64::EPSILON * f64::EPSILON) * frob2;
+    for _ in 0..MAX_SWEEPS {
+        let mut rotated = false;
+        for i in 0..p {
+            for j in i + 1..p {
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for r in 0..n {
+                    let (x, y) = (w[i * n + r], w[j * n + r]);
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                // Orthogonal to rounding: a few units in the last place relative to the norms
+                // (a threshold of one unit lets rounding recreate what a rotation removed, and
+                // the sweeps never end).
+                if gamma == 0.0
+                    || alpha.min(beta) <= negligible
+                    || gamma.abs() <= 4.0 * n as f64 * f64::EPSILON * (alpha * beta).sqrt()
+                {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let t = if zeta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for r in 0..n {
+                    let (x, y) = (w[i * n + r], w[j * n + r]);
+                    w[i * n + r] = c * x - s * y;
+                    w[j * n + r] = s * x + c * y;
+                }
+                if let Some(v) = v.as_deref_mut() {
+                    for r in 0..p {
+                        let (x, y) = (v[i * p + r], v[j * p + r]);
+                        v[i * p + r] = c * x - s * y;
+                        v[j * p + r] = s * x + c * y;
+                    }
+                }
+            }
+        }
+        if !rotated {
+            return true;
+        }
+    }
+    false
+}
+
+/// Every singular value of `a` (any shape), largest first, by the same one-sided Jacobi
+/// rotations (on the rows of a wide matrix, the columns of a tall one): accurate to high
+/// relative precision, so that a rank read off them (values against the largest) is not spoiled
+/// by an absolute error as a bidiagonalising SVD's can be. `None` if the sweeps do not converge.
+///
+/// ```
+/// use freeswing_gravity::singular_values;
+/// use freeswing_model::nalgebra::DMatrix;
+/// let a = DMatrix::from_row_slice(2, 3, &[3.0, 0.0, 0.0, 0.0, 4.0, 0.0]);
+/// assert_eq!(singular_values(&a), Some(vec![4.0, 3.0]));
+/// ```
+pub fn singular_values(a: &DMatrix<f64>) -> Option<Vec<f64>> {
+    let (rows, cols) = a.shape();
+    let (count, len) = (rows.min(cols), rows.max(cols));
+    let mut w = Vec::with_capacity(count * len);
+    if rows <= cols {
+        for i in 0..rows {
+            w.extend((0..cols).map(|c| a[(i, c)]));
+        }
+    } else {
+        w.extend_from_slice(a.as_slice());
+    }
+    if !orthogonalise(&mut w, count, len, None) {
+        return None;
+    }
+    let mut values: Vec<f64> = w
+        .chunks_exact(len.max(1))
+        .take(count)
+        .map(|x| x.iter().map(|y| y * y).sum::<f64>().sqrt())
+        .collect();
+    values.sort_by(|x, y| y.total_cmp(x));
+    Some(values)
 }
 
 #[cfg(test)]
@@ -276,5 +319,33 @@ mod tests {
                 "{scale:e}: Jacobi {ej:e}, nalgebra {en:e}"
             );
         }
+    }
+
+    #[test]
+    fn every_singular_value_matches_nalgebras_on_random_matrices_of_any_shape() {
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for (r, c) in [(1, 1), (2, 5), (4, 4), (7, 3), (5, 8), (8, 2)] {
+            let a = DMatrix::from_fn(r, c, |_, _| next());
+            let got = super::singular_values(&a).unwrap();
+            let mut want: Vec<f64> = a.singular_values().iter().copied().collect();
+            want.sort_by(|x, y| y.total_cmp(x));
+            assert_eq!(got.len(), r.min(c));
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).abs() <= 1e-12 * want[0],
+                    "{r} x {c}: {got:?} vs {want:?}"
+                );
+            }
+        }
+        // A rank-deficient matrix: its last value is zero to rounding.
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0]);
+        let sv = super::singular_values(&a).unwrap();
+        assert!(sv[2] <= 1e-14 * sv[0], "{sv:?}");
     }
 }

@@ -43,6 +43,7 @@ pub use nalgebra;
 
 pub use boundary::{FailureWorkspace, SingularTriplet, SpecifierKind};
 pub use error::GravityError;
+pub use jacobi_svd::singular_values;
 pub use recursion::GravityTorques;
 pub use stability::{NEUTRAL_TOLERANCE, NeutralReason, Stability, StabilityReport};
 pub use torques::GravityWorkspace;

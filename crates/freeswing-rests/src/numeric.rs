@@ -600,8 +600,12 @@ fn local_dimension(newton: &mut Newton<'_>, rest: RestKind) -> usize {
         let scale = if r < m { reach } else { torque_scale };
         ja[(r, free[c])] / scale
     });
-    let sv = a.singular_values();
-    let top = sv.iter().fold(0.0f64, |x, v| x.max(*v));
+    // One-sided Jacobi (the gravity crate's): small singular values to high relative accuracy.
+    // Should its sweeps not converge, the count is taken as of full rank (isolated).
+    let Some(sv) = freeswing_gravity::singular_values(&a) else {
+        return free.len().saturating_sub(used.min(free.len()));
+    };
+    let top = sv.first().copied().unwrap_or(0.0);
     let rank = sv.iter().filter(|v| **v > RANK_TOLERANCE * top).count();
     free.len().saturating_sub(rank)
 }
