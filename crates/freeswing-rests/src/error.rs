@@ -6,9 +6,9 @@ use freeswing_model::ModelError;
 use freeswing_polyroot::homotopy::HomotopyError;
 use freeswing_polyroot::interval_search::SearchError;
 
-/// The largest coordinate magnitude of a point a solve accepts, in multiples of the arm's
-/// length scale ([`freeswing_model::Chain::length_scale`]): farther than this no rest can reach
-/// and squared distances would lose every digit.
+/// The largest coordinate magnitude of a point a solve accepts, in multiples of the larger of
+/// the arm's length scale ([`freeswing_model::Chain::length_scale`]) and one metre: farther than
+/// this no rest can reach and squared distances would lose every digit.
 pub const MAX_POINT_SCALE: f64 = 1e6;
 
 /// Why the rests at a point could not be found.
@@ -44,10 +44,10 @@ pub enum RestsError {
         /// The coordinates given.
         point: Vec<f64>,
     },
-    /// A point farther from the base than any rest could be by [`MAX_POINT_SCALE`] times the
-    /// arm's length scale.
+    /// A point farther from the base than [`MAX_POINT_SCALE`] times the larger of the arm's
+    /// length scale and one metre.
     #[error(
-        "the point {point:?} is too far out: its coordinates must be at most {bound:e} in magnitude ({} times this arm's length scale)",
+        "the point {point:?} is too far out: its coordinates must be at most {bound:e} m in magnitude ({:e} times the larger of this arm's length scale and 1 m)",
         MAX_POINT_SCALE
     )]
     PointTooFar {

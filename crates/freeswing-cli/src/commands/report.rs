@@ -5,7 +5,7 @@
 use crate::arm;
 use crate::cli::{MergeArgs, ReportArgs};
 use crate::commands::parts::{PartText, parse_shard};
-use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, centroid, options};
+use crate::commands::workspace::{GridOut, MeasureOut, RoundOut, centroid, options, options_of};
 use crate::error::CliError;
 use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
@@ -51,13 +51,7 @@ impl Setup {
             } else {
                 LimitPolicy::Respect
             },
-            options: freeswing::WorkspaceOptions {
-                resolution: self.resolution,
-                samples_per_round: self.samples,
-                max_rounds: self.rounds,
-                seed: self.seed,
-                ..Default::default()
-            },
+            options: options_of(self.resolution, self.samples, self.rounds, self.seed),
         })
     }
 }

@@ -20,11 +20,22 @@ use std::time::Instant;
 
 /// The options `--resolution`, `--samples`, `--rounds` and `--seed` give.
 pub(crate) fn options(v: &VolumeArgs) -> WorkspaceOptions {
+    options_of(v.resolution, v.samples, v.rounds, v.seed)
+}
+
+/// The workspace options of a resolution, samples per round, rounds and seed (from the command
+/// line, or from a part file's setup), the rest at their defaults.
+pub(crate) fn options_of(
+    resolution: Option<f64>,
+    samples: Option<usize>,
+    rounds: usize,
+    seed: u64,
+) -> WorkspaceOptions {
     WorkspaceOptions {
-        resolution: v.resolution,
-        samples_per_round: v.samples,
-        max_rounds: v.rounds,
-        seed: v.seed,
+        resolution,
+        samples_per_round: samples,
+        max_rounds: rounds,
+        seed,
         ..WorkspaceOptions::default()
     }
 }
@@ -362,16 +373,12 @@ impl Setup {
             failure = failure.with_torque_bound(t)?;
         }
         let opts = WorkspaceOptions {
-            resolution: self.resolution,
-            samples_per_round: self.samples,
-            max_rounds: self.rounds,
-            seed: self.seed,
             bounds: self
                 .bounds
                 .as_deref()
                 .map(|v| bounds(v, chain.is_planar()))
                 .transpose()?,
-            ..WorkspaceOptions::default()
+            ..options_of(self.resolution, self.samples, self.rounds, self.seed)
         };
         Ok((failure, opts))
     }

@@ -144,9 +144,8 @@ fn a_trace_of_another_failure_is_refused() {
         freeswing_model::LimitPolicy::Ignore,
     )
     .unwrap();
-    let mut respected = t.clone();
-    respected.limit_policy = freeswing_model::LimitPolicy::Respect;
-    let e = classify(&ignoring, &respected, &RegionOptions::default()).unwrap_err();
+    assert_eq!(t.limit_policy, freeswing_model::LimitPolicy::Respect);
+    let e = classify(&ignoring, &t, &RegionOptions::default()).unwrap_err();
     assert!(e.to_string().contains("limits in force"), "{e}");
     let partial = one.with_torque_bound(1.0).unwrap();
     let tp = trace(

@@ -528,13 +528,16 @@ fn tracer_and_solver() {
         starts: 5,
         ..Default::default()
     };
-    match solve_zero_torque(&fs, &[HUGE, HUGE, HUGE], &few) {
-        Err(freeswing::rests::RestsError::PointTooFar { bound, .. }) => {
-            assert!(bound.is_finite() && bound < 1e12, "{bound}");
-        }
+    let bound = match solve_zero_torque(&fs, &[HUGE, HUGE, HUGE], &few) {
+        Err(freeswing::rests::RestsError::PointTooFar { bound, .. }) => bound,
         other => panic!("a point at 1e308 was not refused as too far: {other:?}"),
-    }
-    let bound = freeswing::rests::MAX_POINT_SCALE * fs.chain().length_scale().max(1.0);
+    };
+    // The bound it names is the one it keeps: just beyond is refused, within is solved.
+    assert!(bound.is_finite() && bound < 1e12, "{bound}");
+    assert!(matches!(
+        solve_zero_torque(&fs, &[1.01 * bound, 0.0, 0.0], &few),
+        Err(freeswing::rests::RestsError::PointTooFar { .. })
+    ));
     let far = solve_zero_torque(&fs, &[0.5 * bound, 0.0, 0.0], &few).unwrap();
     assert!(far.solutions.is_empty());
     // Continuation.
