@@ -3,7 +3,7 @@
 Each part (`Arm.report_part(i, n, ...)`: the joints j with (j - 1) mod n = i - 1, the healthy arm
 in part 1) is one task; a worker loads the arm itself from its source (a path every worker can
 read, or an embedded arm's name), computes its part and hands back plain data; the client merges
-the parts (`freeswing.merge_report`) into exactly the report one process computes.
+the parts (`freeswing.merge`) into exactly the report one process computes.
 
     python examples/python/dask_report.py paper-spatial --parts 4 --resolution 0.3
     python examples/python/dask_report.py fixtures/urdf/franka_panda/panda.urdf --tip panda_hand_tcp
@@ -30,7 +30,7 @@ def report_on(client, source, tip=None, parts=4, **options):
         client.submit(part, source, tip, i, parts, options, pure=False)
         for i in range(1, parts + 1)
     ]
-    return freeswing.merge_report(client.gather(futures))
+    return freeswing.merge(client.gather(futures))
 
 
 def main():

@@ -95,9 +95,3 @@ pub(crate) fn failure<'c>(
 ) -> Result<Failure<'c>, CliError> {
     ArmSpec::of(arg)?.failure(chain, number)
 }
-
-/// The chain's fingerprint ([`Chain::fingerprint`]) as part files write it: part files of
-/// different arms of one name differ.
-pub(crate) fn fingerprint(chain: &Chain) -> String {
-    chain.fingerprint().to_string()
-}

@@ -32,10 +32,36 @@ impl std::fmt::Display for Fingerprint {
 }
 
 impl std::str::FromStr for Fingerprint {
-    type Err = std::num::ParseIntError;
-    /// 16 hex digits (as [`Fingerprint`]'s `Display` writes them).
+    type Err = NotAFingerprint;
+    /// Exactly 16 hex digits (as [`Fingerprint`]'s `Display` writes them).
     fn from_str(s: &str) -> Result<Fingerprint, Self::Err> {
-        u64::from_str_radix(s, 16).map(Fingerprint)
+        if s.len() != 16 || !s.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return Err(NotAFingerprint);
+        }
+        u64::from_str_radix(s, 16)
+            .map(Fingerprint)
+            .map_err(|_| NotAFingerprint)
+    }
+}
+
+/// A text that is not a fingerprint's 16 hex digits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("not a fingerprint: 16 hex digits")]
+pub struct NotAFingerprint;
+
+/// As its 16 hex digits, so that a document shows what a table does.
+impl serde::Serialize for Fingerprint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Fingerprint {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Fingerprint, D::Error> {
+        let text = String::deserialize(d)?;
+        text.parse().map_err(|_| {
+            serde::de::Error::custom(format!("the fingerprint {text:?} is not 16 hex digits"))
+        })
     }
 }
 
@@ -151,5 +177,21 @@ mod tests {
             .map(|n| embedded::load(n).unwrap().fingerprint())
             .collect();
         assert_eq!(prints.len(), names.len());
+    }
+
+    #[test]
+    fn a_fingerprint_travels_as_its_hex_digits_and_nothing_else_reads_as_one() {
+        let print = Fingerprint(0x00ab_cdef_0123_4567);
+        let text = serde_json::to_string(&print).unwrap();
+        assert_eq!(text, "\"00abcdef01234567\"");
+        assert_eq!(serde_json::from_str::<Fingerprint>(&text).unwrap(), print);
+        for bad in [
+            "\"abc\"",
+            "\"00abcdef0123456g\"",
+            "\"+0abcdef01234567\"",
+            "17",
+        ] {
+            assert!(serde_json::from_str::<Fingerprint>(bad).is_err(), "{bad}");
+        }
     }
 }

@@ -61,7 +61,7 @@ pub use chain::{CanonicalForm, Chain, ChainSpec};
 pub use dh::{DhConvention, DhLink, DhParams};
 pub use error::{Field, ModelError};
 pub use failure::{Failure, Level, LimitPolicy, NEGLIGIBLE_SHARE, RestKind};
-pub use fingerprint::Fingerprint;
+pub use fingerprint::{Fingerprint, NotAFingerprint};
 pub use index::JointIndex;
 pub use joint::{
     Joint, JointKind, JointSpec, LIMIT_SLACK, Limits, LinkInertia, Spring, wrap_angle,

@@ -38,11 +38,11 @@ def test_unknown_joints(arm):
             arm.torque_hessian(np.zeros(4), k)
     planar = freeswing.load("paper-planar")
     with pytest.raises(ValueError, match="joint"):
-        planar.map(4, grid=8)
+        planar.failure(4).map(grid=8)
     with pytest.raises(ValueError, match="counts"):
-        planar.map(2, grid=8, counts="some")
+        planar.failure(2).map(grid=8, counts="some")
     with pytest.raises(ValueError):
-        planar.map(2, grid=0)
+        planar.failure(2).map(grid=0)
 
 
 def test_missing_and_broken_files(tmp_path):
@@ -60,4 +60,4 @@ def test_missing_and_broken_files(tmp_path):
 
 def test_spatial_arms_have_no_map():
     with pytest.raises(ValueError):
-        freeswing.load("paper-spatial").map(2, grid=8)
+        freeswing.load("paper-spatial").failure(2).map(grid=8)

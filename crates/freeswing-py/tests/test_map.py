@@ -22,8 +22,8 @@ def test_maps_match_the_command_line():
         if "extent" in extra:
             args += ["--extent", ",".join(str(v) for v in extra["extent"])]
         doc = cli_json(*args)
-        stable = arm.map(joint, grid=40, **extra)
-        every = arm.map(joint, grid=40, counts="all", **extra)
+        stable = arm.failure(joint).map(grid=40, **extra)
+        every = arm.failure(joint).map(grid=40, counts="all", **extra)
         assert stable.dtype == np.uint8 and stable.shape == (40, 40)
         assert np.array_equal(stable, np.array(doc["stable_counts"])), name
         assert np.array_equal(every, np.array(doc["all_counts"])), name
@@ -44,7 +44,7 @@ def test_the_gil_is_released_while_a_map_computes():
     t.start()
     start = time.perf_counter()
     try:
-        arm.map(2, grid=48)  # about a second of numeric solves
+        arm.failure(2).map(grid=48)  # about a second of numeric solves
     finally:
         done.set()
         t.join()
@@ -66,7 +66,7 @@ def test_ctrl_c_stops_a_long_map():
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        arm.map(2, grid=240)  # about ten seconds of numeric solves
+        arm.failure(2).map(grid=240)  # about ten seconds of numeric solves
     assert time.perf_counter() - start < 3
     # The interrupted map stops: no CPU spent once the rows under way are done.
     time.sleep(0.5)
@@ -75,5 +75,5 @@ def test_ctrl_c_stops_a_long_map():
     assert time.process_time() - cpu < 0.3
     # The arm is usable again at once.
     quick = time.perf_counter()
-    assert arm.map(2, grid=8).shape == (8, 8)
+    assert arm.failure(2).map(grid=8).shape == (8, 8)
     assert time.perf_counter() - quick < 3

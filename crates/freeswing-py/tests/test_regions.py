@@ -22,7 +22,7 @@ def plain(d):
     ],
 )
 def test_regions_match_the_command_line(name, joint, kwargs, flags):
-    got = plain(freeswing.load(name).regions(joint, **kwargs))
+    got = plain(freeswing.load(name).failure(joint).regions(**kwargs))
     doc = cli_json("regions", name, "--failed-joint", str(joint), *flags)
     for d in (got, doc):
         d.pop("seconds")

@@ -45,49 +45,49 @@ def same(a, b, path="doc"):
 def test_solves_match_the_command_line(source, extra, joint, point):
     tip = extra[1] if extra else None
     arm = freeswing.load(source, tip=tip)
-    got = plain(arm.solve(joint, point))
+    got = plain(arm.failure(joint).solve(point))
     doc = cli_json("solve", source, *extra, "--failed-joint", str(joint), "--at", ",".join(map(str, point)))
     doc.pop("schema")
     same(got, doc)
 
 
 def test_the_papers_two_stable_configurations():
-    found = freeswing.load("paper-planar").solve(2, [0.41, -1.01])
+    found = freeswing.load("paper-planar").failure(2).solve([0.41, -1.01])
     assert found["method"] == "polyroot" and found["n_stable"] == 2  # docs/conventions.md
     assert all(len(s["q"]) == 3 for s in found["solutions"])
 
 
 def test_a_square_spatial_arm_is_solved_completely_by_homotopy():
     spatial = freeswing.load("paper-spatial")
-    found = spatial.solve(2, [1.2, 0.4, 0.9])
+    found = spatial.failure(2).solve([1.2, 0.4, 0.9])
     assert found["method"] == "homotopy" and found["complete"] and found["uncertain_paths"] == 0
     assert found["n_all"] == 6 and found["n_stable"] == 2
-    numeric = spatial.solve(2, [1.2, 0.4, 0.9], numeric=True, starts=2000)
+    numeric = spatial.failure(2).solve([1.2, 0.4, 0.9], numeric=True, starts=2000)
     assert numeric["method"] == "numeric" and not numeric["complete"]
     assert numeric["n_all"] == found["n_all"]
 
 
 def test_the_interval_search_answers_as_the_command_line_and_as_homotopy():
     spatial = freeswing.load("paper-spatial")
-    found = spatial.solve(2, [1.2, 0.4, 0.9], intervals=True)
+    found = spatial.failure(2).solve([1.2, 0.4, 0.9], intervals=True)
     assert found["method"] == "intervals" and found["complete"] and found["boxes"] > 0
     assert found["paths"] is None
     doc = cli_json("solve", "paper-spatial", "--failed-joint", "2", "--at", "1.2,0.4,0.9", "--intervals")
     doc.pop("schema")
     same(plain(found), doc)
-    by_paths = spatial.solve(2, [1.2, 0.4, 0.9])
+    by_paths = spatial.failure(2).solve([1.2, 0.4, 0.9])
     assert (found["n_all"], found["n_stable"]) == (by_paths["n_all"], by_paths["n_stable"]) == (6, 2)
     with pytest.raises(ValueError, match="two methods"):
-        spatial.solve(2, [1.2, 0.4, 0.9], intervals=True, numeric=True)
+        spatial.failure(2).solve([1.2, 0.4, 0.9], intervals=True, numeric=True)
 
 
 def test_bad_points():
     arm = freeswing.load("paper-spatial")
     with pytest.raises(ValueError, match="3"):
-        arm.solve(4, [1.0, 2.0])
+        arm.failure(4).solve([1.0, 2.0])
     with pytest.raises(ValueError):
-        arm.solve(4, [1.0, float("nan"), 0.0])
+        arm.failure(4).solve([1.0, float("nan"), 0.0])
     with pytest.raises(ValueError):
-        arm.solve(9, [1.0, 0.0, 0.0])
+        arm.failure(9).solve([1.0, 0.0, 0.0])
     with pytest.raises(ValueError):
-        arm.solve(4, [1.0, 0.0, 0.0], numeric=True, starts=0)
+        arm.failure(4).solve([1.0, 0.0, 0.0], numeric=True, starts=0)

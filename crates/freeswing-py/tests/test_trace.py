@@ -24,7 +24,7 @@ def plain(d):
     ],
 )
 def test_traces_match_the_command_line(name, joint, kwargs, flags):
-    got = plain(freeswing.load(name).trace(joint, **kwargs))
+    got = plain(freeswing.load(name).failure(joint).trace(**kwargs))
     doc = cli_json("trace", name, "--failed-joint", str(joint), *flags)
     for d in (got, doc):
         d.pop("seconds")
@@ -36,10 +36,10 @@ def test_traces_match_the_command_line(name, joint, kwargs, flags):
 def test_bad_planes():
     arm = freeswing.load("paper-spatial")
     with pytest.raises(ValueError):
-        arm.trace(1, plane="w=3")
+        arm.failure(1).trace(plane="w=3")
     with pytest.raises(ValueError):
-        arm.trace(1, plane=(0.0, 0.0, 0.0, 1.0))
+        arm.failure(1).trace(plane=(0.0, 0.0, 0.0, 1.0))
     with pytest.raises(ValueError):
-        arm.trace(1)  # a spatial arm needs a slice
+        arm.failure(1).trace()  # a spatial arm needs a slice
     with pytest.raises(ValueError):
-        arm.trace(1, plane="z=1", starts=10**9)
+        arm.failure(1).trace(plane="z=1", starts=10**9)

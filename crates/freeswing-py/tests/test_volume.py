@@ -18,16 +18,15 @@ def rle_decode(pairs):
 
 def test_workspace_matches_the_command_line():
     arm = freeswing.load("paper-spatial")
-    w = arm.workspace(4, **COARSE)
+    w = arm.failure(4).workspace(**COARSE)
     doc = cli_json(
         "workspace", "paper-spatial", "--failed-joint", "4", "--resolution", "0.3",
         "--samples", "20000", "--rounds", "3",
     )
-    for key in ["arm", "failed_joint", "unit", "healthy", "stable", "held", "reachable",
-                "neutral_only", "unstable_only", "retained"]:
+    for key in ["arm", "fingerprint", "failed_joint", "torque_bound", "unit", "grid", "healthy",
+                "stable", "held", "reachable", "neutral_only", "unstable_only", "retained",
+                "samples", "rounds", "seed", "ignore_limits"]:
         assert w[key] == doc[key], key
-    for key in ["origin", "resolution", "dims", "planar"]:
-        assert list(np.ravel(w["grid"][key])) == list(np.ravel(doc["grid"][key])), key
     nx, ny, nz = doc["grid"]["dims"]
     for fill in ["failed_fill", "healthy_fill"]:
         labels = w[fill]["labels"]
@@ -36,31 +35,28 @@ def test_workspace_matches_the_command_line():
         assert w[fill]["rounds"] == doc[fill]["rounds"]
         assert w[fill]["converged"] == doc[fill]["converged"]
     # A planar arm: an area on a (ny, nx) grid.
-    planar = freeswing.load("paper-planar").workspace(2, resolution=0.1)
+    planar = freeswing.load("paper-planar").failure(2).workspace(resolution=0.1)
     assert planar["unit"] == "m^2" and planar["failed_fill"]["labels"].ndim == 2
     with pytest.raises(ValueError, match="rounds"):
-        arm.workspace(4, rounds=0)
+        arm.failure(4).workspace(rounds=0)
     with pytest.raises(ValueError):
-        arm.workspace(4, resolution=-1.0)
+        arm.failure(4).workspace(resolution=-1.0)
 
 
 def test_report_parts_merge_into_the_report_and_match_the_command_line():
     arm = freeswing.load("paper-spatial")
     whole = arm.report(resolution=0.5)
     parts = [arm.report_part(i, 3, resolution=0.5) for i in (3, 1, 2)]
-    assert freeswing.merge_report(parts) == whole
+    assert freeswing.merge(parts) == whole
     doc = cli_json("report", "paper-spatial", "--resolution", "0.5")
     doc.pop("schema")
-    doc["grid"].pop("cells")
-    got = dict(whole)
-    got["grid"] = {k: list(v) if isinstance(v, (list, tuple)) else v for k, v in got["grid"].items()}
-    doc["grid"] = {k: list(v) if isinstance(v, list) else v for k, v in doc["grid"].items()}
-    assert got == doc
+    # One document: the library's, as the command line writes it.
+    assert whole == doc
     with pytest.raises(ValueError, match="2 of 3"):
-        freeswing.merge_report(parts[:2])
+        freeswing.merge(parts[:2])
     other = arm.report_part(2, 3, resolution=0.6)
     with pytest.raises(ValueError, match="other options"):
-        freeswing.merge_report([parts[1], other, parts[0]])
+        freeswing.merge([parts[1], other, parts[0]])
 
 
 def test_the_dask_example_merges_into_the_single_process_report():
@@ -76,3 +72,33 @@ def test_the_dask_example_merges_into_the_single_process_report():
         with Client(cluster) as client:
             merged = example.report_on(client, "paper-spatial", None, 4, resolution=0.5)
     assert merged == freeswing.load("paper-spatial").report(resolution=0.5)
+
+
+def test_a_failure_mirrors_the_library_and_its_workspace_parts_merge():
+    arm = freeswing.load("paper-planar-limited")
+    failure = arm.failure(2)
+    assert (failure.joint, failure.torque_bound, failure.ignore_limits) == (2, 0.0, False)
+    partial = failure.with_torque_bound(3.0)
+    assert partial.torque_bound == 3.0 and partial.joint == 2
+    assert arm.failure(2, ignore_limits=True).ignore_limits
+    with pytest.raises(ValueError):
+        arm.failure(4)
+    with pytest.raises(ValueError):
+        failure.with_torque_bound(-1.0)
+    options = {"resolution": 0.1, "samples": 5000, "rounds": 2}
+    whole = failure.workspace(**options)
+    parts = [failure.workspace_part(i, 3, **options) for i in (2, 3, 1)]
+    assert [p["part"] for p in parts] == [[2, 3], [3, 3], [1, 3]]
+    merged = failure.merge_workspace(parts, **options)
+    for key in ["stable", "held", "reachable", "retained", "neutral_only", "unstable_only"]:
+        assert merged[key] == whole[key], key
+    assert np.array_equal(merged["failed_fill"]["labels"], whole["failed_fill"]["labels"])
+    # Parts of another failure, or options, or a part missing, are refused.
+    with pytest.raises(ValueError, match="missing"):
+        failure.merge_workspace(parts[:2], **options)
+    with pytest.raises(ValueError, match="other options"):
+        failure.merge_workspace(parts, resolution=0.1, samples=5000, rounds=2, seed=2)
+    with pytest.raises(ValueError, match="torque bound"):
+        partial.merge_workspace(parts, **options)
+    with pytest.raises(ValueError, match="not a workspace part"):
+        failure.merge_workspace([{"part": [1, 1]}], **options)

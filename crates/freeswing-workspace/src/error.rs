@@ -45,7 +45,76 @@ pub enum WorkspaceError {
         /// What differs.
         field: crate::PartField,
     },
+    /// Parts that do not make one whole.
+    #[error("parts: {0}")]
+    Parts(#[from] PartsError),
     /// The model refused a configuration (not finite, wrong length).
     #[error(transparent)]
     Model(#[from] ModelError),
+}
+
+/// Why a set of parts does not make one report or workspace ([`crate::merge`],
+/// [`crate::merge_workspace`]).
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum PartsError {
+    /// No part at all.
+    #[error("no parts given")]
+    Empty,
+    /// A part of another count than the first.
+    #[error("part {index}/{count} beside parts of {expected}")]
+    OtherCount {
+        /// The part's index (from 1).
+        index: usize,
+        /// Its count.
+        count: usize,
+        /// The first part's count.
+        expected: usize,
+    },
+    /// A part no file gave.
+    #[error("part {index} of {count} is missing ({given} of {count} parts given)")]
+    Missing {
+        /// The missing part's index (from 1).
+        index: usize,
+        /// The count.
+        count: usize,
+        /// How many parts were given.
+        given: usize,
+    },
+    /// A part given twice.
+    #[error("part {index} of {count} is repeated")]
+    Repeated {
+        /// The part's index (from 1).
+        index: usize,
+        /// The count.
+        count: usize,
+    },
+    /// A report's part whose lines are not those of its joints.
+    #[error("part {index}/{count} should hold joints {expected:?}{}; it holds {got:?}{}",
+        if *index == 1 { " and the healthy arm" } else { "" },
+        if *healthy { " and a healthy arm" } else { "" })]
+    Joints {
+        /// The part's index (from 1).
+        index: usize,
+        /// The count.
+        count: usize,
+        /// The joints its shard computes ([`crate::Shard::joints`]).
+        expected: Vec<usize>,
+        /// The joints it holds.
+        got: Vec<usize>,
+        /// Whether it holds a healthy line (part 1 only should).
+        healthy: bool,
+    },
+    /// A workspace's part of another joint's failure.
+    #[error("part {index}/{count} is of joint {got}'s failure, not joint {expected}'s")]
+    OtherJoint {
+        /// The part's index (from 1).
+        index: usize,
+        /// The count.
+        count: usize,
+        /// The merge's failed joint (from 1).
+        expected: usize,
+        /// The part's.
+        got: usize,
+    },
 }

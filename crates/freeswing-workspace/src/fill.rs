@@ -29,6 +29,7 @@ pub(crate) struct FillPlan {
 
 /// One round's outcome: how much work, and the measures after it.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Round {
     /// Samples drawn so far (all rounds).
     pub samples: u64,

@@ -8,6 +8,7 @@ pub const MAX_CELLS: usize = 64_000_000;
 
 /// An axis-aligned box in the base frame, `min` to `max` in metres per axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bounds {
     /// The low corner.
     pub min: [f64; 3],

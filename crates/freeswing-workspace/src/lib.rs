@@ -39,24 +39,29 @@
 
 mod error;
 mod fill;
+#[cfg(feature = "serde")]
+mod forms;
 mod grid;
 mod halton;
 mod label;
 mod report;
 mod rests;
 mod shard;
+mod subject;
 
-pub use error::WorkspaceError;
+pub use error::{PartsError, WorkspaceError};
 pub use fill::{Record, Round};
 pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
 pub use report::{
-    Fill, HealthySummary, JointSummary, Measure, Report, ReportPart, merge, report, report_part,
-    report_part_with,
+    Fill, HealthySummary, JointSummary, Measure, Report, ReportLine, ReportPart, Retention, merge,
+    report, report_part, report_part_with,
 };
 pub use shard::{
     MAX_SHARDS, PartField, PartIdentity, Shard, WorkspacePart, merge_workspace, workspace_part,
 };
+
+pub use subject::{GridSummary, Subject, Unit};
 
 use fill::{FillPlan, Filled, boundary_error, fill};
 use freeswing_model::{Chain, Failure};
@@ -67,8 +72,10 @@ pub const MAX_SAMPLES_PER_ROUND: usize = 100_000_000;
 /// The most rounds a run accepts.
 pub const MAX_ROUNDS: usize = 1_000;
 
-/// How to compute a workspace.
+/// How to compute a workspace. In documents (feature `serde`) `samples_per_round` is written
+/// `samples` and `max_rounds` `rounds`.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WorkspaceOptions {
     /// The cell edge in metres; `None`: the reach over 40 (over 100 for a planar arm).
     pub resolution: Option<f64>,
@@ -76,8 +83,10 @@ pub struct WorkspaceOptions {
     pub bounds: Option<Bounds>,
     /// Samples per round; `None`: 4 per cell of the ball (disc) inscribed in the box (where the
     /// reach lies), at least 20,000.
+    #[cfg_attr(feature = "serde", serde(rename = "samples"))]
     pub samples_per_round: Option<usize>,
     /// The most rounds.
+    #[cfg_attr(feature = "serde", serde(rename = "rounds"))]
     pub max_rounds: usize,
     /// Rounds stop when both measures change by less than this share.
     pub tolerance: f64,
@@ -167,8 +176,12 @@ impl LabelGrid {
 /// The post-failure workspace and the healthy one on the same grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Workspace {
+    /// What it was computed for.
+    pub subject: Subject,
     /// The failed joint, numbered from 1.
     pub failed_joint: usize,
+    /// The failure's torque bound (0 for a free-swinging joint).
+    pub torque_bound: f64,
     /// Post-failure labels: stable, only unstable, unreachable.
     pub failed: LabelGrid,
     /// The healthy arm's (all joints actuated, within limits): [`Label::Stable`] for reached.
@@ -176,16 +189,82 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// What the failure leaves of the healthy workspace ([`Retention`]).
+    pub fn retention(&self) -> Retention {
+        Retention::of(&self.failed, &self.healthy)
+    }
     /// The stably reachable share of the healthy workspace, of the estimates (0 when the healthy
-    /// one is empty).
+    /// one is empty): [`Retention::retained`].
     pub fn retained(&self) -> f64 {
-        let h = self.healthy.estimate(Label::Stable);
-        if h > 0.0 {
-            self.failed.estimate(Label::Stable) / h
-        } else {
-            0.0
+        self.retention().retained
+    }
+    /// The workspace as its document states it ([`WorkspaceSummary`]).
+    pub fn summary(&self) -> WorkspaceSummary {
+        WorkspaceSummary {
+            subject: self.subject.clone(),
+            failed_joint: self.failed_joint,
+            torque_bound: self.torque_bound,
+            healthy: Measure::of(&self.healthy, Label::Stable),
+            retention: self.retention(),
+            failed_fill: FillSummary::of(&self.failed),
+            healthy_fill: FillSummary::of(&self.healthy),
         }
     }
+}
+
+/// A label grid's fill as a document states it: whether it converged, its rounds, and the
+/// labels in cell order as `[label, run]` pairs.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FillSummary {
+    /// Whether the last round changed both measures by less than the tolerance.
+    pub converged: bool,
+    /// The rounds.
+    pub rounds: Vec<Round>,
+    /// The label grid ([`LabelGrid::labels`]) run-length encoded: `[label, run]` pairs.
+    pub labels_rle: Vec<[u64; 2]>,
+}
+
+impl FillSummary {
+    /// The fill of `grid`.
+    pub fn of(grid: &LabelGrid) -> FillSummary {
+        let mut runs: Vec<[u64; 2]> = Vec::new();
+        for &b in &grid.labels {
+            match runs.last_mut() {
+                Some(last) if last[0] == u64::from(b) => last[1] += 1,
+                _ => runs.push([u64::from(b), 1]),
+            }
+        }
+        FillSummary {
+            converged: grid.converged,
+            rounds: grid.rounds.clone(),
+            labels_rle: runs,
+        }
+    }
+}
+
+/// A workspace's numbers: what it was computed for, the healthy arm's measure, what the failure
+/// leaves of it, and both fills. With the `serde` feature it is the `workspace` document
+/// (docs/json.md).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct WorkspaceSummary {
+    /// What it was computed for.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub subject: Subject,
+    /// The failed joint, numbered from 1.
+    pub failed_joint: usize,
+    /// The failure's torque bound (0 for a free-swinging joint).
+    pub torque_bound: f64,
+    /// The healthy arm's workspace.
+    pub healthy: Measure,
+    /// What the failure leaves of it.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub retention: Retention,
+    /// How the post-failure grid was filled.
+    pub failed_fill: FillSummary,
+    /// How the healthy grid was filled.
+    pub healthy_fill: FillSummary,
 }
 
 /// The grid `opts` describe for `chain`.
@@ -264,7 +343,9 @@ pub fn workspace(
     let failed = failed_workspace(failure, opts, &|d, _| progress(d, 2 * rounds))?;
     let healthy = healthy_workspace(failure, opts, &|d, _| progress(rounds + d, 2 * rounds))?;
     Ok(Workspace {
+        subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: failure.joint().get() + 1,
+        torque_bound: failure.torque_bound(),
         failed,
         healthy,
     })

@@ -11,21 +11,29 @@
 //! unsharded fill. Sampling is most of a fill's time (about nine tenths on the Panda), so the
 //! parts carry the weight and the merge, which needs the arm, is the short step.
 
+use crate::error::PartsError;
 use crate::fill::{Record, fill_from_parts, fill_part};
 use crate::rests::Source;
+use crate::subject::Subject;
 use crate::{LabelGrid, Setup, Workspace, WorkspaceError, WorkspaceOptions};
 use freeswing_model::{Chain, Failure, Fingerprint, LimitPolicy};
 
-/// What a part was computed for ([`WorkspacePart::identity`], [`crate::ReportPart::identity`]):
+/// What a part was computed for (in its [`crate::Subject`]):
 /// the merge refuses parts that differ in any of it, or (for a workspace) differ from the
 /// failure and options it is given.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PartIdentity {
     /// The arm's [`Chain::fingerprint`].
     pub fingerprint: Fingerprint,
-    /// Whether limits and stops were in force.
+    /// Whether limits and stops were in force (written as `ignore_limits`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "ignore_limits", with = "crate::forms::ignore_limits")
+    )]
     pub policy: LimitPolicy,
     /// The options the part was computed with (the grid follows from them and the arm).
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub options: WorkspaceOptions,
 }
 
@@ -142,51 +150,64 @@ impl Shard {
 }
 
 /// Checks that `shards` (sorted by index) are every part of one count, each once.
-pub(crate) fn check_parts(shards: &[Shard]) -> Result<(), WorkspaceError> {
-    let bad = |problem: String| WorkspaceError::Option {
-        field: "parts",
-        problem,
-    };
-    let count = shards
-        .first()
-        .map(|p| p.count)
-        .ok_or_else(|| bad("no parts given".into()))?;
+pub(crate) fn check_parts(shards: &[Shard]) -> Result<(), PartsError> {
+    let count = shards.first().map(|p| p.count).ok_or(PartsError::Empty)?;
     for (i, p) in shards.iter().enumerate() {
         if p.count != count {
-            return Err(bad(format!(
-                "part {}/{} beside parts of {count}",
-                p.index, p.count
-            )));
+            return Err(PartsError::OtherCount {
+                index: p.index,
+                count: p.count,
+                expected: count,
+            });
         }
         if p.index != i + 1 {
-            return Err(bad(format!(
-                "part {} of {count} is {}",
-                i + 1,
-                if p.index == i { "repeated" } else { "missing" }
-            )));
+            return Err(if p.index == i {
+                PartsError::Repeated {
+                    index: p.index,
+                    count,
+                }
+            } else {
+                PartsError::Missing {
+                    index: i + 1,
+                    count,
+                    given: shards.len(),
+                }
+            });
         }
     }
     if shards.len() != count {
-        return Err(bad(format!("{} of {count} parts given", shards.len())));
+        return Err(PartsError::Missing {
+            index: shards.len() + 1,
+            count,
+            given: shards.len(),
+        });
     }
     Ok(())
 }
 
 /// One part of a workspace's work: per fill and round, the records of the samples it drew
-/// (sorted by cell; see the module docs).
+/// (sorted by cell; see the module docs). With the `serde` feature it is the part document
+/// (docs/json.md): `part` (`[I, N]`), `setup` (the [`Subject`]), `failed_joint`,
+/// `torque_bound`, and each fill's rounds as four columns of one length (`cells`, `labels`,
+/// `samples`, `rests`), checked when read.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WorkspacePart {
     /// Which part.
+    #[cfg_attr(feature = "serde", serde(rename = "part"))]
     pub shard: Shard,
-    /// What it was computed for.
-    pub identity: PartIdentity,
+    /// What it was computed for (its identity is what the merge checks).
+    #[cfg_attr(feature = "serde", serde(rename = "setup"))]
+    pub subject: Subject,
     /// The failed joint, numbered from 1.
     pub failed_joint: usize,
     /// The failure's torque bound (0 for a free-swinging joint).
     pub torque_bound: f64,
     /// The post-failure fill's records, per round.
+    #[cfg_attr(feature = "serde", serde(with = "crate::forms::record_columns"))]
     pub failed: Vec<Vec<Record>>,
     /// The healthy fill's records, per round.
+    #[cfg_attr(feature = "serde", serde(with = "crate::forms::record_columns"))]
     pub healthy: Vec<Vec<Record>>,
 }
 
@@ -208,7 +229,7 @@ pub fn workspace_part(
     })?;
     Ok(WorkspacePart {
         shard,
-        identity: PartIdentity::of(failure.chain(), failure.limit_policy(), opts),
+        subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: failure.joint().get() + 1,
         torque_bound: failure.torque_bound(),
         failed,
@@ -232,18 +253,19 @@ pub fn merge_workspace(
     check_parts(&parts.iter().map(|p| p.shard).collect::<Vec<_>>())?;
     let joint = failure.joint().get() + 1;
     if let Some(p) = parts.iter().find(|p| p.failed_joint != joint) {
-        return Err(WorkspaceError::Option {
-            field: "parts",
-            problem: format!(
-                "part {}/{} is of joint {}'s failure, not joint {joint}'s",
-                p.shard.index(),
-                p.shard.count(),
-                p.failed_joint
-            ),
-        });
+        return Err(PartsError::OtherJoint {
+            index: p.shard.index(),
+            count: p.shard.count(),
+            expected: joint,
+            got: p.failed_joint,
+        }
+        .into());
     }
     let expected = PartIdentity::of(failure.chain(), failure.limit_policy(), opts);
-    check_identity(&expected, parts.iter().map(|p| (p.shard, &p.identity)))?;
+    check_identity(
+        &expected,
+        parts.iter().map(|p| (p.shard, &p.subject.identity)),
+    )?;
     if let Some(p) = parts
         .iter()
         .find(|p| p.torque_bound.to_bits() != failure.torque_bound().to_bits())
@@ -267,7 +289,9 @@ pub fn merge_workspace(
     let failed = merged(&s.rests, |p| &p.failed, &|d, _| progress(d, 2 * r))?;
     let healthy = merged(&s.healthy, |p| &p.healthy, &|d, _| progress(r + d, 2 * r))?;
     Ok(Workspace {
+        subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: joint,
+        torque_bound: failure.torque_bound(),
         failed,
         healthy,
     })

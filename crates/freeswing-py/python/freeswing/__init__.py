@@ -10,8 +10,10 @@ objects, and bad input raises ``ValueError`` with the library's message.
 >>> arm = freeswing.load("paper-planar")
 >>> arm.dof
 3
+>>> arm.failure(2).solve([0.41, -1.01])["n_stable"]
+2
 """
 
-from ._freeswing import Arm, __version__, embedded_arms, load, merge_report
+from ._freeswing import Arm, Failure, __version__, embedded_arms, load, merge
 
-__all__ = ["Arm", "__version__", "embedded_arms", "load", "merge_report"]
+__all__ = ["Arm", "Failure", "__version__", "embedded_arms", "load", "merge"]

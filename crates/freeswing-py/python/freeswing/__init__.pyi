@@ -30,7 +30,9 @@ def load(
 def embedded_arms() -> list[str]:
     """The names of the arms built into the library."""
 
-def merge_report(parts: Sequence[dict]) -> dict:
+Bounds = Tuple[Tuple[float, float], Tuple[float, float], Tuple[float, float]]
+
+def merge(parts: Sequence[dict]) -> dict:
     """The report every part of one count makes together (``Arm.report_part``'s dicts, any
     order): exactly ``Arm.report``'s result. ``ValueError`` for a missing or repeated part and
     for parts of other arms or options."""
@@ -52,52 +54,83 @@ class Arm:
     def reach(self) -> Optional[float]: ...
     def info(self) -> dict:
         """The arm's description: ``freeswing info --json``'s keys."""
-    def solve(
-        self,
-        failed_joint: int,
-        point: Sequence[float],
-        numeric: bool = False,
-        starts: Optional[int] = None,
-        seed: Optional[int] = None,
-        witnesses: int = 5,
-        ignore_limits: bool = False,
-        intervals: bool = False,
-    ) -> dict:
-        """Every rest reaching ``point`` (x, y or x, y, z): ``freeswing solve --json``'s keys
-        (``intervals=True``: the interval search first, as ``--intervals``)."""
     def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
         """Gravity torques g(q), shape (dof,), or (N, dof) for an (N, dof) batch."""
     def gravity_gradient(self, q: ArrayLike) -> npt.NDArray[np.float64]:
         """dg_i/dq_j, shape (dof, dof), or (N, dof, dof) for a batch."""
     def torque_hessian(self, q: ArrayLike, failed_joint: int) -> npt.NDArray[np.float64]:
         """d^2 tau_K / dq_i dq_j of joint ``failed_joint`` (from 1), (dof, dof) or (N, dof, dof)."""
+    def failure(
+        self, joint: int, torque_bound: Optional[float] = None, ignore_limits: bool = False
+    ) -> Failure:
+        """The failure of joint ``joint`` (from 1); ``torque_bound``: a partial failure;
+        ``ignore_limits``: the paper's model, no limits and no stops."""
+    def report(
+        self,
+        resolution: Optional[float] = None,
+        bounds: Optional[Bounds] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """The failure-tolerance report: ``freeswing report --json``'s keys."""
+    def report_part(
+        self,
+        index: int,
+        count: int,
+        resolution: Optional[float] = None,
+        bounds: Optional[Bounds] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+        ignore_limits: bool = False,
+    ) -> dict:
+        """Part ``index`` of ``count`` of the report, as plain data for ``merge``."""
+
+class Failure:
+    """One joint's failure of an arm (``Arm.failure``), as the library's ``Failure``."""
+
+    @property
+    def joint(self) -> int: ...
+    @property
+    def torque_bound(self) -> float: ...
+    @property
+    def ignore_limits(self) -> bool: ...
+    def with_torque_bound(self, bound: float) -> Failure:
+        """The same failure as a partial one: the joint still holds ``|tau| <= bound``."""
+    def solve(
+        self,
+        point: Sequence[float],
+        numeric: bool = False,
+        starts: Optional[int] = None,
+        seed: Optional[int] = None,
+        witnesses: int = 5,
+        intervals: bool = False,
+    ) -> dict:
+        """Every rest reaching ``point`` (x, y or x, y, z): ``freeswing solve --json``'s keys
+        (``intervals=True``: the interval search first, as ``--intervals``)."""
     def map(
         self,
-        failed_joint: int,
         grid: int = 160,
         extent: Optional[Tuple[float, float, float, float]] = None,
         counts: Literal["stable", "all"] = "stable",
         numeric: bool = False,
         starts: Optional[int] = None,
         seed: Optional[int] = None,
-        ignore_limits: bool = False,
     ) -> npt.NDArray[np.uint8]:
         """Solution counts per cell centre, shape (grid, grid), rows from the bottom."""
     def trace(
         self,
-        failed_joint: int,
         plane: Union[str, Tuple[float, float, float, float], None] = None,
         starts: int = 64,
         aimed: int = 16,
         seed: int = 1,
-        torque_bound: Optional[float] = None,
-        ignore_limits: bool = False,
     ) -> dict:
         """Boundary curves by continuation (in the slice ``plane`` of a spatial arm):
         ``freeswing trace --json``'s keys."""
     def regions(
         self,
-        failed_joint: int,
         plane: Union[str, Tuple[float, float, float, float], None] = None,
         trace_starts: int = 64,
         aimed: int = 16,
@@ -106,39 +139,38 @@ class Arm:
         with_stability: bool = False,
         merge_equal: bool = False,
         max_regions: int = 2000,
-        ignore_limits: bool = False,
     ) -> dict:
         """The regions between the curves with their counts: ``freeswing regions --json``'s keys."""
     def workspace(
         self,
-        failed_joint: int,
         resolution: Optional[float] = None,
-        bounds: Optional[Tuple[Tuple[float, float], Tuple[float, float], Tuple[float, float]]] = None,
+        bounds: Optional[Bounds] = None,
         samples: Optional[int] = None,
         rounds: int = 12,
         seed: int = 1,
-        torque_bound: Optional[float] = None,
-        ignore_limits: bool = False,
     ) -> dict:
         """The post-failure voxel workspace and the healthy one: ``freeswing workspace --json``'s
         keys, each fill's ``labels`` a uint8 array (nz, ny, nx), or (ny, nx) for a planar arm."""
-    def report(
-        self,
-        resolution: Optional[float] = None,
-        samples: Optional[int] = None,
-        rounds: int = 12,
-        seed: int = 1,
-        ignore_limits: bool = False,
-    ) -> dict:
-        """The failure-tolerance report: ``freeswing report --json``'s keys (no fingerprint)."""
-    def report_part(
+    def workspace_part(
         self,
         index: int,
         count: int,
         resolution: Optional[float] = None,
+        bounds: Optional[Bounds] = None,
         samples: Optional[int] = None,
         rounds: int = 12,
         seed: int = 1,
-        ignore_limits: bool = False,
     ) -> dict:
-        """Part ``index`` of ``count`` of the report, as plain data for ``merge_report``."""
+        """Part ``index`` of ``count`` of the workspace's samples, as plain data for
+        ``merge_workspace``."""
+    def merge_workspace(
+        self,
+        parts: Sequence[dict],
+        resolution: Optional[float] = None,
+        bounds: Optional[Bounds] = None,
+        samples: Optional[int] = None,
+        rounds: int = 12,
+        seed: int = 1,
+    ) -> dict:
+        """The workspace every part of one count makes together, with the options they were
+        computed with: exactly ``workspace``'s result."""

@@ -1,24 +1,20 @@
 //! `freeswing.Arm`: a loaded arm, its description, its gravity torques and their derivatives,
-//! and the analyses of one joint's failure.
+//! its failures (`Arm.failure`) and its failure-tolerance report.
 
 use super::convert::{Rows, rows};
 use super::detach::{self, Stop};
+use super::failure::{Failure, volume_options};
 use super::to_py;
 use super::{document, volume};
-use freeswing::documents::{InfoDoc, RegionsDoc, SolveDoc, TraceDoc};
+use freeswing::documents::InfoDoc;
 use freeswing::model::LimitPolicy;
-use freeswing::regions::RegionOptions;
-use freeswing::trace::{CurveKind, ExtremeOptions, TRACE_EXTREME_STARTS};
-use freeswing::workspace::{Bounds, Label, Measure, Shard};
-use freeswing::{
-    Chain, Failure, Grid, LoadedArm, MethodChoice, Plane, RegionsOptions, SolveOptions,
-    TraceOptions, WorkspaceOptions,
-};
+use freeswing::trace::{ExtremeOptions, TRACE_EXTREME_STARTS};
+use freeswing::workspace::{ReportPart, Shard};
+use freeswing::{Chain, LoadedArm, Plane, TraceOptions, WorkspaceOptions};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use std::sync::Arc;
 
 /// A serial arm loaded by `freeswing.load`.
@@ -34,24 +30,35 @@ impl Arm {
     fn chain(&self) -> &Chain {
         &self.arm.chain
     }
+    /// Part `shard` of the report's work, without the GIL.
+    fn part(
+        &self,
+        py: Python<'_>,
+        shard: Shard,
+        opts: WorkspaceOptions,
+        ignore_limits: bool,
+    ) -> PyResult<ReportPart> {
+        let arm = Arc::clone(&self.arm);
+        detach::run(py, move |stop: &Stop| {
+            freeswing::workspace::report_part(
+                &arm.chain,
+                policy(ignore_limits),
+                shard,
+                &opts,
+                &|_, _| stop.check(),
+            )
+            .map_err(|e| to_py(e.into()))
+        })
+    }
 }
 
-/// The failure of joint `number` (from 1) of `chain`, limits respected unless `ignore_limits`.
-fn failure(
-    chain: &Chain,
-    number: usize,
-    ignore_limits: bool,
-) -> Result<Failure<'_>, freeswing::Error> {
-    let policy = if ignore_limits {
+/// The limit policy of `ignore_limits`.
+fn policy(ignore_limits: bool) -> LimitPolicy {
+    if ignore_limits {
         LimitPolicy::Ignore
     } else {
         LimitPolicy::Respect
-    };
-    Ok(Failure::with_policy(
-        chain,
-        chain.joint_number(number)?,
-        policy,
-    )?)
+    }
 }
 
 /// Per configuration of `rows`, `each(workspace)` after the workspace took it: `width` values.
@@ -221,361 +228,72 @@ impl Arm {
         square(py, out, n, q.batch)
     }
 
-    /// Every rest of joint `failed_joint`'s failure with the tip at `point` (x, y for a planar
-    /// arm; x, y, z for a spatial one): a dict with the keys of `freeswing solve --json`
-    /// (docs/json.md). The paper's polynomial where it applies (every solution, certified), else
-    /// homotopy continuation where it applies (with `intervals=True` the interval search
-    /// first: no generic solve, milliseconds for one point), else (or with
-    /// `numeric=True`) the numeric solver from `starts` seeded starts; when the rests form a
-    /// family (a redundant arm) the counts are `None` and `solutions` holds up to `witnesses`
-    /// of them, stable first.
-    #[pyo3(signature = (failed_joint, point, numeric=false, starts=None, seed=None, witnesses=5, ignore_limits=false, intervals=false))]
-    #[allow(clippy::too_many_arguments)]
-    fn solve<'py>(
+    /// The failure of joint `joint` (from 1): a `freeswing.Failure`, whose methods (`solve`,
+    /// `trace`, `regions`, `map`, `workspace`, `workspace_part`, `merge_workspace`) analyse it.
+    /// `torque_bound`: a partial failure (the joint still holds `|tau| <= torque_bound`);
+    /// `ignore_limits`: the paper's model, no limits and no stops.
+    #[pyo3(signature = (joint, torque_bound=None, ignore_limits=false))]
+    fn failure(
         &self,
-        py: Python<'py>,
-        failed_joint: usize,
-        point: Vec<f64>,
-        numeric: bool,
-        starts: Option<usize>,
-        seed: Option<u64>,
-        witnesses: usize,
-        ignore_limits: bool,
-        intervals: bool,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        if numeric && intervals {
-            return Err(PyValueError::new_err(
-                "numeric=True and intervals=True ask for two methods: give one",
-            ));
-        }
-        let defaults = SolveOptions::default();
-        let opts = SolveOptions {
-            starts: starts.unwrap_or(defaults.starts),
-            seed: seed.unwrap_or(defaults.seed),
-            ..defaults
-        };
-        let choice = if numeric {
-            MethodChoice::Numeric
-        } else if intervals {
-            MethodChoice::IntervalsFirst
-        } else {
-            MethodChoice::Automatic
-        };
-        let arm = Arc::clone(&self.arm);
-        let doc = detach::run(py, move |_: &Stop| {
-            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
-            let rows = failure.task().count();
-            if point.len() != rows {
-                return Err(PyValueError::new_err(format!(
-                    "point has {} coordinates; this arm's tip takes {rows} ({})",
-                    point.len(),
-                    if rows == 2 { "x, y" } else { "x, y, z" }
-                )));
-            }
-            opts.validate().map_err(|e| to_py(e.into()))?;
-            let found = freeswing::solve_at(&failure, &point, choice, &opts).map_err(to_py)?;
-            Ok(SolveDoc::of(&failure, point, &found, witnesses))
-        })?;
-        document(py, &doc)
-    }
-
-    /// The boundary curves of joint `failed_joint`'s post-failure workspace by continuation
-    /// (Figures 5-9), in the slice `plane` for a spatial arm (`"z=1"`, `"x=0.3"`, or
-    /// `(nx, ny, nz, c)` for `n . p = c`): a dict with the keys of `freeswing trace --json`
-    /// (docs/json.md). `starts` random starts per kind of curve, `aimed` in-plane directions of
-    /// starts aimed at the boundary (0: none), `torque_bound` for a partial failure. Releases
-    /// the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (failed_joint, plane=None, starts=64, aimed=16, seed=1, torque_bound=None, ignore_limits=false))]
-    #[allow(clippy::too_many_arguments)]
-    fn trace<'py>(
-        &self,
-        py: Python<'py>,
-        failed_joint: usize,
-        plane: Option<PlaneArg>,
-        starts: usize,
-        aimed: usize,
-        seed: u64,
+        joint: usize,
         torque_bound: Option<f64>,
         ignore_limits: bool,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let plane = plane.map(PlaneArg::into_plane).transpose()?;
-        let opts = trace_options(starts, aimed, seed);
-        let arm = Arc::clone(&self.arm);
-        let doc = detach::run(py, move |stop: &Stop| {
-            let mut failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
-            if let Some(t) = torque_bound {
-                failure = failure.with_torque_bound(t).map_err(|e| to_py(e.into()))?;
-            }
-            let plane = Plane::check_for(&failure, plane).map_err(|e| to_py(e.into()))?;
-            let start = std::time::Instant::now();
-            let t =
-                freeswing::trace::trace_with_progress(&failure, plane, &opts, &|_, _| stop.check())
-                    .map_err(|e| to_py(e.into()))?;
-            Ok(TraceDoc::of(
-                &failure,
-                &t,
-                starts,
-                seed,
-                start.elapsed().as_secs_f64(),
-            ))
-        })?;
-        document(py, &doc)
+    ) -> PyResult<Failure> {
+        Failure::new(
+            Arc::clone(&self.arm),
+            joint,
+            policy(ignore_limits),
+            torque_bound.unwrap_or(0.0),
+        )
     }
 
-    /// The regions between the boundary curves with their solution counts (Figure 9), in the
-    /// slice `plane` for a spatial arm: a dict with the keys of `freeswing regions --json`
-    /// (docs/json.md). `trace_starts` and `aimed` as `trace`'s `starts` and `aimed`, `starts`
-    /// numeric starts per sample point; `with_stability`: stability-change curves bound regions
-    /// too (always so for a redundant arm); `merge_equal`: merge neighbours with equal counts.
-    /// Releases the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (failed_joint, plane=None, trace_starts=64, aimed=16, starts=200, seed=1, with_stability=false, merge_equal=false, max_regions=2000, ignore_limits=false))]
+    /// The failure-tolerance report: every joint's failure in turn against the healthy
+    /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md). Options as
+    /// for `Failure.workspace`. Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
     #[allow(clippy::too_many_arguments)]
-    fn regions<'py>(
+    fn report<'py>(
         &self,
         py: Python<'py>,
-        failed_joint: usize,
-        plane: Option<PlaneArg>,
-        trace_starts: usize,
-        aimed: usize,
-        starts: usize,
-        seed: u64,
-        with_stability: bool,
-        merge_equal: bool,
-        max_regions: usize,
-        ignore_limits: bool,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let plane = plane.map(PlaneArg::into_plane).transpose()?;
-        let arm = Arc::clone(&self.arm);
-        let doc = detach::run(py, move |stop: &Stop| {
-            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
-            let plane = Plane::check_for(&failure, plane).map_err(|e| to_py(e.into()))?;
-            let mut classify = RegionOptions::for_failure(&failure);
-            if with_stability && !classify.kinds.contains(&CurveKind::Stability) {
-                classify.kinds.push(CurveKind::Stability);
-            }
-            let opts = RegionsOptions {
-                trace: trace_options(trace_starts, aimed, seed),
-                classify: RegionOptions {
-                    starts,
-                    seed,
-                    merge_equal,
-                    max_regions,
-                    ..classify
-                },
-            };
-            let start = std::time::Instant::now();
-            let (_, r) = freeswing::regions_of(&failure, plane, &opts, &|_, _, _| stop.check())
-                .map_err(to_py)?;
-            Ok(RegionsDoc::of(
-                &failure,
-                plane,
-                &r,
-                start.elapsed().as_secs_f64(),
-            ))
-        })?;
-        document(py, &doc)
-    }
-
-    /// The post-failure workspace of joint `failed_joint` as a voxel volume, and the healthy
-    /// arm's on the same grid: a dict with the keys of `freeswing workspace --json`
-    /// (docs/json.md), each fill's label grid as `labels`, a `uint8` array of shape
-    /// `(nz, ny, nx)` (`(ny, nx)` for a planar arm), in place of `labels_rle`. `resolution`: the
-    /// cell edge (m); `bounds`: `((xmin, xmax), (ymin, ymax), (zmin, zmax))`; `torque_bound`: a
-    /// partial failure. Releases the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (failed_joint, resolution=None, bounds=None, samples=None, rounds=12, seed=1, torque_bound=None, ignore_limits=false))]
-    #[allow(clippy::too_many_arguments)]
-    fn workspace<'py>(
-        &self,
-        py: Python<'py>,
-        failed_joint: usize,
         resolution: Option<f64>,
         bounds: Option<[(f64, f64); 3]>,
         samples: Option<usize>,
         rounds: usize,
         seed: u64,
-        torque_bound: Option<f64>,
         ignore_limits: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let opts = WorkspaceOptions {
-            resolution,
-            bounds: bounds.map(|b| Bounds {
-                min: b.map(|r| r.0),
-                max: b.map(|r| r.1),
-            }),
-            samples_per_round: samples,
-            max_rounds: rounds,
-            seed,
-            ..WorkspaceOptions::default()
-        };
-        let arm = Arc::clone(&self.arm);
-        let start = std::time::Instant::now();
-        let w = detach::run(py, move |stop: &Stop| {
-            let mut failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
-            if let Some(t) = torque_bound {
-                failure = failure.with_torque_bound(t).map_err(|e| to_py(e.into()))?;
-            }
-            freeswing::workspace::workspace(&failure, &opts, &|_, _| stop.check())
-                .map_err(|e| to_py(e.into()))
-        })?;
-        let seconds = start.elapsed().as_secs_f64();
-        let chain = self.chain();
-        let d = PyDict::new(py);
-        d.set_item("arm", chain.name())?;
-        d.set_item("fingerprint", chain.fingerprint().to_string())?;
-        d.set_item("failed_joint", w.failed_joint)?;
-        d.set_item("unit", if chain.is_planar() { "m^2" } else { "m^3" })?;
-        d.set_item("grid", volume::grid_dict(py, &w.failed.grid)?)?;
-        let healthy = Measure::of(&w.healthy, Label::Stable);
-        let [s, h, r] = [Label::Stable, Label::Neutral, Label::Unstable]
-            .map(|l| Measure::of(&w.failed, l).estimate);
-        let [stable, held, reachable] = volume::measures(&w.failed);
-        d.set_item("healthy", volume::MeasureOut::of(&healthy))?;
-        d.set_item("stable", stable)?;
-        d.set_item("held", held)?;
-        d.set_item("reachable", reachable)?;
-        d.set_item("neutral_only", h - s)?;
-        d.set_item("unstable_only", r - h)?;
-        d.set_item("retained", w.retained())?;
-        d.set_item("failed_fill", volume::fill_dict(py, &w.failed)?)?;
-        d.set_item("healthy_fill", volume::fill_dict(py, &w.healthy)?)?;
-        d.set_item("seconds", seconds)?;
-        Ok(d)
-    }
-
-    /// The failure-tolerance report: every joint's failure in turn against the healthy
-    /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md). Options as
-    /// for `workspace`. Releases the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (resolution=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
-    fn report<'py>(
-        &self,
-        py: Python<'py>,
-        resolution: Option<f64>,
-        samples: Option<usize>,
-        rounds: usize,
-        seed: u64,
-        ignore_limits: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let part = self.report_part(py, 1, 1, resolution, samples, rounds, seed, ignore_limits)?;
-        merge_report(py, vec![part])
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let part = self.part(
+            py,
+            Shard::whole(),
+            volume_options(resolution, bounds, samples, rounds, seed),
+            ignore_limits,
+        )?;
+        let report = freeswing::workspace::merge(vec![part]).map_err(|e| to_py(e.into()))?;
+        document(py, &report)
     }
 
     /// Part `index` (from 1) of `count` of the report's work (the joints `j` with
     /// `(j - 1) mod count = index - 1`, the healthy arm in part 1), as a dict of plain data
-    /// (it pickles, so a Dask worker can hand it back); `freeswing.merge_report(parts)` joins
-    /// every part of one count into exactly `report`'s result.
-    #[pyo3(signature = (index, count, resolution=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
+    /// (the part document of docs/json.md; it pickles, so a Dask worker can hand it back);
+    /// `freeswing.merge(parts)` joins every part of one count into exactly `report`'s result.
+    #[pyo3(signature = (index, count, resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
     #[allow(clippy::too_many_arguments)]
-    fn report_part(
+    fn report_part<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         index: usize,
         count: usize,
         resolution: Option<f64>,
+        bounds: Option<[(f64, f64); 3]>,
         samples: Option<usize>,
         rounds: usize,
         seed: u64,
         ignore_limits: bool,
-    ) -> PyResult<volume::PartOut> {
-        let shard = Shard::new(index, count).map_err(|e| to_py(e.into()))?;
-        let opts = WorkspaceOptions {
-            resolution,
-            samples_per_round: samples,
-            max_rounds: rounds,
-            seed,
-            ..WorkspaceOptions::default()
-        };
-        let chain = self.chain();
-        let grid = freeswing::workspace::grid_for(chain, &opts).map_err(|e| to_py(e.into()))?;
-        let head = PyDict::new(py);
-        head.set_item("arm", chain.name())?;
-        head.set_item("dof", chain.dof())?;
-        head.set_item("unit", if chain.is_planar() { "m^2" } else { "m^3" })?;
-        head.set_item("grid", volume::grid_dict(py, &grid)?)?;
-        head.set_item("resolution", resolution)?;
-        head.set_item("samples", samples)?;
-        head.set_item("rounds", rounds)?;
-        head.set_item("seed", seed)?;
-        head.set_item("ignore_limits", ignore_limits)?;
-        head.set_item("fingerprint", chain.fingerprint().to_string())?;
-        let setup = format!(
-            "{} {} resolution={resolution:?} samples={samples:?} rounds={rounds} seed={seed} ignore_limits={ignore_limits}",
-            chain.name(),
-            chain.fingerprint()
-        );
-        let policy = if ignore_limits {
-            LimitPolicy::Ignore
-        } else {
-            LimitPolicy::Respect
-        };
-        let arm = Arc::clone(&self.arm);
-        let part = detach::run(py, move |stop: &Stop| {
-            freeswing::workspace::report_part(&arm.chain, policy, shard, &opts, &|_, _| {
-                stop.check()
-            })
-            .map_err(|e| to_py(e.into()))
-        })?;
-        Ok(volume::PartOut::of(&part, setup, head.unbind()))
-    }
-
-    /// The solution-count map of joint `failed_joint`'s failure (Figures 2-3): a `(grid, grid)`
-    /// `uint8` array of the number of `counts="stable"` (or `"all"`) rests reaching each cell
-    /// centre, rows from the bottom (`y` up) as in `freeswing map --json`'s `stable_counts`.
-    /// `extent` is `(xmin, xmax, ymin, ymax)` (default: the square holding the reach). The
-    /// paper's polynomial where it applies, else (or with `numeric=True`) the numeric solver
-    /// from `starts` seeded starts per cell (default `freeswing::MAP_STARTS`, 32, as the command
-    /// line's). Planar arms only; releases the GIL, Ctrl-C stops it.
-    #[pyo3(signature = (failed_joint, grid=160, extent=None, counts="stable", numeric=false, starts=None, seed=None, ignore_limits=false))]
-    #[allow(clippy::too_many_arguments)]
-    fn map<'py>(
-        &self,
-        py: Python<'py>,
-        failed_joint: usize,
-        grid: usize,
-        extent: Option<[f64; 4]>,
-        counts: &str,
-        numeric: bool,
-        starts: Option<usize>,
-        seed: Option<u64>,
-        ignore_limits: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let stable = match counts {
-            "stable" => true,
-            "all" => false,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "counts={other:?}: \"stable\" or \"all\""
-                )));
-            }
-        };
-        let arm = Arc::clone(&self.arm);
-        let defaults = SolveOptions::default();
-        let opts = SolveOptions {
-            starts: starts.unwrap_or(freeswing::MAP_STARTS),
-            seed: seed.unwrap_or(defaults.seed),
-            ..defaults
-        };
-        let map = detach::run(py, move |stop: &Stop| {
-            let failure = failure(&arm.chain, failed_joint, ignore_limits).map_err(to_py)?;
-            let grid = match extent {
-                Some(e) => Grid::new(grid, e).map_err(|e| to_py(e.into()))?,
-                None => freeswing::default_map_grid(&failure, grid).map_err(to_py)?,
-            };
-            let choice = if numeric {
-                MethodChoice::Numeric
-            } else {
-                MethodChoice::Automatic
-            };
-            let (map, _) =
-                freeswing::count_map(&failure, grid, choice, &opts, &|_, _| stop.check())
-                    .map_err(to_py)?;
-            Ok(map)
-        })?;
-        let rows = if stable { &map.stable } else { &map.all };
-        let n = rows.len();
-        let flat: Vec<u8> = rows.iter().flatten().copied().collect();
-        let a = Array2::from_shape_vec((n, flat.len() / n.max(1)), flat)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(a.into_pyarray(py).into_any())
+        let shard = Shard::new(index, count).map_err(|e| to_py(e.into()))?;
+        let opts = volume_options(resolution, bounds, samples, rounds, seed);
+        let part = self.part(py, shard, opts, ignore_limits)?;
+        document(py, &part)
     }
 }
 
@@ -603,13 +321,16 @@ fn square(
 /// order): exactly what `Arm.report` returns for the same options. Raises `ValueError` for a
 /// missing or repeated part and for parts of other arms or options.
 #[pyfunction]
-pub(crate) fn merge_report<'py>(
+pub(crate) fn merge<'py>(
     py: Python<'py>,
-    parts: Vec<volume::PartOut>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (parts, head) = volume::parts_from(py, parts)?;
+    parts: Vec<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let parts: Vec<ReportPart> = parts
+        .iter()
+        .map(|p| volume::from_document(py, p, "report part"))
+        .collect::<PyResult<_>>()?;
     let report = freeswing::workspace::merge(parts).map_err(|e| to_py(e.into()))?;
-    volume::report_dict(py, head, &report)
+    document(py, &report)
 }
 
 /// A slice plane as Python gives it: `"z=1"` (or `x=`, `y=`, or `"nx,ny,nz,c"`), or a tuple
@@ -621,7 +342,7 @@ pub(crate) enum PlaneArg {
 }
 
 impl PlaneArg {
-    fn into_plane(self) -> PyResult<Plane> {
+    pub(crate) fn into_plane(self) -> PyResult<Plane> {
         match self {
             PlaneArg::Text(s) => s.parse::<Plane>().map_err(|e| to_py(e.into())),
             PlaneArg::Numbers([x, y, z, c]) => {
@@ -633,7 +354,7 @@ impl PlaneArg {
 
 /// The tracer's options: `starts` random starts of `seed`, starts aimed in `aimed` directions
 /// (none for 0), the rest the library's defaults (as `freeswing trace` takes them).
-fn trace_options(starts: usize, aimed: usize, seed: u64) -> TraceOptions {
+pub(crate) fn trace_options(starts: usize, aimed: usize, seed: u64) -> TraceOptions {
     TraceOptions {
         starts,
         seed,

@@ -4,6 +4,7 @@
 mod arm;
 mod convert;
 mod detach;
+mod failure;
 mod volume;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -69,7 +70,8 @@ fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::Arm>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(embedded_arms, m)?)?;
-    m.add_function(wrap_pyfunction!(arm::merge_report, m)?)?;
+    m.add_class::<failure::Failure>()?;
+    m.add_function(wrap_pyfunction!(arm::merge, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -194,13 +194,13 @@ fn merged_shards_are_the_whole_report() {
         .with_gravity(freeswing_model::Vec3::new(-9.81, 0.0, 0.0))
         .unwrap();
     let mut mixed = parts.clone();
-    mixed[0].identity.fingerprint = other_arm.fingerprint();
+    mixed[0].subject.identity.fingerprint = other_arm.fingerprint();
     assert_eq!(mismatch(mixed), PartField::Arm);
     let mut mixed = parts.clone();
-    mixed[1].identity.policy = LimitPolicy::Ignore;
+    mixed[1].subject.identity.policy = LimitPolicy::Ignore;
     assert_eq!(mismatch(mixed), PartField::LimitPolicy);
     let mut mixed = parts.clone();
-    mixed[2].identity.options.seed += 1;
+    mixed[2].subject.identity.options.seed += 1;
     let e = mismatch(mixed);
     assert_eq!(e, PartField::Options);
     assert!(e.to_string().contains("other options"));

@@ -334,7 +334,8 @@ pub fn workspace_scene(
 
 /// The report's bar chart: per joint, the share of the healthy workspace still reachable with a
 /// stable rest (dark) and only unstably (light), the worst joint marked.
-pub fn report_scene(report: &Report, arm: &str) -> Scene {
+pub fn report_scene(report: &Report) -> Scene {
+    let arm = &report.subject.arm;
     let n = report.joints.len().max(1);
     let bar = 48.0;
     let left = 70.0;
@@ -366,7 +367,7 @@ pub fn report_scene(report: &Report, arm: &str) -> Scene {
             Anchor::End,
         ));
     }
-    let worst = report.worst().map(|j| j.joint);
+    let worst = report.worst_joint;
     for (i, j) in report.joints.iter().enumerate() {
         let x = left + 12.0 + i as f64 * (bar + 24.0);
         let share = |v: f64| {
@@ -376,9 +377,9 @@ pub fn report_scene(report: &Report, arm: &str) -> Scene {
                 0.0
             }
         };
-        let s = share(j.stable.estimate);
-        let n = share(j.held.estimate).max(s);
-        let r = share(j.reachable.estimate).max(n);
+        let s = share(j.retention.stable.estimate);
+        let n = share(j.retention.held.estimate).max(s);
+        let r = share(j.retention.reachable.estimate).max(n);
         for (top, bottom, rgb) in [(r, n, UNSTABLE), (n, s, NEUTRAL)] {
             scene.items.push(Item::Rect(
                 x,
