@@ -43,6 +43,7 @@ mod index;
 mod joint;
 mod kinematics;
 mod load;
+mod option;
 mod read;
 mod spatial;
 #[cfg(feature = "proptest")]
@@ -68,6 +69,7 @@ pub use joint::{
 };
 pub use kinematics::{JacobianRows, Kinematics};
 pub use load::{ArmFormat, LoadError, LoadOptions, LoadedArm, UrdfDetails, load};
+pub use option::OptionProblem;
 pub use spatial::{Pose, Vec3};
 pub use urdf::{
     MAX_URDF_BYTES, MAX_URDF_DEPTH, UrdfArm, UrdfError, UrdfOptions, UrdfProblem, UrdfWarning,

@@ -751,7 +751,9 @@ pub fn classify_with_progress(
     if opts.kinds.is_empty() {
         return Err(freeswing_trace::TraceError::BadOption {
             option: "kinds",
-            problem: "no kind of curve bounds the regions".into(),
+            problem: freeswing_model::OptionProblem::Empty {
+                needs: "a kind of curve to bound the regions",
+            },
         }
         .into());
     }

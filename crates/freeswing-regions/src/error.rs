@@ -33,7 +33,7 @@ pub enum RegionsError {
     Grid(#[from] GridError),
     /// A failure whose counts cannot be mapped.
     #[error("cannot map this failure: {0}")]
-    NotMappable(String),
+    NotMappable(Unmappable),
     /// An arrangement tolerance that is not a positive finite number.
     #[error("the snapping tolerance must be positive and finite, got {0}")]
     BadTolerance(f64),
@@ -143,4 +143,24 @@ fn policy_words(p: freeswing_model::LimitPolicy) -> &'static str {
         freeswing_model::LimitPolicy::Respect => "in force",
         freeswing_model::LimitPolicy::Ignore => "ignored",
     }
+}
+
+/// Why a failure's rests have no count map ([`RegionsError::NotMappable`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Unmappable {
+    /// A spatial arm: its points do not lie in one plane.
+    #[error(
+        "maps are of planar arms (the base x-y plane); for a spatial arm trace a slice and count its regions"
+    )]
+    Spatial,
+    /// A planar arm of other than three joints: the rests reaching a point are not finitely many.
+    #[error(
+        "a planar arm with {dof} joints has {} rests reaching a point; a map counts finitely many (three joints)",
+        if *dof > 3 { "families of" } else { "no or infinitely many" }
+    )]
+    Joints {
+        /// The arm's joints.
+        dof: usize,
+    },
 }

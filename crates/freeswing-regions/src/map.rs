@@ -2,7 +2,7 @@
 //! limits in force, on a stop) at every cell centre of a grid, by the polynomial method (the
 //! paper's Figures 2 and 3) or by the numeric solver.
 
-use crate::error::RegionsError;
+use crate::error::{RegionsError, Unmappable};
 use crate::grid::Grid;
 use freeswing_model::{JacobianRows, JointIndex};
 use freeswing_rests::PointSolver;
@@ -115,20 +115,11 @@ pub fn numeric_map(
 ) -> Result<SolutionMap, RegionsError> {
     let failure = solver.failure();
     if failure.task() != JacobianRows::PlanarXY {
-        return Err(RegionsError::NotMappable(
-            "maps are of planar arms (the base x-y plane); for a spatial arm trace a slice and count its regions".into(),
-        ));
+        return Err(RegionsError::NotMappable(Unmappable::Spatial));
     }
-    if failure.chain().dof() != 3 {
-        return Err(RegionsError::NotMappable(format!(
-            "a planar arm with {} joints has {} rests reaching a point; a map counts finitely many (three joints)",
-            failure.chain().dof(),
-            if failure.chain().dof() > 3 {
-                "families of"
-            } else {
-                "no or infinitely many"
-            }
-        )));
+    let dof = failure.chain().dof();
+    if dof != 3 {
+        return Err(RegionsError::NotMappable(Unmappable::Joints { dof }));
     }
     let done = AtomicUsize::new(0);
     let n = grid.n();

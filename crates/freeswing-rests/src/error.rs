@@ -62,6 +62,6 @@ pub enum RestsError {
         /// The option's name.
         option: &'static str,
         /// What is wrong with its value.
-        problem: String,
+        problem: freeswing_model::OptionProblem,
     },
 }

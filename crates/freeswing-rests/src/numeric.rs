@@ -13,6 +13,7 @@ use crate::rest::Rest;
 use crate::small::{MAX_SMALL, solve_symmetric};
 use crate::starts::random_configuration;
 use freeswing_gravity::{FailureWorkspace, Stability};
+use freeswing_model::OptionProblem;
 use freeswing_model::{Failure, Level, RestKind};
 use freeswing_polyroot::rng::SplitMix64;
 use nalgebra::{DMatrix, DVector};
@@ -50,18 +51,10 @@ impl SolveOptions {
     /// Checks every choice: `starts` in 1..=[`MAX_SOLVE_STARTS`], `max_iterations` in
     /// 1..=[`MAX_SOLVE_ITERATIONS`].
     pub fn validate(&self) -> Result<(), RestsError> {
-        if !(1..=MAX_SOLVE_STARTS).contains(&self.starts) {
-            return Err(RestsError::BadOption {
-                option: "starts",
-                problem: format!("{}: give 1 to {MAX_SOLVE_STARTS}", self.starts),
-            });
-        }
-        if !(1..=MAX_SOLVE_ITERATIONS).contains(&self.max_iterations) {
-            return Err(RestsError::BadOption {
-                option: "max_iterations",
-                problem: format!("{}: give 1 to {MAX_SOLVE_ITERATIONS}", self.max_iterations),
-            });
-        }
+        let bad = |option| move |problem| RestsError::BadOption { option, problem };
+        OptionProblem::count(self.starts, 1, MAX_SOLVE_STARTS).map_err(bad("starts"))?;
+        OptionProblem::count(self.max_iterations, 1, MAX_SOLVE_ITERATIONS)
+            .map_err(bad("max_iterations"))?;
         Ok(())
     }
 }
@@ -343,7 +336,7 @@ pub fn continue_stop_rest(
     let Some(stop) = failure.stop_value(rest) else {
         return Err(RestsError::BadOption {
             option: "rest",
-            problem: format!("{rest} is not a stop of this failure"),
+            problem: OptionProblem::NotAStop { rest },
         });
     };
     failure.chain().check_configuration(q)?;
@@ -362,12 +355,12 @@ fn continue_along(
     check_point(failure, segment.from)?;
     check_point(failure, segment.to)?;
     failure.chain().check_configuration(q)?;
-    if segment.steps > MAX_CONTINUATION_STEPS {
-        return Err(RestsError::BadOption {
+    OptionProblem::count(segment.steps, 0, MAX_CONTINUATION_STEPS).map_err(|problem| {
+        RestsError::BadOption {
             option: "steps",
-            problem: format!("{}: give at most {MAX_CONTINUATION_STEPS}", segment.steps),
-        });
-    }
+            problem,
+        }
+    })?;
     let mut newton = Newton::new(failure, equations);
     let mut q = q.to_vec();
     let steps = segment.steps.max(1);

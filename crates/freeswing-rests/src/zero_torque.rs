@@ -283,6 +283,18 @@ pub struct ZeroTorqueSystem {
     /// The revolute joints' `(c index, group)`: the circle equations, in order.
     circles: Vec<(usize, usize)>,
     structure: Structure,
+    /// The chain's fingerprint, the failed joint and the stop held, mixed
+    /// ([`PolySystem::identity`]): the system is a function of these.
+    identity: u64,
+}
+
+/// The identity of the system of `chain` (its fingerprint) with joint `k` failed, held at `stop`.
+fn identity_of(fingerprint: u64, k: usize, stop: Option<f64>) -> u64 {
+    [fingerprint, k as u64, stop.map_or(u64::MAX, f64::to_bits)]
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, v| {
+            (h ^ v).wrapping_mul(0x0000_0100_0000_01b3).rotate_left(29)
+        })
 }
 
 impl ZeroTorqueSystem {
@@ -403,6 +415,7 @@ impl ZeroTorqueSystem {
             size,
             circles: circle_rows,
             structure,
+            identity: identity_of(chain.fingerprint().0, k, stop),
         })
     }
 
@@ -923,6 +936,9 @@ impl PolySystem for ZeroTorqueSystem {
     }
     fn structure(&self) -> &Structure {
         &self.structure
+    }
+    fn identity(&self) -> Option<u64> {
+        Some(self.identity)
     }
     fn evaluate<T: Scalar>(&self, x: &[T], h: &[T], a: &[T], f: &mut [T], jac: Option<&mut [T]>) {
         self.fill(x, h, a, f, jac, true);

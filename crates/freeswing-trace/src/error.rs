@@ -56,7 +56,7 @@ pub enum TraceError {
         /// The option's name.
         option: &'static str,
         /// What is wrong with its value.
-        problem: String,
+        problem: freeswing_model::OptionProblem,
     },
 }
 

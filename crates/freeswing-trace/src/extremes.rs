@@ -20,6 +20,7 @@
 use crate::error::TraceError;
 use crate::plane::Plane;
 use freeswing_gravity::{FailureWorkspace, NeutralReason, Stability};
+use freeswing_model::OptionProblem;
 use freeswing_model::{Failure, JacobianRows, JointIndex, Level, Vec3};
 use freeswing_polyroot::rng::SplitMix64;
 use freeswing_rests::newton;
@@ -75,12 +76,8 @@ impl ExtremeOptions {
                 MAX_EXTREME_ITERATIONS,
             ),
         ] {
-            if !(1..=most).contains(&v) {
-                return Err(TraceError::BadOption {
-                    option,
-                    problem: format!("{v}: give 1 to {most}"),
-                });
-            }
+            OptionProblem::count(v, 1, most)
+                .map_err(|problem| TraceError::BadOption { option, problem })?;
         }
         Ok(())
     }

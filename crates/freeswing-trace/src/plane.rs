@@ -2,6 +2,7 @@
 //! workspace is traced where it meets a plane.
 
 use crate::error::TraceError;
+use freeswing_model::OptionProblem;
 use freeswing_model::{Failure, JacobianRows, Vec3};
 use std::str::FromStr;
 
@@ -146,7 +147,10 @@ impl FromStr for Plane {
     fn from_str(s: &str) -> Result<Plane, TraceError> {
         let bad = || TraceError::BadOption {
             option: "plane",
-            problem: format!("{s:?}: write z=1 (or x=, y=) or nx,ny,nz,c"),
+            problem: OptionProblem::Unreadable {
+                text: s.to_string(),
+                form: "z=1 (or x=, y=) or nx,ny,nz,c",
+            },
         };
         if let Some((axis, value)) = s.split_once('=') {
             let c: f64 = value.trim().parse().map_err(|_| bad())?;

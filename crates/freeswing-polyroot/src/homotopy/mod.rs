@@ -55,6 +55,7 @@ pub const MAX_START_PATHS: u64 = 100_000;
 
 /// Why a homotopy solve could not be made.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum HomotopyError {
     /// The start system would have too many paths.
     #[error("the start system has {paths} paths, more than the {MAX_START_PATHS} allowed")]
@@ -73,12 +74,24 @@ pub enum HomotopyError {
     /// The system is larger than the solver's buffers.
     #[error("{0} variables: the solver takes at most {MAX_VARIABLES}")]
     Size(usize),
+    /// Generic solutions of another system than the one to solve ([`solve_at`]).
+    #[error(
+        "the generic solutions were computed for another system ({what} differs): solve a generic instance of this one"
+    )]
+    OtherSystem {
+        /// What differs: `"the structure"`, `"the parameter count"` or `"the identity"`.
+        what: &'static str,
+    },
 }
 
 /// The solutions of one generic instance `F(x; a0) = 0`, the start of every parameter
 /// homotopy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GenericSolutions {
+    /// What they were computed for: the system's structure and identity
+    /// ([`PolySystem::identity`]).
+    structure: Structure,
+    identity: Option<u64>,
     parameters: Vec<C64>,
     chart: Chart,
     /// Projective points `(x, h)` on the chart.
@@ -182,6 +195,8 @@ impl GenericSolutions {
         }
         let agreed = clean == MONODROMY_LOOPS;
         Ok(GenericSolutions {
+            structure: system.structure().clone(),
+            identity: system.identity(),
             parameters,
             chart,
             solutions,
@@ -190,6 +205,20 @@ impl GenericSolutions {
             from_start_paths,
             agreed,
         })
+    }
+    /// Whether these are solutions of `system`: the same structure and parameter count, and
+    /// the same identity where the system has one; [`HomotopyError::OtherSystem`] otherwise.
+    pub fn check_system<S: PolySystem>(&self, system: &S) -> Result<(), HomotopyError> {
+        let what = if self.structure != *system.structure() {
+            "the structure"
+        } else if self.parameters.len() != system.parameter_count() {
+            "the parameter count"
+        } else if self.identity != system.identity() {
+            "the identity"
+        } else {
+            return Ok(());
+        };
+        Err(HomotopyError::OtherSystem { what })
     }
     /// The generic complex parameters `a0`.
     pub fn parameters(&self) -> &[C64] {
@@ -588,13 +617,15 @@ fn mirrored<S: PolySystem>(
 }
 
 /// Every isolated solution of `F(x; a1) = 0` (real parameters), by the parameter homotopy from
-/// `generic`, each regular one certified.
+/// `generic`, each regular one certified. `generic` must be of `system`
+/// ([`GenericSolutions::check_system`]; another system's is an error).
 pub fn solve_at<S: PolySystem>(
     system: &S,
     generic: &GenericSolutions,
     target: &[f64],
     opts: &TrackOptions,
 ) -> Result<Solutions, HomotopyError> {
+    generic.check_system(system)?;
     let p = system.parameter_count();
     if target.len() != p {
         return Err(HomotopyError::Parameters {

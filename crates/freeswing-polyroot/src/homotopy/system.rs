@@ -88,6 +88,13 @@ pub trait PolySystem: Sync {
     /// `dF/da . da` (the derivative along a parameter direction) of the homogenised system
     /// into `out`.
     fn parameter_derivative<T: Scalar>(&self, x: &[T], h: &[T], a: &[T], da: &[T], out: &mut [T]);
+    /// What tells this system from another of the same structure (equal for the same
+    /// equations), if the system knows: generic solutions remember it and [`crate::homotopy::solve_at`]
+    /// refuses those of another system. `None` by default (only the structure and the parameter
+    /// count are compared).
+    fn identity(&self) -> Option<u64> {
+        None
+    }
     /// A bound on variable `v`'s absolute value at every real solution, if the system knows one
     /// (a cosine or sine: 1). An endpoint beyond it is not real even when no box certifies it.
     fn real_bound(&self, v: usize) -> Option<f64> {
@@ -209,8 +216,50 @@ pub struct Structure {
 
 /// A structure that does not describe a square system.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("bad system structure: {0}")]
-pub struct StructureError(pub String);
+#[non_exhaustive]
+pub enum StructureError {
+    /// No variables, or more than [`MAX_VARIABLES`].
+    #[error("bad system structure: {variables} variables: give 1 to {MAX_VARIABLES}")]
+    Variables {
+        /// How many the groups hold.
+        variables: usize,
+    },
+    /// Groups that do not partition the variables (an index out of range or in two groups).
+    #[error(
+        "bad system structure: the groups do not partition the {variables} variables (index {index})"
+    )]
+    NotAPartition {
+        /// How many variables.
+        variables: usize,
+        /// The index out of range or repeated.
+        index: usize,
+    },
+    /// A group without variables.
+    #[error("bad system structure: an empty group")]
+    EmptyGroup,
+    /// Degree rows that do not match the equations and groups.
+    #[error(
+        "bad system structure: {rows} degree rows for {equations} equations in {groups} groups"
+    )]
+    Degrees {
+        /// The rows given.
+        rows: usize,
+        /// The equations (variables).
+        equations: usize,
+        /// The groups.
+        groups: usize,
+    },
+    /// An equation of too high a total degree.
+    #[error(
+        "bad system structure: equation {equation} has total degree {degree}: at most {MAX_EQUATION_DEGREE}"
+    )]
+    Degree {
+        /// The equation.
+        equation: usize,
+        /// Its total degree.
+        degree: usize,
+    },
+}
 
 impl Structure {
     /// Groups (variable indices) and degrees (`degrees[e][g]`: equation `e`'s degree in group
@@ -221,27 +270,26 @@ impl Structure {
     ) -> Result<Structure, StructureError> {
         let n: usize = groups.iter().map(Vec::len).sum();
         if n == 0 || n > MAX_VARIABLES {
-            return Err(StructureError(format!(
-                "{n} variables: give 1 to {MAX_VARIABLES}"
-            )));
+            return Err(StructureError::Variables { variables: n });
         }
         let mut seen = vec![false; n];
         for v in groups.iter().flatten() {
             if *v >= n || std::mem::replace(&mut seen[*v], true) {
-                return Err(StructureError(format!(
-                    "the groups do not partition the {n} variables (index {v})"
-                )));
+                return Err(StructureError::NotAPartition {
+                    variables: n,
+                    index: *v,
+                });
             }
         }
         if groups.iter().any(Vec::is_empty) {
-            return Err(StructureError("an empty group".into()));
+            return Err(StructureError::EmptyGroup);
         }
         if degrees.len() != n || degrees.iter().any(|d| d.len() != groups.len()) {
-            return Err(StructureError(format!(
-                "{} degree rows for {n} equations in {} groups",
-                degrees.len(),
-                groups.len()
-            )));
+            return Err(StructureError::Degrees {
+                rows: degrees.len(),
+                equations: n,
+                groups: groups.len(),
+            });
         }
         if let Some((e, d)) = degrees
             .iter()
@@ -249,9 +297,10 @@ impl Structure {
             .enumerate()
             .find(|&(_, d)| d > MAX_EQUATION_DEGREE)
         {
-            return Err(StructureError(format!(
-                "equation {e} has total degree {d}: at most {MAX_EQUATION_DEGREE}"
-            )));
+            return Err(StructureError::Degree {
+                equation: e,
+                degree: d,
+            });
         }
         Ok(Structure { groups, degrees })
     }

@@ -195,6 +195,34 @@ fn paper_spatial_point_is_complete_and_certified() {
     let generic = GenericSolutions::new(&sys, 1, &TrackOptions::default()).unwrap();
     assert!(generic.is_complete());
     assert_eq!(generic.start_paths(), 384);
+    // Generic solutions are of their system: another joint's, a stop's, or another arm's system
+    // of the same structure is refused, never tracked from (or panicked on).
+    let other = |s: &ZeroTorqueSystem, point: &[f64]| match solve_at(
+        s,
+        &generic,
+        &s.parameters(point, 0.0),
+        &TrackOptions::default(),
+    ) {
+        Err(e @ freeswing_polyroot::homotopy::HomotopyError::OtherSystem { .. }) => e.to_string(),
+        other => panic!(
+            "solved from another system's generic solutions: {:?}",
+            other.map(|s| s.complete)
+        ),
+    };
+    let third = Failure::from_number(&arm, 3).unwrap();
+    assert!(other(&ZeroTorqueSystem::free(&third).unwrap(), &[1.2, 0.4, 0.9]).contains("differs"));
+    let held = ZeroTorqueSystem::held(&failure, 0.3).unwrap();
+    assert!(other(&held, &[1.2, 0.4, 0.9]).contains("the structure"));
+    let tilted = arm
+        .clone()
+        .with_gravity(Vec3::new(-9.81, 0.0, 0.0))
+        .unwrap();
+    assert_ne!(tilted.fingerprint(), arm.fingerprint());
+    let tilted_failure = Failure::from_number(&tilted, 2).unwrap();
+    let tilted_sys = ZeroTorqueSystem::free(&tilted_failure).unwrap();
+    assert_eq!(tilted_sys.structure(), sys.structure());
+    assert!(other(&tilted_sys, &[1.2, 0.4, 0.9]).contains("the identity"));
+    assert!(generic.check_system(&sys).is_ok());
     let mut kin = Kinematics::new(&arm);
     // A zero-torque configuration of joint 2 (found by the homotopy at a first point), whose
     // tip is the next point.
