@@ -64,6 +64,9 @@ fn hint(e: &freeswing::Error) -> &'static str {
             UrdfProblem::UnknownBranchJoint(_)
             | UrdfProblem::NotABranchJoint { .. }
             | UrdfProblem::NonFiniteBranchValue { .. } => " (--branch-q NAME=VALUE)",
+            UrdfProblem::MimicOfChainJoint { .. } => {
+                " (on the command line: --freeze-mimic, --branch-q NAME=VALUE, --tip LINK)"
+            }
             _ => "",
         },
         freeswing::Error::Load(LoadError::UrdfOptionsForToml { .. }) => {

@@ -87,6 +87,53 @@ fn bad_urdf_files_exit_with_code_2() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// A finger off the chain mimicking a chain joint: the library's message names its options, and
+/// the command line adds the flags that set them.
+#[test]
+fn a_mimic_of_a_chain_joint_names_the_flags_that_resolve_it() {
+    let link = |name: &str, mass: f64| {
+        format!(
+            r#"<link name="{name}"><inertial><mass value="{mass}"/><origin xyz="0.5 0 0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str, extra: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="1 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/>{extra}</joint>"#
+        )
+    };
+    let urdf = format!(
+        r#"<robot name="mimic"><link name="base"/>{}{}{}{}{}{}</robot>"#,
+        link("l1", 1.0),
+        link("l2", 1.0),
+        link("finger", 0.2),
+        joint("j1", "base", "l1", ""),
+        joint("j2", "l1", "l2", ""),
+        joint(
+            "finger_joint",
+            "l1",
+            "finger",
+            r#"<mimic joint="j1" multiplier="0.5" offset="0.25"/>"#
+        ),
+    );
+    let path = tmp("mimic", "mimic.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    let out = freeswing(&["info", path.to_str().unwrap(), "--tip", "l2"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`freeze_mimic`") && err.contains("--freeze-mimic") && err.contains("mimics"),
+        "{err}"
+    );
+    let frozen = freeswing(&[
+        "info",
+        path.to_str().unwrap(),
+        "--tip",
+        "l2",
+        "--freeze-mimic",
+    ]);
+    assert!(frozen.status.success());
+}
+
 /// Kinova's Gen3 URDF, whose base axis is 7.3e-6 rad off vertical: `info` says the joint is
 /// treated as bearing no torque, a failure of it leaves only neutral rests, and
 /// `--exact-torque` keeps the tilt (and says nothing).

@@ -267,7 +267,7 @@ pub enum UrdfProblem {
     /// A mimic joint off the chain follows a joint on it: its links would move with the
     /// master, which the rigid-link model cannot represent.
     #[error(
-        "line {line}: joint `{joint}` mimics `{master}`, which is on the chain, so its links move with `{master}`; the chain's rigid links cannot follow that. Freeze it at the value it has with `{master}` at 0 (--freeze-mimic, UrdfOptions::freeze_mimic), give it a value (--branch-q {joint}=VALUE), or end the chain before it (--tip)"
+        "line {line}: joint `{joint}` mimics `{master}`, which is on the chain, so its links move with `{master}`; the chain's rigid links cannot follow that. Freeze it at the value it has with `{master}` at 0 (the option `freeze_mimic`), give it a value (`branch_q`: {joint} = a value), or end the chain before it (`tip`)"
     )]
     MimicOfChainJoint {
         /// The mimic joint.

@@ -450,7 +450,7 @@ fn a_mimic_of_a_chain_joint_is_refused_unless_frozen() {
     }
     let msg = e.to_string();
     assert!(
-        msg.contains("--freeze-mimic") && msg.contains("finger_joint"),
+        msg.contains("freeze_mimic") && msg.contains("finger_joint") && !msg.contains("--"),
         "{msg}"
     );
     // Frozen on request: the finger sits at its value with j1 at 0 (offset 0.25), with a warning.
