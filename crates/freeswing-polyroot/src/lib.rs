@@ -24,5 +24,5 @@ mod roots;
 pub use poly::{DegreeOverflow, MAX_DEGREE, Poly};
 pub use roots::{
     DEFAULT_TOLERANCE, Root, RootError, Roots, real_roots, real_roots_with_bound,
-    real_roots_with_tolerance,
+    real_roots_with_tolerance, untrusted_around,
 };

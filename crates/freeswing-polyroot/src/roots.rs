@@ -326,6 +326,106 @@ impl Search<'_> {
     }
 }
 
+/// `p` and its error bound scaled so that the largest coefficient of `p` is one (in two steps
+/// when its reciprocal would overflow), the bound widened by Horner's own rounding; the inputs
+/// checked as [`real_roots_with_bound`] documents.
+fn normalised(
+    p: &Poly,
+    bound: &Poly,
+    lo: f64,
+    hi: f64,
+    tolerance: f64,
+) -> Result<(Poly, Poly), RootError> {
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        return Err(RootError::BadInterval { lo, hi });
+    }
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(RootError::BadTolerance(tolerance));
+    }
+    let (pc, bc) = (p.coefficients(), bound.coefficients());
+    if pc.iter().chain(bc).any(|c| !c.is_finite()) {
+        return Err(RootError::NonFinite);
+    }
+    if p.is_zero() {
+        return Err(RootError::ZeroPolynomial);
+    }
+    // Normalise so that tolerances and steps are scale-free (in two steps when the largest
+    // coefficient is so small that its reciprocal would overflow), in one pass over fixed arrays.
+    let largest = p.max_abs_coefficient();
+    let pre = if largest < 1e-300 { 1e300 } else { 1.0 };
+    let s = 1.0 / (largest * pre);
+    let mut qa = [0.0; MAX_DEGREE + 1];
+    let mut ba = [0.0; MAX_DEGREE + 1];
+    for (i, c) in pc.iter().enumerate() {
+        qa[i] = c * pre * s;
+    }
+    for i in 0..=MAX_DEGREE {
+        // Horner's own rounding on top of the coefficient errors.
+        ba[i] = bc.get(i).map_or(0.0, |c| c.abs() * pre * s) + qa[i].abs();
+    }
+    Ok((Poly::from_array(qa), Poly::from_array(ba)))
+}
+
+/// The interval about `x` (within `interval`) over which the sign of `p` is not trusted: where
+/// `|p| <= tolerance * bound`, as [`real_roots_with_bound`] judges it, extended from `x` outwards
+/// until the sign is trusted again (to a relative `1e-12`). A root [`real_roots_with_bound`]
+/// reports with multiplicity 2 or 3 is somewhere in this interval, and so may be a second
+/// simple root: a polynomial that is very flat over a stretch (its roots there closer to each
+/// other, in value, than its construction's rounding) shows them only as one cluster, however
+/// far apart they lie. Inputs refused as by [`real_roots_with_bound`].
+pub fn untrusted_around(
+    p: &Poly,
+    bound: &Poly,
+    interval: RangeInclusive<f64>,
+    tolerance: f64,
+    x: f64,
+) -> Result<RangeInclusive<f64>, RootError> {
+    let (lo, hi) = interval.into_inner();
+    let (q, b) = normalised(p, bound, lo, hi, tolerance)?;
+    let search = Search {
+        p: &q,
+        bound: &b,
+        tol: tolerance,
+        rel_step: 2.0 * f64::EPSILON,
+    };
+    let x = x.clamp(lo, hi);
+    let untrusted = |v: f64| search.sign(v).0 == Sign::Zero;
+    // Outwards in doubling steps while the sign stays untrusted, then bisect to its edge.
+    let edge = |towards: f64| -> f64 {
+        let mut inside = x;
+        let mut step = 1e-12 * (1.0 + x.abs());
+        loop {
+            let next = x + (towards - x).signum() * step;
+            let next = if (towards - x) * (next - towards) >= 0.0 {
+                towards
+            } else {
+                next
+            };
+            if !untrusted(next) {
+                let mut outside = next;
+                while (outside - inside).abs() > 1e-12 * (1.0 + x.abs()) {
+                    let mid = 0.5 * (inside + outside);
+                    if untrusted(mid) {
+                        inside = mid;
+                    } else {
+                        outside = mid;
+                    }
+                }
+                return inside;
+            }
+            inside = next;
+            if next == towards {
+                return towards;
+            }
+            step *= 2.0;
+        }
+    };
+    if !untrusted(x) {
+        return Ok(x..=x);
+    }
+    Ok(edge(lo)..=edge(hi))
+}
+
 /// Every real root of `p` in `interval` (`lo..=hi`), increasing, with multiplicities (see the
 /// module docs), using [`DEFAULT_TOLERANCE`].
 ///
@@ -366,34 +466,7 @@ pub fn real_roots_with_bound(
     tolerance: f64,
 ) -> Result<Roots, RootError> {
     let (lo, hi) = interval.into_inner();
-    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-        return Err(RootError::BadInterval { lo, hi });
-    }
-    if !(tolerance.is_finite() && tolerance >= 0.0) {
-        return Err(RootError::BadTolerance(tolerance));
-    }
-    let (pc, bc) = (p.coefficients(), bound.coefficients());
-    if pc.iter().chain(bc).any(|c| !c.is_finite()) {
-        return Err(RootError::NonFinite);
-    }
-    if p.is_zero() {
-        return Err(RootError::ZeroPolynomial);
-    }
-    // Normalise so that tolerances and steps are scale-free (in two steps when the largest
-    // coefficient is so small that its reciprocal would overflow), in one pass over fixed arrays.
-    let largest = p.max_abs_coefficient();
-    let pre = if largest < 1e-300 { 1e300 } else { 1.0 };
-    let s = 1.0 / (largest * pre);
-    let mut qa = [0.0; MAX_DEGREE + 1];
-    let mut ba = [0.0; MAX_DEGREE + 1];
-    for (i, c) in pc.iter().enumerate() {
-        qa[i] = c * pre * s;
-    }
-    for i in 0..=MAX_DEGREE {
-        // Horner's own rounding on top of the coefficient errors.
-        ba[i] = bc.get(i).map_or(0.0, |c| c.abs() * pre * s) + qa[i].abs();
-    }
-    let (q, b) = (Poly::from_array(qa), Poly::from_array(ba));
+    let (q, b) = normalised(p, bound, lo, hi, tolerance)?;
     let search = Search {
         p: &q,
         bound: &b,

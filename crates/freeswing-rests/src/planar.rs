@@ -32,10 +32,10 @@
 //! the axis sign) pushes the joint into that stop ([`Failure::torque_holds`]) and the actuated
 //! joints are within their limits; stop rests are always stable.
 
-use construction::{CONSTRUCTION_TOLERANCE, circle_polynomial, eq15};
+use construction::{CONSTRUCTION_TOLERANCE, Construction, circle_polynomial, eq15};
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, RestKind, wrap_angle};
 use freeswing_polyroot::Poly;
-use freeswing_polyroot::real_roots_with_bound;
+use freeswing_polyroot::{real_roots_with_bound, untrusted_around};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -509,46 +509,17 @@ impl PlanarArm {
         };
         for root in roots.as_slice() {
             let before = found.len;
-            let c1 = root.x.clamp(-1.0, 1.0);
             let mult = root.multiplicity.max(if factor { 2 } else { 1 });
-            let c2 = if m3.abs() <= tiny {
-                -pr.big_m[0] * l[0] * c1 / (m2 * l[1])
-            } else {
-                // eq. 7
-                (c1 * (m3 * l[0] - pr.big_m[0] * l[0]) - m3 * pr.px) / (m2 * l[1])
-            };
-            if c2.abs() > 1.0 + 1e-6 {
-                continue;
-            }
-            let c2 = c2.clamp(-1.0, 1.0);
-            // Near c = +-1 a sine is very sensitive to its cosine (a root at 1 - 2e-9 read as 1
-            // moves the sine by 6e-5), so the pre-filter is looser there and Newton decides.
-            // The same holds at a cluster (two roots closer than the construction's rounding lets
-            // the root finder separate): candidates from its middle are off by half the gap.
-            let near_end = 1.0 - c1.abs() < 1e-4 || 1.0 - c2.abs() < 1e-4;
-            // There every sign pattern goes to Newton, which keeps only true solutions.
-            let filter = if near_end || mult >= 2 {
-                f64::INFINITY
-            } else {
-                1e-4
-            };
-            for s1 in [sine_of(c1), -sine_of(c1)] {
-                for s2 in [sine_of(c2), -sine_of(c2)] {
-                    // Link 3 closes the position (eq. 4, rows 1-2).
-                    let cx = (pr.px - l[0] * c1 - l[1] * c2) / l[2];
-                    let sy = (pr.py - l[0] * s1 - l[1] * s2) / l[2];
-                    if (cx * cx + sy * sy - 1.0).abs() > filter {
-                        continue;
-                    }
-                    // The closing direction, normalised: the candidate's sines and cosines
-                    // need no recomputation.
-                    let h = (cx * cx + sy * sy).sqrt();
-                    let start = if h > 0.0 {
-                        Angles::from_unit([c1, c2, cx / h], [s1, s2, sy / h])
-                    } else {
-                        Angles::new([s1.atan2(c1), s2.atan2(c2), 0.0])
-                    };
-                    self.accept(pr, start, found);
+            // A cluster is where the polynomial's sign cannot be trusted: a double root there,
+            // or two simple roots the construction's rounding hides (a polynomial flat over a
+            // stretch: a random arm of the property test had roots at c1 = 0.936 and 0.9998 reported as
+            // one double root at 0.988). Candidates come from across that stretch.
+            self.candidates_at(pr, root.x, mult, found);
+            if root.multiplicity >= 2
+                && let Some((a, b)) = cluster_stretch(&tracked, root.x)
+            {
+                for i in 0..=8 {
+                    self.candidates_at(pr, a + (b - a) * f64::from(i) / 8.0, mult, found);
                 }
             }
             // A multiple root that gave a single configuration where eq. 4's Jacobian is singular is
@@ -560,6 +531,57 @@ impl PlanarArm {
             }
         }
         true
+    }
+
+    /// The configurations eq. 4 gives from a root (or a seed) `c1` of the tracked polynomial:
+    /// `c2` from eq. 7 (or the `m^_3 = 0` relation), every sign pattern of the sines that closes
+    /// link 3 (all of them near `c = +-1` and for a multiple root), each polished by Newton and
+    /// kept when it solves eq. 4 and is new.
+    fn candidates_at(&self, pr: &PointProblem, c1: f64, mult: usize, found: &mut Found) {
+        let l = pr.l;
+        let tiny = 1e-12 * pr.mass_scale();
+        let (m2, m3) = (pr.mh[1], pr.mh[2]);
+        let c1 = c1.clamp(-1.0, 1.0);
+        let c2 = if m3.abs() <= tiny {
+            -pr.big_m[0] * l[0] * c1 / (m2 * l[1])
+        } else {
+            // eq. 7
+            (c1 * (m3 * l[0] - pr.big_m[0] * l[0]) - m3 * pr.px) / (m2 * l[1])
+        };
+        if c2.abs() > 1.0 + 1e-6 {
+            return;
+        }
+        let c2 = c2.clamp(-1.0, 1.0);
+        // Near c = +-1 a sine is very sensitive to its cosine (a root at 1 - 2e-9 read as 1
+        // moves the sine by 6e-5), so the pre-filter is looser there and Newton decides.
+        // The same holds at a cluster (two roots closer than the construction's rounding lets
+        // the root finder separate): candidates from its middle are off by half the gap.
+        let near_end = 1.0 - c1.abs() < 1e-4 || 1.0 - c2.abs() < 1e-4;
+        // There every sign pattern goes to Newton, which keeps only true solutions.
+        let filter = if near_end || mult >= 2 {
+            f64::INFINITY
+        } else {
+            1e-4
+        };
+        for s1 in [sine_of(c1), -sine_of(c1)] {
+            for s2 in [sine_of(c2), -sine_of(c2)] {
+                // Link 3 closes the position (eq. 4, rows 1-2).
+                let cx = (pr.px - l[0] * c1 - l[1] * c2) / l[2];
+                let sy = (pr.py - l[0] * s1 - l[1] * s2) / l[2];
+                if (cx * cx + sy * sy - 1.0).abs() > filter {
+                    continue;
+                }
+                // The closing direction, normalised: the candidate's sines and cosines
+                // need no recomputation.
+                let h = (cx * cx + sy * sy).sqrt();
+                let start = if h > 0.0 {
+                    Angles::from_unit([c1, c2, cx / h], [s1, s2, sy / h])
+                } else {
+                    Angles::new([s1.atan2(c1), s2.atan2(c2), 0.0])
+                };
+                self.accept(pr, start, found);
+            }
+        }
     }
 
     /// Links 2-3 reaching `p - l1 e1` in closed form (both elbows), for a fixed `psi1`.
@@ -963,4 +985,19 @@ impl<'c> PlanarFailure<'c> {
             }
         }
     }
+}
+
+/// The stretch of `[-1, 1]` about a cluster at `x` of `tracked` where the polynomial's sign is
+/// not trusted, when it is wider than `1e-9`: candidates are seeded at nine points across it.
+fn cluster_stretch(tracked: &Construction, x: f64) -> Option<(f64, f64)> {
+    let stretch = untrusted_around(
+        &tracked.p,
+        &tracked.m,
+        -1.0..=1.0,
+        CONSTRUCTION_TOLERANCE,
+        x,
+    )
+    .ok()?;
+    let (a, b) = stretch.into_inner();
+    (b - a > 1e-9).then_some((a, b))
 }

@@ -200,3 +200,32 @@ fn bad_input_is_an_error() {
             .is_empty()
     );
 }
+
+/// The stretch where the sign is untrusted: about a double root it holds the root and is narrow;
+/// about a point of trusted sign it is the point; a flat polynomial, `(x - 0.9)^2 (x - 0.95)^2`
+/// with a generous error bound, gives one stretch holding every root the finder reports there.
+#[test]
+fn the_untrusted_stretch_holds_what_a_cluster_may_hide() {
+    use freeswing_polyroot::{real_roots_with_bound, untrusted_around};
+    let double = Poly::from_roots(&[0.5, 0.5]).unwrap();
+    let bound = double.abs_coefficients();
+    let r = untrusted_around(&double, &bound, -1.0..=1.0, 1e-12, 0.5).unwrap();
+    assert!(
+        *r.start() < 0.5 && 0.5 < *r.end() && r.end() - r.start() < 1e-4,
+        "{r:?}"
+    );
+    let r = untrusted_around(&double, &bound, -1.0..=1.0, 1e-12, -0.5).unwrap();
+    assert_eq!(r, -0.5..=-0.5);
+    let flat = Poly::from_roots(&[0.9, 0.9, 0.95, 0.95]).unwrap();
+    let generous = Poly::from_array([1.0; 5]);
+    let r = untrusted_around(&flat, &generous, -1.0..=1.0, 1e-7, 0.925).unwrap();
+    assert!(*r.start() < 0.9 && 0.95 < *r.end(), "{r:?}");
+    let roots = real_roots_with_bound(&flat, &generous, -1.0..=1.0, 1e-7).unwrap();
+    assert!(!roots.as_slice().is_empty());
+    assert!(
+        roots.as_slice().iter().all(|x| r.contains(&x.x)),
+        "{roots:?} vs {r:?}"
+    );
+    assert!(untrusted_around(&flat, &generous, 1.0..=-1.0, 1e-7, 0.0).is_err());
+    assert!(untrusted_around(&flat, &generous, -1.0..=1.0, f64::NAN, 0.0).is_err());
+}

@@ -567,3 +567,43 @@ fn shared_c1_pair_inside_a_wide_cluster() {
         assert_eq!(sweep(&c, k, p, 20_000).unwrap().len(), 4);
     }
 }
+
+/// A random arm of the property test (joint 2 failed) whose eliminated polynomial is so flat near
+/// `c1 = 1` that its two roots there (0.936 and 0.9998) are one cluster to the root finder: both
+/// rests are found (the sweep's two), each solving the general model.
+#[test]
+fn a_flat_polynomial_hides_no_second_rest() {
+    let l = [0.5205022898577283, 0.8118756428067769, 0.6658888632601512];
+    let m = [0.1, 1.0243743776841367, 2.791287915057072];
+    let frac = [0.0, 0.04070096989640534, 0.9797457742159615];
+    let d = [l[0] * frac[0], l[1] * frac[1], l[2] * frac[2]];
+    let c = chain(
+        l,
+        m,
+        d,
+        [-2.6260056527263353, 0.0, 0.0],
+        Vec3::new(0.0, -9.81, 0.0),
+    );
+    let planar = Planar::from_chain(&c).unwrap();
+    let k = c.joint_number(2).unwrap();
+    let (radius, angle) = (
+        0.2698689340002432 * l.iter().sum::<f64>(),
+        -0.332627648627269f64,
+    );
+    let p = [radius * angle.cos(), radius * angle.sin()];
+    let brute = sweep(&c, k, p, 20_000).unwrap();
+    assert_eq!(brute.len(), 2);
+    assert_eq!(counts(&planar, k, p), Some((2, 2)));
+    let SolutionSet::Finite(sols) = planar.solve(k, p).unwrap() else {
+        panic!("finitely many rests")
+    };
+    for b in &brute {
+        assert!(
+            sols.iter().any(|s| c.same_configuration(&s.q, &b.q, 1e-7)),
+            "{:?} missing from {:?}",
+            b.q,
+            sols.iter().map(|s| s.q).collect::<Vec<_>>()
+        );
+    }
+    check_against_general_model(&c, &planar, k, p);
+}
