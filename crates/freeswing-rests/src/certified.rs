@@ -68,6 +68,17 @@ pub enum Shortfall {
         /// Start paths.
         paths: usize,
     },
+    /// A system with an unbounded variable (a prismatic joint) whose second, independent generic
+    /// solve found another number of solutions, or was not complete itself
+    /// ([`GenericSolutions::second_count`]).
+    SecondSolveDisagrees {
+        /// Distinct solutions the first solve found.
+        found: usize,
+        /// What the second found (`None`: it was not complete).
+        second: Option<usize>,
+        /// Start paths.
+        paths: usize,
+    },
 }
 
 impl std::fmt::Display for Shortfall {
@@ -91,6 +102,20 @@ impl std::fmt::Display for Shortfall {
                 f,
                 "none of its {paths} start paths ended at a regular solution (for generic points the rests are not isolated, or there are none)"
             ),
+            Shortfall::SecondSolveDisagrees {
+                found,
+                second,
+                paths,
+            } => match second {
+                Some(second) => write!(
+                    f,
+                    "its {paths} start paths found {found} distinct solutions, but a second generic solve (another seed; the arm has a prismatic joint, whose solutions can lie far out) found {second}"
+                ),
+                None => write!(
+                    f,
+                    "its {paths} start paths found {found} distinct solutions, but a second generic solve (another seed; the arm has a prismatic joint, whose solutions can lie far out) could not confirm them"
+                ),
+            },
             Shortfall::MonodromyUnchecked { found, paths } => write!(
                 f,
                 "its {paths} start paths all ended, at {found} distinct solutions, but the monodromy loops could not confirm the set (paths on them failed)"
@@ -118,6 +143,14 @@ impl Shortfall {
             })
         } else if g.count() == 0 {
             Some(Shortfall::NoRegularSolution { paths })
+        } else if let Some(second) = g.second_count()
+            && second != g.count()
+        {
+            Some(Shortfall::SecondSolveDisagrees {
+                found: g.count(),
+                second: (second != usize::MAX).then_some(second),
+                paths,
+            })
         } else {
             Some(Shortfall::MonodromyUnchecked {
                 found: g.count(),

@@ -50,6 +50,9 @@ const MONODROMY_LOOPS: usize = 2;
 /// ... within this many loops.
 const MONODROMY_ATTEMPTS: usize = 8;
 
+/// What the second generic solve of a system with an unbounded variable mixes into the seed.
+const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
+
 /// The most start paths a generic solve tracks.
 pub const MAX_START_PATHS: u64 = 100_000;
 
@@ -100,13 +103,38 @@ pub struct GenericSolutions {
     failed: usize,
     from_start_paths: usize,
     agreed: bool,
+    /// For a system with an unbounded variable, what the second generic solve found
+    /// (`usize::MAX`: it was not complete itself).
+    second: Option<usize>,
 }
 
 impl GenericSolutions {
     /// Solves a generic instance of `system` (random complex parameters from `seed`) from the
     /// linear-product start system (its paths in parallel), then checks the set by monodromy:
-    /// carried around random loops in parameter space it must map onto itself.
+    /// carried around random loops in parameter space it must map onto itself. Where a variable
+    /// has no bound at real solutions ([`PolySystem::real_bound`], a prismatic joint's
+    /// displacement), generic solutions far out on the chart are ordinary and a path's end there
+    /// is hard to tell from infinity: a second, independent generic solve (another seed) must
+    /// find as many solutions for the set to count as complete ([`GenericSolutions::second_count`]).
     pub fn new<S: PolySystem>(
+        system: &S,
+        seed: u64,
+        opts: &TrackOptions,
+    ) -> Result<GenericSolutions, HomotopyError> {
+        let mut g = Self::solve(system, seed, opts)?;
+        if !bounded(system) && g.is_complete() {
+            let other = Self::solve(system, seed ^ SECOND_SEED, opts)?;
+            g.second = Some(if other.is_complete() {
+                other.count()
+            } else {
+                usize::MAX
+            });
+        }
+        Ok(g)
+    }
+
+    /// [`GenericSolutions::new`] without the second solve.
+    fn solve<S: PolySystem>(
         system: &S,
         seed: u64,
         opts: &TrackOptions,
@@ -204,6 +232,7 @@ impl GenericSolutions {
             failed,
             from_start_paths,
             agreed,
+            second: None,
         })
     }
     /// Whether these are solutions of `system`: the same structure and parameter count, and
@@ -250,7 +279,14 @@ impl GenericSolutions {
     /// the set onto itself (an empty set never passes): the evidence that the generic solution
     /// set is complete.
     pub fn is_complete(&self) -> bool {
-        self.agreed && self.failed == 0
+        self.agreed && self.failed == 0 && self.second.is_none_or(|c| c == self.count())
+    }
+    /// For a system with a variable unbounded at real solutions, the number of solutions a
+    /// second, independent generic solve found (`None` for a bounded system, or when this set was
+    /// not complete by itself; `Some(usize::MAX)` when the second solve was not complete): the set
+    /// counts as complete only when it is [`GenericSolutions::count`].
+    pub fn second_count(&self) -> Option<usize> {
+        self.second
     }
 }
 
@@ -285,13 +321,23 @@ fn classify<S: PolySystem>(system: &S, path: &Path) -> PathEnd {
     match path.end {
         PathEnd::Regular if ratio < 1e-8 => PathEnd::AtInfinity,
         // A path that ends singular or fails this far out (coordinates a hundred times the
-        // homogenising one) is creeping to infinity. A real solution is never there: revolute
-        // pairs are at most one and displacements at most the reach, in units of the length
-        // scale, so its ratio on the chart is about one; a generic solution lost this way would be
-        // found again by the monodromy loops.
-        PathEnd::Singular { .. } | PathEnd::Failed if ratio < 1e-2 => PathEnd::AtInfinity,
+        // homogenising one) is taken to creep to infinity where every variable is bounded at
+        // real solutions (`PolySystem::real_bound`: cosines and sines): a real solution is
+        // never there, and a generic one lost this way would have to be missed by the
+        // monodromy loops too. Where a variable is unbounded (a prismatic joint's displacement)
+        // solutions far out are ordinary: such a path counts as failed, and the set is not
+        // shown complete (random arms with a prismatic joint had a rest missing from answers
+        // marked complete).
+        PathEnd::Singular { .. } | PathEnd::Failed if ratio < 1e-2 && bounded(system) => {
+            PathEnd::AtInfinity
+        }
         end => end,
     }
+}
+
+/// Whether every variable of `system` is bounded at real solutions.
+fn bounded<S: PolySystem>(system: &S) -> bool {
+    (0..system.size()).all(|v| system.real_bound(v).is_some())
 }
 
 /// The affine point `x = x / h` of a projective one.
