@@ -1,5 +1,6 @@
 //! The real-root finder against polynomials built from known roots (clusters and multiple roots
-//! included) and against a second method: eigenvalues of the balanced companion matrix (faer).
+//! included) and against a second method: eigenvalues of the balanced companion matrix
+//! (nalgebra's real Schur form).
 
 use freeswing_polyroot::{Poly, RootError, real_roots};
 use proptest::prelude::*;
@@ -51,10 +52,9 @@ fn companion_real_roots(p: &Poly, lo: f64, hi: f64, imag_tol: f64) -> Vec<f64> {
             break;
         }
     }
-    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i][j]);
+    let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| a[i][j]);
     let mut out: Vec<f64> = m
-        .eigenvalues()
-        .unwrap()
+        .complex_eigenvalues()
         .iter()
         .filter(|z| z.im.abs() <= imag_tol && z.re >= lo && z.re <= hi)
         .map(|z| z.re)
