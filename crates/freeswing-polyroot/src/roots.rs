@@ -148,7 +148,17 @@ struct Search<'a> {
     rel_step: f64,
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
+    /// A search of `p` (normalised) against `bound` to full precision.
+    fn at_full_precision(p: &'a Poly, bound: &'a Poly, tol: f64) -> Search<'a> {
+        Search {
+            p,
+            bound,
+            tol,
+            rel_step: 2.0 * f64::EPSILON,
+        }
+    }
+
     /// The sign of `p(x)`, `Zero` when `|p(x)| <= tol * bound(|x|)`; `bound` has non-negative
     /// coefficients bounding the absolute error of each coefficient of `p` (relative to `tol`).
     fn sign(self, x: f64) -> (Sign, f64) {
@@ -382,12 +392,7 @@ pub fn untrusted_around(
 ) -> Result<RangeInclusive<f64>, RootError> {
     let (lo, hi) = interval.into_inner();
     let (q, b) = normalised(p, bound, lo, hi, tolerance)?;
-    let search = Search {
-        p: &q,
-        bound: &b,
-        tol: tolerance,
-        rel_step: 2.0 * f64::EPSILON,
-    };
+    let search = Search::at_full_precision(&q, &b, tolerance);
     let x = x.clamp(lo, hi);
     let untrusted = |v: f64| search.sign(v).0 == Sign::Zero;
     // Outwards in doubling steps while the sign stays untrusted, then bisect to its edge.
@@ -467,12 +472,7 @@ pub fn real_roots_with_bound(
 ) -> Result<Roots, RootError> {
     let (lo, hi) = interval.into_inner();
     let (q, b) = normalised(p, bound, lo, hi, tolerance)?;
-    let search = Search {
-        p: &q,
-        bound: &b,
-        tol: tolerance,
-        rel_step: 2.0 * f64::EPSILON,
-    };
+    let search = Search::at_full_precision(&q, &b, tolerance);
     // Descartes' rule in the Bernstein basis decides most intervals at a fraction of the cost;
     // what it leaves, the derivative recursion decides.
     let fast = (lo < 0.0 && hi > 0.0)

@@ -434,7 +434,7 @@ pub(crate) fn null_vector(df: &DMatrix<f64>) -> DVector<f64> {
 
 /// A fixture arm (`fixtures/urdf/<file>`) with its chain ending at `tip`, for the unit tests.
 #[cfg(test)]
-fn fixture(file: &str, tip: &str) -> freeswing_model::Chain {
+pub(crate) fn fixture(file: &str, tip: &str) -> freeswing_model::Chain {
     let path = format!("{}/../../fixtures/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
     let opts = freeswing_model::LoadOptions {
         tip: Some(tip.into()),

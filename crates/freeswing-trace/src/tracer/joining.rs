@@ -462,15 +462,7 @@ mod tests {
     /// to it (sampled, no three-value formula).
     #[test]
     fn the_first_torque_turn_is_where_the_gradient_vanishes() {
-        let path = format!(
-            "{}/../../fixtures/urdf/franka_panda/panda.urdf",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let opts = freeswing_model::LoadOptions {
-            tip: Some("panda_hand_tcp".into()),
-            ..Default::default()
-        };
-        let chain = freeswing_model::load(&path, &opts).unwrap().chain;
+        let chain = crate::system::fixture("franka_panda/panda.urdf", "panda_hand_tcp");
         let failure = Failure::from_number(&chain, 4).unwrap();
         let j = JointIndex::new(6);
         assert!(chain.keeps_tip(j) && !chain.is_inert(j));
@@ -517,15 +509,7 @@ mod tests {
     /// released family's corrector converges from nine in ten at least (all 424 when written).
     #[test]
     fn release_and_envelope_seeds_start_the_released_families() {
-        let path = format!(
-            "{}/../../fixtures/urdf/franka_panda/panda.urdf",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let opts = freeswing_model::LoadOptions {
-            tip: Some("panda_hand_tcp".into()),
-            ..Default::default()
-        };
-        let chain = freeswing_model::load(&path, &opts).unwrap().chain;
+        let chain = crate::system::fixture("franka_panda/panda.urdf", "panda_hand_tcp");
         let failure = Failure::from_number(&chain, 4).unwrap();
         let plane = Some(Plane::new(freeswing_model::Vec3::z(), 0.5).unwrap());
         let kinds = vec![CurveKind::Fold, CurveKind::JointLimit];
