@@ -104,6 +104,11 @@ pub struct Evidence {
     /// (all, stable) at the second sample point (for the numeric method: starts and
     /// continuation from the first).
     pub at_second_sample: (usize, usize),
+    /// (all, stable) at more points spread over the region (2 to 8, more for a large or long
+    /// one), where its counts are certified (isolated rests, the polynomial method, homotopy or
+    /// the interval search; none otherwise): a region is `certain` (and `stable_certain`) only
+    /// when every one agrees, so that a curve the trace missed inside it shows.
+    pub spread: Vec<(usize, usize)>,
     /// Solutions added at the first sample by continuation from neighbouring regions.
     pub continued: usize,
     /// Numeric starts per sample (0 for the polynomial method and homotopy).
@@ -152,8 +157,29 @@ pub struct Region {
     pub evidence: Evidence,
     /// Indices of neighbouring regions.
     pub neighbours: Vec<usize>,
-    /// The region's outer boundary in slice coordinates.
+    /// The region's outer boundary in slice coordinates (counter-clockwise; of a merged
+    /// region, its largest piece's).
     pub boundary: Vec<[f64; 2]>,
+    /// The region as the faces it is made of: one, or each face merged into it. The region
+    /// is their union.
+    pub pieces: Vec<Piece>,
+}
+
+/// One face of a region: its outer boundary and its holes, in slice coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Piece {
+    /// The outer boundary, counter-clockwise.
+    pub boundary: Vec<[f64; 2]>,
+    /// The holes' boundaries (the regions inside the face), clockwise.
+    pub holes: Vec<Vec<[f64; 2]>>,
+}
+
+impl Piece {
+    /// Whether the slice point `c` lies in the face: inside its boundary and in none of its
+    /// holes.
+    pub fn holds(&self, c: [f64; 2]) -> bool {
+        inside(&self.boundary, c) && !self.holes.iter().any(|h| inside(h, c))
+    }
 }
 
 /// All regions of a trace.
@@ -164,9 +190,70 @@ pub struct Regions {
     /// Pairs of neighbouring regions with equal counts (their common curves are not
     /// multiplicity boundaries, like the paper's f/i and k/m).
     pub equal_neighbours: Vec<(String, String)>,
+    /// The slice plane (spatial arms): slice coordinates `(u, v)` are the point
+    /// [`Plane::lift`] gives.
+    pub plane: Option<Plane>,
 }
 
 impl Regions {
+    /// The region holding the task-space point `point` (x, y for a planar arm; x, y, z in the
+    /// slice plane for a spatial one), or `None` outside every region. Refused: a point with the
+    /// wrong number of coordinates or not finite, and a point off the slice plane by more than
+    /// `1e-9` of its size (its projection would hold a different answer).
+    ///
+    /// ```
+    /// use freeswing_model::{Failure, embedded};
+    /// use freeswing_regions::{RegionOptions, classify};
+    /// use freeswing_trace::{TraceOptions, trace};
+    /// let arm = embedded::load("paper-planar")?;
+    /// let failure = Failure::from_number(&arm, 2)?;
+    /// let t = trace(&failure, None, &TraceOptions::default())?;
+    /// let r = classify(&failure, &t, &RegionOptions::default())?;
+    /// let s = r.regions[0].sample;
+    /// assert_eq!(r.locate(&[s[0], s[1]])?.map(|g| &g.label), Some(&r.regions[0].label));
+    /// assert!(r.locate(&[1.0]).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn locate(&self, point: &[f64]) -> Result<Option<&Region>, RegionsError> {
+        if point.iter().any(|v| !v.is_finite()) {
+            return Err(RegionsError::BadPoint {
+                point: point.to_vec(),
+                problem: "a coordinate is not finite",
+            });
+        }
+        let c = match (self.plane, point) {
+            (None, [x, y]) => [*x, *y],
+            (Some(pl), [x, y, z]) => {
+                let p = Vec3::new(*x, *y, *z);
+                let c = pl.project(&p);
+                let off = (pl.lift(c) - p).norm();
+                if off > 1e-9 * (1.0 + p.norm()) {
+                    return Err(RegionsError::BadPoint {
+                        point: point.to_vec(),
+                        problem: "it is off the slice plane",
+                    });
+                }
+                c
+            }
+            (None, _) => {
+                return Err(RegionsError::BadPoint {
+                    point: point.to_vec(),
+                    problem: "a planar arm's point has two coordinates, x and y",
+                });
+            }
+            (Some(_), _) => {
+                return Err(RegionsError::BadPoint {
+                    point: point.to_vec(),
+                    problem: "a spatial arm's point has three coordinates, x, y and z",
+                });
+            }
+        };
+        Ok(self
+            .regions
+            .iter()
+            .find(|g| g.pieces.iter().any(|piece| piece.holds(c))))
+    }
+
     /// The innermost region holding the slice point `p` (regions nest: of those whose outer
     /// boundary encloses `p`, the one enclosing the least area), or `None` outside every region.
     ///
@@ -371,8 +458,9 @@ fn faces_without_slivers(
         .collect())
 }
 
-/// A second interior point of a face, far from its edges and from the first sample.
-fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) -> P2 {
+/// Interior points of a face on a 40 x 40 grid over its bounding box, each with its squared
+/// clearance (distance to the nearest edge).
+fn interior_points(boundary: &[P2], holes: &[Vec<P2>]) -> Vec<(P2, f64)> {
     let inside_face = |p: P2| inside(boundary, p) && !holes.iter().any(|h| inside(h, p));
     let edges: Vec<(P2, P2)> = std::iter::once(boundary)
         .chain(holes.iter().map(|h| h.as_slice()))
@@ -392,32 +480,83 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
             hi[d] = hi[d].max(p[d]);
         }
     }
-    // Candidates with their squared clearance and squared distance from the first sample.
-    let mut candidates: Vec<(P2, f64, f64)> = Vec::new();
+    let mut candidates: Vec<(P2, f64)> = Vec::new();
     for i in 0..40 {
         for j in 0..40 {
             let p = [
                 lo[0] + (i as f64 + 0.5) * (hi[0] - lo[0]) / 40.0,
                 lo[1] + (j as f64 + 0.5) * (hi[1] - lo[1]) / 40.0,
             ];
-            // Squared distances: no square root per candidate.
-            let (dx, dy) = (p[0] - first[0], p[1] - first[1]);
-            let near = 0.75 * clearance;
-            if dx * dx + dy * dy < near * near || !inside_face(p) {
-                continue;
+            if inside_face(p) {
+                candidates.push((p, clear(p)));
             }
-            candidates.push((p, clear(p), dx * dx + dy * dy));
         }
     }
-    // Of those at least half as clear as the clearest, the farthest from the first sample: a
-    // face that wrongly joins two regions (a boundary the trace or the arrangement lost) then
-    // shows it more often, its two samples in different parts disagreeing.
-    let clearest = candidates.iter().map(|c| c.1).fold(0.0, f64::max);
     candidates
-        .iter()
-        .filter(|c| c.1 > 0.0 && c.1 >= 0.25 * clearest)
-        .max_by(|a, b| a.2.total_cmp(&b.2))
+}
+
+/// The clear ones of `points` (squared clearance at least a quarter of the clearest's).
+fn clearest_quarter(mut points: Vec<(P2, f64)>) -> Vec<(P2, f64)> {
+    let clearest = points.iter().map(|c| c.1).fold(0.0, f64::max);
+    points.retain(|c| c.1 > 0.0 && c.1 >= 0.25 * clearest);
+    points
+}
+
+/// A second interior point of a face, far from its edges and from the first sample: of the
+/// clear points (away from the first sample by three quarters of its clearance), the farthest
+/// from it. A face that wrongly joins two regions (a boundary the trace or the arrangement lost)
+/// then shows it more often, its two samples in different parts disagreeing.
+fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) -> P2 {
+    let near = 0.75 * clearance;
+    let d2 = |p: P2| (p[0] - first[0]) * (p[0] - first[0]) + (p[1] - first[1]) * (p[1] - first[1]);
+    let mut away = interior_points(boundary, holes);
+    away.retain(|c| d2(c.0) >= near * near);
+    clearest_quarter(away)
+        .into_iter()
+        .max_by(|a, b| d2(a.0).total_cmp(&d2(b.0)))
         .map_or(first, |c| c.0)
+}
+
+/// More interior points of a face, spread over it: each the clear point farthest from those
+/// taken so far (`taken`: the two samples), `count` of them. They are where a curve the trace
+/// missed would show inside a face: a count there that differs from the samples'.
+fn spread_samples(boundary: &[P2], holes: &[Vec<P2>], taken: &[P2], count: usize) -> Vec<P2> {
+    let candidates = clearest_quarter(interior_points(boundary, holes));
+    let mut chosen: Vec<P2> = taken.to_vec();
+    let mut out = Vec::with_capacity(count);
+    let d2 = |a: P2, b: P2| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+    for _ in 0..count {
+        let far = candidates
+            .iter()
+            .map(|c| {
+                (
+                    c.0,
+                    chosen
+                        .iter()
+                        .map(|&t| d2(c.0, t))
+                        .fold(f64::INFINITY, f64::min),
+                )
+            })
+            .filter(|c| c.1 > 0.0)
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((p, _)) = far else {
+            break;
+        };
+        chosen.push(p);
+        out.push(p);
+    }
+    out
+}
+
+/// How many spread samples a face gets: more for a large or long one (its area over that of
+/// the disc of its clearance), from 2 to 8.
+fn spread_count(area: f64, clearance: f64) -> usize {
+    let disc = std::f64::consts::PI * clearance * clearance;
+    if disc > 0.0 {
+        ((2.0 * area / disc).ceil() as usize).clamp(2, 8)
+    } else {
+        2
+    }
 }
 
 /// A configuration with its stability and how it rests: what the passes carry between faces.
@@ -554,7 +693,8 @@ fn confirm_face(
     let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
     let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
     let p = slice.lifted(f.sample);
-    let s2 = slice.lifted(second_sample(&f.boundary, &f.holes, f.sample, f.clearance));
+    let s2_flat = second_sample(&f.boundary, &f.holes, f.sample, f.clearance);
+    let s2 = slice.lifted(s2_flat);
     let Sampled {
         found: mut sols,
         dimension: family_dimension,
@@ -603,6 +743,40 @@ fn confirm_face(
     let method = solver.method();
     let all = sols.len();
     let stable = stable_in(&sols);
+    // Where the counts are certified (isolated rests, a complete method), more samples spread
+    // over the face: a curve the trace missed shows as a count there that differs.
+    let certified_method = matches!(
+        method,
+        Method::Polynomial | Method::Homotopy | Method::Intervals
+    );
+    let mut spread = Vec::new();
+    let mut spread_complete = true;
+    if family_dimension == 0 && certified_method {
+        let taken = [f.sample, [s2_flat[0], s2_flat[1]]];
+        let points = spread_samples(
+            &f.boundary,
+            &f.holes,
+            &taken,
+            spread_count(f.area, f.clearance),
+        );
+        for (k, q) in points.into_iter().enumerate() {
+            let at = slice.lifted(q);
+            spread.push(match solver.planar() {
+                Some(pa) => {
+                    let c = pa.count([at[0], at[1]])?;
+                    (c.all, c.stable)
+                }
+                None => {
+                    let seed = opts.seed.wrapping_add(104_729 * (k as u64 + 1) + i as u64);
+                    let got = solutions_at(solver, &at, seed)?;
+                    spread_complete &= got.complete;
+                    (got.found.len(), stable_in(&got.found))
+                }
+            });
+        }
+    }
+    let spread_all = spread_complete && spread.iter().all(|c| c.0 == all);
+    let spread_stable = spread.iter().all(|c| c.1 == stable);
     let neutral = sols.iter().filter(|s| s.1 == Stability::Neutral).count();
     let on_stop = sols.iter().filter(|s| s.2.is_stop()).count();
     let reach = reach_of(&sols);
@@ -620,6 +794,7 @@ fn confirm_face(
         reach_from(at_second.0, at_second.1) == reach && bounds_stable_reach
     } else {
         at_second.0 == all
+            && spread_all
             && match method {
                 Method::Polynomial => true,
                 // Both samples' counts complete and certified.
@@ -632,7 +807,7 @@ fn confirm_face(
     let stable_certain = if family_dimension > 0 {
         certain
     } else {
-        at_second.1 == stable && stability_bounds
+        at_second.1 == stable && spread_stable && stability_bounds
     };
     Ok(Region {
         label: String::new(),
@@ -652,6 +827,7 @@ fn confirm_face(
             method,
             at_sample,
             at_second_sample: at_second,
+            spread,
             continued,
             starts: if method == Method::Numeric {
                 opts.starts
@@ -667,12 +843,16 @@ fn confirm_face(
         },
         neighbours: f.neighbours.clone(),
         boundary: f.boundary.clone(),
+        pieces: vec![Piece {
+            boundary: f.boundary.clone(),
+            holes: f.holes.clone(),
+        }],
     })
 }
 
 /// The regions relabelled in reading order (rows of a twentieth of the reach, top first, then
 /// left to right), neighbour indices following, and the pairs of equal neighbours.
-fn in_reading_order(regions: Vec<Region>, reach: f64) -> Regions {
+fn in_reading_order(regions: Vec<Region>, reach: f64, plane: Option<Plane>) -> Regions {
     let row = reach / 20.0;
     let mut order: Vec<usize> = (0..regions.len()).collect();
     order.sort_by(|&a, &b| {
@@ -701,6 +881,7 @@ fn in_reading_order(regions: Vec<Region>, reach: f64) -> Regions {
     Regions {
         regions: sorted,
         equal_neighbours: equal,
+        plane,
     }
 }
 
@@ -791,7 +972,7 @@ pub fn classify_with_progress(
     if opts.merge_equal {
         regions = merge(regions);
     }
-    Ok(in_reading_order(regions, reach))
+    Ok(in_reading_order(regions, reach, slice.plane))
 }
 
 /// Whether two regions give the same answer: equal counts, or for families the same
@@ -850,6 +1031,10 @@ fn merge(regions: Vec<Region>) -> Vec<Region> {
                 .unwrap_or(members[0]);
             let mut r = regions[largest].clone();
             r.area = members.iter().map(|&m| regions[m].area).sum();
+            r.pieces = members
+                .iter()
+                .flat_map(|&m| regions[m].pieces.iter().cloned())
+                .collect();
             r.certain = members.iter().all(|&m| regions[m].certain);
             r.stable_certain = members.iter().all(|&m| regions[m].stable_certain);
             let mut nb: Vec<usize> = members

@@ -31,6 +31,14 @@ pub enum RegionsError {
     /// A grid that is not valid.
     #[error(transparent)]
     Grid(#[from] GridError),
+    /// A point that cannot be located among the regions ([`crate::Regions::locate`]).
+    #[error("the point {point:?} cannot be located: {problem}")]
+    BadPoint {
+        /// The point given.
+        point: Vec<f64>,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// A failure whose counts cannot be mapped.
     #[error("cannot map this failure: {0}")]
     NotMappable(Unmappable),

@@ -28,7 +28,9 @@ mod error;
 mod grid;
 mod map;
 
-pub use classify::{Evidence, Region, RegionOptions, Regions, classify, classify_with_progress};
+pub use classify::{
+    Evidence, Piece, Region, RegionOptions, Regions, classify, classify_with_progress,
+};
 pub use error::{RegionsError, Unmappable};
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE, MAX_EXTENT};
 pub use map::{SolutionMap, numeric_map, solution_map};

@@ -292,6 +292,7 @@ pub struct FoundByDoc {
     pub extremes: usize,
     pub ends: usize,
     pub releases: usize,
+    pub fold_crossings: usize,
 }
 
 /// One traced curve.
@@ -336,6 +337,7 @@ impl CurveDoc {
                 extremes: c.found_by.extremes,
                 ends: c.found_by.ends,
                 releases: c.found_by.releases,
+                fold_crossings: c.found_by.fold_crossings,
             },
             points: c
                 .points
@@ -412,12 +414,13 @@ impl TraceDoc {
 }
 
 /// How a region's counts were found.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct EvidenceDoc {
     pub method: &'static str,
     pub at_sample: (usize, usize),
     pub at_second_sample: (usize, usize),
+    pub spread_samples: Vec<(usize, usize)>,
     pub continued: usize,
     pub starts: usize,
     pub complete: bool,
@@ -446,6 +449,38 @@ pub struct RegionDoc {
     pub stable_certain: bool,
     pub neighbours: Vec<String>,
     pub evidence: EvidenceDoc,
+    pub pieces: Vec<PieceDoc>,
+}
+
+/// One face of a region: its outer ring and holes, in slice coordinates and in the base frame.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PieceDoc {
+    pub boundary: Vec<[f64; 2]>,
+    pub holes: Vec<Vec<[f64; 2]>>,
+    pub boundary_base: Vec<[f64; 3]>,
+    pub holes_base: Vec<Vec<[f64; 3]>>,
+}
+
+impl PieceDoc {
+    /// The document of `piece`, lifted to the base frame through `plane` (a planar arm's slice
+    /// coordinates are x and y, at z = 0).
+    pub fn of(piece: &freeswing_regions::Piece, plane: Option<Plane>) -> PieceDoc {
+        let base = |ring: &[[f64; 2]]| -> Vec<[f64; 3]> {
+            ring.iter()
+                .map(|c| match plane {
+                    Some(pl) => arr3(&pl.lift(*c)),
+                    None => [c[0], c[1], 0.0],
+                })
+                .collect()
+        };
+        PieceDoc {
+            boundary: piece.boundary.clone(),
+            holes: piece.holes.clone(),
+            boundary_base: base(&piece.boundary),
+            holes_base: piece.holes.iter().map(|h| base(h)).collect(),
+        }
+    }
 }
 
 /// `freeswing regions`: the regions between the curves with their counts.
@@ -500,10 +535,12 @@ impl RegionsDoc {
                             method: g.evidence.method.as_str(),
                             at_sample: g.evidence.at_sample,
                             at_second_sample: g.evidence.at_second_sample,
+                            spread_samples: g.evidence.spread.clone(),
                             continued: g.evidence.continued,
                             starts: g.evidence.starts,
                             complete: g.evidence.complete,
                         },
+                        pieces: g.pieces.iter().map(|pc| PieceDoc::of(pc, plane)).collect(),
                     }
                 })
                 .collect(),

@@ -289,3 +289,69 @@ fn curves_lost_at_special_points_still_close_their_faces() {
     assert_eq!((g.all, g.stable), (6, 4), "region {}", g.label);
     assert!(g.certain && g.stable_certain);
 }
+
+/// Issue 32's slice: `paper-spatial`, joint 3 failed, z = 1, stability curves bounding regions.
+/// A closed stability curve crossing a fold was missed by the tracer's random starts, and two
+/// regions said "stable_certain" with the wrong stable count. Now: the three points of the
+/// issue get their right counts from the region that holds them (`Regions::locate`), and on a
+/// grid over the slice every point at least 3 cm from a boundary, in a region marked
+/// `stable_certain`, has the region's stable count by an independent solve.
+#[test]
+fn stable_certain_regions_hold_their_stable_count_everywhere() {
+    use freeswing_rests::{MethodChoice, PointSolver, SolveOptions};
+    use freeswing_trace::CurveKind;
+    let arm = embedded::load("paper-spatial").unwrap();
+    let failure = Failure::from_number(&arm, 3).unwrap();
+    let plane = Plane::new(Vec3::z(), 1.0).unwrap();
+    let t = trace(&failure, Some(plane), &TraceOptions::default()).unwrap();
+    let mut opts = RegionOptions::for_failure(&failure);
+    opts.kinds.push(CurveKind::Stability);
+    let r = classify(&failure, &t, &opts).unwrap();
+    let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+    let stable_at = |p: &[f64]| {
+        let s = solver.solve(p).unwrap();
+        assert!(s.complete, "{p:?}");
+        s.rests
+            .iter()
+            .filter(|x| x.stability == freeswing_gravity::Stability::Stable)
+            .count()
+    };
+    for (p, stable, all) in [
+        ([-1.083, -2.083, 1.0], 6, 6),
+        ([-1.917, -1.417, 1.0], 4, 6),
+        ([-0.083, -1.25, 1.0], 7, 8),
+    ] {
+        let g = r.locate(&p).unwrap().expect("a region holds the point");
+        assert_eq!((g.stable, g.all), (stable, all), "{p:?} in {}", g.label);
+        assert_eq!(stable_at(&p), stable);
+    }
+    assert!(r.locate(&[0.0, 0.0, 1.5]).is_err(), "off the slice");
+    assert!(
+        r.locate(&[0.0, 0.0]).is_err(),
+        "two coordinates for a spatial arm"
+    );
+    let reach = arm.reach().unwrap();
+    let n = 24;
+    let mut checked = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let c = [
+                -reach + (i as f64 + 0.5) * 2.0 * reach / n as f64,
+                -reach + (j as f64 + 0.5) * 2.0 * reach / n as f64,
+            ];
+            if r.clearance(c) < 0.03 {
+                continue;
+            }
+            let p = plane.lift(c);
+            let p = [p.x, p.y, p.z];
+            let Some(g) = r.locate(&p).unwrap() else {
+                continue;
+            };
+            if g.stable_certain {
+                assert_eq!(stable_at(&p), g.stable, "{p:?} in {}", g.label);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 100, "{checked} points checked");
+}

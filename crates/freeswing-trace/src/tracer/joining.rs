@@ -333,6 +333,51 @@ pub(super) fn turning_joint(failure: &Failure<'_>, plane: Option<Plane>) -> Opti
 /// whose set is no curve (too many joints held) are skipped: the end is a corner. With a
 /// turning joint ([`turning_joint`]) held at one limit, a curve also seeds its turned twin, the
 /// family with that joint at the other limit.
+/// Starts for stability curves where the folds' rests change stability: a stability curve
+/// crosses the fold there (or ends on it), so a start at the nearer of the two points on either
+/// side finds it. A closed stability curve inside a face, which the random starts can miss (on
+/// `paper-spatial`, joint 3 failed, slice z = 1, a loop crossing a fold was found by 256 random
+/// starts and not by 64), is found from the first fold it crosses. Per fold curve, at most
+/// [`MAX_FOLD_CROSSINGS`] such points.
+pub(super) fn fold_crossing_seeds(
+    failure: &Failure<'_>,
+    kinds: &[CurveKind],
+    traced: &[(Family, Vec<Curve>)],
+    fresh: &[(usize, usize)],
+) -> Vec<(Family, Vec<f64>)> {
+    if !kinds.contains(&CurveKind::Stability) {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    for &(f, c) in fresh {
+        let (family, curves) = &traced[f];
+        if family.kind != CurveKind::Fold {
+            continue;
+        }
+        let Some(stability) = Family::new(
+            failure,
+            CurveKind::Stability,
+            family.level,
+            family.rest,
+            family.limits.clone(),
+        ) else {
+            continue;
+        };
+        let crossings = curves[c]
+            .points
+            .windows(2)
+            .filter(|w| w[0].stable != w[1].stable)
+            .take(MAX_FOLD_CROSSINGS);
+        for w in crossings {
+            out.push((stability.clone(), w[0].q.clone()));
+        }
+    }
+    out
+}
+
+/// The most stability changes read per fold curve for [`fold_crossing_seeds`].
+pub(super) const MAX_FOLD_CROSSINGS: usize = 16;
+
 pub(super) fn joining_jobs(
     failure: &Failure<'_>,
     plane: Option<Plane>,
@@ -442,6 +487,9 @@ pub(super) fn joining_jobs(
                 }
             }
         }
+    }
+    for (family, q) in fold_crossing_seeds(failure, kinds, traced, fresh) {
+        add(&mut jobs, family, q, Seed::FoldCrossing);
     }
     // Families already traced keep their curves: a seed on one of them only counts there.
     for job in &mut jobs {
@@ -585,6 +633,69 @@ mod tests {
             10 * converged >= 9 * (release + envelope),
             "{converged} of {} seeds converged ({release} release, {envelope} envelope)",
             release + envelope
+        );
+    }
+
+    /// Fold-crossing seeds on `paper-spatial` (joint 3 failed, slice z = 1): one per change of
+    /// stability along each fold, each for the stability family of the fold's level and held
+    /// joints, and the corrector brings most onto it (the fold point is next to where the
+    /// margin vanishes).
+    #[test]
+    fn fold_crossing_seeds_start_stability_curves() {
+        let arm = freeswing_model::embedded::load("paper-spatial").unwrap();
+        let failure = Failure::from_number(&arm, 3).unwrap();
+        let plane = Some(Plane::new(freeswing_model::Vec3::z(), 1.0).unwrap());
+        let kinds = vec![CurveKind::Fold, CurveKind::Stability];
+        let t = trace(
+            &failure,
+            plane,
+            &TraceOptions {
+                kinds: vec![CurveKind::Fold],
+                ..TraceOptions::default()
+            },
+        )
+        .unwrap();
+        let fold = Family::new(
+            &failure,
+            CurveKind::Fold,
+            Some(Level::Free),
+            RestKind::Free,
+            Vec::new(),
+        )
+        .unwrap();
+        let traced = vec![(fold, t.curves.clone())];
+        let fresh: Vec<(usize, usize)> = (0..t.curves.len()).map(|c| (0, c)).collect();
+        let changes: usize = t
+            .curves
+            .iter()
+            .map(|c| {
+                c.points
+                    .windows(2)
+                    .filter(|w| w[0].stable != w[1].stable)
+                    .count()
+                    .min(MAX_FOLD_CROSSINGS)
+            })
+            .sum();
+        let seeds = fold_crossing_seeds(&failure, &kinds, &traced, &fresh);
+        assert!(
+            changes > 0 && seeds.len() == changes,
+            "{} seeds, {changes} changes",
+            seeds.len()
+        );
+        assert!(fold_crossing_seeds(&failure, &[CurveKind::Fold], &traced, &fresh).is_empty());
+        let mut converged = 0;
+        for (family, q) in &seeds {
+            assert_eq!(family.kind, CurveKind::Stability);
+            let mut sys = System::new(&failure, family.clone(), plane);
+            let x0 = seeding::start_at(&mut sys, q).unwrap();
+            if follow::correct(&mut sys, &x0, 60, 0.3).unwrap().is_some() {
+                converged += 1;
+            }
+        }
+        assert!(
+            2 * converged >= seeds.len(),
+            "{converged} of {} converged",
+            seeds.len()
         );
     }
 }

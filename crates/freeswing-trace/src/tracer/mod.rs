@@ -148,6 +148,9 @@ pub struct FoundBy {
     /// tip in place, such a point with the joint turned to where `tau_K` stops changing with
     /// it) that converged onto it.
     pub releases: usize,
+    /// Points of folds where their rests change stability (a stability curve crosses or ends
+    /// on the fold there) that converged onto it.
+    pub fold_crossings: usize,
 }
 
 /// Where a start came from.
@@ -157,6 +160,7 @@ enum Seed {
     Extreme,
     End,
     Release,
+    FoldCrossing,
 }
 
 impl FoundBy {
@@ -172,6 +176,7 @@ impl FoundBy {
             Seed::Extreme => self.extremes += 1,
             Seed::End => self.ends += 1,
             Seed::Release => self.releases += 1,
+            Seed::FoldCrossing => self.fold_crossings += 1,
         }
     }
 }
