@@ -30,3 +30,18 @@ def test_regions_match_the_command_line(name, joint, kwargs, flags):
     assert got == doc
     assert got["regions"]
     assert all(r["area"] > 0 for r in got["regions"])
+
+
+def test_locate_finds_the_region_holding_a_point():
+    failure = freeswing.load("paper-spatial").failure(3)
+    r = failure.regions(plane="z=1", with_stability=True)
+    for point, stable in [((-1.083, -2.083, 1.0), 6), ((-1.917, -1.417, 1.0), 4),
+                          ((-0.083, -1.25, 1.0), 7)]:
+        label = freeswing.locate(r, point)
+        region = next(g for g in r["regions"] if g["label"] == label)
+        assert region["stable"] == stable == failure.solve(list(point))["n_stable"]
+    assert freeswing.locate(r, (40.0, 40.0, 1.0)) is None
+    with pytest.raises(ValueError, match="off the slice"):
+        freeswing.locate(r, (0.0, 0.0, 1.5))
+    with pytest.raises(ValueError, match="three coordinates"):
+        freeswing.locate(r, (0.0, 0.0))

@@ -215,39 +215,7 @@ impl Regions {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn locate(&self, point: &[f64]) -> Result<Option<&Region>, RegionsError> {
-        if point.iter().any(|v| !v.is_finite()) {
-            return Err(RegionsError::BadPoint {
-                point: point.to_vec(),
-                problem: "a coordinate is not finite",
-            });
-        }
-        let c = match (self.plane, point) {
-            (None, [x, y]) => [*x, *y],
-            (Some(pl), [x, y, z]) => {
-                let p = Vec3::new(*x, *y, *z);
-                let c = pl.project(&p);
-                let off = (pl.lift(c) - p).norm();
-                if off > 1e-9 * (1.0 + p.norm()) {
-                    return Err(RegionsError::BadPoint {
-                        point: point.to_vec(),
-                        problem: "it is off the slice plane",
-                    });
-                }
-                c
-            }
-            (None, _) => {
-                return Err(RegionsError::BadPoint {
-                    point: point.to_vec(),
-                    problem: "a planar arm's point has two coordinates, x and y",
-                });
-            }
-            (Some(_), _) => {
-                return Err(RegionsError::BadPoint {
-                    point: point.to_vec(),
-                    problem: "a spatial arm's point has three coordinates, x, y and z",
-                });
-            }
-        };
+        let c = slice_coordinates(self.plane, point)?;
         Ok(self
             .regions
             .iter()
@@ -292,6 +260,47 @@ impl Regions {
             })
             .fold(f64::INFINITY, f64::min)
     }
+}
+
+/// The slice coordinates of the task-space point `point` (x, y for a planar arm, `plane`
+/// `None`; x, y, z in `plane` for a spatial one): what [`Regions::locate`] looks up. Refused: a
+/// point with the wrong number of coordinates or not finite, and one off the plane by more
+/// than `1e-9` of its size.
+pub fn slice_coordinates(plane: Option<Plane>, point: &[f64]) -> Result<[f64; 2], RegionsError> {
+    if point.iter().any(|v| !v.is_finite()) {
+        return Err(RegionsError::BadPoint {
+            point: point.to_vec(),
+            problem: "a coordinate is not finite",
+        });
+    }
+    let c = match (plane, point) {
+        (None, [x, y]) => [*x, *y],
+        (Some(pl), [x, y, z]) => {
+            let p = Vec3::new(*x, *y, *z);
+            let c = pl.project(&p);
+            let off = (pl.lift(c) - p).norm();
+            if off > 1e-9 * (1.0 + p.norm()) {
+                return Err(RegionsError::BadPoint {
+                    point: point.to_vec(),
+                    problem: "it is off the slice plane",
+                });
+            }
+            c
+        }
+        (None, _) => {
+            return Err(RegionsError::BadPoint {
+                point: point.to_vec(),
+                problem: "a planar arm's point has two coordinates, x and y",
+            });
+        }
+        (Some(_), _) => {
+            return Err(RegionsError::BadPoint {
+                point: point.to_vec(),
+                problem: "a spatial arm's point has three coordinates, x, y and z",
+            });
+        }
+    };
+    Ok(c)
 }
 
 /// The map between slice coordinates and task-space points.

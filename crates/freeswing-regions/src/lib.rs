@@ -30,6 +30,7 @@ mod map;
 
 pub use classify::{
     Evidence, Piece, Region, RegionOptions, Regions, classify, classify_with_progress,
+    slice_coordinates,
 };
 pub use error::{RegionsError, Unmappable};
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE, MAX_EXTENT};

@@ -32,6 +32,10 @@ def embedded_arms() -> list[str]:
 
 Bounds = Tuple[Tuple[float, float], Tuple[float, float], Tuple[float, float]]
 
+def locate(regions: dict, point: Sequence[float]) -> Optional[str]:
+    """The label of the region of ``regions`` (``Failure.regions``' dict) holding ``point``
+    (x, y, or x, y, z in the slice), or ``None``; ``ValueError`` for a point off the slice."""
+
 def merge(parts: Sequence[dict]) -> dict:
     """The report every part of one count makes together (``Arm.report_part``'s dicts, any
     order): exactly ``Arm.report``'s result. ``ValueError`` for a missing or repeated part and

@@ -72,6 +72,7 @@ fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(embedded_arms, m)?)?;
     m.add_class::<failure::Failure>()?;
     m.add_function(wrap_pyfunction!(arm::merge, m)?)?;
+    m.add_function(wrap_pyfunction!(volume::locate, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -72,3 +72,55 @@ pub(crate) fn from_document<T: serde::de::DeserializeOwned>(
         .map_err(|e: PyErr| PyRuntimeError::new_err(e.to_string()))?;
     serde_json::from_str(&text).map_err(|e| PyValueError::new_err(format!("not a {what}: {e}")))
 }
+
+/// The parts of a regions document (`Failure.regions`' dict) that locating a point needs.
+#[derive(serde::Deserialize)]
+struct RegionsShape {
+    plane: Option<[f64; 4]>,
+    regions: Vec<RegionShape>,
+}
+
+#[derive(serde::Deserialize)]
+struct RegionShape {
+    label: String,
+    pieces: Vec<PieceShape>,
+}
+
+#[derive(serde::Deserialize)]
+struct PieceShape {
+    boundary: Vec<[f64; 2]>,
+    holes: Vec<Vec<[f64; 2]>>,
+}
+
+/// The label of the region of `regions` (the dict `Failure.regions` returns) holding `point`
+/// (x, y for a planar arm; x, y, z in the slice for a spatial one), or `None` outside every
+/// region: the library's `Regions::locate` on the document's `pieces`. Raises `ValueError` for a
+/// point with the wrong number of coordinates, not finite, or off the slice plane.
+#[pyfunction]
+pub(crate) fn locate(
+    py: Python<'_>,
+    regions: Bound<'_, PyAny>,
+    point: Vec<f64>,
+) -> PyResult<Option<String>> {
+    let doc: RegionsShape = from_document(py, &regions, "regions document")?;
+    let plane = doc
+        .plane
+        .map(|[x, y, z, c]| freeswing::Plane::new(freeswing::Vec3::new(x, y, z), c))
+        .transpose()
+        .map_err(|e| super::to_py(e.into()))?;
+    let c =
+        freeswing::regions::slice_coordinates(plane, &point).map_err(|e| super::to_py(e.into()))?;
+    for r in doc.regions {
+        let holds = r.pieces.into_iter().any(|p| {
+            freeswing::regions::Piece {
+                boundary: p.boundary,
+                holes: p.holes,
+            }
+            .holds(c)
+        });
+        if holds {
+            return Ok(Some(r.label));
+        }
+    }
+    Ok(None)
+}
