@@ -761,12 +761,18 @@ pub fn solve_at<S: PolySystem>(
         .collect();
     let boxes: Vec<Option<&Certificate>> =
         endpoints.iter().map(|e| e.certificate.as_ref()).collect();
+    // Where every variable is bounded at real solutions, every generic solution is finite and
+    // so, but for a set of targets of measure zero, is every solution at the target: a path
+    // that ends at infinity there may have lost a real one (found on `paper-spatial`, joint 4,
+    // at (-0.99, -3.61, 0.5): one of 6 paths ran off to 1e7 and a real rest went missing while
+    // the set said complete; 1e-2 away all 6 end finite). Such a set is not complete.
+    let bounded = bounded(system);
     let complete = generic.is_complete()
         && !meeting(&boxes).contains(&true)
         && endpoints.iter().all(|e| match e.path.end {
             PathEnd::Regular => e.certificate.is_some() || e.beyond_reals,
             PathEnd::Singular { .. } => e.beyond_reals,
-            PathEnd::AtInfinity => true,
+            PathEnd::AtInfinity => !bounded,
             PathEnd::Failed => false,
         });
     Ok(Solutions {

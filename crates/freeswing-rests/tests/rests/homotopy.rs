@@ -294,7 +294,10 @@ fn interval_search_equals_homotopy_on_paper_spatial() {
     ] {
         let a = sys.parameters(&p, 0.0);
         let s = solve_at(&sys, &generic, &a, &opts).unwrap();
-        assert!(s.complete);
+        // On the base axis a path ends at infinity (the tip on joint 1's axis is a special
+        // target): homotopy does not call that complete, and the search alone answers.
+        let on_axis = p[0] == 0.0 && p[1] == 0.0;
+        assert_eq!(s.complete, !on_axis, "{p:?}");
         let by_paths = real_configurations(&sys, &s);
         let by_boxes = searched(&sys, &a).expect("the search decides at a regular point");
         assert!(

@@ -82,7 +82,11 @@ fn beyond_the_reach_nothing_is_solved_and_the_answer_is_complete() {
         assert!(far.rests.is_empty() && far.complete, "{choice:?}");
         assert!(far.starts.is_none_or(|s| s == (0, 0)));
         let near = solver.solve(&[0.0, reach * 0.999, 0.0]).unwrap();
-        assert!(near.paths.is_some_and(|p| p.0 > 0) || near.starts.is_some_and(|s| s.0 > 0));
+        assert!(
+            near.paths.is_some_and(|p| p.0 > 0)
+                || near.starts.is_some_and(|s| s.0 > 0)
+                || near.boxes.is_some_and(|b| b > 0)
+        );
     }
 }
 
