@@ -515,10 +515,9 @@ fn clearest_quarter(mut points: Vec<(P2, f64)>) -> Vec<(P2, f64)> {
 /// clear points (away from the first sample by three quarters of its clearance), the farthest
 /// from it. A face that wrongly joins two regions (a boundary the trace or the arrangement lost)
 /// then shows it more often, its two samples in different parts disagreeing.
-fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) -> P2 {
+fn second_of(mut away: Vec<(P2, f64)>, first: P2, clearance: f64) -> P2 {
     let near = 0.75 * clearance;
     let d2 = |p: P2| (p[0] - first[0]) * (p[0] - first[0]) + (p[1] - first[1]) * (p[1] - first[1]);
-    let mut away = interior_points(boundary, holes);
     away.retain(|c| d2(c.0) >= near * near);
     clearest_quarter(away)
         .into_iter()
@@ -529,8 +528,8 @@ fn second_sample(boundary: &[P2], holes: &[Vec<P2>], first: P2, clearance: f64) 
 /// More interior points of a face, spread over it: each the clear point farthest from those
 /// taken so far (`taken`: the two samples), `count` of them. They are where a curve the trace
 /// missed would show inside a face: a count there that differs from the samples'.
-fn spread_samples(boundary: &[P2], holes: &[Vec<P2>], taken: &[P2], count: usize) -> Vec<P2> {
-    let candidates = clearest_quarter(interior_points(boundary, holes));
+fn spread_samples(interior: Vec<(P2, f64)>, taken: &[P2], count: usize) -> Vec<P2> {
+    let candidates = clearest_quarter(interior);
     let mut chosen: Vec<P2> = taken.to_vec();
     let mut out = Vec::with_capacity(count);
     let d2 = |a: P2, b: P2| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
@@ -702,7 +701,9 @@ fn confirm_face(
     let stability_bounds = opts.kinds.contains(&CurveKind::Stability);
     let bounds_stable_reach = stability_bounds && opts.kinds.contains(&CurveKind::Neutral);
     let p = slice.lifted(f.sample);
-    let s2_flat = second_sample(&f.boundary, &f.holes, f.sample, f.clearance);
+    // The face's interior points, once: the second sample and the spread ones are drawn from them.
+    let interior = interior_points(&f.boundary, &f.holes);
+    let s2_flat = second_of(interior.clone(), f.sample, f.clearance);
     let s2 = slice.lifted(s2_flat);
     let Sampled {
         found: mut sols,
@@ -762,12 +763,7 @@ fn confirm_face(
     let mut spread_complete = true;
     if family_dimension == 0 && certified_method {
         let taken = [f.sample, [s2_flat[0], s2_flat[1]]];
-        let points = spread_samples(
-            &f.boundary,
-            &f.holes,
-            &taken,
-            spread_count(f.area, f.clearance),
-        );
+        let points = spread_samples(interior, &taken, spread_count(f.area, f.clearance));
         for (k, q) in points.into_iter().enumerate() {
             let at = slice.lifted(q);
             spread.push(match solver.planar() {
@@ -1090,13 +1086,16 @@ mod tests {
             [2.0, 2.0],
             [0.0, 2.0],
         ];
-        let s = second_sample(&boundary, &[], [1.0, 1.0], 1.0);
+        let s = second_of(interior_points(&boundary, &[]), [1.0, 1.0], 1.0);
         assert!(
             s[0] > 2.6 && s[0] < 3.0 && s[1] > 0.8 && s[1] < 1.2,
             "{s:?}"
         );
         // A face wholly within the first sample's neighbourhood keeps the first.
         let tiny = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]];
-        assert_eq!(second_sample(&tiny, &[], [0.05, 0.05], 0.5), [0.05, 0.05]);
+        assert_eq!(
+            second_of(interior_points(&tiny, &[]), [0.05, 0.05], 0.5),
+            [0.05, 0.05]
+        );
     }
 }
