@@ -68,15 +68,18 @@ pub enum Shortfall {
         /// Start paths.
         paths: usize,
     },
-    /// A system with an unbounded variable (a prismatic joint) whose second, independent generic
-    /// solve found another number of solutions, or was not complete itself
-    /// ([`GenericSolutions::second_count`]).
-    SecondSolveDisagrees {
+    /// The first solve was complete by itself, but within
+    /// [`freeswing_polyroot::homotopy::MAX_GENERIC_SOLVES`] independent solves (other seeds) fewer
+    /// than two found every solution the solves found together
+    /// ([`GenericSolutions::independent_counts`]).
+    SolvesDisagree {
         /// Distinct solutions the first solve found.
+        first: usize,
+        /// Distinct solutions all the solves found together.
         found: usize,
-        /// What the second found (`None`: it was not complete).
-        second: Option<usize>,
-        /// Start paths.
+        /// Independent solves made (the first included).
+        solves: usize,
+        /// Start paths of each.
         paths: usize,
     },
 }
@@ -102,20 +105,15 @@ impl std::fmt::Display for Shortfall {
                 f,
                 "none of its {paths} start paths ended at a regular solution (for generic points the rests are not isolated, or there are none)"
             ),
-            Shortfall::SecondSolveDisagrees {
+            Shortfall::SolvesDisagree {
+                first,
                 found,
-                second,
+                solves,
                 paths,
-            } => match second {
-                Some(second) => write!(
-                    f,
-                    "its {paths} start paths found {found} distinct solutions, but a second generic solve (another seed; the arm has a prismatic joint, whose solutions can lie far out) found {second}"
-                ),
-                None => write!(
-                    f,
-                    "its {paths} start paths found {found} distinct solutions, but a second generic solve (another seed; the arm has a prismatic joint, whose solutions can lie far out) could not confirm them"
-                ),
-            },
+            } => write!(
+                f,
+                "its {paths} start paths found {first} distinct solutions, {solves} independent generic solves (other seeds) {found} together, and fewer than two of them found every one"
+            ),
             Shortfall::MonodromyUnchecked { found, paths } => write!(
                 f,
                 "its {paths} start paths all ended, at {found} distinct solutions, but the monodromy loops could not confirm the set (paths on them failed)"
@@ -135,20 +133,19 @@ impl Shortfall {
                 failed: g.failed(),
                 paths,
             })
-        } else if g.count() > g.from_start_paths() {
-            Some(Shortfall::MonodromyFoundMore {
-                from_paths: g.from_start_paths(),
-                found: g.count(),
-                paths,
-            })
         } else if g.count() == 0 {
             Some(Shortfall::NoRegularSolution { paths })
-        } else if let Some(second) = g.second_count()
-            && second != g.count()
-        {
-            Some(Shortfall::SecondSolveDisagrees {
+        } else if g.monodromy_agreed() && !g.independent_counts().is_empty() {
+            Some(Shortfall::SolvesDisagree {
+                first: g.first_count(),
                 found: g.count(),
-                second: (second != usize::MAX).then_some(second),
+                solves: 1 + g.independent_counts().len(),
+                paths,
+            })
+        } else if g.first_count() > g.from_start_paths() {
+            Some(Shortfall::MonodromyFoundMore {
+                from_paths: g.from_start_paths(),
+                found: g.first_count(),
                 paths,
             })
         } else {

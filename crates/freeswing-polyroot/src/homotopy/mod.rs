@@ -50,8 +50,15 @@ const MONODROMY_LOOPS: usize = 2;
 /// ... within this many loops.
 const MONODROMY_ATTEMPTS: usize = 8;
 
-/// What the second generic solve of a system with an unbounded variable mixes into the seed.
+/// What the k-th further generic solve mixes into the seed (times k).
 const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// The most independent generic solves (the first included) that may be needed before two of
+/// them find the whole set.
+pub const MAX_GENERIC_SOLVES: usize = 4;
+
+/// How many independent generic solves must each find every solution of the set.
+const COVERING_SOLVES: usize = 2;
 
 /// The most start paths a generic solve tracks.
 pub const MAX_START_PATHS: u64 = 100_000;
@@ -103,37 +110,96 @@ pub struct GenericSolutions {
     failed: usize,
     from_start_paths: usize,
     agreed: bool,
-    /// For a system with an unbounded variable, what the second generic solve found
-    /// (`usize::MAX`: it was not complete itself).
-    second: Option<usize>,
+    /// Distinct solutions the first solve found (start paths and its monodromy loops); the
+    /// set may hold more, from the further solves.
+    first: usize,
+    /// For each further independent solve, how many of the set's solutions its own, carried to
+    /// `a0`, reached (`None`: it was not complete by itself, or a path carrying one failed).
+    others: Vec<Option<usize>>,
 }
 
 impl GenericSolutions {
     /// Solves a generic instance of `system` (random complex parameters from `seed`) from the
     /// linear-product start system (its paths in parallel), then checks the set by monodromy:
-    /// carried around random loops in parameter space it must map onto itself. Where a variable
-    /// has no bound at real solutions ([`PolySystem::real_bound`], a prismatic joint's
-    /// displacement), generic solutions far out on the chart are ordinary and a path's end there
-    /// is hard to tell from infinity: a second, independent generic solve (another seed) must
-    /// find as many solutions for the set to count as complete ([`GenericSolutions::second_count`]).
+    /// carried around random loops in parameter space it must map onto itself. Monodromy cannot
+    /// reach a solution of another component, and a start path declared at infinity may have been
+    /// heading for a finite solution: further independent solves (other seeds, up to
+    /// [`MAX_GENERIC_SOLVES`] in all) are carried to the first's parameters and their solutions
+    /// joined to the set, until two solves, each complete by itself, have each found every
+    /// solution of it ([`GenericSolutions::independent_counts`]). Only then is the set complete.
     pub fn new<S: PolySystem>(
         system: &S,
         seed: u64,
         opts: &TrackOptions,
     ) -> Result<GenericSolutions, HomotopyError> {
         let mut g = Self::solve(system, seed, opts)?;
-        if !bounded(system) && g.is_complete() {
-            let other = Self::solve(system, seed ^ SECOND_SEED, opts)?;
-            g.second = Some(if other.is_complete() {
-                other.count()
-            } else {
-                usize::MAX
-            });
+        if !g.complete_alone() {
+            return Ok(g);
+        }
+        for k in 1..MAX_GENERIC_SOLVES as u64 {
+            if g.covering() >= COVERING_SOLVES {
+                break;
+            }
+            let other = Self::solve(system, seed ^ SECOND_SEED.wrapping_mul(k), opts)?;
+            let reached = g.join(system, &other, opts);
+            g.others.push(reached.filter(|_| other.complete_alone()));
         }
         Ok(g)
     }
 
-    /// [`GenericSolutions::new`] without the second solve.
+    /// Carries `other`'s solutions (another generic solve of the same system) to this set's
+    /// parameters and joins those it lacks; how many distinct solutions of the set they reached,
+    /// `None` when a carried path did not end regular.
+    fn join<S: PolySystem>(
+        &mut self,
+        system: &S,
+        other: &GenericSolutions,
+        opts: &TrackOptions,
+    ) -> Option<usize> {
+        let n = system.size();
+        let groups = system.structure().groups();
+        let ends = track_parameters(
+            system,
+            &other.chart,
+            &other.parameters,
+            &self.parameters,
+            &other.solutions,
+            opts,
+        );
+        let mut reached = vec![false; self.solutions.len()];
+        let mut clean = true;
+        for path in ends {
+            let lifted = (path.end == PathEnd::Regular)
+                .then(|| self.chart.lift(groups, &affine(system, &path.x), n))
+                .flatten();
+            let Some(y) = lifted else {
+                clean = false;
+                continue;
+            };
+            match self.solutions.iter().position(|x| same_point(x, &y)) {
+                Some(i) => reached[i] = true,
+                None => {
+                    self.solutions.push(y);
+                    reached.push(true);
+                }
+            }
+        }
+        clean.then(|| reached.iter().filter(|r| **r).count())
+    }
+
+    /// Whether this solve by itself ended every start path and closed its monodromy loops.
+    fn complete_alone(&self) -> bool {
+        self.agreed && self.failed == 0 && !self.solutions.is_empty()
+    }
+
+    /// How many independent solves found every solution of the set.
+    fn covering(&self) -> usize {
+        let whole = self.count();
+        usize::from(self.complete_alone() && self.first == whole)
+            + self.others.iter().filter(|c| **c == Some(whole)).count()
+    }
+
+    /// One start-system solve with its monodromy loops.
     fn solve<S: PolySystem>(
         system: &S,
         seed: u64,
@@ -167,6 +233,13 @@ impl GenericSolutions {
                 },
                 |(hom, tracker), y0| {
                     let mut path = tracker.track(hom, y0);
+                    if path.end == PathEnd::Failed {
+                        // Far-out generic solutions are ordinary (cosines of complex angles
+                        // in the thousands were found), and a path to one may fail at the
+                        // default steps: it is tracked again, carefully, before it is
+                        // classified (and perhaps taken to have crept to infinity).
+                        path = Tracker::new(n + groups, careful(opts)).track(hom, y0);
+                    }
                     path.end = classify(system, &path);
                     path
                 },
@@ -222,6 +295,7 @@ impl GenericSolutions {
             clean = if new { 0 } else { clean + 1 };
         }
         let agreed = clean == MONODROMY_LOOPS;
+        let first = solutions.len();
         Ok(GenericSolutions {
             structure: system.structure().clone(),
             identity: system.identity(),
@@ -232,7 +306,8 @@ impl GenericSolutions {
             failed,
             from_start_paths,
             agreed,
-            second: None,
+            first,
+            others: Vec::new(),
         })
     }
     /// Whether these are solutions of `system`: the same structure and parameter count, and
@@ -275,18 +350,34 @@ impl GenericSolutions {
     pub fn monodromy_agreed(&self) -> bool {
         self.agreed
     }
-    /// Whether no start path failed or ended singular and two monodromy loops in a row mapped
-    /// the set onto itself (an empty set never passes): the evidence that the generic solution
-    /// set is complete.
+    /// The evidence that the generic solution set is complete: no start path of the first solve
+    /// failed or ended singular, two of its monodromy loops in a row mapped the set onto itself
+    /// (an empty set never passes), and two independent solves (each complete by itself in the
+    /// same sense) each found every solution of the set.
     pub fn is_complete(&self) -> bool {
-        self.agreed && self.failed == 0 && self.second.is_none_or(|c| c == self.count())
+        self.complete_alone() && self.covering() >= COVERING_SOLVES
     }
-    /// For a system with a variable unbounded at real solutions, the number of solutions a
-    /// second, independent generic solve found (`None` for a bounded system, or when this set was
-    /// not complete by itself; `Some(usize::MAX)` when the second solve was not complete): the set
-    /// counts as complete only when it is [`GenericSolutions::count`].
-    pub fn second_count(&self) -> Option<usize> {
-        self.second
+    /// Distinct solutions the first solve found by itself (its start paths and monodromy loops);
+    /// [`GenericSolutions::count`] is more when a further solve found solutions it had missed.
+    pub fn first_count(&self) -> usize {
+        self.first
+    }
+    /// For each further independent solve (another seed), how many of the set's solutions its
+    /// own reached once carried to `a0` (`None`: it was not complete by itself, or a path
+    /// carrying one failed). Empty when the first solve was not complete by itself.
+    pub fn independent_counts(&self) -> &[Option<usize>] {
+        &self.others
+    }
+}
+
+/// The options of a start path tracked again after it failed: steps a tenth as long, the
+/// path followed to the endgame's tolerance, and ten times the steps.
+fn careful(opts: &TrackOptions) -> TrackOptions {
+    TrackOptions {
+        max_step: opts.max_step / 10.0,
+        step_tolerance: opts.step_tolerance.min(1e-8),
+        max_steps: opts.max_steps.saturating_mul(10),
+        ..*opts
     }
 }
 

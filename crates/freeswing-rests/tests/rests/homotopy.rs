@@ -195,6 +195,9 @@ fn paper_spatial_point_is_complete_and_certified() {
     let generic = GenericSolutions::new(&sys, 1, &TrackOptions::default()).unwrap();
     assert!(generic.is_complete());
     assert_eq!(generic.start_paths(), 384);
+    // A second, independent solve found every solution too, and nothing was joined.
+    assert_eq!(generic.independent_counts(), [Some(generic.count())]);
+    assert_eq!(generic.first_count(), generic.count());
     // Generic solutions are of their system: another joint's, a stop's, or another arm's system
     // of the same structure is refused, never tracked from (or panicked on).
     let other = |s: &ZeroTorqueSystem, point: &[f64]| match solve_at(
