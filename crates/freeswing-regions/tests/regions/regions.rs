@@ -7,6 +7,7 @@ use freeswing_regions::{Grid, RegionOptions, classify, solution_map};
 use freeswing_rests::Method;
 use freeswing_rests::PlanarFailure;
 use freeswing_trace::{Plane, TraceOptions, trace};
+use proptest::prelude::*;
 
 #[test]
 fn figure_9_sixteen_regions_with_the_papers_counts() {
@@ -354,4 +355,83 @@ fn stable_certain_regions_hold_their_stable_count_everywhere() {
         }
     }
     assert!(checked >= 100, "{checked} points checked");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3, ..ProptestConfig::default() })]
+
+    /// Issue 32's property: on random four-joint revolute arms, in a random slice through the
+    /// tip at a random configuration, every region marked `certain` has the number of rests,
+    /// and every region marked `stable_certain` the number of stable rests, that an independent
+    /// solve finds at random points inside it (clear of every boundary by 1 % of the reach;
+    /// points whose solve is not complete are left out).
+    #[test]
+    fn certain_regions_of_random_arms_hold_their_counts_inside(
+        (chain, q, kn) in freeswing_model::testing::arb_chain_with(
+            4..=4,
+            Just(freeswing_model::JointKind::Revolute),
+        )
+        .prop_flat_map(|c| {
+            let q = freeswing_model::testing::arb_configuration(&c);
+            (Just(c), q, 1usize..=4)
+        }),
+        normal in freeswing_model::testing::arb_axis(),
+        picks in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0), 48),
+    ) {
+        use freeswing_gravity::Stability;
+        use freeswing_rests::{MethodChoice, PointSolver, SolveOptions};
+        use freeswing_trace::CurveKind;
+        let failure = Failure::from_number(&chain, kn).unwrap();
+        let mut kin = freeswing_model::Kinematics::new(&chain);
+        kin.update(&q).unwrap();
+        let plane = Plane::new(normal, normal.normalize().dot(kin.tip())).unwrap();
+        // A smaller step budget than the default 20,000: a curve that does not close (one on a
+        // random arm ran 40 times round its loop) costs the arrangement less.
+        let budget = TraceOptions { max_steps: 5_000, ..TraceOptions::default() };
+        let Ok(t) = trace(&failure, Some(plane), &budget) else {
+            return Ok(());
+        };
+        let mut opts = RegionOptions::for_failure(&failure);
+        if !opts.kinds.contains(&CurveKind::Stability) {
+            opts.kinds.push(CurveKind::Stability);
+        }
+        let Ok(r) = classify(&failure, &t, &opts) else {
+            return Ok(());
+        };
+        let reach = chain.reach().unwrap();
+        let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        let mut picks = picks.iter().cycle();
+        let mut solves = 0;
+        for g in r.regions.iter().filter(|g| g.certain || g.stable_certain) {
+            let (lo, hi) = g.boundary.iter().fold(
+                ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+                |(lo, hi), p| ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])]),
+            );
+            let mut inside = 0;
+            for _ in 0..24 {
+                if inside == 3 || solves == 24 {
+                    break;
+                }
+                let (u, v) = picks.next().unwrap();
+                let c = [lo[0] + u * (hi[0] - lo[0]), lo[1] + v * (hi[1] - lo[1])];
+                if !r.holding(c).is_some_and(|h| std::ptr::eq(h, g)) || r.clearance(c) < 0.01 * reach {
+                    continue;
+                }
+                inside += 1;
+                let p = plane.lift(c);
+                let s = solver.solve(&[p.x, p.y, p.z]).unwrap();
+                solves += 1;
+                if !s.complete {
+                    continue;
+                }
+                let stable = s.rests.iter().filter(|x| x.stability == Stability::Stable).count();
+                if g.certain {
+                    prop_assert_eq!(s.rests.len(), g.all, "rests at {:?} in {}", p, g.label);
+                }
+                if g.stable_certain {
+                    prop_assert_eq!(stable, g.stable, "stable rests at {:?} in {}", p, g.label);
+                }
+            }
+        }
+    }
 }

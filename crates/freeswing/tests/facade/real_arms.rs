@@ -498,8 +498,8 @@ fn sampled_rests_lie_in_their_regions(
 /// The sweep behind docs/boundaries.md ("What is not promised"): the Panda and the iiwa with
 /// joints 2, 3 and 4 failed in z = 0.2, z = 0.5 and x = 0.3, each slice's traced boundary against
 /// the independent extremes; every slice is run and the misses are listed together. Slow (a
-/// minute and a half on two cores): `cargo test --release -p freeswing --test real_arms -- --ignored
-/// sweep`.
+/// minute and a half on two cores): `cargo test --release -p freeswing --test facade -- --ignored
+/// sweep_of_the_panda`.
 #[test]
 #[ignore = "slow: the 18-slice sweep of docs/boundaries.md"]
 fn sweep_of_the_panda_and_iiwa_boundaries_holds_every_extreme() {
@@ -532,4 +532,176 @@ fn sweep_of_the_panda_and_iiwa_boundaries_holds_every_extreme() {
         }
     }
     assert!(misses.is_empty(), "{}", misses.join("\n"));
+}
+
+/// What a slice's stable counts looked like against independent solves
+/// ([`stable_counts_against_solves`]).
+struct StableSweep {
+    /// Grid points in a region, clear of every boundary, whose solve was complete.
+    checked: usize,
+    /// Of them, in a region marked `stable_certain`.
+    certain: usize,
+    /// Points whose region's stable count (or number of rests) differs from the solve's, in a
+    /// region not marked certain for it: allowed, reported.
+    uncertain_wrong: usize,
+    /// Points where a region marked certain is wrong: never allowed.
+    wrong: Vec<String>,
+}
+
+/// The stability sweep of issue 32 (docs/regions.md): the regions of `joint`'s failure in
+/// `plane`, bounded by the stability curves too, against independent solves on an `n x n` grid
+/// over the reach: at every point clear of every boundary by 1 % of the reach and inside a
+/// region, a region marked `certain` must have the solve's number of rests and one marked
+/// `stable_certain` its number of stable rests. Points whose solve is not complete are left out.
+fn stable_counts_against_solves(arm: &Chain, joint: usize, plane: &str, n: usize) -> StableSweep {
+    use freeswing::gravity::Stability;
+    use freeswing::trace::CurveKind;
+    use freeswing::{MethodChoice, PointSolver, RegionOptions, RegionsOptions, SolveOptions};
+    let failure = Failure::from_number(arm, joint).unwrap();
+    let plane: Plane = plane.parse().unwrap();
+    let mut classify = RegionOptions::for_failure(&failure);
+    if !classify.kinds.contains(&CurveKind::Stability) {
+        classify.kinds.push(CurveKind::Stability);
+    }
+    let opts = RegionsOptions {
+        trace: TraceOptions::default(),
+        classify,
+    };
+    let (_, r) = freeswing::regions_of(&failure, Some(plane), &opts, &|_, _, _| {}).unwrap();
+    let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+    let reach = arm.reach().unwrap();
+    let mut sweep = StableSweep {
+        checked: 0,
+        certain: 0,
+        uncertain_wrong: 0,
+        wrong: Vec::new(),
+    };
+    for i in 0..n {
+        for j in 0..n {
+            let c = [
+                reach * (2.0 * (i as f64 + 0.5) / n as f64 - 1.0),
+                reach * (2.0 * (j as f64 + 0.5) / n as f64 - 1.0),
+            ];
+            if r.clearance(c) < 0.01 * reach {
+                continue;
+            }
+            let Some(g) = r.holding(c) else { continue };
+            let p = plane.lift(c);
+            let s = solver.solve(&[p.x, p.y, p.z]).unwrap();
+            if !s.complete {
+                continue;
+            }
+            let stable = s
+                .rests
+                .iter()
+                .filter(|x| x.stability == Stability::Stable)
+                .count();
+            sweep.checked += 1;
+            sweep.certain += usize::from(g.stable_certain);
+            let all_wrong = s.rests.len() != g.all;
+            let stable_wrong = stable != g.stable;
+            if (g.certain && all_wrong) || (g.stable_certain && stable_wrong) {
+                sweep.wrong.push(format!(
+                    "{:?}: region {} says {} rests, {} stable; a solve finds {}, {stable}",
+                    [p.x, p.y, p.z],
+                    g.label,
+                    g.all,
+                    g.stable,
+                    s.rests.len()
+                ));
+            } else if all_wrong || stable_wrong {
+                sweep.uncertain_wrong += 1;
+            }
+        }
+    }
+    sweep
+}
+
+/// The URDF arm `file` cut at `tip`, with `gravity` (a floor mount: `[0, 0, -9.81]`).
+fn load_mounted(file: &str, tip: &str, gravity: [f64; 3]) -> Chain {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/urdf")
+        .join(file);
+    let opts = LoadOptions {
+        tip: Some(tip.into()),
+        gravity: Some(freeswing::Vec3::new(gravity[0], gravity[1], gravity[2])),
+        ..Default::default()
+    };
+    freeswing::load(path.to_str().unwrap(), &opts)
+        .unwrap()
+        .chain
+}
+
+/// The stability sweep behind docs/regions.md ("What certain means"): `paper-spatial` with
+/// joints 1, 3 and 4 failed in z = 0.5, 1 and 1.5 and the tilted plane `0.6,0,0.8,1`, and
+/// four-joint cuts of real arms with their limits (the UR10 to `wrist_1_link`, the Panda to
+/// `panda_link4`, the iiwa to `lbr_iiwa_link_4`), on the floor and on a wall (gravity along the
+/// base's x), each slice's regions against independent solves on a 30 x 30 grid; every slice is
+/// run and the wrong certain labels are listed together. Slow (about ten minutes on two cores):
+/// `cargo test --release -p freeswing --test facade -- --ignored stability_sweep --nocapture`.
+#[test]
+#[ignore = "slow: the stability sweep of docs/regions.md"]
+fn stability_sweep_finds_no_wrong_certain_label() {
+    let floor = [0.0, 0.0, -9.81];
+    let wall = [9.81, 0.0, 0.0];
+    let mut cases: Vec<(String, Chain, usize, &str)> = Vec::new();
+    let spatial = freeswing::model::embedded::load("paper-spatial").unwrap();
+    for joint in [1, 3, 4] {
+        for plane in ["z=0.5", "z=1", "z=1.5", "0.6,0,0.8,1"] {
+            cases.push(("paper-spatial".into(), spatial.clone(), joint, plane));
+        }
+    }
+    for (file, tip, joints, planes) in [
+        (
+            "ur10/ur10_robot.urdf",
+            "wrist_1_link",
+            [2, 3],
+            ["z=0.3", "x=0.4"],
+        ),
+        (
+            "franka_panda/panda.urdf",
+            "panda_link4",
+            [2, 4],
+            ["z=0.4", "x=0.2"],
+        ),
+        (
+            "kuka_iiwa/model.urdf",
+            "lbr_iiwa_link_4",
+            [2, 4],
+            ["z=0.5", "x=0.2"],
+        ),
+    ] {
+        for (mount, gravity) in [("floor", floor), ("wall", wall)] {
+            let arm = load_mounted(file, tip, gravity);
+            for joint in joints {
+                for plane in planes {
+                    cases.push((format!("{file} ({mount})"), arm.clone(), joint, plane));
+                }
+            }
+        }
+    }
+    let (mut wrong, mut checked, mut certain) = (Vec::new(), 0, 0);
+    for (name, arm, joint, plane) in &cases {
+        let s = stable_counts_against_solves(arm, *joint, plane, 30);
+        eprintln!(
+            "{name} joint {joint} {plane}: {} points, {} in stable-certain regions, {} wrong where not certain, {} wrong where certain",
+            s.checked,
+            s.certain,
+            s.uncertain_wrong,
+            s.wrong.len()
+        );
+        checked += s.checked;
+        certain += s.certain;
+        wrong.extend(
+            s.wrong
+                .into_iter()
+                .map(|w| format!("{name} joint {joint} {plane}: {w}")),
+        );
+    }
+    eprintln!(
+        "{} slices: {checked} points, {certain} in stable-certain regions, {} wrong certain labels",
+        cases.len(),
+        wrong.len()
+    );
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
