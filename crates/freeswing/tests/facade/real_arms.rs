@@ -548,7 +548,7 @@ struct StableSweep {
     wrong: Vec<String>,
 }
 
-/// The stability sweep of issue 32 (docs/regions.md): the regions of `joint`'s failure in
+/// The stability sweep of issue 32 (docs/json.md): the regions of `joint`'s failure in
 /// `plane`, bounded by the stability curves too, against independent solves on an `n x n` grid
 /// over the reach: at every point clear of every boundary by 1 % of the reach and inside a
 /// region, a region marked `certain` must have the solve's number of rests and one marked
@@ -632,15 +632,15 @@ fn load_mounted(file: &str, tip: &str, gravity: [f64; 3]) -> Chain {
         .chain
 }
 
-/// The stability sweep behind docs/regions.md ("What certain means"): `paper-spatial` with
+/// The stability sweep behind docs/json.md ("What `certain` guarantees"): `paper-spatial` with
 /// joints 1, 3 and 4 failed in z = 0.5, 1 and 1.5 and the tilted plane `0.6,0,0.8,1`, and
-/// four-joint cuts of real arms with their limits (the UR10 to `wrist_1_link`, the Panda to
-/// `panda_link4`, the iiwa to `lbr_iiwa_link_4`), on the floor and on a wall (gravity along the
-/// base's x), each slice's regions against independent solves on a 30 x 30 grid; every slice is
-/// run and the wrong certain labels are listed together. Slow (about ten minutes on two cores):
+/// four-joint cuts of real arms with their limits (the UR10, UR5 and UR3 to `wrist_1_link`,
+/// joints 2 and 3: cuts whose rests are isolated, so that solves are complete), on the floor and on a wall (gravity along the base's
+/// x), each slice's regions against independent solves on a 30 x 30 grid; every slice is run
+/// and the wrong certain labels are listed together. Slow (about two minutes on two cores):
 /// `cargo test --release -p freeswing --test facade -- --ignored stability_sweep --nocapture`.
 #[test]
-#[ignore = "slow: the stability sweep of docs/regions.md"]
+#[ignore = "slow: the stability sweep of docs/json.md"]
 fn stability_sweep_finds_no_wrong_certain_label() {
     let floor = [0.0, 0.0, -9.81];
     let wall = [9.81, 0.0, 0.0];
@@ -659,16 +659,16 @@ fn stability_sweep_finds_no_wrong_certain_label() {
             ["z=0.3", "x=0.4"],
         ),
         (
-            "franka_panda/panda.urdf",
-            "panda_link4",
-            [2, 4],
-            ["z=0.4", "x=0.2"],
+            "ur5/ur5_robot.urdf",
+            "wrist_1_link",
+            [2, 3],
+            ["z=0.2", "x=0.3"],
         ),
         (
-            "kuka_iiwa/model.urdf",
-            "lbr_iiwa_link_4",
-            [2, 4],
-            ["z=0.5", "x=0.2"],
+            "ur3/ur3_robot.urdf",
+            "wrist_1_link",
+            [2, 3],
+            ["z=0.15", "x=0.2"],
         ),
     ] {
         for (mount, gravity) in [("floor", floor), ("wall", wall)] {
@@ -703,5 +703,6 @@ fn stability_sweep_finds_no_wrong_certain_label() {
         cases.len(),
         wrong.len()
     );
+    assert!(checked > 5_000, "only {checked} points checked");
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
