@@ -175,6 +175,26 @@ pub enum ModelError {
         /// The bound given.
         value: f64,
     },
+    /// A joint locked at a value outside its limits ([`crate::Chain::locked`]).
+    #[error(
+        "{joint} cannot be locked at {value}: its limits are {lower} to {upper} (a revolute joint's angle is taken modulo a turn)"
+    )]
+    LockOutsideLimits {
+        /// The locked joint.
+        joint: JointIndex,
+        /// The value asked for.
+        value: f64,
+        /// Its lower limit.
+        lower: f64,
+        /// Its upper limit.
+        upper: f64,
+    },
+    /// Locking the chain's only joint leaves nothing to move.
+    #[error("{joint} is the chain's only joint: locked, it leaves no arm to move")]
+    LockLeavesNoJoint {
+        /// The joint.
+        joint: JointIndex,
+    },
     /// A joint number is outside the chain.
     #[error("joint number {number} is out of range: the chain has joints 1 to {dof}")]
     JointOutOfRange {
@@ -197,6 +217,7 @@ impl ModelError {
             ModelError::InvalidInertia { joint, .. } => Some(Field::Inertia(*joint)),
             ModelError::TooLarge { field, .. } => Some(*field),
             ModelError::LockedJoint { joint, .. } => Some(Field::Limits(*joint)),
+            ModelError::LockOutsideLimits { joint, .. } => Some(Field::Limits(*joint)),
             _ => None,
         }
     }

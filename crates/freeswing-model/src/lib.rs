@@ -43,6 +43,7 @@ mod index;
 mod joint;
 mod kinematics;
 mod load;
+mod locked;
 mod option;
 mod read;
 mod spatial;

@@ -252,3 +252,26 @@ fn too_few_joints_is_an_error_not_a_number() {
     let mut v = DVector::zeros(0);
     assert!(ws.tau_gradient_into(JointIndex::new(3), &mut v).is_err());
 }
+
+proptest! {
+    /// Locking joint `k` at `q_k` ([`Chain::locked`]) changes no other joint's gravity torque
+    /// (springs included) at the same configuration: the locked link's mass rides on its
+    /// parent, or on the base.
+    #[test]
+    fn a_locked_joint_leaves_every_other_gravity_torque_unchanged(
+        (chain, q) in arb_chain_and_configuration(),
+        pick in 0usize..8,
+    ) {
+        prop_assume!(chain.dof() >= 2);
+        let k = pick % chain.dof();
+        let Ok(reduced) = chain.locked(JointIndex::new(k), q[k]) else {
+            return Ok(());
+        };
+        let rest: Vec<f64> = q.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, v)| *v).collect();
+        let (full, less) = (at(&chain, &q), at(&reduced, &rest));
+        let scale = 1.0 + full.g().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, j) in (0..chain.dof()).filter(|i| *i != k).enumerate() {
+            prop_assert!((full.g()[j] - less.g()[i]).abs() < 1e-9 * scale, "joint {} of {}: {} vs {}", j + 1, chain.dof(), full.g()[j], less.g()[i]);
+        }
+    }
+}

@@ -319,3 +319,117 @@ fn planarity_of_the_paper_arms() {
         .unwrap();
     assert!(!tilted.is_planar());
 }
+
+proptest! {
+    /// A chain with joint `k` locked at `q_k` ([`Chain::locked`]) is the healthy arm of one
+    /// joint fewer: at the other joint values every remaining link frame and the tip are where
+    /// the full chain has them, and the total mass is the full chain's less the first link's
+    /// when the first joint is the one locked (its link then rests on the base).
+    #[test]
+    fn a_locked_joint_leaves_the_arm_of_one_joint_fewer(
+        (chain, q) in arb_chain_and_configuration(),
+        pick in 0usize..8,
+    ) {
+        prop_assume!(chain.dof() >= 2);
+        let k = pick % chain.dof();
+        let reduced = match chain.locked(JointIndex::new(k), q[k]) {
+            Ok(r) => r,
+            // A lock that leaves no mass on any joint is refused, never mis-built.
+            Err(ModelError::ZeroTotalMass) => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(e.to_string())),
+        };
+        prop_assert_eq!(reduced.dof(), chain.dof() - 1);
+        let rest: Vec<f64> = q.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, v)| *v).collect();
+        let (mut full, mut less) = (Kinematics::new(&chain), Kinematics::new(&reduced));
+        full.update(&q).unwrap();
+        less.update(&rest).unwrap();
+        let scale = 1.0 + chain.reach().unwrap_or(1.0);
+        prop_assert!((full.tip() - less.tip()).norm() < 1e-10 * scale);
+        for (i, j) in (0..chain.dof()).filter(|i| *i != k).enumerate() {
+            let (a, b) = (full.link_pose(JointIndex::new(j)).unwrap(), less.link_pose(JointIndex::new(i)).unwrap());
+            prop_assert!((a.translation.vector - b.translation.vector).norm() < 1e-10 * scale);
+            prop_assert!((a.rotation.matrix() - b.rotation.matrix()).norm() < 1e-10);
+        }
+        let dropped = if k == 0 { chain.joints()[0].link().mass } else { 0.0 };
+        prop_assert!((reduced.total_mass() - (chain.total_mass() - dropped)).abs() < 1e-9 * (1.0 + chain.total_mass()));
+    }
+}
+
+#[test]
+fn locking_is_refused_outside_the_limits_and_for_the_only_joint() {
+    let arm = embedded::load("paper-planar-limited").unwrap();
+    let j = JointIndex::new(1);
+    let limits = *arm.joints()[1]
+        .limits()
+        .expect("the limited arm has limits");
+    // Within the limits (and the same angle a turn away) it locks; outside, the error names
+    // the joint, the value and the limits.
+    assert!(arm.locked(j, 0.5 * (limits.lower + limits.upper)).is_ok());
+    let outside = limits.upper + 0.1;
+    let err = arm.locked(j, outside).unwrap_err();
+    assert!(
+        matches!(err, ModelError::LockOutsideLimits { value, .. } if value == outside),
+        "{err}"
+    );
+    assert!(err.to_string().contains("joint 2"), "{err}");
+    assert!(matches!(
+        arm.locked(j, f64::NAN),
+        Err(ModelError::NonFiniteJointValue { .. })
+    ));
+    assert!(matches!(
+        arm.locked(JointIndex::new(7), 0.0),
+        Err(ModelError::JointOutOfRange { .. })
+    ));
+    let one = arm
+        .locked(JointIndex::new(0), 0.0)
+        .unwrap()
+        .locked(JointIndex::new(0), 0.0)
+        .unwrap();
+    assert!(matches!(
+        one.locked(JointIndex::new(0), 0.0),
+        Err(ModelError::LockLeavesNoJoint { .. })
+    ));
+}
+
+/// The paper's planar arm with joint 3 locked at `A` against the two-link arm written out by
+/// hand as an arm file: link 2 carries link 3 (unit length, unit mass, its centre half way)
+/// turned by `A`, so its mass is 2, its centre of mass the mean of the two links' centres in
+/// frame 2, and the tip `(cos A, sin A)` in that frame.
+#[test]
+fn the_paper_arm_locked_at_its_last_joint_is_the_two_link_arm_written_by_hand() {
+    let arm = embedded::load("paper-planar").unwrap();
+    for a in [0.0, 0.7, -2.5] {
+        let (c, s) = (f64::cos(a), f64::sin(a));
+        let text = format!(
+            "name = \"two-link\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\
+             tip = [{c:e}, {s:e}, 0.0]\n\
+             [[links]]\njoint = \"revolute\"\ndh = {{ a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }}\n\
+             mass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
+             [[links]]\njoint = \"revolute\"\ndh = {{ a = 1.0, alpha = 0.0, d = 0.0, theta = 0.0 }}\n\
+             mass = 2.0\ncom = [{:e}, {:e}, 0.0]\n",
+            (-0.5 + 0.5 * c) / 2.0,
+            0.5 * s / 2.0
+        );
+        let by_hand = freeswing_model::parse_arm(&text, "two-link.toml")
+            .unwrap()
+            .chain;
+        let locked = arm.locked(JointIndex::new(2), a).unwrap();
+        for (x, y) in by_hand.joints().iter().zip(locked.joints()) {
+            assert!((x.link().mass - y.link().mass).abs() < 1e-12);
+        }
+        for q in [[0.0, 0.0], [0.4, -1.1], [2.0, 0.3]] {
+            let (mut h, mut l) = (Kinematics::new(&by_hand), Kinematics::new(&locked));
+            h.update(&q).unwrap();
+            l.update(&q).unwrap();
+            assert!((h.tip() - l.tip()).norm() < 1e-12, "{a} {q:?}");
+            // The links' centres of mass in the base frame agree too.
+            for j in 0..2 {
+                let jj = JointIndex::new(j);
+                let (ph, pl) = (h.link_pose(jj).unwrap(), l.link_pose(jj).unwrap());
+                let ch = ph * Point3::from(by_hand.joints()[j].link().com);
+                let cl = pl * Point3::from(locked.joints()[j].link().com);
+                assert!((ch - cl).norm() < 1e-12, "{a} {q:?} link {}", j + 1);
+            }
+        }
+    }
+}
