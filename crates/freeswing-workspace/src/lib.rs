@@ -44,6 +44,7 @@ mod forms;
 mod grid;
 mod halton;
 mod label;
+mod locked;
 mod report;
 mod rests;
 mod shard;
@@ -53,6 +54,7 @@ pub use error::{PartsError, WorkspaceError};
 pub use fill::{Record, Round};
 pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
+pub use locked::{LockSweep, MAX_LOCK_VALUES, lock_tolerant_workspace, locked_workspace};
 pub use report::{
     Fill, HealthySummary, JointSummary, Measure, Report, ReportLine, ReportPart, Retention, merge,
     report, report_part, report_part_with,

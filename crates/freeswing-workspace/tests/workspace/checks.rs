@@ -345,3 +345,88 @@ fn a_torque_bound_holds_the_band() {
     eprintln!("stable: free-swinging {s0:.3}, T = 2: {s1:.3}, T = 1e6: {h:.3}, healthy {all:.3}");
     assert!(s1 > s0 && s1 < all, "{s0} {s1} {all}");
 }
+
+/// docs/failure-modes.md, `locked=A`, against closed forms on the paper's planar arm (unit links,
+/// no limits): joint 2 or 3 locked at `A` leaves a two-link arm with links 1 and
+/// `L = |1 + e^{iA}| = 2 |cos(A / 2)|`, whose workspace is the annulus between `|1 - L|` and
+/// `1 + L`, of area `4 pi L`; joint 1 locked leaves links 2 and 3 on a fixed shoulder, the disc of
+/// radius 2, `4 pi`. Each estimate within its boundary error and 1 % of the closed form.
+#[test]
+fn locked_planar_workspaces_are_their_closed_form_annuli() {
+    use freeswing_workspace::{Measure, locked_workspace};
+    let arm = embedded("paper-planar");
+    let opts = WorkspaceOptions {
+        resolution: Some(0.03),
+        ..WorkspaceOptions::default()
+    };
+    for (joint, a) in [(3, 0.0), (3, 1.2), (2, 2.5), (2, -0.4), (1, 0.9)] {
+        let failure = Failure::from_number(&arm, joint).unwrap();
+        let g = locked_workspace(&failure, a, &opts, &|_, _| {}).unwrap();
+        let m = Measure::of(&g, Label::Stable);
+        let exact = if joint == 1 {
+            4.0 * std::f64::consts::PI
+        } else {
+            4.0 * std::f64::consts::PI * 2.0 * (a / 2.0).cos().abs()
+        };
+        assert!(
+            (m.estimate - exact).abs() <= m.error + 0.01 * exact,
+            "joint {joint} locked at {a}: {} +- {} against {exact}",
+            m.estimate,
+            m.error
+        );
+    }
+    // Locked outside its limits, a joint is refused with them named.
+    let limited = embedded("paper-planar-limited");
+    let failure = Failure::from_number(&limited, 2).unwrap();
+    let upper = failure.limits(failure.joint()).unwrap().upper;
+    let err = locked_workspace(&failure, upper + 0.2, &opts, &|_, _| {}).unwrap_err();
+    assert!(err.to_string().contains("cannot be locked"), "{err}");
+}
+
+/// docs/failure-modes.md, `locked` (any angle), against its closed form: the paper's planar arm
+/// with joint 3 limited to `[-pi/2, pi/2]` (the others free). Locked at `A` it is the annulus
+/// between `L - 1` and `L + 1`, `L = 2 cos(A / 2)` in `[sqrt 2, 2]`; every lock reaches the annulus
+/// between the largest inner radius (1, at `A = 0`) and the smallest outer one (`1 + sqrt 2`, at
+/// the limits), of area `pi ((1 + sqrt 2)^2 - 1)`; the worst lock is at a limit (`4 pi sqrt 2`).
+#[test]
+fn the_lock_tolerant_planar_workspace_is_its_closed_form_annulus() {
+    use freeswing_model::{JointIndex, Limits};
+    use freeswing_workspace::{Measure, lock_tolerant_workspace};
+    use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+    let arm = embedded("paper-planar")
+        .with_limits(
+            JointIndex::new(2),
+            Some(Limits {
+                lower: -FRAC_PI_2,
+                upper: FRAC_PI_2,
+            }),
+        )
+        .unwrap();
+    let failure = Failure::from_number(&arm, 3).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.03),
+        ..WorkspaceOptions::default()
+    };
+    let sweep = lock_tolerant_workspace(&failure, 5, &opts, &|_, _| {}).unwrap();
+    assert_eq!(sweep.values.len(), 5);
+    assert!((sweep.values[0] + FRAC_PI_2).abs() < 1e-15 && sweep.values[2].abs() < 1e-15);
+    let m = Measure::of(&sweep.tolerant, Label::Stable);
+    let exact = PI * ((1.0 + SQRT_2).powi(2) - 1.0);
+    assert!(
+        (m.estimate - exact).abs() <= m.error + 0.01 * exact,
+        "{} +- {} against {exact}",
+        m.estimate,
+        m.error
+    );
+    assert!(
+        [0, 4].contains(&sweep.worst),
+        "worst at {}",
+        sweep.values[sweep.worst]
+    );
+    let worst = &sweep.measures[sweep.worst];
+    let at_limit = 4.0 * PI * SQRT_2;
+    assert!((worst.estimate - at_limit).abs() <= worst.error + 0.01 * at_limit);
+    // Every value's workspace holds the tolerant one.
+    assert!(sweep.measures.iter().all(|v| v.estimate >= m.estimate));
+    assert!(lock_tolerant_workspace(&failure, 1, &opts, &|_, _| {}).is_err());
+}
