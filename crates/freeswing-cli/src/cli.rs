@@ -238,6 +238,19 @@ pub(crate) struct WorkspaceArgs {
     /// that band, held (stable) inside it.
     #[arg(long, value_name = "T")]
     pub(crate) torque_bound: Option<f64>,
+    /// How the joint fails (docs/failure-modes.md): free (it swings freely), locked=A (held at
+    /// A: radians or metres, or an angle such as pi/2 or 30deg), or locked (at a value nobody
+    /// chooses: what the arm reaches at every lock value over the joint's limits).
+    #[arg(
+        long,
+        value_name = "MODE",
+        default_value = "free",
+        allow_hyphen_values = true
+    )]
+    pub(crate) failure: freeswing::FailureMode,
+    /// Lock values swept with --failure locked (evenly over the limits, ends included) [default: 36].
+    #[arg(long, value_name = "N")]
+    pub(crate) lock_values: Option<usize>,
     /// The box to cover, xmin,xmax,ymin,ymax[,zmin,zmax] in metres (default: the cube around the
     /// base holding the reach).
     #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX[,ZMIN,ZMAX]", allow_hyphen_values = true, value_parser = parse_values)]

@@ -44,6 +44,7 @@ mod joint;
 mod kinematics;
 mod load;
 mod locked;
+mod mode;
 mod option;
 mod read;
 mod spatial;
@@ -70,6 +71,7 @@ pub use joint::{
 };
 pub use kinematics::{JacobianRows, Kinematics};
 pub use load::{ArmFormat, LoadError, LoadOptions, LoadedArm, UrdfDetails, load};
+pub use mode::{DEFAULT_LOCK_VALUES, FailureMode, FailureModeError};
 pub use option::OptionProblem;
 pub use spatial::{Pose, Vec3};
 pub use urdf::{

@@ -66,7 +66,7 @@ pub use shard::{
 pub use subject::{GridSummary, Subject, Unit};
 
 use fill::{FillPlan, Filled, boundary_error, fill};
-use freeswing_model::{Chain, Failure};
+use freeswing_model::{Chain, Failure, FailureMode};
 use rests::{Healthy, Rests, ranges};
 
 /// The most samples per round a run accepts.
@@ -184,6 +184,9 @@ pub struct Workspace {
     pub failed_joint: usize,
     /// The failure's torque bound (0 for a free-swinging joint).
     pub torque_bound: f64,
+    /// How the joint failed (docs/failure-modes.md); for a locked joint `failed` labels
+    /// [`Label::Stable`] what the locked arm reaches (a lock holds its joint).
+    pub failure: FailureMode,
     /// Post-failure labels: stable, only unstable, unreachable.
     pub failed: LabelGrid,
     /// The healthy arm's (all joints actuated, within limits): [`Label::Stable`] for reached.
@@ -206,10 +209,55 @@ impl Workspace {
             subject: self.subject.clone(),
             failed_joint: self.failed_joint,
             torque_bound: self.torque_bound,
+            failure: FailureDoc::of(self.failure),
             healthy: Measure::of(&self.healthy, Label::Stable),
             retention: self.retention(),
             failed_fill: FillSummary::of(&self.failed),
             healthy_fill: FillSummary::of(&self.healthy),
+        }
+    }
+}
+
+/// A [`FailureMode`] as documents state it: `{"mode": "free"}`, `{"mode": "locked", "angle": A}`
+/// (the value a joint is locked at, radians or metres), or `{"mode": "locked", "values": N}` (a
+/// joint that locks at a value nobody chooses, `N` values swept over its limits).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FailureDoc {
+    /// `"free"` or `"locked"`.
+    pub mode: String,
+    /// The lock value of `locked=A`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub angle: Option<f64>,
+    /// The lock values swept for `locked` at any value.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub values: Option<usize>,
+}
+
+impl Default for FailureDoc {
+    fn default() -> Self {
+        FailureDoc::of(FailureMode::Free)
+    }
+}
+
+impl FailureDoc {
+    /// The document of `mode`.
+    pub fn of(mode: FailureMode) -> FailureDoc {
+        let (angle, values) = match mode {
+            FailureMode::Free => (None, None),
+            FailureMode::LockedAt(a) => (Some(a), None),
+            FailureMode::Locked { values } => (None, Some(values)),
+        };
+        FailureDoc {
+            mode: mode.name().to_string(),
+            angle,
+            values,
         }
     }
 }
@@ -258,6 +306,9 @@ pub struct WorkspaceSummary {
     pub failed_joint: usize,
     /// The failure's torque bound (0 for a free-swinging joint).
     pub torque_bound: f64,
+    /// How the joint failed (free when a document has no such field).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub failure: FailureDoc,
     /// The healthy arm's workspace.
     pub healthy: Measure,
     /// What the failure leaves of it.
@@ -348,6 +399,52 @@ pub fn workspace(
         subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: failure.joint().get() + 1,
         torque_bound: failure.torque_bound(),
+        failure: FailureMode::Free,
+        failed,
+        healthy,
+    })
+}
+
+/// [`workspace`] for a joint that fails in `mode` (docs/failure-modes.md): free-swinging as
+/// [`workspace`]; locked at a value, the post-failure grid is [`locked_workspace`]'s; locked at a
+/// value nobody chooses, it is [`lock_tolerant_workspace`]'s cells reached at every value. The
+/// healthy grid is the same in every mode. `progress(done, total)`.
+///
+/// Refused: a locked mode with a torque bound (a lock holds the joint whatever the torque), and
+/// what the mode's own function refuses.
+pub fn workspace_in_mode(
+    failure: &Failure<'_>,
+    mode: FailureMode,
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Workspace, WorkspaceError> {
+    if mode != FailureMode::Free && failure.is_partial() {
+        return Err(WorkspaceError::Option {
+            field: "failure",
+            problem: format!(
+                "{mode}: a locked joint holds itself, so a torque bound means nothing there"
+            ),
+        });
+    }
+    let rounds = opts.max_rounds;
+    let failed = match mode {
+        FailureMode::Free => return workspace(failure, opts, progress),
+        FailureMode::LockedAt(a) => {
+            locked_workspace(failure, a, opts, &|d, _| progress(d, 2 * rounds))?
+        }
+        FailureMode::Locked { values } => {
+            lock_tolerant_workspace(failure, values, opts, &|d, n| {
+                progress(d * rounds / n.max(1), 2 * rounds)
+            })?
+            .tolerant
+        }
+    };
+    let healthy = healthy_workspace(failure, opts, &|d, _| progress(rounds + d, 2 * rounds))?;
+    Ok(Workspace {
+        subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
+        failed_joint: failure.joint().get() + 1,
+        torque_bound: failure.torque_bound(),
+        failure: mode,
         failed,
         healthy,
     })

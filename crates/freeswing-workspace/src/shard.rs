@@ -292,6 +292,7 @@ pub fn merge_workspace(
         subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: joint,
         torque_bound: failure.torque_bound(),
+        failure: freeswing_model::FailureMode::Free,
         failed,
         healthy,
     })

@@ -47,8 +47,8 @@ pub use error::Error;
 pub use files::{temporary_sibling, write_whole};
 pub use freeswing_gravity::{FailureWorkspace, GravityWorkspace, Stability};
 pub use freeswing_model::{
-    Chain, Failure, JacobianRows, JointIndex, Level, LimitPolicy, LoadOptions, LoadedArm, RestKind,
-    Vec3, load,
+    Chain, Failure, FailureMode, JacobianRows, JointIndex, Level, LimitPolicy, LoadOptions,
+    LoadedArm, RestKind, Vec3, load,
 };
 pub use freeswing_regions::{Grid, RegionOptions, Regions, SolutionMap};
 pub use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver, SolveOptions};

@@ -10,9 +10,9 @@ use crate::progress::Progress;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
     Bounds, Label, LabelGrid, VoxelGrid, WorkspacePart, WorkspaceSummary, merge_workspace,
-    workspace, workspace_part,
+    workspace_in_mode, workspace_part,
 };
-use freeswing::{Chain, Failure, WorkspaceOptions};
+use freeswing::{Chain, Failure, FailureMode, WorkspaceOptions};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -115,9 +115,14 @@ fn summary(out: &WorkspaceOut) -> String {
     } else {
         format!("{nx} x {ny} x {nz}")
     };
+    let how = match (w.failure.angle, w.failure.values) {
+        (Some(a), _) => format!("locked at {}", number(a, 4)),
+        (None, Some(n)) => format!("locked at any of {n} values"),
+        (None, None) => "failed".to_string(),
+    };
     let _ = writeln!(
         s,
-        "{}: joint {} failed, {} m cells ({size}), {:.1} s",
+        "{}: joint {} {how}, {} m cells ({size}), {:.1} s",
         w.subject.arm,
         w.failed_joint,
         number(g.resolution, 4),
@@ -291,6 +296,20 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
+    let mode = match (args.failure, args.lock_values) {
+        (FailureMode::Locked { .. }, Some(values)) => FailureMode::Locked { values },
+        (mode, None) => mode,
+        (_, Some(_)) => {
+            return Err(CliError::Usage(
+                "--lock-values goes with --failure locked (a sweep of lock values)".into(),
+            ));
+        }
+    };
+    if shard.is_some() && mode != FailureMode::Free {
+        return Err(CliError::Usage(
+            "--shard splits a free-swinging workspace; a locked one runs whole".into(),
+        ));
+    }
     let targets = Targets {
         json: args.json.as_deref(),
         out: args.out.as_deref(),
@@ -306,7 +325,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let tick = |d, t| progress.set("volume", d, t);
     let Some(sh) = shard else {
-        let w = workspace(&failure, &opts, &tick)?;
+        let w = workspace_in_mode(&failure, mode, &opts, &tick)?;
         progress.finish();
         return write(&targets, checked, &w, start.elapsed().as_secs_f64());
     };

@@ -300,3 +300,80 @@ fn a_workspace_merge_finds_its_arm() {
     // Another arm under --arm is refused by its fingerprint.
     refused(&["merge", &part, "--arm", "paper-planar"], "another arm");
 }
+
+/// `--failure locked=A` (docs/failure-modes.md): the paper's planar arm with joint 3 locked
+/// straight is a two-link arm of links 1 and 2, the annulus between radii 1 and 3 (8 pi); the
+/// document says how the joint failed, and a lock holds its joint, so `stable` is `reachable`.
+/// `--failure locked` sweeps lock values; bad modes and misplaced options exit 2 with a reason.
+#[test]
+fn locked_failure_modes_are_their_workspaces() {
+    let v = json_of(&[
+        "workspace",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0",
+        "--resolution",
+        "0.05",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(v["failure"]["mode"], "locked");
+    assert_eq!(v["failure"]["angle"], 0.0);
+    let stable = v["stable"]["estimate"].as_f64().unwrap();
+    let error = v["stable"]["error"].as_f64().unwrap();
+    let exact = 8.0 * std::f64::consts::PI;
+    assert!(
+        (stable - exact).abs() <= error + 0.01 * exact,
+        "{stable} +- {error}"
+    );
+    assert_eq!(v["stable"], v["reachable"]);
+    assert_eq!(v["unstable_only"], 0.0);
+    // A free-swinging run says so.
+    let free = json_of(&[
+        "workspace",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--resolution",
+        "0.1",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(free["failure"]["mode"], "free");
+    assert!(free["failure"].get("angle").is_none());
+    // Any lock value over joint 3's limits [-pi/2, pi/2] of the limited arm: a sweep.
+    let any = json_of(&[
+        "workspace",
+        "paper-planar-limited",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked",
+        "--lock-values",
+        "3",
+        "--resolution",
+        "0.1",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(any["failure"]["values"], 3);
+    for (args, says) in [
+        (vec!["--failure", "braked"], "not available yet"),
+        (vec!["--failure", "stuck"], "unknown failure mode"),
+        (vec!["--lock-values", "3"], "goes with --failure locked"),
+        (vec!["--failure", "locked=2"], "cannot be locked at 2"),
+        (
+            vec!["--failure", "locked=0", "--torque-bound", "1"],
+            "torque bound",
+        ),
+    ] {
+        let mut all = vec!["workspace", "paper-planar-limited", "--failed-joint", "3"];
+        all.extend(args);
+        let out = freeswing(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{all:?}: {err}");
+    }
+}

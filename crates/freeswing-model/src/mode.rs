@@ -1,0 +1,128 @@
+//! How the failed joint fails: free, locked at a value, or locked at a value nobody chooses
+//! (docs/failure-modes.md).
+
+use crate::arm_file::parse_angle;
+
+/// Lock values a [`FailureMode::Locked`] sweep takes by default.
+pub const DEFAULT_LOCK_VALUES: usize = 36;
+
+/// How the failed joint fails (docs/failure-modes.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum FailureMode {
+    /// It swings freely (the paper's model).
+    #[default]
+    Free,
+    /// It is locked at this value (radians or metres), within its limits.
+    LockedAt(f64),
+    /// It locks at a value nobody chooses: what the arm reaches at every one of `values` lock
+    /// values spread over the joint's limits (the failure-tolerant workspace).
+    Locked {
+        /// How many lock values are swept.
+        values: usize,
+    },
+}
+
+/// Why a failure mode could not be read ([`FailureMode`]'s `FromStr`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FailureModeError {
+    /// Not one of the modes.
+    #[error(
+        "unknown failure mode {0:?}: expected free, locked=A (A in radians or metres, or an angle such as pi/2 or 30deg) or locked"
+    )]
+    Unknown(String),
+    /// `locked=` followed by something that is not a value.
+    #[error("locked={0:?}: not a number or an angle (for example 0.5, -pi/4 or 30deg)")]
+    BadValue(String),
+    /// The braked mode, which freeswing does not compute yet.
+    #[error(
+        "the braked failure mode is not available yet (docs/failure-modes.md says what it will be)"
+    )]
+    Braked,
+}
+
+impl std::str::FromStr for FailureMode {
+    type Err = FailureModeError;
+    /// `free`, `locked=A` or `locked` (with [`DEFAULT_LOCK_VALUES`] values).
+    ///
+    /// ```
+    /// use freeswing_model::FailureMode;
+    /// assert_eq!("free".parse::<FailureMode>()?, FailureMode::Free);
+    /// assert_eq!("locked=0.5".parse::<FailureMode>()?, FailureMode::LockedAt(0.5));
+    /// assert!(matches!("locked".parse::<FailureMode>()?, FailureMode::Locked { .. }));
+    /// assert!("swinging".parse::<FailureMode>().is_err());
+    /// # Ok::<(), freeswing_model::FailureModeError>(())
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let s = s.trim();
+        match s {
+            "free" => Ok(FailureMode::Free),
+            "locked" => Ok(FailureMode::Locked {
+                values: DEFAULT_LOCK_VALUES,
+            }),
+            "braked" => Err(FailureModeError::Braked),
+            _ => match s.strip_prefix("locked=") {
+                Some(v) => v
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .or_else(|| parse_angle(v.trim()))
+                    .filter(|a| a.is_finite())
+                    .map(FailureMode::LockedAt)
+                    .ok_or_else(|| FailureModeError::BadValue(v.to_string())),
+                None => Err(FailureModeError::Unknown(s.to_string())),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for FailureMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FailureMode::Free => write!(f, "free"),
+            FailureMode::LockedAt(a) => write!(f, "locked={a}"),
+            FailureMode::Locked { .. } => write!(f, "locked"),
+        }
+    }
+}
+
+impl FailureMode {
+    /// The mode's name in documents: `"free"` or `"locked"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FailureMode::Free => "free",
+            FailureMode::LockedAt(_) | FailureMode::Locked { .. } => "locked",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_read_back_what_they_print_and_refuse_the_rest() {
+        for m in [FailureMode::Free, FailureMode::LockedAt(-0.25)] {
+            assert_eq!(m.to_string().parse::<FailureMode>().unwrap(), m);
+        }
+        assert_eq!(
+            "locked=pi/2".parse::<FailureMode>().unwrap(),
+            FailureMode::LockedAt(std::f64::consts::FRAC_PI_2)
+        );
+        assert!(matches!(
+            "locked=abc".parse::<FailureMode>(),
+            Err(FailureModeError::BadValue(_))
+        ));
+        assert!(matches!(
+            "locked=inf".parse::<FailureMode>(),
+            Err(FailureModeError::BadValue(_))
+        ));
+        assert_eq!(
+            "braked".parse::<FailureMode>(),
+            Err(FailureModeError::Braked)
+        );
+        assert!(matches!(
+            "stuck".parse::<FailureMode>(),
+            Err(FailureModeError::Unknown(_))
+        ));
+    }
+}
