@@ -16,6 +16,27 @@ def rle_decode(pairs):
     return np.concatenate([np.full(n, v, dtype=np.uint8) for v, n in pairs])
 
 
+def test_a_locked_joint_workspace_matches_the_command_line():
+    """docs/failure-modes.md: the planar arm's joint 3 locked straight leaves the 8 pi annulus;
+    the Python call and ``--failure locked=0`` give the same document."""
+    w = freeswing.load("paper-planar").failure(3).workspace(resolution=0.05, mode="locked=0")
+    doc = cli_json(
+        "workspace", "paper-planar", "--failed-joint", "3", "--resolution", "0.05",
+        "--failure", "locked=0",
+    )
+    assert w["failure"] == doc["failure"] == {"mode": "locked", "angle": 0.0}
+    for key in ["stable", "reachable", "healthy"]:
+        assert w[key] == doc[key], key
+    assert abs(w["stable"]["estimate"] - 8 * np.pi) <= w["stable"]["error"] + 0.08 * np.pi
+    sweep = freeswing.load("paper-planar-limited").failure(3).workspace(
+        resolution=0.1, mode="locked", lock_values=3)
+    assert sweep["failure"] == {"mode": "locked", "values": 3}
+    with pytest.raises(ValueError, match="not available yet"):
+        freeswing.load("paper-planar").failure(3).workspace(mode="braked")
+    with pytest.raises(ValueError, match="goes with"):
+        freeswing.load("paper-planar").failure(3).workspace(lock_values=3)
+
+
 def test_workspace_matches_the_command_line():
     arm = freeswing.load("paper-spatial")
     w = arm.failure(4).workspace(**COARSE)

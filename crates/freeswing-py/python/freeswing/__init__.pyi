@@ -152,9 +152,13 @@ class Failure:
         samples: Optional[int] = None,
         rounds: int = 12,
         seed: int = 1,
+        mode: str = "free",
+        lock_values: Optional[int] = None,
     ) -> dict:
         """The post-failure voxel workspace and the healthy one: ``freeswing workspace --json``'s
-        keys, each fill's ``labels`` a uint8 array (nz, ny, nx), or (ny, nx) for a planar arm."""
+        keys, each fill's ``labels`` a uint8 array (nz, ny, nx), or (ny, nx) for a planar arm.
+        ``mode``: ``"free"``, ``"locked=A"`` or ``"locked"`` (``lock_values`` swept over the
+        limits), as ``--failure`` (docs/failure-modes.md)."""
     def workspace_part(
         self,
         index: int,

@@ -344,8 +344,12 @@ impl Failure {
     /// dict with the keys of `freeswing workspace --json` (docs/json.md), each fill's label
     /// grid as `labels`, a `uint8` array of shape `(nz, ny, nx)` (`(ny, nx)` for a planar arm),
     /// in place of `labels_rle`. `resolution`: the cell edge (m); `bounds`:
-    /// `((xmin, xmax), (ymin, ymax), (zmin, zmax))`. Releases the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1))]
+    /// `((xmin, xmax), (ymin, ymax), (zmin, zmax))`. `mode`: how the joint fails
+    /// (docs/failure-modes.md), `"free"`, `"locked=A"` or `"locked"` (with `lock_values` values
+    /// swept over the limits, 36 by default), as the library's `FailureMode` reads it. Releases
+    /// the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1, mode="free", lock_values=None))]
+    #[allow(clippy::too_many_arguments)]
     fn workspace<'py>(
         &self,
         py: Python<'py>,
@@ -354,11 +358,25 @@ impl Failure {
         samples: Option<usize>,
         rounds: usize,
         seed: u64,
+        mode: &str,
+        lock_values: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let mode = match (mode.parse::<freeswing::FailureMode>(), lock_values) {
+            (Err(e), _) => return Err(PyValueError::new_err(e.to_string())),
+            (Ok(freeswing::FailureMode::Locked { .. }), Some(values)) => {
+                freeswing::FailureMode::Locked { values }
+            }
+            (Ok(m), None) => m,
+            (Ok(_), Some(_)) => {
+                return Err(PyValueError::new_err(
+                    "lock_values goes with mode=\"locked\" (a sweep of lock values)",
+                ));
+            }
+        };
         let opts = volume_options(resolution, bounds, samples, rounds, seed);
         let start = std::time::Instant::now();
         let w = self.run(py, move |failure, stop| {
-            freeswing::workspace::workspace(failure, &opts, &|_, _| stop.check())
+            freeswing::workspace::workspace_in_mode(failure, mode, &opts, &|_, _| stop.check())
                 .map_err(|e| to_py(e.into()))
         })?;
         volume::workspace_dict(py, &w, start.elapsed().as_secs_f64())
