@@ -200,7 +200,9 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
                     let path = dir.join(format!("joint-{j}.png"));
                     let title = format!("{}: joint {j} failed", chain.name());
                     let at = centroid(grid).unwrap_or([0.0; 3]);
-                    match workspace_scene(grid, h, at, &title).encode(&path) {
+                    match workspace_scene(grid, h, at, &title, freeswing::FailureMode::Free)
+                        .encode(&path)
+                    {
                         Ok(bytes) => pictures.push((path, bytes)),
                         Err(e) => picture_error = Some(e.into()),
                     }

@@ -246,13 +246,20 @@ fn write(
     }
     outputs.picture(|| {
         let at = at.unwrap_or_else(|| centroid(&w.failed).unwrap_or([0.0; 3]));
+        let how = match w.failure {
+            FailureMode::Free => "failed".to_string(),
+            FailureMode::LockedAt(a) => format!("locked at {}", number(a, 4)),
+            FailureMode::Locked { values } => format!("locked at any of {values} values"),
+        };
         let title = format!(
-            "{}: joint {} failed, {} m voxels",
+            "{}: joint {} {how}, {} m voxels",
             w.subject.arm,
             w.failed_joint,
             number(w.failed.grid.step(), 3)
         );
-        Ok(workspace_scene(&w.failed, &w.healthy, at, &title))
+        Ok(workspace_scene(
+            &w.failed, &w.healthy, at, &title, w.failure,
+        ))
     })?;
     let out = WorkspaceOut {
         summary: w.summary(),

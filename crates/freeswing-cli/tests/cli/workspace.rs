@@ -359,6 +359,35 @@ fn locked_failure_modes_are_their_workspaces() {
         "-",
     ]);
     assert_eq!(any["failure"]["values"], 3);
+    // The picture says the joint is locked, with a legend of what that reaches (no stability).
+    let svg = tmp("workspace", "locked.svg");
+    let out = freeswing(&[
+        "workspace",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0.5",
+        "--resolution",
+        "0.1",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for needle in [
+        "joint 3 locked at 0.5",
+        "with the joint locked",
+        "reachable with the joint locked",
+        "reached by the healthy arm",
+    ] {
+        assert!(text.contains(needle), "{needle}");
+    }
+    assert!(!text.contains("stable rest"));
     for (args, says) in [
         (vec!["--failure", "braked"], "not available yet"),
         (vec!["--failure", "stuck"], "unknown failure mode"),

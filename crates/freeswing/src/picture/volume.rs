@@ -181,13 +181,17 @@ fn grey(level: u8) -> Option<Rgb> {
 
 /// The failed arm's workspace (top row) beside the healthy arm's (bottom row): sections x-y at
 /// `at.z`, x-z at `at.y` and y-z at `at.x`, and the top view of column heights (how much of
-/// each vertical column is reached, darker taller). A planar grid is one panel per arm.
+/// each vertical column is reached, darker taller). A planar grid is one panel per arm. For a
+/// locked joint (`mode`, docs/failure-modes.md) the failed arm's panels and the legend say what
+/// the locked arm reaches (there is no stability to tell).
 pub fn workspace_scene(
     failed: &LabelGrid,
     healthy: &LabelGrid,
     at: [f64; 3],
     title: &str,
+    mode: crate::FailureMode,
 ) -> Scene {
+    let locked = mode != crate::FailureMode::Free;
     let g = &failed.grid;
     let planar = g.is_planar();
     let cols = if planar { 2 } else { 4 };
@@ -225,7 +229,11 @@ pub fn workspace_scene(
             s,
             (GAP, TOP),
             &failed_colour,
-            "after the failure",
+            if locked {
+                "with the joint locked"
+            } else {
+                "after the failure"
+            },
         );
         panel(
             &mut scene.items,
@@ -310,13 +318,23 @@ pub fn workspace_scene(
         }
     }
     let legend_y = f64::from(height) - 30.0;
+    let entries: &[(Rgb, &str)] = if locked {
+        &[
+            (STABLE, "reachable with the joint locked"),
+            (HEALTHY, "reached by the healthy arm"),
+        ]
+    } else {
+        &[
+            (STABLE, "reachable with a stable rest"),
+            (NEUTRAL, "at best with a neutral rest"),
+            (UNSTABLE, "only with unstable rests"),
+            (HEALTHY, "reached by the healthy arm"),
+        ]
+    };
+    // The entries share the width (four did not fit a planar arm's two panels).
+    let spacing = (f64::from(width) - 2.0 * GAP) / entries.len() as f64;
     let mut x = GAP;
-    for (rgb, text) in [
-        (STABLE, "reachable with a stable rest"),
-        (NEUTRAL, "at best with a neutral rest"),
-        (UNSTABLE, "only with unstable rests"),
-        (HEALTHY, "reached by the healthy arm"),
-    ] {
+    for &(rgb, text) in entries {
         scene
             .items
             .push(Item::Rect(x, legend_y - 11.0, 14.0, 14.0, rgb));
@@ -327,7 +345,7 @@ pub fn workspace_scene(
             Rgb::BLACK,
             Anchor::Start,
         ));
-        x += 250.0;
+        x += spacing;
     }
     scene
 }
