@@ -1,9 +1,11 @@
-//! Voxel workspaces: the paper's spatial arm (failed and healthy) and the Panda's joint 4.
+//! Voxel workspaces: the paper's spatial arm (failed and healthy; and its joint 4 locked at any of
+//! 9 values, issue 33's speed target against the free-swinging one) and the Panda's joint 4.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use freeswing_model::FailureMode;
 use freeswing_model::{Failure, LoadOptions, load};
-use freeswing_workspace::{WorkspaceOptions, workspace};
+use freeswing_workspace::{WorkspaceOptions, workspace, workspace_in_mode};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -19,6 +21,12 @@ fn bench(c: &mut Criterion) {
     };
     group.bench_function("paper_spatial_joint_4_at_0_2", |b| {
         b.iter(|| black_box(workspace(&failure, &coarse, &|_, _| {}).unwrap()))
+    });
+    // docs/failure-modes.md: the failure-tolerant workspace of a joint that locks at any of 9
+    // values over a turn, with the healthy one, on the same grid.
+    let any = FailureMode::Locked { values: 9 };
+    group.bench_function("paper_spatial_joint_4_locked_any_of_9_at_0_2", |b| {
+        b.iter(|| black_box(workspace_in_mode(&failure, any, &coarse, &|_, _| {}).unwrap()))
     });
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
