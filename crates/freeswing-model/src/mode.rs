@@ -33,6 +33,11 @@ pub enum FailureModeError {
     /// `locked=` followed by something that is not a value.
     #[error("locked={0:?}: not a number or an angle (for example 0.5, -pi/4 or 30deg)")]
     BadValue(String),
+    /// A number of lock values for a mode that sweeps none.
+    #[error(
+        "a number of lock values goes with the locked mode at any value (a sweep of lock values), not with {0}"
+    )]
+    LockValuesWithoutSweep(String),
     /// The braked mode, which freeswing does not compute yet.
     #[error(
         "the braked failure mode is not available yet (docs/failure-modes.md says what it will be)"
@@ -86,6 +91,15 @@ impl std::fmt::Display for FailureMode {
 }
 
 impl FailureMode {
+    /// This mode with the sweep's number of lock values set where `values` is given; refused
+    /// for a mode that sweeps none ([`FailureModeError::LockValuesWithoutSweep`]).
+    pub fn with_lock_values(self, values: Option<usize>) -> Result<Self, FailureModeError> {
+        match (self, values) {
+            (mode, None) => Ok(mode),
+            (FailureMode::Locked { .. }, Some(values)) => Ok(FailureMode::Locked { values }),
+            (mode, Some(_)) => Err(FailureModeError::LockValuesWithoutSweep(mode.to_string())),
+        }
+    }
     /// The mode's name in documents: `"free"` or `"locked"`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -123,6 +137,16 @@ mod tests {
         assert!(matches!(
             "stuck".parse::<FailureMode>(),
             Err(FailureModeError::Unknown(_))
+        ));
+        let any = FailureMode::Locked { values: 36 };
+        assert_eq!(
+            any.with_lock_values(Some(5)),
+            Ok(FailureMode::Locked { values: 5 })
+        );
+        assert_eq!(any.with_lock_values(None), Ok(any));
+        assert!(matches!(
+            FailureMode::LockedAt(0.5).with_lock_values(Some(5)),
+            Err(FailureModeError::LockValuesWithoutSweep(_))
         ));
     }
 }

@@ -1,6 +1,6 @@
 //! The workspace of an arm with its failed joint locked (docs/failure-modes.md, `locked=A`).
 
-use crate::rests::{Healthy, ranges};
+use crate::rests::{Healthy, range, ranges};
 use crate::{LabelGrid, WorkspaceError, WorkspaceOptions, fill, grid_for, plan};
 use freeswing_model::{Chain, Failure, JointIndex, LimitPolicy};
 
@@ -110,15 +110,10 @@ pub fn lock_tolerant_workspace(
         });
     }
     let j = failure.joint();
-    let (lo, hi, ends) = match failure.limits(j) {
-        Some(l) => (l.lower, l.upper, true),
-        None if failure.chain().joints()[j.get()].kind()
-            == freeswing_model::JointKind::Revolute =>
-        {
-            (-std::f64::consts::PI, std::f64::consts::PI, false)
-        }
-        None => return Err(WorkspaceError::UnboundedJoint { joint: j.number() }),
-    };
+    // The joint's sampling range (its limits in force, else a turn), as every fill takes it.
+    let (lo, hi) =
+        range(failure, j.get()).ok_or(WorkspaceError::UnboundedJoint { joint: j.number() })?;
+    let ends = failure.limits(j).is_some();
     // Both ends of a range of limits; a turn's end is its start again.
     let spans = if ends { count - 1 } else { count };
     let values: Vec<f64> = (0..count)

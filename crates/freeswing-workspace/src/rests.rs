@@ -48,7 +48,7 @@ pub(crate) trait Worker {
 }
 
 /// A joint's sampling range: its limits in force, else a full turn for a revolute joint.
-fn range(failure: &Failure<'_>, j: usize) -> Option<(f64, f64)> {
+pub(crate) fn range(failure: &Failure<'_>, j: usize) -> Option<(f64, f64)> {
     match failure.limits(JointIndex::new(j)) {
         Some(l) => Some((l.lower, l.upper)),
         None => (failure.chain().joints()[j].kind() == freeswing_model::JointKind::Revolute)

@@ -9,8 +9,8 @@ use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
-    Bounds, Label, LabelGrid, VoxelGrid, WorkspacePart, WorkspaceSummary, merge_workspace,
-    workspace_in_mode, workspace_part,
+    Bounds, FailureDoc, Label, LabelGrid, VoxelGrid, WorkspacePart, WorkspaceSummary,
+    merge_workspace, workspace_in_mode, workspace_part,
 };
 use freeswing::{Chain, Failure, FailureMode, WorkspaceOptions};
 use serde::{Deserialize, Serialize};
@@ -105,6 +105,16 @@ fn bounds(values: &[f64], planar: bool) -> Result<Bounds, CliError> {
     }
 }
 
+/// How the joint failed, for a summary line or a title: "failed", "locked at A", "locked at any
+/// of N values".
+fn how(failure: &FailureDoc) -> String {
+    match (failure.angle, failure.values) {
+        (Some(a), _) => format!("locked at {}", number(a, 4)),
+        (None, Some(n)) => format!("locked at any of {n} values"),
+        (None, None) => "failed".to_string(),
+    }
+}
+
 fn summary(out: &WorkspaceOut) -> String {
     let mut s = String::new();
     let w = &out.summary;
@@ -115,16 +125,12 @@ fn summary(out: &WorkspaceOut) -> String {
     } else {
         format!("{nx} x {ny} x {nz}")
     };
-    let how = match (w.failure.angle, w.failure.values) {
-        (Some(a), _) => format!("locked at {}", number(a, 4)),
-        (None, Some(n)) => format!("locked at any of {n} values"),
-        (None, None) => "failed".to_string(),
-    };
     let _ = writeln!(
         s,
-        "{}: joint {} {how}, {} m cells ({size}), {:.1} s",
+        "{}: joint {} {}, {} m cells ({size}), {:.1} s",
         w.subject.arm,
         w.failed_joint,
+        how(&w.failure),
         number(g.resolution, 4),
         out.seconds
     );
@@ -246,15 +252,11 @@ fn write(
     }
     outputs.picture(|| {
         let at = at.unwrap_or_else(|| centroid(&w.failed).unwrap_or([0.0; 3]));
-        let how = match w.failure {
-            FailureMode::Free => "failed".to_string(),
-            FailureMode::LockedAt(a) => format!("locked at {}", number(a, 4)),
-            FailureMode::Locked { values } => format!("locked at any of {values} values"),
-        };
         let title = format!(
-            "{}: joint {} {how}, {} m voxels",
+            "{}: joint {} {}, {} m voxels",
             w.subject.arm,
             w.failed_joint,
+            how(&FailureDoc::of(w.failure)),
             number(w.failed.grid.step(), 3)
         );
         Ok(workspace_scene(
@@ -303,15 +305,14 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
-    let mode = match (args.failure, args.lock_values) {
-        (FailureMode::Locked { .. }, Some(values)) => FailureMode::Locked { values },
-        (mode, None) => mode,
-        (_, Some(_)) => {
-            return Err(CliError::Usage(
+    let mode = args
+        .failure
+        .with_lock_values(args.lock_values)
+        .map_err(|_| {
+            CliError::Usage(
                 "--lock-values goes with --failure locked (a sweep of lock values)".into(),
-            ));
-        }
-    };
+            )
+        })?;
     if shard.is_some() && mode != FailureMode::Free {
         return Err(CliError::Usage(
             "--shard splits a free-swinging workspace; a locked one runs whole".into(),

@@ -990,6 +990,42 @@ mod tests {
         assert!(mirrored(&system, &[-1.0], &[up], &[Some(upper)]).is_none());
     }
 
+    /// A solve that missed a solution is not complete by itself, and another seed's solve,
+    /// carried to its parameters, joins the missing one (and reaches every solution).
+    #[test]
+    fn a_further_solve_joins_what_the_first_missed() {
+        let system = Quadratic::new();
+        let opts = TrackOptions::default();
+        let mut g = GenericSolutions::solve(&system, 3, &opts).unwrap();
+        let whole = g.count();
+        assert_eq!(whole, 2);
+        let lost = g.solutions.pop().unwrap();
+        g.first = g.solutions.len();
+        let other = GenericSolutions::solve(&system, 4, &opts).unwrap();
+        assert_eq!(g.join(&system, &other, &opts), Some(whole));
+        assert_eq!(g.count(), whole);
+        assert!(g.solutions.iter().any(|y| same_point(y, &lost)));
+        assert_eq!(
+            g.covering(),
+            0,
+            "the first solve does not cover the joined set"
+        );
+        g.others.push(Some(whole));
+        // One solve (the further one) covers the set: not yet the two the set needs.
+        assert!(!g.is_complete());
+        let third = GenericSolutions::solve(&system, 5, &opts).unwrap();
+        let reached = g.join(&system, &third, &opts);
+        g.others.push(reached);
+        assert!(g.is_complete());
+        // Through `new`, a system's set is checked by a second solve.
+        assert_eq!(
+            GenericSolutions::new(&system, 3, &opts)
+                .unwrap()
+                .independent_counts(),
+            [Some(whole)]
+        );
+    }
+
     #[test]
     fn lifting_onto_the_chart_inverts_the_affine_view() {
         let system = Quadratic::new();

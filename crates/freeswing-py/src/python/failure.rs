@@ -361,18 +361,10 @@ impl Failure {
         mode: &str,
         lock_values: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mode = match (mode.parse::<freeswing::FailureMode>(), lock_values) {
-            (Err(e), _) => return Err(PyValueError::new_err(e.to_string())),
-            (Ok(freeswing::FailureMode::Locked { .. }), Some(values)) => {
-                freeswing::FailureMode::Locked { values }
-            }
-            (Ok(m), None) => m,
-            (Ok(_), Some(_)) => {
-                return Err(PyValueError::new_err(
-                    "lock_values goes with mode=\"locked\" (a sweep of lock values)",
-                ));
-            }
-        };
+        let mode = mode
+            .parse::<freeswing::FailureMode>()
+            .and_then(|m| m.with_lock_values(lock_values))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let opts = volume_options(resolution, bounds, samples, rounds, seed);
         let start = std::time::Instant::now();
         let w = self.run(py, move |failure, stop| {
