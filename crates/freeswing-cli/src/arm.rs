@@ -81,6 +81,23 @@ impl ArmSpec {
     }
 }
 
+/// `failure` in the mode `mode` names (`--failure`, `--lock-values`).
+pub(crate) fn in_mode<'c>(
+    failure: Failure<'c>,
+    mode: &crate::cli::ModeArgs,
+) -> Result<Failure<'c>, CliError> {
+    let m = mode
+        .failure
+        .with_lock_values(mode.lock_values)
+        .map_err(|_| {
+            CliError::Usage(
+                "--lock-values goes with --failure locked or braked (a sweep of lock values)"
+                    .into(),
+            )
+        })?;
+    Ok(failure.with_mode(m)?)
+}
+
 /// Loads the arm named by `arg`.
 pub(crate) fn load(arg: &ArmArg) -> Result<LoadedArm, CliError> {
     ArmSpec::of(arg)?.load()

@@ -136,6 +136,26 @@ pub(crate) fn parse_values(s: &str) -> Result<Values, String> {
         .map(Values)
 }
 
+/// How the failed joint fails (`--failure`, `--lock-values`).
+#[derive(Debug, Args)]
+pub(crate) struct ModeArgs {
+    /// How the joint fails (docs/failure-modes.md): free (it swings freely), locked=A (held at
+    /// A: radians or metres, or an angle such as pi/2 or 30deg), locked (at a value nobody
+    /// chooses: what the arm reaches at every lock value over the joint's limits) or braked
+    /// (released to swing and braked again where gravity brings it to rest).
+    #[arg(
+        long,
+        value_name = "MODE",
+        default_value = "free",
+        allow_hyphen_values = true
+    )]
+    pub(crate) failure: freeswing::FailureMode,
+    /// Lock values swept with --failure locked (evenly over the limits, ends included), or bins
+    /// of the joint's range searched for lockable values with --failure braked [default: 36].
+    #[arg(long, value_name = "N")]
+    pub(crate) lock_values: Option<usize>,
+}
+
 #[derive(Debug, Args)]
 pub(crate) struct SolveArgs {
     #[command(flatten)]
@@ -143,6 +163,8 @@ pub(crate) struct SolveArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
+    #[command(flatten)]
+    pub(crate) mode: ModeArgs,
     /// The tip point: x,y for planar arms, x,y,z for spatial ones, in metres.
     #[arg(long, value_name = "X,Y[,Z]", allow_hyphen_values = true, value_parser = parse_values, required_unless_present = "points", conflicts_with = "points")]
     pub(crate) at: Option<Values>,
@@ -191,6 +213,8 @@ pub(crate) struct MapArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
+    #[command(flatten)]
+    pub(crate) mode: ModeArgs,
     /// Cells per side.
     #[arg(long, value_name = "N", default_value_t = 160)]
     pub(crate) grid: usize,
@@ -238,19 +262,8 @@ pub(crate) struct WorkspaceArgs {
     /// that band, held (stable) inside it.
     #[arg(long, value_name = "T")]
     pub(crate) torque_bound: Option<f64>,
-    /// How the joint fails (docs/failure-modes.md): free (it swings freely), locked=A (held at
-    /// A: radians or metres, or an angle such as pi/2 or 30deg), or locked (at a value nobody
-    /// chooses: what the arm reaches at every lock value over the joint's limits).
-    #[arg(
-        long,
-        value_name = "MODE",
-        default_value = "free",
-        allow_hyphen_values = true
-    )]
-    pub(crate) failure: freeswing::FailureMode,
-    /// Lock values swept with --failure locked (evenly over the limits, ends included) [default: 36].
-    #[arg(long, value_name = "N")]
-    pub(crate) lock_values: Option<usize>,
+    #[command(flatten)]
+    pub(crate) mode: ModeArgs,
     /// The box to cover, xmin,xmax,ymin,ymax[,zmin,zmax] in metres (default: the cube around the
     /// base holding the reach).
     #[arg(long, value_name = "XMIN,XMAX,YMIN,YMAX[,ZMIN,ZMAX]", allow_hyphen_values = true, value_parser = parse_values)]
@@ -385,6 +398,8 @@ pub(crate) struct TraceArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
+    #[command(flatten)]
+    pub(crate) mode: ModeArgs,
     /// The slice plane for spatial arms: "z=1" (also x=, y=) or "nx,ny,nz,c" for n . p = c.
     #[arg(long, value_name = "PLANE", allow_hyphen_values = true)]
     pub(crate) plane: Option<String>,
@@ -422,6 +437,8 @@ pub(crate) struct RegionsArgs {
     /// The free-swinging joint, numbered from 1 at the base.
     #[arg(long, value_name = "K")]
     pub(crate) failed_joint: usize,
+    #[command(flatten)]
+    pub(crate) mode: ModeArgs,
     /// The slice plane for spatial arms: "z=1" (also x=, y=) or "nx,ny,nz,c".
     #[arg(long, value_name = "PLANE", allow_hyphen_values = true)]
     pub(crate) plane: Option<String>,

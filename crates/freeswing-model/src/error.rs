@@ -189,6 +189,31 @@ pub enum ModelError {
         /// Its upper limit.
         upper: f64,
     },
+    /// A sweep of lock values of another size than 2 to [`crate::MAX_LOCK_VALUES`].
+    #[error("{count} lock values: a sweep takes between 2 and {max}", max = crate::MAX_LOCK_VALUES)]
+    LockValues {
+        /// The number asked for.
+        count: usize,
+    },
+    /// A torque bound (a partial failure) with a mode that locks the joint, which holds it
+    /// whatever the torque.
+    #[error(
+        "the {mode} failure mode locks the joint, which then holds itself: a torque bound means nothing there"
+    )]
+    ModeWithTorqueBound {
+        /// The mode.
+        mode: String,
+    },
+    /// A method asked for a failure mode it does not compute.
+    #[error(
+        "{method} does not compute the {mode} failure mode (docs/failure-modes.md says which methods do)"
+    )]
+    ModeNotAvailable {
+        /// The mode.
+        mode: String,
+        /// The method.
+        method: &'static str,
+    },
     /// Locking the chain's only joint leaves nothing to move.
     #[error("{joint} is the chain's only joint: locked, it leaves no arm to move")]
     LockLeavesNoJoint {

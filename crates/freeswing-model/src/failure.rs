@@ -26,7 +26,7 @@
 //! contradicts the chain.
 
 use crate::error::ModelError;
-use crate::{Chain, JacobianRows, JointIndex, Limits};
+use crate::{Chain, FailureMode, JacobianRows, JointIndex, Limits};
 use std::fmt;
 
 /// The largest share of the failed joint's torque scale that turning a joint may change for the
@@ -125,6 +125,7 @@ pub struct Failure<'c> {
     joint: JointIndex,
     torque_bound: f64,
     policy: LimitPolicy,
+    mode: FailureMode,
 }
 
 impl<'c> Failure<'c> {
@@ -148,11 +149,13 @@ impl<'c> Failure<'c> {
             joint: chain.check_joint(joint)?,
             torque_bound: 0.0,
             policy,
+            mode: FailureMode::Free,
         }
         .checked()
     }
 
     fn checked(self) -> Result<Self, ModelError> {
+        self.check_mode()?;
         if self.policy == LimitPolicy::Respect
             && let Some(l) = self.chain.joints()[self.joint.get()].limits()
             && l.is_locked()
@@ -183,10 +186,101 @@ impl<'c> Failure<'c> {
         if !(bound.is_finite() && bound >= 0.0) {
             return Err(ModelError::TorqueBound { value: bound });
         }
-        Ok(Self {
+        let f = Self {
             torque_bound: bound,
             ..self
-        })
+        };
+        f.check_mode()?;
+        Ok(f)
+    }
+
+    /// The same failure in another mode (docs/failure-modes.md): free-swinging (the default),
+    /// locked at a value, locked at a value nobody chooses, or braked. Refused: a lock value that
+    /// is not finite or (with limits respected) outside the joint's limits (a revolute angle is
+    /// taken modulo a turn), a sweep of fewer than 2 or more than [`crate::MAX_LOCK_VALUES`]
+    /// values, a locking mode of the chain's only joint, and a locking mode with a torque bound.
+    ///
+    /// ```
+    /// use freeswing_model::{Failure, FailureMode, embedded};
+    /// let arm = embedded::load("paper-planar-limited")?;
+    /// let failure = Failure::from_number(&arm, 3)?.with_mode(FailureMode::LockedAt(0.5))?;
+    /// assert_eq!(failure.mode(), FailureMode::LockedAt(0.5));
+    /// assert!(failure.with_mode(FailureMode::LockedAt(3.0)).is_err()); // beyond +-pi/2
+    /// assert!(failure.with_torque_bound(1.0).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_mode(self, mode: FailureMode) -> Result<Self, ModelError> {
+        let f = Self { mode, ..self };
+        f.check_mode()?;
+        Ok(f)
+    }
+
+    fn check_mode(&self) -> Result<(), ModelError> {
+        if self.mode.is_free() {
+            return Ok(());
+        }
+        if self.is_partial() {
+            return Err(ModelError::ModeWithTorqueBound {
+                mode: self.mode.to_string(),
+            });
+        }
+        if self.chain.dof() == 1 {
+            return Err(ModelError::LockLeavesNoJoint { joint: self.joint });
+        }
+        if let Some(count) = self.mode.lock_values()
+            && !(2..=crate::MAX_LOCK_VALUES).contains(&count)
+        {
+            return Err(ModelError::LockValues { count });
+        }
+        if let FailureMode::LockedAt(value) = self.mode {
+            if !value.is_finite() || value.abs() > crate::MAX_MAGNITUDE {
+                return Err(ModelError::NonFiniteJointValue {
+                    joint: self.joint,
+                    value,
+                });
+            }
+            let joint = &self.chain.joints()[self.joint.get()];
+            if let Some(l) = self.limits(self.joint)
+                && l.representative(value, joint.is_periodic(), false)
+                    .is_none()
+            {
+                return Err(ModelError::LockOutsideLimits {
+                    joint: self.joint,
+                    value,
+                    lower: l.lower,
+                    upper: l.upper,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// How the joint fails ([`Failure::with_mode`]).
+    #[inline]
+    pub fn mode(&self) -> FailureMode {
+        self.mode
+    }
+
+    /// `Ok` for a free-swinging failure; for another mode the error that `method` does not
+    /// compute it ([`ModelError::ModeNotAvailable`]), for the methods that answer only the
+    /// free-swinging failure.
+    pub fn require_free(&self, method: &'static str) -> Result<(), ModelError> {
+        if self.mode.is_free() {
+            Ok(())
+        } else {
+            Err(ModelError::ModeNotAvailable {
+                mode: self.mode.to_string(),
+                method,
+            })
+        }
+    }
+
+    /// The same failure swinging freely (its mode set back to [`FailureMode::Free`]).
+    pub fn free(&self) -> Failure<'c> {
+        Self {
+            mode: FailureMode::Free,
+            ..*self
+        }
     }
 
     /// The chain.
@@ -443,6 +537,12 @@ impl<'c> Failure<'c> {
 impl fmt::Display for Failure<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} failed", self.joint)?;
+        match self.mode {
+            FailureMode::Free => {}
+            FailureMode::LockedAt(a) => write!(f, " (locked at {a})")?,
+            FailureMode::Locked { .. } => write!(f, " (locked at any value)")?,
+            FailureMode::Braked { .. } => write!(f, " (braked)")?,
+        }
         if self.is_partial() {
             write!(f, " (holding |tau| <= {})", self.torque_bound)?;
         }

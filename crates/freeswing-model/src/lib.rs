@@ -71,7 +71,7 @@ pub use joint::{
 };
 pub use kinematics::{JacobianRows, Kinematics};
 pub use load::{ArmFormat, LoadError, LoadOptions, LoadedArm, UrdfDetails, load};
-pub use mode::{DEFAULT_LOCK_VALUES, FailureMode, FailureModeError};
+pub use mode::{DEFAULT_LOCK_VALUES, FailureMode, FailureModeError, MAX_LOCK_VALUES};
 pub use option::OptionProblem;
 pub use spatial::{Pose, Vec3};
 pub use urdf::{

@@ -3,8 +3,11 @@
 
 use crate::arm_file::parse_angle;
 
-/// Lock values a [`FailureMode::Locked`] sweep takes by default.
+/// Lock values a [`FailureMode::Locked`] or [`FailureMode::Braked`] sweep takes by default.
 pub const DEFAULT_LOCK_VALUES: usize = 36;
+
+/// The most lock values a sweep takes.
+pub const MAX_LOCK_VALUES: usize = 720;
 
 /// How the failed joint fails (docs/failure-modes.md).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -20,6 +23,14 @@ pub enum FailureMode {
         /// How many lock values are swept.
         values: usize,
     },
+    /// It carries a brake: it can be released to swing under gravity and locked again where it
+    /// comes to rest, so it can be locked at any value that is a stable rest of some
+    /// configuration of the other joints; what the arm reaches at one of those values (found
+    /// over `values` bins of the joint's range), or with the joint swinging freely and stable.
+    Braked {
+        /// How many bins of the joint's range the lockable values are sought in.
+        values: usize,
+    },
 }
 
 /// Why a failure mode could not be read ([`FailureMode`]'s `FromStr`).
@@ -27,7 +38,7 @@ pub enum FailureMode {
 pub enum FailureModeError {
     /// Not one of the modes.
     #[error(
-        "unknown failure mode {0:?}: expected free, locked=A (A in radians or metres, or an angle such as pi/2 or 30deg) or locked"
+        "unknown failure mode {0:?}: expected free, locked=A (A in radians or metres, or an angle such as pi/2 or 30deg), locked or braked"
     )]
     Unknown(String),
     /// `locked=` followed by something that is not a value.
@@ -38,22 +49,18 @@ pub enum FailureModeError {
         "a number of lock values goes with the locked mode at any value (a sweep of lock values), not with {0}"
     )]
     LockValuesWithoutSweep(String),
-    /// The braked mode, which freeswing does not compute yet.
-    #[error(
-        "the braked failure mode is not available yet (docs/failure-modes.md says what it will be)"
-    )]
-    Braked,
 }
 
 impl std::str::FromStr for FailureMode {
     type Err = FailureModeError;
-    /// `free`, `locked=A` or `locked` (with [`DEFAULT_LOCK_VALUES`] values).
+    /// `free`, `locked=A`, `locked` or `braked` (with [`DEFAULT_LOCK_VALUES`] values).
     ///
     /// ```
     /// use freeswing_model::FailureMode;
     /// assert_eq!("free".parse::<FailureMode>()?, FailureMode::Free);
     /// assert_eq!("locked=0.5".parse::<FailureMode>()?, FailureMode::LockedAt(0.5));
     /// assert!(matches!("locked".parse::<FailureMode>()?, FailureMode::Locked { .. }));
+    /// assert!(matches!("braked".parse::<FailureMode>()?, FailureMode::Braked { .. }));
     /// assert!("swinging".parse::<FailureMode>().is_err());
     /// # Ok::<(), freeswing_model::FailureModeError>(())
     /// ```
@@ -64,7 +71,9 @@ impl std::str::FromStr for FailureMode {
             "locked" => Ok(FailureMode::Locked {
                 values: DEFAULT_LOCK_VALUES,
             }),
-            "braked" => Err(FailureModeError::Braked),
+            "braked" => Ok(FailureMode::Braked {
+                values: DEFAULT_LOCK_VALUES,
+            }),
             _ => match s.strip_prefix("locked=") {
                 Some(v) => v
                     .trim()
@@ -86,6 +95,7 @@ impl std::fmt::Display for FailureMode {
             FailureMode::Free => write!(f, "free"),
             FailureMode::LockedAt(a) => write!(f, "locked={a}"),
             FailureMode::Locked { .. } => write!(f, "locked"),
+            FailureMode::Braked { .. } => write!(f, "braked"),
         }
     }
 }
@@ -97,14 +107,27 @@ impl FailureMode {
         match (self, values) {
             (mode, None) => Ok(mode),
             (FailureMode::Locked { .. }, Some(values)) => Ok(FailureMode::Locked { values }),
+            (FailureMode::Braked { .. }, Some(values)) => Ok(FailureMode::Braked { values }),
             (mode, Some(_)) => Err(FailureModeError::LockValuesWithoutSweep(mode.to_string())),
         }
     }
-    /// The mode's name in documents: `"free"` or `"locked"`.
+    /// The mode's name in documents: `"free"`, `"locked"` or `"braked"`.
     pub fn name(&self) -> &'static str {
         match self {
             FailureMode::Free => "free",
             FailureMode::LockedAt(_) | FailureMode::Locked { .. } => "locked",
+            FailureMode::Braked { .. } => "braked",
+        }
+    }
+    /// Whether the joint swings freely.
+    pub fn is_free(&self) -> bool {
+        *self == FailureMode::Free
+    }
+    /// The number of lock values swept, for the modes that sweep them.
+    pub fn lock_values(&self) -> Option<usize> {
+        match *self {
+            FailureMode::Locked { values } | FailureMode::Braked { values } => Some(values),
+            FailureMode::Free | FailureMode::LockedAt(_) => None,
         }
     }
 }
@@ -132,7 +155,13 @@ mod tests {
         ));
         assert_eq!(
             "braked".parse::<FailureMode>(),
-            Err(FailureModeError::Braked)
+            Ok(FailureMode::Braked {
+                values: DEFAULT_LOCK_VALUES
+            })
+        );
+        assert_eq!(
+            FailureMode::Braked { values: 3 }.with_lock_values(Some(9)),
+            Ok(FailureMode::Braked { values: 9 })
         );
         assert!(matches!(
             "stuck".parse::<FailureMode>(),

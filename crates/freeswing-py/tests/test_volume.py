@@ -19,7 +19,9 @@ def rle_decode(pairs):
 def test_a_locked_joint_workspace_matches_the_command_line():
     """docs/failure-modes.md: the planar arm's joint 3 locked straight leaves the 8 pi annulus;
     the Python call and ``--failure locked=0`` give the same document."""
-    w = freeswing.load("paper-planar").failure(3).workspace(resolution=0.05, mode="locked=0")
+    locked = freeswing.load("paper-planar").failure(3).with_mode("locked=0")
+    assert locked.mode == "locked=0" and locked.lock_values is None
+    w = locked.workspace(resolution=0.05)
     doc = cli_json(
         "workspace", "paper-planar", "--failed-joint", "3", "--resolution", "0.05",
         "--failure", "locked=0",
@@ -28,13 +30,27 @@ def test_a_locked_joint_workspace_matches_the_command_line():
     for key in ["stable", "reachable", "healthy"]:
         assert w[key] == doc[key], key
     assert abs(w["stable"]["estimate"] - 8 * np.pi) <= w["stable"]["error"] + 0.08 * np.pi
-    sweep = freeswing.load("paper-planar-limited").failure(3).workspace(
-        resolution=0.1, mode="locked", lock_values=3)
+    sweep = freeswing.load("paper-planar-limited").failure(3).with_mode(
+        "locked", lock_values=3).workspace(resolution=0.1)
     assert sweep["failure"] == {"mode": "locked", "values": 3}
-    with pytest.raises(ValueError, match="not available yet"):
-        freeswing.load("paper-planar").failure(3).workspace(mode="braked")
     with pytest.raises(ValueError, match="goes with"):
-        freeswing.load("paper-planar").failure(3).workspace(lock_values=3)
+        freeswing.load("paper-planar").failure(3).with_mode("locked=0", lock_values=3)
+    with pytest.raises(ValueError, match="cannot be locked"):
+        freeswing.load("paper-planar-limited").failure(3).with_mode("locked=3")
+
+
+def test_a_braked_joint_reaches_what_the_healthy_arm_does_on_the_planar_arm():
+    """docs/failure-modes.md: gravity brings the planar arm's elbow to rest at every angle, so
+    braked it reaches the healthy workspace (the same document as ``--failure braked``)."""
+    braked = freeswing.load("paper-planar").failure(2).with_mode("braked", lock_values=12)
+    w = braked.workspace(resolution=0.1)
+    doc = cli_json(
+        "workspace", "paper-planar", "--failed-joint", "2", "--resolution", "0.1",
+        "--failure", "braked", "--lock-values", "12",
+    )
+    assert w["failure"] == doc["failure"] == {"mode": "braked", "values": 12}
+    assert w["reachable"] == doc["reachable"]
+    assert w["reachable"]["estimate"] >= 0.97 * w["healthy"]["estimate"]
 
 
 def test_workspace_matches_the_command_line():

@@ -5,7 +5,7 @@
 use crate::error::{RegionsError, Unmappable};
 use crate::grid::Grid;
 use freeswing_model::{JacobianRows, JointIndex};
-use freeswing_rests::PointSolver;
+use freeswing_rests::{LockedSolver, PointSolver};
 use freeswing_rests::{PlanarError, PlanarFailure};
 use freeswing_trace::ProgressFn;
 use rayon::prelude::*;
@@ -24,6 +24,9 @@ pub struct SolutionMap {
     pub all: Vec<Vec<u8>>,
     /// Cells with infinitely many solutions.
     pub infinite: Vec<(usize, usize)>,
+    /// Cells whose count is not known complete (`(row, column)`; only a map of a locked joint,
+    /// [`locked_map`], records them: the others' methods are complete, or never claim to be).
+    pub incomplete: Vec<(usize, usize)>,
 }
 
 impl SolutionMap {
@@ -92,6 +95,7 @@ pub fn solution_map(
         stable: Vec::with_capacity(grid.n()),
         all: Vec::with_capacity(grid.n()),
         infinite: Vec::new(),
+        incomplete: Vec::new(),
     };
     for (j, r) in rows.into_iter().enumerate() {
         let (s, a, inf) = r?;
@@ -146,10 +150,64 @@ pub fn numeric_map(
         stable: Vec::with_capacity(n),
         all: Vec::with_capacity(n),
         infinite: Vec::new(),
+        incomplete: Vec::new(),
     };
     for r in rows {
         let (s, a) = r?;
         map.stable.push(s);
+        map.all.push(a);
+    }
+    Ok(map)
+}
+
+/// The configuration-count map of a planar arm with its failed joint locked
+/// ([`LockedSolver`], docs/failure-modes.md `locked=A`) over `grid`, rows in parallel: at every
+/// cell centre the number of configurations of the locked arm (the healthy arm of one joint
+/// fewer) reaching it, in `all` and in `stable` alike (a lock holds its joint, so every
+/// configuration holds); cells whose solve was not complete are listed in `incomplete`.
+/// Refused: a task other than the base x-y plane.
+pub fn locked_map(
+    solver: &LockedSolver<'_>,
+    grid: Grid,
+    progress: &ProgressFn<'_>,
+) -> Result<SolutionMap, RegionsError> {
+    let failure = solver.failure();
+    if failure.task() != JacobianRows::PlanarXY {
+        return Err(RegionsError::NotMappable(Unmappable::Spatial));
+    }
+    let done = AtomicUsize::new(0);
+    let n = grid.n();
+    type LockedRow = (Vec<u8>, Vec<usize>);
+    let rows: Vec<Result<LockedRow, RegionsError>> = (0..n)
+        .into_par_iter()
+        .map(|j| {
+            progress(done.load(Ordering::Relaxed), n);
+            let y = grid.y(j);
+            let mut all = Vec::with_capacity(n);
+            let mut incomplete = Vec::new();
+            for i in 0..n {
+                let s = solver.solve(&[grid.x(i), y])?;
+                all.push(u8::try_from(s.configurations.len()).unwrap_or(u8::MAX));
+                if !s.complete {
+                    incomplete.push(i);
+                }
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+            Ok((all, incomplete))
+        })
+        .collect();
+    let mut map = SolutionMap {
+        grid,
+        failed_joint: failure.joint(),
+        stable: Vec::with_capacity(n),
+        all: Vec::with_capacity(n),
+        infinite: Vec::new(),
+        incomplete: Vec::new(),
+    };
+    for (j, r) in rows.into_iter().enumerate() {
+        let (a, inc) = r?;
+        map.incomplete.extend(inc.into_iter().map(|i| (j, i)));
+        map.stable.push(a.clone());
         map.all.push(a);
     }
     Ok(map)

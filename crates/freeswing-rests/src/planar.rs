@@ -74,6 +74,10 @@ pub enum PlanarError {
         "joint {0} has a spring; the polynomial method covers gravity torque only (use the numeric solver)"
     )]
     Spring(usize),
+    /// The joint does not swing freely ([`freeswing_model::Failure::mode`]): the polynomial is
+    /// that of its rests.
+    #[error("the polynomial method solves a free-swinging joint; this one is {0}")]
+    NotFree(String),
     /// The failed joint is not one of the three.
     #[error("failed joint {0} is not one of joints 1 to 3")]
     FailedJoint(usize),
@@ -772,6 +776,9 @@ impl<'c> PlanarFailure<'c> {
     /// planar three-link arm ([`PlanarArm::from_chain`]), the failed joint has a spring, or the
     /// failure is partial.
     pub fn new(failure: &Failure<'c>) -> Result<Self, PlanarError> {
+        if !failure.mode().is_free() {
+            return Err(PlanarError::NotFree(failure.mode().to_string()));
+        }
         let arm = PlanarArm::from_chain(failure.chain())?;
         let k = failure.joint();
         if arm.springs[k.get()] {

@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use freeswing_model::FailureMode;
 use freeswing_model::{Failure, LoadOptions, load};
-use freeswing_workspace::{WorkspaceOptions, workspace, workspace_in_mode};
+use freeswing_workspace::{WorkspaceOptions, workspace};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -24,9 +24,11 @@ fn bench(c: &mut Criterion) {
     });
     // docs/failure-modes.md: the failure-tolerant workspace of a joint that locks at any of 9
     // values over a turn, with the healthy one, on the same grid.
-    let any = FailureMode::Locked { values: 9 };
+    let any = failure
+        .with_mode(FailureMode::Locked { values: 9 })
+        .unwrap();
     group.bench_function("paper_spatial_joint_4_locked_any_of_9_at_0_2", |b| {
-        b.iter(|| black_box(workspace_in_mode(&failure, any, &coarse, &|_, _| {}).unwrap()))
+        b.iter(|| black_box(workspace(&any, &coarse, &|_, _| {}).unwrap()))
     });
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),

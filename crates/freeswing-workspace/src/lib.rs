@@ -37,6 +37,7 @@
 //! separate processes ([`workspace_part`], [`merge_workspace`]: the same workspace exactly), and a
 //! report cuts by joint ([`report_part`], [`merge`]).
 
+mod braked;
 mod error;
 mod fill;
 #[cfg(feature = "serde")]
@@ -50,11 +51,13 @@ mod rests;
 mod shard;
 mod subject;
 
+pub use braked::{BrakedSweep, LOCKABLE_SAMPLES, Lockable, braked_workspace, lockable_values};
 pub use error::{PartsError, WorkspaceError};
 pub use fill::{Record, Round};
+pub use freeswing_model::MAX_LOCK_VALUES;
 pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
-pub use locked::{LockSweep, MAX_LOCK_VALUES, lock_tolerant_workspace, locked_workspace};
+pub use locked::{LockSweep, lock_tolerant_workspace, locked_workspace};
 pub use report::{
     Fill, HealthySummary, JointSummary, Measure, Report, ReportLine, ReportPart, Retention, merge,
     report, report_part, report_part_with,
@@ -219,12 +222,13 @@ impl Workspace {
 }
 
 /// A [`FailureMode`] as documents state it: `{"mode": "free"}`, `{"mode": "locked", "angle": A}`
-/// (the value a joint is locked at, radians or metres), or `{"mode": "locked", "values": N}` (a
-/// joint that locks at a value nobody chooses, `N` values swept over its limits).
+/// (the value a joint is locked at, radians or metres), `{"mode": "locked", "values": N}` (a
+/// joint that locks at a value nobody chooses, `N` values swept over its limits) or
+/// `{"mode": "braked", "values": N}` (a braked joint, its lockable values sought in `N` bins).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FailureDoc {
-    /// `"free"` or `"locked"`.
+    /// `"free"`, `"locked"` or `"braked"`.
     pub mode: String,
     /// The lock value of `locked=A`.
     #[cfg_attr(
@@ -232,7 +236,7 @@ pub struct FailureDoc {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub angle: Option<f64>,
-    /// The lock values swept for `locked` at any value.
+    /// The lock values swept for `locked` at any value, or the bins of `braked`.
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
@@ -252,7 +256,7 @@ impl FailureDoc {
         let (angle, values) = match mode {
             FailureMode::Free => (None, None),
             FailureMode::LockedAt(a) => (Some(a), None),
-            FailureMode::Locked { values } => (None, Some(values)),
+            FailureMode::Locked { values } | FailureMode::Braked { values } => (None, Some(values)),
         };
         FailureDoc {
             mode: mode.name().to_string(),
@@ -373,11 +377,16 @@ pub(crate) fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan
     })
 }
 
-/// The post-failure workspace of `failure` and the healthy arm's on the grid of `opts`.
+/// The post-failure workspace of `failure` and the healthy arm's on the grid of `opts`, in the
+/// failure's mode ([`Failure::mode`], docs/failure-modes.md): free-swinging, the rests'
+/// labels ([`failed_workspace`]); locked at a value, [`locked_workspace`]'s; locked at a value
+/// nobody chooses, [`lock_tolerant_workspace`]'s cells reached at every value; braked,
+/// [`braked_workspace`]'s. A locked or braked grid labels [`Label::Stable`] what the arm reaches
+/// (a lock holds its joint). The healthy grid is the same in every mode.
 /// `progress(done, total)` counts rounds of both fills.
 ///
 /// ```
-/// use freeswing_model::{Failure, LoadOptions, load};
+/// use freeswing_model::{Failure, FailureMode, LoadOptions, load};
 /// use freeswing_workspace::{Label, WorkspaceOptions, workspace};
 ///
 /// let arm = load("paper-planar", &LoadOptions::default()).unwrap().chain;
@@ -386,6 +395,11 @@ pub(crate) fn plan(opts: &WorkspaceOptions, grid: &VoxelGrid) -> Result<FillPlan
 /// let w = workspace(&failure, &opts, &|_, _| {}).unwrap();
 /// assert!(w.failed.estimate(Label::Stable) > 0.0);
 /// assert!(w.retained() < 1.0);
+/// // Locked straight, the elbow leaves links of 1 and 2: the annulus between 1 and 3, 8 pi.
+/// let straight = failure.with_mode(FailureMode::LockedAt(0.0)).unwrap();
+/// let w = workspace(&straight, &opts, &|_, _| {}).unwrap();
+/// let area = w.failed.estimate(Label::Stable);
+/// assert!((area - 8.0 * std::f64::consts::PI).abs() < 0.02 * area);
 /// ```
 pub fn workspace(
     failure: &Failure<'_>,
@@ -393,58 +407,21 @@ pub fn workspace(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Workspace, WorkspaceError> {
     let rounds = opts.max_rounds;
-    let failed = failed_workspace(failure, opts, &|d, _| progress(d, 2 * rounds))?;
-    let healthy = healthy_workspace(failure, opts, &|d, _| progress(rounds + d, 2 * rounds))?;
-    Ok(Workspace {
-        subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
-        failed_joint: failure.joint().get() + 1,
-        torque_bound: failure.torque_bound(),
-        failure: FailureMode::Free,
-        failed,
-        healthy,
-    })
-}
-
-/// [`workspace`] for a joint that fails in `mode` (docs/failure-modes.md): free-swinging as
-/// [`workspace`]; locked at a value, the post-failure grid is [`locked_workspace`]'s; locked at a
-/// value nobody chooses, it is [`lock_tolerant_workspace`]'s cells reached at every value. The
-/// healthy grid is the same in every mode. `progress(done, total)`.
-///
-/// Refused: a locked mode with a torque bound (a lock holds the joint whatever the torque), and
-/// what the mode's own function refuses.
-pub fn workspace_in_mode(
-    failure: &Failure<'_>,
-    mode: FailureMode,
-    opts: &WorkspaceOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Workspace, WorkspaceError> {
-    if mode != FailureMode::Free && failure.is_partial() {
-        return Err(WorkspaceError::Option {
-            field: "failure",
-            problem: format!(
-                "{mode}: a locked joint holds itself, so a torque bound means nothing there"
-            ),
-        });
-    }
-    let rounds = opts.max_rounds;
-    let failed = match mode {
-        FailureMode::Free => return workspace(failure, opts, progress),
-        FailureMode::LockedAt(a) => {
-            locked_workspace(failure, a, opts, &|d, _| progress(d, 2 * rounds))?
-        }
+    let first = &|d, n: usize| progress(d * rounds / n.max(1), 2 * rounds);
+    let failed = match failure.mode() {
+        FailureMode::Free => failed_workspace(failure, opts, first)?,
+        FailureMode::LockedAt(a) => locked_workspace(failure, a, opts, first)?,
         FailureMode::Locked { values } => {
-            lock_tolerant_workspace(failure, values, opts, &|d, n| {
-                progress(d * rounds / n.max(1), 2 * rounds)
-            })?
-            .tolerant
+            lock_tolerant_workspace(failure, values, opts, first)?.tolerant
         }
+        FailureMode::Braked { values } => braked_workspace(failure, values, opts, first)?.reached,
     };
     let healthy = healthy_workspace(failure, opts, &|d, _| progress(rounds + d, 2 * rounds))?;
     Ok(Workspace {
         subject: Subject::of(failure.chain(), failure.limit_policy(), opts)?,
         failed_joint: failure.joint().get() + 1,
         torque_bound: failure.torque_bound(),
-        failure: mode,
+        failure: failure.mode(),
         failed,
         healthy,
     })
@@ -481,12 +458,14 @@ impl<'f, 'c> Setup<'f, 'c> {
     }
 }
 
-/// The post-failure labels alone ([`workspace`]'s `failed`). `progress(round, rounds)`.
+/// The post-failure labels alone of a free-swinging failure ([`workspace`]'s `failed`).
+/// `progress(round, rounds)`. Refused for another mode ([`workspace`] computes every mode).
 pub fn failed_workspace(
     failure: &Failure<'_>,
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LabelGrid, WorkspaceError> {
+    failure.require_free("failed_workspace")?;
     let s = Setup::new(failure, opts)?;
     let filled = fill(&s.rests, &s.grid, &s.plan, progress)?;
     Ok(LabelGrid::of(s.grid, filled))

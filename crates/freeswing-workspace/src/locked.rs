@@ -67,9 +67,6 @@ pub fn locked_workspace(
     Ok(LabelGrid::of(grid, filled))
 }
 
-/// The most lock values a [`lock_tolerant_workspace`] sweeps.
-pub const MAX_LOCK_VALUES: usize = 720;
-
 /// The workspaces of one joint locked at each of a sweep of values, and what they have in common
 /// ([`lock_tolerant_workspace`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -95,7 +92,7 @@ pub struct LockSweep {
 /// cell's reachability fall on swept values (the ends, for a workspace that shrinks monotonically
 /// towards them). `progress(done, count)` after each value.
 ///
-/// Refused: fewer than 2 or more than [`MAX_LOCK_VALUES`] values, a prismatic joint without
+/// Refused: fewer than 2 or more than [`crate::MAX_LOCK_VALUES`] values, a prismatic joint without
 /// limits in force.
 pub fn lock_tolerant_workspace(
     failure: &Failure<'_>,
@@ -103,10 +100,10 @@ pub fn lock_tolerant_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<LockSweep, WorkspaceError> {
-    if !(2..=MAX_LOCK_VALUES).contains(&count) {
+    if !(2..=crate::MAX_LOCK_VALUES).contains(&count) {
         return Err(WorkspaceError::Option {
             field: "lock values",
-            problem: format!("{count}: between 2 and {MAX_LOCK_VALUES}"),
+            problem: format!("{count}: between 2 and {}", crate::MAX_LOCK_VALUES),
         });
     }
     let j = failure.joint();

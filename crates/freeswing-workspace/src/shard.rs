@@ -219,6 +219,7 @@ pub fn workspace_part(
     shard: Shard,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<WorkspacePart, WorkspaceError> {
+    failure.require_free("a workspace part (--shard)")?;
     let s = Setup::new(failure, opts)?;
     let r = s.plan.max_rounds;
     let failed = fill_part(&s.rests, &s.grid, &s.plan, shard, &|d, _| {

@@ -8,7 +8,7 @@ use freeswing_regions::{
 };
 use freeswing_rests::PlanarFailure;
 use freeswing_rests::SolveOptions;
-use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver};
+use freeswing_rests::{LockedSolver, Method, MethodChoice, PointSolutions, PointSolver};
 use freeswing_trace::{Plane, ProgressFn, Trace, TraceOptions, trace_with_progress};
 
 /// Every rest configuration of `failure` reaching `point` (x, y for planar arms; x, y, z for
@@ -90,7 +90,10 @@ pub const MAP_STARTS: usize = 32;
 /// [`MethodChoice::Automatic`] the paper's polynomial where it applies ([`map`]), else the
 /// numeric solver from `numeric`'s seeded starts at every cell centre (its counts are what the
 /// starts find). Either way a map is of a planar arm in its plane and not redundant; other arms
-/// are refused (trace a slice and count regions). Returns the map and the method that ran.
+/// are refused (trace a slice and count regions). A joint locked at a value
+/// ([`freeswing_model::FailureMode::LockedAt`]) is mapped by [`LockedSolver`] whatever `choice`
+/// ([`freeswing_regions::locked_map`]: the locked arm's configurations, every one held).
+/// Returns the map and the method that ran.
 ///
 /// ```
 /// use freeswing::{Failure, Grid, MethodChoice, count_map, load};
@@ -110,6 +113,13 @@ pub fn count_map(
     numeric: &SolveOptions,
     progress: &ProgressFn<'_>,
 ) -> Result<(SolutionMap, Method), Error> {
+    if let freeswing_model::FailureMode::LockedAt(_) = failure.mode() {
+        let solver = LockedSolver::new(failure, numeric.seed)?;
+        return Ok((
+            freeswing_regions::locked_map(&solver, grid, progress)?,
+            Method::Homotopy,
+        ));
+    }
     if choice == MethodChoice::Automatic
         && let Ok(planar) = PlanarFailure::new(failure)
     {

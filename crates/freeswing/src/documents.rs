@@ -23,6 +23,7 @@ use freeswing_model::{Failure, LimitPolicy, LoadedArm, Vec3};
 use freeswing_regions::Regions;
 use freeswing_rests::{Answered, Method, PointSolutions, Rest};
 use freeswing_trace::{AtLimit, Curve, Plane, Trace, held_reason};
+use freeswing_workspace::FailureDoc;
 
 fn arr3(v: &Vec3) -> [f64; 3] {
     [v.x, v.y, v.z]
@@ -188,6 +189,7 @@ impl SolutionDoc {
 pub struct SolveDoc {
     pub arm: String,
     pub failed_joint: usize,
+    pub failure: FailureDoc,
     pub point: Vec<f64>,
     pub method: &'static str,
     pub answered: &'static str,
@@ -232,6 +234,7 @@ impl SolveDoc {
         SolveDoc {
             arm: chain.name().into(),
             failed_joint: failure.joint().number(),
+            failure: FailureDoc::of(failure.mode()),
             point,
             method: found.method.as_str(),
             answered: found.answered.as_str(),
@@ -255,6 +258,74 @@ impl SolveDoc {
             n_on_stop: count(found.on_stop_count()),
             solutions: shown.into_iter().map(SolutionDoc::of).collect(),
         }
+    }
+}
+
+/// `freeswing solve --failure locked=A`: the configurations of the arm with its failed joint
+/// locked ([`freeswing_rests::LockedSolver`]).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct LockedSolveDoc {
+    pub arm: String,
+    pub failed_joint: usize,
+    pub failure: FailureDoc,
+    pub point: Vec<f64>,
+    pub method: &'static str,
+    pub complete: bool,
+    pub paths: Option<usize>,
+    pub boxes: Option<usize>,
+    pub dropped: usize,
+    pub limits: bool,
+    pub reachable: bool,
+    pub n_all: usize,
+    pub solutions: Vec<LockedSolutionDoc>,
+}
+
+/// One configuration of a locked arm: the joint values (the locked joint's at its value) and
+/// the tip.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct LockedSolutionDoc {
+    pub q: Vec<f64>,
+    pub tip: [f64; 3],
+}
+
+impl LockedSolveDoc {
+    /// The answer `found` at `point` for the locked `failure`.
+    pub fn of(
+        failure: &Failure<'_>,
+        point: Vec<f64>,
+        found: &freeswing_rests::LockedSolutions,
+    ) -> Result<LockedSolveDoc, crate::Error> {
+        let chain = failure.chain();
+        let mut kin = freeswing_model::Kinematics::new(chain);
+        let solutions = found
+            .configurations
+            .iter()
+            .map(|q| {
+                kin.update(q)?;
+                Ok(LockedSolutionDoc {
+                    q: q.clone(),
+                    tip: arr3(kin.tip()),
+                })
+            })
+            .collect::<Result<Vec<_>, freeswing_model::ModelError>>()?;
+        let homotopy = found.method == Method::Homotopy;
+        Ok(LockedSolveDoc {
+            arm: chain.name().into(),
+            failed_joint: failure.joint().number(),
+            failure: FailureDoc::of(failure.mode()),
+            point,
+            method: found.method.as_str(),
+            complete: found.complete,
+            paths: homotopy.then_some(found.work),
+            boxes: (!homotopy).then_some(found.work),
+            dropped: found.dropped,
+            limits: failure.limit_policy() == LimitPolicy::Respect && failure.has_limits(),
+            reachable: !solutions.is_empty(),
+            n_all: solutions.len(),
+            solutions,
+        })
     }
 }
 
@@ -380,6 +451,7 @@ pub fn held_joints(failure: &Failure<'_>) -> Vec<HeldDoc> {
 pub struct TraceDoc {
     pub arm: String,
     pub failed_joint: usize,
+    pub failure: FailureDoc,
     pub plane: Option<[f64; 4]>,
     pub held_joints: Vec<HeldDoc>,
     pub starts: usize,
@@ -402,6 +474,7 @@ impl TraceDoc {
         TraceDoc {
             arm: failure.chain().name().into(),
             failed_joint: failure.joint().number(),
+            failure: FailureDoc::of(failure.mode()),
             plane: t.plane.map(|p| p.to_array()),
             held_joints: held_joints(failure),
             starts,
@@ -489,6 +562,7 @@ impl PieceDoc {
 pub struct RegionsDoc {
     pub arm: String,
     pub failed_joint: usize,
+    pub failure: FailureDoc,
     pub plane: Option<[f64; 4]>,
     pub seconds: f64,
     pub regions: Vec<RegionDoc>,
@@ -506,6 +580,7 @@ impl RegionsDoc {
         RegionsDoc {
             arm: failure.chain().name().into(),
             failed_joint: failure.joint().number(),
+            failure: FailureDoc::of(failure.mode()),
             plane: plane.map(|p| p.to_array()),
             seconds,
             regions: r

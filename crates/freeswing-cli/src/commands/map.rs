@@ -9,6 +9,7 @@ use crate::progress::Progress;
 use freeswing::picture::plots::map_scene;
 use freeswing::regions::GridError;
 use freeswing::rests::PlanarFailure;
+use freeswing::workspace::FailureDoc;
 use freeswing::{
     Grid, MethodChoice, SolutionMap, SolveOptions, count_map, default_map_grid, healthy_annulus,
 };
@@ -27,12 +28,15 @@ struct GridOut {
 struct MapOut<'a> {
     arm: &'a str,
     failed_joint: usize,
+    failure: FailureDoc,
     method: &'static str,
     grid: GridOut,
     /// Rows bottom first.
     stable_counts: &'a [Vec<u8>],
     all_counts: &'a [Vec<u8>],
     infinite_cells: &'a [(usize, usize)],
+    /// Cells whose count is not known complete (a locked joint's map).
+    incomplete_cells: &'a [(usize, usize)],
     stable_histogram: Vec<usize>,
     all_histogram: Vec<usize>,
     seconds: f64,
@@ -113,8 +117,12 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
-    let planar = if args.numeric {
+    let failure = arm::in_mode(
+        arm::failure(chain, &args.arm, args.failed_joint)?,
+        &args.mode,
+    )?;
+    let locked = !failure.mode().is_free();
+    let planar = if args.numeric || locked {
         None
     } else {
         match PlanarFailure::new(&failure) {
@@ -151,6 +159,9 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
     let report = |done, total| progress.set("map", done, total);
+    if locked {
+        return run_locked(args, &failure, grid, outputs, &report, &progress, start);
+    }
     let opts = SolveOptions {
         starts: args.starts,
         seed: args.seed,
@@ -186,6 +197,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     let json = MapOut {
         arm: chain.name(),
         failed_joint: k.number(),
+        failure: FailureDoc::of(failure.mode()),
         method,
         grid: GridOut {
             n: grid.n(),
@@ -195,6 +207,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
         stable_counts: &map.stable,
         all_counts: &map.all,
         infinite_cells: &map.infinite,
+        incomplete_cells: &map.incomplete,
         stable_histogram: map.stable_histogram(),
         all_histogram: map.all_histogram(),
         seconds,
@@ -210,5 +223,95 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             },
             seconds,
         )
+    })
+}
+
+/// `map --failure locked=A`: the locked arm's configuration counts ([`locked_map`]).
+fn run_locked(
+    args: &MapArgs,
+    failure: &freeswing::Failure<'_>,
+    grid: Grid,
+    mut outputs: Outputs,
+    report: &(dyn Fn(usize, usize) + Sync),
+    progress: &Progress,
+    start: Instant,
+) -> Result<(), CliError> {
+    if args.numeric {
+        return Err(CliError::Usage(
+            "--numeric chooses among the rest solvers; a locked joint's map is solved by homotopy (the interval search where homotopy is not complete)".into(),
+        ));
+    }
+    let chain = failure.chain();
+    let opts = SolveOptions {
+        seed: args.seed,
+        ..SolveOptions::default()
+    };
+    let (map, method) = count_map(failure, grid, MethodChoice::Automatic, &opts, report)?;
+    progress.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    let doc = FailureDoc::of(failure.mode());
+    let angle = number(doc.angle.unwrap_or(f64::NAN), 4);
+    outputs.picture(|| {
+        let title = format!(
+            "{}: configurations, joint {} locked at {angle}",
+            chain.name(),
+            failure.joint().number()
+        );
+        Ok(map_scene(&map, chain, false, &title))
+    })?;
+    let json = MapOut {
+        arm: chain.name(),
+        failed_joint: failure.joint().number(),
+        failure: doc,
+        method: method.as_str(),
+        grid: GridOut {
+            n: grid.n(),
+            extent: grid.extent(),
+            cells: "centers",
+        },
+        stable_counts: &map.stable,
+        all_counts: &map.all,
+        infinite_cells: &map.infinite,
+        incomplete_cells: &map.incomplete,
+        stable_histogram: map.stable_histogram(),
+        all_histogram: map.all_histogram(),
+        seconds,
+    };
+    finish(outputs, args.json.as_deref(), &json, || {
+        let mut s = String::new();
+        let g = map.grid;
+        let cell = g.dx() * g.dy();
+        let reached = map.all.iter().flatten().filter(|c| **c > 0).count() as f64 * cell;
+        let _ = writeln!(
+            s,
+            "{}: joint {} locked at {angle}, {} x {} cells, homotopy continuation, {:.3} s",
+            chain.name(),
+            failure.joint().number(),
+            g.n(),
+            g.n(),
+            seconds
+        );
+        let _ = writeln!(s, "  reachable by the locked arm: {reached:.3} m^2");
+        let cells = (g.n() * g.n()) as f64;
+        let parts: Vec<String> = map
+            .all_histogram()
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| **n > 0)
+            .map(|(c, n)| format!("{c}: {n} ({:.1}%)", 100.0 * *n as f64 / cells))
+            .collect();
+        let _ = writeln!(
+            s,
+            "  configurations reaching the cell, cells with each count:"
+        );
+        let _ = writeln!(s, "      {}", parts.join(", "));
+        if !map.incomplete.is_empty() {
+            let _ = writeln!(
+                s,
+                "  {} cells NOT known complete (homotopy and the interval search undecided)",
+                map.incomplete.len()
+            );
+        }
+        s
     })
 }

@@ -20,7 +20,10 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
+    let failure = arm::in_mode(
+        arm::failure(chain, &args.arm, args.failed_joint)?,
+        &args.mode,
+    )?;
     let k = failure.joint();
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();

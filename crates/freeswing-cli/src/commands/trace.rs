@@ -58,7 +58,10 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     let mut outputs = Outputs::check(args.out.as_deref(), args.json.as_deref())?;
     let arm = arm::load(&args.arm)?;
     let chain = &arm.chain;
-    let failure = arm::failure(chain, &args.arm, args.failed_joint)?;
+    let failure = arm::in_mode(
+        arm::failure(chain, &args.arm, args.failed_joint)?,
+        &args.mode,
+    )?;
     let k = failure.joint();
     let failure = match args.torque_bound {
         None => failure,

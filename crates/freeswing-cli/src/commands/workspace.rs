@@ -10,9 +10,9 @@ use crate::progress::Progress;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
     Bounds, FailureDoc, Label, LabelGrid, VoxelGrid, WorkspacePart, WorkspaceSummary,
-    merge_workspace, workspace_in_mode, workspace_part,
+    merge_workspace, workspace, workspace_part,
 };
-use freeswing::{Chain, Failure, FailureMode, WorkspaceOptions};
+use freeswing::{Chain, Failure, WorkspaceOptions};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -106,12 +106,13 @@ fn bounds(values: &[f64], planar: bool) -> Result<Bounds, CliError> {
 }
 
 /// How the joint failed, for a summary line or a title: "failed", "locked at A", "locked at any
-/// of N values".
+/// of N values", "braked (N bins)".
 fn how(failure: &FailureDoc) -> String {
-    match (failure.angle, failure.values) {
-        (Some(a), _) => format!("locked at {}", number(a, 4)),
-        (None, Some(n)) => format!("locked at any of {n} values"),
-        (None, None) => "failed".to_string(),
+    match (failure.mode.as_str(), failure.angle, failure.values) {
+        ("braked", _, Some(n)) => format!("braked (lockable values sought in {n} bins)"),
+        (_, Some(a), _) => format!("locked at {}", number(a, 4)),
+        (_, None, Some(n)) => format!("locked at any of {n} values"),
+        _ => "failed".to_string(),
     }
 }
 
@@ -280,6 +281,7 @@ fn problem<'c>(
     if let Some(t) = args.torque_bound {
         failure = failure.with_torque_bound(t)?;
     }
+    let failure = crate::arm::in_mode(failure, &args.mode)?;
     let opts = WorkspaceOptions {
         bounds: args
             .bounds
@@ -305,17 +307,9 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
-    let mode = args
-        .failure
-        .with_lock_values(args.lock_values)
-        .map_err(|_| {
-            CliError::Usage(
-                "--lock-values goes with --failure locked (a sweep of lock values)".into(),
-            )
-        })?;
-    if shard.is_some() && mode != FailureMode::Free {
+    if shard.is_some() && !args.mode.failure.is_free() {
         return Err(CliError::Usage(
-            "--shard splits a free-swinging workspace; a locked one runs whole".into(),
+            "--shard splits a free-swinging workspace; a locked or braked one runs whole".into(),
         ));
     }
     let targets = Targets {
@@ -333,7 +327,7 @@ pub(crate) fn run(args: &WorkspaceArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let tick = |d, t| progress.set("volume", d, t);
     let Some(sh) = shard else {
-        let w = workspace_in_mode(&failure, mode, &opts, &tick)?;
+        let w = workspace(&failure, &opts, &tick)?;
         progress.finish();
         return write(&targets, checked, &w, start.elapsed().as_secs_f64());
     };

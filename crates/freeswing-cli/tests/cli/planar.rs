@@ -470,3 +470,134 @@ fn families_are_answered_with_reachability() {
     assert_eq!(cut["family"], true, "{cut}");
     assert!(cut["family_dimension"].as_u64().unwrap() >= 1);
 }
+
+/// docs/failure-modes.md: a joint locked at a value on `solve` and `map` (the locked arm's
+/// configurations; the planar arm's elbow locked at A leaves links of 1 and 2|cos(A/2)|, two
+/// configurations inside their annulus), and the modes the other methods refuse.
+#[test]
+fn a_locked_joint_on_solve_and_map() {
+    let s = json_of(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0",
+        "--at",
+        "2,0.5",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(s["failure"]["mode"], "locked");
+    assert_eq!(s["failure"]["angle"], 0.0);
+    assert_eq!(s["complete"], true);
+    assert_eq!(s["n_all"], 2);
+    for c in s["solutions"].as_array().unwrap() {
+        assert_eq!(c["q"][2], 0.0);
+        assert!((c["tip"][0].as_f64().unwrap() - 2.0).abs() < 1e-9);
+        assert!((c["tip"][1].as_f64().unwrap() - 0.5).abs() < 1e-9);
+    }
+    let free = json_of(&[
+        "solve",
+        "paper-planar",
+        "--failed-joint",
+        "2",
+        "--at",
+        "0.41,-1.01",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(free["failure"]["mode"], "free");
+    // The map's reached area against the annulus's 4 pi L, L = 2 cos(0.35).
+    let m = json_of(&[
+        "map",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0.7",
+        "--grid",
+        "60",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(m["failure"]["angle"], 0.7);
+    let e: Vec<f64> = m["grid"]["extent"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let cell = (e[1] - e[0]) * (e[3] - e[2]) / 3600.0;
+    let h: Vec<u64> = m["all_histogram"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        h.len(),
+        3,
+        "counts 0 and 2 only (1 on the boundary circles): {h:?}"
+    );
+    let area = (h[1] + h[2]) as f64 * cell;
+    let want = 4.0 * std::f64::consts::PI * 2.0 * 0.35f64.cos();
+    assert!((area - want).abs() < 0.03 * want, "{area} against {want}");
+    assert_eq!(m["stable_counts"], m["all_counts"]);
+    for (args, says) in [
+        (
+            vec![
+                "trace",
+                "paper-planar",
+                "--failed-joint",
+                "2",
+                "--failure",
+                "locked=0",
+            ],
+            "does not compute the locked=0 failure mode",
+        ),
+        (
+            vec![
+                "regions",
+                "paper-planar",
+                "--failed-joint",
+                "2",
+                "--failure",
+                "braked",
+            ],
+            "does not compute the braked failure mode",
+        ),
+        (
+            vec![
+                "solve",
+                "paper-planar",
+                "--failed-joint",
+                "2",
+                "--failure",
+                "locked",
+                "--at",
+                "1,1",
+            ],
+            "one lock value",
+        ),
+        (
+            vec![
+                "solve",
+                "paper-planar",
+                "--failed-joint",
+                "2",
+                "--failure",
+                "locked=0",
+                "--numeric",
+                "--at",
+                "1,1",
+            ],
+            "--numeric",
+        ),
+    ] {
+        let out = freeswing(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

@@ -389,9 +389,15 @@ fn locked_failure_modes_are_their_workspaces() {
     }
     assert!(!text.contains("stable rest"));
     for (args, says) in [
-        (vec!["--failure", "braked"], "not available yet"),
+        (
+            vec!["--failure", "locked", "--lock-values", "1"],
+            "1 lock values",
+        ),
         (vec!["--failure", "stuck"], "unknown failure mode"),
-        (vec!["--lock-values", "3"], "goes with --failure locked"),
+        (
+            vec!["--lock-values", "3"],
+            "goes with --failure locked or braked",
+        ),
         (vec!["--failure", "locked=2"], "cannot be locked at 2"),
         (
             vec!["--failure", "locked=0", "--torque-bound", "1"],

@@ -231,7 +231,8 @@ impl Arm {
     /// The failure of joint `joint` (from 1): a `freeswing.Failure`, whose methods (`solve`,
     /// `trace`, `regions`, `map`, `workspace`, `workspace_part`, `merge_workspace`) analyse it.
     /// `torque_bound`: a partial failure (the joint still holds `|tau| <= torque_bound`);
-    /// `ignore_limits`: the paper's model, no limits and no stops.
+    /// `ignore_limits`: the paper's model, no limits and no stops. A mode other than free
+    /// swinging: `.with_mode(...)` on the result.
     #[pyo3(signature = (joint, torque_bound=None, ignore_limits=false))]
     fn failure(
         &self,
@@ -244,6 +245,7 @@ impl Arm {
             joint,
             policy(ignore_limits),
             torque_bound.unwrap_or(0.0),
+            freeswing::FailureMode::Free,
         )
     }
 

@@ -18,12 +18,13 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Arc;
 
-/// Which failure: the joint (from 1), the limit policy, the torque bound.
+/// Which failure: the joint (from 1), the limit policy, the torque bound, the mode.
 #[derive(Clone, Copy, Debug)]
 struct Which {
     joint: usize,
     policy: LimitPolicy,
     torque_bound: f64,
+    mode: freeswing::FailureMode,
 }
 
 impl Which {
@@ -31,7 +32,8 @@ impl Which {
     fn of<'c>(&self, chain: &'c Chain) -> Result<freeswing::Failure<'c>, freeswing::Error> {
         Ok(
             freeswing::Failure::with_policy(chain, chain.joint_number(self.joint)?, self.policy)?
-                .with_torque_bound(self.torque_bound)?,
+                .with_torque_bound(self.torque_bound)?
+                .with_mode(self.mode)?,
         )
     }
 }
@@ -52,11 +54,13 @@ impl Failure {
         joint: usize,
         policy: LimitPolicy,
         torque_bound: f64,
+        mode: freeswing::FailureMode,
     ) -> PyResult<Failure> {
         let which = Which {
             joint,
             policy,
             torque_bound,
+            mode,
         };
         which.of(&arm.chain).map_err(to_py)?;
         Ok(Failure { arm, which })
@@ -127,14 +131,55 @@ impl Failure {
             self.which.joint,
             self.which.policy,
             bound,
+            self.which.mode,
+        )
+    }
+
+    /// How the joint fails (docs/failure-modes.md): `"free"`, `"locked=A"`, `"locked"` or
+    /// `"braked"`.
+    #[getter]
+    fn mode(&self) -> String {
+        self.which.mode.to_string()
+    }
+
+    /// The number of lock values a `"locked"` sweep takes, or of bins `"braked"` seeks
+    /// lockable values in; `None` for the other modes.
+    #[getter]
+    fn lock_values(&self) -> Option<usize> {
+        self.which.mode.lock_values()
+    }
+
+    /// The same failure in another mode (docs/failure-modes.md, the library's
+    /// `Failure::with_mode`): `"free"`, `"locked=A"` (held at `A`, radians or metres, or an
+    /// angle such as `"pi/2"`), `"locked"` (at a value nobody chooses; `lock_values` values
+    /// swept over the limits, 36 by default) or `"braked"` (`lock_values` bins searched for the
+    /// values gravity brings the joint to). Every method of the result answers that mode or
+    /// says it does not.
+    #[pyo3(signature = (mode, lock_values=None))]
+    fn with_mode(&self, mode: &str, lock_values: Option<usize>) -> PyResult<Failure> {
+        let mode = mode
+            .parse::<freeswing::FailureMode>()
+            .and_then(|m| m.with_lock_values(lock_values))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Failure::new(
+            Arc::clone(&self.arm),
+            self.which.joint,
+            self.which.policy,
+            self.which.torque_bound,
+            mode,
         )
     }
 
     fn __repr__(&self) -> String {
         format!(
-            "<freeswing.Failure of joint {} of {:?}{}{}>",
+            "<freeswing.Failure of joint {} of {:?}{}{}{}>",
             self.which.joint,
             self.arm.chain.name(),
+            if self.which.mode.is_free() {
+                String::new()
+            } else {
+                format!(", {}", self.which.mode)
+            },
             if self.which.torque_bound > 0.0 {
                 format!(", holding {} N m", self.which.torque_bound)
             } else {
@@ -344,12 +389,10 @@ impl Failure {
     /// dict with the keys of `freeswing workspace --json` (docs/json.md), each fill's label
     /// grid as `labels`, a `uint8` array of shape `(nz, ny, nx)` (`(ny, nx)` for a planar arm),
     /// in place of `labels_rle`. `resolution`: the cell edge (m); `bounds`:
-    /// `((xmin, xmax), (ymin, ymax), (zmin, zmax))`. `mode`: how the joint fails
-    /// (docs/failure-modes.md), `"free"`, `"locked=A"` or `"locked"` (with `lock_values` values
-    /// swept over the limits, 36 by default), as the library's `FailureMode` reads it. Releases
-    /// the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1, mode="free", lock_values=None))]
-    #[allow(clippy::too_many_arguments)]
+    /// `((xmin, xmax), (ymin, ymax), (zmin, zmax))`. In the failure's mode (`with_mode`): for a
+    /// locked or braked joint the post-failure grid labels what the arm reaches as stable.
+    /// Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1))]
     fn workspace<'py>(
         &self,
         py: Python<'py>,
@@ -358,17 +401,11 @@ impl Failure {
         samples: Option<usize>,
         rounds: usize,
         seed: u64,
-        mode: &str,
-        lock_values: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mode = mode
-            .parse::<freeswing::FailureMode>()
-            .and_then(|m| m.with_lock_values(lock_values))
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let opts = volume_options(resolution, bounds, samples, rounds, seed);
         let start = std::time::Instant::now();
         let w = self.run(py, move |failure, stop| {
-            freeswing::workspace::workspace_in_mode(failure, mode, &opts, &|_, _| stop.check())
+            freeswing::workspace::workspace(failure, &opts, &|_, _| stop.check())
                 .map_err(|e| to_py(e.into()))
         })?;
         volume::workspace_dict(py, &w, start.elapsed().as_secs_f64())

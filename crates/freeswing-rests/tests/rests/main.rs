@@ -2,6 +2,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod homotopy;
+mod locked;
 mod numeric;
 mod planar;
 mod point_solver;

@@ -430,3 +430,112 @@ fn the_lock_tolerant_planar_workspace_is_its_closed_form_annulus() {
     assert!(sweep.measures.iter().all(|v| v.estimate >= m.estimate));
     assert!(lock_tolerant_workspace(&failure, 1, &opts, &|_, _| {}).is_err());
 }
+
+/// docs/failure-modes.md, `braked`, on the paper's planar arm (no limits): the elbow and the
+/// wrist can each be brought to rest at every angle (link 1 turns their axis anywhere), so every
+/// bin holds a lockable value and the braked arm reaches the healthy workspace; the base joint
+/// rests only with the arm's centre of mass below it, which with unit links and masses is at
+/// most `asin(2 / 2.5)` off the first link's line, so its lockable values lie in
+/// `-pi/2 +- asin(0.8)` (and fill it), and braked it reaches less than the healthy arm. Every
+/// lockable value is a stable rest of the configuration given with it (the gravity layer's
+/// torque and eq. 24's margin), and the braked workspace holds the free-swinging stable set and
+/// each lockable value's locked workspace, cell by cell.
+#[test]
+fn braked_planar_workspaces_reach_what_gravity_can_lock() {
+    use freeswing_gravity::{GravityWorkspace, Stability};
+    use freeswing_model::{FailureMode, JointIndex};
+    use freeswing_workspace::{
+        braked_workspace, failed_workspace, lockable_values, locked_workspace,
+    };
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let arm = embedded("paper-planar");
+    let opts = WorkspaceOptions {
+        resolution: Some(0.06),
+        ..WorkspaceOptions::default()
+    };
+    let bins = 12;
+    for joint in 1..=3 {
+        let failure = Failure::from_number(&arm, joint).unwrap();
+        let lockable = lockable_values(&failure, bins, 1).unwrap();
+        let mut ws = GravityWorkspace::new(&arm);
+        for (v, q) in lockable.values.iter().zip(&lockable.configurations) {
+            assert_eq!(q[joint - 1], *v);
+            ws.update(q).unwrap();
+            let k = JointIndex::new(joint - 1);
+            assert!(ws.tau(k).unwrap().abs() < 1e-9 * 9.81 * 3.0 * 3.0, "{q:?}");
+            assert_eq!(
+                ws.stability(k).unwrap().stability,
+                Stability::Stable,
+                "{q:?}"
+            );
+        }
+        let braked = failure
+            .with_mode(FailureMode::Braked { values: bins })
+            .unwrap();
+        let w = workspace(&braked, &opts, &|_, _| {}).unwrap();
+        let (b, h) = (
+            w.failed.estimate(Label::Stable),
+            w.healthy.estimate(Label::Stable),
+        );
+        if joint == 1 {
+            let arc = (0.8f64).asin();
+            assert!(
+                lockable
+                    .values
+                    .iter()
+                    .all(|v| (v + FRAC_PI_2).abs() <= arc + 1e-9),
+                "{:?}",
+                lockable.values
+            );
+            // The arc's 2 asin(0.8) of a turn, in bins of a twelfth: 3 or 4 of them.
+            let width = 2.0 * PI / bins as f64;
+            assert!(lockable.values.len() as f64 >= (2.0 * arc / width).floor());
+            assert!(b < 0.95 * h, "joint 1 braked {b} against healthy {h}");
+        } else {
+            assert_eq!(lockable.values.len(), bins, "joint {joint}");
+            assert!(
+                (b - h).abs() <= w.failed.error(Label::Stable) + 0.01 * h,
+                "joint {joint} braked {b} against healthy {h}"
+            );
+        }
+        // It holds the free-swinging stable set and each locked workspace, cell by cell.
+        let sweep = braked_workspace(&failure, bins, &opts, &|_, _| {}).unwrap();
+        assert_eq!(sweep.reached.labels, w.failed.labels);
+        assert!(!sweep.immobile);
+        let free = failed_workspace(&failure, &opts, &|_, _| {}).unwrap();
+        let locked = locked_workspace(&failure, lockable.values[0], &opts, &|_, _| {}).unwrap();
+        for (i, &l) in sweep.reached.labels.iter().enumerate() {
+            if free.labels[i] == Label::Stable as u8 || locked.labels[i] == Label::Stable as u8 {
+                assert_eq!(l, Label::Stable as u8, "cell {i}");
+            }
+        }
+    }
+}
+
+/// A braked joint gravity cannot move (the shell arm's base joint turns about gravity): no value
+/// is lockable, so the braked workspace is the failure-tolerant one of the joint locking where
+/// it failed (`locked` at any value).
+#[test]
+fn a_braked_joint_gravity_cannot_move_keeps_its_angle_at_failure() {
+    use freeswing_model::FailureMode;
+    use freeswing_workspace::braked_workspace;
+    let arm = freeswing_model::parse_arm(SHELL, "shell.toml")
+        .unwrap()
+        .chain;
+    let failure = Failure::from_number(&arm, 1).unwrap();
+    let opts = WorkspaceOptions {
+        resolution: Some(0.15),
+        ..Default::default()
+    };
+    let sweep = braked_workspace(&failure, 4, &opts, &|_, _| {}).unwrap();
+    assert!(sweep.immobile && sweep.lockable.values.is_empty());
+    let w = workspace(
+        &failure
+            .with_mode(FailureMode::Locked { values: 4 })
+            .unwrap(),
+        &opts,
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(sweep.reached.labels, w.failed.labels);
+}

@@ -192,6 +192,7 @@ pub fn workspace_scene(
     mode: crate::FailureMode,
 ) -> Scene {
     let locked = mode != crate::FailureMode::Free;
+    let braked = matches!(mode, crate::FailureMode::Braked { .. });
     let g = &failed.grid;
     let planar = g.is_planar();
     let cols = if planar { 2 } else { 4 };
@@ -229,7 +230,9 @@ pub fn workspace_scene(
             s,
             (GAP, TOP),
             &failed_colour,
-            if locked {
+            if braked {
+                "with the joint braked"
+            } else if locked {
                 "with the joint locked"
             } else {
                 "after the failure"
@@ -318,7 +321,12 @@ pub fn workspace_scene(
         }
     }
     let legend_y = f64::from(height) - 30.0;
-    let entries: &[(Rgb, &str)] = if locked {
+    let entries: &[(Rgb, &str)] = if braked {
+        &[
+            (STABLE, "reachable with the joint braked"),
+            (HEALTHY, "reached by the healthy arm"),
+        ]
+    } else if locked {
         &[
             (STABLE, "reachable with the joint locked"),
             (HEALTHY, "reached by the healthy arm"),
