@@ -136,6 +136,17 @@ pub(crate) fn parse_values(s: &str) -> Result<Values, String> {
         .map(Values)
 }
 
+/// A failure mode a report covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ReportMode {
+    /// The joint swings freely.
+    Free,
+    /// It locks at a value nobody chooses.
+    Locked,
+    /// It carries a brake.
+    Braked,
+}
+
 /// How the failed joint fails (`--failure`, `--lock-values`).
 #[derive(Debug, Args)]
 pub(crate) struct ModeArgs {
@@ -311,6 +322,21 @@ pub(crate) struct ReportArgs {
     pub(crate) arm: ArmArg,
     #[command(flatten)]
     pub(crate) volume: VolumeArgs,
+    /// The failure modes reported for each joint, comma-separated (docs/failure-modes.md): free
+    /// (always reported), locked (at a value nobody chooses: the failure-tolerant volume, the
+    /// worst and the median lock value), braked.
+    #[arg(
+        long,
+        value_name = "MODES",
+        value_enum,
+        value_delimiter = ',',
+        default_value = "free"
+    )]
+    pub(crate) failure: Vec<ReportMode>,
+    /// Lock values swept per joint for locked, bins searched for lockable values for braked
+    /// [default: 36].
+    #[arg(long, value_name = "N")]
+    pub(crate) lock_values: Option<usize>,
     /// Compute part I of N (joints j with (j - 1) mod N = I - 1; the healthy arm in part 1) and
     /// write it with --json FILE, for `freeswing merge`.
     #[arg(long, value_name = "I/N")]

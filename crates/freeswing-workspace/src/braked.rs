@@ -148,22 +148,42 @@ pub fn braked_workspace(
     opts: &WorkspaceOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<BrakedSweep, WorkspaceError> {
+    let free = failure.free();
+    let free_grid = failed_workspace(&free, opts, &|_, _| {})?;
+    braked_with(failure, bins, opts, free_grid, progress)
+}
+
+/// [`braked_workspace`] from the free-swinging failure's grid `free` (already made for `opts`).
+pub(crate) fn braked_from(
+    failure: &Failure<'_>,
+    bins: usize,
+    opts: &WorkspaceOptions,
+    free: &LabelGrid,
+) -> Result<BrakedSweep, WorkspaceError> {
+    braked_with(failure, bins, opts, free.clone(), &|_, _| {})
+}
+
+fn braked_with(
+    failure: &Failure<'_>,
+    bins: usize,
+    opts: &WorkspaceOptions,
+    mut reached: LabelGrid,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<BrakedSweep, WorkspaceError> {
     let lockable = lockable_values(failure, bins, opts.seed)?;
     let free = failure.free();
+    let free_stable = Measure::of(&reached, Label::Stable);
     if lockable.values.is_empty() {
         let sweep = lock_tolerant_workspace(&free, bins, opts, progress)?;
-        let free_grid = failed_workspace(&free, opts, &|_, _| {})?;
         return Ok(BrakedSweep {
             lockable,
             measures: Vec::new(),
-            free_stable: Measure::of(&free_grid, Label::Stable),
+            free_stable,
             immobile: true,
             reached: sweep.tolerant,
         });
     }
     let total = lockable.values.len() + 1;
-    let mut reached = failed_workspace(&free, opts, &|_, _| {})?;
-    let free_stable = Measure::of(&reached, Label::Stable);
     // Of the free-swinging failure only its stable rests count: the arm cannot hold the others.
     for b in reached.labels.iter_mut().chain(reached.centres.iter_mut()) {
         if *b != Label::Stable as u8 {

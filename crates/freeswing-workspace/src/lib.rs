@@ -59,8 +59,8 @@ pub use grid::{Bounds, MAX_CELLS, VoxelGrid};
 pub use label::Label;
 pub use locked::{LockSweep, lock_tolerant_workspace, locked_workspace};
 pub use report::{
-    Fill, HealthySummary, JointSummary, Measure, Report, ReportLine, ReportPart, Retention, merge,
-    report, report_part, report_part_with,
+    BrakedSummary, Fill, HealthySummary, JointSummary, LockedSummary, Measure, ModeLine, Report,
+    ReportLine, ReportModes, ReportPart, Retention, merge, report, report_part, report_part_with,
 };
 pub use shard::{
     MAX_SHARDS, PartField, PartIdentity, Shard, WorkspacePart, merge_workspace, workspace_part,

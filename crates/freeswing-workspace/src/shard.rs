@@ -73,6 +73,8 @@ pub enum PartField {
     Options,
     /// The failure's torque bound (a partial failure's band).
     TorqueBound,
+    /// The failure modes a report covers.
+    Modes,
 }
 
 impl std::fmt::Display for PartField {
@@ -82,6 +84,7 @@ impl std::fmt::Display for PartField {
             PartField::LimitPolicy => "another limit policy",
             PartField::Options => "other options",
             PartField::TorqueBound => "another torque bound",
+            PartField::Modes => "other failure modes",
         })
     }
 }

@@ -3,7 +3,7 @@
 //! part files into exactly the report the unsharded run writes.
 
 use crate::arm;
-use crate::cli::{MergeArgs, ReportArgs};
+use crate::cli::{MergeArgs, ReportArgs, ReportMode};
 use crate::commands::parts::{PartText, parse_shard};
 use crate::commands::workspace::{centroid, options};
 use crate::error::CliError;
@@ -12,7 +12,7 @@ use crate::progress::Progress;
 use freeswing::model::LimitPolicy;
 use freeswing::picture::volume::workspace_scene;
 use freeswing::workspace::{
-    LabelGrid, Report, ReportPart, Shard, merge as merge_parts, report_part_with,
+    LabelGrid, Report, ReportModes, ReportPart, Shard, merge as merge_parts, report_part_with,
 };
 use std::fmt::Write as _;
 use std::path::Path;
@@ -63,6 +63,67 @@ fn table(out: &Report) -> String {
             "  worst: joint {w} (its failure leaves the least reachable with a stable or neutral rest)"
         );
     }
+    s.push_str(&modes_table(out));
+    s
+}
+
+/// The rows of the modes other than free swinging, when the report covers any.
+fn modes_table(out: &Report) -> String {
+    let mut s = String::new();
+    if out.modes.locked.is_none() && out.modes.braked.is_none() {
+        return s;
+    }
+    let unit = out.subject.unit;
+    let _ = writeln!(
+        s,
+        "  joint   mode          reached ({unit})        +-   retained   details"
+    );
+    for j in &out.joints {
+        if let Some(l) = &j.locked {
+            let m = &l.summary;
+            let _ = writeln!(
+                s,
+                "  {:>5}   locked (any) {:>14} {:>9}   {:>6.1} %   worst lock {} ({}), median lock {} ({}), {} values{}",
+                j.joint,
+                number(m.tolerant.estimate, 4),
+                number(m.tolerant.error, 4),
+                100.0 * l.retained,
+                number(m.worst_value, 4),
+                number(m.worst.estimate, 4),
+                number(m.median_value, 4),
+                number(m.median.estimate, 4),
+                m.values,
+                if m.converged { "" } else { ", NOT converged" }
+            );
+        }
+        if let Some(b) = &j.braked {
+            let m = &b.summary;
+            let _ = writeln!(
+                s,
+                "  {:>5}   braked       {:>14} {:>9}   {:>6.1} %   {}{}",
+                j.joint,
+                number(m.reached.estimate, 4),
+                number(m.reached.error, 4),
+                100.0 * b.retained,
+                if m.immobile {
+                    "gravity does not move it: held where it fails (as locked at any value)"
+                        .to_string()
+                } else {
+                    format!("lockable in {} of {} bins", m.lockable, m.bins)
+                },
+                if m.converged { "" } else { ", NOT converged" }
+            );
+        }
+    }
+    if let Some(w) = out.worst_joint_locked {
+        let _ = writeln!(
+            s,
+            "  worst locked: joint {w} (the least reached at every lock value)"
+        );
+    }
+    if let Some(w) = out.worst_joint_braked {
+        let _ = writeln!(s, "  worst braked: joint {w}");
+    }
     s
 }
 
@@ -106,6 +167,56 @@ fn markdown(out: &Report) -> String {
             s,
             "\nWorst: joint {w} (its failure leaves the least reachable with a stable or neutral rest)."
         );
+    }
+    if out.modes.locked.is_some() || out.modes.braked.is_some() {
+        let _ = writeln!(
+            s,
+            "\n## Locked and braked joints\n\nA joint that locks at a value nobody chooses leaves what the arm reaches at every lock value (the failure-tolerant volume); a braked joint can be released, swung by gravity to a stable rest and locked there (docs/failure-modes.md).\n"
+        );
+        let _ = writeln!(
+            s,
+            "| joint | mode | reached ({unit}) | +- | retained | details |\n|---|---|---|---|---|---|"
+        );
+        for j in &out.joints {
+            if let Some(l) = &j.locked {
+                let m = &l.summary;
+                let _ = writeln!(
+                    s,
+                    "| {} | locked (any value) | {} | {} | {:.1} % | worst lock {} ({} {unit}), median lock {} ({} {unit}), {} values |",
+                    j.joint,
+                    number(m.tolerant.estimate, 4),
+                    number(m.tolerant.error, 4),
+                    100.0 * l.retained,
+                    number(m.worst_value, 4),
+                    number(m.worst.estimate, 4),
+                    number(m.median_value, 4),
+                    number(m.median.estimate, 4),
+                    m.values
+                );
+            }
+            if let Some(b) = &j.braked {
+                let m = &b.summary;
+                let _ = writeln!(
+                    s,
+                    "| {} | braked | {} | {} | {:.1} % | {} |",
+                    j.joint,
+                    number(m.reached.estimate, 4),
+                    number(m.reached.error, 4),
+                    100.0 * b.retained,
+                    if m.immobile {
+                        "gravity does not move it: held where it fails".to_string()
+                    } else {
+                        format!("lockable in {} of {} bins", m.lockable, m.bins)
+                    }
+                );
+            }
+        }
+        if let Some(w) = out.worst_joint_locked {
+            let _ = writeln!(s, "\nWorst locked: joint {w}.");
+        }
+        if let Some(w) = out.worst_joint_braked {
+            let _ = writeln!(s, "\nWorst braked: joint {w}.");
+        }
     }
     let _ = writeln!(
         s,
@@ -177,6 +288,18 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
         LimitPolicy::Respect
     };
     let opts = options(&args.volume);
+    let values = args
+        .lock_values
+        .unwrap_or(freeswing::model::DEFAULT_LOCK_VALUES);
+    if args.lock_values.is_some() && args.failure.iter().all(|m| *m == ReportMode::Free) {
+        return Err(CliError::Usage(
+            "--lock-values goes with --failure locked or braked".into(),
+        ));
+    }
+    let modes = ReportModes {
+        locked: args.failure.contains(&ReportMode::Locked).then_some(values),
+        braked: args.failure.contains(&ReportMode::Braked).then_some(values),
+    };
     let progress = Progress::new(args.quiet);
     let start = Instant::now();
     // With --out (and no shard), each joint's sections beside the healthy arm's, as
@@ -189,6 +312,7 @@ pub(crate) fn run(args: &ReportArgs) -> Result<(), CliError> {
         policy,
         shard.unwrap_or_else(Shard::whole),
         &opts,
+        &modes,
         &|d, t| progress.set("report", d, t),
         &mut |joint, grid| {
             let Some(dir) = args.out.as_deref() else {

@@ -150,3 +150,48 @@ fn bad_shards_are_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--json FILE"));
 }
+
+/// `report --failure free,locked,braked`: every joint's rows per mode in the JSON, the table,
+/// report.md and the bars (docs/failure-modes.md).
+#[test]
+fn the_report_covers_locked_and_braked_joints() {
+    let dir = tmp("report", "modes");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = freeswing(&[
+        "report",
+        "paper-planar",
+        "--resolution",
+        "0.15",
+        "--failure",
+        "free,locked,braked",
+        "--lock-values",
+        "4",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in ["locked (any)", "braked", "worst locked: joint", "worst braked: joint 1"] {
+        assert!(text.contains(needle), "{needle}: {text}");
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(doc["modes"]["locked"], 4);
+    assert_eq!(doc["modes"]["braked"], 4);
+    for j in doc["joints"].as_array().unwrap() {
+        assert!(j["locked"]["tolerant"]["estimate"].is_number());
+        assert!(j["locked"]["worst_value"].is_number());
+        assert!(j["braked"]["retained"].is_number());
+    }
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("## Locked and braked joints"));
+    let bars = std::fs::read_to_string(dir.join("bars.svg")).unwrap();
+    assert!(bars.contains("locked at any value") && bars.contains("braked"));
+    let out = freeswing(&["report", "paper-planar", "--lock-values", "4"]);
+    assert_eq!(out.status.code(), Some(2));
+}

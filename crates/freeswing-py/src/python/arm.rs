@@ -9,7 +9,7 @@ use super::{document, volume};
 use freeswing::documents::InfoDoc;
 use freeswing::model::LimitPolicy;
 use freeswing::trace::{ExtremeOptions, TRACE_EXTREME_STARTS};
-use freeswing::workspace::{ReportPart, Shard};
+use freeswing::workspace::{ReportModes, ReportPart, Shard};
 use freeswing::{Chain, LoadedArm, Plane, TraceOptions, WorkspaceOptions};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
@@ -37,6 +37,7 @@ impl Arm {
         shard: Shard,
         opts: WorkspaceOptions,
         ignore_limits: bool,
+        modes: ReportModes,
     ) -> PyResult<ReportPart> {
         let arm = Arc::clone(&self.arm);
         detach::run(py, move |stop: &Stop| {
@@ -45,6 +46,7 @@ impl Arm {
                 policy(ignore_limits),
                 shard,
                 &opts,
+                &modes,
                 &|_, _| stop.check(),
             )
             .map_err(|e| to_py(e.into()))
@@ -251,8 +253,11 @@ impl Arm {
 
     /// The failure-tolerance report: every joint's failure in turn against the healthy
     /// workspace, a dict with the keys of `freeswing report --json` (docs/json.md). Options as
-    /// for `Failure.workspace`. Releases the GIL; Ctrl-C stops it.
-    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
+    /// for `Failure.workspace`. `locked`: also each joint locking at a value nobody chooses,
+    /// that many lock values swept; `braked`: also each joint braked, that many bins searched
+    /// for lockable values (the library's `ReportModes`, docs/failure-modes.md). Releases the
+    /// GIL; Ctrl-C stops it.
+    #[pyo3(signature = (resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false, locked=None, braked=None))]
     #[allow(clippy::too_many_arguments)]
     fn report<'py>(
         &self,
@@ -263,12 +268,15 @@ impl Arm {
         rounds: usize,
         seed: u64,
         ignore_limits: bool,
+        locked: Option<usize>,
+        braked: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let part = self.part(
             py,
             Shard::whole(),
             volume_options(resolution, bounds, samples, rounds, seed),
             ignore_limits,
+            ReportModes { locked, braked },
         )?;
         let report = freeswing::workspace::merge(vec![part]).map_err(|e| to_py(e.into()))?;
         document(py, &report)
@@ -278,7 +286,8 @@ impl Arm {
     /// `(j - 1) mod count = index - 1`, the healthy arm in part 1), as a dict of plain data
     /// (the part document of docs/json.md; it pickles, so a Dask worker can hand it back);
     /// `freeswing.merge(parts)` joins every part of one count into exactly `report`'s result.
-    #[pyo3(signature = (index, count, resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false))]
+    /// `locked`, `braked` as for `report`.
+    #[pyo3(signature = (index, count, resolution=None, bounds=None, samples=None, rounds=12, seed=1, ignore_limits=false, locked=None, braked=None))]
     #[allow(clippy::too_many_arguments)]
     fn report_part<'py>(
         &self,
@@ -291,10 +300,18 @@ impl Arm {
         rounds: usize,
         seed: u64,
         ignore_limits: bool,
+        locked: Option<usize>,
+        braked: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let shard = Shard::new(index, count).map_err(|e| to_py(e.into()))?;
         let opts = volume_options(resolution, bounds, samples, rounds, seed);
-        let part = self.part(py, shard, opts, ignore_limits)?;
+        let part = self.part(
+            py,
+            shard,
+            opts,
+            ignore_limits,
+            ReportModes { locked, braked },
+        )?;
         document(py, &part)
     }
 }

@@ -167,7 +167,8 @@ fn merged_shards_are_the_whole_report() {
         resolution: Some(0.5),
         ..Default::default()
     };
-    let whole = report(&arm, LimitPolicy::Respect, &opts, &|_, _| {}).unwrap();
+    let free = freeswing_workspace::ReportModes::default();
+    let whole = report(&arm, LimitPolicy::Respect, &opts, &free, &|_, _| {}).unwrap();
     let mut parts: Vec<_> = (1..=3)
         .map(|i| {
             report_part(
@@ -175,6 +176,7 @@ fn merged_shards_are_the_whole_report() {
                 LimitPolicy::Respect,
                 Shard::new(i, 3).unwrap(),
                 &opts,
+                &free,
                 &|_, _| {},
             )
             .unwrap()
@@ -204,6 +206,9 @@ fn merged_shards_are_the_whole_report() {
     let e = mismatch(mixed);
     assert_eq!(e, PartField::Options);
     assert!(e.to_string().contains("other options"));
+    let mut mixed = parts.clone();
+    mixed[1].modes.locked = Some(3);
+    assert_eq!(mismatch(mixed), PartField::Modes);
     parts.pop();
     assert!(merge(parts).is_err());
     assert!(Shard::new(0, 3).is_err() && Shard::new(4, 3).is_err());
@@ -538,4 +543,79 @@ fn a_braked_joint_gravity_cannot_move_keeps_its_angle_at_failure() {
     )
     .unwrap();
     assert_eq!(sweep.reached.labels, w.failed.labels);
+}
+
+/// The report's rows per mode (docs/failure-modes.md) on the paper's planar arm: locked at any
+/// value, joint 1 keeps a disc of radius 2 about a point of the unit circle at every angle (4 pi,
+/// its worst and median measures; what all of them share is the unit disc) while joints 2 and 3 keep what every elbow angle reaches, nothing once the
+/// sweep includes the folded-back value pi (L = 0: the circle of radius 1, measure zero); braked,
+/// joints 2 and 3 keep the healthy workspace and joint 1 less; the worst joint of each mode;
+/// sharded and merged, the same report.
+#[test]
+fn the_report_gives_every_joint_a_row_per_mode() {
+    use freeswing_model::LimitPolicy;
+    use freeswing_workspace::{ReportModes, Shard, merge, report, report_part};
+    use std::f64::consts::PI;
+    let arm = embedded("paper-planar");
+    let opts = WorkspaceOptions {
+        resolution: Some(0.1),
+        ..Default::default()
+    };
+    let modes = ReportModes {
+        locked: Some(4),
+        braked: Some(8),
+    };
+    let r = report(&arm, LimitPolicy::Respect, &opts, &modes, &|_, _| {}).unwrap();
+    assert_eq!(r.modes, modes);
+    let h = r.healthy.measure.estimate;
+    for j in &r.joints {
+        let l = &j.locked.as_ref().unwrap().summary;
+        let b = j.braked.as_ref().unwrap();
+        assert_eq!(l.values, 4);
+        assert!(l.tolerant.estimate <= l.worst.estimate + 1e-12);
+        assert!(l.worst.estimate <= l.median.estimate + 1e-12);
+        if j.joint == 1 {
+            for m in [&l.worst, &l.median] {
+                assert!(
+                    (m.estimate - 4.0 * PI).abs() <= m.error + 0.02 * 4.0 * PI,
+                    "{m:?}"
+                );
+            }
+            // What every disc about a point of the unit circle holds is the unit disc; four
+            // values over-state it (the sweep's intersection is of four discs only).
+            let t = &l.tolerant;
+            assert!(
+                t.estimate + t.error >= PI && t.estimate < 0.5 * 4.0 * PI,
+                "{t:?}"
+            );
+            assert!(b.retained < 0.95, "joint 1 braked keeps {}", b.retained);
+        } else {
+            // Four values over a turn: -pi, -pi/2, 0, pi/2; at -pi the elbow folds back.
+            assert!(l.tolerant.estimate < 0.05 * h, "{:?}", l.tolerant);
+            assert!((l.worst_value + PI).abs() < 1e-12);
+            assert!((b.summary.reached.estimate - h).abs() <= b.summary.reached.error + 0.01 * h);
+            assert_eq!(b.summary.lockable, 8);
+        }
+    }
+    assert_ne!(r.worst_joint_locked, Some(1));
+    assert_eq!(r.worst_joint_braked, Some(1));
+    let parts: Vec<_> = (1..=2)
+        .map(|i| {
+            report_part(
+                &arm,
+                LimitPolicy::Respect,
+                Shard::new(i, 2).unwrap(),
+                &opts,
+                &modes,
+                &|_, _| {},
+            )
+            .unwrap()
+        })
+        .collect();
+    assert_eq!(merge(parts).unwrap(), r);
+    let bad = ReportModes {
+        locked: Some(1),
+        braked: None,
+    };
+    assert!(report(&arm, LimitPolicy::Respect, &opts, &bad, &|_, _| {}).is_err());
 }

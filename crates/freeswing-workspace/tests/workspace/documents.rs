@@ -28,6 +28,7 @@ fn parts(n: usize) -> Vec<ReportPart> {
                 LimitPolicy::Respect,
                 Shard::new(i, n).unwrap(),
                 &coarse(),
+                &Default::default(),
                 &|_, _| {},
             )
             .unwrap()

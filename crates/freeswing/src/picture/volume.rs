@@ -12,6 +12,10 @@ pub const NEUTRAL: Rgb = Rgb(120, 195, 170);
 pub const UNSTABLE: Rgb = Rgb(245, 170, 80);
 /// Cells the healthy arm reaches.
 pub const HEALTHY: Rgb = Rgb(150, 150, 150);
+/// A locked joint's failure-tolerant share (the report's bars beside each joint's).
+pub const LOCKED: Rgb = Rgb(200, 90, 90);
+/// A braked joint's share.
+pub const BRAKED: Rgb = Rgb(140, 100, 180);
 
 const PANEL: f64 = 300.0;
 const GAP: f64 = 60.0;
@@ -364,10 +368,22 @@ pub fn report_scene(report: &Report) -> Scene {
     let arm = &report.subject.arm;
     let n = report.joints.len().max(1);
     let bar = 48.0;
+    // Beside each joint's free-swinging bar, one narrow bar per other mode covered.
+    let extra: Vec<(Rgb, &str)> = [
+        (report.modes.locked.is_some(), LOCKED, "locked at any value"),
+        (report.modes.braked.is_some(), BRAKED, "braked"),
+    ]
+    .into_iter()
+    .filter(|m| m.0)
+    .map(|m| (m.1, m.2))
+    .collect();
+    let narrow = 22.0;
+    let group = bar + extra.len() as f64 * (narrow + 3.0);
     let left = 70.0;
-    let height = 420.0;
+    let height = if extra.is_empty() { 420.0 } else { 445.0 };
     let base = 360.0;
-    let width = (left + n as f64 * (bar + 24.0) + 40.0).max(420.0);
+    let width =
+        (left + n as f64 * (group + 24.0) + 40.0).max(if extra.is_empty() { 420.0 } else { 560.0 });
     let mut scene = Scene::new(width as u32, height as u32);
     scene.items.push(Item::Text(
         (width / 2.0, 28.0),
@@ -395,7 +411,7 @@ pub fn report_scene(report: &Report) -> Scene {
     }
     let worst = report.worst_joint;
     for (i, j) in report.joints.iter().enumerate() {
-        let x = left + 12.0 + i as f64 * (bar + 24.0);
+        let x = left + 12.0 + i as f64 * (group + 24.0);
         let share = |v: f64| {
             if h > 0.0 {
                 (v / h).clamp(0.0, 1.0)
@@ -425,20 +441,46 @@ pub fn report_scene(report: &Report) -> Scene {
             Rgb::BLACK,
             Anchor::Middle,
         ));
+        let shares = [
+            j.locked.as_ref().map(|l| l.retained),
+            j.braked.as_ref().map(|b| b.retained),
+        ];
+        for (m, v) in shares.into_iter().flatten().enumerate() {
+            let v = v.clamp(0.0, 1.0);
+            let xm = x + bar + 3.0 + m as f64 * (narrow + 3.0);
+            scene.items.push(Item::Rect(
+                xm,
+                base - scale * v,
+                narrow,
+                scale * v,
+                extra[m].0,
+            ));
+            scene.items.push(Item::Text(
+                (xm + narrow / 2.0, base - scale * v - 6.0),
+                format!("{:.0}", 100.0 * v),
+                9.0,
+                Rgb::BLACK,
+                Anchor::Middle,
+            ));
+        }
         let name = if worst == Some(j.joint) {
             format!("joint {} (worst)", j.joint)
         } else {
             format!("joint {}", j.joint)
         };
         scene.items.push(Item::Text(
-            (x + bar / 2.0, base + 18.0),
+            (x + group / 2.0, base + 18.0),
             name,
             11.0,
             Rgb::BLACK,
             Anchor::Middle,
         ));
     }
-    let y = height - 20.0;
+    let y = if extra.is_empty() {
+        height - 20.0
+    } else {
+        height - 40.0
+    };
     scene
         .items
         .push(Item::Rect(left, y - 11.0, 14.0, 14.0, STABLE));
@@ -469,5 +511,20 @@ pub fn report_scene(report: &Report) -> Scene {
         Rgb::BLACK,
         Anchor::Start,
     ));
+    let mut xl = left;
+    for (rgb, name) in &extra {
+        let y2 = y + 22.0;
+        scene
+            .items
+            .push(Item::Rect(xl, y2 - 11.0, 14.0, 14.0, *rgb));
+        scene.items.push(Item::Text(
+            (xl + 20.0, y2),
+            (*name).into(),
+            12.0,
+            Rgb::BLACK,
+            Anchor::Start,
+        ));
+        xl += 40.0 + 7.0 * name.len() as f64;
+    }
     scene
 }
