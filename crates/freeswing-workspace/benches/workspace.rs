@@ -47,6 +47,21 @@ fn bench(c: &mut Criterion) {
     group.bench_function("panda_joint_4_at_5cm", |b| {
         b.iter(|| black_box(workspace(&failure, &five_cm, &|_, _| {}).unwrap()))
     });
+    // Issue 33's target: the failure-tolerant workspace of a seven-joint arm's joint locking at
+    // any of the default 36 values, at the default resolution, in at most three times the
+    // free-swinging workspace's time (both with the healthy workspace, as the CLI runs them).
+    let default = WorkspaceOptions::default();
+    group.bench_function("panda_joint_4_default", |b| {
+        b.iter(|| black_box(workspace(&failure, &default, &|_, _| {}).unwrap()))
+    });
+    let any36 = failure
+        .with_mode(FailureMode::Locked {
+            values: freeswing_model::DEFAULT_LOCK_VALUES,
+        })
+        .unwrap();
+    group.bench_function("panda_joint_4_locked_any_of_36_default", |b| {
+        b.iter(|| black_box(workspace(&any36, &default, &|_, _| {}).unwrap()))
+    });
     group.finish();
 }
 

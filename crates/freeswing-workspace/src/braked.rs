@@ -3,7 +3,7 @@
 //! hold; braked there, the arm is the healthy arm of one joint fewer locked at that value.
 
 use crate::halton::Halton;
-use crate::locked::{lock_tolerant_workspace, locked_workspace};
+use crate::locked::{lock_tolerant_workspace, locked_grids};
 use crate::rests::{Found, Rests, Source, range, ranges};
 use crate::{Label, LabelGrid, Measure, WorkspaceError, WorkspaceOptions, failed_workspace};
 use freeswing_model::Failure;
@@ -141,7 +141,7 @@ pub struct BrakedSweep {
 /// found (gravity does not move the joint), the workspace is the failure-tolerant one,
 /// [`lock_tolerant_workspace`] over `bins` values. `progress(done, total)`.
 ///
-/// Refused: what [`lockable_values`] and [`locked_workspace`] refuse.
+/// Refused: what [`lockable_values`] and [`crate::locked_workspace`] refuse.
 pub fn braked_workspace(
     failure: &Failure<'_>,
     bins: usize,
@@ -193,8 +193,10 @@ fn braked_with(
     reached.rounds.clear();
     progress(1, total);
     let mut measures = Vec::with_capacity(lockable.values.len());
-    for (i, &v) in lockable.values.iter().enumerate() {
-        let g = locked_workspace(&free, v, opts, &|_, _| {})?;
+    let grids = locked_grids(&free, &lockable.values, opts, &|d, n| {
+        progress(1 + d * (total - 1) / n.max(1), total)
+    })?;
+    for g in grids {
         measures.push(Measure::of(&g, Label::Stable));
         for (a, b) in reached.labels.iter_mut().zip(&g.labels) {
             *a = (*a).max(*b);
@@ -203,8 +205,8 @@ fn braked_with(
             *a = (*a).max(*b);
         }
         reached.converged &= g.converged;
-        progress(i + 2, total);
     }
+    progress(total, total);
     Ok(BrakedSweep {
         lockable,
         measures,

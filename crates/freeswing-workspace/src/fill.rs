@@ -351,52 +351,204 @@ fn rounds(
     progress: &(dyn Fn(usize, usize) + Sync),
     sample: &mut dyn FnMut(usize, &mut State) -> Result<(), WorkspaceError>,
 ) -> Result<Filled, WorkspaceError> {
-    let mut state = State {
-        labels: vec![0; grid.len()],
-        witness: vec![u32::MAX; grid.len()],
-        witnesses: Vec::new(),
-    };
-    let mut rounds: Vec<Round> = Vec::new();
-    let (mut samples, mut solves, mut solved) = (0u64, 0u64, 0u64);
-    let mut converged = false;
+    let mut filling = Filling::new(grid);
     for round in 0..plan.max_rounds {
         progress(round, plan.max_rounds);
-        sample(round, &mut state)?;
-        samples += plan.samples_per_round as u64;
-        if plan.refine {
-            let (tried, better) = refine(source, grid, &mut state, &|| {
-                progress(round, plan.max_rounds)
-            });
-            solves += tried;
-            solved += better;
-        }
-        let r = Round {
-            samples,
-            solves,
-            solved,
-            stable: state.measure(grid, Label::Stable),
-            neutral: state.measure(grid, Label::Neutral),
-            unstable: state.measure(grid, Label::Unstable),
-        };
-        let settled = rounds.last().is_some_and(|p: &Round| {
-            let change = |a: f64, b: f64| (a - b).abs() <= plan.tolerance * a.max(b);
-            let reached = |x: &Round| x.stable + x.neutral + x.unstable;
-            change(p.stable, r.stable) && change(reached(p), reached(&r))
-        });
-        rounds.push(r);
-        if settled {
-            converged = true;
+        sample(round, &mut filling.state)?;
+        if filling.close_round(source, grid, plan, &|| progress(round, plan.max_rounds)) {
             break;
         }
     }
     progress(plan.max_rounds, plan.max_rounds);
-    let centres = centre_labels(source, grid, &state);
-    Ok(Filled {
-        centres,
-        labels: state.labels,
-        rounds,
-        converged,
-    })
+    Ok(filling.finish(source, grid))
+}
+
+/// One fill in progress: its state and rounds, so that several fills can take their rounds in
+/// step ([`fill_sweep`]).
+struct Filling {
+    state: State,
+    rounds: Vec<Round>,
+    samples: u64,
+    solves: u64,
+    solved: u64,
+    converged: bool,
+}
+
+impl Filling {
+    fn new(grid: &VoxelGrid) -> Filling {
+        Filling {
+            state: State {
+                labels: vec![0; grid.len()],
+                witness: vec![u32::MAX; grid.len()],
+                witnesses: Vec::new(),
+            },
+            rounds: Vec::new(),
+            samples: 0,
+            solves: 0,
+            solved: 0,
+            converged: false,
+        }
+    }
+
+    /// Ends a round whose samples were offered: the targeted solves, the measures, and whether
+    /// they settled (the fill is then converged and takes no more rounds).
+    fn close_round(
+        &mut self,
+        source: &dyn Source,
+        grid: &VoxelGrid,
+        plan: &FillPlan,
+        tick: &dyn Fn(),
+    ) -> bool {
+        self.samples += plan.samples_per_round as u64;
+        if plan.refine {
+            let (tried, better) = refine(source, grid, &mut self.state, tick);
+            self.solves += tried;
+            self.solved += better;
+        }
+        let r = Round {
+            samples: self.samples,
+            solves: self.solves,
+            solved: self.solved,
+            stable: self.state.measure(grid, Label::Stable),
+            neutral: self.state.measure(grid, Label::Neutral),
+            unstable: self.state.measure(grid, Label::Unstable),
+        };
+        let settled = self.rounds.last().is_some_and(|p: &Round| {
+            let change = |a: f64, b: f64| (a - b).abs() <= plan.tolerance * a.max(b);
+            let reached = |x: &Round| x.stable + x.neutral + x.unstable;
+            change(p.stable, r.stable) && change(reached(p), reached(&r))
+        });
+        self.rounds.push(r);
+        self.converged = settled;
+        settled
+    }
+
+    /// The filled grid, its centre labels found.
+    fn finish(self, source: &dyn Source, grid: &VoxelGrid) -> Filled {
+        let centres = centre_labels(source, grid, &self.state);
+        Filled {
+            centres,
+            labels: self.state.labels,
+            rounds: self.rounds,
+            converged: self.converged,
+        }
+    }
+}
+
+/// What samples several fills at once: one draw of the sequence gives a configuration for each
+/// of them ([`fill_sweep`]).
+pub(crate) trait SweepSource: Sync {
+    /// Dimensions of the sample cube.
+    fn dims(&self) -> usize;
+    /// A per-thread sampler.
+    fn sampler(&self) -> Box<dyn SweepSampler + '_>;
+}
+
+/// A per-thread sampler of a [`SweepSource`].
+pub(crate) trait SweepSampler {
+    /// The configuration `u` draws (in the unit cube), and its tip in each fill: `tips[f]` for
+    /// fill `f` (`None` where it has none).
+    fn sample(
+        &mut self,
+        u: &[f64],
+        tips: &mut Vec<Option<[f64; 3]>>,
+    ) -> Result<Vec<f64>, freeswing_model::ModelError>;
+}
+
+/// Fills `grid` once per source of `sources` (each a healthy arm: its reached cells labelled
+/// [`Label::Stable`]) with the rounds in step and the samples shared: each round's draws of
+/// `shared`'s sequence give every fill still taking rounds its configuration and tip at once, and
+/// then each fill takes its own targeted solves from its own `source` and stops when its measures
+/// settle, as [`fill`] does. Deterministic for a seed, as [`fill`] is. `progress(round, rounds)`.
+pub(crate) fn fill_sweep(
+    shared: &dyn SweepSource,
+    sources: &[&dyn Source],
+    grid: &VoxelGrid,
+    plan: &FillPlan,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<Filled>, WorkspaceError> {
+    let halton = Halton::new(shared.dims(), plan.seed);
+    let count = sources.len();
+    let mut fills: Vec<Filling> = (0..count).map(|_| Filling::new(grid)).collect();
+    let mut active: Vec<bool> = vec![true; count];
+    for round in 0..plan.max_rounds {
+        if !active.iter().any(|a| *a) {
+            break;
+        }
+        for batch in round_chunks(plan, round).chunks(BATCH) {
+            progress(round, plan.max_rounds);
+            // Per chunk, the configurations that reached an unreached cell of some fill, and
+            // those offers (fill, cell, configuration), the first of each fill and cell only.
+            type Offers = (Vec<Vec<f64>>, Vec<(usize, usize, usize)>);
+            let offers: Vec<Result<Offers, WorkspaceError>> = batch
+                .par_iter()
+                .map_init(
+                    || shared.sampler(),
+                    |sampler, &(a, b)| {
+                        let mut tips = Vec::with_capacity(count);
+                        let mut configurations = Vec::new();
+                        let mut out = Vec::new();
+                        let mut failed = None;
+                        halton.for_range(a, b, |u| {
+                            if failed.is_some() {
+                                return;
+                            }
+                            tips.clear();
+                            let q = match sampler.sample(u, &mut tips) {
+                                Ok(q) => q,
+                                Err(e) => {
+                                    failed = Some(e);
+                                    return;
+                                }
+                            };
+                            let mut used = false;
+                            for (f, tip) in tips.iter().enumerate() {
+                                if !active[f] {
+                                    continue;
+                                }
+                                if let Some(cell) = tip.and_then(|t| grid.cell_of(&t))
+                                    && fills[f].state.labels[cell] < Label::Stable as u8
+                                {
+                                    out.push((f, cell, configurations.len()));
+                                    used = true;
+                                }
+                            }
+                            if used {
+                                configurations.push(q);
+                            }
+                        });
+                        out.sort_unstable();
+                        out.dedup_by_key(|o| (o.0, o.1));
+                        match failed {
+                            Some(e) => Err(e.into()),
+                            None => Ok((configurations, out)),
+                        }
+                    },
+                )
+                .collect();
+            for chunk in offers {
+                let (configurations, out) = chunk?;
+                for (f, cell, i) in out {
+                    fills[f]
+                        .state
+                        .offer(cell, Label::Stable, configurations[i].clone());
+                }
+            }
+        }
+        for (f, filling) in fills.iter_mut().enumerate() {
+            if active[f]
+                && filling.close_round(sources[f], grid, plan, &|| progress(round, plan.max_rounds))
+            {
+                active[f] = false;
+            }
+        }
+    }
+    progress(plan.max_rounds, plan.max_rounds);
+    Ok(fills
+        .into_iter()
+        .zip(sources)
+        .map(|(filling, source)| filling.finish(*source, grid))
+        .collect())
 }
 
 /// Targeted solves in passes: every cell with a better-labelled face neighbour is solved for

@@ -1,8 +1,9 @@
 //! The workspace of an arm with its failed joint locked (docs/failure-modes.md, `locked=A`).
 
-use crate::rests::{Healthy, range, ranges};
+use crate::fill::{SweepSampler, SweepSource, fill_sweep};
+use crate::rests::{Healthy, Source, range, ranges};
 use crate::{LabelGrid, WorkspaceError, WorkspaceOptions, fill, grid_for, plan};
-use freeswing_model::{Chain, Failure, JointIndex, LimitPolicy};
+use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, LimitPolicy};
 
 /// The reduced arm of `failure` locked at `value` ([`Chain::locked`]); with limits ignored the
 /// locked joint's own limits do not bound `value` either.
@@ -35,13 +36,20 @@ pub fn locked_workspace(
     let grid = grid_for(failure.chain(), opts)?;
     let plan = plan(opts, &grid)?;
     let arm = reduced(failure, value)?;
-    // The remaining arm as a "failure" only for the limits in force: any joint will do whose
-    // limits leave it travel (one whose limits coincide is refused as a failed joint).
-    let policy = failure.limit_policy();
+    let rest = remaining(&arm, failure.limit_policy())?;
+    let source = healthy(&rest)?;
+    let filled = fill(&source, &grid, &plan, progress)?;
+    Ok(LabelGrid::of(grid, filled))
+}
+
+/// The remaining arm `arm` as a "failure" only for the limits `policy` keeps in force: any joint
+/// will do whose limits leave it travel (one whose limits coincide is refused as a failed
+/// joint).
+fn remaining(arm: &Chain, policy: LimitPolicy) -> Result<Failure<'_>, WorkspaceError> {
     let mut first_error = None;
-    let rest = (0..arm.dof())
+    (0..arm.dof())
         .find_map(
-            |j| match Failure::with_policy(&arm, JointIndex::new(j), policy) {
+            |j| match Failure::with_policy(arm, JointIndex::new(j), policy) {
                 Ok(f) => Some(f),
                 Err(e) => {
                     first_error.get_or_insert(e);
@@ -57,14 +65,134 @@ pub fn locked_workspace(
                 },
                 WorkspaceError::from,
             )
-        })?;
-    let ranges = ranges(&rest).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
-    let source = Healthy {
-        failure: &rest,
+        })
+}
+
+/// The healthy-arm source of the remaining arm `rest`.
+fn healthy<'a, 'c>(rest: &'a Failure<'c>) -> Result<Healthy<'a, 'c>, WorkspaceError> {
+    let ranges = ranges(rest).map_err(|j| WorkspaceError::UnboundedJoint { joint: j + 1 })?;
+    Ok(Healthy {
+        failure: rest,
         ranges,
+    })
+}
+
+/// The workspaces of `failure`'s joint locked at each of `values` ([`locked_workspace`]'s, on the
+/// same grid), filled together with their samples shared ([`crate::fill::fill_sweep`]): each
+/// draw of the other joints gives every lock value its tip, from one forward kinematics of the
+/// whole arm (the tip at `q_K = v` is the tip at `q_K = 0` turned by `v` about the joint's axis,
+/// or moved by `v` along it for a prismatic joint), and each value then takes its own targeted
+/// solves on its own reduced arm. `progress(round, rounds)`.
+pub(crate) fn locked_grids(
+    failure: &Failure<'_>,
+    values: &[f64],
+    opts: &WorkspaceOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<LabelGrid>, WorkspaceError> {
+    let grid = grid_for(failure.chain(), opts)?;
+    let plan = plan(opts, &grid)?;
+    let policy = failure.limit_policy();
+    let arms: Vec<Chain> = values
+        .iter()
+        .map(|&v| reduced(failure, v))
+        .collect::<Result<_, _>>()?;
+    let rests: Vec<Failure<'_>> = arms
+        .iter()
+        .map(|a| remaining(a, policy))
+        .collect::<Result<_, _>>()?;
+    let sources: Vec<Healthy<'_, '_>> = rests.iter().map(healthy).collect::<Result<_, _>>()?;
+    let k = failure.joint().get();
+    let others: Vec<(f64, f64)> = (0..failure.chain().dof())
+        .filter(|&j| j != k)
+        .map(|j| range(failure, j).ok_or(WorkspaceError::UnboundedJoint { joint: j + 1 }))
+        .collect::<Result<_, _>>()?;
+    let shared = LockSweepSource {
+        failure,
+        values,
+        turns: values.iter().map(|v| v.sin_cos()).collect(),
+        others,
     };
-    let filled = fill(&source, &grid, &plan, progress)?;
-    Ok(LabelGrid::of(grid, filled))
+    let refs: Vec<&dyn Source> = sources.iter().map(|s| s as &dyn Source).collect();
+    let filled = fill_sweep(&shared, &refs, &grid, &plan, progress)?;
+    Ok(filled
+        .into_iter()
+        .map(|f| LabelGrid::of(grid.clone(), f))
+        .collect())
+}
+
+/// The shared samples of a lock sweep: the other joints drawn over their ranges, the tip at each
+/// lock value.
+struct LockSweepSource<'a, 'c> {
+    failure: &'a Failure<'c>,
+    values: &'a [f64],
+    /// `(sin v, cos v)` of each value, for a revolute joint's turns.
+    turns: Vec<(f64, f64)>,
+    others: Vec<(f64, f64)>,
+}
+
+impl SweepSource for LockSweepSource<'_, '_> {
+    fn dims(&self) -> usize {
+        self.others.len()
+    }
+    fn sampler(&self) -> Box<dyn SweepSampler + '_> {
+        let chain = self.failure.chain();
+        Box::new(LockSweepSampler {
+            source: self,
+            kin: Kinematics::new(chain),
+            q: vec![0.0; chain.dof()],
+        })
+    }
+}
+
+struct LockSweepSampler<'s, 'a, 'c> {
+    source: &'s LockSweepSource<'a, 'c>,
+    kin: Kinematics<'c>,
+    q: Vec<f64>,
+}
+
+impl SweepSampler for LockSweepSampler<'_, '_, '_> {
+    fn sample(
+        &mut self,
+        u: &[f64],
+        tips: &mut Vec<Option<[f64; 3]>>,
+    ) -> Result<Vec<f64>, freeswing_model::ModelError> {
+        let failure = self.source.failure;
+        let k = failure.joint().get();
+        let mut others = Vec::with_capacity(self.source.others.len());
+        let mut c = 0;
+        for j in 0..self.q.len() {
+            if j == k {
+                self.q[j] = 0.0;
+                continue;
+            }
+            let (lo, hi) = self.source.others[c];
+            self.q[j] = lo + (hi - lo) * u[c];
+            others.push(self.q[j]);
+            c += 1;
+        }
+        self.kin.update(&self.q)?;
+        let joint = JointIndex::new(k);
+        let (Some(&axis), Some(&origin)) = (self.kin.axis(joint), self.kin.joint_origin(joint))
+        else {
+            tips.extend(self.source.values.iter().map(|_| None));
+            return Ok(others);
+        };
+        let tip = *self.kin.tip();
+        let revolute = failure.chain().joints()[k].kind() == JointKind::Revolute;
+        let arm = tip - origin;
+        let along = axis * axis.dot(&arm);
+        let across = axis.cross(&arm);
+        let (centre, radial) = (origin + along, arm - along);
+        for (&v, &(s, c)) in self.source.values.iter().zip(&self.source.turns) {
+            let t = if revolute {
+                centre + radial * c + across * s
+            } else {
+                tip + axis * v
+            };
+            tips.push(Some([t.x, t.y, t.z]));
+        }
+        Ok(others)
+    }
 }
 
 /// The workspaces of one joint locked at each of a sweep of values, and what they have in common
@@ -118,8 +246,10 @@ pub fn lock_tolerant_workspace(
         .collect();
     let mut measures = Vec::with_capacity(count);
     let mut tolerant: Option<LabelGrid> = None;
-    for (i, &v) in values.iter().enumerate() {
-        let g = locked_workspace(failure, v, opts, &|_, _| {})?;
+    let grids = locked_grids(failure, &values, opts, &|d, n| {
+        progress(d * count / n.max(1), count)
+    })?;
+    for (i, g) in grids.into_iter().enumerate() {
         measures.push(crate::Measure::of(&g, crate::Label::Stable));
         tolerant = Some(match tolerant {
             None => g,

@@ -176,7 +176,12 @@ fn the_report_covers_locked_and_braked_joints() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8_lossy(&out.stdout);
-    for needle in ["locked (any)", "braked", "worst locked: joint", "worst braked: joint 1"] {
+    for needle in [
+        "locked (any)",
+        "braked",
+        "worst locked: joint",
+        "worst braked: joint 1",
+    ] {
         assert!(text.contains(needle), "{needle}: {text}");
     }
     let doc: serde_json::Value =

@@ -57,6 +57,33 @@ fn planar_stable_area_matches_the_polynomial_map() {
     }
 }
 
+/// A spatial arm with a prismatic joint between two revolute ones.
+const SLIDER: &str = r#"
+name = "slider"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+tip = [0.0, 0.0, 0.0]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.3, alpha = "pi/2", d = 0.2, theta = 0.0 }
+mass = 1.0
+com = [-0.15, 0.0, 0.0]
+
+[[links]]
+joint = "prismatic"
+dh = { a = 0.0, alpha = "-pi/2", d = 0.0, theta = "pi/2" }
+mass = 1.0
+com = [0.0, 0.0, -0.2]
+limits = [0.2, 0.9]
+
+[[links]]
+joint = "revolute"
+dh = { a = 0.6, alpha = 0.0, d = 0.0, theta = 0.0 }
+mass = 1.0
+com = [-0.3, 0.0, 0.0]
+"#;
+
 const SHELL: &str = r#"
 name = "shell"
 convention = "standard"
@@ -618,4 +645,40 @@ fn the_report_gives_every_joint_a_row_per_mode() {
         braked: None,
     };
     assert!(report(&arm, LimitPolicy::Respect, &opts, &bad, &|_, _| {}).is_err());
+}
+
+/// A lock sweep fills its values together from shared samples (each value's tip the shared tip
+/// turned about the joint's axis, or moved along it): each value's workspace agrees with the one
+/// filled on its own from `Chain::locked`'s arm (its own kinematics), on the paper's spatial arm
+/// (a revolute joint in the middle and the last) and on an arm with a prismatic joint.
+#[test]
+fn a_shared_lock_sweep_is_each_value_filled_on_its_own() {
+    use freeswing_workspace::{Measure, lock_tolerant_workspace, locked_workspace};
+    let spatial = embedded("paper-spatial");
+    let slider = freeswing_model::parse_arm(SLIDER, "slider.toml")
+        .unwrap()
+        .chain;
+    let opts = WorkspaceOptions {
+        resolution: Some(0.25),
+        ..Default::default()
+    };
+    for (arm, joint) in [(&spatial, 2), (&spatial, 4), (&slider, 2)] {
+        let failure = Failure::from_number(arm, joint).unwrap();
+        let sweep = lock_tolerant_workspace(&failure, 3, &opts, &|_, _| {}).unwrap();
+        for (v, m) in sweep.values.iter().zip(&sweep.measures) {
+            let alone = Measure::of(
+                &locked_workspace(&failure, *v, &opts, &|_, _| {}).unwrap(),
+                Label::Stable,
+            );
+            assert!(
+                (m.estimate - alone.estimate).abs()
+                    <= m.error + alone.error + 0.01 * alone.estimate,
+                "joint {joint} at {v}: shared {} +- {}, alone {} +- {}",
+                m.estimate,
+                m.error,
+                alone.estimate,
+                alone.error
+            );
+        }
+    }
 }
