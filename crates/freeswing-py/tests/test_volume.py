@@ -139,3 +139,15 @@ def test_a_failure_mirrors_the_library_and_its_workspace_parts_merge():
         partial.merge_workspace(parts, **options)
     with pytest.raises(ValueError, match="not a workspace part"):
         failure.merge_workspace([{"part": [1, 1]}], **options)
+
+
+def test_a_report_with_locked_and_braked_rows_matches_the_command_line():
+    arm = freeswing.load("paper-planar")
+    r = arm.report(resolution=0.2, locked=3, braked=3)
+    doc = cli_json("report", "paper-planar", "--resolution", "0.2", "--failure", "free,locked,braked", "--lock-values", "3")
+    doc.pop("schema")
+    assert r == doc
+    assert r["modes"] == {"locked": 3, "braked": 3}
+    assert all("locked" in j and "braked" in j for j in r["joints"])
+    parts = [arm.report_part(i, 2, resolution=0.2, locked=3, braked=3) for i in (2, 1)]
+    assert freeswing.merge(parts) == r

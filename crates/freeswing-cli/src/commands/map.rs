@@ -42,6 +42,37 @@ struct MapOut<'a> {
     seconds: f64,
 }
 
+impl<'a> MapOut<'a> {
+    /// The document of `map`, counted for `chain` in the mode `failure` by `method`.
+    fn of(
+        chain: &'a freeswing::Chain,
+        failure: FailureDoc,
+        method: &'static str,
+        map: &'a SolutionMap,
+        seconds: f64,
+    ) -> MapOut<'a> {
+        let grid = map.grid;
+        MapOut {
+            arm: chain.name(),
+            failed_joint: map.failed_joint.number(),
+            failure,
+            method,
+            grid: GridOut {
+                n: grid.n(),
+                extent: grid.extent(),
+                cells: "centers",
+            },
+            stable_counts: &map.stable,
+            all_counts: &map.all,
+            infinite_cells: &map.infinite,
+            incomplete_cells: &map.incomplete,
+            stable_histogram: map.stable_histogram(),
+            all_histogram: map.all_histogram(),
+            seconds,
+        }
+    }
+}
+
 fn summary(map: &SolutionMap, chain: &freeswing::Chain, method: &str, seconds: f64) -> String {
     let mut s = String::new();
     let g = map.grid;
@@ -194,24 +225,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
             &title,
         ))
     })?;
-    let json = MapOut {
-        arm: chain.name(),
-        failed_joint: k.number(),
-        failure: FailureDoc::of(failure.mode()),
-        method,
-        grid: GridOut {
-            n: grid.n(),
-            extent: grid.extent(),
-            cells: "centers",
-        },
-        stable_counts: &map.stable,
-        all_counts: &map.all,
-        infinite_cells: &map.infinite,
-        incomplete_cells: &map.incomplete,
-        stable_histogram: map.stable_histogram(),
-        all_histogram: map.all_histogram(),
-        seconds,
-    };
+    let json = MapOut::of(chain, FailureDoc::of(failure.mode()), method, &map, seconds);
     finish(outputs, args.json.as_deref(), &json, || {
         summary(
             &map,
@@ -259,24 +273,7 @@ fn run_locked(
         );
         Ok(map_scene(&map, chain, false, &title))
     })?;
-    let json = MapOut {
-        arm: chain.name(),
-        failed_joint: failure.joint().number(),
-        failure: doc,
-        method: method.as_str(),
-        grid: GridOut {
-            n: grid.n(),
-            extent: grid.extent(),
-            cells: "centers",
-        },
-        stable_counts: &map.stable,
-        all_counts: &map.all,
-        infinite_cells: &map.infinite,
-        incomplete_cells: &map.incomplete,
-        stable_histogram: map.stable_histogram(),
-        all_histogram: map.all_histogram(),
-        seconds,
-    };
+    let json = MapOut::of(chain, doc, method.as_str(), &map, seconds);
     finish(outputs, args.json.as_deref(), &json, || {
         let mut s = String::new();
         let g = map.grid;

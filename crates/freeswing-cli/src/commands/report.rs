@@ -67,10 +67,72 @@ fn table(out: &Report) -> String {
     s
 }
 
+/// One row per joint and mode other than free swinging: joint, mode, reached measure, its
+/// error, retained share, details; the table and report.md print the same rows.
+fn mode_rows(out: &Report) -> Vec<[String; 6]> {
+    let mut rows = Vec::new();
+    for j in &out.joints {
+        if let Some(l) = &j.locked {
+            let m = &l.summary;
+            rows.push([
+                j.joint.to_string(),
+                "locked (any)".to_string(),
+                number(m.tolerant.estimate, 4),
+                number(m.tolerant.error, 4),
+                format!("{:.1} %", 100.0 * l.retained),
+                format!(
+                    "worst lock {} ({}), median lock {} ({}), {} values{}",
+                    number(m.worst_value, 4),
+                    number(m.worst.estimate, 4),
+                    number(m.median_value, 4),
+                    number(m.median.estimate, 4),
+                    m.values,
+                    if m.converged { "" } else { ", NOT converged" }
+                ),
+            ]);
+        }
+        if let Some(b) = &j.braked {
+            let m = &b.summary;
+            rows.push([
+                j.joint.to_string(),
+                "braked".to_string(),
+                number(m.reached.estimate, 4),
+                number(m.reached.error, 4),
+                format!("{:.1} %", 100.0 * b.retained),
+                format!(
+                    "{}{}",
+                    if m.immobile {
+                        "gravity does not move it: held where it fails (as locked at any value)"
+                            .to_string()
+                    } else {
+                        format!("lockable in {} of {} bins", m.lockable, m.bins)
+                    },
+                    if m.converged { "" } else { ", NOT converged" }
+                ),
+            ]);
+        }
+    }
+    rows
+}
+
+/// The worst joint of each mode other than free swinging, in words.
+fn mode_worst(out: &Report) -> Vec<String> {
+    let mut lines = Vec::new();
+    if let Some(w) = out.worst_joint_locked {
+        lines.push(format!(
+            "worst locked: joint {w} (the least reached at every lock value)"
+        ));
+    }
+    if let Some(w) = out.worst_joint_braked {
+        lines.push(format!("worst braked: joint {w}"));
+    }
+    lines
+}
+
 /// The rows of the modes other than free swinging, when the report covers any.
 fn modes_table(out: &Report) -> String {
     let mut s = String::new();
-    if out.modes.locked.is_none() && out.modes.braked.is_none() {
+    if out.modes.free_only() {
         return s;
     }
     let unit = out.subject.unit;
@@ -78,51 +140,14 @@ fn modes_table(out: &Report) -> String {
         s,
         "  joint   mode          reached ({unit})        +-   retained   details"
     );
-    for j in &out.joints {
-        if let Some(l) = &j.locked {
-            let m = &l.summary;
-            let _ = writeln!(
-                s,
-                "  {:>5}   locked (any) {:>14} {:>9}   {:>6.1} %   worst lock {} ({}), median lock {} ({}), {} values{}",
-                j.joint,
-                number(m.tolerant.estimate, 4),
-                number(m.tolerant.error, 4),
-                100.0 * l.retained,
-                number(m.worst_value, 4),
-                number(m.worst.estimate, 4),
-                number(m.median_value, 4),
-                number(m.median.estimate, 4),
-                m.values,
-                if m.converged { "" } else { ", NOT converged" }
-            );
-        }
-        if let Some(b) = &j.braked {
-            let m = &b.summary;
-            let _ = writeln!(
-                s,
-                "  {:>5}   braked       {:>14} {:>9}   {:>6.1} %   {}{}",
-                j.joint,
-                number(m.reached.estimate, 4),
-                number(m.reached.error, 4),
-                100.0 * b.retained,
-                if m.immobile {
-                    "gravity does not move it: held where it fails (as locked at any value)"
-                        .to_string()
-                } else {
-                    format!("lockable in {} of {} bins", m.lockable, m.bins)
-                },
-                if m.converged { "" } else { ", NOT converged" }
-            );
-        }
-    }
-    if let Some(w) = out.worst_joint_locked {
+    for [joint, mode, reached, error, retained, details] in mode_rows(out) {
         let _ = writeln!(
             s,
-            "  worst locked: joint {w} (the least reached at every lock value)"
+            "  {joint:>5}   {mode:<12} {reached:>14} {error:>9}   {retained:>8}   {details}"
         );
     }
-    if let Some(w) = out.worst_joint_braked {
-        let _ = writeln!(s, "  worst braked: joint {w}");
+    for line in mode_worst(out) {
+        let _ = writeln!(s, "  {line}");
     }
     s
 }
@@ -168,7 +193,7 @@ fn markdown(out: &Report) -> String {
             "\nWorst: joint {w} (its failure leaves the least reachable with a stable or neutral rest)."
         );
     }
-    if out.modes.locked.is_some() || out.modes.braked.is_some() {
+    if !out.modes.free_only() {
         let _ = writeln!(
             s,
             "\n## Locked and braked joints\n\nA joint that locks at a value nobody chooses leaves what the arm reaches at every lock value (the failure-tolerant volume); a braked joint can be released, swung by gravity to a stable rest and locked there (docs/failure-modes.md).\n"
@@ -177,45 +202,11 @@ fn markdown(out: &Report) -> String {
             s,
             "| joint | mode | reached ({unit}) | +- | retained | details |\n|---|---|---|---|---|---|"
         );
-        for j in &out.joints {
-            if let Some(l) = &j.locked {
-                let m = &l.summary;
-                let _ = writeln!(
-                    s,
-                    "| {} | locked (any value) | {} | {} | {:.1} % | worst lock {} ({} {unit}), median lock {} ({} {unit}), {} values |",
-                    j.joint,
-                    number(m.tolerant.estimate, 4),
-                    number(m.tolerant.error, 4),
-                    100.0 * l.retained,
-                    number(m.worst_value, 4),
-                    number(m.worst.estimate, 4),
-                    number(m.median_value, 4),
-                    number(m.median.estimate, 4),
-                    m.values
-                );
-            }
-            if let Some(b) = &j.braked {
-                let m = &b.summary;
-                let _ = writeln!(
-                    s,
-                    "| {} | braked | {} | {} | {:.1} % | {} |",
-                    j.joint,
-                    number(m.reached.estimate, 4),
-                    number(m.reached.error, 4),
-                    100.0 * b.retained,
-                    if m.immobile {
-                        "gravity does not move it: held where it fails".to_string()
-                    } else {
-                        format!("lockable in {} of {} bins", m.lockable, m.bins)
-                    }
-                );
-            }
+        for row in mode_rows(out) {
+            let _ = writeln!(s, "| {} |", row.join(" | "));
         }
-        if let Some(w) = out.worst_joint_locked {
-            let _ = writeln!(s, "\nWorst locked: joint {w}.");
-        }
-        if let Some(w) = out.worst_joint_braked {
-            let _ = writeln!(s, "\nWorst braked: joint {w}.");
+        for line in mode_worst(out) {
+            let _ = writeln!(s, "\n{}{}.", line[..1].to_uppercase(), &line[1..]);
         }
     }
     let _ = writeln!(

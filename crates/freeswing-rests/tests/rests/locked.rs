@@ -7,11 +7,12 @@
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
 use freeswing_model::{
     Chain, Failure, FailureMode, JacobianRows, JointKind, Kinematics, ModelError, embedded,
-    wrap_angle,
 };
 use freeswing_polyroot::rng::SplitMix64;
 use freeswing_rests::{LockedSolver, MethodChoice, PointSolver, RestsError, SolveOptions};
 use proptest::prelude::*;
+
+use crate::point_solver::same_pose;
 
 /// `q` less its entry `k`.
 fn without(q: &[f64], k: usize) -> Vec<f64> {
@@ -73,18 +74,6 @@ fn newton_configurations(arm: &Chain, p: &[f64; 3], starts: usize, seed: u64) ->
         }
     }
     found
-}
-
-/// The same pose of the full arm: revolute joints compared modulo a turn.
-fn same_pose(chain: &Chain, a: &[f64], b: &[f64], tol: f64) -> bool {
-    chain
-        .joints()
-        .iter()
-        .zip(a.iter().zip(b))
-        .all(|(j, (x, y))| match j.kind() {
-            JointKind::Revolute => wrap_angle(x - y).abs() <= tol,
-            JointKind::Prismatic => (x - y).abs() <= tol,
-        })
 }
 
 proptest! {

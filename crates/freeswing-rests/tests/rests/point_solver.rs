@@ -12,7 +12,7 @@ use proptest::prelude::*;
 /// The same pose: revolute joints compared modulo 2 pi even when sprung (a spring on a joint
 /// other than the failed one does not enter `tau_K`, so a rest is a rest at every winding of it;
 /// the numeric solver may report any winding).
-fn same_pose(chain: &Chain, a: &[f64], b: &[f64], tol: f64) -> bool {
+pub(crate) fn same_pose(chain: &Chain, a: &[f64], b: &[f64], tol: f64) -> bool {
     chain
         .joints()
         .iter()
