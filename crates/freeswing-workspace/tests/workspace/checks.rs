@@ -682,3 +682,45 @@ fn a_shared_lock_sweep_is_each_value_filled_on_its_own() {
         }
     }
 }
+
+use proptest::strategy::Strategy as _;
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 6, ..Default::default() })]
+
+    /// On random arms (revolute and prismatic joints, random gravity and limits as drawn): each
+    /// value of a shared lock sweep (the whole arm's kinematics, the tip turned about the locked
+    /// axis or moved along it) reaches what the arm of one joint fewer that `Chain::locked`
+    /// writes out reaches, filled on its own (its own kinematics), within both boundary errors.
+    #[test]
+    fn random_arms_locked_reach_what_their_reduced_arms_reach(
+        (chain, k) in freeswing_model::testing::arb_chain_with(3..=4, freeswing_model::testing::arb_kind())
+            .prop_flat_map(|c| { let n = c.dof(); (proptest::prelude::Just(c), 0..n) })
+    ) {
+        use freeswing_workspace::{Measure, lock_tolerant_workspace, locked_workspace};
+        let failure = Failure::from_number(&chain, k + 1);
+        proptest::prop_assume!(failure.is_ok());
+        let failure = failure.unwrap();
+        let reach = chain.reach().unwrap_or(1.0);
+        let opts = WorkspaceOptions {
+            resolution: Some(reach / 12.0),
+            max_rounds: 4,
+            ..Default::default()
+        };
+        let sweep = lock_tolerant_workspace(&failure, 2, &opts, &|_, _| {});
+        proptest::prop_assume!(sweep.is_ok());
+        let sweep = sweep.unwrap();
+        for (v, m) in sweep.values.iter().zip(&sweep.measures) {
+            let alone = Measure::of(
+                &locked_workspace(&failure, *v, &opts, &|_, _| {}).unwrap(),
+                Label::Stable,
+            );
+            proptest::prop_assert!(
+                (m.estimate - alone.estimate).abs()
+                    <= m.error + alone.error + 0.02 * alone.estimate.max(m.estimate),
+                "joint {} at {v}: shared {} +- {}, alone {} +- {}",
+                k + 1, m.estimate, m.error, alone.estimate, alone.error
+            );
+        }
+    }
+}
