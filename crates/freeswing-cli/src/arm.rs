@@ -81,6 +81,18 @@ impl ArmSpec {
     }
 }
 
+/// How `failure`'s joint failed, for titles and summaries: "joint K failed" or "joint K locked
+/// at A".
+pub(crate) fn how(failure: &Failure<'_>) -> String {
+    let k = failure.joint().number();
+    match failure.mode() {
+        freeswing::FailureMode::LockedAt(a) => {
+            format!("joint {k} locked at {}", crate::output::number(a, 4))
+        }
+        _ => format!("joint {k} failed"),
+    }
+}
+
 /// `failure` in the mode `mode` names (`--failure`, `--lock-values`).
 pub(crate) fn in_mode<'c>(
     failure: Failure<'c>,

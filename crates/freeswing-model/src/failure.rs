@@ -52,18 +52,22 @@ pub enum RestKind {
     LowerStop,
     /// On its upper limit, pushed into the stop (`tau_K < -T`).
     UpperStop,
+    /// Locked at its value ([`FailureMode::LockedAt`], docs/failure-modes.md): held there
+    /// whatever the torque, as a stop that never lets go.
+    Locked,
 }
 
 impl RestKind {
-    /// `"free"`, `"lower_stop"` or `"upper_stop"` (the JSON spelling).
+    /// `"free"`, `"lower_stop"`, `"upper_stop"` or `"locked"` (the JSON spelling).
     pub fn as_str(self) -> &'static str {
         match self {
             RestKind::Free => "free",
             RestKind::LowerStop => "lower_stop",
             RestKind::UpperStop => "upper_stop",
+            RestKind::Locked => "locked",
         }
     }
-    /// Whether the joint rests on a stop.
+    /// Whether the joint is held at a value: on a stop, or locked.
     #[inline]
     pub fn is_stop(self) -> bool {
         self != RestKind::Free
@@ -76,6 +80,7 @@ impl fmt::Display for RestKind {
             RestKind::Free => "free",
             RestKind::LowerStop => "lower stop",
             RestKind::UpperStop => "upper stop",
+            RestKind::Locked => "locked",
         })
     }
 }
@@ -275,6 +280,20 @@ impl<'c> Failure<'c> {
         }
     }
 
+    /// `Ok` for the modes whose configurations at a point are one set (free swinging, and locked
+    /// at a value: there the failed joint is held as on a stop, [`RestKind::Locked`]); for a
+    /// sweep of lock values (`locked` at any value, `braked`) the error that `method` does not
+    /// compute it. The rest solvers, the tracer and the classifier take these two.
+    pub fn require_pointwise(&self, method: &'static str) -> Result<(), ModelError> {
+        match self.mode {
+            FailureMode::Free | FailureMode::LockedAt(_) => Ok(()),
+            _ => Err(ModelError::ModeNotAvailable {
+                mode: self.mode.to_string(),
+                method,
+            }),
+        }
+    }
+
     /// The same failure swinging freely (its mode set back to [`FailureMode::Free`]).
     pub fn free(&self) -> Failure<'c> {
         Self {
@@ -368,7 +387,10 @@ impl<'c> Failure<'c> {
     /// joint, `[Upper, Lower]` for a partial failure.
     #[inline]
     pub fn levels(&self) -> &'static [Level] {
-        if self.is_partial() {
+        if let FailureMode::LockedAt(_) = self.mode {
+            // A locked joint has no torque equation: no free rests.
+            &[]
+        } else if self.is_partial() {
             &[Level::Upper, Level::Lower]
         } else {
             &[Level::Free]
@@ -420,25 +442,30 @@ impl<'c> Failure<'c> {
     }
 
     /// The ways the failed joint can rest: `[Free]` without stops, `[Free, LowerStop, UpperStop]`
-    /// with them.
+    /// with them, `[Locked]` for a joint locked at a value (held there whatever the torque; its
+    /// stops do not matter).
     #[inline]
     pub fn rests(&self) -> &'static [RestKind] {
-        if self.stops().is_some() {
+        if let FailureMode::LockedAt(_) = self.mode {
+            &[RestKind::Locked]
+        } else if self.stops().is_some() {
             &[RestKind::Free, RestKind::LowerStop, RestKind::UpperStop]
         } else {
             &[RestKind::Free]
         }
     }
 
-    /// The failed joint's value on a stop: `lo` or `hi`; `None` for [`RestKind::Free`] or
-    /// without stops.
+    /// The value the failed joint is held at for a rest of kind `rest`: a stop's, `lo` or `hi`,
+    /// or the lock value for [`RestKind::Locked`]; `None` for [`RestKind::Free`], without stops,
+    /// or for a kind of rest the failure does not have ([`Failure::rests`]).
     #[inline]
     pub fn stop_value(&self, rest: RestKind) -> Option<f64> {
-        let l = self.stops()?;
-        match rest {
-            RestKind::Free => None,
-            RestKind::LowerStop => Some(l.lower),
-            RestKind::UpperStop => Some(l.upper),
+        match (self.mode, rest) {
+            (FailureMode::LockedAt(a), RestKind::Locked) => Some(a),
+            (FailureMode::LockedAt(_), _) | (_, RestKind::Locked) => None,
+            (_, RestKind::Free) => None,
+            (_, RestKind::LowerStop) => Some(self.stops()?.lower),
+            (_, RestKind::UpperStop) => Some(self.stops()?.upper),
         }
     }
 
@@ -451,7 +478,7 @@ impl<'c> Failure<'c> {
             return None;
         }
         let periodic = self.chain.joints()[self.joint.get()].is_periodic();
-        [RestKind::LowerStop, RestKind::UpperStop]
+        [RestKind::LowerStop, RestKind::UpperStop, RestKind::Locked]
             .into_iter()
             .find(|&r| {
                 self.stop_value(r).is_some_and(|stop| {
@@ -474,6 +501,8 @@ impl<'c> Failure<'c> {
             RestKind::Free => tau.abs() <= self.torque_bound * (1.0 + 1e-12),
             RestKind::LowerStop => tau > self.torque_bound,
             RestKind::UpperStop => tau < -self.torque_bound,
+            // A lock holds the joint whatever the torque.
+            RestKind::Locked => matches!(self.mode, FailureMode::LockedAt(_)),
         }
     }
 
@@ -494,43 +523,39 @@ impl<'c> Failure<'c> {
         for (i, (v, joint)) in q.iter_mut().zip(joints).enumerate() {
             let periodic = joint.is_periodic();
             let limits = self.limits(JointIndex::new(i));
-            let placed = match limits {
-                None => {
-                    if !v.is_finite() {
-                        return false;
-                    }
-                    if periodic { crate::wrap_angle(*v) } else { *v }
+            if !v.is_finite() {
+                return false;
+            }
+            let placed = if i == k && rest.is_stop() {
+                // Held at a stop's value or the lock value: within rounding of it.
+                let Some(held) = self.stop_value(rest) else {
+                    return false;
+                };
+                let on = Limits {
+                    lower: held,
+                    upper: held,
+                };
+                match on.representative(*v, periodic, false) {
+                    Some(_) => held,
+                    None => return false,
                 }
-                Some(l) if i == k => match rest {
-                    RestKind::Free => match l.representative(*v, periodic, true) {
+            } else if i == k && !self.mode.is_free() {
+                // A locked joint has no free rest.
+                return false;
+            } else {
+                match limits {
+                    None if periodic => crate::wrap_angle(*v),
+                    None => *v,
+                    // The failed joint of a free rest strictly between its stops.
+                    Some(l) => match l.representative(*v, periodic, i == k) {
                         Some(r) => r,
                         None => return false,
                     },
-                    RestKind::LowerStop | RestKind::UpperStop => {
-                        let stop = if rest == RestKind::LowerStop {
-                            l.lower
-                        } else {
-                            l.upper
-                        };
-                        let on = Limits {
-                            lower: stop,
-                            upper: stop,
-                        };
-                        match on.representative(*v, periodic, false) {
-                            Some(_) => stop,
-                            None => return false,
-                        }
-                    }
-                },
-                Some(l) => match l.representative(*v, periodic, false) {
-                    Some(r) => r,
-                    None => return false,
-                },
+                }
             };
             *v = placed;
         }
-        // A stop rest needs the failed joint to have stops.
-        rest == RestKind::Free || self.stops().is_some()
+        true
     }
 }
 

@@ -93,22 +93,23 @@ def test_bad_points():
         arm.failure(4).solve([1.0, 0.0, 0.0], numeric=True, starts=0)
 
 
-def test_a_locked_joint_is_solved_and_mapped_as_on_the_command_line():
-    """docs/failure-modes.md: a failure locked at a value gives the locked arm's configurations
-    (the planar arm's elbow locked straight: links 1 and 2, two configurations at (2, 0.5)), and
-    its map counts them; the rest solvers' options are refused for it."""
+def test_a_locked_joint_is_solved_mapped_and_traced_as_on_the_command_line():
+    """docs/failure-modes.md: a failure locked at a value gives the locked arm's configurations,
+    held as on a stop that never lets go (the planar arm's elbow locked straight: links 1 and 2,
+    two configurations at (2, 0.5)); its map counts them and its trace is the two circles."""
     locked = freeswing.load("paper-planar").failure(3).with_mode("locked=0")
     got = plain(locked.solve([2.0, 0.5]))
     doc = cli_json("solve", "paper-planar", "--failed-joint", "3", "--failure", "locked=0", "--at", "2,0.5")
     doc.pop("schema")
     same(got, doc)
     assert got["n_all"] == 2 and got["complete"] and got["failure"] == {"mode": "locked", "angle": 0.0}
+    assert all(s["rest"] == "locked" for s in got["solutions"])
     m = locked.map(grid=20, counts="all")
     doc_m = cli_json("map", "paper-planar", "--failed-joint", "3", "--failure", "locked=0", "--grid", "20")
     assert doc_m["failure"] == {"mode": "locked", "angle": 0.0}
     assert m.tolist() == doc_m["all_counts"]
     assert set(m.flatten().tolist()) <= {0, 1, 2} and 2 in m
-    with pytest.raises(ValueError, match="homotopy"):
-        locked.solve([2.0, 0.5], numeric=True)
+    t = locked.trace()
+    assert t["failure"] == {"mode": "locked", "angle": 0.0} and len(t["curves"]) == 2
     with pytest.raises(ValueError, match="does not compute"):
-        locked.trace()
+        freeswing.load("paper-planar").failure(3).with_mode("braked").solve([2.0, 0.5])

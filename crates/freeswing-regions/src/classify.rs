@@ -908,7 +908,7 @@ pub fn classify_with_progress(
     opts: &RegionOptions,
     progress: &ProgressFn<'_>,
 ) -> Result<Regions, RegionsError> {
-    failure.require_free("the region classifier")?;
+    failure.require_pointwise("the region classifier")?;
     if trace.fingerprint != failure.chain().fingerprint() {
         return Err(RegionsError::TraceOfAnotherArm {
             traced: trace.fingerprint,

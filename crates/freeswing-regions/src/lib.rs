@@ -34,4 +34,4 @@ pub use classify::{
 };
 pub use error::{RegionsError, Unmappable};
 pub use grid::{Grid, GridError, MAX_CELLS_PER_SIDE, MAX_EXTENT};
-pub use map::{SolutionMap, locked_map, numeric_map, solution_map};
+pub use map::{SolutionMap, numeric_map, solution_map};

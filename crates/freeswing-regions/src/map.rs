@@ -5,7 +5,7 @@
 use crate::error::{RegionsError, Unmappable};
 use crate::grid::Grid;
 use freeswing_model::{JacobianRows, JointIndex};
-use freeswing_rests::{LockedSolver, PointSolver};
+use freeswing_rests::{Method, PointSolver};
 use freeswing_rests::{PlanarError, PlanarFailure};
 use freeswing_trace::ProgressFn;
 use rayon::prelude::*;
@@ -24,8 +24,9 @@ pub struct SolutionMap {
     pub all: Vec<Vec<u8>>,
     /// Cells with infinitely many solutions.
     pub infinite: Vec<(usize, usize)>,
-    /// Cells whose count is not known complete (`(row, column)`; only a map of a locked joint,
-    /// [`locked_map`], records them: the others' methods are complete, or never claim to be).
+    /// Cells whose count a certified method (homotopy, the interval search) could not show
+    /// complete, `(row, column)`: the polynomial method always is, and the numeric solver never
+    /// claims to be.
     pub incomplete: Vec<(usize, usize)>,
 }
 
@@ -107,7 +108,8 @@ pub fn solution_map(
 }
 
 /// The solution-count map of a failure of a planar arm over `grid` by `solver`'s method, rows in
-/// parallel. With the numeric method each cell is solved from its own seeded starts (the
+/// parallel (a joint locked at a value: its configurations, held as on a stop). With the numeric
+/// method each cell is solved from its own seeded starts (the
 /// solver's seed plus the cell's index), so the map is deterministic; counts are what the starts
 /// find, and a map of the polynomial method is [`solution_map`]'s, much faster. Refused: a task
 /// other than the base x-y plane (spatial arms: trace a slice and count regions), and a
@@ -127,73 +129,25 @@ pub fn numeric_map(
     }
     let done = AtomicUsize::new(0);
     let n = grid.n();
-    let rows: Vec<Result<CountRow, RegionsError>> = (0..n)
+    let rows: Vec<Result<(CountRow, Vec<usize>), RegionsError>> = (0..n)
         .into_par_iter()
         .map(|j| {
             progress(done.load(Ordering::Relaxed), n);
             let y = grid.y(j);
             let mut stable = Vec::with_capacity(n);
             let mut all = Vec::with_capacity(n);
+            let mut incomplete = Vec::new();
             for i in 0..n {
                 let seed = solver.seed().wrapping_add((j * n + i) as u64);
                 let s = solver.solve_with_seed(&[grid.x(i), y], seed)?;
                 stable.push(u8::try_from(s.stable_count()).unwrap_or(u8::MAX));
                 all.push(u8::try_from(s.count()).unwrap_or(u8::MAX));
-            }
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
-            Ok((stable, all))
-        })
-        .collect();
-    let mut map = SolutionMap {
-        grid,
-        failed_joint: failure.joint(),
-        stable: Vec::with_capacity(n),
-        all: Vec::with_capacity(n),
-        infinite: Vec::new(),
-        incomplete: Vec::new(),
-    };
-    for r in rows {
-        let (s, a) = r?;
-        map.stable.push(s);
-        map.all.push(a);
-    }
-    Ok(map)
-}
-
-/// The configuration-count map of a planar arm with its failed joint locked
-/// ([`LockedSolver`], docs/failure-modes.md `locked=A`) over `grid`, rows in parallel: at every
-/// cell centre the number of configurations of the locked arm (the healthy arm of one joint
-/// fewer) reaching it, in `all` and in `stable` alike (a lock holds its joint, so every
-/// configuration holds); cells whose solve was not complete are listed in `incomplete`.
-/// Refused: a task other than the base x-y plane.
-pub fn locked_map(
-    solver: &LockedSolver<'_>,
-    grid: Grid,
-    progress: &ProgressFn<'_>,
-) -> Result<SolutionMap, RegionsError> {
-    let failure = solver.failure();
-    if failure.task() != JacobianRows::PlanarXY {
-        return Err(RegionsError::NotMappable(Unmappable::Spatial));
-    }
-    let done = AtomicUsize::new(0);
-    let n = grid.n();
-    type LockedRow = (Vec<u8>, Vec<usize>);
-    let rows: Vec<Result<LockedRow, RegionsError>> = (0..n)
-        .into_par_iter()
-        .map(|j| {
-            progress(done.load(Ordering::Relaxed), n);
-            let y = grid.y(j);
-            let mut all = Vec::with_capacity(n);
-            let mut incomplete = Vec::new();
-            for i in 0..n {
-                let s = solver.solve(&[grid.x(i), y])?;
-                all.push(u8::try_from(s.configurations.len()).unwrap_or(u8::MAX));
-                if !s.complete {
+                if s.method != Method::Numeric && !s.complete {
                     incomplete.push(i);
                 }
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
-            Ok((all, incomplete))
+            Ok(((stable, all), incomplete))
         })
         .collect();
     let mut map = SolutionMap {
@@ -205,10 +159,11 @@ pub fn locked_map(
         incomplete: Vec::new(),
     };
     for (j, r) in rows.into_iter().enumerate() {
-        let (a, inc) = r?;
-        map.incomplete.extend(inc.into_iter().map(|i| (j, i)));
-        map.stable.push(a.clone());
+        let ((s, a), incomplete) = r?;
+        map.stable.push(s);
         map.all.push(a);
+        map.incomplete
+            .extend(incomplete.into_iter().map(|i| (j, i)));
     }
     Ok(map)
 }

@@ -124,7 +124,7 @@ impl std::fmt::Display for Shortfall {
 
 impl Shortfall {
     /// What `g` lacked, when it is not complete.
-    pub(crate) fn of(g: &GenericSolutions) -> Option<Shortfall> {
+    fn of(g: &GenericSolutions) -> Option<Shortfall> {
         let paths = g.start_paths();
         if g.is_complete() {
             None

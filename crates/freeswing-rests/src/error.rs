@@ -30,9 +30,6 @@ pub enum RestsError {
     /// From the interval search.
     #[error(transparent)]
     Search(#[from] SearchError),
-    /// The locked solver does not apply to this failure ([`crate::LockedSolver::new`]).
-    #[error("the locked arm's configurations have no complete method here: {0}")]
-    Locked(crate::certified::Unavailable),
     /// A point with the wrong number of coordinates for the arm's task space.
     #[error("the point needs {expected} coordinates for this arm's task space, got {got}")]
     PointDimension {

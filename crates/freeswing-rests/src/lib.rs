@@ -38,7 +38,6 @@
 
 mod certified;
 mod error;
-mod locked;
 pub mod newton;
 mod numeric;
 mod planar;
@@ -52,7 +51,6 @@ pub use certified::{
     HomotopyFailure, HomotopySolve, IntervalFailure, IntervalUnavailable, Shortfall, Unavailable,
 };
 pub use error::{MAX_POINT_SCALE, RestsError};
-pub use locked::{LockedSolutions, LockedSolver};
 pub use numeric::{
     MAX_CONTINUATION_STEPS, MAX_SOLVE_ITERATIONS, MAX_SOLVE_STARTS, NumericSolve, Segment,
     SolveOptions, check_point, continue_solution, continue_stop_rest, record_rest,

@@ -288,7 +288,7 @@ impl<'c> Newton<'c> {
 /// within [`MAX_POINT_SCALE`] length scales of the origin (every
 /// point solver's first step, whichever method answers).
 pub fn check_point(failure: &Failure<'_>, point: &[f64]) -> Result<(), RestsError> {
-    failure.require_free("the rest solvers")?;
+    failure.require_pointwise("the rest solvers")?;
     let m = failure.task().count();
     if point.len() != m {
         return Err(RestsError::PointDimension {

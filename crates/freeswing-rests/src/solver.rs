@@ -433,10 +433,9 @@ impl<'c> PointSolver<'c> {
     /// [`PointSolver::solve`] with the numeric solver's seed replaced (the classifier seeds each
     /// sample point differently).
     pub fn solve_with_seed(&self, point: &[f64], seed: u64) -> Result<PointSolutions, RestsError> {
-        // The rests of a free-swinging joint; a locked one's configurations are
-        // `LockedSolver`'s.
+        // A free-swinging joint's rests, or a locked one's configurations (held as on a stop).
         self.failure
-            .require_free("the point solver (PointSolver)")?;
+            .require_pointwise("the point solver (PointSolver)")?;
         let redundant = {
             let chain = self.failure.chain();
             chain.dof() > self.failure.task().count() + 1

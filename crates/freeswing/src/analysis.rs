@@ -8,7 +8,7 @@ use freeswing_regions::{
 };
 use freeswing_rests::PlanarFailure;
 use freeswing_rests::SolveOptions;
-use freeswing_rests::{LockedSolver, Method, MethodChoice, PointSolutions, PointSolver};
+use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver};
 use freeswing_trace::{Plane, ProgressFn, Trace, TraceOptions, trace_with_progress};
 
 /// Every rest configuration of `failure` reaching `point` (x, y for planar arms; x, y, z for
@@ -91,8 +91,9 @@ pub const MAP_STARTS: usize = 32;
 /// numeric solver from `numeric`'s seeded starts at every cell centre (its counts are what the
 /// starts find). Either way a map is of a planar arm in its plane and not redundant; other arms
 /// are refused (trace a slice and count regions). A joint locked at a value
-/// ([`freeswing_model::FailureMode::LockedAt`]) is mapped by [`LockedSolver`] whatever `choice`
-/// ([`freeswing_regions::locked_map`]: the locked arm's configurations, every one held).
+/// ([`freeswing_model::FailureMode::LockedAt`]) is mapped by `choice`'s method for its
+/// configurations (homotopy for a planar three-joint arm; every one held, so its stable counts
+/// are its counts).
 /// Returns the map and the method that ran.
 ///
 /// ```
@@ -114,11 +115,10 @@ pub fn count_map(
     progress: &ProgressFn<'_>,
 ) -> Result<(SolutionMap, Method), Error> {
     if let freeswing_model::FailureMode::LockedAt(_) = failure.mode() {
-        let solver = LockedSolver::new(failure, numeric.seed)?;
-        return Ok((
-            freeswing_regions::locked_map(&solver, grid, progress)?,
-            Method::Homotopy,
-        ));
+        // The locked arm's configurations (held as on a stop): homotopy where the arm is square.
+        let solver = PointSolver::new(failure, choice, numeric.clone());
+        let method = solver.method();
+        return Ok((numeric_map(&solver, grid, progress)?, method));
     }
     if choice == MethodChoice::Automatic
         && let Ok(planar) = PlanarFailure::new(failure)

@@ -51,8 +51,6 @@ pub use freeswing_model::{
     LoadedArm, RestKind, Vec3, load,
 };
 pub use freeswing_regions::{Grid, RegionOptions, Regions, SolutionMap};
-pub use freeswing_rests::{
-    LockedSolutions, LockedSolver, Method, MethodChoice, PointSolutions, PointSolver, SolveOptions,
-};
+pub use freeswing_rests::{Method, MethodChoice, PointSolutions, PointSolver, SolveOptions};
 pub use freeswing_trace::{Plane, ProgressFn, Trace, TraceOptions};
 pub use freeswing_workspace::{Label, LabelGrid, Workspace, WorkspaceOptions};

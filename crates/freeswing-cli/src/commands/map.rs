@@ -240,7 +240,7 @@ pub(crate) fn run(args: &MapArgs) -> Result<(), CliError> {
     })
 }
 
-/// `map --failure locked=A`: the locked arm's configuration counts ([`locked_map`]).
+/// `map --failure locked=A`: the locked arm's configuration counts ([`count_map`]).
 fn run_locked(
     args: &MapArgs,
     failure: &freeswing::Failure<'_>,
@@ -250,17 +250,19 @@ fn run_locked(
     progress: &Progress,
     start: Instant,
 ) -> Result<(), CliError> {
-    if args.numeric {
-        return Err(CliError::Usage(
-            "--numeric chooses among the rest solvers; a locked joint's map is solved by homotopy (the interval search where homotopy is not complete)".into(),
-        ));
-    }
     let chain = failure.chain();
     let opts = SolveOptions {
+        starts: args.starts,
         seed: args.seed,
         ..SolveOptions::default()
     };
-    let (map, method) = count_map(failure, grid, MethodChoice::Automatic, &opts, report)?;
+    // Homotopy (the interval search where it is not complete), or the numeric solver.
+    let choice = if args.numeric {
+        MethodChoice::Numeric
+    } else {
+        MethodChoice::Automatic
+    };
+    let (map, method) = count_map(failure, grid, choice, &opts, report)?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let doc = FailureDoc::of(failure.mode());
@@ -281,11 +283,16 @@ fn run_locked(
         let reached = map.all.iter().flatten().filter(|c| **c > 0).count() as f64 * cell;
         let _ = writeln!(
             s,
-            "{}: joint {} locked at {angle}, {} x {} cells, homotopy continuation, {:.3} s",
+            "{}: joint {} locked at {angle}, {} x {} cells, {}, {:.3} s",
             chain.name(),
             failure.joint().number(),
             g.n(),
             g.n(),
+            if method == freeswing::Method::Numeric {
+                "numeric solver (counts are what the starts find)"
+            } else {
+                "homotopy continuation (the interval search where it was not complete)"
+            },
             seconds
         );
         let _ = writeln!(s, "  reachable by the locked arm: {reached:.3} m^2");

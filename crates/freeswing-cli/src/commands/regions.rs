@@ -24,7 +24,6 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         arm::failure(chain, &args.arm, args.failed_joint)?,
         &args.mode,
     )?;
-    let k = failure.joint();
     let plane = Plane::check_for(&failure, plane_arg(args.plane.as_deref())?)?;
     let start = Instant::now();
     // For a redundant arm the regions say whether a stable rest reaches them, so the stability
@@ -56,7 +55,7 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     outputs.picture(|| {
-        let title = format!("{}: regions, joint {} failed", chain.name(), k.number());
+        let title = format!("{}: regions, {}", chain.name(), arm::how(&failure));
         let curves: Vec<&Curve> = t
             .curves
             .iter()
@@ -69,9 +68,9 @@ pub(crate) fn run(args: &RegionsArgs) -> Result<(), CliError> {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: joint {} failed, {} regions, {:.2} s",
+            "{}: {}, {} regions, {:.2} s",
             chain.name(),
-            k.number(),
+            arm::how(&failure),
             r.regions.len(),
             seconds
         );

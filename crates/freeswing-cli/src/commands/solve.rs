@@ -3,10 +3,10 @@
 use crate::arm;
 use crate::cli::{SolveArgs, parse_values};
 use crate::error::CliError;
-use crate::output::{Outputs, finish};
+use crate::output::{Outputs, finish, number};
 use crate::progress::Progress;
-use freeswing::documents::{LockedSolveDoc, SolveDoc};
-use freeswing::{Failure, FailureMode, LockedSolver, MethodChoice, PointSolver, SolveOptions};
+use freeswing::documents::SolveDoc;
+use freeswing::{FailureMode, MethodChoice, PointSolver, SolveOptions};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -56,8 +56,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         }
     };
     match failure.mode() {
-        FailureMode::Free => {}
-        FailureMode::LockedAt(_) => return run_locked(args, &failure, &points, outputs),
+        FailureMode::Free | FailureMode::LockedAt(_) => {}
         mode => {
             return Err(CliError::Usage(format!(
                 "solve answers a joint that swings freely or is locked at a value (--failure free or locked=A), not {mode}: the configurations at a point belong to one lock value"
@@ -106,103 +105,6 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
         results,
     };
     finish(outputs, args.json.as_deref(), &batch, || batch_text(&batch))
-}
-
-/// `solve --failure locked=A`: the locked arm's configurations at each point
-/// ([`LockedSolver`]), a document per point (a batch of them with `--points`).
-fn run_locked(
-    args: &SolveArgs,
-    failure: &Failure<'_>,
-    points: &[Vec<f64>],
-    outputs: Outputs,
-) -> Result<(), CliError> {
-    if args.numeric || args.intervals {
-        return Err(CliError::Usage(
-            "--numeric and --intervals choose among the rest solvers; a locked joint's configurations are solved by homotopy (the interval search where homotopy is not complete)".into(),
-        ));
-    }
-    let solver = LockedSolver::new(failure, args.seed)?;
-    let progress = Progress::new(args.quiet || args.points.is_none());
-    let done = AtomicUsize::new(0);
-    let total = points.len();
-    let results: Vec<LockedSolveDoc> = points
-        .par_iter()
-        .map(|p| {
-            let found = solver.solve(p)?;
-            progress.set("solve", done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(LockedSolveDoc::of(failure, p.clone(), &found)?)
-        })
-        .collect::<Result<_, CliError>>()?;
-    progress.finish();
-    if args.points.is_none() {
-        let r = &results[0];
-        return finish(outputs, args.json.as_deref(), r, || locked_text(r));
-    }
-    #[derive(serde::Serialize)]
-    struct LockedBatch<'a> {
-        arm: String,
-        failed_joint: usize,
-        failure: &'a freeswing::workspace::FailureDoc,
-        complete: bool,
-        results: &'a [LockedSolveDoc],
-    }
-    let batch = LockedBatch {
-        arm: failure.chain().name().into(),
-        failed_joint: failure.joint().number(),
-        failure: &results[0].failure,
-        complete: results.iter().all(|r| r.complete),
-        results: &results,
-    };
-    finish(outputs, args.json.as_deref(), &batch, || {
-        let mut t = String::new();
-        for r in &results {
-            t.push_str(&locked_text(r));
-        }
-        t
-    })
-}
-
-fn locked_text(r: &LockedSolveDoc) -> String {
-    let mut t = String::new();
-    let at: Vec<String> = r.point.iter().map(|v| v.to_string()).collect();
-    let angle = r.failure.angle.unwrap_or(f64::NAN);
-    let _ = writeln!(
-        t,
-        "{}: joint {} locked at {angle}, tip at ({}), {}{}",
-        r.arm,
-        r.failed_joint,
-        at.join(", "),
-        match (r.method, r.paths, r.boxes) {
-            ("homotopy", Some(p), _) => format!("homotopy continuation, {p} paths"),
-            (_, _, Some(b)) => format!("interval search, {b} boxes"),
-            _ => r.method.to_string(),
-        },
-        if r.complete {
-            ": complete, every real solution certified"
-        } else {
-            ": NOT complete (paths failed or ended uncertified, and the interval search did not decide)"
-        }
-    );
-    let _ = writeln!(
-        t,
-        "{} configurations of the locked arm reach the point{}{}",
-        r.n_all,
-        if r.limits {
-            " within the joint limits"
-        } else {
-            ""
-        },
-        if r.dropped > 0 {
-            format!(" ({} more outside them)", r.dropped)
-        } else {
-            String::new()
-        }
-    );
-    for s in &r.solutions {
-        let q: Vec<String> = s.q.iter().map(|v| format!("{v:.6}")).collect();
-        let _ = writeln!(t, "  q = [{}]", q.join(", "));
-    }
-    t
 }
 
 /// The points of a `--points` file: one a line, `m` comma-separated coordinates each.
@@ -329,11 +231,15 @@ fn text(result: &SolveDoc, homotopy_note: Option<&freeswing::rests::Unavailable>
         ),
         _ => "polynomial method".to_string(),
     };
+    let locked = result.failure.angle;
+    let how = match locked {
+        Some(a) => format!("joint {} locked at {}", result.failed_joint, number(a, 4)),
+        None => format!("joint {} failed", result.failed_joint),
+    };
     let _ = writeln!(
         t,
-        "{}: joint {} failed, tip at ({}), {method}",
+        "{}: {how}, tip at ({}), {method}",
         result.arm,
-        result.failed_joint,
         at.join(", ")
     );
     if let Some(note) = &result.answered_note {
@@ -385,7 +291,9 @@ fn text(result: &SolveDoc, homotopy_note: Option<&freeswing::rests::Unavailable>
             } else {
                 String::new()
             },
-            if on_stop > 0 {
+            if locked.is_some() {
+                " (every one held by the lock)".to_string()
+            } else if on_stop > 0 {
                 format!(", {on_stop} on a stop of joint {}", result.failed_joint)
             } else {
                 String::new()

@@ -100,11 +100,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         } else {
             None
         };
-        let title = format!(
-            "{}: boundary traces, joint {} failed",
-            chain.name(),
-            k.number()
-        );
+        let title = format!("{}: boundary traces, {}", chain.name(), arm::how(&failure));
         let refs: Vec<&Curve> = curves.iter().collect();
         Ok(trace_scene(chain, &refs, plane, map.as_ref(), &title))
     })?;
@@ -113,9 +109,9 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: joint {} failed, {} curves from {} starts ({} converged), {:.3} s",
+            "{}: {}, {} curves from {} starts ({} converged), {:.3} s",
             chain.name(),
-            k.number(),
+            arm::how(&failure),
             curves.len(),
             t.starts_tried,
             converged,
@@ -127,7 +123,9 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
             if let Some(a) = c.torque {
                 what.push(format!("tau = {a}"));
             }
-            if c.rest.is_stop() {
+            if c.rest == freeswing::model::RestKind::Locked {
+                what.push(format!("{k} locked"));
+            } else if c.rest.is_stop() {
                 what.push(format!("{k} on its {}", c.rest));
             }
             for l in &c.at_limits {

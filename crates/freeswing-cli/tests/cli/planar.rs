@@ -471,11 +471,13 @@ fn families_are_answered_with_reachability() {
     assert!(cut["family_dimension"].as_u64().unwrap() >= 1);
 }
 
-/// docs/failure-modes.md: a joint locked at a value on `solve` and `map` (the locked arm's
-/// configurations; the planar arm's elbow locked at A leaves links of 1 and 2|cos(A/2)|, two
-/// configurations inside their annulus), and the modes the other methods refuse.
+/// docs/failure-modes.md: a joint locked at a value on `solve`, `map`, `trace` and `regions` (the
+/// locked arm's configurations, held as on a stop that never lets go; the planar arm's elbow
+/// locked at A leaves links of 1 and L = 2|cos(A/2)|: two configurations inside their annulus,
+/// its two circles the boundary, its regions the inner disc and the annulus of area 4 pi L), and
+/// the sweeps the pointwise methods refuse.
 #[test]
-fn a_locked_joint_on_solve_and_map() {
+fn a_locked_joint_on_solve_map_trace_and_regions() {
     let s = json_of(&[
         "solve",
         "paper-planar",
@@ -492,10 +494,11 @@ fn a_locked_joint_on_solve_and_map() {
     assert_eq!(s["failure"]["angle"], 0.0);
     assert_eq!(s["complete"], true);
     assert_eq!(s["n_all"], 2);
+    assert_eq!(s["n_stable"], 2);
     for c in s["solutions"].as_array().unwrap() {
         assert_eq!(c["q"][2], 0.0);
-        assert!((c["tip"][0].as_f64().unwrap() - 2.0).abs() < 1e-9);
-        assert!((c["tip"][1].as_f64().unwrap() - 0.5).abs() < 1e-9);
+        assert_eq!(c["rest"], "locked");
+        assert!(c["residual"].as_f64().unwrap() < 1e-9);
     }
     let free = json_of(&[
         "solve",
@@ -509,6 +512,8 @@ fn a_locked_joint_on_solve_and_map() {
     ]);
     assert_eq!(free["failure"]["mode"], "free");
     // The map's reached area against the annulus's 4 pi L, L = 2 cos(0.35).
+    let l = 2.0 * 0.35f64.cos();
+    let want = 4.0 * std::f64::consts::PI * l;
     let m = json_of(&[
         "map",
         "paper-planar",
@@ -522,6 +527,8 @@ fn a_locked_joint_on_solve_and_map() {
         "-",
     ]);
     assert_eq!(m["failure"]["angle"], 0.7);
+    assert_eq!(m["method"], "homotopy");
+    assert_eq!(m["incomplete_cells"].as_array().unwrap().len(), 0);
     let e: Vec<f64> = m["grid"]["extent"]
         .as_array()
         .unwrap()
@@ -541,21 +548,68 @@ fn a_locked_joint_on_solve_and_map() {
         "counts 0 and 2 only (1 on the boundary circles): {h:?}"
     );
     let area = (h[1] + h[2]) as f64 * cell;
-    let want = 4.0 * std::f64::consts::PI * 2.0 * 0.35f64.cos();
     assert!((area - want).abs() < 0.03 * want, "{area} against {want}");
     assert_eq!(m["stable_counts"], m["all_counts"]);
+    // The boundary: the circles of radius 1 + L and 1 - L, traced with the joint held.
+    let t = json_of(&[
+        "trace",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0.7",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(t["failure"]["angle"], 0.7);
+    let curves = t["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 2, "{curves:?}");
+    let mut radii: Vec<f64> = curves
+        .iter()
+        .map(|c| {
+            assert_eq!(c["closed"], true);
+            let r: Vec<f64> = c["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| {
+                    p["tip"][0]
+                        .as_f64()
+                        .unwrap()
+                        .hypot(p["tip"][1].as_f64().unwrap())
+                })
+                .collect();
+            let (lo, hi) = r
+                .iter()
+                .fold((f64::MAX, 0.0f64), |a, &v| (a.0.min(v), a.1.max(v)));
+            assert!(hi - lo < 1e-6, "a circle: {lo} to {hi}");
+            lo
+        })
+        .collect();
+    radii.sort_by(f64::total_cmp);
+    assert!(
+        (radii[0] - (l - 1.0)).abs() < 1e-6 && (radii[1] - (l + 1.0)).abs() < 1e-6,
+        "{radii:?}"
+    );
+    let r = json_of(&[
+        "regions",
+        "paper-planar",
+        "--failed-joint",
+        "3",
+        "--failure",
+        "locked=0.7",
+        "--json",
+        "-",
+    ]);
+    let regions = r["regions"].as_array().unwrap();
+    let annulus = regions.iter().find(|g| g["all"] == 2).unwrap();
+    assert_eq!(annulus["stable"], 2);
+    assert_eq!(annulus["certain"], true);
+    assert!((annulus["area"].as_f64().unwrap() - want).abs() < 1e-3 * want);
+    let disc = regions.iter().find(|g| g["all"] == 0).unwrap();
+    let inner = std::f64::consts::PI * (l - 1.0).powi(2);
+    assert!((disc["area"].as_f64().unwrap() - inner).abs() < 1e-3 * inner);
     for (args, says) in [
-        (
-            vec![
-                "trace",
-                "paper-planar",
-                "--failed-joint",
-                "2",
-                "--failure",
-                "locked=0",
-            ],
-            "does not compute the locked=0 failure mode",
-        ),
         (
             vec![
                 "regions",
@@ -582,17 +636,14 @@ fn a_locked_joint_on_solve_and_map() {
         ),
         (
             vec![
-                "solve",
+                "trace",
                 "paper-planar",
                 "--failed-joint",
                 "2",
                 "--failure",
-                "locked=0",
-                "--numeric",
-                "--at",
-                "1,1",
+                "locked",
             ],
-            "--numeric",
+            "does not compute the locked failure mode",
         ),
     ] {
         let out = freeswing(&args);

@@ -4,7 +4,7 @@
 use super::arm::{PlaneArg, trace_options};
 use super::detach::{self, Stop};
 use super::{document, to_py, volume};
-use freeswing::documents::{LockedSolveDoc, RegionsDoc, SolveDoc, TraceDoc};
+use freeswing::documents::{RegionsDoc, SolveDoc, TraceDoc};
 use freeswing::model::LimitPolicy;
 use freeswing::regions::RegionOptions;
 use freeswing::trace::CurveKind;
@@ -17,14 +17,6 @@ use numpy::ndarray::Array2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Arc;
-
-/// A solve's document: the rests of a free-swinging joint, or a locked arm's configurations.
-#[derive(serde::Serialize)]
-#[serde(untagged)]
-enum Solved {
-    Rests(SolveDoc),
-    Locked(LockedSolveDoc),
-}
 
 /// Which failure: the joint (from 1), the limit policy, the torque bound, the mode.
 #[derive(Clone, Copy, Debug)]
@@ -208,8 +200,8 @@ impl Failure {
     /// `intervals=True` the interval search first), else (or with `numeric=True`) the numeric
     /// solver from `starts` seeded starts; when the rests form a family (a redundant arm) the
     /// counts are `None` and `solutions` holds up to `witnesses` of them, stable first. A failure
-    /// locked at a value (`with_mode("locked=A")`) gives the locked arm's configurations instead
-    /// (the library's `LockedSolver`; the keys of `freeswing solve --failure locked=A --json`).
+    /// locked at a value (`with_mode("locked=A")`) gives the locked arm's configurations, each
+    /// held as on a stop (`"rest": "locked"`, stable).
     #[pyo3(signature = (point, numeric=false, starts=None, seed=None, witnesses=5, intervals=false))]
     #[allow(clippy::too_many_arguments)]
     fn solve<'py>(
@@ -250,20 +242,8 @@ impl Failure {
                 )));
             }
             opts.validate().map_err(|e| to_py(e.into()))?;
-            if let freeswing::FailureMode::LockedAt(_) = failure.mode() {
-                if numeric || intervals {
-                    return Err(PyValueError::new_err(
-                        "numeric and intervals choose among the rest solvers; a locked joint's configurations are solved by homotopy (the interval search where homotopy is not complete)",
-                    ));
-                }
-                let solver = freeswing::LockedSolver::new(failure, opts.seed)
-                    .map_err(|e| to_py(e.into()))?;
-                let found = solver.solve(&point).map_err(|e| to_py(e.into()))?;
-                let doc = LockedSolveDoc::of(failure, point, &found).map_err(to_py)?;
-                return Ok(Solved::Locked(doc));
-            }
             let found = freeswing::solve_at(failure, &point, choice, &opts).map_err(to_py)?;
-            Ok(Solved::Rests(SolveDoc::of(failure, point, &found, witnesses)))
+            Ok(SolveDoc::of(failure, point, &found, witnesses))
         })?;
         document(py, &doc)
     }

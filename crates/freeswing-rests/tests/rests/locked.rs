@@ -1,15 +1,18 @@
-//! The locked solver (docs/failure-modes.md, `locked=A`) against an independent second method on
-//! random spatial four-joint arms: Newton's method from many random starts on the tip rows of
-//! the arm of one joint fewer that `Chain::locked` writes out (its own kinematics, not the
-//! polynomial system's); and against the closed form of the paper's planar arm locked at its
+//! A joint locked at a value (docs/failure-modes.md, `locked=A`: held as on a stop that never
+//! lets go, `RestKind::Locked`) through the one point solver, against an independent second
+//! method on random spatial four-joint arms: Newton's method from many random starts on the tip
+//! rows of the arm of one joint fewer that `Chain::locked` writes out (its own kinematics, not
+//! the polynomial system's); and against the closed form of the paper's planar arm locked at its
 //! elbow (a two-link arm: two configurations inside its annulus, none outside).
 
+use freeswing_gravity::Stability;
+use freeswing_model::RestKind;
 use freeswing_model::testing::{arb_chain_with, arb_configuration, arb_kind};
 use freeswing_model::{
     Chain, Failure, FailureMode, JacobianRows, JointKind, Kinematics, ModelError, embedded,
 };
 use freeswing_polyroot::rng::SplitMix64;
-use freeswing_rests::{LockedSolver, MethodChoice, PointSolver, RestsError, SolveOptions};
+use freeswing_rests::{Method, MethodChoice, PointSolver, RestsError, SolveOptions};
 use proptest::prelude::*;
 
 use crate::point_solver::same_pose;
@@ -88,14 +91,15 @@ proptest! {
         let failure = Failure::with_policy(&chain, chain.joint_number(k + 1).unwrap(),
             freeswing_model::LimitPolicy::Ignore).unwrap()
             .with_mode(FailureMode::LockedAt(value)).unwrap();
-        let solver = LockedSolver::new(&failure, 1);
-        prop_assume!(solver.is_ok());
-        let solver = solver.unwrap();
+        let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        prop_assume!(solver.method() == Method::Homotopy);
         let reduced = chain.locked(chain.joint_number(k + 1).unwrap(), value).unwrap();
         let p = tip(&chain, &q0);
         let s = solver.solve(&p).unwrap();
         let scale = chain.length_scale();
-        for q in &s.configurations {
+        prop_assert!(s.rests.iter().all(|r| r.rest == RestKind::Locked && r.stability == Stability::Stable));
+        let configurations: Vec<&Vec<f64>> = s.rests.iter().map(|r| &r.q).collect();
+        for q in &configurations {
             prop_assert_eq!(q[k], value);
             // Every configuration puts the reduced arm's tip (its own kinematics) on the point.
             let t = tip(&reduced, &without(q, k));
@@ -104,8 +108,8 @@ proptest! {
         }
         prop_assume!(s.complete);
         prop_assert!(
-            s.configurations.iter().any(|q| same_pose(&chain, q, &q0, 1e-6)),
-            "the configuration the point came from, {q0:?}, is not among {:?}", s.configurations
+            configurations.iter().any(|q| same_pose(&chain, q, &q0, 1e-6)),
+            "the configuration the point came from, {q0:?}, is not among {configurations:?}"
         );
         // Newton on the reduced arm finds nothing the complete set lacks (an isolated
         // configuration of it; a singular one Newton only creeps towards is left out).
@@ -113,8 +117,8 @@ proptest! {
             let mut full = q.clone();
             full.insert(k, value);
             prop_assert!(
-                s.configurations.iter().any(|c| same_pose(&chain, c, &full, 1e-5)),
-                "Newton's {full:?} is not among the locked solver's {:?}", s.configurations
+                configurations.iter().any(|c| same_pose(&chain, c, &full, 1e-5)),
+                "Newton's {full:?} is not among the point solver's {configurations:?}"
             );
         }
     }
@@ -129,7 +133,8 @@ fn the_planar_arm_locked_at_its_elbow_is_a_two_link_arm() {
             .unwrap()
             .with_mode(FailureMode::LockedAt(a))
             .unwrap();
-        let solver = LockedSolver::new(&failure, 1).unwrap();
+        let solver = PointSolver::new(&failure, MethodChoice::Automatic, SolveOptions::default());
+        assert_eq!(solver.method(), Method::Homotopy);
         // Links 1 and L = 2 |cos(a / 2)|: the annulus between |1 - L| and 1 + L.
         let l = 2.0 * (a / 2.0_f64).cos().abs();
         let (inner, outer) = ((1.0 - l).abs(), 1.0 + l);
@@ -142,33 +147,37 @@ fn the_planar_arm_locked_at_its_elbow_is_a_two_link_arm() {
             let s = solver.solve(&[r * t.cos(), r * t.sin()]).unwrap();
             assert!(s.complete);
             let want = if r > inner && r < outer { 2 } else { 0 };
-            assert_eq!(s.configurations.len(), want, "a = {a}, r = {r}");
+            assert_eq!(s.count(), want, "a = {a}, r = {r}");
+            assert_eq!(s.stable_count(), want);
         }
     }
 }
 
 #[test]
-fn the_locked_solver_and_the_rest_solvers_each_refuse_the_other_s_mode() {
+fn sweeps_are_refused_and_a_redundant_locked_arm_gives_a_family() {
     let arm = embedded::load("paper-spatial").unwrap();
     let free = Failure::from_number(&arm, 2).unwrap();
-    assert!(matches!(
-        LockedSolver::new(&free, 1),
-        Err(RestsError::Model(ModelError::ModeNotAvailable { .. }))
-    ));
-    let locked = free.with_mode(FailureMode::LockedAt(0.3)).unwrap();
-    let solver = PointSolver::new(&locked, MethodChoice::Automatic, SolveOptions::default());
+    let any = free.with_mode(FailureMode::Locked { values: 9 }).unwrap();
+    let solver = PointSolver::new(&any, MethodChoice::Automatic, SolveOptions::default());
     assert!(matches!(
         solver.solve(&[1.0, 0.5, 1.0]),
         Err(RestsError::Model(ModelError::ModeNotAvailable { .. }))
     ));
-    // A seven-joint arm locked leaves six joints for three rows: configurations form families.
+    // A seven-joint arm locked leaves six joints for three rows: its configurations at a point
+    // form a family, which the numeric solver samples.
     let seven = freeswing_model::testing::seven_joint_chain();
-    let f = Failure::from_number(&seven, 3)
+    let q0 = vec![0.3, 0.5, -0.2, 0.2, 0.4, -0.3, 0.1];
+    let f = Failure::from_number(&seven, 4)
         .unwrap()
-        .with_mode(FailureMode::LockedAt(0.2))
+        .with_mode(FailureMode::LockedAt(q0[3]))
         .unwrap();
-    assert!(matches!(
-        LockedSolver::new(&f, 1),
-        Err(RestsError::Locked(_))
-    ));
+    let solver = PointSolver::new(&f, MethodChoice::Automatic, SolveOptions::default());
+    assert_eq!(solver.method(), Method::Numeric);
+    let s = solver.solve(&tip(&seven, &q0)).unwrap();
+    assert!(s.is_family() && !s.rests.is_empty());
+    assert!(
+        s.rests
+            .iter()
+            .all(|r| r.rest == RestKind::Locked && r.q[3] == q0[3])
+    );
 }

@@ -103,6 +103,7 @@ fn rest_of(s: &PlanarSolution) -> SweepRest {
         RestKind::Free => SweepRest::Free,
         RestKind::LowerStop => SweepRest::Lower,
         RestKind::UpperStop => SweepRest::Upper,
+        RestKind::Locked => panic!("the polynomial method solves free-swinging joints only"),
     }
 }
 

@@ -322,7 +322,7 @@ pub fn trace_with_progress(
     opts: &TraceOptions,
     progress: &ProgressFn<'_>,
 ) -> Result<Trace, TraceError> {
-    failure.require_free("the tracer")?;
+    failure.require_pointwise("the tracer")?;
     opts.validate()?;
     let chain = failure.chain();
     let n = chain.dof();

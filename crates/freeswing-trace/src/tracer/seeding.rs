@@ -85,7 +85,8 @@ pub(super) fn families(failure: &Failure<'_>, kinds: &[CurveKind]) -> Vec<Family
                 ));
             }
         }
-        if wanted(CurveKind::Release) {
+        // A lock never lets go: no release curve.
+        if wanted(CurveKind::Release) && rest != RestKind::Locked {
             // The edge of the band next to the stop: tau_K = +T pushes into the lower stop.
             let level = match (rest, failure.is_partial()) {
                 (_, false) => Level::Free,

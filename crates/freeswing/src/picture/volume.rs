@@ -387,7 +387,14 @@ pub fn report_scene(report: &Report) -> Scene {
     let mut scene = Scene::new(width as u32, height as u32);
     scene.items.push(Item::Text(
         (width / 2.0, 28.0),
-        format!("{arm}: workspace left after each joint fails"),
+        if extra.is_empty() {
+            format!("{arm}: workspace left after each joint fails")
+        } else {
+            format!(
+                "{arm}: workspace left after each joint fails: swinging freely, {}",
+                extra.iter().map(|e| e.1).collect::<Vec<_>>().join(", ")
+            )
+        },
         15.0,
         Rgb::BLACK,
         Anchor::Middle,
