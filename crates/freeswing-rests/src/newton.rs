@@ -31,7 +31,7 @@ const STACK_ROWS: usize = 16;
 
 /// Solves `(DF DF^T) y = b` in place (`b` becomes `y`, one entry per row of `df`): the Gram
 /// matrix is symmetric, positive definite where `DF` has full row rank, so by Cholesky (LU
-/// where rounding spoils definiteness, see [`solve_symmetric_in_place`]); `false` when it is singular or
+/// where rounding spoils definiteness, see `small::solve_symmetric_in_place`); `false` when it is singular or
 /// the solution is not finite, with `b` then unspecified.
 #[inline]
 pub fn gram_solve(df: &DMatrix<f64>, b: &mut [f64]) -> bool {

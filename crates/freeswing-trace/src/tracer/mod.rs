@@ -123,7 +123,7 @@ pub struct Curve {
     pub ends: [CurveStatus; 2],
     /// At an end where an actuated joint reached a limit ([`CurveStatus::JointLimit`]): that
     /// joint and limit. The curve meets there the curve of the same kind with that joint held
-    /// too, which the tracer follows from this end ([`FoundBy::ends`]).
+    /// too, which the tracer follows from this end (`FoundBy::ends`).
     pub end_limits: [Option<AtLimit>; 2],
     /// How many starts converged onto it (random and aimed: [`Curve::found_by`]).
     pub starts: usize,
