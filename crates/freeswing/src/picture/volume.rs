@@ -488,49 +488,29 @@ pub fn report_scene(report: &Report) -> Scene {
     } else {
         height - 40.0
     };
-    scene
-        .items
-        .push(Item::Rect(left, y - 11.0, 14.0, 14.0, STABLE));
-    scene.items.push(Item::Text(
-        (left + 20.0, y),
-        "stable".into(),
-        12.0,
-        Rgb::BLACK,
-        Anchor::Start,
-    ));
-    scene
-        .items
-        .push(Item::Rect(left + 80.0, y - 11.0, 14.0, 14.0, NEUTRAL));
-    scene.items.push(Item::Text(
-        (left + 100.0, y),
-        "neutral".into(),
-        12.0,
-        Rgb::BLACK,
-        Anchor::Start,
-    ));
-    scene
-        .items
-        .push(Item::Rect(left + 170.0, y - 11.0, 14.0, 14.0, UNSTABLE));
-    scene.items.push(Item::Text(
-        (left + 190.0, y),
-        "only unstably (shares of the healthy volume)".into(),
-        12.0,
-        Rgb::BLACK,
-        Anchor::Start,
-    ));
-    let mut xl = left;
-    for (rgb, name) in &extra {
-        let y2 = y + 22.0;
-        scene
-            .items
-            .push(Item::Rect(xl, y2 - 11.0, 14.0, 14.0, *rgb));
+    // A swatch and its name per entry: the free-swinging labels on one line, the other modes
+    // below.
+    let mut entry = |x: f64, y: f64, rgb: Rgb, name: &str| {
+        scene.items.push(Item::Rect(x, y - 11.0, 14.0, 14.0, rgb));
         scene.items.push(Item::Text(
-            (xl + 20.0, y2),
-            (*name).into(),
+            (x + 20.0, y),
+            name.into(),
             12.0,
             Rgb::BLACK,
             Anchor::Start,
         ));
+    };
+    entry(left, y, STABLE, "stable");
+    entry(left + 80.0, y, NEUTRAL, "neutral");
+    entry(
+        left + 170.0,
+        y,
+        UNSTABLE,
+        "only unstably (shares of the healthy volume)",
+    );
+    let mut xl = left;
+    for (rgb, name) in &extra {
+        entry(xl, y + 22.0, *rgb, name);
         xl += 40.0 + 7.0 * name.len() as f64;
     }
     scene
