@@ -42,6 +42,40 @@ pub(crate) enum Command {
     /// Merge the part files of `report --shard I/N` or `workspace --shard I/N` into the result
     /// the unsharded run writes.
     Merge(MergeArgs),
+    /// A task study: which of your targets the arm still reaches after each joint fails (with a
+    /// stable rest, only unstably, or not), with witnesses, and with failure rates how likely
+    /// each target is still reachable at the end of a mission (docs/tasks.md).
+    Task(TaskArgs),
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct TaskArgs {
+    #[command(flatten)]
+    pub(crate) arm: ArmArg,
+    /// The targets: one point a line, comma-separated (x,y for a planar arm, x,y,z otherwise, in
+    /// metres; blank lines and lines starting with # are skipped).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) targets: std::path::PathBuf,
+    /// The joints whose failure is studied, comma-separated, from 1 [default: every joint].
+    #[arg(long, value_name = "J1,J2,...", value_delimiter = ',')]
+    pub(crate) joints: Option<Vec<usize>>,
+    /// The probability that each joint fails over the mission, one per joint of the arm,
+    /// comma-separated, summing to at most 1 (at most one joint fails).
+    #[arg(long, value_name = "P1,P2,...", value_parser = parse_values)]
+    pub(crate) rates: Option<Values>,
+    /// Random starts of the numeric solver per target and joint (arms neither the polynomial
+    /// method nor homotopy takes); they stop at the first stable rest.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub(crate) starts: usize,
+    /// Seed of the numeric solver's starts (each target adds its index).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Write the study as JSON (docs/json.md) to FILE; on stdout without FILE or with "-".
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    pub(crate) json: Option<std::path::PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
 }
 
 /// The arm to work on.

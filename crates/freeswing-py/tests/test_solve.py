@@ -113,3 +113,17 @@ def test_a_locked_joint_is_solved_mapped_and_traced_as_on_the_command_line():
     assert t["failure"] == {"mode": "locked", "angle": 0.0} and len(t["curves"]) == 2
     with pytest.raises(ValueError, match="does not compute"):
         freeswing.load("paper-planar").failure(3).with_mode("braked").solve([2.0, 0.5])
+
+
+def test_a_task_study_matches_the_command_line(tmp_path):
+    """docs/tasks.md: Arm.task is the library's study, the document freeswing task writes."""
+    points = [[0.41, -1.01], [1.5, 1.5], [5.0, 0.0]]
+    got = plain(freeswing.load("paper-planar").task(points, rates=[0.1, 0.2, 0.3]))
+    f = tmp_path / "targets.txt"
+    f.write_text("\n".join(",".join(map(str, p)) for p in points))
+    doc = cli_json("task", "paper-planar", "--targets", str(f), "--rates", "0.1,0.2,0.3")
+    doc.pop("schema")
+    same(got, doc)
+    assert got["targets"][0]["joints"][1]["reachable"] == "stable"
+    with pytest.raises(ValueError, match="summing to at most 1"):
+        freeswing.load("paper-planar").task(points, rates=[0.5, 0.5, 0.5])

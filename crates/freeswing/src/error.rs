@@ -39,6 +39,9 @@ pub enum Error {
     /// The voxel workspace.
     #[error(transparent)]
     Workspace(#[from] freeswing_workspace::WorkspaceError),
+    /// A task study's input.
+    #[error(transparent)]
+    Task(#[from] crate::task::TaskError),
 }
 
 impl From<ArmFileError> for Error {

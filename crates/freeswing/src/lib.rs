@@ -26,6 +26,7 @@ pub mod documents;
 mod error;
 mod files;
 pub mod picture;
+pub mod task;
 
 pub use freeswing_gravity as gravity;
 pub use freeswing_model as model;

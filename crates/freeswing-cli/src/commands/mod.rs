@@ -7,6 +7,7 @@ mod parts;
 mod regions;
 mod report;
 mod solve;
+mod task;
 mod torque;
 mod trace;
 pub(crate) mod workspace;
@@ -26,6 +27,7 @@ pub(crate) fn run(cli: Cli) -> Result<(), CliError> {
         Command::Workspace(a) => workspace::run(&a),
         Command::Report(a) => report::run(&a),
         Command::Merge(a) => parts::merge(&a),
+        Command::Task(a) => task::run(&a),
     }
 }
 

@@ -108,7 +108,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
 }
 
 /// The points of a `--points` file: one a line, `m` comma-separated coordinates each.
-fn read_points(
+pub(crate) fn read_points(
     file: &std::path::Path,
     m: usize,
     coordinates: &str,

@@ -652,3 +652,59 @@ fn a_locked_joint_on_solve_map_trace_and_regions() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+/// `freeswing task` (docs/tasks.md): a targets file, the verdicts per joint, the probability, the
+/// table, and bad rates refused with exit 2.
+#[test]
+fn a_task_study_of_the_planar_arm() {
+    let file = tmp("task", "targets.txt");
+    std::fs::write(
+        &file,
+        "# two targets and one out of reach\n0.41,-1.01\n\n1.5,1.5\n5,0\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let s = json_of(&[
+        "task",
+        "paper-planar",
+        "--targets",
+        f,
+        "--rates",
+        "0.1,0.2,0.3",
+        "--json",
+        "-",
+    ]);
+    let targets = s["targets"].as_array().unwrap();
+    assert_eq!(targets.len(), 3);
+    assert_eq!(targets[0]["joints"][1]["reachable"], "stable");
+    assert_eq!(targets[2]["healthy"]["evidence"], "beyond_reach");
+    assert_eq!(targets[2]["probability"], 0.0);
+    // (0.41, -1.01): P = 0.4 h + the rates of the joints that keep it stably.
+    let kept: f64 = targets[0]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|j| j["reachable"] == "stable")
+        .map(|j| [0.1, 0.2, 0.3][j["joint"].as_u64().unwrap() as usize - 1])
+        .sum();
+    assert!((targets[0]["probability"].as_f64().unwrap() - (0.4 + kept)).abs() < 1e-12);
+    assert_eq!(s["healthy_reached"], 2);
+    let out = freeswing(&["task", "paper-planar", "--targets", f, "--joints", "2"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("3 targets, 2 reached by the healthy arm"),
+        "{text}"
+    );
+    assert!(text.contains("worst: joint 2"), "{text}");
+    for (extra, says) in [
+        (vec!["--rates", "0.5,0.5,0.5"], "summing to at most 1"),
+        (vec!["--joints", "4"], "each one of 1 to 3"),
+    ] {
+        let mut args = vec!["task", "paper-planar", "--targets", f];
+        args.extend(extra);
+        let out = freeswing(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(says));
+    }
+}

@@ -282,6 +282,49 @@ impl Arm {
         document(py, &report)
     }
 
+    /// A task study (docs/tasks.md, the library's `freeswing::task::study`): for each point of
+    /// `targets` (a sequence of `(x, y)` or `(x, y, z)`), whether the healthy arm reaches it and
+    /// whether the arm with each joint of `joints` (from 1; default every joint) swinging freely
+    /// reaches it with a stable rest, at best a neutral one, only unstably or not, with a
+    /// witness; with `rates` (one failure probability per joint, summing to at most 1) each
+    /// target's probability of being reachable at the end of a mission. A dict with the keys of
+    /// `freeswing task --json`. Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (targets, joints=None, rates=None, starts=None, seed=None, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn task<'py>(
+        &self,
+        py: Python<'py>,
+        targets: Vec<Vec<f64>>,
+        joints: Option<Vec<usize>>,
+        rates: Option<Vec<f64>>,
+        starts: Option<usize>,
+        seed: Option<u64>,
+        ignore_limits: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let defaults = freeswing::task::TaskOptions::default();
+        let opts = freeswing::task::TaskOptions {
+            joints,
+            rates,
+            numeric: freeswing::SolveOptions {
+                starts: starts.unwrap_or(defaults.numeric.starts),
+                seed: seed.unwrap_or(defaults.numeric.seed),
+                ..defaults.numeric.clone()
+            },
+        };
+        let arm = Arc::clone(&self.arm);
+        let s = detach::run(py, move |stop: &Stop| {
+            freeswing::task::study(
+                &arm.chain,
+                policy(ignore_limits),
+                &targets,
+                &opts,
+                &|_, _| stop.check(),
+            )
+            .map_err(to_py)
+        })?;
+        document(py, &s)
+    }
+
     /// Part `index` (from 1) of `count` of the report's work (the joints `j` with
     /// `(j - 1) mod count = index - 1`, the healthy arm in part 1), as a dict of plain data
     /// (the part document of docs/json.md; it pickles, so a Dask worker can hand it back);

@@ -4,4 +4,5 @@
 mod hostile;
 mod limits;
 mod real_arms;
+mod task;
 mod volumes;

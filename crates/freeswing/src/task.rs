@@ -1,0 +1,476 @@
+//! Task studies (docs/tasks.md): which of the user's own targets the arm still reaches after each
+//! joint's failure, with a witness configuration and the method's evidence, and with per-joint
+//! failure probabilities how likely each target is still reachable at the end of a mission.
+
+use crate::error::Error;
+use freeswing_model::{Chain, Failure, JointIndex, Kinematics, LimitPolicy};
+use freeswing_polyroot::rng::SplitMix64;
+use freeswing_rests::{Method, MethodChoice, PointSolver, Reach, SolveOptions};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The most targets one study takes.
+pub const MAX_TARGETS: usize = 10_000_000;
+
+/// Random starts of the healthy arm's search for a target no failure's rest reaches.
+pub const HEALTHY_STARTS: usize = 64;
+
+/// Why a task study was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TaskError {
+    /// No target.
+    #[error("the study has no target")]
+    NoTargets,
+    /// More targets than [`MAX_TARGETS`].
+    #[error("{0} targets: a study takes at most {MAX_TARGETS}")]
+    TooManyTargets(usize),
+    /// A target of the wrong size or not finite.
+    #[error("target {index} is {point:?}: this arm's targets are {rows} finite coordinates")]
+    BadTarget {
+        /// Its place in the list, from 1.
+        index: usize,
+        /// What was given.
+        point: Vec<f64>,
+        /// The coordinates a target of this arm has.
+        rows: usize,
+    },
+    /// A joint that is not the arm's, or named twice.
+    #[error("joints {joints:?}: each one of 1 to {dof}, once")]
+    BadJoints {
+        /// The joints asked for.
+        joints: Vec<usize>,
+        /// The arm's joints.
+        dof: usize,
+    },
+    /// Failure probabilities of the wrong count, outside 0 to 1, or summing above 1.
+    #[error(
+        "failure rates {rates:?}: one per joint of the arm ({dof}), each between 0 and 1, summing to at most 1 (at most one joint fails)"
+    )]
+    BadRates {
+        /// The rates given.
+        rates: Vec<f64>,
+        /// The arm's joints.
+        dof: usize,
+    },
+}
+
+/// How a study is made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskOptions {
+    /// The joints whose failure is studied, numbered from 1; `None`: every joint.
+    pub joints: Option<Vec<usize>>,
+    /// The probability that each joint fails over the mission (one per joint of the arm, at
+    /// most one joint failing, so they sum to at most 1); `None`: no probabilities.
+    pub rates: Option<Vec<f64>>,
+    /// The numeric solver's options, where it answers (a redundant arm): its starts stop at the
+    /// first stable rest.
+    pub numeric: SolveOptions,
+}
+
+impl Default for TaskOptions {
+    fn default() -> Self {
+        TaskOptions {
+            joints: None,
+            rates: None,
+            numeric: SolveOptions {
+                until_stable: true,
+                ..SolveOptions::default()
+            },
+        }
+    }
+}
+
+/// Whether a failed arm reaches a target, and how ([`JointVerdict`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Verdict {
+    /// With a stable rest (one on a stop counts): the arm can hold it there.
+    Stable,
+    /// At best with a neutral rest: gravity leaves the joint where it is (its axis along
+    /// gravity, or its outboard masses on it) but nothing brings it back.
+    Neutral,
+    /// Only with unstable rests.
+    UnstableOnly,
+    /// With no rest found (none exists where the method is complete).
+    None,
+}
+
+impl Verdict {
+    /// The verdict of a point solve.
+    pub fn of(found: &freeswing_rests::PointSolutions) -> Verdict {
+        match found.reach() {
+            Reach::Stable => Verdict::Stable,
+            Reach::UnstableOnly if found.neutral_count() > 0 => Verdict::Neutral,
+            Reach::UnstableOnly => Verdict::UnstableOnly,
+            _ => Verdict::None,
+        }
+    }
+    /// `"stable"`, `"neutral"`, `"unstable_only"` or `"none"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Stable => "stable",
+            Verdict::Neutral => "neutral",
+            Verdict::UnstableOnly => "unstable_only",
+            Verdict::None => "none",
+        }
+    }
+}
+
+/// One joint's failure at one target.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct JointVerdict {
+    /// The failed joint, numbered from 1.
+    pub joint: usize,
+    /// The failure mode (`"free"`: the joint swings freely).
+    pub mode: &'static str,
+    /// Whether and how the failed arm reaches the target.
+    #[cfg_attr(feature = "serde", serde(rename = "reachable"))]
+    pub verdict: Verdict,
+    /// A configuration reaching it (a stable one where there is one), or `None`.
+    pub witness: Option<Vec<f64>>,
+    /// The method that answered.
+    pub method: &'static str,
+    /// Whether the answer is complete (every rest found, so `none` means none exists).
+    pub complete: bool,
+}
+
+/// Whether the healthy arm reaches a target.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct HealthyVerdict {
+    /// Whether a configuration within the limits puts the tip on the target.
+    pub reachable: bool,
+    /// Such a configuration.
+    pub witness: Option<Vec<f64>>,
+    /// How it was decided: `"rest"` (a failure's rest reaches it, and a rest is a configuration
+    /// of the healthy arm), `"search"` (Newton's method from seeded starts found one),
+    /// `"beyond_reach"` (farther than the arm's reach: complete), or `"not_found"` (the search
+    /// found none: not a proof).
+    pub evidence: &'static str,
+}
+
+/// One target of a study.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Target {
+    /// The point (task coordinates, m).
+    pub point: Vec<f64>,
+    /// The healthy arm.
+    pub healthy: HealthyVerdict,
+    /// Each studied joint's failure.
+    pub joints: Vec<JointVerdict>,
+    /// With failure rates: the probability the target is still reachable with a stable rest at
+    /// the end of the mission (docs/tasks.md).
+    pub probability: Option<f64>,
+}
+
+/// One joint's line of a study's summary.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct JointShare {
+    /// The failed joint, from 1.
+    pub joint: usize,
+    /// The mode.
+    pub mode: &'static str,
+    /// Targets reached with a stable rest after its failure.
+    pub stable: usize,
+    /// Targets reached at best with a neutral rest.
+    pub neutral: usize,
+    /// Targets reached only unstably.
+    pub unstable_only: usize,
+    /// Targets not reached.
+    pub none: usize,
+    /// `stable` over the targets the healthy arm reaches (0 when it reaches none).
+    pub kept: f64,
+    /// Targets whose answer was not complete.
+    pub incomplete: usize,
+}
+
+/// A task study: every target's verdicts and the summary.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct TaskStudy {
+    /// The arm's name.
+    pub arm: String,
+    /// Its joints.
+    pub dof: usize,
+    /// Whether limits and stops were ignored.
+    pub ignore_limits: bool,
+    /// The failure rates, when given.
+    pub rates: Option<Vec<f64>>,
+    /// Targets the healthy arm reaches.
+    pub healthy_reached: usize,
+    /// Per studied joint.
+    pub shares: Vec<JointShare>,
+    /// The joint whose failure keeps the fewest targets with a stable or neutral rest (one gravity
+    /// does not move the joint from; the first of equals), as the report chooses its worst joint.
+    pub worst_joint: Option<usize>,
+    /// With rates: the expected share of the targets reachable at the end of the mission (the
+    /// mean of the targets' probabilities).
+    pub expected_share: Option<f64>,
+    /// Every target.
+    pub targets: Vec<Target>,
+}
+
+/// The study of `targets` (task coordinates: x, y for a planar arm, x, y, z otherwise) for
+/// `chain` with limits by `policy` (docs/tasks.md): per target whether the healthy arm reaches
+/// it, and for each studied joint whether the arm with that joint swinging freely reaches it
+/// with a stable rest, only unstably, or not, with a witness and the method's evidence (the one
+/// point solver's policy: complete where the polynomial method, homotopy or the interval search
+/// applies). With `rates`, each target's probability `(1 - sum p_k) h + sum_k p_k s_k` (`h`:
+/// the healthy arm reaches it; `s_k`: it is reachable stably after joint `k` fails; a joint not
+/// studied counts as keeping nothing) and their mean. Targets in parallel; `progress(done,
+/// total)`.
+///
+/// ```
+/// use freeswing::task::{TaskOptions, Verdict, study};
+/// let arm = freeswing::load("paper-planar", &Default::default())?.chain;
+/// let opts = TaskOptions { rates: Some(vec![0.1, 0.1, 0.1]), ..Default::default() };
+/// let s = study(&arm, freeswing::LimitPolicy::Respect, &[vec![0.41, -1.01], vec![9.0, 0.0]], &opts, &|_, _| {})?;
+/// // docs/conventions.md: joint 2's failure leaves two stable rests at (0.41, -1.01).
+/// assert_eq!(s.targets[0].joints[1].verdict, Verdict::Stable);
+/// assert!(!s.targets[1].healthy.reachable); // beyond the reach of 3 m
+/// # Ok::<(), freeswing::Error>(())
+/// ```
+pub fn study(
+    chain: &Chain,
+    policy: LimitPolicy,
+    targets: &[Vec<f64>],
+    opts: &TaskOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TaskStudy, Error> {
+    let dof = chain.dof();
+    if targets.is_empty() {
+        return Err(TaskError::NoTargets.into());
+    }
+    if targets.len() > MAX_TARGETS {
+        return Err(TaskError::TooManyTargets(targets.len()).into());
+    }
+    let rows = chain.task_rows().count();
+    for (i, t) in targets.iter().enumerate() {
+        if t.len() != rows || t.iter().any(|v| !v.is_finite()) {
+            return Err(TaskError::BadTarget {
+                index: i + 1,
+                point: t.clone(),
+                rows,
+            }
+            .into());
+        }
+    }
+    let joints = match &opts.joints {
+        None => (1..=dof).collect::<Vec<_>>(),
+        Some(j) => {
+            let mut sorted = j.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            if j.is_empty() || sorted.len() != j.len() || j.iter().any(|&k| k == 0 || k > dof) {
+                return Err(TaskError::BadJoints {
+                    joints: j.clone(),
+                    dof,
+                }
+                .into());
+            }
+            j.clone()
+        }
+    };
+    if let Some(r) = &opts.rates {
+        let sum: f64 = r.iter().sum();
+        if r.len() != dof
+            || r.iter()
+                .any(|p| !(p.is_finite() && (0.0..=1.0).contains(p)))
+            || sum > 1.0 + 1e-12
+        {
+            return Err(TaskError::BadRates {
+                rates: r.clone(),
+                dof,
+            }
+            .into());
+        }
+    }
+    opts.numeric.validate()?;
+    let failures: Vec<Failure<'_>> = joints
+        .iter()
+        .map(|&k| Failure::with_policy(chain, chain.joint_number(k)?, policy))
+        .collect::<Result<_, _>>()?;
+    let solvers: Vec<PointSolver<'_>> = failures
+        .iter()
+        .map(|f| PointSolver::new(f, MethodChoice::Automatic, opts.numeric.clone()))
+        .collect();
+    let done = AtomicUsize::new(0);
+    let total = targets.len();
+    let out: Vec<Target> = targets
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mut verdicts = Vec::with_capacity(solvers.len());
+            for (s, &k) in solvers.iter().zip(&joints) {
+                let seed = opts.numeric.seed.wrapping_add(i as u64);
+                let found = s.solve_with_seed(p, seed)?;
+                let verdict = Verdict::of(&found);
+                let witness = found
+                    .rests
+                    .iter()
+                    .find(|r| r.stability == freeswing_gravity::Stability::Stable)
+                    .or(found.rests.first())
+                    .map(|r| r.q.clone());
+                verdicts.push(JointVerdict {
+                    joint: k,
+                    mode: "free",
+                    verdict,
+                    witness,
+                    method: found.method.as_str(),
+                    complete: found.complete && found.method != Method::Numeric,
+                });
+            }
+            let healthy = healthy_verdict(chain, policy, p, &verdicts, opts.numeric.seed)?;
+            let probability = opts.rates.as_ref().map(|r| {
+                let h = f64::from(u8::from(healthy.reachable));
+                let none: f64 = 1.0 - r.iter().sum::<f64>();
+                let kept: f64 = verdicts
+                    .iter()
+                    .filter(|v| v.verdict == Verdict::Stable)
+                    .map(|v| r[v.joint - 1])
+                    .sum();
+                none.max(0.0) * h + kept
+            });
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            Ok(Target {
+                point: p.clone(),
+                healthy,
+                joints: verdicts,
+                probability,
+            })
+        })
+        .collect::<Result<_, Error>>()?;
+    let healthy_reached = out.iter().filter(|t| t.healthy.reachable).count();
+    let shares: Vec<JointShare> = joints
+        .iter()
+        .enumerate()
+        .map(|(c, &k)| {
+            let count = |v: Verdict| out.iter().filter(|t| t.joints[c].verdict == v).count();
+            let stable = count(Verdict::Stable);
+            JointShare {
+                joint: k,
+                mode: "free",
+                stable,
+                neutral: count(Verdict::Neutral),
+                unstable_only: count(Verdict::UnstableOnly),
+                none: count(Verdict::None),
+                kept: if healthy_reached > 0 {
+                    stable as f64 / healthy_reached as f64
+                } else {
+                    0.0
+                },
+                incomplete: out.iter().filter(|t| !t.joints[c].complete).count(),
+            }
+        })
+        .collect();
+    let worst_joint = shares
+        .iter()
+        .fold(None, |w: Option<&JointShare>, s| match w {
+            Some(w) if w.stable + w.neutral <= s.stable + s.neutral => Some(w),
+            _ => Some(s),
+        })
+        .map(|s| s.joint);
+    let expected_share = opts
+        .rates
+        .as_ref()
+        .map(|_| out.iter().filter_map(|t| t.probability).sum::<f64>() / out.len() as f64);
+    Ok(TaskStudy {
+        arm: chain.name().to_string(),
+        dof,
+        ignore_limits: policy == LimitPolicy::Ignore,
+        rates: opts.rates.clone(),
+        healthy_reached,
+        shares,
+        worst_joint,
+        expected_share,
+        targets: out,
+    })
+}
+
+/// Whether the healthy arm reaches `p`: a rest of a studied failure that reaches it is a
+/// configuration of the healthy arm; beyond the chain's reach nothing does; otherwise Newton's
+/// method on the tip from [`HEALTHY_STARTS`] seeded starts within the limits.
+fn healthy_verdict(
+    chain: &Chain,
+    policy: LimitPolicy,
+    p: &[f64],
+    verdicts: &[JointVerdict],
+    seed: u64,
+) -> Result<HealthyVerdict, Error> {
+    if let Some(v) = verdicts.iter().find(|v| v.witness.is_some()) {
+        return Ok(HealthyVerdict {
+            reachable: true,
+            witness: v.witness.clone(),
+            evidence: "rest",
+        });
+    }
+    if let Some(reach) = chain.reach() {
+        let d2: f64 = p.iter().map(|v| v * v).sum();
+        let bound = reach * (1.0 + 1e-9) + 1e-12;
+        if d2 > bound * bound {
+            return Ok(HealthyVerdict {
+                reachable: false,
+                witness: None,
+                evidence: "beyond_reach",
+            });
+        }
+    }
+    // Any joint's failure gives the limits in force (each joint's own limits, by the policy):
+    // the first joint whose limits leave it travel (one whose limits coincide is refused as a
+    // failed joint).
+    let not_found = HealthyVerdict {
+        reachable: false,
+        witness: None,
+        evidence: "not_found",
+    };
+    let Some(failure) = chain
+        .joint_indices()
+        .find_map(|j| Failure::with_policy(chain, j, policy).ok())
+    else {
+        // Every joint's limits coincide: nothing moves.
+        return Ok(not_found);
+    };
+    let task = chain.task_rows();
+    let rows = task.count();
+    let scale = chain.length_scale().max(1e-9);
+    let mut kin = Kinematics::new(chain);
+    let mut rng = SplitMix64::new(seed ^ 0x7461_736b);
+    let limits: Vec<Option<(f64, f64)>> = (0..chain.dof())
+        .map(|j| {
+            failure
+                .limits(JointIndex::new(j))
+                .map(|l| (l.lower, l.upper))
+        })
+        .collect();
+    for _ in 0..HEALTHY_STARTS {
+        let mut q = freeswing_rests::starts::random_configuration(&failure, &mut rng);
+        for _ in 0..40 {
+            kin.update(&q)?;
+            let tip = kin.tip();
+            let f = crate::nalgebra::DVector::from_fn(rows, |r, _| tip[r] - p[r]);
+            if f.amax() <= 1e-10 * scale {
+                return Ok(HealthyVerdict {
+                    reachable: true,
+                    witness: Some(q),
+                    evidence: "search",
+                });
+            }
+            let jac = kin.jacobian(task);
+            let Some(step) = freeswing_rests::newton::min_norm_step(&f, &jac, 0.5) else {
+                break;
+            };
+            for (j, v) in q.iter_mut().enumerate() {
+                *v += step[j];
+                if let Some((lo, hi)) = limits[j] {
+                    *v = v.clamp(lo, hi);
+                }
+            }
+        }
+    }
+    Ok(not_found)
+}
