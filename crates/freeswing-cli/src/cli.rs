@@ -63,6 +63,12 @@ pub(crate) struct TaskArgs {
     /// comma-separated, summing to at most 1 (at most one joint fails).
     #[arg(long, value_name = "P1,P2,...", value_parser = parse_values)]
     pub(crate) rates: Option<Values>,
+    /// Candidate base poses, one a line: x,y,z,yaw[,roll,pitch] (metres, radians; the base frame
+    /// turned by Rz(yaw) Ry(pitch) Rx(roll) and moved to x,y,z in the world the targets are in).
+    /// Each is studied and they are ranked by the expected share of targets reachable (with
+    /// --rates), then by the share the worst joint keeps.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) base_poses: Option<std::path::PathBuf>,
     /// Random starts of the numeric solver per target and joint (arms neither the polynomial
     /// method nor homotopy takes); they stop at the first stable rest.
     #[arg(long, value_name = "N", default_value_t = 200)]

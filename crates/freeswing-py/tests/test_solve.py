@@ -127,3 +127,19 @@ def test_a_task_study_matches_the_command_line(tmp_path):
     assert got["targets"][0]["joints"][1]["reachable"] == "stable"
     with pytest.raises(ValueError, match="summing to at most 1"):
         freeswing.load("paper-planar").task(points, rates=[0.5, 0.5, 0.5])
+
+
+def test_base_placement_matches_the_command_line(tmp_path):
+    arm = freeswing.load("paper-planar")
+    targets = [[4.0, 0.0], [4.5, 0.5]]
+    got = plain(arm.place_base(targets, [(0, 0, 0, 0), (3, 0, 0, 0)], rates=[0.1, 0.1, 0.1]))
+    t = tmp_path / "targets.txt"
+    t.write_text("4,0\n4.5,0.5\n")
+    p = tmp_path / "poses.txt"
+    p.write_text("0,0,0,0\n3,0,0,0\n")
+    doc = cli_json("task", "paper-planar", "--targets", str(t), "--base-poses", str(p), "--rates", "0.1,0.1,0.1")
+    doc.pop("schema")
+    same(got, doc)
+    assert got["best"] == 1 and got["ranking"] == [1, 0]
+    with pytest.raises(ValueError, match="base pose"):
+        arm.place_base(targets, [(0, 0, 0)])

@@ -43,6 +43,19 @@ pub enum TaskError {
         /// The arm's joints.
         dof: usize,
     },
+    /// No candidate base pose, or more than [`MAX_BASE_POSES`].
+    #[error("{0} base poses: a placement study takes 1 to {MAX_BASE_POSES}")]
+    BasePoses(usize),
+    /// A base pose not finite, or off a planar arm's plane.
+    #[error(
+        "base pose {index} is {pose:?}: finite values, and for a planar arm x, y and yaw only (z, pitch and roll zero)"
+    )]
+    BadPose {
+        /// Its place in the list, from 1.
+        index: usize,
+        /// What was given.
+        pose: BasePose,
+    },
     /// Failure probabilities of the wrong count, outside 0 to 1, or summing above 1.
     #[error(
         "failure rates {rates:?}: one per joint of the arm ({dof}), each between 0 and 1, summing to at most 1 (at most one joint fails)"
@@ -473,4 +486,176 @@ fn healthy_verdict(
         }
     }
     Ok(not_found)
+}
+
+/// The most candidate base poses one placement study takes.
+pub const MAX_BASE_POSES: usize = 10_000;
+
+/// Where the arm's base stands in the world (docs/tasks.md): its origin at `(x, y, z)` and its
+/// frame turned by `R = Rz(yaw) Ry(pitch) Rx(roll)` (radians). The targets are in the world; the
+/// identity pose is the arm's own base frame, in which its gravity is given.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct BasePose {
+    /// The base origin, m.
+    pub x: f64,
+    /// The base origin, m.
+    pub y: f64,
+    /// The base origin, m.
+    pub z: f64,
+    /// The turn about the world's z, radians.
+    pub yaw: f64,
+    /// The turn about y, radians (applied before the yaw).
+    pub pitch: f64,
+    /// The turn about x, radians (applied first).
+    pub roll: f64,
+}
+
+impl BasePose {
+    fn rotation(&self) -> crate::nalgebra::Rotation3<f64> {
+        crate::nalgebra::Rotation3::from_euler_angles(self.roll, self.pitch, self.yaw)
+    }
+    /// The world point `p` in the base frame: `R^T (p - t)`.
+    pub fn to_base(&self, p: &[f64]) -> Vec<f64> {
+        let w = crate::Vec3::new(p[0], p[1], p.get(2).copied().unwrap_or(0.0));
+        let b = self.rotation().inverse() * (w - crate::Vec3::new(self.x, self.y, self.z));
+        [b.x, b.y, b.z][..p.len()].to_vec()
+    }
+}
+
+/// One candidate base pose's figures ([`place_base`]).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Candidate {
+    /// The pose.
+    pub pose: BasePose,
+    /// Targets the healthy arm reaches from there.
+    pub healthy_reached: usize,
+    /// With rates: the expected share of the targets reachable at the end of the mission.
+    pub expected_share: Option<f64>,
+    /// The worst joint there ([`TaskStudy::worst_joint`]).
+    pub worst_joint: Option<usize>,
+    /// The worst joint's targets kept with a stable or neutral rest, over all the targets.
+    pub worst_share: f64,
+    /// Per studied joint.
+    pub shares: Vec<JointShare>,
+}
+
+/// A base placement study: every candidate's figures, the best, and the best one's full study.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Placement {
+    /// Every candidate, in the order given.
+    pub candidates: Vec<Candidate>,
+    /// The index of the best: the highest expected share (with rates), then the highest worst
+    /// joint's share, then the most targets the healthy arm reaches, then the first.
+    pub best: usize,
+    /// Every candidate's index, best first (ties in the order given).
+    pub ranking: Vec<usize>,
+    /// The study from the best pose (targets as given, in the world).
+    pub study: TaskStudy,
+}
+
+/// Ranks the base poses `poses` for the world targets `targets` (docs/tasks.md): from each pose
+/// the targets are taken into the base frame (`R^T (p - t)`) and gravity too (`R^T g`, `g` the
+/// arm's gravity at the identity pose), and studied as [`study`] does; the best pose has the
+/// highest expected share of targets reachable (with rates), then the highest share its worst
+/// joint keeps. A planar arm takes poses in its plane only (`z`, `roll` and `pitch` zero).
+/// `progress(done, total)` counts candidates.
+///
+/// ```
+/// use freeswing::task::{BasePose, TaskOptions, place_base};
+/// let arm = freeswing::load("paper-planar", &Default::default())?.chain;
+/// let targets = vec![vec![4.0, 0.0], vec![4.5, 0.5]];
+/// let poses = [BasePose::default(), BasePose { x: 3.0, ..Default::default() }];
+/// let p = place_base(&arm, freeswing::LimitPolicy::Respect, &targets, &poses, &TaskOptions::default(), &|_, _| {})?;
+/// assert_eq!(p.best, 1); // from x = 3 the targets are within reach
+/// # Ok::<(), freeswing::Error>(())
+/// ```
+pub fn place_base(
+    chain: &Chain,
+    policy: LimitPolicy,
+    targets: &[Vec<f64>],
+    poses: &[BasePose],
+    opts: &TaskOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Placement, Error> {
+    if poses.is_empty() || poses.len() > MAX_BASE_POSES {
+        return Err(TaskError::BasePoses(poses.len()).into());
+    }
+    let planar = chain.task_rows().count() == 2;
+    for (i, pose) in poses.iter().enumerate() {
+        let values = [pose.x, pose.y, pose.z, pose.yaw, pose.pitch, pose.roll];
+        if values.iter().any(|v| !v.is_finite())
+            || (planar && (pose.z != 0.0 || pose.pitch != 0.0 || pose.roll != 0.0))
+        {
+            return Err(TaskError::BadPose {
+                index: i + 1,
+                pose: *pose,
+            }
+            .into());
+        }
+    }
+    let mut studies = Vec::with_capacity(poses.len());
+    for (i, pose) in poses.iter().enumerate() {
+        let g = pose.rotation().inverse() * chain.gravity();
+        let moved = chain.clone().with_gravity(g)?;
+        let local: Vec<Vec<f64>> = targets
+            .iter()
+            .map(|p| {
+                if p.len() == chain.task_rows().count() {
+                    pose.to_base(p)
+                } else {
+                    p.clone()
+                }
+            })
+            .collect();
+        let mut s = study(&moved, policy, &local, opts, &|_, _| {})?;
+        for (t, w) in s.targets.iter_mut().zip(targets) {
+            t.point = w.clone();
+        }
+        studies.push(s);
+        progress(i + 1, poses.len());
+    }
+    let candidates: Vec<Candidate> = poses
+        .iter()
+        .zip(&studies)
+        .map(|(pose, s)| {
+            let worst = s
+                .worst_joint
+                .and_then(|w| s.shares.iter().find(|j| j.joint == w));
+            Candidate {
+                pose: *pose,
+                healthy_reached: s.healthy_reached,
+                expected_share: s.expected_share,
+                worst_joint: s.worst_joint,
+                worst_share: worst.map_or(0.0, |j| {
+                    (j.stable + j.neutral) as f64 / s.targets.len() as f64
+                }),
+                shares: s.shares.clone(),
+            }
+        })
+        .collect();
+    let key = |c: &Candidate| {
+        (
+            c.expected_share.unwrap_or(0.0),
+            c.worst_share,
+            c.healthy_reached as f64,
+        )
+    };
+    let mut ranking: Vec<usize> = (0..candidates.len()).collect();
+    ranking.sort_by(|&a, &b| {
+        key(&candidates[b])
+            .partial_cmp(&key(&candidates[a]))
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
+    });
+    let best = ranking[0];
+    let study = studies.swap_remove(best);
+    Ok(Placement {
+        candidates,
+        best,
+        ranking,
+        study,
+    })
 }

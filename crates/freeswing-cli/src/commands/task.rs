@@ -2,13 +2,15 @@
 //! (docs/tasks.md), as a table and JSON; the library's `freeswing::task::study` computes it.
 
 use crate::arm::ArmSpec;
-use crate::cli::TaskArgs;
+use crate::cli::{TaskArgs, parse_values};
 use crate::commands::solve::read_points;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::SolveOptions;
-use freeswing::task::{TaskOptions, TaskStudy, study};
+use freeswing::task::{
+    BasePose, MAX_BASE_POSES, Placement, TaskOptions, TaskStudy, place_base, study,
+};
 use std::fmt::Write as _;
 
 pub(crate) fn run(args: &TaskArgs) -> Result<(), CliError> {
@@ -31,12 +33,109 @@ pub(crate) fn run(args: &TaskArgs) -> Result<(), CliError> {
     };
     let progress = Progress::new(args.quiet);
     let start = std::time::Instant::now();
+    if let Some(file) = &args.base_poses {
+        let poses = read_poses(file)?;
+        let p = place_base(chain, spec.policy(), &targets, &poses, &opts, &|d, t| {
+            progress.set("base poses", d, t)
+        })?;
+        progress.finish();
+        let seconds = start.elapsed().as_secs_f64();
+        return finish(outputs, args.json.as_deref(), &p, || {
+            let mut t = placement_table(&p);
+            t.push_str(&table(&p.study, seconds));
+            t
+        });
+    }
     let s = study(chain, spec.policy(), &targets, &opts, &|d, t| {
         progress.set("task", d, t)
     })?;
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     finish(outputs, args.json.as_deref(), &s, || table(&s, seconds))
+}
+
+/// The base poses of a `--base-poses` file: `x,y,z,yaw[,roll,pitch]` a line.
+fn read_poses(file: &std::path::Path) -> Result<Vec<BasePose>, CliError> {
+    let shown = file.display();
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| CliError::Usage(format!("cannot read the base poses file {shown}: {e}")))?;
+    let mut poses = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let v = parse_values(line)
+            .map_err(|e| CliError::Usage(format!("{shown}, line {}: {e}", i + 1)))?
+            .0;
+        if !(v.len() == 4 || v.len() == 6) {
+            return Err(CliError::Usage(format!(
+                "{shown}, line {}: a base pose is x,y,z,yaw or x,y,z,yaw,roll,pitch; got {} numbers",
+                i + 1,
+                v.len()
+            )));
+        }
+        if poses.len() == MAX_BASE_POSES {
+            return Err(CliError::Usage(format!(
+                "{shown} holds more than {MAX_BASE_POSES} base poses"
+            )));
+        }
+        poses.push(BasePose {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+            yaw: v[3],
+            roll: v.get(4).copied().unwrap_or(0.0),
+            pitch: v.get(5).copied().unwrap_or(0.0),
+        });
+    }
+    Ok(poses)
+}
+
+fn placement_table(p: &Placement) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{} candidate base poses (x, y, z, yaw, roll, pitch), best first:",
+        p.candidates.len()
+    );
+    let mut order: Vec<usize> = (0..p.candidates.len()).collect();
+    let key = |c: &freeswing::task::Candidate| {
+        (
+            c.expected_share.unwrap_or(0.0),
+            c.worst_share,
+            c.healthy_reached as f64,
+        )
+    };
+    order.sort_by(|&a, &b| {
+        key(&p.candidates[b])
+            .partial_cmp(&key(&p.candidates[a]))
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
+    });
+    for i in order {
+        let c = &p.candidates[i];
+        let q = c.pose;
+        let _ = writeln!(
+            t,
+            "  {:>4}. ({:.3}, {:.3}, {:.3}, {:.3}, {:.3}, {:.3})  healthy {:>6}  worst joint {} keeps {:.1} %{}{}",
+            i + 1,
+            q.x,
+            q.y,
+            q.z,
+            q.yaw,
+            q.roll,
+            q.pitch,
+            c.healthy_reached,
+            c.worst_joint.map_or("-".to_string(), |w| w.to_string()),
+            100.0 * c.worst_share,
+            c.expected_share
+                .map_or(String::new(), |e| format!(", expected {:.1} %", 100.0 * e)),
+            if i == p.best { "  <- best" } else { "" }
+        );
+    }
+    let _ = writeln!(t, "from the best pose:");
+    t
 }
 
 fn table(s: &TaskStudy, seconds: f64) -> String {

@@ -697,9 +697,35 @@ fn a_task_study_of_the_planar_arm() {
         "{text}"
     );
     assert!(text.contains("worst: joint 2"), "{text}");
+    // Base placement: from x = 3 the targets beyond the reach at the origin come within it.
+    let poses = tmp("task", "poses.txt");
+    std::fs::write(&poses, "0,0,0,0\n3,0,0,0\n").unwrap();
+    let far = tmp("task", "far.txt");
+    std::fs::write(&far, "4,0\n4.5,0.5\n").unwrap();
+    let p = json_of(&[
+        "task",
+        "paper-planar",
+        "--targets",
+        far.to_str().unwrap(),
+        "--base-poses",
+        poses.to_str().unwrap(),
+        "--json",
+        "-",
+    ]);
+    assert_eq!(p["best"], 1);
+    assert_eq!(p["ranking"][0], 1);
+    assert_eq!(p["candidates"][0]["healthy_reached"], 0);
+    assert_eq!(p["candidates"][1]["healthy_reached"], 2);
+    assert_eq!(p["study"]["targets"][0]["point"][0], 4.0);
+    let tilted = tmp("task", "tilted.txt");
+    std::fs::write(&tilted, "0,0,0,0,0.1,0\n").unwrap();
     for (extra, says) in [
         (vec!["--rates", "0.5,0.5,0.5"], "summing to at most 1"),
         (vec!["--joints", "4"], "each one of 1 to 3"),
+        (
+            vec!["--base-poses", tilted.to_str().unwrap()],
+            "for a planar arm x, y and yaw only",
+        ),
     ] {
         let mut args = vec!["task", "paper-planar", "--targets", f];
         args.extend(extra);

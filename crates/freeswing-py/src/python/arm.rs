@@ -54,6 +54,25 @@ impl Arm {
     }
 }
 
+/// A task study's options from Python's arguments.
+fn task_options(
+    joints: Option<Vec<usize>>,
+    rates: Option<Vec<f64>>,
+    starts: Option<usize>,
+    seed: Option<u64>,
+) -> freeswing::task::TaskOptions {
+    let defaults = freeswing::task::TaskOptions::default();
+    freeswing::task::TaskOptions {
+        joints,
+        rates,
+        numeric: freeswing::SolveOptions {
+            starts: starts.unwrap_or(defaults.numeric.starts),
+            seed: seed.unwrap_or(defaults.numeric.seed),
+            ..defaults.numeric.clone()
+        },
+    }
+}
+
 /// The limit policy of `ignore_limits`.
 fn policy(ignore_limits: bool) -> LimitPolicy {
     if ignore_limits {
@@ -301,16 +320,7 @@ impl Arm {
         seed: Option<u64>,
         ignore_limits: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let defaults = freeswing::task::TaskOptions::default();
-        let opts = freeswing::task::TaskOptions {
-            joints,
-            rates,
-            numeric: freeswing::SolveOptions {
-                starts: starts.unwrap_or(defaults.numeric.starts),
-                seed: seed.unwrap_or(defaults.numeric.seed),
-                ..defaults.numeric.clone()
-            },
-        };
+        let opts = task_options(joints, rates, starts, seed);
         let arm = Arc::clone(&self.arm);
         let s = detach::run(py, move |stop: &Stop| {
             freeswing::task::study(
@@ -323,6 +333,65 @@ impl Arm {
             .map_err(to_py)
         })?;
         document(py, &s)
+    }
+
+    /// Base placement (docs/tasks.md, the library's `freeswing::task::place_base`): the task
+    /// study of the world `targets` from each of `poses` (`(x, y, z, yaw)` or `(x, y, z, yaw,
+    /// roll, pitch)`, metres and radians), ranked by the expected share of targets reachable
+    /// (with `rates`), then by the share the worst joint keeps. A dict with the keys of
+    /// `freeswing task --base-poses --json`: `candidates`, `best`, `ranking`, `study` (the best
+    /// pose's). Releases the GIL; Ctrl-C stops it.
+    #[pyo3(signature = (targets, poses, joints=None, rates=None, starts=None, seed=None, ignore_limits=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn place_base<'py>(
+        &self,
+        py: Python<'py>,
+        targets: Vec<Vec<f64>>,
+        poses: Vec<Vec<f64>>,
+        joints: Option<Vec<usize>>,
+        rates: Option<Vec<f64>>,
+        starts: Option<usize>,
+        seed: Option<u64>,
+        ignore_limits: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let poses = poses
+            .iter()
+            .map(|v| match v.as_slice() {
+                [x, y, z, yaw] => Ok(freeswing::task::BasePose {
+                    x: *x,
+                    y: *y,
+                    z: *z,
+                    yaw: *yaw,
+                    ..Default::default()
+                }),
+                [x, y, z, yaw, roll, pitch] => Ok(freeswing::task::BasePose {
+                    x: *x,
+                    y: *y,
+                    z: *z,
+                    yaw: *yaw,
+                    roll: *roll,
+                    pitch: *pitch,
+                }),
+                other => Err(PyValueError::new_err(format!(
+                    "a base pose is (x, y, z, yaw) or (x, y, z, yaw, roll, pitch); got {} numbers",
+                    other.len()
+                ))),
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let opts = task_options(joints, rates, starts, seed);
+        let arm = Arc::clone(&self.arm);
+        let p = detach::run(py, move |stop: &Stop| {
+            freeswing::task::place_base(
+                &arm.chain,
+                policy(ignore_limits),
+                &targets,
+                &poses,
+                &opts,
+                &|_, _| stop.check(),
+            )
+            .map_err(to_py)
+        })?;
+        document(py, &p)
     }
 
     /// Part `index` (from 1) of `count` of the report's work (the joints `j` with

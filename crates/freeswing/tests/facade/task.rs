@@ -282,3 +282,83 @@ fn bad_studies_are_refused_by_name() {
         Err(Error::Task(TaskError::BadTarget { .. }))
     ));
 }
+
+/// Base placement: turning the base about gravity and moving it moves the verdicts exactly as
+/// moving the targets the other way does (the paper's spatial arm with gravity along -z, targets
+/// placed from the base frame into the world by the pose), and the best pose is the one that
+/// keeps the most.
+#[test]
+fn moving_the_base_moves_the_verdicts_as_moving_the_targets_the_other_way() {
+    use freeswing::task::{BasePose, place_base};
+    let chain = arm("paper-spatial")
+        .with_gravity(freeswing::Vec3::new(0.0, 0.0, -9.81))
+        .unwrap();
+    let mut rng = SplitMix64::new(11);
+    let local: Vec<Vec<f64>> = (0..16)
+        .map(|_| (0..3).map(|_| 3.0 * (2.0 * rng.unit() - 1.0)).collect())
+        .collect();
+    let pose = BasePose {
+        x: 0.7,
+        y: -0.4,
+        z: 0.2,
+        yaw: 0.9,
+        ..Default::default()
+    };
+    let (s, c) = (pose.yaw.sin(), pose.yaw.cos());
+    let world: Vec<Vec<f64>> = local
+        .iter()
+        .map(|p| {
+            vec![
+                c * p[0] - s * p[1] + pose.x,
+                s * p[0] + c * p[1] + pose.y,
+                p[2] + pose.z,
+            ]
+        })
+        .collect();
+    let opts = TaskOptions {
+        rates: Some(vec![0.1; 4]),
+        ..Default::default()
+    };
+    let here = study(&chain, LimitPolicy::Respect, &local, &opts, &|_, _| {}).unwrap();
+    let far = BasePose {
+        x: 20.0,
+        ..Default::default()
+    };
+    let p = place_base(
+        &chain,
+        LimitPolicy::Respect,
+        &world,
+        &[far, pose],
+        &opts,
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(p.best, 1);
+    assert_eq!(p.ranking, vec![1, 0]);
+    assert_eq!(p.candidates[0].healthy_reached, 0);
+    let moved = &p.study;
+    for (a, b) in here.targets.iter().zip(&moved.targets) {
+        for (u, v) in a.joints.iter().zip(&b.joints) {
+            assert_eq!(u.verdict, v.verdict, "{:?}", a.point);
+        }
+        assert_eq!(a.probability, b.probability);
+    }
+    assert_eq!(p.candidates[1].expected_share, here.expected_share);
+    // A planar arm's base stays in its plane.
+    let planar = arm("paper-planar");
+    let tilted = BasePose {
+        roll: 0.1,
+        ..Default::default()
+    };
+    assert!(matches!(
+        place_base(
+            &planar,
+            LimitPolicy::Respect,
+            &[vec![1.0, 1.0]],
+            &[tilted],
+            &opts,
+            &|_, _| {}
+        ),
+        Err(Error::Task(TaskError::BadPose { .. }))
+    ));
+}
