@@ -318,9 +318,30 @@ pub fn study(
         .par_iter()
         .enumerate()
         .map(|(i, p)| {
+            let seed = opts.numeric.seed.wrapping_add(i as u64);
+            // Where the numeric solver answers a failure (a redundant arm), the healthy arm is
+            // searched first: a target it is not found to reach is not searched again for each
+            // failure (a rest is a configuration of the healthy arm, and the healthy search is
+            // the wider one).
+            let searched = if solvers.iter().any(|s| s.method() == Method::Numeric) {
+                Some(healthy_verdict(chain, policy, p, &[], opts.numeric.seed)?)
+            } else {
+                None
+            };
+            let unreached = searched.as_ref().filter(|h| !h.reachable);
             let mut verdicts = Vec::with_capacity(solvers.len());
             for (s, &k) in solvers.iter().zip(&joints) {
-                let seed = opts.numeric.seed.wrapping_add(i as u64);
+                if let (Method::Numeric, Some(h)) = (s.method(), unreached) {
+                    verdicts.push(JointVerdict {
+                        joint: k,
+                        mode: "free",
+                        verdict: Verdict::None,
+                        witness: None,
+                        method: "healthy_search",
+                        complete: h.evidence == "beyond_reach",
+                    });
+                    continue;
+                }
                 let found = s.solve_with_seed(p, seed)?;
                 let verdict = Verdict::of(&found);
                 let witness = found
@@ -338,7 +359,10 @@ pub fn study(
                     complete: found.complete && found.method != Method::Numeric,
                 });
             }
-            let healthy = healthy_verdict(chain, policy, p, &verdicts, opts.numeric.seed)?;
+            let healthy = match searched {
+                Some(h) if h.reachable || unreached.is_some() => h,
+                _ => healthy_verdict(chain, policy, p, &verdicts, opts.numeric.seed)?,
+            };
             let probability = opts.rates.as_ref().map(|r| {
                 let h = f64::from(u8::from(healthy.reachable));
                 let none: f64 = 1.0 - r.iter().sum::<f64>();
