@@ -53,9 +53,16 @@ pub(crate) struct TaskArgs {
     #[command(flatten)]
     pub(crate) arm: ArmArg,
     /// The targets: one point a line, comma-separated (x,y for a planar arm, x,y,z otherwise, in
-    /// metres; blank lines and lines starting with # are skipped).
+    /// metres; blank lines and lines starting with # are skipped), or the vertices of a mesh or
+    /// point cloud, by the extension: .stl, .obj, .ply.
     #[arg(long, value_name = "FILE")]
     pub(crate) targets: std::path::PathBuf,
+    /// Keep one target per cube of this edge (metres), the first in the file.
+    #[arg(long, value_name = "D")]
+    pub(crate) spacing: Option<f64>,
+    /// Keep at most N targets, evenly spread over the file's order.
+    #[arg(long, value_name = "N")]
+    pub(crate) max_targets: Option<usize>,
     /// The joints whose failure is studied, comma-separated, from 1 [default: every joint].
     #[arg(long, value_name = "J1,J2,...", value_delimiter = ',')]
     pub(crate) joints: Option<Vec<usize>>,

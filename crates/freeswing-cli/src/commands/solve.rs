@@ -108,7 +108,7 @@ pub(crate) fn run(args: &SolveArgs) -> Result<(), CliError> {
 }
 
 /// The points of a `--points` file: one a line, `m` comma-separated coordinates each.
-pub(crate) fn read_points(
+fn read_points(
     file: &std::path::Path,
     m: usize,
     coordinates: &str,

@@ -3,13 +3,13 @@
 
 use crate::arm::ArmSpec;
 use crate::cli::{TaskArgs, parse_values};
-use crate::commands::solve::read_points;
 use crate::error::CliError;
 use crate::output::{Outputs, finish};
 use crate::progress::Progress;
 use freeswing::SolveOptions;
 use freeswing::task::{
-    BasePose, MAX_BASE_POSES, Placement, TaskOptions, TaskStudy, place_base, study,
+    BasePose, MAX_BASE_POSES, Placement, TaskOptions, TaskStudy, Thinning, place_base,
+    read_targets, study,
 };
 use std::fmt::Write as _;
 
@@ -18,9 +18,15 @@ pub(crate) fn run(args: &TaskArgs) -> Result<(), CliError> {
     let spec = ArmSpec::of(&args.arm)?;
     let arm = spec.load()?;
     let chain = &arm.chain;
-    let m = chain.task_rows().count();
-    let coordinates = if m == 2 { "x,y" } else { "x,y,z" };
-    let targets = read_points(&args.targets, m, coordinates)?;
+    let targets = read_targets(
+        &args.targets,
+        chain.task_rows().count(),
+        &Thinning {
+            spacing: args.spacing,
+            max_targets: args.max_targets,
+        },
+    )
+    .map_err(freeswing::Error::from)?;
     let opts = TaskOptions {
         joints: args.joints.clone(),
         rates: args.rates.as_ref().map(|v| v.0.clone()),

@@ -717,6 +717,21 @@ fn a_task_study_of_the_planar_arm() {
     assert_eq!(p["candidates"][0]["healthy_reached"], 0);
     assert_eq!(p["candidates"][1]["healthy_reached"], 2);
     assert_eq!(p["study"]["targets"][0]["point"][0], 4.0);
+    // Mesh targets, thinned.
+    let obj = tmp("task", "targets.obj");
+    std::fs::write(&obj, "v 1 0.5 1\nv 1.2 0.3 0.9\nv 0.4 1 1.5\nf 1 2 3\n").unwrap();
+    let m = json_of(&[
+        "task",
+        "paper-spatial",
+        "--targets",
+        obj.to_str().unwrap(),
+        "--max-targets",
+        "2",
+        "--json",
+        "-",
+    ]);
+    assert_eq!(m["targets"].as_array().unwrap().len(), 2);
+    assert_eq!(m["targets"][0]["point"], serde_json::json!([1.0, 0.5, 1.0]));
     let tilted = tmp("task", "tilted.txt");
     std::fs::write(&tilted, "0,0,0,0,0.1,0\n").unwrap();
     for (extra, says) in [

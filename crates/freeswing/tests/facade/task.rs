@@ -362,3 +362,78 @@ fn moving_the_base_moves_the_verdicts_as_moving_the_targets_the_other_way() {
         Err(Error::Task(TaskError::BadPose { .. }))
     ));
 }
+
+/// Targets from meshes and point clouds: the same three vertices read from an ASCII STL (each
+/// triangle repeats them: exact repeats dropped), an OBJ and an ASCII PLY, and from a list; a
+/// spacing and a largest count thin them; a planar arm's vertices must lie in z = 0; broken
+/// files are refused with the file named.
+#[test]
+fn targets_are_read_from_lists_meshes_and_point_clouds() {
+    use freeswing::task::{Thinning, read_targets};
+    let dir = std::env::temp_dir().join(format!("freeswing-task-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let stl = write(
+        "t.stl",
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0.5 0 0.25\nvertex 0 0.5 0.25\nvertex 0.5 0.5 1\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0.5 0 0.25\nvertex 0.5 0.5 1\nvertex 0 0.5 0.25\nendloop\nendfacet\nendsolid t\n",
+    );
+    let obj = write(
+        "t.obj",
+        "v 0.5 0 0.25\nv 0 0.5 0.25\nv 0.5 0.5 1\nf 1 2 3\n",
+    );
+    let ply = write(
+        "t.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0.5 0 0.25\n0 0.5 0.25\n0.5 0.5 1\n",
+    );
+    let list = write("t.txt", "# three\n0.5,0,0.25\n0,0.5,0.25\n\n0.5,0.5,1\n");
+    let want = vec![
+        vec![0.5, 0.0, 0.25],
+        vec![0.0, 0.5, 0.25],
+        vec![0.5, 0.5, 1.0],
+    ];
+    let all = Thinning::default();
+    for p in [&stl, &obj, &ply, &list] {
+        let mut got = read_targets(p, 3, &all).unwrap();
+        got.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let mut w = want.clone();
+        w.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(got, w, "{}", p.display());
+    }
+    // One per cube of 1 m: the first two share one; at most 2 evenly.
+    let spaced = Thinning {
+        spacing: Some(1.0),
+        max_targets: None,
+    };
+    assert_eq!(read_targets(&list, 3, &spaced).unwrap().len(), 2);
+    let two = Thinning {
+        spacing: None,
+        max_targets: Some(2),
+    };
+    assert_eq!(
+        read_targets(&list, 3, &two).unwrap(),
+        vec![want[0].clone(), want[1].clone()]
+    );
+    for (p, rows, says) in [
+        (&obj, 2, "z = 0"),
+        (
+            &write(
+                "bad.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
+            ),
+            3,
+            "no scalar x, y and z",
+        ),
+        (&write("bad.txt", "1,2\n"), 3, "line 1"),
+        (&write("empty.txt", "# nothing\n"), 3, "no target"),
+        (&dir.join("missing.obj"), 3, "missing.obj"),
+    ] {
+        let e = read_targets(p, rows, &all).unwrap_err();
+        assert!(e.to_string().contains(says), "{}: {e}", p.display());
+        assert!(e.to_string().contains("targets file"), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

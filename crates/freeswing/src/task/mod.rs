@@ -2,6 +2,10 @@
 //! joint's failure, with a witness configuration and the method's evidence, and with per-joint
 //! failure probabilities how likely each target is still reachable at the end of a mission.
 
+mod targets;
+
+pub use targets::{MAX_TARGETS_FILE, Thinning, read_targets};
+
 use crate::error::Error;
 use freeswing_model::{Chain, Failure, JointIndex, Kinematics, LimitPolicy};
 use freeswing_polyroot::rng::SplitMix64;
@@ -42,6 +46,14 @@ pub enum TaskError {
         joints: Vec<usize>,
         /// The arm's joints.
         dof: usize,
+    },
+    /// A targets file that cannot be read or holds no usable target.
+    #[error("targets file {path}: {problem}")]
+    TargetsFile {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        problem: String,
     },
     /// No candidate base pose, or more than [`MAX_BASE_POSES`].
     #[error("{0} base poses: a placement study takes 1 to {MAX_BASE_POSES}")]
