@@ -143,3 +143,15 @@ def test_base_placement_matches_the_command_line(tmp_path):
     assert got["best"] == 1 and got["ranking"] == [1, 0]
     with pytest.raises(ValueError, match="base pose"):
         arm.place_base(targets, [(0, 0, 0)])
+
+
+def test_mesh_targets_are_read_as_the_library_reads_them(tmp_path):
+    f = tmp_path / "targets.obj"
+    f.write_text("v 1 0.5 1\nv 1.2 0.3 0.9\nv 0.4 1 1.5\nf 1 2 3\n")
+    pts = freeswing.read_targets(str(f))
+    assert pts == [[1.0, 0.5, 1.0], [1.2, 0.3, 0.9], [0.4, 1.0, 1.5]]
+    assert freeswing.read_targets(str(f), max_targets=2) == pts[:2]
+    t = freeswing.load("paper-spatial").task(pts, joints=[4])
+    assert len(t["targets"]) == 3
+    with pytest.raises(ValueError, match="z = 0"):
+        freeswing.read_targets(str(f), rows=2)

@@ -14,6 +14,24 @@ objects, and bad input raises ``ValueError`` with the library's message.
 2
 """
 
-from ._freeswing import Arm, Failure, __version__, embedded_arms, load, locate, merge
+from ._freeswing import (
+    Arm,
+    Failure,
+    __version__,
+    embedded_arms,
+    load,
+    locate,
+    merge,
+    read_targets,
+)
 
-__all__ = ["Arm", "Failure", "__version__", "embedded_arms", "load", "locate", "merge"]
+__all__ = [
+    "Arm",
+    "Failure",
+    "__version__",
+    "embedded_arms",
+    "load",
+    "locate",
+    "merge",
+    "read_targets",
+]

@@ -64,6 +64,30 @@ fn embedded_arms() -> Vec<&'static str> {
     freeswing::model::embedded::names().collect()
 }
 
+/// The targets of a task study in `path` (docs/tasks.md, the library's
+/// `freeswing::task::read_targets`): one point a line, or by the extension the vertices of an
+/// STL, OBJ or PLY mesh or point cloud, for an arm whose targets have `rows` coordinates (2 for a
+/// planar arm, 3 otherwise); `spacing` keeps one per cube of that edge, `max_targets` at most
+/// that many. A list of points, for `Arm.task`.
+#[pyfunction]
+#[pyo3(signature = (path, rows=3, spacing=None, max_targets=None))]
+fn read_targets(
+    path: std::path::PathBuf,
+    rows: usize,
+    spacing: Option<f64>,
+    max_targets: Option<usize>,
+) -> PyResult<Vec<Vec<f64>>> {
+    freeswing::task::read_targets(
+        &path,
+        rows,
+        &freeswing::task::Thinning {
+            spacing,
+            max_targets,
+        },
+    )
+    .map_err(|e| to_py(e.into()))
+}
+
 #[pymodule]
 #[pyo3(name = "_freeswing")]
 fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -73,6 +97,7 @@ fn freeswing_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<failure::Failure>()?;
     m.add_function(wrap_pyfunction!(arm::merge, m)?)?;
     m.add_function(wrap_pyfunction!(volume::locate, m)?)?;
+    m.add_function(wrap_pyfunction!(read_targets, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

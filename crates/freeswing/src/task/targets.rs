@@ -70,12 +70,9 @@ pub fn read_targets(
         Some("obj") => {
             let (models, _) = tobj::load_obj(path, &tobj::LoadOptions::default())
                 .map_err(|e| problem(format!("OBJ: {e}")))?;
-            let all = models.iter().flat_map(|m| {
-                m.mesh
-                    .positions
-                    .chunks_exact(3)
-                    .map(|p| [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])])
-            });
+            let all = models
+                .iter()
+                .flat_map(|m| m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
             vertices(all, rows).map_err(problem)?
         }
         Some("ply") => {
