@@ -42,7 +42,7 @@ pub(crate) fn run(args: &TaskArgs) -> Result<(), CliError> {
     if let Some(file) = &args.base_poses {
         let poses = read_poses(file)?;
         let p = place_base(chain, spec.policy(), &targets, &poses, &opts, &|d, t| {
-            progress.set("base poses", d, t)
+            progress.set("task", d, t)
         })?;
         progress.finish();
         let seconds = start.elapsed().as_secs_f64();

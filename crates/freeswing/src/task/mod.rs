@@ -597,7 +597,7 @@ pub struct Placement {
 /// arm's gravity at the identity pose), and studied as [`study`] does; the best pose has the
 /// highest expected share of targets reachable (with rates), then the highest share its worst
 /// joint keeps. A planar arm takes poses in its plane only (`z`, `roll` and `pitch` zero).
-/// `progress(done, total)` counts candidates.
+/// `progress(done, total)` counts targets over every candidate.
 ///
 /// ```
 /// use freeswing::task::{BasePose, TaskOptions, place_base};
@@ -646,12 +646,14 @@ pub fn place_base(
                 }
             })
             .collect();
-        let mut s = study(&moved, policy, &local, opts, &|_, _| {})?;
+        let total = poses.len() * targets.len();
+        let mut s = study(&moved, policy, &local, opts, &|d, _| {
+            progress(i * targets.len() + d, total)
+        })?;
         for (t, w) in s.targets.iter_mut().zip(targets) {
             t.point = w.clone();
         }
         studies.push(s);
-        progress(i + 1, poses.len());
     }
     let candidates: Vec<Candidate> = poses
         .iter()
