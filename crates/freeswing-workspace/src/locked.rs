@@ -1,7 +1,7 @@
 //! The workspace of an arm with its failed joint locked (docs/failure-modes.md, `locked=A`).
 
 use crate::fill::{SweepSampler, SweepSource, fill_sweep};
-use crate::rests::{Healthy, Source, range, ranges};
+use crate::rests::{Healthy, Source, Turn, range, ranges};
 use crate::{LabelGrid, WorkspaceError, WorkspaceOptions, fill, grid_for, plan};
 use freeswing_model::{Chain, Failure, JointIndex, JointKind, Kinematics, LimitPolicy};
 
@@ -179,17 +179,14 @@ impl SweepSampler for LockSweepSampler<'_, '_, '_> {
         };
         let tip = *self.kin.tip();
         let revolute = failure.chain().joints()[k].kind() == JointKind::Revolute;
-        let arm = tip - origin;
-        let along = axis * axis.dot(&arm);
-        let across = axis.cross(&arm);
-        let (centre, radial) = (origin + along, arm - along);
-        for (&v, &(s, c)) in self.source.values.iter().zip(&self.source.turns) {
-            let t = if revolute {
-                centre + radial * c + across * s
+        let turn = Turn::new(&tip, &origin, &axis);
+        for (&v, &sc) in self.source.values.iter().zip(&self.source.turns) {
+            tips.push(Some(if revolute {
+                turn.by(sc)
             } else {
-                tip + axis * v
-            };
-            tips.push(Some([t.x, t.y, t.z]));
+                let t = tip + axis * v;
+                [t.x, t.y, t.z]
+            }));
         }
         Ok(others)
     }

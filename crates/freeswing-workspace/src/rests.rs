@@ -63,6 +63,37 @@ pub(crate) fn ranges(failure: &Failure<'_>) -> Result<Vec<(f64, f64)>, usize> {
         .collect()
 }
 
+/// A point turned about a joint's axis (Rodrigues' formula), the turn's parts computed once so
+/// that many angles cost a few products each: the sampled tip at `q_K = 0` turned by `q_K`
+/// (the workspace's rests, and every value of a lock sweep).
+pub(crate) struct Turn {
+    centre: freeswing_model::Vec3,
+    radial: freeswing_model::Vec3,
+    across: freeswing_model::Vec3,
+}
+
+impl Turn {
+    /// The turn of `point` about the axis through `origin` along the unit `axis`.
+    pub(crate) fn new(
+        point: &freeswing_model::Vec3,
+        origin: &freeswing_model::Vec3,
+        axis: &freeswing_model::Vec3,
+    ) -> Turn {
+        let arm = point - origin;
+        let along = axis * axis.dot(&arm);
+        Turn {
+            centre: origin + along,
+            radial: arm - along,
+            across: axis.cross(&arm),
+        }
+    }
+    /// The point turned by the angle whose sine and cosine are `(s, c)`.
+    pub(crate) fn by(&self, (s, c): (f64, f64)) -> [f64; 3] {
+        let t = self.centre + self.radial * c + self.across * s;
+        [t.x, t.y, t.z]
+    }
+}
+
 fn tip_of(kin: &Kinematics<'_>) -> [f64; 3] {
     let t = kin.tip();
     [t.x, t.y, t.z]
@@ -334,22 +365,15 @@ impl RestWorker<'_, '_> {
         else {
             return Ok(());
         };
-        let arm = self.kin.tip() - origin;
-        let along = axis * axis.dot(&arm);
-        let across = axis.cross(&arm);
+        let turn = Turn::new(self.kin.tip(), &origin, &axis);
         for (v, rest, label) in rests {
             let mut q = self.q.clone();
             q[k] = v;
             if !self.failure.place(&mut q, rest) {
                 continue;
             }
-            let (s, c) = q[k].sin_cos();
-            let tip = origin + along + (arm - along) * c + across * s;
-            out.push(Found {
-                label,
-                tip: [tip.x, tip.y, tip.z],
-                q,
-            });
+            let tip = turn.by(q[k].sin_cos());
+            out.push(Found { label, tip, q });
         }
         Ok(())
     }
